@@ -1,0 +1,12 @@
+//! One module per subcommand.
+
+pub mod animate;
+pub mod deform;
+pub mod diffuse;
+pub mod error;
+pub mod export;
+pub mod geometry;
+pub mod render;
+pub mod validate;
+
+pub use error::CliError;
