@@ -1,1 +1,24 @@
-//! Diffusion of colours on a pixel grid: the Laplace equation with fixed pixels.
+//! Diffusion of colours on a pixel grid: the Laplace equation with fixed pixels, as in diffusion
+//! curves (Orzan, Bousseau, Winnemöller, Barla, Thollot, Salesin, "Diffusion Curves: A Vector
+//! Representation for Smooth-Shaded Images", SIGGRAPH 2008).
+//!
+//! Curves carry colours on their two sides; [`Constraints::draw_polyline`] turns them into fixed
+//! pixels; [`solve`] fills every other pixel with the solution of the discrete Laplace equation
+//! (the 5-point stencil, zero flux through the image border), per colour channel, by
+//! multigrid-preconditioned conjugate gradients (see [`Solver`]).
+//!
+//! The crate is generic: it knows nothing of strokes or files. No I/O, no clocks, no threads.
+
+mod constraints;
+mod dense;
+mod direct;
+mod error;
+mod grid;
+mod multigrid;
+mod solve;
+
+pub use direct::solve_direct;
+pub use constraints::{Constraints, BAND_HALF_WIDTH};
+pub use error::DiffuseError;
+pub use grid::{Grid, MAX_PIXELS};
+pub use solve::{solve, Method, SolveOptions, SolveStats, Solution, Solver};

@@ -1,8 +1,42 @@
 //! The scene model: what a scene file holds once it has been parsed and validated.
 //!
-//! Every value here has passed validation (see `docs/FORMAT.md`), so geometry code may rely on
-//! it: finite coordinates, radii in `0..=MAX_RADIUS`, at least `degree + 1` control points,
-//! `degree` in `1..=5`, unique ids and an acyclic `parent` relation.
+//! A model read with [`Scene::from_json_str`] has passed validation (see `docs/FORMAT.md`), so
+//! geometry code may rely on it: finite coordinates within [`MAX_COORDINATE`], radii in
+//! `0..=MAX_RADIUS`, at least `degree + 1` control points, `degree` in
+//! `MIN_DEGREE..=MAX_DEGREE`, unique non-empty ids and an acyclic `parent` relation. A model
+//! built in code can be checked the same way with [`Scene::validate`].
+
+mod error;
+mod json;
+mod read;
+mod validate;
+mod write;
+
+pub use error::{SceneError, SceneErrors};
+
+/// The value of the `format` field of every scene file.
+pub const FORMAT_NAME: &str = "xbsc";
+/// The version of the scene format this crate reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The smallest and largest B-spline degree a stroke may have.
+pub const MIN_DEGREE: usize = 1;
+pub const MAX_DEGREE: usize = 5;
+/// The degree of a stroke that does not give one (the paper's default, cubic).
+pub const DEFAULT_DEGREE: usize = 3;
+/// The largest `|x|` and `|y|` of a control point, in canvas pixels.
+pub const MAX_COORDINATE: f64 = 1e6;
+/// The largest radius, in canvas pixels.
+pub const MAX_RADIUS: f64 = 1e5;
+/// The largest canvas width and height, in pixels; the diffusion solver holds a few floats a
+/// pixel, so this bounds its memory to about a gigabyte.
+pub const MAX_CANVAS_SIZE: f64 = 8192.0;
+/// The largest `length` of a pointed cap, in units of the end radius.
+pub const MAX_CAP_LENGTH: f64 = 100.0;
+/// The largest `|u|` and `|v|` of a custom cap point, in units of the end radii.
+pub const MAX_CAP_COORDINATE: f64 = 100.0;
+/// The most points a custom cap may have.
+pub const MAX_CAP_POINTS: usize = 64;
 
 /// An sRGB colour with straight (not premultiplied) alpha, 8 bits a channel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,6 +58,28 @@ impl Color {
     pub const fn rgba(r: u8, g: u8, b: u8, a: u8) -> Color {
         Color { r, g, b, a }
     }
+
+    /// Reads `#rrggbb` (opaque) or `#rrggbbaa`, hex digits in either case.
+    pub fn from_hex(text: &str) -> Option<Color> {
+        let digits = text.strip_prefix('#')?;
+        if !(digits.len() == 6 || digits.len() == 8)
+            || !digits.bytes().all(|b| b.is_ascii_hexdigit())
+        {
+            return None;
+        }
+        let channel = |i: usize| u8::from_str_radix(&digits[i..i + 2], 16).ok();
+        let alpha = if digits.len() == 8 { channel(6)? } else { 255 };
+        Some(Color::rgba(channel(0)?, channel(2)?, channel(4)?, alpha))
+    }
+
+    /// `#rrggbb` when opaque, `#rrggbbaa` otherwise, lower case.
+    pub fn to_hex(&self) -> String {
+        if self.a == 255 {
+            format!("#{:02x}{:02x}{:02x}", self.r, self.g, self.b)
+        } else {
+            format!("#{:02x}{:02x}{:02x}{:02x}", self.r, self.g, self.b, self.a)
+        }
+    }
 }
 
 /// The drawing surface, in canvas pixels.
@@ -32,6 +88,18 @@ pub struct Canvas {
     pub width: f64,
     pub height: f64,
     pub background: Color,
+    /// Where the diffused colours show.
+    pub diffusion: DiffusionExtent,
+}
+
+/// Where a diffused render shows the diffused colours.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DiffusionExtent {
+    /// Inside the strokes only; the canvas background elsewhere.
+    #[default]
+    Strokes,
+    /// Over the whole canvas, the look of Orzan et al.'s diffusion-curve images.
+    Canvas,
 }
 
 /// How colours spread across a stroke, from side 1 to side 2 (the paper's φ).
@@ -63,10 +131,30 @@ pub enum Cap {
     Round,
     /// The straight segment between the two envelope ends.
     Flat,
-    /// A tip `length` times the end radius beyond the end of the skeleton.
+    /// A tip `length` times the end radius beyond the end of the skeleton (the mean of the two
+    /// sides' end radii), on the line of the skeleton's end tangent.
     Point { length: f64 },
     /// A curve in the end's local frame (see `docs/FORMAT.md`), so that it follows the stroke.
+    /// Each point is `[u, v]`: `u` along the outward end tangent in units of the mean end
+    /// radius; `v` toward side 1 in units of side 1's end radius when positive, toward side 2
+    /// in units of side 2's end radius when negative. The cap is the clamped B-spline through
+    /// side 1's envelope end, these points and side 2's envelope end.
     Custom { points: Vec<[f64; 2]> },
+}
+
+impl Cap {
+    /// The default `length` of a pointed cap.
+    pub const DEFAULT_POINT_LENGTH: f64 = 1.0;
+
+    /// The name of the shape as the format spells it.
+    pub fn shape_name(&self) -> &'static str {
+        match self {
+            Cap::Round => "round",
+            Cap::Flat => "flat",
+            Cap::Point { .. } => "point",
+            Cap::Custom { .. } => "custom",
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -77,7 +165,10 @@ pub struct Caps {
 
 impl Default for Caps {
     fn default() -> Self {
-        Caps { start: Cap::Round, end: Cap::Round }
+        Caps {
+            start: Cap::Round,
+            end: Cap::Round,
+        }
     }
 }
 
@@ -109,4 +200,41 @@ pub struct Stroke {
 pub struct Scene {
     pub canvas: Canvas,
     pub strokes: Vec<Stroke>,
+}
+
+impl Scene {
+    /// Reads and validates a scene file (format version 1, `docs/FORMAT.md`).
+    ///
+    /// On failure, every error found, each naming where it is (`strokes[2].points[1].r[0]`);
+    /// nothing is repaired or guessed.
+    pub fn from_json_str(text: &str) -> Result<Scene, SceneErrors> {
+        read::read_scene(text)
+    }
+
+    /// Writes the scene as pretty-printed JSON that [`Scene::from_json_str`] reads back to an
+    /// equal scene. Optional fields at their defaults are left out; `degree` is always written.
+    /// A number that is not finite (only possible in a model that fails validation) is written
+    /// as `null`, which the reader rejects.
+    pub fn to_json_string(&self) -> String {
+        write::write_scene(self)
+    }
+
+    /// Checks everything the format requires of a model that JSON cannot express by itself:
+    /// ranges, point counts, ids and parents. For a model built or changed in code.
+    pub fn validate(&self) -> Result<(), SceneErrors> {
+        match SceneErrors::from_vec(validate::validate_scene(self)) {
+            Some(errors) => Err(errors),
+            None => Ok(()),
+        }
+    }
+
+    /// The strokes that are markings inside another stroke.
+    pub fn markings(&self) -> impl Iterator<Item = &Stroke> {
+        self.strokes.iter().filter(|stroke| stroke.parent.is_some())
+    }
+
+    /// The stroke with this id, if any.
+    pub fn stroke(&self, id: &str) -> Option<&Stroke> {
+        self.strokes.iter().find(|stroke| stroke.id == id)
+    }
 }

@@ -1,8 +1,356 @@
-use super::CliError;
+//! `xbsc deform`: squash or stretch strokes, keeping each stroke's area; markings follow.
+
+use super::{files, validate::read_scene, CliError};
+use std::path::PathBuf;
+use std::time::Instant;
+use xbsc::deform::{
+    AnnealOptions, AreaKind, AreaMeasure, Axis, DeformOptions, DeformPlan, ExactOptions, Method,
+    SceneConstraints, Selection, Squash, StrokeReport,
+};
+use xbsc::Side;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// One common factor on the free radii, to a relative area error of 1e-9.
+    Exact,
+    /// The paper's simulated annealing (--iterations, --rate, --seed).
+    Anneal,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum AreaArg {
+    /// The painted region, caps included: what you see.
+    Region,
+    /// The paper's sum of mesh triangle areas.
+    Mesh,
+}
+
+/// The options shared by `deform` and `animate`: which strokes, which area, which method, and
+/// what stays put.
+#[derive(clap::Args)]
+pub struct SolveArgs {
+    /// A stroke to deform, by id (repeat for several; they share one pivot).
+    #[arg(
+        long = "stroke",
+        value_name = "ID",
+        required_unless_present = "all",
+        conflicts_with = "all"
+    )]
+    pub strokes: Vec<String>,
+    /// Deform every stroke that is not a marking; markings follow their parents.
+    #[arg(long)]
+    pub all: bool,
+    /// The axis to squash or stretch along: x, y, or an angle in degrees from +x toward +y
+    /// (clockwise on screen).
+    #[arg(
+        long,
+        value_name = "x|y|ANGLE_DEG",
+        default_value = "y",
+        allow_hyphen_values = true
+    )]
+    pub axis: String,
+    /// The point that stays put (default: the centre of the bounding box of the deformed
+    /// strokes' control points).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub pivot: Option<String>,
+    /// How the area is restored.
+    #[arg(long, value_enum, default_value_t = MethodArg::Exact)]
+    pub method: MethodArg,
+    /// Which area is kept.
+    #[arg(long, value_enum, default_value_t = AreaArg::Region)]
+    pub area: AreaArg,
+    /// Annealing iterations (with --method anneal; default 1000).
+    #[arg(long, value_name = "N")]
+    pub iterations: Option<usize>,
+    /// The largest change of a radius per annealing iteration, as a fraction of the stroke's
+    /// mean free radius (with --method anneal; default 0.02).
+    #[arg(long, value_name = "R")]
+    pub rate: Option<f64>,
+    /// The annealing seed: the same seed gives the same result (with --method anneal; default 1).
+    #[arg(long, value_name = "K")]
+    pub seed: Option<u64>,
+    /// Keep radius SIDE (1 or 2) of control point INDEX (from 0) of stroke ID (repeatable).
+    #[arg(long = "lock", value_name = "ID:INDEX:SIDE")]
+    pub locks: Vec<String>,
+    /// Keep control point INDEX (from 0) of stroke ID in place (repeatable).
+    #[arg(long = "fix", value_name = "ID:INDEX")]
+    pub fixes: Vec<String>,
+    /// The flattening tolerance of the area, in pixels.
+    #[arg(long, value_name = "PX", default_value_t = xbsc::GeometryOptions::DEFAULT.tolerance)]
+    pub tolerance: f64,
+}
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// Where to write the deformed scene (a normal scene file, written atomically).
+    #[arg(short, long, value_name = "OUT.json")]
+    pub output: PathBuf,
+    /// Squash by this factor along the axis, 0 < F <= 1.
+    #[arg(
+        long,
+        value_name = "F",
+        required_unless_present = "stretch",
+        conflicts_with = "stretch"
+    )]
+    pub squash: Option<f64>,
+    /// Stretch by this factor along the axis, F >= 1.
+    #[arg(long, value_name = "F")]
+    pub stretch: Option<f64>,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    /// Print one JSON line per deformed stroke: stroke, area_before, area_after,
+    /// relative_error, iterations, ms.
+    #[arg(long)]
+    pub stats: bool,
+}
 
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::new("xbsc deform: under construction"))
+pub fn run(args: Args) -> Result<(), CliError> {
+    let factor = squash_factor(args.squash, args.stretch)?;
+    let scene = read_scene(&args.scene)?;
+    let (plan, squash, options) = args.solve.prepare(&scene, factor)?;
+    let mut deformed = plan.scene().clone();
+    for k in 0..plan.solved_ids().len() {
+        let start = Instant::now();
+        let report = plan
+            .deform_stroke(&mut deformed, k, &squash, &options)
+            .map_err(deform_error)?;
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        if args.stats {
+            println!("{}", stats_line(&report, ms));
+        }
+    }
+    plan.follow_markings(&mut deformed).map_err(deform_error)?;
+    files::write_atomically(&args.output, deformed.to_json_string().as_bytes())?;
+    if !args.stats {
+        println!(
+            "{}: {} deformed, {} following",
+            args.output.display(),
+            plan.solved_ids().collect::<Vec<_>>().join(", "),
+            plan.follower_ids().len()
+        );
+    }
+    Ok(())
+}
+
+fn squash_factor(squash: Option<f64>, stretch: Option<f64>) -> Result<f64, CliError> {
+    match (squash, stretch) {
+        (Some(f), None) if f.is_finite() && f > 0.0 && f <= 1.0 => Ok(f),
+        (Some(f), None) => Err(CliError::new(format!(
+            "--squash takes a factor with 0 < F <= 1 (use --stretch for factors above 1), got {f}"
+        ))),
+        (None, Some(f)) if f.is_finite() && f >= 1.0 => Ok(f),
+        (None, Some(f)) => Err(CliError::new(format!(
+            "--stretch takes a finite factor F >= 1 (use --squash for factors below 1), got {f}"
+        ))),
+        _ => Err(CliError::new("give one of --squash F or --stretch F")),
+    }
+}
+
+pub fn deform_error(error: xbsc::deform::DeformError) -> CliError {
+    CliError::new(format!("xbsc deform: {error}"))
+}
+
+fn stats_line(report: &StrokeReport, ms: f64) -> String {
+    let mut line = serde_json::json!({
+        "stroke": report.stroke,
+        "area_before": report.area_before,
+        "area_after": report.area_after,
+        "relative_error": report.relative_error,
+        "iterations": report.iterations,
+        "ms": ms,
+    });
+    if let Some(anneal) = &report.anneal {
+        line["accepted"] = anneal.accepted.into();
+    }
+    line.to_string()
+}
+
+impl SolveArgs {
+    /// Checks the options against `scene` and prepares the plan for a squash by `factor`.
+    pub fn prepare(
+        &self,
+        scene: &xbsc::Scene,
+        factor: f64,
+    ) -> Result<(DeformPlan, Squash, DeformOptions), CliError> {
+        let method = match self.method {
+            MethodArg::Exact => {
+                for (given, flag) in [
+                    (self.iterations.is_some(), "--iterations"),
+                    (self.rate.is_some(), "--rate"),
+                    (self.seed.is_some(), "--seed"),
+                ] {
+                    if given {
+                        return Err(CliError::new(format!(
+                            "{flag} applies to --method anneal only"
+                        )));
+                    }
+                }
+                Method::Exact(ExactOptions::DEFAULT)
+            }
+            MethodArg::Anneal => {
+                let defaults = AnnealOptions::DEFAULT;
+                Method::Anneal(AnnealOptions {
+                    iterations: self.iterations.unwrap_or(defaults.iterations),
+                    rate: self.rate.unwrap_or(defaults.rate),
+                    seed: self.seed.unwrap_or(defaults.seed),
+                })
+            }
+        };
+        let kind = match self.area {
+            AreaArg::Region => AreaKind::Painted,
+            AreaArg::Mesh => AreaKind::Mesh,
+        };
+        let options = DeformOptions {
+            method,
+            area: AreaMeasure::new(kind).with_tolerance(self.tolerance),
+        };
+        options.check().map_err(deform_error)?;
+        let mut squash = Squash::new(factor).with_axis(parse_axis(&self.axis)?);
+        if let Some(pivot) = &self.pivot {
+            let [x, y] = parse_numbers::<2>(pivot, "--pivot", "X,Y")?;
+            squash = squash.with_pivot(kurbo_point(x, y));
+        }
+        squash.check().map_err(deform_error)?;
+        let mut constraints = SceneConstraints::default();
+        for lock in &self.locks {
+            let (id, index, side) = parse_lock(lock)?;
+            constraints.lock_radius(id, index, side);
+        }
+        for fix in &self.fixes {
+            let (id, index) = parse_fix(fix)?;
+            constraints.fix_point(id, index);
+        }
+        let selection = if self.all {
+            Selection::All
+        } else {
+            Selection::Strokes(self.strokes.clone())
+        };
+        let plan = DeformPlan::new(scene, &selection, &constraints).map_err(deform_error)?;
+        Ok((plan, squash, options))
+    }
+}
+
+fn kurbo_point(x: f64, y: f64) -> xbsc::deform::Point {
+    xbsc::deform::Point::new(x, y)
+}
+
+fn parse_axis(text: &str) -> Result<Axis, CliError> {
+    match text.trim().to_ascii_lowercase().as_str() {
+        "x" => Ok(Axis::X),
+        "y" => Ok(Axis::Y),
+        other => match other.parse::<f64>() {
+            Ok(degrees) if degrees.is_finite() => Ok(Axis::Degrees(degrees)),
+            _ => Err(CliError::new(format!(
+                "--axis takes x, y or an angle in degrees, got \"{text}\""
+            ))),
+        },
+    }
+}
+
+fn parse_numbers<const N: usize>(
+    text: &str,
+    flag: &str,
+    shape: &str,
+) -> Result<[f64; N], CliError> {
+    let bad = || {
+        CliError::new(format!(
+            "{flag} takes {shape} (finite numbers), got \"{text}\""
+        ))
+    };
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|part| part.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    let values: [f64; N] = values.try_into().map_err(|_| bad())?;
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(values)
+    } else {
+        Err(bad())
+    }
+}
+
+/// `ID:INDEX:SIDE`, split from the right so that ids may hold colons.
+fn parse_lock(text: &str) -> Result<(&str, usize, Side), CliError> {
+    let bad = |why: &str| {
+        CliError::new(format!(
+            "--lock takes ID:INDEX:SIDE with SIDE 1 or 2, got \"{text}\": {why}"
+        ))
+    };
+    let mut parts = text.rsplitn(3, ':');
+    let (side, index, id) = match (parts.next(), parts.next(), parts.next()) {
+        (Some(side), Some(index), Some(id)) if !id.is_empty() => (side, index, id),
+        _ => return Err(bad("expected three parts")),
+    };
+    let index = index
+        .trim()
+        .parse::<usize>()
+        .map_err(|_| bad("INDEX must be a whole number from 0"))?;
+    let side = match side.trim() {
+        "1" => Side::One,
+        "2" => Side::Two,
+        _ => return Err(bad("SIDE must be 1 or 2")),
+    };
+    Ok((id, index, side))
+}
+
+/// `ID:INDEX`, split from the right.
+fn parse_fix(text: &str) -> Result<(&str, usize), CliError> {
+    let bad = |why: &str| CliError::new(format!("--fix takes ID:INDEX, got \"{text}\": {why}"));
+    let (id, index) = text
+        .rsplit_once(':')
+        .ok_or_else(|| bad("expected two parts"))?;
+    if id.is_empty() {
+        return Err(bad("the id is empty"));
+    }
+    let index = index
+        .trim()
+        .parse::<usize>()
+        .map_err(|_| bad("INDEX must be a whole number from 0"))?;
+    Ok((id, index))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locks_and_fixes_parse_from_the_right() {
+        assert_eq!(parse_lock("vase:3:2").unwrap(), ("vase", 3, Side::Two));
+        assert_eq!(parse_lock("a:b:0:1").unwrap(), ("a:b", 0, Side::One));
+        assert!(parse_lock("vase:3:0").is_err());
+        assert!(parse_lock("vase:x:1").is_err());
+        assert!(parse_lock("3:1").is_err());
+        assert_eq!(parse_fix("vase:7").unwrap(), ("vase", 7));
+        assert!(parse_fix("vase").is_err());
+        assert!(parse_fix(":1").is_err());
+    }
+
+    #[test]
+    fn axes_and_pivots_parse() {
+        assert_eq!(parse_axis("X").unwrap(), Axis::X);
+        assert_eq!(parse_axis("-30").unwrap(), Axis::Degrees(-30.0));
+        assert!(parse_axis("z").is_err());
+        assert_eq!(
+            parse_numbers::<2>("1.5, -2", "--pivot", "X,Y").unwrap(),
+            [1.5, -2.0]
+        );
+        assert!(parse_numbers::<2>("1,2,3", "--pivot", "X,Y").is_err());
+        assert!(parse_numbers::<2>("inf,2", "--pivot", "X,Y").is_err());
+    }
+
+    #[test]
+    fn squash_and_stretch_factors_are_checked() {
+        assert_eq!(squash_factor(Some(0.6), None).unwrap(), 0.6);
+        assert_eq!(squash_factor(None, Some(1.5)).unwrap(), 1.5);
+        for (squash, stretch) in [
+            (Some(1.5), None),
+            (Some(0.0), None),
+            (None, Some(0.5)),
+            (None, Some(f64::NAN)),
+        ] {
+            assert!(squash_factor(squash, stretch).is_err());
+        }
+    }
 }

@@ -1,8 +1,160 @@
+//! `xbsc geometry SCENE [--samples N] [--tolerance T]`: a scene's geometry as JSON on stdout.
+//!
+//! ```text
+//! {"strokes":[{"id":..,"degree":..,"knots":[..],
+//!   "samples":[{"t":..,"skeleton":[x,y],"left":[x,y],"right":[x,y]},..],
+//!   "outline":[[x,y],..],"area":{"mesh":A,"region":B}},..]}
+//! ```
+//!
+//! `samples`: N parameters spaced evenly over the whole knot domain, both ends included;
+//! `left` is side 1's envelope point, `right` side 2's (in the stroke's outline mode).
+//! `outline`: the closed outline polyline within the tolerance, interior on the right when
+//! walked in order (see `xbsc::Outline`). `area.mesh`: the paper's triangle-sum area;
+//! `area.region`: the painted area, every covered point counted once. Canvas pixels throughout.
+
+use super::validate::read_scene;
 use super::CliError;
+use std::io::Write;
+use std::path::PathBuf;
+use xbsc::tessellation::MIN_TOLERANCE;
+use xbsc::{GeometryOptions, Side, Stroke, StrokeGeometry};
+
+/// The most samples a stroke may be asked for, to keep the output to a few hundred megabytes.
+const MAX_SAMPLES: usize = 1_000_000;
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The scene file (JSON, format version 1).
+    pub scene: PathBuf,
+    /// How many samples per stroke, spaced evenly in the parameter, first and last included.
+    #[arg(long, default_value_t = 11, value_name = "N")]
+    pub samples: usize,
+    /// The largest distance, in canvas pixels, between the outline polyline and the exact curve.
+    #[arg(long, default_value_t = GeometryOptions::DEFAULT.tolerance, value_name = "PX")]
+    pub tolerance: f64,
+}
 
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::new("xbsc geometry: under construction"))
+pub fn run(args: Args) -> Result<(), CliError> {
+    if !(2..=MAX_SAMPLES).contains(&args.samples) {
+        return Err(CliError::new(format!(
+            "xbsc geometry: --samples must be from 2 to {MAX_SAMPLES} (the first and last are always included), got {}",
+            args.samples
+        )));
+    }
+    if !(args.tolerance.is_finite() && args.tolerance >= MIN_TOLERANCE) {
+        return Err(CliError::new(format!(
+            "xbsc geometry: --tolerance must be a number of pixels of at least {MIN_TOLERANCE}, got {}",
+            args.tolerance
+        )));
+    }
+    let scene = read_scene(&args.scene)?;
+    let options = GeometryOptions::tolerance(args.tolerance);
+    let mut out = String::from("{\"strokes\":[");
+    for (i, stroke) in scene.strokes.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        write_stroke(
+            stroke,
+            &StrokeGeometry::new(stroke, &options),
+            args.samples,
+            &mut out,
+        );
+    }
+    out.push_str("]}\n");
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(|e| CliError::new(format!("xbsc geometry: cannot write the output: {e}")))
+}
+
+/// The `i`-th of `count` parameters spread evenly over `[start, end]`, the last exactly `end`.
+fn sample_parameter(start: f64, end: f64, i: usize, count: usize) -> f64 {
+    if i + 1 == count {
+        end
+    } else {
+        start + (end - start) * (i as f64 / (count - 1) as f64)
+    }
+}
+
+fn write_stroke(stroke: &Stroke, geometry: &StrokeGeometry, samples: usize, out: &mut String) {
+    let skeleton = &geometry.skeleton;
+    let mode = stroke.outline_mode;
+    out.push_str("{\"id\":");
+    push_string(&stroke.id, out);
+    out.push_str(&format!(",\"degree\":{},\"knots\":[", skeleton.degree()));
+    push_list(skeleton.knots().iter(), out, |&knot, out| {
+        push_number(knot, out)
+    });
+    out.push_str("],\"samples\":[");
+    let (start, end) = skeleton.domain();
+    push_list(0..samples, out, |i, out| {
+        let t = sample_parameter(start, end, i, samples);
+        out.push_str("{\"t\":");
+        push_number(t, out);
+        out.push_str(",\"skeleton\":");
+        push_point(skeleton.point(t), out);
+        out.push_str(",\"left\":");
+        push_point(skeleton.envelope_point(t, Side::One, mode), out);
+        out.push_str(",\"right\":");
+        push_point(skeleton.envelope_point(t, Side::Two, mode), out);
+        out.push('}');
+    });
+    out.push_str("],\"outline\":[");
+    push_list(geometry.outline.points(), out, |point, out| {
+        push_point(point, out)
+    });
+    out.push_str("],\"area\":{\"mesh\":");
+    push_number(geometry.mesh_area(), out);
+    out.push_str(",\"region\":");
+    push_number(geometry.painted_area(), out);
+    out.push_str("}}");
+}
+
+fn push_list<T>(
+    items: impl Iterator<Item = T>,
+    out: &mut String,
+    mut write: impl FnMut(T, &mut String),
+) {
+    for (i, item) in items.enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        write(item, out);
+    }
+}
+
+/// `[x, y]`; takes anything that converts to a pair, so that this crate needs no kurbo.
+fn push_point(point: impl Into<(f64, f64)>, out: &mut String) {
+    let (x, y) = point.into();
+    out.push('[');
+    push_number(x, out);
+    out.push(',');
+    push_number(y, out);
+    out.push(']');
+}
+
+/// The shortest decimal that reads back to the same `f64`; `null` for a non-finite value
+/// (JSON has none), which the geometry of a validated scene never gives.
+fn push_number(value: f64, out: &mut String) {
+    out.push_str(&serde_json::to_string(&value).unwrap_or_else(|_| "null".to_owned()));
+}
+
+fn push_string(value: &str, out: &mut String) {
+    out.push_str(&serde_json::to_string(value).unwrap_or_else(|_| "\"\"".to_owned()));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_parameters_cover_the_domain_evenly_with_both_ends_exact() {
+        let ts: Vec<f64> = (0..5).map(|i| sample_parameter(0.0, 1.0, i, 5)).collect();
+        assert_eq!(ts, [0.0, 0.25, 0.5, 0.75, 1.0]);
+        // Rounding never moves the last sample off the end.
+        assert_eq!(sample_parameter(0.1, 0.7, 2, 3), 0.7);
+        assert_eq!(sample_parameter(0.1, 0.7, 0, 3), 0.1);
+    }
 }

@@ -5,6 +5,7 @@ pub mod deform;
 pub mod diffuse;
 pub mod error;
 pub mod export;
+pub mod files;
 pub mod geometry;
 pub mod render;
 pub mod validate;

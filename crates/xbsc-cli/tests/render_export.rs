@@ -1,0 +1,222 @@
+//! `xbsc render` and `xbsc export` end to end: files written, bad input refused with exit 1 and
+//! a message that names the problem.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const SCENE: &str = r##"{
+  "format": "xbsc", "version": 1,
+  "canvas": { "width": 60, "height": 40, "background": "#ffffff" },
+  "strokes": [ {
+    "id": "s", "degree": 1,
+    "points": [
+      { "x": 10, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] },
+      { "x": 50, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] }
+    ]
+  } ]
+}"##;
+
+/// A fresh directory for one test, holding the scene as `scene.json`.
+fn workspace(name: &str) -> PathBuf {
+    let directory =
+        std::env::temp_dir().join(format!("xbsc-cli-render-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).unwrap();
+    std::fs::write(directory.join("scene.json"), SCENE).unwrap();
+    directory
+}
+
+fn xbsc(args: &[&str], directory: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xbsc"))
+        .args(args)
+        .current_dir(directory)
+        .output()
+        .unwrap()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn renders_every_mode_at_any_size() {
+    let dir = workspace("modes");
+    for mode in ["outline", "flat", "diffuse"] {
+        let out = format!("{mode}.png");
+        let output = xbsc(
+            &[
+                "render",
+                "scene.json",
+                "-o",
+                &out,
+                "--mode",
+                mode,
+                "--scale",
+                "2",
+            ],
+            &dir,
+        );
+        assert!(output.status.success(), "{mode}: {}", stderr(&output));
+        assert_eq!(png_size(&dir.join(&out)), (120, 80));
+    }
+    let output = xbsc(
+        &["render", "scene.json", "-o", "w.png", "--width", "30"],
+        &dir,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(png_size(&dir.join("w.png")), (30, 20));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
+fn stats_and_constraints() {
+    let dir = workspace("stats");
+    let output = xbsc(
+        &[
+            "render",
+            "scene.json",
+            "-o",
+            "d.png",
+            "--stats",
+            "--constraints",
+            "c.png",
+        ],
+        &dir,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let line = String::from_utf8(output.stdout).unwrap();
+    let stats: serde_json::Value = serde_json::from_str(line.trim()).unwrap();
+    assert_eq!(stats["width"], 60);
+    assert_eq!(stats["height"], 40);
+    assert_eq!(stats["mode"], "diffuse");
+    assert!(stats["fixed_pixels"].as_u64().unwrap() > 0);
+    assert!(stats["solver_ms"].as_f64().unwrap() >= 0.0);
+    assert!(stats["iterations"].as_u64().unwrap() > 0);
+    assert_eq!(png_size(&dir.join("c.png")), (60, 40));
+}
+
+#[test]
+fn export_round_trips_through_render() {
+    let dir = workspace("export");
+    let output = xbsc(&["export", "scene.json", "-o", "scene.svg"], &dir);
+    assert!(output.status.success(), "{}", stderr(&output));
+    for (input, out) in [
+        ("scene.json", "from-json.png"),
+        ("scene.svg", "from-svg.png"),
+    ] {
+        let output = xbsc(&["render", input, "-o", out, "--mode", "flat"], &dir);
+        assert!(output.status.success(), "{input}: {}", stderr(&output));
+    }
+    assert_eq!(
+        std::fs::read(dir.join("from-json.png")).unwrap(),
+        std::fs::read(dir.join("from-svg.png")).unwrap()
+    );
+}
+
+fn assert_fails(dir: &Path, args: &[&str], expected: &str) {
+    let output = xbsc(args, dir);
+    assert_eq!(output.status.code(), Some(1), "{args:?} should fail");
+    let message = stderr(&output);
+    assert!(
+        message.contains(expected),
+        "{args:?}: {message:?} should mention {expected:?}"
+    );
+}
+
+#[test]
+fn bad_input_is_refused_with_a_clear_message() {
+    let dir = workspace("bad");
+    assert_fails(
+        &dir,
+        &["render", "scene.json", "-o", "x.png", "--scale", "0"],
+        "scale",
+    );
+    assert_fails(
+        &dir,
+        &["render", "scene.json", "-o", "x.png", "--width", "0"],
+        "width",
+    );
+    assert_fails(
+        &dir,
+        &["render", "scene.json", "-o", "x.png", "--scale", "1000"],
+        "at most 16384",
+    );
+    assert_fails(
+        &dir,
+        &["render", "scene.json", "-o", "x.png", "--width", "200000"],
+        "at most 16384",
+    );
+    assert_fails(
+        &dir,
+        &["render", "scene.json", "-o", "x.png", "--mode", "sketch"],
+        "unknown mode",
+    );
+    assert_fails(
+        &dir,
+        &["render", "missing.json", "-o", "x.png"],
+        "cannot read missing.json",
+    );
+    std::fs::write(
+        dir.join("foreign.svg"),
+        r#"<svg xmlns="http://www.w3.org/2000/svg"/>"#,
+    )
+    .unwrap();
+    assert_fails(
+        &dir,
+        &["render", "foreign.svg", "-o", "x.png"],
+        "no XBSC scene",
+    );
+    std::fs::write(dir.join("broken.svg"), "<svg").unwrap();
+    assert_fails(
+        &dir,
+        &["render", "broken.svg", "-o", "x.png"],
+        "not well-formed XML",
+    );
+    std::fs::write(dir.join("bad.json"), "{").unwrap();
+    assert_fails(&dir, &["render", "bad.json", "-o", "x.png"], "bad.json");
+    assert_fails(
+        &dir,
+        &["render", "scene.json", "-o", "no-such-dir/x.png"],
+        "cannot write no-such-dir/x.png",
+    );
+    assert_fails(
+        &dir,
+        &[
+            "render",
+            "scene.json",
+            "-o",
+            "x.png",
+            "--mode",
+            "flat",
+            "--constraints",
+            "c.png",
+        ],
+        "--constraints",
+    );
+    assert_fails(
+        &dir,
+        &["export", "missing.json", "-o", "x.svg"],
+        "cannot read missing.json",
+    );
+    assert_fails(
+        &dir,
+        &["export", "scene.json", "-o", "x.svg", "--scale", "0"],
+        "scale",
+    );
+    assert!(
+        !dir.join("x.png").exists() && !dir.join("x.svg").exists(),
+        "nothing written on failure"
+    );
+}

@@ -1,0 +1,440 @@
+//! Solving the diffusion problem: multigrid-preconditioned conjugate gradients on the free
+//! pixels, and BiCGSTAB (the method of the XBSC paper) as a baseline.
+
+use crate::constraints::Constraints;
+use crate::grid::{try_filled, try_refill, Grid};
+use crate::multigrid::{Hierarchy, Px, ZERO};
+use crate::DiffuseError;
+
+/// The iterative method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Conjugate gradients preconditioned by one symmetric multigrid V-cycle per iteration.
+    Multigrid,
+    /// Unpreconditioned BiCGSTAB (van der Vorst 1992), the solver of the XBSC paper; a baseline.
+    BiCgStab,
+}
+
+/// How far to solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// Stop when, for every channel `c`, `||b_c - A u_c||_2 <= tolerance * max_k ||b_k||_2`,
+    /// where `A` is the 5-point operator on the free pixels and `b` the right-hand side made of
+    /// the fixed neighbours' values. Relative, unitless; default `1e-5`, which keeps every free
+    /// pixel well within 0.5/255 of the exact discrete solution on the test scenes.
+    pub tolerance: f32,
+    /// Give up after this many iterations (the solution so far is returned, with
+    /// `SolveStats::converged == false`). Default 200.
+    pub max_iterations: usize,
+    /// Default [`Method::Multigrid`].
+    pub method: Method,
+}
+
+impl SolveOptions {
+    pub const DEFAULT: SolveOptions = SolveOptions { tolerance: 1e-5, max_iterations: 200, method: Method::Multigrid };
+
+    pub fn with_tolerance(self, tolerance: f32) -> Self {
+        SolveOptions { tolerance, ..self }
+    }
+
+    pub fn with_max_iterations(self, max_iterations: usize) -> Self {
+        SolveOptions { max_iterations, ..self }
+    }
+
+    pub fn with_method(self, method: Method) -> Self {
+        SolveOptions { method, ..self }
+    }
+
+    fn validate(&self) -> Result<(), DiffuseError> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(DiffuseError::Options(format!(
+                "tolerance {} must be a number between 0 and 1 (exclusive)",
+                self.tolerance
+            )));
+        }
+        if self.max_iterations == 0 {
+            return Err(DiffuseError::Options("max_iterations must be at least 1".into()));
+        }
+        Ok(())
+    }
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions::DEFAULT
+    }
+}
+
+/// What a solve did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveStats {
+    /// Iterations of the method (each multigrid iteration applies one V-cycle).
+    pub iterations: usize,
+    /// The final relative residual `max_c ||b_c - A u_c|| / max_c ||b_c||`, recomputed from the
+    /// solution (0 when nothing was free).
+    pub residual: f64,
+    /// Whether the residual reached the tolerance.
+    pub converged: bool,
+    /// Multigrid levels (1 for BiCGSTAB).
+    pub levels: usize,
+    pub fixed_pixels: usize,
+    /// The unknowns.
+    pub free_pixels: usize,
+}
+
+/// The diffused image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solution {
+    pub width: u32,
+    pub height: u32,
+    pub channels: usize,
+    /// `channels` interleaved values per pixel, row by row; fixed pixels hold exactly their
+    /// fixed values.
+    pub values: Vec<f32>,
+    pub stats: SolveStats,
+}
+
+/// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
+/// solves of one grid size, as an editor does while the user drags. Memory is linear in the
+/// pixel count, about 130 bytes per pixel.
+pub struct Solver {
+    grid: Grid,
+    hierarchy: Hierarchy,
+    // Level-0 vectors in the padded layout of `multigrid::Level`.
+    u: Vec<Px>,
+    b: Vec<Px>,
+    r: Vec<Px>,
+    z: Vec<Px>,
+    p: Vec<Px>,
+    q: Vec<Px>,
+    scratch: Vec<Px>,
+}
+
+/// `solve` with a fresh [`Solver`]; see [`Solver::solve`].
+pub fn solve(constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
+    let grid = constraints.grid();
+    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(constraints, options, warm_start)
+}
+
+impl Solver {
+    /// A solver for `width` x `height` grids with 3 or 4 channels; the size is validated as by
+    /// [`Grid::new`]. Buffers are allocated on the first solve.
+    pub fn new(width: u32, height: u32, channels: usize) -> Result<Self, DiffuseError> {
+        Ok(Solver {
+            grid: Grid::new(width, height, channels)?,
+            hierarchy: Hierarchy::default(),
+            u: Vec::new(),
+            b: Vec::new(),
+            r: Vec::new(),
+            z: Vec::new(),
+            p: Vec::new(),
+            q: Vec::new(),
+            scratch: Vec::new(),
+        })
+    }
+
+    pub fn grid(&self) -> Grid {
+        self.grid
+    }
+
+    /// Solves the Laplace equation on the free pixels of `constraints`, channel by channel (all
+    /// channels in one pass over memory).
+    ///
+    /// The discrete problem: for every free pixel `p`, `sum_{q ~ p} (u_p - u_q) = 0` over its
+    /// 4-neighbours `q` inside the grid (zero flux through the border), fixed pixels holding
+    /// their values. `warm_start` (`width * height * channels` values, e.g. the previous
+    /// solution) is the initial guess at the free pixels; without it the iteration starts from 0.
+    ///
+    /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
+    /// region of free pixels then touches a fixed pixel (its neighbours outside it are all fixed,
+    /// and it has some unless it is the whole grid). With no fixed pixel any constant solves the
+    /// problem, so that is an error, [`DiffuseError::NoFixedPixels`].
+    ///
+    /// Errors: the constraints were made for another grid, no pixel is fixed, a fixed or
+    /// warm-start value is not finite, a warm start of the wrong length, options out of range.
+    pub fn solve(&mut self, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
+        let grid = self.grid;
+        validate(grid, constraints, options, warm_start)?;
+        let (width, channels) = (grid.width() as usize, grid.channels());
+        let fixed = constraints.fixed_mask();
+        let fixed_values = constraints.values();
+        self.hierarchy.build(width, grid.height() as usize, fixed)?;
+        let cells = self.hierarchy.levels[0].cell_count();
+        for buffer in [&mut self.u, &mut self.b, &mut self.r, &mut self.z, &mut self.p, &mut self.q, &mut self.scratch] {
+            try_refill(buffer, cells, ZERO)?;
+        }
+        self.load(constraints, warm_start);
+
+        let free_pixels = grid.pixel_count() - constraints.fixed_count();
+        let b_norm = norms(&self.b).into_iter().fold(0.0f64, f64::max);
+        let mut stats = SolveStats {
+            iterations: 0,
+            residual: 0.0,
+            converged: true,
+            levels: self.hierarchy.levels.len(),
+            fixed_pixels: constraints.fixed_count(),
+            free_pixels,
+        };
+        if free_pixels > 0 {
+            if b_norm == 0.0 {
+                // A nonsingular system with a zero right-hand side: u = 0 exactly.
+                self.u.fill(ZERO);
+            } else {
+                let threshold = f64::from(options.tolerance) * b_norm;
+                if options.method == Method::BiCgStab {
+                    stats.levels = 1;
+                }
+                // The recurrences update the residual rather than recompute it, and in f32 the
+                // two drift apart: when a method stops, check the true residual and restart
+                // from it if it is still too large.
+                let mut iterations = 0;
+                let residual = loop {
+                    let left = options.max_iterations - iterations;
+                    iterations += match options.method {
+                        Method::Multigrid => self.conjugate_gradients(threshold, left),
+                        Method::BiCgStab => self.bicgstab(threshold, left),
+                    };
+                    self.hierarchy.levels[0].residual(&self.u, &self.b, &mut self.r);
+                    let residual = norms(&self.r).into_iter().fold(0.0f64, f64::max);
+                    if residual <= threshold || iterations >= options.max_iterations {
+                        break residual / b_norm;
+                    }
+                };
+                stats.iterations = iterations;
+                stats.residual = residual;
+                stats.converged = residual <= f64::from(options.tolerance);
+            }
+        }
+
+        let mut values = try_filled(grid.value_count(), 0.0f32)?;
+        let level = &self.hierarchy.levels[0];
+        for (index, out) in values.chunks_exact_mut(channels).enumerate() {
+            let (x, y) = (index % width, index / width);
+            if fixed[index] {
+                out.copy_from_slice(&fixed_values[index * channels..(index + 1) * channels]);
+            } else {
+                out.copy_from_slice(&self.u[level.index(x, y)][..channels]);
+            }
+        }
+        Ok(Solution { width: grid.width(), height: grid.height(), channels, values, stats })
+    }
+
+    /// Fills `b` (the sum of the fixed neighbours' values at each unknown) and the initial `u`.
+    fn load(&mut self, constraints: &Constraints, warm_start: Option<&[f32]>) {
+        let grid = self.grid;
+        let (width, height, channels) = (grid.width() as usize, grid.height() as usize, grid.channels());
+        let fixed = constraints.fixed_mask();
+        let values = constraints.values();
+        let level = &self.hierarchy.levels[0];
+        for y in 0..height {
+            for x in 0..width {
+                let index = y * width + x;
+                if fixed[index] {
+                    continue;
+                }
+                let mut sum = ZERO;
+                let candidates = [
+                    (x > 0).then(|| index - 1),
+                    (x + 1 < width).then(|| index + 1),
+                    (y > 0).then(|| index - width),
+                    (y + 1 < height).then(|| index + width),
+                ];
+                for n in candidates.into_iter().flatten().filter(|&n| fixed[n]) {
+                    for (total, &v) in sum.iter_mut().zip(&values[n * channels..(n + 1) * channels]) {
+                        *total += v;
+                    }
+                }
+                let p = level.index(x, y);
+                self.b[p] = sum;
+                if let Some(warm) = warm_start {
+                    self.u[p][..channels].copy_from_slice(&warm[index * channels..(index + 1) * channels]);
+                }
+            }
+        }
+    }
+
+    /// Preconditioned conjugate gradients, one independent recurrence per lane; returns the
+    /// iteration count.
+    fn conjugate_gradients(&mut self, threshold: f64, max_iterations: usize) -> usize {
+        let Solver { hierarchy, u, b, r, z, p, q, scratch, .. } = self;
+        hierarchy.levels[0].residual(u, b, r);
+        if converged(&norms(r), threshold) {
+            return 0;
+        }
+        hierarchy.precondition(r, z, scratch);
+        p.copy_from_slice(z);
+        let mut rz = dot(r, z);
+        for iteration in 1..=max_iterations {
+            hierarchy.levels[0].apply(p, q);
+            let pq = dot(p, q);
+            let alpha = lanes(|k| ratio(rz[k], pq[k]));
+            let mut r_norm_squared = [0.0f64; 4];
+            for ((uc, rc), (pc, qc)) in u.chunks_mut(CHUNK).zip(r.chunks_mut(CHUNK)).zip(p.chunks(CHUNK).zip(q.chunks(CHUNK))) {
+                let mut partial = [0.0f32; 4];
+                for (((ui, ri), pi), qi) in uc.iter_mut().zip(rc.iter_mut()).zip(pc).zip(qc) {
+                    for k in 0..4 {
+                        ui[k] += alpha[k] * pi[k];
+                        ri[k] -= alpha[k] * qi[k];
+                        partial[k] += ri[k] * ri[k];
+                    }
+                }
+                for k in 0..4 {
+                    r_norm_squared[k] += f64::from(partial[k]);
+                }
+            }
+            if converged(&r_norm_squared.map(f64::sqrt), threshold) || iteration == max_iterations {
+                return iteration;
+            }
+            hierarchy.precondition(r, z, scratch);
+            let rz_new = dot(r, z);
+            let beta = lanes(|k| ratio(rz_new[k], rz[k]));
+            rz = rz_new;
+            for (pi, zi) in p.iter_mut().zip(z.iter()) {
+                for k in 0..4 {
+                    pi[k] = zi[k] + beta[k] * pi[k];
+                }
+            }
+        }
+        max_iterations
+    }
+
+    /// Unpreconditioned BiCGSTAB, one independent recurrence per lane; returns the iteration
+    /// count.
+    fn bicgstab(&mut self, threshold: f64, max_iterations: usize) -> usize {
+        let Solver { hierarchy, u, b, r, z: r_hat, p, q: v, scratch: s, .. } = self;
+        let level = &hierarchy.levels[0];
+        level.residual(u, b, r);
+        if converged(&norms(r), threshold) {
+            return 0;
+        }
+        let mut t = vec![ZERO; r.len()];
+        r_hat.copy_from_slice(r);
+        p.fill(ZERO);
+        v.fill(ZERO);
+        let mut rho = [1.0f64; 4];
+        let (mut alpha, mut omega) = ([1.0f32; 4], [1.0f32; 4]);
+        for iteration in 1..=max_iterations {
+            let rho_new = dot(r_hat, r);
+            let beta = lanes(|k| ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k])));
+            rho = rho_new;
+            for ((pi, ri), vi) in p.iter_mut().zip(r.iter()).zip(v.iter()) {
+                for k in 0..4 {
+                    pi[k] = ri[k] + beta[k] * (pi[k] - omega[k] * vi[k]);
+                }
+            }
+            level.apply(p, v);
+            let r_hat_v = dot(r_hat, v);
+            alpha = lanes(|k| ratio(rho[k], r_hat_v[k]));
+            for ((si, ri), vi) in s.iter_mut().zip(r.iter()).zip(v.iter()) {
+                for k in 0..4 {
+                    si[k] = ri[k] - alpha[k] * vi[k];
+                }
+            }
+            if converged(&norms(s), threshold) {
+                for (ui, pi) in u.iter_mut().zip(p.iter()) {
+                    for k in 0..4 {
+                        ui[k] += alpha[k] * pi[k];
+                    }
+                }
+                return iteration;
+            }
+            level.apply(s, &mut t);
+            let ts = dot(&t, s);
+            let tt = dot(&t, &t);
+            omega = lanes(|k| ratio(ts[k], tt[k]));
+            for (((ui, ri), (pi, si)), ti) in u.iter_mut().zip(r.iter_mut()).zip(p.iter().zip(s.iter())).zip(t.iter()) {
+                for k in 0..4 {
+                    ui[k] += alpha[k] * pi[k] + omega[k] * si[k];
+                    ri[k] = si[k] - omega[k] * ti[k];
+                }
+            }
+            if converged(&norms(r), threshold) {
+                return iteration;
+            }
+        }
+        max_iterations
+    }
+}
+
+/// Checks the inputs of a solve on `grid` (see [`Solver::solve`] for the errors).
+pub(crate) fn validate(grid: Grid, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<(), DiffuseError> {
+        if constraints.grid() != grid {
+            return Err(DiffuseError::GridMismatch {
+                solver: (grid.width(), grid.height(), grid.channels()),
+                constraints: (constraints.width(), constraints.height(), constraints.channels()),
+            });
+        }
+        options.validate()?;
+        if constraints.fixed_count() == 0 {
+            return Err(DiffuseError::NoFixedPixels);
+        }
+        let (width, channels) = (grid.width() as usize, grid.channels());
+        let fixed = constraints.fixed_mask();
+        let fixed_values = constraints.values();
+        for (index, &is_fixed) in fixed.iter().enumerate() {
+            if is_fixed {
+                if let Some(channel) = (0..channels).find(|&c| !fixed_values[index * channels + c].is_finite()) {
+                    return Err(DiffuseError::NonFiniteValue { x: (index % width) as u32, y: (index / width) as u32, channel });
+                }
+            }
+        }
+        if let Some(warm) = warm_start {
+            if warm.len() != grid.value_count() {
+                return Err(DiffuseError::Length { what: "warm start", expected: grid.value_count(), got: warm.len() });
+            }
+            if let Some(position) = warm.iter().position(|v| !v.is_finite()) {
+                let index = position / channels;
+                return Err(DiffuseError::NonFiniteWarmStart {
+                    x: (index % width) as u32,
+                    y: (index / width) as u32,
+                    channel: position % channels,
+                });
+            }
+        }
+
+        Ok(())
+}
+
+/// Rows of work between `f64` accumulations of the `f32` partial sums.
+const CHUNK: usize = 1024;
+
+fn lanes(f: impl Fn(usize) -> f32) -> [f32; 4] {
+    std::array::from_fn(f)
+}
+
+/// `numerator / denominator`, or 0 when that is not a finite number (a lane that has converged
+/// exactly or carries no channel).
+fn ratio(numerator: f64, denominator: f64) -> f32 {
+    let value = numerator / denominator;
+    if value.is_finite() {
+        value as f32
+    } else {
+        0.0
+    }
+}
+
+fn converged(norms: &[f64; 4], threshold: f64) -> bool {
+    norms.iter().all(|&n| n <= threshold)
+}
+
+/// Per-lane dot product, accumulated in `f64` over chunks of `f32` sums.
+fn dot(a: &[Px], b: &[Px]) -> [f64; 4] {
+    let mut total = [0.0f64; 4];
+    for (ac, bc) in a.chunks(CHUNK).zip(b.chunks(CHUNK)) {
+        let mut partial = [0.0f32; 4];
+        for (x, y) in ac.iter().zip(bc) {
+            for k in 0..4 {
+                partial[k] += x[k] * y[k];
+            }
+        }
+        for k in 0..4 {
+            total[k] += f64::from(partial[k]);
+        }
+    }
+    total
+}
+
+/// Per-lane Euclidean norms.
+fn norms(a: &[Px]) -> [f64; 4] {
+    dot(a, a).map(f64::sqrt)
+}

@@ -1,0 +1,234 @@
+//! Diffusion-curve XML files: the three sample scenes (in `tests/data/orzan`), read, rasterised
+//! and diffused at 700 pixels across, against a direct solve of the same system.
+
+use std::path::PathBuf;
+use xbsc_diffuse::{solve, solve_direct, SolveOptions};
+use xbsc_render::orzan::{self, DiffusionCurves};
+
+const SCENES: [(&str, usize); 3] = [("lady_bug", 71), ("zephyr", 87), ("poivron", 38)];
+
+fn scene(name: &str) -> DiffusionCurves {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/orzan")
+        .join(format!("{name}.xml"));
+    let xml = std::fs::read_to_string(&path)
+        .unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+    orzan::parse(&xml).unwrap_or_else(|error| panic!("{name}: {error}"))
+}
+
+#[test]
+fn the_sample_scenes_parse_with_their_curve_counts() {
+    for (name, curves) in SCENES {
+        let scene = scene(name);
+        assert_eq!(scene.curves.len(), curves, "{name}");
+        assert_eq!(
+            (scene.image_width, scene.image_height),
+            (512.0, 512.0),
+            "{name}"
+        );
+        for curve in &scene.curves {
+            assert_eq!(curve.control_points.len() % 3, 1);
+            for stops in [&curve.left, &curve.right] {
+                assert!(stops.windows(2).all(|w| w[0].position <= w[1].position));
+                assert!(stops.iter().all(|s| (0.0..=1.0).contains(&s.position)));
+            }
+        }
+    }
+}
+
+/// Multigrid within 0.5/255 of the direct solve at every pixel and channel, at 700 x 700; the
+/// renders are written next to the test binaries for looking at.
+#[test]
+fn the_sample_scenes_at_700_match_a_direct_solve() {
+    for (name, _) in SCENES {
+        let constraints = scene(name).constraints(700).unwrap();
+        assert_eq!((constraints.width(), constraints.height()), (700, 700));
+        let solution = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
+        assert!(solution.stats.converged, "{name}: {:?}", solution.stats);
+        let direct = solve_direct(&constraints).unwrap();
+        let worst = solution
+            .values
+            .iter()
+            .zip(&direct.values)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(
+            worst < 0.5 / 255.0,
+            "{name}: {worst} ({:?})",
+            solution.stats
+        );
+
+        let pixels: Vec<u8> = solution
+            .values
+            .chunks(3)
+            .flat_map(|rgb| {
+                [rgb[0], rgb[1], rgb[2], 1.0].map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
+            })
+            .collect();
+        let image = xbsc_render::Image::from_rgba(700, 700, pixels).unwrap();
+        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("orzan-{name}-700.png"));
+        std::fs::write(&out, image.encode_png().unwrap()).unwrap();
+    }
+}
+
+#[test]
+fn the_ladybug_is_red_not_blue() {
+    // Read with B as red, the ladybug's shell is red: far more strongly red pixels than blue.
+    let (image, _) = scene("lady_bug")
+        .render(256, &SolveOptions::DEFAULT)
+        .unwrap();
+    let (mut red, mut blue) = (0, 0);
+    for p in image.pixels().chunks(4) {
+        let (r, g, b) = (i32::from(p[0]), i32::from(p[1]), i32::from(p[2]));
+        if r > 140 && r > 2 * g && r > 2 * b {
+            red += 1;
+        }
+        if b > 140 && b > 2 * g && b > 2 * r {
+            blue += 1;
+        }
+    }
+    assert!(
+        red > 20 * (blue + 1) && red > 2000,
+        "red {red}, blue {blue}"
+    );
+}
+
+const ONE_CURVE: &str = r#"<!DOCTYPE CurveSetXML>
+<curve_set image_width="100" image_height="50" nb_curves="1" >
+ <curve nb_control_points="4" nb_left_colors="2" nb_right_colors="1" nb_blur_points="1" >
+  <control_points_set>
+   <control_point x="10" y="0" />
+   <control_point x="10" y="30" />
+   <control_point x="10" y="60" />
+   <control_point x="10" y="90" />
+  </control_points_set>
+  <left_colors_set>
+   <left_color G="0" R="0" globalID="0" B="255" />
+   <left_color G="255" R="0" globalID="50" B="255" />
+  </left_colors_set>
+  <right_colors_set>
+   <right_color G="0" R="255" globalID="7" B="0" />
+  </right_colors_set>
+  <blur_points_set>
+   <best_scale value="0" globalID="0" />
+  </blur_points_set>
+ </curve>
+</curve_set>
+"#;
+
+#[test]
+fn x_is_the_row_y_the_column_b_is_red_and_r_is_blue() {
+    let scene = orzan::parse(ONE_CURVE).unwrap();
+    let curve = &scene.curves[0];
+    assert_eq!(curve.control_points[0], (0.0, 10.0));
+    assert_eq!(curve.control_points[3], (90.0, 10.0));
+    assert_eq!(curve.left[0].rgb, [1.0, 0.0, 0.0]);
+    assert_eq!(curve.left[1].rgb, [1.0, 1.0, 0.0]);
+    assert_eq!(curve.right[0].rgb, [0.0, 0.0, 1.0]);
+    assert_eq!(
+        (curve.left[1].position, curve.right[0].position),
+        (1.0, 1.0)
+    );
+    assert_eq!(curve.line, 3);
+    // Half way along the left side is the mean of its two colours.
+    assert_eq!(orzan::colour_at(&curve.left, 0.5), Some([1.0, 0.5, 0.0]));
+    // The curve runs east along row 10 (at scale 1): left is above on screen.
+    let constraints = scene.constraints(100).unwrap();
+    assert_eq!((constraints.width(), constraints.height()), (100, 50));
+    let above = constraints.fixed_value(45, 9).unwrap();
+    let below = constraints.fixed_value(45, 10).unwrap();
+    assert!(
+        above[0] == 1.0 && (above[1] - 0.5).abs() < 0.02 && above[2] == 0.0,
+        "{above:?}"
+    );
+    assert_eq!(below, [0.0, 0.0, 1.0]);
+    assert!(
+        !constraints.is_fixed(95, 9),
+        "nothing beyond the curve's end"
+    );
+}
+
+#[test]
+fn malformed_files_are_errors_naming_the_line() {
+    let cases: [(&str, String, u32, &str); 7] = [
+        (
+            "broken XML",
+            ONE_CURVE.replace("</curve_set>", ""),
+            0,
+            "not well-formed",
+        ),
+        (
+            "wrong root",
+            ONE_CURVE.replace("curve_set", "curves"),
+            2,
+            "expected <curve_set>",
+        ),
+        (
+            "missing attribute",
+            ONE_CURVE.replace(
+                r#"<control_point x="10" y="30" />"#,
+                r#"<control_point x="10" />"#,
+            ),
+            6,
+            "no attribute y",
+        ),
+        (
+            "not a number",
+            ONE_CURVE.replace(r#"B="255" />"#, r#"B="red" />"#),
+            11,
+            "not a number",
+        ),
+        (
+            "control point count",
+            ONE_CURVE.replace(
+                r#"   <control_point x="10" y="90" />
+"#,
+                "",
+            ),
+            3,
+            "nb_control_points",
+        ),
+        (
+            "not 3k+1",
+            ONE_CURVE
+                .replace(r#"nb_control_points="4""#, r#"nb_control_points="3""#)
+                .replace(
+                    r#"   <control_point x="10" y="90" />
+"#,
+                    "",
+                ),
+            4,
+            "3k + 1",
+        ),
+        (
+            "colour count",
+            ONE_CURVE.replace(r#"nb_right_colors="1""#, r#"nb_right_colors="2""#),
+            3,
+            "nb_right_colors",
+        ),
+    ];
+    for (what, xml, line, words) in cases {
+        let error = orzan::parse(&xml).unwrap_err();
+        if line > 0 {
+            assert_eq!(error.line, Some(line), "{what}: {error}");
+        } else {
+            assert!(error.line.is_some(), "{what}: {error}");
+        }
+        assert!(error.to_string().contains(words), "{what}: {error}");
+    }
+    assert!(orzan::parse(
+        &ONE_CURVE
+            .replace("<left_colors_set>", "<left_colours_set>")
+            .replace("</left_colors_set>", "</left_colours_set>")
+    )
+    .unwrap_err()
+    .to_string()
+    .contains("no <left_colors_set>"));
+    assert!(
+        orzan::parse(&ONE_CURVE.replace(r#"B="255" />"#, r#"B="300" />"#))
+            .unwrap_err()
+            .to_string()
+            .contains("outside 0..255")
+    );
+    assert!(orzan::parse("").is_err());
+}

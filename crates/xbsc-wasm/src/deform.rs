@@ -1,0 +1,101 @@
+//! Squash and stretch for the editor's deformation panel: one call per slider position, each
+//! starting from the scene as it was when the slider was grabbed.
+
+use serde::Deserialize;
+use wasm_bindgen::prelude::*;
+use xbsc::deform::{
+    deform_scene, AnnealOptions, AreaKind, AreaMeasure, Axis, DeformOptions, Method,
+    SceneConstraints, Selection, Squash,
+};
+
+use crate::{parse, side};
+
+/// What the panel asks for (JSON, camelCase): see `DeformRequest` in `web/src/core/types.ts`.
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct DeformRequest {
+    stroke_ids: Vec<String>,
+    /// < 1 squashes, > 1 stretches.
+    factor: f64,
+    /// The axis, degrees from +x toward +y (clockwise on a y-down screen).
+    axis_degrees: f64,
+    method: MethodName,
+    iterations: usize,
+    rate: f64,
+    seed: u64,
+    #[serde(default)]
+    area: AreaName,
+    /// `[stroke id, point index, side]`, side 0 (side 1) or 1 (side 2).
+    #[serde(default)]
+    locked_radii: Vec<(String, usize, u32)>,
+    /// `[stroke id, point index]`.
+    #[serde(default)]
+    fixed_points: Vec<(String, usize)>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum MethodName {
+    Exact,
+    Annealing,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+enum AreaName {
+    #[default]
+    Painted,
+    Mesh,
+}
+
+/// Deform the selected strokes of `scene_json` as `request_json` says, each keeping its area,
+/// markings following their parents.
+///
+/// Returns `{"scene": SCENE, "areas": [{"id", "before", "after"}, …]}` with the areas in px²
+/// as the chosen measure gives them. Throws with the core's message when the request cannot be
+/// met (unknown stroke, every radius locked, a factor that is not positive, …).
+#[wasm_bindgen]
+pub fn deform(scene_json: &str, request_json: &str) -> Result<String, JsError> {
+    let scene = parse(scene_json)?;
+    let request: DeformRequest = serde_json::from_str(request_json)
+        .map_err(|e| JsError::new(&format!("deformation request: {e}")))?;
+    let mut constraints = SceneConstraints::default();
+    for (id, point, side_index) in &request.locked_radii {
+        constraints.lock_radius(id, *point, side(*side_index)?);
+    }
+    for (id, point) in &request.fixed_points {
+        constraints.fix_point(id, *point);
+    }
+    let method = match request.method {
+        MethodName::Exact => Method::default(),
+        MethodName::Annealing => Method::Anneal(
+            AnnealOptions::DEFAULT
+                .with_iterations(request.iterations)
+                .with_rate(request.rate)
+                .with_seed(request.seed),
+        ),
+    };
+    let area = AreaMeasure::new(match request.area {
+        AreaName::Painted => AreaKind::Painted,
+        AreaName::Mesh => AreaKind::Mesh,
+    });
+    let squash = Squash::new(request.factor).with_axis(Axis::Degrees(request.axis_degrees));
+    let deformed = deform_scene(
+        &scene,
+        &Selection::Strokes(request.stroke_ids),
+        &constraints,
+        &squash,
+        &DeformOptions { method, area },
+    )
+    .map_err(|e| JsError::new(&e.to_string()))?;
+    let areas: Vec<serde_json::Value> = deformed
+        .reports
+        .iter()
+        .map(|r| serde_json::json!({ "id": r.stroke, "before": r.area_before, "after": r.area_after }))
+        .collect();
+    Ok(format!(
+        "{{\"scene\":{},\"areas\":{}}}",
+        deformed.scene.to_json_string(),
+        serde_json::Value::Array(areas)
+    ))
+}

@@ -1,0 +1,332 @@
+//! The paper's simulated annealing of the radii (Kirkpatrick, Gelatt and Vecchi, "Optimization
+//! by simulated annealing", Science 220 (1983) 671–680, doi:10.1126/science.220.4598.671).
+//!
+//! The state is the free radii; its energy is the relative area error
+//! `E = |A − A*| / A*`. Each iteration, for every free radius, draws `u` uniform in `[0, 1)`
+//! and a fair sign and adds or subtracts `u · rate · unit` (radii clamp at 0 and
+//! [`MAX_RADIUS`]: they never go negative), recomputes the area, and accepts the move when it
+//! does not raise the energy, or otherwise with the Metropolis probability
+//! `exp(−(E_new − E_old) / T_k)`; a rejected move reverts the radii. `unit` is the mean free
+//! radius at the start (the mean of all radii when the free ones are all zero), so that `rate`
+//! is a fraction of the stroke's own width and means the same at any size.
+//!
+//! Temperature schedule: geometric cooling, `T_k = T_0 · (T_end / T_0)^(k / (N − 1))` for
+//! iteration `k` of `N`, with `T_0 = E_0 / 10` and `T_end = T_0 · 10⁻⁶`, `E_0` being the error
+//! at the start. Scaling by `E_0` makes the schedule independent of the stroke's size and of
+//! how hard it was squashed; at the start a move that worsens the error by a tenth of the
+//! initial error passes with probability 1/e, which lets the radii wander among the many
+//! shapes of nearly the right area (the paper's "constant area but not the same shape"); at the
+//! end only moves worse by less than about `10⁻⁷ E_0` pass, so the last iterations descend.
+//! The best state seen is the result, so more iterations never end worse than fewer with the
+//! same schedule's early part.
+//!
+//! A seed gives the same result on every platform: the generator is SplitMix64 and the
+//! exponential is [`super::rng::exp_neg`], both basic IEEE arithmetic.
+
+use super::constraints::RadiusRef;
+use super::error::{DeformError, Unreachable};
+use super::rng::{exp_neg, SplitMix64};
+use crate::scene::{Stroke, MAX_RADIUS};
+
+/// The user's settings for [`restore_area_anneal_with`] (paper §4: number of iterations, rate
+/// of change of the radii, and which radii stay unchanged, the latter given as constraints).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnnealOptions {
+    /// Iterations, each one area evaluation; at least 1.
+    pub iterations: usize,
+    /// The largest change of a radius in one iteration, as a fraction of the mean free radius
+    /// at the start; finite and > 0.
+    pub rate: f64,
+    /// The seed of the random sequence: the same seed gives the same result.
+    pub seed: u64,
+}
+
+impl AnnealOptions {
+    pub const DEFAULT: AnnealOptions = AnnealOptions {
+        iterations: 1000,
+        rate: 0.02,
+        seed: 1,
+    };
+
+    pub fn with_iterations(mut self, iterations: usize) -> AnnealOptions {
+        self.iterations = iterations;
+        self
+    }
+
+    pub fn with_rate(mut self, rate: f64) -> AnnealOptions {
+        self.rate = rate;
+        self
+    }
+
+    pub fn with_seed(mut self, seed: u64) -> AnnealOptions {
+        self.seed = seed;
+        self
+    }
+
+    pub fn check(&self) -> Result<(), DeformError> {
+        if self.iterations == 0 {
+            return Err(DeformError::InvalidParameter {
+                name: "iterations",
+                value: 0.0,
+                expected: "at least 1",
+            });
+        }
+        if !(self.rate.is_finite() && self.rate > 0.0) {
+            return Err(DeformError::InvalidParameter {
+                name: "rate",
+                value: self.rate,
+                expected: "a finite number > 0",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for AnnealOptions {
+    fn default() -> Self {
+        AnnealOptions::DEFAULT
+    }
+}
+
+/// What an annealing run did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnnealOutcome {
+    /// The area at the final (best) radii, px².
+    pub area: f64,
+    /// The relative area error of the current state after each iteration.
+    pub trace: Vec<f64>,
+    /// Moves accepted.
+    pub accepted: usize,
+    /// The iteration (from 0) that found the final radii; `None` when the start was best.
+    pub best_iteration: Option<usize>,
+}
+
+/// Anneals the radii in `free` toward `area(stroke) == target` (px²). On error the stroke is
+/// left exactly as it was.
+pub fn restore_area_anneal_with(
+    stroke: &mut Stroke,
+    free: &[RadiusRef],
+    target: f64,
+    options: &AnnealOptions,
+    mut area: impl FnMut(&Stroke) -> f64,
+) -> Result<AnnealOutcome, DeformError> {
+    options.check()?;
+    super::exact::check_target(target)?;
+    let relative_error = |value: f64| {
+        if target > 0.0 {
+            (value - target).abs() / target
+        } else {
+            value.abs()
+        }
+    };
+    let start_area = area(stroke);
+    let start_error = relative_error(start_area);
+    if start_error == 0.0 {
+        return Ok(AnnealOutcome {
+            area: start_area,
+            trace: Vec::new(),
+            accepted: 0,
+            best_iteration: None,
+        });
+    }
+    if free.is_empty() {
+        return Err(DeformError::TargetUnreachable {
+            stroke: stroke.id.clone(),
+            target,
+            reason: Unreachable::EveryRadiusLocked,
+        });
+    }
+    let mut current: Vec<f64> = free
+        .iter()
+        .map(|radius| stroke.points[radius.point].r[radius.side.index()])
+        .collect();
+    let mean = |values: &mut dyn Iterator<Item = f64>| {
+        let (sum, count) = values.fold((0.0, 0usize), |(sum, count), r| (sum + r, count + 1));
+        if count == 0 {
+            0.0
+        } else {
+            sum / count as f64
+        }
+    };
+    let mut unit = mean(&mut current.iter().copied());
+    if unit == 0.0 {
+        unit = mean(&mut stroke.points.iter().flat_map(|point| point.r));
+    }
+    if unit == 0.0 {
+        // Every radius is zero yet the area differs from the target: no width to scale from.
+        return Err(DeformError::TargetUnreachable {
+            stroke: stroke.id.clone(),
+            target,
+            reason: Unreachable::FreeRadiiAllZero,
+        });
+    }
+    let step = options.rate * unit;
+
+    let mut rng = SplitMix64::new(options.seed);
+    let initial_temperature = start_error / 10.0;
+    // T_{k+1} = T_k · cooling, cooling = 10^(-6/(N-1)) = e^(-6 ln 10/(N-1)).
+    let cooling = if options.iterations > 1 {
+        exp_neg(6.0 * std::f64::consts::LN_10 / (options.iterations - 1) as f64)
+    } else {
+        1.0
+    };
+    let mut temperature = initial_temperature;
+    let mut current_error = start_error;
+    let mut best = current.clone();
+    let mut best_error = start_error;
+    let mut best_area = start_area;
+    let mut best_iteration = None;
+    let mut accepted = 0;
+    let mut trace = Vec::with_capacity(options.iterations);
+    let mut candidate = current.clone();
+    for iteration in 0..options.iterations {
+        for (value, &r) in candidate.iter_mut().zip(&current) {
+            let change = rng.next_f64() * step;
+            let moved = if rng.next_bool() {
+                r + change
+            } else {
+                r - change
+            };
+            *value = moved.clamp(0.0, MAX_RADIUS);
+        }
+        write_radii(stroke, free, &candidate);
+        let candidate_area = area(stroke);
+        let candidate_error = relative_error(candidate_area);
+        let rise = candidate_error - current_error;
+        // NaN areas (never expected from the core) are rejected: `rise <= 0.0` is false and so
+        // is the probability test.
+        let accept =
+            rise <= 0.0 || (temperature > 0.0 && rng.next_f64() < exp_neg(rise / temperature));
+        if accept {
+            std::mem::swap(&mut current, &mut candidate);
+            current_error = candidate_error;
+            accepted += 1;
+            if current_error < best_error {
+                best_error = current_error;
+                best_area = candidate_area;
+                best.copy_from_slice(&current);
+                best_iteration = Some(iteration);
+            }
+        }
+        trace.push(current_error);
+        temperature *= cooling;
+    }
+    write_radii(stroke, free, &best);
+    Ok(AnnealOutcome {
+        area: best_area,
+        trace,
+        accepted,
+        best_iteration,
+    })
+}
+
+fn write_radii(stroke: &mut Stroke, free: &[RadiusRef], values: &[f64]) {
+    for (radius, &value) in free.iter().zip(values) {
+        stroke.points[radius.point].r[radius.side.index()] = value;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::deform::constraints::StrokeConstraints;
+    use crate::envelope::Side;
+    use crate::scene::{Caps, Color, ColorMode, ControlPoint, OutlineMode};
+
+    fn stroke() -> Stroke {
+        let radii = [[30.0, 20.0], [40.0, 35.0], [25.0, 30.0], [10.0, 12.0]];
+        Stroke {
+            id: "s".into(),
+            degree: 1,
+            color_mode: ColorMode::Linear,
+            outline_mode: OutlineMode::Exact,
+            caps: Caps::default(),
+            points: radii
+                .iter()
+                .enumerate()
+                .map(|(i, &r)| ControlPoint {
+                    x: 0.0,
+                    y: 80.0 * i as f64,
+                    r,
+                    color: [Color::BLACK; 2],
+                    outer: [None; 2],
+                })
+                .collect(),
+            parent: None,
+        }
+    }
+
+    /// Trapezoids per side along a polyline, no caps: linear in the radii.
+    fn model_area(stroke: &Stroke) -> f64 {
+        stroke
+            .points
+            .windows(2)
+            .map(|pair| {
+                let length =
+                    ((pair[1].x - pair[0].x).powi(2) + (pair[1].y - pair[0].y).powi(2)).sqrt();
+                length * 0.5 * (pair[0].r[0] + pair[1].r[0] + pair[0].r[1] + pair[1].r[1])
+            })
+            .sum()
+    }
+
+    fn run(iterations: usize, seed: u64) -> (Stroke, AnnealOutcome, f64) {
+        let mut s = stroke();
+        let target = 1.4 * model_area(&s);
+        let free = StrokeConstraints::default()
+            .with_locked_radius(1, Side::Two)
+            .free_radii(&s);
+        let options = AnnealOptions::DEFAULT
+            .with_iterations(iterations)
+            .with_seed(seed);
+        let outcome =
+            restore_area_anneal_with(&mut s, &free, target, &options, model_area).unwrap();
+        (s, outcome, target)
+    }
+
+    #[test]
+    fn approaches_the_target_and_keeps_the_trace() {
+        let (s, outcome, target) = run(1000, 3);
+        assert_eq!(outcome.trace.len(), 1000);
+        assert_eq!(outcome.area, model_area(&s));
+        assert!(
+            (outcome.area - target).abs() / target < 0.005,
+            "{}",
+            outcome.area / target - 1.0
+        );
+        assert_eq!(s.points[1].r[1].to_bits(), 35.0f64.to_bits());
+        assert!(s.points.iter().all(|p| p.r[0] >= 0.0 && p.r[1] >= 0.0));
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_radii_and_another_seed_does_not() {
+        let (a, trace_a, _) = run(300, 42);
+        let (b, trace_b, _) = run(300, 42);
+        let (c, _, _) = run(300, 43);
+        assert_eq!(a, b);
+        assert_eq!(trace_a, trace_b);
+        assert_ne!(a, c);
+    }
+
+    #[test]
+    fn more_iterations_end_closer() {
+        let error = |iterations| {
+            let (_, outcome, target) = run(iterations, 9);
+            (outcome.area - target).abs() / target
+        };
+        let (e100, e1000, e10000) = (error(100), error(1000), error(10000));
+        assert!(e1000 < e100 && e10000 < e1000, "{e100} {e1000} {e10000}");
+    }
+
+    #[test]
+    fn bad_options_are_errors() {
+        let mut s = stroke();
+        let free = StrokeConstraints::default().free_radii(&s);
+        for options in [
+            AnnealOptions::DEFAULT.with_iterations(0),
+            AnnealOptions::DEFAULT.with_rate(-1.0),
+        ] {
+            assert!(restore_area_anneal_with(&mut s, &free, 100.0, &options, model_area).is_err());
+        }
+        assert_eq!(s, stroke());
+    }
+}

@@ -1,0 +1,379 @@
+//! The exact area solver: one common factor on the free radii, found by safeguarded regula
+//! falsi.
+//!
+//! With base radii `r_i` (the free ones) and the locked radii as they are, the area as a
+//! function of a common factor `s`, `A(s)` = area with `r_i ← s r_i`, is continuous and
+//! nondecreasing (a wider stroke covers a superset of the narrower one's region: every disk of
+//! the family grows). So `A(s) = target` has a solution iff `A(0) <= target <= A(s_max)`, where
+//! `s_max` puts the largest free radius at [`MAX_RADIUS`]. We bracket it and run the Illinois
+//! variant of regula falsi (Dowell and Jarratt, "A modified regula falsi method for computing
+//! the root of an equation", BIT 11 (1971) 168–174, doi:10.1007/BF01934364): a secant step
+//! inside the bracket, halving the stale end's value when the same end is kept twice, which
+//! restores superlinear convergence (order ≈ 1.44); a bisection when the secant point falls
+//! outside the bracket. The area of a stroke is close to quadratic in `s` (for a straight
+//! round-capped stroke `2sRL + π s²R²`), so it takes a handful of area evaluations.
+
+use super::constraints::RadiusRef;
+use super::error::{DeformError, Unreachable};
+use crate::scene::{Stroke, MAX_RADIUS};
+
+/// Options of [`restore_area_exact_with`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactOptions {
+    /// Stop when `|area − target| <= relative_tolerance · target`.
+    pub relative_tolerance: f64,
+    /// Give up refining after this many area evaluations and keep the best found.
+    pub max_evaluations: usize,
+}
+
+impl ExactOptions {
+    pub const DEFAULT: ExactOptions = ExactOptions {
+        relative_tolerance: 1e-9,
+        max_evaluations: 64,
+    };
+}
+
+impl Default for ExactOptions {
+    fn default() -> Self {
+        ExactOptions::DEFAULT
+    }
+}
+
+/// What the exact solver found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactOutcome {
+    /// The common factor applied to the free radii.
+    pub scale: f64,
+    /// The area at the final radii, px².
+    pub area: f64,
+    /// Area evaluations made, the first (at the radii as given) included.
+    pub evaluations: usize,
+}
+
+/// Scales the radii in `free` by one common factor until `area(stroke)` meets `target` (px²) to
+/// `options.relative_tolerance`. On error the stroke is left exactly as it was.
+pub fn restore_area_exact_with(
+    stroke: &mut Stroke,
+    free: &[RadiusRef],
+    target: f64,
+    options: &ExactOptions,
+    mut area: impl FnMut(&Stroke) -> f64,
+) -> Result<ExactOutcome, DeformError> {
+    check_target(target)?;
+    let base: Vec<f64> = free
+        .iter()
+        .map(|radius| stroke.points[radius.point].r[radius.side.index()])
+        .collect();
+    let tolerance = options.relative_tolerance.max(0.0) * target;
+    let evaluations = std::cell::Cell::new(0usize);
+    // f(s) = A(s) − target with the free radii at s · base.
+    let mut excess = |stroke: &mut Stroke, scale: f64| {
+        for (radius, &r) in free.iter().zip(&base) {
+            stroke.points[radius.point].r[radius.side.index()] = r * scale;
+        }
+        evaluations.set(evaluations.get() + 1);
+        area(stroke) - target
+    };
+
+    let at_one = excess(stroke, 1.0);
+    let done = |scale: f64, value: f64| {
+        Ok(ExactOutcome {
+            scale,
+            area: value + target,
+            evaluations: evaluations.get(),
+        })
+    };
+    if at_one.abs() <= tolerance {
+        return done(1.0, at_one);
+    }
+    let unreachable = |stroke: &mut Stroke, reason: Unreachable| {
+        for (radius, &r) in free.iter().zip(&base) {
+            stroke.points[radius.point].r[radius.side.index()] = r;
+        }
+        Err(DeformError::TargetUnreachable {
+            stroke: stroke.id.clone(),
+            target,
+            reason,
+        })
+    };
+    if free.is_empty() {
+        return unreachable(stroke, Unreachable::EveryRadiusLocked);
+    }
+    let largest_base = base.iter().copied().fold(0.0, f64::max);
+    if largest_base == 0.0 {
+        return unreachable(stroke, Unreachable::FreeRadiiAllZero);
+    }
+
+    // Bracket: excess(low) < 0 < excess(high).
+    let (mut low, mut low_value, mut high, mut high_value);
+    if at_one > 0.0 {
+        let at_zero = excess(stroke, 0.0);
+        if at_zero.abs() <= tolerance {
+            return done(0.0, at_zero);
+        }
+        if at_zero > 0.0 {
+            return unreachable(
+                stroke,
+                Unreachable::NeedsNegativeRadii {
+                    smallest: at_zero + target,
+                },
+            );
+        }
+        (low, low_value, high, high_value) = (0.0, at_zero, 1.0, at_one);
+    } else {
+        let largest_scale = MAX_RADIUS / largest_base;
+        let (mut scale, mut value) = (1.0, at_one);
+        loop {
+            if scale >= largest_scale {
+                return unreachable(
+                    stroke,
+                    Unreachable::NeedsRadiusAboveMaximum {
+                        largest: value + target,
+                    },
+                );
+            }
+            let next = (2.0 * scale).min(largest_scale);
+            let next_value = excess(stroke, next);
+            if next_value.abs() <= tolerance {
+                return done(next, next_value);
+            }
+            if next_value > 0.0 {
+                (low, low_value, high, high_value) = (scale, value, next, next_value);
+                break;
+            }
+            (scale, value) = (next, next_value);
+        }
+    }
+
+    let mut best = if -low_value < high_value {
+        (low, low_value)
+    } else {
+        (high, high_value)
+    };
+    #[derive(PartialEq)]
+    enum Kept {
+        Neither,
+        Low,
+        High,
+    }
+    let mut last_kept = Kept::Neither;
+    while evaluations.get() < options.max_evaluations.max(3) {
+        let mut scale = (low * high_value - high * low_value) / (high_value - low_value);
+        if !(scale > low && scale < high) {
+            scale = 0.5 * (low + high);
+        }
+        let value = excess(stroke, scale);
+        if value.abs() < best.1.abs() {
+            best = (scale, value);
+        }
+        if value.abs() <= tolerance {
+            return done(scale, value);
+        }
+        if value > 0.0 {
+            (high, high_value) = (scale, value);
+            if last_kept == Kept::Low {
+                low_value *= 0.5;
+            }
+            last_kept = Kept::Low;
+        } else {
+            (low, low_value) = (scale, value);
+            if last_kept == Kept::High {
+                high_value *= 0.5;
+            }
+            last_kept = Kept::High;
+        }
+        // A bracket this narrow cannot be split further in floating point: the area jumps
+        // across the target here (a change in the tessellation), keep the closer end.
+        if high - low <= 4.0 * f64::EPSILON * high {
+            break;
+        }
+    }
+    let (scale, value) = best;
+    for (radius, &r) in free.iter().zip(&base) {
+        stroke.points[radius.point].r[radius.side.index()] = r * scale;
+    }
+    done(scale, value)
+}
+
+/// A target area must be a finite number >= 0.
+pub(crate) fn check_target(target: f64) -> Result<(), DeformError> {
+    if target.is_finite() && target >= 0.0 {
+        Ok(())
+    } else {
+        Err(DeformError::InvalidParameter {
+            name: "target area",
+            value: target,
+            expected: "a finite number of px² >= 0",
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::deform::constraints::StrokeConstraints;
+    use crate::envelope::Side;
+    use crate::scene::{Caps, Color, ColorMode, ControlPoint, OutlineMode};
+
+    fn stroke(radii: &[[f64; 2]]) -> Stroke {
+        Stroke {
+            id: "s".into(),
+            degree: 1,
+            color_mode: ColorMode::Linear,
+            outline_mode: OutlineMode::Exact,
+            caps: Caps::default(),
+            points: radii
+                .iter()
+                .enumerate()
+                .map(|(i, &r)| ControlPoint {
+                    x: 100.0 * i as f64,
+                    y: 0.0,
+                    r,
+                    color: [Color::BLACK; 2],
+                    outer: [None; 2],
+                })
+                .collect(),
+            parent: None,
+        }
+    }
+
+    /// A closed-form stand-in for the painted area of a polyline stroke: each segment a
+    /// trapezoid per side, plus round caps: Σ L (r_a + r_b)/2 over both sides, + π/2 (r1² + r2²)
+    /// at each end averaged over the sides.
+    fn model_area(stroke: &Stroke) -> f64 {
+        let mut area = 0.0;
+        for pair in stroke.points.windows(2) {
+            let length = ((pair[1].x - pair[0].x).powi(2) + (pair[1].y - pair[0].y).powi(2)).sqrt();
+            for side in 0..2 {
+                area += length * 0.5 * (pair[0].r[side] + pair[1].r[side]);
+            }
+        }
+        let ends = [stroke.points[0].r, stroke.points[stroke.points.len() - 1].r];
+        for r in ends {
+            area += std::f64::consts::FRAC_PI_4 * (r[0] * r[0] + r[1] * r[1]);
+        }
+        area
+    }
+
+    #[test]
+    fn reaches_a_larger_target_to_the_tolerance_in_a_handful_of_steps() {
+        let mut s = stroke(&[[10.0, 5.0], [12.0, 8.0], [3.0, 4.0]]);
+        let target = 1.6 * model_area(&s);
+        let free = StrokeConstraints::default().free_radii(&s);
+        let outcome =
+            restore_area_exact_with(&mut s, &free, target, &ExactOptions::DEFAULT, model_area)
+                .unwrap();
+        assert!((model_area(&s) - target).abs() <= 1e-9 * target);
+        assert_eq!(outcome.area, model_area(&s));
+        assert!(
+            outcome.evaluations <= 12,
+            "{} evaluations",
+            outcome.evaluations
+        );
+    }
+
+    #[test]
+    fn reaches_a_smaller_target_and_keeps_locked_radii_bitwise() {
+        let mut s = stroke(&[[10.0, 5.0], [12.0, 8.0], [3.0, 4.0]]);
+        let constraints = StrokeConstraints::default()
+            .with_locked_radius(1, Side::One)
+            .with_locked_radius(2, Side::Two);
+        let target = 0.7 * model_area(&s);
+        let free = constraints.free_radii(&s);
+        restore_area_exact_with(&mut s, &free, target, &ExactOptions::DEFAULT, model_area).unwrap();
+        assert!((model_area(&s) - target).abs() <= 1e-9 * target);
+        assert_eq!(s.points[1].r[0].to_bits(), 12.0f64.to_bits());
+        assert_eq!(s.points[2].r[1].to_bits(), 4.0f64.to_bits());
+        // The free radii moved by one common factor.
+        let factor = s.points[0].r[0] / 10.0;
+        assert!((s.points[0].r[1] / 5.0 - factor).abs() < 1e-12);
+        assert!((s.points[2].r[0] / 3.0 - factor).abs() < 1e-12);
+    }
+
+    #[test]
+    fn unreachable_targets_are_errors_and_leave_the_stroke_unchanged() {
+        let original = stroke(&[[10.0, 5.0], [12.0, 8.0], [0.0, 0.0]]);
+        let area = model_area(&original);
+        let cases: Vec<(StrokeConstraints, f64, Unreachable)> = vec![
+            (
+                StrokeConstraints::default()
+                    .with_locked_radius(0, Side::One)
+                    .with_locked_radius(0, Side::Two)
+                    .with_locked_radius(1, Side::One)
+                    .with_locked_radius(1, Side::Two)
+                    .with_locked_radius(2, Side::One)
+                    .with_locked_radius(2, Side::Two),
+                1.5 * area,
+                Unreachable::EveryRadiusLocked,
+            ),
+            (
+                StrokeConstraints::default()
+                    .with_locked_radius(0, Side::One)
+                    .with_locked_radius(0, Side::Two)
+                    .with_locked_radius(1, Side::One)
+                    .with_locked_radius(1, Side::Two),
+                1.5 * area,
+                Unreachable::FreeRadiiAllZero,
+            ),
+            (
+                StrokeConstraints::default()
+                    .with_locked_radius(0, Side::One)
+                    .with_locked_radius(1, Side::One),
+                0.1 * area,
+                Unreachable::NeedsNegativeRadii { smallest: 0.0 },
+            ),
+            (
+                StrokeConstraints::default(),
+                1e30,
+                Unreachable::NeedsRadiusAboveMaximum { largest: 0.0 },
+            ),
+        ];
+        for (constraints, target, expected) in cases {
+            let mut s = original.clone();
+            let free = constraints.free_radii(&s);
+            let error =
+                restore_area_exact_with(&mut s, &free, target, &ExactOptions::DEFAULT, model_area)
+                    .unwrap_err();
+            match (&error, &expected) {
+                (DeformError::TargetUnreachable { reason, .. }, expected) => {
+                    assert_eq!(
+                        std::mem::discriminant(reason),
+                        std::mem::discriminant(expected),
+                        "{error}"
+                    );
+                }
+                _ => panic!("unexpected error {error}"),
+            }
+            assert_eq!(s, original, "stroke changed by a failed solve: {error}");
+            assert!(error.to_string().contains("stroke \"s\""), "{error}");
+        }
+    }
+
+    #[test]
+    fn a_met_target_needs_no_change_even_when_everything_is_locked() {
+        let mut s = stroke(&[[10.0, 5.0], [12.0, 8.0]]);
+        let before = s.clone();
+        let target = model_area(&s);
+        let outcome =
+            restore_area_exact_with(&mut s, &[], target, &ExactOptions::DEFAULT, model_area)
+                .unwrap();
+        assert_eq!(outcome.evaluations, 1);
+        assert_eq!(s, before);
+    }
+
+    #[test]
+    fn a_jump_in_the_area_ends_at_the_closer_side_without_looping() {
+        let mut s = stroke(&[[10.0, 10.0], [10.0, 10.0]]);
+        let free = StrokeConstraints::default().free_radii(&s);
+        // Area jumps from 100 s to 100 s + 50 at s = 1.5; the target 170 sits in the gap.
+        let jumpy = |stroke: &Stroke| {
+            let s = stroke.points[0].r[0] / 10.0;
+            100.0 * s + if s >= 1.5 { 50.0 } else { 0.0 }
+        };
+        let outcome =
+            restore_area_exact_with(&mut s, &free, 170.0, &ExactOptions::DEFAULT, jumpy).unwrap();
+        assert!((outcome.scale - 1.5).abs() < 1e-12);
+        assert!(outcome.evaluations <= ExactOptions::DEFAULT.max_evaluations);
+        assert!((outcome.area - 150.0).abs() < 1e-9 || (outcome.area - 200.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,246 @@
+//! Deforming several strokes together: one common pivot, each stroke keeping its own area, the
+//! markings of every deformed stroke following it.
+
+use kurbo::Point;
+
+use super::constraints::SceneConstraints;
+use super::markings::MarkingBinding;
+use super::restore::{restore_area, DeformOptions, StrokeReport};
+use super::squash::{control_point_centre, scale_control_points, Squash};
+use super::DeformError;
+use crate::scene::Scene;
+
+/// Which strokes a deformation acts on.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Selection {
+    /// Every stroke that is not a marking (markings follow their parents).
+    All,
+    /// These strokes, by id. A listed marking whose parent (or an ancestor) is deformed too
+    /// follows it instead of being solved on its own.
+    Strokes(Vec<String>),
+}
+
+/// A marking that follows its parent.
+#[derive(Clone, Debug, PartialEq)]
+struct Follower {
+    marking: usize,
+    parent: usize,
+    binding: MarkingBinding,
+}
+
+/// A prepared deformation of a scene: the strokes to solve, their constraints, the common
+/// pivot and the markings bound to their parents. Binding happens once, here; every
+/// [`DeformPlan::apply`] starts again from the scene as it was, so an editor's slider or an
+/// animation can call it for many factors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeformPlan {
+    original: Scene,
+    /// Indices into `original.strokes` of the strokes whose area is restored.
+    solved: Vec<usize>,
+    constraints: SceneConstraints,
+    /// In an order where every parent comes before its markings.
+    followers: Vec<Follower>,
+    pivot: Point,
+}
+
+/// A deformed scene and one report per solved stroke, in scene order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deformed {
+    pub scene: Scene,
+    pub reports: Vec<StrokeReport>,
+}
+
+impl DeformPlan {
+    /// Checks the selection and constraints against `scene`, binds the markings that will
+    /// follow and computes the default pivot (the centre of the bounding box of the solved
+    /// strokes' control points).
+    pub fn new(
+        scene: &Scene,
+        selection: &Selection,
+        constraints: &SceneConstraints,
+    ) -> Result<DeformPlan, DeformError> {
+        scene
+            .validate()
+            .map_err(|errors| DeformError::InvalidScene {
+                message: errors.to_string(),
+            })?;
+        let index_of = |id: &str| {
+            scene
+                .strokes
+                .iter()
+                .position(|stroke| stroke.id == id)
+                .ok_or_else(|| DeformError::UnknownStroke { id: id.to_owned() })
+        };
+        let parent_index: Vec<Option<usize>> = scene
+            .strokes
+            .iter()
+            .map(|stroke| {
+                stroke
+                    .parent
+                    .as_deref()
+                    .and_then(|id| scene.strokes.iter().position(|s| s.id == id))
+            })
+            .collect();
+        let mut selected = vec![false; scene.strokes.len()];
+        match selection {
+            Selection::All => {
+                for (index, parent) in parent_index.iter().enumerate() {
+                    selected[index] = parent.is_none();
+                }
+            }
+            Selection::Strokes(ids) => {
+                for id in ids {
+                    selected[index_of(id)?] = true;
+                }
+            }
+        }
+        // A stroke follows when its parent is solved or follows; validation guarantees the
+        // parent chains end, so depth-first order from the roots puts parents first.
+        let depth = |mut index: usize| {
+            let mut depth = 0;
+            while let Some(parent) = parent_index[index] {
+                depth += 1;
+                index = parent;
+            }
+            depth
+        };
+        let mut order: Vec<usize> = (0..scene.strokes.len()).collect();
+        order.sort_by_key(|&index| depth(index));
+        let mut moves = vec![false; scene.strokes.len()];
+        let mut solved = Vec::new();
+        let mut followers = Vec::new();
+        for &index in &order {
+            match parent_index[index] {
+                Some(parent) if moves[parent] => {
+                    let binding =
+                        MarkingBinding::bind(&scene.strokes[index], &scene.strokes[parent]);
+                    followers.push(Follower {
+                        marking: index,
+                        parent,
+                        binding,
+                    });
+                    moves[index] = true;
+                }
+                _ if selected[index] => {
+                    solved.push(index);
+                    moves[index] = true;
+                }
+                _ => {}
+            }
+        }
+        if solved.is_empty() {
+            return Err(DeformError::EmptySelection);
+        }
+        solved.sort_unstable();
+        constraints.check(scene)?;
+        for id in constraints.strokes.keys() {
+            let index = index_of(id)?;
+            if !solved.contains(&index) && !constraints.get(id).is_empty() {
+                return Err(DeformError::ConstraintOnUnsolvedStroke { stroke: id.clone() });
+            }
+        }
+        let pivot = control_point_centre(solved.iter().map(|&index| &scene.strokes[index]))
+            .ok_or(DeformError::EmptySelection)?;
+        Ok(DeformPlan {
+            original: scene.clone(),
+            solved,
+            constraints: constraints.clone(),
+            followers,
+            pivot,
+        })
+    }
+
+    /// The scene the plan deforms.
+    pub fn scene(&self) -> &Scene {
+        &self.original
+    }
+
+    /// The ids of the strokes whose area is restored, in scene order.
+    pub fn solved_ids(&self) -> impl ExactSizeIterator<Item = &str> + '_ {
+        self.solved
+            .iter()
+            .map(|&index| self.original.strokes[index].id.as_str())
+    }
+
+    /// The ids of the markings that follow a deformed parent, parents first.
+    pub fn follower_ids(&self) -> impl ExactSizeIterator<Item = &str> + '_ {
+        self.followers
+            .iter()
+            .map(|follower| self.original.strokes[follower.marking].id.as_str())
+    }
+
+    /// The pivot used when the squash gives none.
+    pub fn default_pivot(&self) -> Point {
+        self.pivot
+    }
+
+    /// Squashes and restores the `k`-th solved stroke (in [`DeformPlan::solved_ids`] order),
+    /// starting from the original scene and writing it into `scene` (a copy of the plan's
+    /// scene being built). On error `scene` is unchanged.
+    pub fn deform_stroke(
+        &self,
+        scene: &mut Scene,
+        k: usize,
+        squash: &Squash,
+        options: &DeformOptions,
+    ) -> Result<StrokeReport, DeformError> {
+        let direction = squash.check()?;
+        let &index = self.solved.get(k).ok_or(DeformError::EmptySelection)?;
+        let original = &self.original.strokes[index];
+        let constraints = self.constraints.get(&original.id);
+        let target = options.area.measure(original);
+        let mut stroke = original.clone();
+        let pivot = squash.pivot.unwrap_or(self.pivot);
+        scale_control_points(
+            &mut stroke,
+            pivot,
+            direction,
+            squash.factor,
+            &constraints.fixed_mask(original),
+        )?;
+        let report = restore_area(&mut stroke, target, &constraints, options)?;
+        if let Some(slot) = scene.strokes.get_mut(index) {
+            *slot = stroke;
+        }
+        Ok(report)
+    }
+
+    /// Moves every following marking to its parent as the parent is in `scene` now. On error
+    /// `scene` is unchanged.
+    pub fn follow_markings(&self, scene: &mut Scene) -> Result<(), DeformError> {
+        let mut updated = scene.strokes.clone();
+        for follower in &self.followers {
+            let original = &self.original.strokes[follower.marking];
+            let parent = updated[follower.parent].clone();
+            follower
+                .binding
+                .apply(original, &parent, &mut updated[follower.marking])?;
+        }
+        scene.strokes = updated;
+        Ok(())
+    }
+
+    /// Squashes every solved stroke, restores each one's area and moves the markings.
+    pub fn apply(&self, squash: &Squash, options: &DeformOptions) -> Result<Deformed, DeformError> {
+        options.check()?;
+        let mut scene = self.original.clone();
+        let mut reports = Vec::with_capacity(self.solved.len());
+        for k in 0..self.solved.len() {
+            reports.push(self.deform_stroke(&mut scene, k, squash, options)?);
+        }
+        self.follow_markings(&mut scene)?;
+        Ok(Deformed { scene, reports })
+    }
+}
+
+/// Squashes or stretches the selected strokes of `scene` about one common pivot, each keeping
+/// its own area, with markings following. The input scene is never changed.
+pub fn deform_scene(
+    scene: &Scene,
+    selection: &Selection,
+    constraints: &SceneConstraints,
+    squash: &Squash,
+    options: &DeformOptions,
+) -> Result<Deformed, DeformError> {
+    DeformPlan::new(scene, selection, constraints)?.apply(squash, options)
+}

@@ -1,0 +1,437 @@
+//! Markings: strokes drawn inside another stroke (their `parent`) that move and bend with it
+//! when it deforms (paper §4 and Fig. 13).
+//!
+//! Each control point `p` of a marking is bound to the closest point of its parent among the
+//! side-1 envelope, the side-2 envelope and the skeleton, at parent parameter `t`. Its position
+//! is kept in the parent's local frame at `t`: with `c` the skeleton point, `a` the unit vector
+//! from `c` toward side `k`'s envelope point (`k`: the envelope's side, or for the skeleton the
+//! side `p` lies on), `b = a` turned by +90° (`(−a.y, a.x)`), and `r = r_k(t)` that side's
+//! radius,
+//!
+//! ```text
+//! p = c + r (λ a + μ b)
+//! ```
+//!
+//! so `λ` is the fraction of the way from the skeleton to the envelope (inside: `0 <= λ <= 1`)
+//! and `μ` the sideways offset in the same unit (0 for a closest point inside the stroke, since
+//! the exact envelope's normal is `a`). After the parent deforms, the same `(t, k, λ, μ)` in
+//! the new frame give the new position, and the marking's radii are scaled by `r_k'(t)/r_k(t)`:
+//! a marking halfway between skeleton and envelope stays halfway, and its width follows the
+//! parent's local width. Where `r_k(t)` is zero at binding, the unit is `r_1 + r_2` instead,
+//! and where that is zero too, one pixel (the point then moves rigidly with the frame).
+
+use kurbo::{Point, Vec2};
+
+use super::DeformError;
+use crate::envelope::{CrossSection, Side};
+use crate::scene::{Stroke, MAX_COORDINATE, MAX_RADIUS};
+use crate::skeleton::Skeleton;
+
+/// Which part of the parent a marking point is tied to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Anchor {
+    Skeleton,
+    Envelope(Side),
+}
+
+/// The length unit of a binding's frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrameUnit {
+    /// The radius of the frame's side at `t`.
+    SideRadius,
+    /// `r_1(t) + r_2(t)` (the side's radius was zero at binding).
+    Width,
+    /// One pixel (the parent had no width at `t` at binding).
+    Pixel,
+}
+
+/// Where one marking control point sits relative to its parent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointBinding {
+    /// The parent's curve parameter of the closest point.
+    pub t: f64,
+    pub anchor: Anchor,
+    /// The side whose envelope direction is the frame's first axis.
+    pub side: Side,
+    /// Toward the envelope, in units of `unit`.
+    pub along: f64,
+    /// Sideways, in units of `unit`.
+    pub sideways: f64,
+    pub unit: FrameUnit,
+    /// The unit's length at binding, px: radii scale by (length now / this).
+    pub unit_length: f64,
+    /// The distance from the point to the anchor at binding, px.
+    pub distance: f64,
+}
+
+/// A marking's binding to its parent: one [`PointBinding`] per control point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MarkingBinding {
+    pub points: Vec<PointBinding>,
+}
+
+/// Samples per B-spline span for the closest-point search, before refinement.
+const SAMPLES_PER_SPAN: usize = 32;
+
+impl MarkingBinding {
+    /// Binds every control point of `marking` to `parent` as it is now.
+    pub fn bind(marking: &Stroke, parent: &Stroke) -> MarkingBinding {
+        let skeleton = Skeleton::new(parent);
+        let mode = parent.outline_mode;
+        let spans = parent.points.len().saturating_sub(parent.degree).max(1);
+        let samples: Vec<f64> = (0..=spans * SAMPLES_PER_SPAN)
+            .map(|i| i as f64 / (spans * SAMPLES_PER_SPAN) as f64)
+            .collect();
+        let sections: Vec<CrossSection> = samples
+            .iter()
+            .map(|&t| skeleton.cross_section(t, mode))
+            .collect();
+        let points = marking
+            .points
+            .iter()
+            .map(|point| {
+                let p = Point::new(point.x, point.y);
+                let (t, anchor, distance) = closest_point(&skeleton, mode, &samples, &sections, p);
+                let section = skeleton.cross_section(t, mode);
+                let side = match anchor {
+                    Anchor::Envelope(side) => side,
+                    Anchor::Skeleton => {
+                        if (p - section.point).dot(section.normal) >= 0.0 {
+                            Side::One
+                        } else {
+                            Side::Two
+                        }
+                    }
+                };
+                let (unit, unit_length) = frame_unit(&section, side);
+                let (a, b) = frame_axes(&section, side);
+                let offset = p - section.point;
+                PointBinding {
+                    t,
+                    anchor,
+                    side,
+                    along: offset.dot(a) / unit_length,
+                    sideways: offset.dot(b) / unit_length,
+                    unit,
+                    unit_length,
+                    distance,
+                }
+            })
+            .collect();
+        MarkingBinding { points }
+    }
+
+    /// Moves `marking` (as it was when bound: `original`) to follow `parent` as it is now:
+    /// positions from the bindings, radii scaled by the local width. Fails, leaving `marking`
+    /// unchanged, when a coordinate or radius would leave the format's range.
+    pub fn apply(
+        &self,
+        original: &Stroke,
+        parent: &Stroke,
+        marking: &mut Stroke,
+    ) -> Result<(), DeformError> {
+        let skeleton = Skeleton::new(parent);
+        let mode = parent.outline_mode;
+        let mut points = original.points.clone();
+        for (index, (point, binding)) in points.iter_mut().zip(&self.points).enumerate() {
+            let section = skeleton.cross_section(binding.t, mode);
+            let length = unit_length_now(&section, binding.side, binding.unit);
+            let (a, b) = frame_axes(&section, binding.side);
+            let p = section.point + (a * binding.along + b * binding.sideways) * length;
+            for value in [p.x, p.y] {
+                if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
+                    return Err(DeformError::CoordinateOutOfRange {
+                        stroke: original.id.clone(),
+                        index,
+                        value,
+                    });
+                }
+            }
+            let scale = if binding.unit == FrameUnit::Pixel {
+                1.0
+            } else {
+                length / binding.unit_length
+            };
+            for r in point.r.iter_mut() {
+                let scaled = *r * scale;
+                if !(scaled.is_finite() && scaled <= MAX_RADIUS) {
+                    return Err(DeformError::InvalidParameter {
+                        name: "marking radius",
+                        value: scaled,
+                        expected: "at most the format's maximum radius after following the parent",
+                    });
+                }
+                *r = scaled;
+            }
+            point.x = p.x;
+            point.y = p.y;
+        }
+        marking.points = points;
+        Ok(())
+    }
+}
+
+/// The frame's axes at a cross-section: `a` toward side `side`'s envelope, `b = a` turned +90°.
+fn frame_axes(section: &CrossSection, side: Side) -> (Vec2, Vec2) {
+    let a = section.direction[side.index()];
+    (a, Vec2::new(-a.y, a.x))
+}
+
+/// Below this many pixels a radius counts as zero for the frame unit.
+const ZERO_WIDTH: f64 = 1e-9;
+
+fn frame_unit(section: &CrossSection, side: Side) -> (FrameUnit, f64) {
+    let radius = section.radius[side.index()];
+    let width = section.radius[0] + section.radius[1];
+    if radius > ZERO_WIDTH {
+        (FrameUnit::SideRadius, radius)
+    } else if width > ZERO_WIDTH {
+        (FrameUnit::Width, width)
+    } else {
+        (FrameUnit::Pixel, 1.0)
+    }
+}
+
+fn unit_length_now(section: &CrossSection, side: Side, unit: FrameUnit) -> f64 {
+    match unit {
+        FrameUnit::SideRadius => section.radius[side.index()],
+        FrameUnit::Width => section.radius[0] + section.radius[1],
+        FrameUnit::Pixel => 1.0,
+    }
+}
+
+/// The point of a cross-section on `anchor`.
+fn anchor_point(section: &CrossSection, anchor: Anchor) -> Point {
+    match anchor {
+        Anchor::Skeleton => section.point,
+        Anchor::Envelope(side) => section.envelope[side.index()],
+    }
+}
+
+/// The closest point to `p` on the skeleton and the two envelopes: `(t, anchor, distance)`.
+/// A dense sampling finds the best sample of each curve, then a golden-section search on the
+/// two neighbouring sample intervals refines it (distance along a smooth curve is unimodal
+/// that close to its minimum).
+fn closest_point(
+    skeleton: &Skeleton,
+    mode: crate::scene::OutlineMode,
+    samples: &[f64],
+    sections: &[CrossSection],
+    p: Point,
+) -> (f64, Anchor, f64) {
+    let anchors = [
+        Anchor::Envelope(Side::One),
+        Anchor::Envelope(Side::Two),
+        Anchor::Skeleton,
+    ];
+    let mut best = (0.0, Anchor::Skeleton, f64::INFINITY);
+    for anchor in anchors {
+        let (index, _) = sections
+            .iter()
+            .map(|section| anchor_point(section, anchor).distance_squared(p))
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |best, (i, d)| if d < best.1 { (i, d) } else { best },
+            );
+        let low = samples[index.saturating_sub(1)];
+        let high = samples[(index + 1).min(samples.len() - 1)];
+        let distance = |t: f64| anchor_point(&skeleton.cross_section(t, mode), anchor).distance(p);
+        let t = golden_section_minimum(distance, low, high);
+        let d = distance(t);
+        // Ties (a point on the skeleton of a zero-width stroke) go to the earlier anchor.
+        if d < best.2 {
+            best = (t, anchor, d);
+        }
+    }
+    best
+}
+
+/// The minimum of a unimodal `f` on `[low, high]`, to a bracket of `1e-10` of the interval.
+fn golden_section_minimum(f: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
+    const INVERSE_PHI: f64 = 0.618_033_988_749_894_9;
+    let mut x1 = high - INVERSE_PHI * (high - low);
+    let mut x2 = low + INVERSE_PHI * (high - low);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    let width = (high - low) * 1e-10;
+    while high - low > width {
+        if f1 <= f2 {
+            high = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = high - INVERSE_PHI * (high - low);
+            f1 = f(x1);
+        } else {
+            low = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = low + INVERSE_PHI * (high - low);
+            f2 = f(x2);
+        }
+    }
+    let ends = [(low, f(low)), (high, f(high)), (x1, f1), (x2, f2)];
+    ends.iter()
+        .fold(ends[0], |best, &candidate| {
+            if candidate.1 < best.1 {
+                candidate
+            } else {
+                best
+            }
+        })
+        .0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Caps, Color, ColorMode, ControlPoint, OutlineMode};
+
+    fn stroke(id: &str, points: &[(f64, f64, [f64; 2])], parent: Option<&str>) -> Stroke {
+        Stroke {
+            id: id.into(),
+            degree: 3.min(points.len() - 1),
+            color_mode: ColorMode::Linear,
+            outline_mode: OutlineMode::Exact,
+            caps: Caps::default(),
+            points: points
+                .iter()
+                .map(|&(x, y, r)| ControlPoint {
+                    x,
+                    y,
+                    r,
+                    color: [Color::BLACK; 2],
+                    outer: [None; 2],
+                })
+                .collect(),
+            parent: parent.map(Into::into),
+        }
+    }
+
+    fn straight_parent(radius: [f64; 2]) -> Stroke {
+        stroke(
+            "body",
+            &[
+                (0.0, 0.0, radius),
+                (100.0, 0.0, radius),
+                (200.0, 0.0, radius),
+                (300.0, 0.0, radius),
+            ],
+            None,
+        )
+    }
+
+    #[test]
+    fn binding_then_applying_to_the_same_parent_gives_the_marking_back() {
+        let parent = stroke(
+            "body",
+            &[
+                (0.0, 0.0, [30.0, 20.0]),
+                (80.0, 60.0, [40.0, 25.0]),
+                (200.0, 40.0, [20.0, 30.0]),
+                (260.0, -30.0, [15.0, 15.0]),
+            ],
+            None,
+        );
+        let marking = stroke(
+            "mark",
+            &[
+                (60.0, 20.0, [3.0, 2.0]),
+                (120.0, 40.0, [2.0, 2.0]),
+                (190.0, 30.0, [4.0, 1.0]),
+            ],
+            Some("body"),
+        );
+        let binding = MarkingBinding::bind(&marking, &parent);
+        let mut moved = marking.clone();
+        binding.apply(&marking, &parent, &mut moved).unwrap();
+        for (a, b) in marking.points.iter().zip(&moved.points) {
+            assert!(
+                (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9,
+                "{a:?} vs {b:?}"
+            );
+            assert!((a.r[0] - b.r[0]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn anchors_are_the_nearest_of_skeleton_and_envelopes() {
+        // Straight skeleton along +x; side 1 is the left of the walking direction on screen
+        // with y down, that is toward −y.
+        let parent = straight_parent([20.0, 20.0]);
+        let marking = stroke(
+            "m",
+            &[
+                (150.0, -18.0, [1.0; 2]),
+                (150.0, 3.0, [1.0; 2]),
+                (150.0, 17.0, [1.0; 2]),
+            ],
+            Some("body"),
+        );
+        let binding = MarkingBinding::bind(&marking, &parent);
+        let anchors: Vec<Anchor> = binding.points.iter().map(|b| b.anchor).collect();
+        assert_eq!(
+            anchors,
+            [
+                Anchor::Envelope(Side::One),
+                Anchor::Skeleton,
+                Anchor::Envelope(Side::Two)
+            ]
+        );
+        assert!((binding.points[0].distance - 2.0).abs() < 1e-6);
+        assert!((binding.points[1].distance - 3.0).abs() < 1e-6);
+        assert!((binding.points[0].along - 0.9).abs() < 1e-6);
+        assert!(
+            (binding.points[1].t - 0.5).abs() < 1e-6,
+            "{}",
+            binding.points[1].t
+        );
+    }
+
+    #[test]
+    fn a_wider_parent_moves_points_outward_in_proportion_and_widens_the_marking() {
+        let parent = straight_parent([20.0, 10.0]);
+        let marking = stroke(
+            "m",
+            &[(150.0, -10.0, [2.0; 2]), (160.0, 5.0, [2.0; 2])],
+            Some("body"),
+        );
+        let binding = MarkingBinding::bind(&marking, &parent);
+        let wider = straight_parent([40.0, 30.0]);
+        let mut moved = marking.clone();
+        binding.apply(&marking, &wider, &mut moved).unwrap();
+        // Halfway to side 1's envelope stays halfway: −10 of 20 becomes −20 of 40; 5 of 10 on
+        // side 2 becomes 15 of 30.
+        assert!(
+            (moved.points[0].y + 20.0).abs() < 1e-6,
+            "{}",
+            moved.points[0].y
+        );
+        assert!((moved.points[0].r[0] - 4.0).abs() < 1e-6);
+        assert!(
+            (moved.points[1].y - 15.0).abs() < 1e-6,
+            "{}",
+            moved.points[1].y
+        );
+        assert!((moved.points[1].r[0] - 6.0).abs() < 1e-6);
+        assert!((moved.points[0].x - 150.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_zero_width_parent_binds_by_pixels_without_nan() {
+        let parent = straight_parent([0.0, 0.0]);
+        let marking = stroke(
+            "m",
+            &[(150.0, 5.0, [1.0; 2]), (160.0, 0.0, [1.0; 2])],
+            Some("body"),
+        );
+        let binding = MarkingBinding::bind(&marking, &parent);
+        assert_eq!(binding.points[0].unit, FrameUnit::Pixel);
+        let mut moved = marking.clone();
+        binding.apply(&marking, &parent, &mut moved).unwrap();
+        assert!((moved.points[0].y - 5.0).abs() < 1e-6);
+        assert!(moved
+            .points
+            .iter()
+            .all(|p| p.x.is_finite() && p.y.is_finite()));
+    }
+}

@@ -1,0 +1,226 @@
+//! The skeleton part of squash and stretch: scaling control points along one axis about a pivot.
+
+use kurbo::{Point, Vec2};
+
+use super::DeformError;
+use crate::scene::{Stroke, MAX_COORDINATE};
+
+/// The direction along which a squash or stretch scales.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Axis {
+    /// Horizontal.
+    X,
+    /// Vertical (the default: squash and stretch usually act along gravity).
+    Y,
+    /// At this angle in degrees from the +x axis toward the +y axis. With y pointing down on
+    /// screen, positive angles turn clockwise as seen; 90 is [`Axis::Y`].
+    Degrees(f64),
+}
+
+impl Axis {
+    /// The unit vector of the axis. Multiples of 90° give exact axis vectors, so `Degrees(90.0)`
+    /// moves points exactly as [`Axis::Y`] does.
+    pub fn direction(self) -> Result<Vec2, DeformError> {
+        match self {
+            Axis::X => Ok(Vec2::new(1.0, 0.0)),
+            Axis::Y => Ok(Vec2::new(0.0, 1.0)),
+            Axis::Degrees(degrees) => {
+                if !degrees.is_finite() {
+                    return Err(DeformError::InvalidParameter {
+                        name: "axis angle",
+                        value: degrees,
+                        expected: "a finite number of degrees",
+                    });
+                }
+                let turned = degrees.rem_euclid(180.0);
+                if turned == 0.0 {
+                    Ok(Vec2::new(1.0, 0.0))
+                } else if turned == 90.0 {
+                    Ok(Vec2::new(0.0, 1.0))
+                } else {
+                    let radians = turned.to_radians();
+                    Ok(Vec2::new(radians.cos(), radians.sin()))
+                }
+            }
+        }
+    }
+}
+
+/// A squash (`factor < 1`) or stretch (`factor > 1`) along `axis` about `pivot`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Squash {
+    /// The scale along the axis; finite and > 0.
+    pub factor: f64,
+    pub axis: Axis,
+    /// The point that stays put; `None`: the centre of the bounding box of the deformed strokes'
+    /// control points.
+    pub pivot: Option<Point>,
+}
+
+impl Squash {
+    /// A squash or stretch by `factor` along [`Axis::Y`] about the default pivot.
+    pub fn new(factor: f64) -> Squash {
+        Squash {
+            factor,
+            axis: Axis::Y,
+            pivot: None,
+        }
+    }
+
+    pub fn with_axis(mut self, axis: Axis) -> Squash {
+        self.axis = axis;
+        self
+    }
+
+    pub fn with_pivot(mut self, pivot: Point) -> Squash {
+        self.pivot = Some(pivot);
+        self
+    }
+
+    /// Checks the factor, the axis and the pivot; returns the axis direction.
+    pub fn check(&self) -> Result<Vec2, DeformError> {
+        if !(self.factor.is_finite() && self.factor > 0.0) {
+            return Err(DeformError::InvalidParameter {
+                name: "squash/stretch factor",
+                value: self.factor,
+                expected: "a finite number > 0",
+            });
+        }
+        if let Some(pivot) = self.pivot {
+            for value in [pivot.x, pivot.y] {
+                if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
+                    return Err(DeformError::InvalidParameter {
+                        name: "pivot coordinate",
+                        value,
+                        expected: "a finite number within the coordinate range",
+                    });
+                }
+            }
+        }
+        self.axis.direction()
+    }
+}
+
+/// Scales `point` by `factor` along the unit vector `direction` about `pivot`, leaving the
+/// perpendicular component alone: with `d = point − pivot`,
+/// `point' = pivot + d + (factor − 1)(d·u)u`.
+pub fn scale_along_axis(point: Point, pivot: Point, direction: Vec2, factor: f64) -> Point {
+    let offset = point - pivot;
+    let along = offset.dot(direction);
+    pivot + offset + direction * ((factor - 1.0) * along)
+}
+
+/// The centre of the axis-aligned bounding box of the control points of `strokes`; `None` for
+/// no control points.
+pub fn control_point_centre<'a>(strokes: impl IntoIterator<Item = &'a Stroke>) -> Option<Point> {
+    let mut bounds: Option<(Point, Point)> = None;
+    for point in strokes.into_iter().flat_map(|stroke| stroke.points.iter()) {
+        let p = Point::new(point.x, point.y);
+        bounds = Some(match bounds {
+            None => (p, p),
+            Some((low, high)) => (
+                Point::new(low.x.min(p.x), low.y.min(p.y)),
+                Point::new(high.x.max(p.x), high.y.max(p.y)),
+            ),
+        });
+    }
+    bounds.map(|(low, high)| low.midpoint(high))
+}
+
+/// Moves every control point of `stroke` not marked in `fixed` by [`scale_along_axis`]. Fails,
+/// leaving the stroke as it was, when a point would leave the format's coordinate range.
+pub fn scale_control_points(
+    stroke: &mut Stroke,
+    pivot: Point,
+    direction: Vec2,
+    factor: f64,
+    fixed: &[bool],
+) -> Result<(), DeformError> {
+    let mut moved = Vec::with_capacity(stroke.points.len());
+    for (index, point) in stroke.points.iter().enumerate() {
+        if fixed.get(index).copied().unwrap_or(false) {
+            moved.push(None);
+            continue;
+        }
+        let p = scale_along_axis(Point::new(point.x, point.y), pivot, direction, factor);
+        for value in [p.x, p.y] {
+            if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
+                return Err(DeformError::CoordinateOutOfRange {
+                    stroke: stroke.id.clone(),
+                    index,
+                    value,
+                });
+            }
+        }
+        moved.push(Some(p));
+    }
+    for (point, target) in stroke.points.iter_mut().zip(moved) {
+        if let Some(p) = target {
+            point.x = p.x;
+            point.y = p.y;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaling_along_y_keeps_x_and_scales_distance_to_pivot() {
+        let pivot = Point::new(10.0, 20.0);
+        let p = scale_along_axis(
+            Point::new(13.0, 30.0),
+            pivot,
+            Axis::Y.direction().unwrap(),
+            0.5,
+        );
+        assert_eq!(p, Point::new(13.0, 25.0));
+    }
+
+    #[test]
+    fn scaling_along_a_diagonal_keeps_the_perpendicular_component() {
+        let direction = Axis::Degrees(45.0).direction().unwrap();
+        let pivot = Point::new(1.0, 2.0);
+        let point = Point::new(4.0, -3.0);
+        let moved = scale_along_axis(point, pivot, direction, 1.7);
+        let normal = Vec2::new(-direction.y, direction.x);
+        let before = point - pivot;
+        let after = moved - pivot;
+        assert!((after.dot(normal) - before.dot(normal)).abs() < 1e-12);
+        assert!((after.dot(direction) - 1.7 * before.dot(direction)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn right_angles_give_exact_axes() {
+        assert_eq!(
+            Axis::Degrees(90.0).direction().unwrap(),
+            Vec2::new(0.0, 1.0)
+        );
+        assert_eq!(
+            Axis::Degrees(-90.0).direction().unwrap(),
+            Vec2::new(0.0, 1.0)
+        );
+        assert_eq!(
+            Axis::Degrees(180.0).direction().unwrap(),
+            Vec2::new(1.0, 0.0)
+        );
+        assert!(Axis::Degrees(f64::NAN).direction().is_err());
+    }
+
+    #[test]
+    fn factors_must_be_finite_and_positive() {
+        for factor in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(
+                Squash::new(factor).check().is_err(),
+                "factor {factor} accepted"
+            );
+        }
+        assert!(Squash::new(0.6).check().is_ok());
+        assert!(Squash::new(1.0)
+            .with_pivot(Point::new(f64::NAN, 0.0))
+            .check()
+            .is_err());
+    }
+}

@@ -1,0 +1,270 @@
+//! The two envelopes of a stroke: one curve per side, bounding the family of that side's disks.
+//!
+//! With `T` the unit tangent of the skeleton `c(t)` and `N1 = (T.y, −T.x)` side 1's unit normal
+//! (on the left of the walking direction as seen on screen, y pointing down; side 2 uses `−N1`),
+//! the exact envelope of the disks `{ |x − c(t)| <= r_k(t) }` is
+//!
+//! ```text
+//! e_k(t) = c + r_k ( −q_k T ± sqrt(1 − q_k²) N1 ),     q_k = r_k' / |c'|        (+ for side 1)
+//! ```
+//!
+//! the classic envelope of a circle family: the characteristic point where
+//! `(x − c)·c' + r r' = 0` (the derivative in `t` of `|x − c|² − r²`). It satisfies
+//! `|e_k − c| = r_k`, and `e_k'` is perpendicular to `e_k − c`, so the envelope is tangent to
+//! every disk it touches. See Kim et al., "Disk B-spline curves" / Seah et al. (DBSC), and for
+//! the offset-curve background Farouki & Neff, "Analytic properties of plane offset curves"
+//! (CAGD 7, 1990).
+//!
+//! Where `|r_k'| >= |c'|` a disk contains its neighbour and the family has no envelope. There
+//! `q_k` is clamped to `±MAX_RADIUS_SLOPE`, which keeps `e_k` continuous in `t`, on the disk,
+//! and never NaN; the point then sits about 8° off the tangent. Where `c' = 0` the tangent is
+//! the limit direction of [`Skeleton::tangent`] and `q_k = ±MAX_RADIUS_SLOPE` by the sign of
+//! `r_k'` (0 when `r_k'` is zero too), the limit of the clamp.
+//!
+//! [`OutlineMode::Offset`] is the plain normal offset `c ± r_k N1` (`q_k = 0`).
+
+use kurbo::{Point, Vec2};
+
+use crate::scene::OutlineMode;
+use crate::skeleton::{side_one_normal, ShapeSample, Skeleton};
+
+/// The largest `|q| = |r'|/|c'|` the exact envelope uses (see the module docs).
+pub const MAX_RADIUS_SLOPE: f64 = 0.99;
+
+/// One side of a stroke.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// Side 1: on the left when walking from the first control point to the last, on screen.
+    One,
+    /// Side 2: on the right.
+    Two,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::One, Side::Two];
+
+    /// 0 for side 1, 1 for side 2: the index into `r`, `color` and `outer`.
+    pub fn index(self) -> usize {
+        match self {
+            Side::One => 0,
+            Side::Two => 1,
+        }
+    }
+
+    /// The sign of this side's normal relative to `N1`: `+1` for side 1, `−1` for side 2.
+    pub fn normal_sign(self) -> f64 {
+        match self {
+            Side::One => 1.0,
+            Side::Two => -1.0,
+        }
+    }
+}
+
+/// The skeleton and both envelopes at one parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CrossSection {
+    pub t: f64,
+    /// The skeleton point `c(t)`.
+    pub point: Point,
+    /// The unit tangent `T(t)`.
+    pub tangent: Vec2,
+    /// Side 1's unit normal `N1 = (T.y, −T.x)`.
+    pub normal: Vec2,
+    pub radius: [f64; 2],
+    /// For each side, the unit vector from `c` toward its envelope point.
+    pub direction: [Vec2; 2],
+    /// `[e_1(t), e_2(t)]`.
+    pub envelope: [Point; 2],
+}
+
+impl Skeleton {
+    /// The skeleton, tangent frame and both envelope points at `t`, for `mode`.
+    pub fn cross_section(&self, t: f64, mode: OutlineMode) -> CrossSection {
+        let t = crate::bspline::clamp_parameter(t);
+        let shape = self.shape(t);
+        self.cross_section_from(t, &shape, mode)
+    }
+
+    /// The envelope point of `side` at `t` (see the module docs for the formula).
+    pub fn envelope_point(&self, t: f64, side: Side, mode: OutlineMode) -> Point {
+        self.cross_section(t, mode).envelope[side.index()]
+    }
+
+    pub(crate) fn cross_section_from(
+        &self,
+        t: f64,
+        shape: &ShapeSample,
+        mode: OutlineMode,
+    ) -> CrossSection {
+        let tangent = self.tangent_from(t, shape.d1, shape.d2);
+        let normal = side_one_normal(tangent);
+        let speed = shape.d1.hypot();
+        let direction = Side::BOTH.map(|side| {
+            let q = match mode {
+                OutlineMode::Offset => 0.0,
+                OutlineMode::Exact => radius_slope(shape.radius_d1[side.index()], speed),
+            };
+            let across = (1.0 - q * q).sqrt();
+            tangent * -q + normal * (side.normal_sign() * across)
+        });
+        let envelope = [0, 1].map(|k| shape.point + direction[k] * shape.radius[k]);
+        CrossSection {
+            t,
+            point: shape.point,
+            tangent,
+            normal,
+            radius: shape.radius,
+            direction,
+            envelope,
+        }
+    }
+}
+
+/// `q = r'/|c'|` clamped to `±MAX_RADIUS_SLOPE`; `c' = 0` gives the clamp's limit.
+fn radius_slope(radius_d1: f64, speed: f64) -> f64 {
+    if speed > 0.0 {
+        let q = radius_d1 / speed;
+        if q.is_nan() {
+            0.0
+        } else {
+            q.clamp(-MAX_RADIUS_SLOPE, MAX_RADIUS_SLOPE)
+        }
+    } else if radius_d1 != 0.0 {
+        MAX_RADIUS_SLOPE.copysign(radius_d1)
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Caps, Color, ColorMode, ControlPoint, Stroke};
+
+    fn stroke(points: &[(f64, f64, f64, f64)], degree: usize) -> Stroke {
+        Stroke {
+            id: "s".into(),
+            degree,
+            color_mode: ColorMode::Linear,
+            outline_mode: OutlineMode::Exact,
+            caps: Caps::default(),
+            points: points
+                .iter()
+                .map(|&(x, y, r1, r2)| ControlPoint {
+                    x,
+                    y,
+                    r: [r1, r2],
+                    color: [Color::BLACK; 2],
+                    outer: [None; 2],
+                })
+                .collect(),
+            parent: None,
+        }
+    }
+
+    fn wavy() -> Skeleton {
+        Skeleton::new(&stroke(
+            &[
+                (0.0, 0.0, 5.0, 10.0),
+                (50.0, -40.0, 15.0, 4.0),
+                (110.0, 30.0, 8.0, 8.0),
+                (170.0, -10.0, 20.0, 2.0),
+                (220.0, 20.0, 6.0, 12.0),
+            ],
+            3,
+        ))
+    }
+
+    #[test]
+    fn envelope_points_lie_at_their_radius() {
+        let skeleton = wavy();
+        for mode in [OutlineMode::Exact, OutlineMode::Offset] {
+            for step in 0..=100 {
+                let t = step as f64 / 100.0;
+                let section = skeleton.cross_section(t, mode);
+                for side in Side::BOTH {
+                    let k = side.index();
+                    let distance = (section.envelope[k] - section.point).hypot();
+                    assert!(
+                        (distance - section.radius[k]).abs() < 1e-9,
+                        "t={t} side={k}"
+                    );
+                    assert_eq!(skeleton.envelope_point(t, side, mode), section.envelope[k]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn exact_envelope_is_tangent_to_the_disks() {
+        let skeleton = wavy();
+        let h = 1e-6;
+        for step in 1..100 {
+            let t = step as f64 / 100.0 + 0.001;
+            for side in Side::BOTH {
+                let e = skeleton.envelope_point(t, side, OutlineMode::Exact);
+                let de = (skeleton.envelope_point(t + h, side, OutlineMode::Exact)
+                    - skeleton.envelope_point(t - h, side, OutlineMode::Exact))
+                    / (2.0 * h);
+                let radial = e - skeleton.point(t);
+                let cosine = de.dot(radial) / (de.hypot() * radial.hypot());
+                assert!(cosine.abs() < 1e-4, "t={t} {side:?}: cos {cosine}");
+            }
+        }
+    }
+
+    #[test]
+    fn side_one_is_on_the_left() {
+        // Left to right on screen: side 1 is above (smaller y), side 2 below.
+        let skeleton = Skeleton::new(&stroke(&[(0.0, 0.0, 3.0, 4.0), (100.0, 0.0, 3.0, 4.0)], 1));
+        let e1 = skeleton.envelope_point(0.5, Side::One, OutlineMode::Exact);
+        let e2 = skeleton.envelope_point(0.5, Side::Two, OutlineMode::Exact);
+        assert!((e1 - Point::new(50.0, -3.0)).hypot() < 1e-12, "{e1:?}");
+        assert!((e2 - Point::new(50.0, 4.0)).hypot() < 1e-12, "{e2:?}");
+        // On a curved skeleton, side 1 is on the left of the tangent: cross(T, e1 − c) < 0 in
+        // y-down coordinates, i.e. e1 − c has a positive component along N1.
+        let skeleton = wavy();
+        for step in 0..=20 {
+            let section = skeleton.cross_section(step as f64 / 20.0, OutlineMode::Exact);
+            assert!(section.direction[0].dot(section.normal) > 0.0);
+            assert!(section.direction[1].dot(section.normal) < 0.0);
+            let cross = section.tangent.cross(section.envelope[0] - section.point);
+            assert!(cross < 0.0);
+        }
+    }
+
+    #[test]
+    fn growing_radius_tilts_the_exact_envelope_backward() {
+        // r grows by 10 over a length of 100: q = 0.1, so e = c + r(−0.1 T + sqrt(0.99) N1).
+        let skeleton = Skeleton::new(&stroke(
+            &[(0.0, 0.0, 10.0, 10.0), (100.0, 0.0, 20.0, 20.0)],
+            1,
+        ));
+        let section = skeleton.cross_section(0.5, OutlineMode::Exact);
+        let expected = Vec2::new(-0.1, -(0.99f64).sqrt());
+        assert!((section.direction[0] - expected).hypot() < 1e-12);
+    }
+
+    #[test]
+    fn no_envelope_region_is_clamped_and_finite() {
+        // The radius grows faster than the skeleton moves: |r'| > |c'|.
+        let skeleton = Skeleton::new(&stroke(&[(0.0, 0.0, 0.0, 0.0), (1.0, 0.0, 50.0, 50.0)], 1));
+        let section = skeleton.cross_section(0.5, OutlineMode::Exact);
+        assert!((section.direction[0].dot(section.tangent) + MAX_RADIUS_SLOPE).abs() < 1e-12);
+        // All points equal with different radii: c' = 0 everywhere.
+        let skeleton = Skeleton::new(&stroke(
+            &[
+                (3.0, 3.0, 1.0, 2.0),
+                (3.0, 3.0, 5.0, 0.0),
+                (3.0, 3.0, 0.0, 0.0),
+            ],
+            2,
+        ));
+        for step in 0..=10 {
+            let section = skeleton.cross_section(step as f64 / 10.0, OutlineMode::Exact);
+            for e in section.envelope {
+                assert!(e.x.is_finite() && e.y.is_finite());
+            }
+        }
+    }
+}

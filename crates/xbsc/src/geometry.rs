@@ -1,0 +1,136 @@
+//! All the geometry of one stroke, and the two areas.
+//!
+//! * [`StrokeGeometry::mesh_area`]: the paper's area, `Σ |cross| / 2` over the mesh triangles.
+//!   Overlapping triangles (a folded envelope, a stroke crossing itself) count more than once.
+//! * [`StrokeGeometry::painted_area`]: the area of the painted region, every covered point once
+//!   (see [`Region`]). The two agree when nothing folds or overlaps; otherwise the painted
+//!   area is smaller.
+
+use std::sync::OnceLock;
+
+use kurbo::Point;
+
+use crate::mesh::Mesh;
+use crate::outline::Outline;
+use crate::region::Region;
+use crate::scene::Stroke;
+use crate::skeleton::Skeleton;
+use crate::tessellation::Tessellation;
+
+/// Options for building a stroke's geometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GeometryOptions {
+    /// The largest distance, in canvas pixels, between a flattened curve and the exact one
+    /// (chord deviation). Default 0.1 px; halving it multiplies the sample count by about 1.4.
+    /// NaN or non-positive values read as the default, values below
+    /// [`MIN_TOLERANCE`](crate::tessellation::MIN_TOLERANCE) are raised to it.
+    pub tolerance: f64,
+}
+
+impl GeometryOptions {
+    pub const DEFAULT: GeometryOptions = GeometryOptions { tolerance: 0.1 };
+
+    /// Options with this tolerance, in pixels.
+    pub fn tolerance(tolerance: f64) -> GeometryOptions {
+        GeometryOptions { tolerance }
+    }
+
+    pub fn with_tolerance(self, tolerance: f64) -> GeometryOptions {
+        GeometryOptions { tolerance }
+    }
+}
+
+impl Default for GeometryOptions {
+    fn default() -> Self {
+        GeometryOptions::DEFAULT
+    }
+}
+
+/// The skeleton, outline, mesh and painted region of one stroke.
+#[derive(Debug)]
+pub struct StrokeGeometry {
+    pub skeleton: Skeleton,
+    /// The samples the outline and the mesh share.
+    pub tessellation: Tessellation,
+    pub outline: Outline,
+    pub mesh: Mesh,
+    /// Computed on first use: the boolean union is the one expensive step.
+    region: OnceLock<Region>,
+}
+
+impl StrokeGeometry {
+    /// The geometry of a validated stroke (any stroke: see [`Skeleton::new`] for how invalid
+    /// input is read), envelopes in the stroke's outline mode.
+    pub fn new(stroke: &Stroke, options: &GeometryOptions) -> StrokeGeometry {
+        StrokeGeometry::from_skeleton(Skeleton::new(stroke), options)
+    }
+
+    pub fn from_skeleton(skeleton: Skeleton, options: &GeometryOptions) -> StrokeGeometry {
+        let tessellation = Tessellation::new(&skeleton, options.tolerance, skeleton.outline_mode());
+        let outline = Outline::new(&skeleton, &tessellation);
+        let mesh = Mesh::new(&tessellation);
+        StrokeGeometry {
+            skeleton,
+            tessellation,
+            outline,
+            mesh,
+            region: OnceLock::new(),
+        }
+    }
+
+    /// The paper's triangle-sum area (see the module docs), in square pixels.
+    pub fn mesh_area(&self) -> f64 {
+        self.mesh.area()
+    }
+
+    /// The area of the painted region, in square pixels.
+    pub fn painted_area(&self) -> f64 {
+        self.region().area
+    }
+
+    /// The painted region.
+    pub fn region(&self) -> &Region {
+        self.region.get_or_init(|| Region::new(&self.mesh))
+    }
+
+    /// The painted region's closed contours, to fill with the non-zero rule: outer boundaries
+    /// with positive shoelace area (interior on the right on screen), holes negative.
+    pub fn region_contours(&self) -> Vec<Vec<Point>> {
+        self.region().contours.clone()
+    }
+
+    /// The outline as SVG path data.
+    pub fn outline_svg_path(&self) -> String {
+        self.outline.to_svg()
+    }
+
+    /// The painted region as SVG path data, one closed subpath per contour.
+    pub fn region_svg_path(&self) -> String {
+        let mut path = kurbo::BezPath::new();
+        for contour in &self.region().contours {
+            let mut points = contour.iter();
+            if let Some(&first) = points.next() {
+                path.move_to(first);
+                points.for_each(|&p| path.line_to(p));
+                path.close_path();
+            }
+        }
+        path.to_svg()
+    }
+}
+
+/// The painted area of `stroke` at `tolerance` pixels, without colours or contours: the fast
+/// call for the deformation loop. A coarser tolerance (0.5 px) is faster and still accurate to
+/// well under a percent for strokes a few pixels wide.
+pub fn painted_area(stroke: &Stroke, tolerance: f64) -> f64 {
+    let skeleton = Skeleton::new(stroke);
+    let tessellation = Tessellation::new(&skeleton, tolerance, skeleton.outline_mode());
+    Region::area_of(&Mesh::new(&tessellation))
+}
+
+/// The paper's triangle-sum area of `stroke` at `tolerance` pixels.
+pub fn mesh_area(stroke: &Stroke, tolerance: f64) -> f64 {
+    let skeleton = Skeleton::new(stroke);
+    let tessellation = Tessellation::new(&skeleton, tolerance, skeleton.outline_mode());
+    Mesh::new(&tessellation).area()
+}

@@ -1,0 +1,350 @@
+//! The painted region of a stroke: everything its mesh covers, each point counted once.
+//!
+//! The region is the union of the mesh triangles. It stays right when an envelope folds over
+//! itself (a radius larger than the skeleton's radius of curvature: its triangles invert) and
+//! when the stroke overlaps itself (triangles overlap). For a symmetric round-capped stroke it is
+//! the union of the stroke's disks, up to the flattening tolerance.
+//!
+//! The union is computed with `i_overlay` under the non-zero fill rule from contours whose
+//! winding numbers are never negative: runs of consecutive non-inverted strip quads or fan
+//! triangles become one polygon each (its winding is the number of its triangles covering a
+//! point, since inner edges cancel), and each inverted triangle is added reversed. Where no
+//! triangle is inverted the whole outline is such a polygon.
+//!
+//! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
+//! exactly one inside, so the region is the outline itself and its area is the shoelace area,
+//! which then equals the mesh area. This skips the boolean operation, the common case for the
+//! deformation loop.
+
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::float::simplify::SimplifyShape;
+use kurbo::Point;
+
+use crate::mesh::Mesh;
+use crate::outline::shoelace;
+
+/// The painted region as closed contours (outer boundaries with positive shoelace area, holes
+/// negative, like the outline), and its area.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Region {
+    pub contours: Vec<Vec<Point>>,
+    pub area: f64,
+}
+
+impl Region {
+    /// The painted region of `mesh`, by the fast path where it applies.
+    pub fn new(mesh: &Mesh) -> Region {
+        let outline = outline_points(mesh);
+        let slack = inversion_slack(mesh);
+        if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&outline) {
+            let area = shoelace(outline.iter().copied());
+            return Region {
+                contours: vec![outline],
+                area,
+            };
+        }
+        Region::from_union(mesh, &outline, slack)
+    }
+
+    /// The painted region of `mesh`, always through the boolean union (no fast path): the
+    /// reference the fast path is tested against.
+    pub fn union(mesh: &Mesh) -> Region {
+        Region::from_union(mesh, &outline_points(mesh), inversion_slack(mesh))
+    }
+
+    /// Only the area, skipping the contour copy: the same value as `Region::new(mesh).area`.
+    pub fn area_of(mesh: &Mesh) -> f64 {
+        let outline = outline_points(mesh);
+        let slack = inversion_slack(mesh);
+        if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&outline) {
+            return shoelace(outline.iter().copied());
+        }
+        Region::from_union(mesh, &outline, slack).area
+    }
+
+    fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
+        let shapes = union_input(mesh, outline, slack).simplify_shape(FillRule::NonZero);
+        let contours: Vec<Vec<Point>> = shapes
+            .into_iter()
+            .flatten()
+            .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
+            .collect();
+        let area = contours
+            .iter()
+            .map(|c| shoelace(c.iter().copied()))
+            .sum::<f64>();
+        // i_overlay's outer contours turn the same way as the outline (checked in the tests);
+        // the abs only guards against a change of its convention.
+        Region {
+            contours,
+            area: area.abs(),
+        }
+    }
+}
+
+fn outline_points(mesh: &Mesh) -> Vec<Point> {
+    mesh.outline_indices()
+        .iter()
+        .map(|&i| mesh.position(i))
+        .collect()
+}
+
+/// Twice the signed area below which a triangle counts as inverted: rounding noise on
+/// zero-area triangles (zero radii, repeated points) must not leave the fast path.
+fn inversion_slack(mesh: &Mesh) -> f64 {
+    let mut min = Point::new(f64::INFINITY, f64::INFINITY);
+    let mut max = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for v in &mesh.vertices {
+        min = Point::new(min.x.min(v.position.x), min.y.min(v.position.y));
+        max = Point::new(max.x.max(v.position.x), max.y.max(v.position.y));
+    }
+    let extent = (max - min).hypot();
+    if extent.is_finite() {
+        1e-12 * extent * extent
+    } else {
+        0.0
+    }
+}
+
+/// Contours whose non-zero union is the union of the mesh triangles (see the module docs).
+fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>> {
+    let xy = |i: u32| {
+        let p = mesh.position(i);
+        [p.x, p.y]
+    };
+    if !mesh.has_inverted_triangle(slack) {
+        return vec![outline.iter().map(|p| [p.x, p.y]).collect()];
+    }
+    let mut contours: Vec<Vec<[f64; 2]>> = Vec::new();
+    let oriented = |triangle: [u32; 3]| {
+        let mut points = triangle.map(xy).to_vec();
+        if mesh.signed_double_area(triangle) < 0.0 {
+            points.reverse();
+        }
+        points
+    };
+    let n = mesh.station_count();
+    for side in 0..2 {
+        let mut run_start: Option<usize> = None;
+        for i in 0..=n.saturating_sub(1) {
+            let quad = (i + 1 < n).then(|| mesh.strip_quad(side, i));
+            let good =
+                quad.is_some_and(|q| q.iter().all(|&t| mesh.signed_double_area(t) >= -slack));
+            if good {
+                run_start.get_or_insert(i);
+                continue;
+            }
+            if let Some(start) = run_start.take() {
+                contours.push(strip_run(side, start, i, n).into_iter().map(xy).collect());
+            }
+            if let Some(quad) = quad {
+                contours.extend(quad.into_iter().map(oriented));
+            }
+        }
+    }
+    for cap in 0..2 {
+        let (apex, boundary) = mesh.fan_boundary(cap);
+        if mesh.fan(cap).all(|t| mesh.signed_double_area(t) >= -slack) {
+            contours.push(
+                std::iter::once(apex)
+                    .chain(boundary.iter().copied())
+                    .map(xy)
+                    .collect(),
+            );
+        } else {
+            contours.extend(mesh.fan(cap).map(oriented));
+        }
+    }
+    contours
+}
+
+/// The boundary of strip quads `start..end` (stations `start..=end`) of `side`, oriented like
+/// the triangles it holds.
+fn strip_run(side: usize, start: usize, end: usize, n: usize) -> Vec<u32> {
+    let envelope = (n * (1 + side)) as u32;
+    let (start, end) = (start as u32, end as u32);
+    let mut out = Vec::with_capacity(2 * (end - start + 1) as usize);
+    if side == 0 {
+        out.push(start);
+        out.extend((start..=end).map(|i| envelope + i));
+        out.extend((start + 1..=end).rev());
+    } else {
+        out.extend(start..=end);
+        out.extend((start..=end).rev().map(|i| envelope + i));
+    }
+    out
+}
+
+/// Whether the closed polygon through `points` is simple: no two non-adjacent edges meet and no
+/// edge doubles back over its neighbour. Repeated consecutive points are ignored; fewer than
+/// three distinct points is not simple. A sweep along the polygon's longer axis tests only edges
+/// whose extents overlap.
+pub fn is_simple_polygon(points: &[Point]) -> bool {
+    let mut p: Vec<Point> = Vec::with_capacity(points.len());
+    for &q in points {
+        if p.last() != Some(&q) {
+            p.push(q);
+        }
+    }
+    while p.len() > 1 && p.first() == p.last() {
+        p.pop();
+    }
+    let n = p.len();
+    if n < 3 {
+        return false;
+    }
+    let (min, max) = p.iter().fold((p[0], p[0]), |(lo, hi), q| {
+        (
+            Point::new(lo.x.min(q.x), lo.y.min(q.y)),
+            Point::new(hi.x.max(q.x), hi.y.max(q.y)),
+        )
+    });
+    let along_x = max.x - min.x >= max.y - min.y;
+    let key = |q: Point| if along_x { q.x } else { q.y };
+    let range = |i: usize| {
+        let (a, b) = (key(p[i]), key(p[(i + 1) % n]));
+        (a.min(b), a.max(b))
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_unstable_by(|&a, &b| range(a).0.total_cmp(&range(b).0));
+    let mut active: Vec<usize> = Vec::new();
+    for &i in &order {
+        let (lo, _) = range(i);
+        active.retain(|&j| range(j).1 >= lo);
+        for &j in &active {
+            if edges_conflict(&p, i, j) {
+                return false;
+            }
+        }
+        active.push(i);
+    }
+    true
+}
+
+/// Whether edges `i` and `j` of the closed polygon `p` break simplicity.
+fn edges_conflict(p: &[Point], i: usize, j: usize) -> bool {
+    let n = p.len();
+    let (a0, a1) = (p[i], p[(i + 1) % n]);
+    let (b0, b1) = (p[j], p[(j + 1) % n]);
+    if (i + 1) % n == j || (j + 1) % n == i {
+        if n == 3 {
+            return orient(p[0], p[1], p[2]) == 0.0;
+        }
+        // Adjacent: they share one end; they conflict only by doubling back along one line.
+        let (shared, other_a, other_b) = if (i + 1) % n == j {
+            (a1, a0, b1)
+        } else {
+            (b1, b0, a1)
+        };
+        return orient(other_a, shared, other_b) == 0.0
+            && (other_a - shared).dot(other_b - shared) > 0.0;
+    }
+    segments_meet(a0, a1, b0, b1)
+}
+
+fn orient(a: Point, b: Point, c: Point) -> f64 {
+    (b - a).cross(c - a)
+}
+
+/// Whether the closed segments `a0 a1` and `b0 b1` share a point.
+fn segments_meet(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
+    let d1 = orient(b0, b1, a0);
+    let d2 = orient(b0, b1, a1);
+    let d3 = orient(a0, a1, b0);
+    let d4 = orient(a0, a1, b1);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    let within = |p: Point, a: Point, b: Point| {
+        p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+    };
+    (d1 == 0.0 && within(a0, b0, b1))
+        || (d2 == 0.0 && within(a1, b0, b1))
+        || (d3 == 0.0 && within(b0, a0, a1))
+        || (d4 == 0.0 && within(b1, a0, a1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pts(list: &[(f64, f64)]) -> Vec<Point> {
+        list.iter().map(|&(x, y)| Point::new(x, y)).collect()
+    }
+
+    #[test]
+    fn simple_polygon_test() {
+        assert!(is_simple_polygon(&pts(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 10.0),
+            (0.0, 10.0)
+        ])));
+        // Repeated points are ignored.
+        assert!(is_simple_polygon(&pts(&[
+            (0.0, 0.0),
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+            (0.0, 0.0)
+        ])));
+        // A bow tie crosses itself.
+        assert!(!is_simple_polygon(&pts(&[
+            (0.0, 0.0),
+            (10.0, 10.0),
+            (10.0, 0.0),
+            (0.0, 10.0)
+        ])));
+        // Touching at a vertex.
+        assert!(!is_simple_polygon(&pts(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (5.0, 5.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+            (5.0, 5.0)
+        ])));
+        // A spike doubling back.
+        assert!(!is_simple_polygon(&pts(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (20.0, 0.0),
+            (5.0, 0.0),
+            (0.0, 10.0)
+        ])));
+        assert!(!is_simple_polygon(&pts(&[(0.0, 0.0), (1.0, 1.0)])));
+        // A tall polygon sweeps along y.
+        assert!(is_simple_polygon(&pts(&[
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 100.0),
+            (0.0, 100.0)
+        ])));
+    }
+
+    #[test]
+    fn i_overlay_outer_contours_turn_like_the_outline() {
+        // Positive shoelace in, positive out; the nested square is a hole with negative area.
+        let square = |s: f64| vec![[0.0, 0.0], [0.0, s], [s, s], [s, 0.0]];
+        let a = square(10.0);
+        assert!(shoelace(a.iter().map(|&[x, y]| Point::new(x, y))) < 0.0);
+        let b: Vec<[f64; 2]> = a.iter().rev().copied().collect();
+        let shapes = vec![b].simplify_shape(FillRule::NonZero);
+        let area = shoelace(shapes[0][0].iter().map(|&[x, y]| Point::new(x, y)));
+        assert!((area - 100.0).abs() < 1e-9, "{area}");
+        let ring = vec![
+            square(10.0).into_iter().rev().collect::<Vec<_>>(),
+            vec![[2.0, 2.0], [2.0, 8.0], [8.0, 8.0], [8.0, 2.0]],
+        ];
+        let shapes = ring.simplify_shape(FillRule::NonZero);
+        let total: f64 = shapes
+            .iter()
+            .flatten()
+            .map(|c| shoelace(c.iter().map(|&[x, y]| Point::new(x, y))))
+            .sum();
+        assert!((total - 64.0).abs() < 1e-9, "{total}");
+    }
+}

@@ -1,0 +1,235 @@
+//! A JSON tree that keeps what `serde_json::Value` drops: the order of an object's fields and
+//! any field given twice, so that the reader can report duplicates instead of silently keeping
+//! the last one, and the writer can put fields in a readable order.
+
+use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
+use std::fmt;
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Json {
+    Null,
+    Bool(bool),
+    Number(f64),
+    String(String),
+    Array(Vec<Json>),
+    /// Fields in document order, duplicates kept.
+    Object(Vec<(String, Json)>),
+}
+
+impl Json {
+    /// What the value is, for messages: "a string", "an array", ...
+    pub(crate) fn kind(&self) -> &'static str {
+        match self {
+            Json::Null => "null",
+            Json::Bool(_) => "a boolean",
+            Json::Number(_) => "a number",
+            Json::String(_) => "a string",
+            Json::Array(_) => "an array",
+            Json::Object(_) => "an object",
+        }
+    }
+
+    /// The value as written compactly, cut short when long, for messages.
+    pub(crate) fn excerpt(&self) -> String {
+        const MAX_CHARS: usize = 40;
+        let mut text = String::new();
+        write_compact(self, &mut text);
+        if text.chars().count() > MAX_CHARS {
+            let mut cut: String = text.chars().take(MAX_CHARS - 3).collect();
+            cut.push_str("...");
+            cut
+        } else {
+            text
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Json {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Json, D::Error> {
+        deserializer.deserialize_any(JsonVisitor)
+    }
+}
+
+struct JsonVisitor;
+
+impl<'de> Visitor<'de> for JsonVisitor {
+    type Value = Json;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("any JSON value")
+    }
+
+    fn visit_unit<E: de::Error>(self) -> Result<Json, E> {
+        Ok(Json::Null)
+    }
+
+    fn visit_none<E: de::Error>(self) -> Result<Json, E> {
+        Ok(Json::Null)
+    }
+
+    fn visit_bool<E: de::Error>(self, value: bool) -> Result<Json, E> {
+        Ok(Json::Bool(value))
+    }
+
+    fn visit_i64<E: de::Error>(self, value: i64) -> Result<Json, E> {
+        Ok(Json::Number(value as f64))
+    }
+
+    fn visit_u64<E: de::Error>(self, value: u64) -> Result<Json, E> {
+        Ok(Json::Number(value as f64))
+    }
+
+    fn visit_f64<E: de::Error>(self, value: f64) -> Result<Json, E> {
+        Ok(Json::Number(value))
+    }
+
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Json, E> {
+        Ok(Json::String(value.to_owned()))
+    }
+
+    fn visit_string<E: de::Error>(self, value: String) -> Result<Json, E> {
+        Ok(Json::String(value))
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Json, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element()? {
+            items.push(item);
+        }
+        Ok(Json::Array(items))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Json, A::Error> {
+        let mut fields = Vec::new();
+        while let Some((key, value)) = map.next_entry::<String, Json>()? {
+            fields.push((key, value));
+        }
+        Ok(Json::Object(fields))
+    }
+}
+
+/// Parses JSON text; on failure, a message naming the line and column.
+pub(crate) fn parse(text: &str) -> Result<Json, String> {
+    serde_json::from_str::<Json>(text).map_err(|error| {
+        let hint = if error.to_string().starts_with("number out of range") {
+            " (numbers must fit a 64-bit float)"
+        } else {
+            ""
+        };
+        format!("not valid JSON: {error}{hint}")
+    })
+}
+
+/// Formats a number so that reading it back gives the same `f64`: whole numbers without a
+/// fraction (`100`, not `100.0`), others in the shortest form that round-trips (ryu, via
+/// serde_json). Non-finite numbers have no JSON form and are written as `null`.
+pub(crate) fn format_number(value: f64, out: &mut String) {
+    // 2^53: every whole number below it is exactly an i64 and prints exactly.
+    const EXACT_INTEGER_LIMIT: f64 = 9_007_199_254_740_992.0;
+    if !value.is_finite() {
+        out.push_str("null");
+    } else if value == 0.0 && value.is_sign_negative() {
+        out.push_str("-0.0");
+    } else if value.fract() == 0.0 && value.abs() < EXACT_INTEGER_LIMIT {
+        out.push_str(&(value as i64).to_string());
+    } else {
+        out.push_str(&serde_json::to_string(&value).unwrap_or_else(|_| "null".to_owned()));
+    }
+}
+
+fn format_string(value: &str, out: &mut String) {
+    // Serialising a &str cannot fail; the fallback keeps this total anyway.
+    out.push_str(&serde_json::to_string(value).unwrap_or_else(|_| "\"\"".to_owned()));
+}
+
+/// One line, with a space after `,` and `:` and inside braces: `{ "x": 1, "r": [2, 3] }`.
+pub(crate) fn write_compact(value: &Json, out: &mut String) {
+    match value {
+        Json::Null => out.push_str("null"),
+        Json::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        Json::Number(n) => format_number(*n, out),
+        Json::String(s) => format_string(s, out),
+        Json::Array(items) => {
+            out.push('[');
+            for (i, item) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write_compact(item, out);
+            }
+            out.push(']');
+        }
+        Json::Object(fields) if fields.is_empty() => out.push_str("{}"),
+        Json::Object(fields) => {
+            out.push_str("{ ");
+            for (i, (key, item)) in fields.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                format_string(key, out);
+                out.push_str(": ");
+                write_compact(item, out);
+            }
+            out.push_str(" }");
+        }
+    }
+}
+
+/// Pretty-prints with two-space indentation, keeping any array or object on one line when it
+/// fits in `LINE_WIDTH` columns, so that a control point or a pair of caps reads as one line.
+pub(crate) fn write_pretty(value: &Json, out: &mut String) {
+    write_pretty_at(value, 0, 0, out);
+    out.push('\n');
+}
+
+const LINE_WIDTH: usize = 100;
+
+/// `indent`: the indentation of the line the value starts on; `column`: where on that line.
+fn write_pretty_at(value: &Json, indent: usize, column: usize, out: &mut String) {
+    let mut compact = String::new();
+    write_compact(value, &mut compact);
+    let is_empty_container = match value {
+        Json::Array(items) => items.is_empty(),
+        Json::Object(fields) => fields.is_empty(),
+        _ => true,
+    };
+    // Strictly less: room for the comma that may follow.
+    if is_empty_container || column + compact.len() < LINE_WIDTH {
+        out.push_str(&compact);
+        return;
+    }
+    let inner = indent + 2;
+    match value {
+        Json::Array(items) => {
+            out.push_str("[\n");
+            for (i, item) in items.iter().enumerate() {
+                push_indent(inner, out);
+                write_pretty_at(item, inner, inner, out);
+                out.push_str(if i + 1 < items.len() { ",\n" } else { "\n" });
+            }
+            push_indent(indent, out);
+            out.push(']');
+        }
+        Json::Object(fields) => {
+            out.push_str("{\n");
+            for (i, (key, item)) in fields.iter().enumerate() {
+                push_indent(inner, out);
+                let start = out.len();
+                format_string(key, out);
+                out.push_str(": ");
+                let key_width = out.len() - start;
+                write_pretty_at(item, inner, inner + key_width, out);
+                out.push_str(if i + 1 < fields.len() { ",\n" } else { "\n" });
+            }
+            push_indent(indent, out);
+            out.push('}');
+        }
+        _ => out.push_str(&compact),
+    }
+}
+
+fn push_indent(width: usize, out: &mut String) {
+    for _ in 0..width {
+        out.push(' ');
+    }
+}

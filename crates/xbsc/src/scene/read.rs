@@ -1,0 +1,620 @@
+//! Reading a scene file: JSON text to a validated [`Scene`].
+//!
+//! Two passes, so that one run reports every error. The first walks the JSON tree and reports
+//! what the JSON itself gets wrong (unknown, duplicate and missing fields, wrong types, bad
+//! colours and names); where a value is wrong it puts a placeholder in the model and
+//! remembers the path. The second is [`validate_scene`] on that model; its errors at or under a
+//! remembered path are dropped, being about placeholders rather than about the file.
+
+use super::json::{self, Json};
+use super::validate::validate_scene;
+use super::{
+    Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
+    SceneError, SceneErrors, Stroke, DEFAULT_DEGREE, FORMAT_NAME, FORMAT_VERSION, MAX_DEGREE,
+    MIN_DEGREE,
+};
+
+pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
+    let tree =
+        json::parse(text).map_err(|message| SceneErrors::single(SceneError::new("", message)))?;
+    let mut reader = Reader::default();
+    let scene = reader.scene(&tree);
+    let mut errors = reader.errors;
+    errors.extend(
+        validate_scene(&scene)
+            .into_iter()
+            .filter(|error| {
+                !reader
+                    .replaced
+                    .iter()
+                    .any(|path| is_within(&error.path, path))
+            })
+            .filter(|error| !reader.unchecked.contains(&error.path)),
+    );
+    // Group by stroke, keeping each group's order: the reader's errors, then the validator's.
+    errors.sort_by_key(|error| stroke_index(&error.path));
+    match SceneErrors::from_vec(errors) {
+        Some(errors) => Err(errors),
+        None => Ok(scene),
+    }
+}
+
+/// Whether `path` is `prefix` or lies under it (`a.b[1]` lies under `a.b` and under `a`, not
+/// under `a.bc`); everything lies under the empty path.
+fn is_within(path: &str, prefix: &str) -> bool {
+    prefix.is_empty()
+        || path == prefix
+        || (path.starts_with(prefix)
+            && matches!(path.as_bytes().get(prefix.len()), Some(b'.') | Some(b'[')))
+}
+
+/// The `i` of a path under `strokes[i]`, `None` (sorting first) for the rest of the document.
+fn stroke_index(path: &str) -> Option<usize> {
+    let rest = path.strip_prefix("strokes[")?;
+    rest[..rest.find(']')?].parse().ok()
+}
+
+/// `path.name`, or `path["odd name"]` for a name that is not an identifier.
+fn field_path(path: &str, name: &str) -> String {
+    let is_identifier = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '$')
+        && !name.starts_with(|c: char| c.is_ascii_digit());
+    if !is_identifier {
+        let quoted = serde_json::to_string(name).unwrap_or_default();
+        format!("{path}[{quoted}]")
+    } else if path.is_empty() {
+        name.to_owned()
+    } else {
+        format!("{path}.{name}")
+    }
+}
+
+fn index_path(path: &str, index: usize) -> String {
+    format!("{path}[{index}]")
+}
+
+/// The fields of one JSON object, looked up by name (the first occurrence; later ones have been
+/// reported as duplicates).
+struct Object<'a> {
+    fields: &'a [(String, Json)],
+}
+
+impl<'a> Object<'a> {
+    fn get(&self, name: &str) -> Option<&'a Json> {
+        self.fields
+            .iter()
+            .find(|(key, _)| key == name)
+            .map(|(_, value)| value)
+    }
+}
+
+const SCENE_FIELDS: &[&str] = &["$schema", "format", "version", "canvas", "strokes"];
+const CANVAS_FIELDS: &[&str] = &["width", "height", "background", "diffusion"];
+const STROKE_FIELDS: &[&str] = &[
+    "id",
+    "parent",
+    "degree",
+    "colorMode",
+    "outlineMode",
+    "caps",
+    "points",
+];
+const CAPS_FIELDS: &[&str] = &["start", "end"];
+const CAP_FIELDS: &[&str] = &["shape", "length", "points"];
+const POINT_FIELDS: &[&str] = &["x", "y", "r", "color", "outer"];
+
+const CAP_SHAPES: &[&str] = &["round", "flat", "point", "custom"];
+
+#[derive(Default)]
+struct Reader {
+    errors: Vec<SceneError>,
+    /// Paths whose value was wrong and replaced by a placeholder in the model.
+    replaced: Vec<String>,
+    /// Paths whose own check depends on a replaced value elsewhere (a stroke's point count on
+    /// its degree), so that the validator's verdict on them means nothing.
+    unchecked: Vec<String>,
+}
+
+impl Reader {
+    fn fail(&mut self, path: &str, message: impl Into<String>) {
+        self.errors.push(SceneError::new(path, message));
+        self.replaced.push(path.to_owned());
+    }
+
+    fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
+        let found = match found {
+            Json::Null => "null".to_owned(),
+            Json::Array(_) | Json::Object(_) => found.kind().to_owned(),
+            _ => format!("{} {}", found.kind(), found.excerpt()),
+        };
+        self.fail(path, format!("expected {expected}, got {found}"));
+    }
+
+    /// Checks that `value` is an object whose fields are all in `known`, each given once.
+    fn object<'a>(
+        &mut self,
+        value: &'a Json,
+        path: &str,
+        what: &str,
+        known: &[&str],
+    ) -> Option<Object<'a>> {
+        let Json::Object(fields) = value else {
+            self.fail_expected(path, &format!("{what} (an object)"), value);
+            return None;
+        };
+        for (i, (key, _)) in fields.iter().enumerate() {
+            let key_path = field_path(path, key);
+            if !known.contains(&key.as_str()) {
+                let hint = match closest_name(key, known) {
+                    Some(name) => format!(" (did you mean `{name}`?)"),
+                    None => String::new(),
+                };
+                self.fail(
+                    &key_path,
+                    format!(
+                        "unknown field `{key}` in {what}{hint}; expected one of: {}",
+                        known.join(", ")
+                    ),
+                );
+            } else if fields[..i].iter().any(|(earlier, _)| earlier == key) {
+                self.fail(&key_path, format!("field `{key}` is given more than once"));
+            }
+        }
+        Some(Object { fields })
+    }
+
+    fn required<'a>(&mut self, object: &Object<'a>, path: &str, name: &str) -> Option<&'a Json> {
+        let value = object.get(name);
+        if value.is_none() {
+            self.fail(
+                &field_path(path, name),
+                format!("missing required field `{name}`"),
+            );
+        }
+        value
+    }
+
+    /// A number, or 0 as a placeholder.
+    fn number(&mut self, value: &Json, path: &str) -> f64 {
+        match value {
+            Json::Number(n) => *n,
+            _ => {
+                self.fail_expected(path, "a number", value);
+                0.0
+            }
+        }
+    }
+
+    fn string<'a>(&mut self, value: &'a Json, path: &str) -> Option<&'a str> {
+        match value {
+            Json::String(text) => Some(text),
+            _ => {
+                self.fail_expected(path, "a string", value);
+                None
+            }
+        }
+    }
+
+    /// A colour, or black as a placeholder.
+    fn color(&mut self, value: &Json, path: &str) -> Color {
+        let parsed = match value {
+            Json::String(text) => Color::from_hex(text),
+            _ => None,
+        };
+        parsed.unwrap_or_else(|| {
+            self.fail_expected(path, "a colour \"#rrggbb\" or \"#rrggbbaa\"", value);
+            Color::BLACK
+        })
+    }
+
+    /// One of the names in `options`, or `None` (reported).
+    fn name<T: Copy>(&mut self, value: &Json, path: &str, options: &[(&str, T)]) -> Option<T> {
+        let names: Vec<String> = options
+            .iter()
+            .map(|(name, _)| format!("\"{name}\""))
+            .collect();
+        let found = match value {
+            Json::String(text) => options
+                .iter()
+                .find(|(name, _)| name == text)
+                .map(|(_, v)| *v),
+            _ => None,
+        };
+        if found.is_none() {
+            self.fail_expected(path, &format!("one of {}", names.join(", ")), value);
+        }
+        found
+    }
+
+    /// An array of exactly two items read by `item`; placeholders when it is not one.
+    fn pair<T: Clone>(
+        &mut self,
+        value: &Json,
+        path: &str,
+        items: &str,
+        placeholder: T,
+        mut item: impl FnMut(&mut Self, &Json, &str) -> T,
+    ) -> [T; 2] {
+        match value {
+            Json::Array(values) if values.len() == 2 => [
+                item(self, &values[0], &index_path(path, 0)),
+                item(self, &values[1], &index_path(path, 1)),
+            ],
+            Json::Array(values) => {
+                let count = values.len();
+                let noun = if count == 1 { "item" } else { "items" };
+                self.fail(
+                    path,
+                    format!("expected an array of 2 {items}, got {count} {noun}"),
+                );
+                [placeholder.clone(), placeholder]
+            }
+            _ => {
+                self.fail_expected(path, &format!("an array of 2 {items}"), value);
+                [placeholder.clone(), placeholder]
+            }
+        }
+    }
+
+    fn scene(&mut self, value: &Json) -> Scene {
+        let mut scene = Scene {
+            canvas: placeholder_canvas(),
+            strokes: Vec::new(),
+        };
+        let Some(object) = self.object(value, "", "a scene", SCENE_FIELDS) else {
+            return scene;
+        };
+        if let Some(schema) = object.get("$schema") {
+            self.string(schema, "$schema");
+        }
+        if let Some(format) = self.required(&object, "", "format") {
+            if format != &Json::String(FORMAT_NAME.to_owned()) {
+                self.fail_expected(
+                    "format",
+                    &format!("\"{FORMAT_NAME}\" (this is not an XBSC scene file)"),
+                    format,
+                );
+            }
+        }
+        if let Some(version) = self.required(&object, "", "version") {
+            match version {
+                Json::Number(n) if *n == f64::from(FORMAT_VERSION) => {}
+                Json::Number(n) => self.fail(
+                    "version",
+                    format!("unsupported version {n}; this reader reads version {FORMAT_VERSION}"),
+                ),
+                _ => {
+                    self.fail_expected("version", &format!("the number {FORMAT_VERSION}"), version)
+                }
+            }
+        }
+        if let Some(canvas) = self.required(&object, "", "canvas") {
+            scene.canvas = self.canvas(canvas, "canvas");
+        }
+        if let Some(strokes) = self.required(&object, "", "strokes") {
+            match strokes {
+                Json::Array(items) => {
+                    scene.strokes = items
+                        .iter()
+                        .enumerate()
+                        .map(|(i, item)| self.stroke(item, &index_path("strokes", i)))
+                        .collect();
+                }
+                _ => self.fail_expected("strokes", "an array of strokes", strokes),
+            }
+        }
+        scene
+    }
+
+    fn canvas(&mut self, value: &Json, path: &str) -> Canvas {
+        let mut canvas = placeholder_canvas();
+        let Some(object) = self.object(value, path, "the canvas", CANVAS_FIELDS) else {
+            return canvas;
+        };
+        if let Some(width) = self.required(&object, path, "width") {
+            canvas.width = self.number(width, &field_path(path, "width"));
+        }
+        if let Some(height) = self.required(&object, path, "height") {
+            canvas.height = self.number(height, &field_path(path, "height"));
+        }
+        if let Some(background) = object.get("background") {
+            canvas.background = self.color(background, &field_path(path, "background"));
+        }
+        if let Some(diffusion) = object.get("diffusion") {
+            let options = [
+                ("strokes", DiffusionExtent::Strokes),
+                ("canvas", DiffusionExtent::Canvas),
+            ];
+            canvas.diffusion = self
+                .name(diffusion, &field_path(path, "diffusion"), &options)
+                .unwrap_or_default();
+        }
+        canvas
+    }
+
+    fn stroke(&mut self, value: &Json, path: &str) -> Stroke {
+        let mut stroke = Stroke {
+            id: String::new(),
+            degree: DEFAULT_DEGREE,
+            color_mode: ColorMode::default(),
+            outline_mode: OutlineMode::default(),
+            caps: Caps::default(),
+            points: Vec::new(),
+            parent: None,
+        };
+        let Some(object) = self.object(value, path, "a stroke", STROKE_FIELDS) else {
+            // Without this the placeholder would also fail "needs at least 4 points".
+            stroke.degree = MIN_DEGREE;
+            stroke.points = vec![placeholder_point(); MIN_DEGREE + 1];
+            return stroke;
+        };
+        if let Some(id) = self.required(&object, path, "id") {
+            stroke.id = self
+                .string(id, &field_path(path, "id"))
+                .unwrap_or_default()
+                .to_owned();
+        }
+        match object.get("parent") {
+            None | Some(Json::Null) => {}
+            Some(parent) => {
+                stroke.parent = self
+                    .string(parent, &field_path(path, "parent"))
+                    .map(str::to_owned)
+            }
+        }
+        if let Some(degree) = object.get("degree") {
+            let errors_before = self.errors.len();
+            stroke.degree = self.degree(degree, &field_path(path, "degree"));
+            if self.errors.len() > errors_before {
+                self.unchecked.push(field_path(path, "points"));
+            }
+        }
+        if let Some(mode) = object.get("colorMode") {
+            let options = [("linear", ColorMode::Linear), ("radial", ColorMode::Radial)];
+            stroke.color_mode = self
+                .name(mode, &field_path(path, "colorMode"), &options)
+                .unwrap_or_default();
+        }
+        if let Some(mode) = object.get("outlineMode") {
+            let options = [
+                ("exact", OutlineMode::Exact),
+                ("offset", OutlineMode::Offset),
+            ];
+            stroke.outline_mode = self
+                .name(mode, &field_path(path, "outlineMode"), &options)
+                .unwrap_or_default();
+        }
+        if let Some(caps) = object.get("caps") {
+            stroke.caps = self.caps(caps, &field_path(path, "caps"));
+        }
+        if let Some(points) = self.required(&object, path, "points") {
+            let points_path = field_path(path, "points");
+            match points {
+                Json::Array(items) => {
+                    stroke.points = items
+                        .iter()
+                        .enumerate()
+                        .map(|(i, item)| self.point(item, &index_path(&points_path, i)))
+                        .collect();
+                }
+                _ => self.fail_expected(&points_path, "an array of control points", points),
+            }
+        }
+        stroke
+    }
+
+    /// A whole number, checked against the range here only when it could not be a `usize`;
+    /// the validator checks `MIN_DEGREE..=MAX_DEGREE`. The placeholder is the smallest degree.
+    fn degree(&mut self, value: &Json, path: &str) -> usize {
+        match value {
+            Json::Number(n) if n.fract() == 0.0 && (0.0..=1e9).contains(n) => *n as usize,
+            Json::Number(n) => {
+                self.fail(
+                    path,
+                    format!(
+                        "degree must be a whole number from {MIN_DEGREE} to {MAX_DEGREE}, got {n}"
+                    ),
+                );
+                MIN_DEGREE
+            }
+            _ => {
+                self.fail_expected(
+                    path,
+                    &format!("a whole number from {MIN_DEGREE} to {MAX_DEGREE}"),
+                    value,
+                );
+                MIN_DEGREE
+            }
+        }
+    }
+
+    fn caps(&mut self, value: &Json, path: &str) -> Caps {
+        let mut caps = Caps::default();
+        let Some(object) = self.object(value, path, "the caps", CAPS_FIELDS) else {
+            return caps;
+        };
+        if let Some(start) = object.get("start") {
+            caps.start = self.cap(start, &field_path(path, "start"));
+        }
+        if let Some(end) = object.get("end") {
+            caps.end = self.cap(end, &field_path(path, "end"));
+        }
+        caps
+    }
+
+    fn cap(&mut self, value: &Json, path: &str) -> Cap {
+        let Some(object) = self.object(value, path, "a cap", CAP_FIELDS) else {
+            return Cap::Round;
+        };
+        let shape_path = field_path(path, "shape");
+        let shape = match self.required(&object, path, "shape") {
+            Some(Json::String(name)) if CAP_SHAPES.contains(&name.as_str()) => name.as_str(),
+            Some(Json::String(name)) => {
+                let hint = closest_name(name, CAP_SHAPES)
+                    .map(|s| format!(" (did you mean \"{s}\"?)"))
+                    .unwrap_or_default();
+                self.fail(
+                    &shape_path,
+                    format!(
+                        "unknown cap shape \"{name}\"{hint}; expected one of: {}",
+                        CAP_SHAPES.join(", ")
+                    ),
+                );
+                return Cap::Round;
+            }
+            Some(other) => {
+                self.fail_expected(
+                    &shape_path,
+                    "a cap shape (round, flat, point or custom)",
+                    other,
+                );
+                return Cap::Round;
+            }
+            None => return Cap::Round,
+        };
+        for (field, owner) in [("length", "point"), ("points", "custom")] {
+            if shape != owner && object.get(field).is_some() {
+                self.fail(
+                    &field_path(path, field),
+                    format!("field `{field}` belongs to shape \"{owner}\", not to \"{shape}\""),
+                );
+            }
+        }
+        match shape {
+            "flat" => Cap::Flat,
+            "point" => {
+                let length = match object.get("length") {
+                    Some(length) => self.number(length, &field_path(path, "length")),
+                    None => Cap::DEFAULT_POINT_LENGTH,
+                };
+                Cap::Point { length }
+            }
+            "custom" => {
+                let points_path = field_path(path, "points");
+                let points = match self.required(&object, path, "points") {
+                    Some(Json::Array(items)) => items
+                        .iter()
+                        .enumerate()
+                        .map(|(i, item)| {
+                            self.pair(
+                                item,
+                                &index_path(&points_path, i),
+                                "numbers [u, v]",
+                                0.0,
+                                |reader, v, p| reader.number(v, p),
+                            )
+                        })
+                        .collect(),
+                    Some(other) => {
+                        self.fail_expected(&points_path, "an array of [u, v] points", other);
+                        Vec::new()
+                    }
+                    None => Vec::new(),
+                };
+                Cap::Custom { points }
+            }
+            _ => Cap::Round,
+        }
+    }
+
+    fn point(&mut self, value: &Json, path: &str) -> ControlPoint {
+        let mut point = placeholder_point();
+        let Some(object) = self.object(value, path, "a control point", POINT_FIELDS) else {
+            return point;
+        };
+        if let Some(x) = self.required(&object, path, "x") {
+            point.x = self.number(x, &field_path(path, "x"));
+        }
+        if let Some(y) = self.required(&object, path, "y") {
+            point.y = self.number(y, &field_path(path, "y"));
+        }
+        if let Some(r) = self.required(&object, path, "r") {
+            point.r = self.pair(
+                r,
+                &field_path(path, "r"),
+                "radii (side 1, side 2)",
+                0.0,
+                |reader, v, p| reader.number(v, p),
+            );
+        }
+        if let Some(color) = self.required(&object, path, "color") {
+            point.color = self.pair(
+                color,
+                &field_path(path, "color"),
+                "colours (side 1, side 2)",
+                Color::BLACK,
+                |reader, v, p| reader.color(v, p),
+            );
+        }
+        if let Some(outer) = object.get("outer") {
+            point.outer = self.pair(
+                outer,
+                &field_path(path, "outer"),
+                "colours or nulls (side 1, side 2)",
+                None,
+                |reader, v, p| match v {
+                    Json::Null => None,
+                    _ => Some(reader.color(v, p)),
+                },
+            );
+        }
+        point
+    }
+}
+
+fn placeholder_canvas() -> Canvas {
+    Canvas {
+        width: 1.0,
+        height: 1.0,
+        background: Color::WHITE,
+        diffusion: DiffusionExtent::default(),
+    }
+}
+
+fn placeholder_point() -> ControlPoint {
+    ControlPoint {
+        x: 0.0,
+        y: 0.0,
+        r: [0.0; 2],
+        color: [Color::BLACK; 2],
+        outer: [None; 2],
+    }
+}
+
+/// The known name a misspelt one most likely meant: the same letters ignoring case, `_` and
+/// `-`, or at most two edits away.
+fn closest_name<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
+    let normalise = |s: &str| {
+        s.chars()
+            .filter(|c| *c != '_' && *c != '-')
+            .collect::<String>()
+            .to_lowercase()
+    };
+    let wanted = normalise(name);
+    if let Some(exact) = known.iter().find(|k| normalise(k) == wanted) {
+        return Some(exact);
+    }
+    known
+        .iter()
+        .map(|k| (edit_distance(&wanted, &normalise(k)), *k))
+        .filter(|(distance, _)| *distance <= 2)
+        .min_by_key(|(distance, _)| *distance)
+        .map(|(_, k)| k)
+}
+
+/// Levenshtein distance, by characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut current = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous[j] + usize::from(ca != *cb);
+            current[j + 1] = substitution.min(previous[j + 1] + 1).min(current[j] + 1);
+        }
+        previous = current;
+    }
+    previous[b.len()]
+}

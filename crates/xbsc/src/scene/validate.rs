@@ -1,0 +1,260 @@
+//! The checks on a model that JSON cannot express by itself: ranges, point counts, ids and
+//! parents. Run by the reader on every file, and by [`Scene::validate`] on models built in code.
+
+use super::{
+    Canvas, Cap, ControlPoint, Scene, SceneError, Stroke, MAX_CANVAS_SIZE, MAX_CAP_COORDINATE,
+    MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
+};
+use std::collections::HashMap;
+
+/// Every error in the scene, in document order.
+pub(super) fn validate_scene(scene: &Scene) -> Vec<SceneError> {
+    let mut errors = Vec::new();
+    check_canvas(&scene.canvas, &mut errors);
+    for (i, stroke) in scene.strokes.iter().enumerate() {
+        check_stroke(stroke, &format!("strokes[{i}]"), &mut errors);
+    }
+    check_ids_and_parents(&scene.strokes, &mut errors);
+    errors.sort_by_key(|error| stroke_order(&error.path));
+    errors
+}
+
+/// Document order of the groups: canvas, then each stroke.
+fn stroke_order(path: &str) -> Option<usize> {
+    let rest = path.strip_prefix("strokes[")?;
+    rest[..rest.find(']')?].parse().ok()
+}
+
+/// A number for a message: plain when of moderate size, in exponent form otherwise, so that
+/// `1e300` does not print as three hundred digits.
+fn show(value: f64) -> String {
+    let magnitude = value.abs();
+    if value.is_finite() && magnitude != 0.0 && !(1e-4..1e7).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+fn check_canvas(canvas: &Canvas, errors: &mut Vec<SceneError>) {
+    for (name, value) in [("width", canvas.width), ("height", canvas.height)] {
+        if !(value.fract() == 0.0 && (1.0..=MAX_CANVAS_SIZE).contains(&value)) {
+            errors.push(SceneError::new(
+                format!("canvas.{name}"),
+                format!("canvas {name} must be a whole number of pixels from 1 to {MAX_CANVAS_SIZE}, got {}", show(value)),
+            ));
+        }
+    }
+}
+
+fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneError>) {
+    if stroke.id.is_empty() {
+        errors.push(SceneError::new(
+            format!("{path}.id"),
+            "id must not be empty",
+        ));
+    }
+    let degree_ok = (MIN_DEGREE..=MAX_DEGREE).contains(&stroke.degree);
+    if !degree_ok {
+        errors.push(SceneError::new(
+            format!("{path}.degree"),
+            format!(
+                "degree must be a whole number from {MIN_DEGREE} to {MAX_DEGREE}, got {}",
+                stroke.degree
+            ),
+        ));
+    }
+    // A clamped B-spline of degree p needs p + 1 control points; meaningless for a bad degree.
+    if degree_ok && stroke.points.len() < stroke.degree + 1 {
+        errors.push(SceneError::new(
+            format!("{path}.points"),
+            format!(
+                "a stroke of degree {} needs at least {} control points, got {}",
+                stroke.degree,
+                stroke.degree + 1,
+                stroke.points.len()
+            ),
+        ));
+    }
+    check_cap(&stroke.caps.start, &format!("{path}.caps.start"), errors);
+    check_cap(&stroke.caps.end, &format!("{path}.caps.end"), errors);
+    for (i, point) in stroke.points.iter().enumerate() {
+        check_point(point, &format!("{path}.points[{i}]"), errors);
+    }
+}
+
+fn check_point(point: &ControlPoint, path: &str, errors: &mut Vec<SceneError>) {
+    for (name, value) in [("x", point.x), ("y", point.y)] {
+        if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
+            errors.push(SceneError::new(
+                format!("{path}.{name}"),
+                format!(
+                    "coordinate must be a finite number with |{name}| <= {}, got {}",
+                    show(MAX_COORDINATE),
+                    show(value)
+                ),
+            ));
+        }
+    }
+    for (side, radius) in point.r.iter().enumerate() {
+        if !(radius.is_finite() && (0.0..=MAX_RADIUS).contains(radius)) {
+            errors.push(SceneError::new(
+                format!("{path}.r[{side}]"),
+                format!(
+                    "radius must be a finite number from 0 to {}, got {}",
+                    show(MAX_RADIUS),
+                    show(*radius)
+                ),
+            ));
+        }
+    }
+}
+
+fn check_cap(cap: &Cap, path: &str, errors: &mut Vec<SceneError>) {
+    match cap {
+        Cap::Round | Cap::Flat => {}
+        Cap::Point { length } => {
+            if !(length.is_finite() && *length > 0.0 && *length <= MAX_CAP_LENGTH) {
+                errors.push(SceneError::new(
+                    format!("{path}.length"),
+                    format!(
+                        "length must be a number above 0 and at most {MAX_CAP_LENGTH} (end radii), got {} \
+                         (use shape \"flat\" for no tip)",
+                        show(*length)
+                    ),
+                ));
+            }
+        }
+        Cap::Custom { points } => {
+            if points.is_empty() {
+                errors.push(SceneError::new(
+                    format!("{path}.points"),
+                    "a custom cap needs at least 1 point (use shape \"flat\" for a straight end)",
+                ));
+            } else if points.len() > MAX_CAP_POINTS {
+                errors.push(SceneError::new(
+                    format!("{path}.points"),
+                    format!(
+                        "a custom cap may have at most {MAX_CAP_POINTS} points, got {}",
+                        points.len()
+                    ),
+                ));
+            }
+            for (i, point) in points.iter().enumerate() {
+                for (axis, value) in point.iter().enumerate() {
+                    if !(value.is_finite() && value.abs() <= MAX_CAP_COORDINATE) {
+                        let name = ["u", "v"][axis];
+                        errors.push(SceneError::new(
+                            format!("{path}.points[{i}][{axis}]"),
+                            format!(
+                                "{name} must be a finite number with |{name}| <= {MAX_CAP_COORDINATE} (end radii), got {}",
+                                show(*value)
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Ids unique; each parent the id of another stroke; no chain of parents that comes back to
+/// where it started.
+fn check_ids_and_parents(strokes: &[Stroke], errors: &mut Vec<SceneError>) {
+    let mut first_with_id: HashMap<&str, usize> = HashMap::new();
+    for (i, stroke) in strokes.iter().enumerate() {
+        if stroke.id.is_empty() {
+            continue; // reported by check_stroke
+        }
+        if let Some(&first) = first_with_id.get(stroke.id.as_str()) {
+            errors.push(SceneError::new(
+                format!("strokes[{i}].id"),
+                format!(
+                    "duplicate id \"{}\" (already the id of strokes[{first}])",
+                    stroke.id
+                ),
+            ));
+        } else {
+            first_with_id.insert(&stroke.id, i);
+        }
+    }
+
+    let mut parent_of: Vec<Option<usize>> = vec![None; strokes.len()];
+    for (i, stroke) in strokes.iter().enumerate() {
+        let Some(parent) = &stroke.parent else {
+            continue;
+        };
+        match first_with_id.get(parent.as_str()) {
+            Some(&p) if p == i => errors.push(SceneError::new(
+                format!("strokes[{i}].parent"),
+                format!("stroke \"{parent}\" cannot be a marking inside itself"),
+            )),
+            Some(&p) => parent_of[i] = Some(p),
+            None => errors.push(SceneError::new(
+                format!("strokes[{i}].parent"),
+                format!("parent \"{parent}\" is not the id of any stroke"),
+            )),
+        }
+    }
+
+    // Each stroke has at most one parent, so following parents from any stroke either ends or
+    // runs into a cycle; colour the strokes as they are walked to find each cycle once.
+    #[derive(Clone, Copy, PartialEq)]
+    enum Visit {
+        New,
+        OnWalk,
+        Done,
+    }
+    let mut visit = vec![Visit::New; strokes.len()];
+    for start in 0..strokes.len() {
+        let mut walk = Vec::new();
+        let mut current = Some(start);
+        while let Some(i) = current {
+            match visit[i] {
+                Visit::Done => break,
+                Visit::OnWalk => {
+                    let cycle = &walk[walk.iter().position(|&j| j == i).unwrap_or(0)..];
+                    report_cycle(strokes, cycle, errors);
+                    break;
+                }
+                Visit::New => {
+                    visit[i] = Visit::OnWalk;
+                    walk.push(i);
+                    current = parent_of[i];
+                }
+            }
+        }
+        for i in walk {
+            visit[i] = Visit::Done;
+        }
+    }
+}
+
+/// Reports a cycle of parents at its first stroke in document order, listing it from there.
+fn report_cycle(strokes: &[Stroke], cycle: &[usize], errors: &mut Vec<SceneError>) {
+    let Some(offset) = cycle
+        .iter()
+        .enumerate()
+        .min_by_key(|(_, &i)| i)
+        .map(|(k, _)| k)
+    else {
+        return;
+    };
+    let ordered: Vec<usize> = cycle[offset..]
+        .iter()
+        .chain(&cycle[..offset])
+        .copied()
+        .collect();
+    let mut names: Vec<String> = ordered
+        .iter()
+        .map(|&i| format!("\"{}\"", strokes[i].id))
+        .collect();
+    names.push(names[0].clone());
+    errors.push(SceneError::new(
+        format!("strokes[{}].parent", ordered[0]),
+        format!(
+            "parents form a cycle: {} (each stroke is a marking inside the next)",
+            names.join(" -> ")
+        ),
+    ));
+}

@@ -1,0 +1,111 @@
+//! Writing a scene as JSON, in the field order of `docs/FORMAT.md`, defaults left out.
+
+use super::json::{write_pretty, Json};
+use super::{
+    Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene, Stroke,
+    FORMAT_NAME, FORMAT_VERSION,
+};
+
+pub(super) fn write_scene(scene: &Scene) -> String {
+    let tree = Json::Object(vec![
+        field("format", Json::String(FORMAT_NAME.to_owned())),
+        field("version", Json::Number(f64::from(FORMAT_VERSION))),
+        field("canvas", canvas(&scene.canvas)),
+        field(
+            "strokes",
+            Json::Array(scene.strokes.iter().map(stroke).collect()),
+        ),
+    ]);
+    let mut text = String::new();
+    write_pretty(&tree, &mut text);
+    text
+}
+
+fn field(name: &str, value: Json) -> (String, Json) {
+    (name.to_owned(), value)
+}
+
+fn color(value: Color) -> Json {
+    Json::String(value.to_hex())
+}
+
+fn canvas(canvas: &Canvas) -> Json {
+    let mut fields = vec![
+        field("width", Json::Number(canvas.width)),
+        field("height", Json::Number(canvas.height)),
+        field("background", color(canvas.background)),
+    ];
+    if canvas.diffusion == DiffusionExtent::Canvas {
+        fields.push(field("diffusion", Json::String("canvas".to_owned())));
+    }
+    Json::Object(fields)
+}
+
+fn stroke(stroke: &Stroke) -> Json {
+    let mut fields = vec![field("id", Json::String(stroke.id.clone()))];
+    if let Some(parent) = &stroke.parent {
+        fields.push(field("parent", Json::String(parent.clone())));
+    }
+    // Written even at its default: the point count only makes sense next to it.
+    fields.push(field("degree", Json::Number(stroke.degree as f64)));
+    if stroke.color_mode == ColorMode::Radial {
+        fields.push(field("colorMode", Json::String("radial".to_owned())));
+    }
+    if stroke.outline_mode == OutlineMode::Offset {
+        fields.push(field("outlineMode", Json::String("offset".to_owned())));
+    }
+    if stroke.caps != Caps::default() {
+        fields.push(field(
+            "caps",
+            Json::Object(vec![
+                field("start", cap(&stroke.caps.start)),
+                field("end", cap(&stroke.caps.end)),
+            ]),
+        ));
+    }
+    fields.push(field(
+        "points",
+        Json::Array(stroke.points.iter().map(point).collect()),
+    ));
+    Json::Object(fields)
+}
+
+fn cap(cap: &Cap) -> Json {
+    let mut fields = vec![field("shape", Json::String(cap.shape_name().to_owned()))];
+    match cap {
+        Cap::Round | Cap::Flat => {}
+        Cap::Point { length } => {
+            // Bitwise, so that a -0.0 or a NaN is written rather than taken for the default.
+            if length.to_bits() != Cap::DEFAULT_POINT_LENGTH.to_bits() {
+                fields.push(field("length", Json::Number(*length)));
+            }
+        }
+        Cap::Custom { points } => {
+            let points = points
+                .iter()
+                .map(|[u, v]| Json::Array(vec![Json::Number(*u), Json::Number(*v)]));
+            fields.push(field("points", Json::Array(points.collect())));
+        }
+    }
+    Json::Object(fields)
+}
+
+fn point(point: &ControlPoint) -> Json {
+    let mut fields = vec![
+        field("x", Json::Number(point.x)),
+        field("y", Json::Number(point.y)),
+        field(
+            "r",
+            Json::Array(vec![Json::Number(point.r[0]), Json::Number(point.r[1])]),
+        ),
+        field(
+            "color",
+            Json::Array(vec![color(point.color[0]), color(point.color[1])]),
+        ),
+    ];
+    if point.outer != [None, None] {
+        let outer = point.outer.map(|side| side.map_or(Json::Null, color));
+        fields.push(field("outer", Json::Array(outer.to_vec())));
+    }
+    Json::Object(fields)
+}

@@ -1,0 +1,491 @@
+//! Squash and stretch with the area kept, on a vase with markings (paper Figs. 13 and 14):
+//! areas restored, constraints respected bit for bit, seeds reproducible, markings inside their
+//! parent, impossible targets refused.
+
+use kurbo::Point;
+use xbsc::deform::{
+    deform_scene, AnnealOptions, AreaKind, AreaMeasure, Axis, DeformError, DeformOptions,
+    DeformPlan, Method, SceneConstraints, Selection, Squash, Unreachable,
+};
+use xbsc::{GeometryOptions, Scene, Side, Stroke, StrokeGeometry};
+
+/// A vase stroke with three markings, kept with the tests so that they do not change when
+/// the example gallery does.
+fn vase() -> Scene {
+    Scene::from_json_str(include_str!("deform_vase.json")).unwrap()
+}
+
+/// The gallery's vase too, when it is there.
+fn vases() -> Vec<(String, Scene)> {
+    let mut scenes = vec![("tests/deform_vase.json".to_owned(), vase())];
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/vase.json");
+    if let Ok(text) = std::fs::read_to_string(example) {
+        scenes.push((
+            "examples/vase.json".to_owned(),
+            Scene::from_json_str(&text).unwrap(),
+        ));
+    }
+    scenes
+}
+
+fn options(kind: AreaKind, method: Method) -> DeformOptions {
+    DeformOptions {
+        method,
+        area: AreaMeasure::new(kind),
+    }
+}
+
+fn exact() -> Method {
+    Method::default()
+}
+
+fn anneal(iterations: usize, seed: u64) -> Method {
+    Method::Anneal(
+        AnnealOptions::DEFAULT
+            .with_iterations(iterations)
+            .with_seed(seed),
+    )
+}
+
+fn all() -> SceneConstraints {
+    SceneConstraints::default()
+}
+
+fn area(kind: AreaKind, stroke: &Stroke) -> f64 {
+    AreaMeasure::new(kind).measure(stroke)
+}
+
+#[test]
+fn exact_solver_restores_both_areas_to_1e_9() {
+    for (name, scene) in vases() {
+        for kind in [AreaKind::Painted, AreaKind::Mesh] {
+            for (factor, axis) in [
+                (0.6, Axis::Y),
+                (1.5, Axis::Y),
+                (0.8, Axis::X),
+                (1.3, Axis::Degrees(30.0)),
+            ] {
+                let squash = Squash::new(factor).with_axis(axis);
+                let deformed = deform_scene(
+                    &scene,
+                    &Selection::All,
+                    &all(),
+                    &squash,
+                    &options(kind, exact()),
+                )
+                .unwrap();
+                for report in &deformed.reports {
+                    let before = area(kind, scene.stroke(&report.stroke).unwrap());
+                    let after = area(kind, deformed.scene.stroke(&report.stroke).unwrap());
+                    assert_eq!(report.area_before, before);
+                    assert_eq!(report.area_after, after);
+                    assert!(
+                        (after - before).abs() <= 1e-9 * before,
+                        "{name} {kind:?} {factor} {axis:?} {}: relative error {}",
+                        report.stroke,
+                        (after - before).abs() / before
+                    );
+                    assert!(
+                        report.iterations <= 16,
+                        "{} area evaluations",
+                        report.iterations
+                    );
+                }
+                deformed.scene.validate().unwrap();
+            }
+        }
+    }
+}
+
+#[test]
+fn squash_scales_the_skeleton_along_the_axis_only_and_widens_the_stroke() {
+    let scene = vase();
+    let plan = DeformPlan::new(&scene, &Selection::Strokes(vec!["vase".into()]), &all()).unwrap();
+    let pivot = plan.default_pivot();
+    let deformed = plan
+        .apply(&Squash::new(0.6), &DeformOptions::default())
+        .unwrap();
+    let (before, after) = (
+        scene.stroke("vase").unwrap(),
+        deformed.scene.stroke("vase").unwrap(),
+    );
+    for (a, b) in before.points.iter().zip(&after.points) {
+        assert_eq!(
+            a.x.to_bits(),
+            b.x.to_bits(),
+            "x changed by a squash along y"
+        );
+        assert!((b.y - pivot.y - 0.6 * (a.y - pivot.y)).abs() < 1e-9);
+        // A squash along the skeleton must widen it to keep the area.
+        assert!(b.r[0] > a.r[0] && b.r[1] > a.r[1]);
+    }
+    // The default pivot is the centre of the control points' bounding box.
+    assert_eq!(pivot, Point::new(350.0, 350.0));
+}
+
+#[test]
+fn annealing_meets_half_a_percent_in_1000_iterations_and_improves_with_more() {
+    let scene = vase();
+    let error = |iterations: usize, factor: f64| {
+        let deformed = deform_scene(
+            &scene,
+            &Selection::All,
+            &all(),
+            &Squash::new(factor),
+            &options(AreaKind::Painted, anneal(iterations, 7)),
+        )
+        .unwrap();
+        let report = &deformed.reports[0];
+        let trace = &report.anneal.as_ref().unwrap().trace;
+        assert_eq!(trace.len(), iterations);
+        assert!(trace.iter().all(|e| e.is_finite() && *e >= 0.0));
+        let stroke = deformed.scene.stroke("vase").unwrap();
+        assert!(stroke.points.iter().all(|p| p.r[0] >= 0.0 && p.r[1] >= 0.0));
+        report.relative_error
+    };
+    for factor in [0.6, 1.5] {
+        let (e100, e1000) = (error(100, factor), error(1000, factor));
+        assert!(
+            e1000 <= 0.005,
+            "squash {factor}: 1000 iterations left {e1000}"
+        );
+        assert!(
+            e1000 < e100,
+            "squash {factor}: {e100} after 100, {e1000} after 1000"
+        );
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_scene_bit_for_bit() {
+    let scene = vase();
+    let run = |seed| {
+        deform_scene(
+            &scene,
+            &Selection::All,
+            &all(),
+            &Squash::new(0.7),
+            &options(AreaKind::Mesh, anneal(200, seed)),
+        )
+        .unwrap()
+    };
+    let (a, b, c) = (run(11), run(11), run(12));
+    assert_eq!(a.scene.to_json_string(), b.scene.to_json_string());
+    assert_eq!(a.reports, b.reports);
+    assert_ne!(a.scene, c.scene);
+}
+
+#[test]
+fn locked_radii_and_fixed_points_do_not_move_at_all() {
+    let scene = vase();
+    let mut constraints = SceneConstraints::default();
+    constraints.lock_radius("vase", 0, Side::One);
+    constraints.lock_radius("vase", 3, Side::Two);
+    constraints.lock_radius("vase", 6, Side::One);
+    constraints.fix_point("vase", 6);
+    constraints.fix_point("vase", 2);
+    for method in [exact(), anneal(300, 5)] {
+        for factor in [0.6, 1.5] {
+            let deformed = deform_scene(
+                &scene,
+                &Selection::All,
+                &constraints,
+                &Squash::new(factor),
+                &options(AreaKind::Painted, method),
+            )
+            .unwrap();
+            let (before, after) = (
+                scene.stroke("vase").unwrap(),
+                deformed.scene.stroke("vase").unwrap(),
+            );
+            let bits = |stroke: &Stroke, i: usize| {
+                let p = &stroke.points[i];
+                [
+                    p.x.to_bits(),
+                    p.y.to_bits(),
+                    p.r[0].to_bits(),
+                    p.r[1].to_bits(),
+                ]
+            };
+            assert_eq!(
+                before.points[0].r[0].to_bits(),
+                after.points[0].r[0].to_bits()
+            );
+            assert_eq!(
+                before.points[3].r[1].to_bits(),
+                after.points[3].r[1].to_bits()
+            );
+            assert_eq!(
+                before.points[6].r[0].to_bits(),
+                after.points[6].r[0].to_bits()
+            );
+            assert_eq!(bits(before, 6)[..2], bits(after, 6)[..2]);
+            assert_eq!(bits(before, 2)[..2], bits(after, 2)[..2]);
+            // The free ones did move.
+            assert_ne!(before.points[1].r[0], after.points[1].r[0]);
+            assert_ne!(before.points[1].y, after.points[1].y);
+        }
+    }
+}
+
+/// The winding number of `contours` around `p` (non-zero: inside).
+fn winding(contours: &[Vec<Point>], p: Point) -> i32 {
+    let mut winding = 0;
+    for contour in contours {
+        for (i, &a) in contour.iter().enumerate() {
+            let b = contour[(i + 1) % contour.len()];
+            let cross = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
+            if a.y <= p.y && b.y > p.y && cross > 0.0 {
+                winding += 1;
+            } else if a.y > p.y && b.y <= p.y && cross < 0.0 {
+                winding -= 1;
+            }
+        }
+    }
+    winding
+}
+
+#[test]
+fn markings_stay_inside_their_parent_after_squash_and_stretch() {
+    for (name, scene) in vases() {
+        let markings: Vec<&Stroke> = scene.markings().collect();
+        assert!(!markings.is_empty(), "{name} has no markings");
+        for factor in [0.6, 1.5] {
+            for method in [exact(), anneal(300, 3)] {
+                let deformed = deform_scene(
+                    &scene,
+                    &Selection::All,
+                    &all(),
+                    &Squash::new(factor),
+                    &options(AreaKind::Painted, method),
+                )
+                .unwrap();
+                for marking in &markings {
+                    let parent_id = marking.parent.as_deref().unwrap();
+                    let parent = deformed.scene.stroke(parent_id).unwrap();
+                    let region =
+                        StrokeGeometry::new(parent, &GeometryOptions::DEFAULT).region_contours();
+                    let moved = deformed.scene.stroke(&marking.id).unwrap();
+                    assert_ne!(
+                        moved.points, marking.points,
+                        "{name}: {} did not follow",
+                        marking.id
+                    );
+                    for (index, point) in moved.points.iter().enumerate() {
+                        let p = Point::new(point.x, point.y);
+                        let original = Point::new(marking.points[index].x, marking.points[index].y);
+                        let was_inside = winding(
+                            &StrokeGeometry::new(
+                                scene.stroke(parent_id).unwrap(),
+                                &GeometryOptions::DEFAULT,
+                            )
+                            .region_contours(),
+                            original,
+                        ) != 0;
+                        assert!(
+                            was_inside || name.starts_with("examples"),
+                            "{name}: {} point {index} starts outside",
+                            marking.id
+                        );
+                        if was_inside {
+                            assert_ne!(
+                                winding(&region, p),
+                                0,
+                                "{name} {factor}: {} point {index} left {parent_id}",
+                                marking.id
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn markings_bend_with_a_squash_and_scale_with_the_local_width() {
+    let scene = vase();
+    let deformed = deform_scene(
+        &scene,
+        &Selection::All,
+        &all(),
+        &Squash::new(0.6),
+        &DeformOptions::default(),
+    )
+    .unwrap();
+    let (before, after) = (
+        scene.stroke("band").unwrap(),
+        deformed.scene.stroke("band").unwrap(),
+    );
+    // The band runs across the belly: the squash brings it up toward the pivot and the wider
+    // vase stretches it sideways, with thicker lines.
+    let span = |s: &Stroke| s.points.last().unwrap().x - s.points[0].x;
+    assert!(span(after) > span(before));
+    assert!(after
+        .points
+        .iter()
+        .zip(&before.points)
+        .all(|(a, b)| a.r[0] > b.r[0]));
+    assert!(after
+        .points
+        .iter()
+        .zip(&before.points)
+        .all(|(a, b)| (a.y - 350.0).abs() < (b.y - 350.0).abs()));
+}
+
+#[test]
+fn a_group_shares_one_pivot_and_each_stroke_keeps_its_own_area() {
+    let mut scene = vase();
+    let mut second = scene.stroke("vase").unwrap().clone();
+    second.id = "vase-2".into();
+    for point in &mut second.points {
+        point.x += 100.0;
+        point.y += 60.0;
+        point.r = point.r.map(|r| 0.5 * r);
+    }
+    scene.strokes.push(second);
+    let selection = Selection::Strokes(vec!["vase".into(), "vase-2".into()]);
+    let plan = DeformPlan::new(&scene, &selection, &all()).unwrap();
+    // The bounding box of both: y from 130 to 630, x from 350 to 450.
+    assert_eq!(plan.default_pivot(), Point::new(400.0, 380.0));
+    assert_eq!(plan.solved_ids().collect::<Vec<_>>(), ["vase", "vase-2"]);
+    assert_eq!(
+        plan.follower_ids().collect::<Vec<_>>(),
+        ["band", "wave", "neck-ring"]
+    );
+    let deformed = plan
+        .apply(&Squash::new(0.7), &DeformOptions::default())
+        .unwrap();
+    for id in ["vase", "vase-2"] {
+        let (before, after) = (
+            scene.stroke(id).unwrap(),
+            deformed.scene.stroke(id).unwrap(),
+        );
+        assert!(
+            (area(AreaKind::Painted, after) / area(AreaKind::Painted, before) - 1.0).abs() <= 1e-9
+        );
+        for (a, b) in before.points.iter().zip(&after.points) {
+            assert!((b.y - 380.0 - 0.7 * (a.y - 380.0)).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn impossible_targets_are_clear_errors_and_change_nothing() {
+    let scene = vase();
+    let text = scene.to_json_string();
+    let mut everything = SceneConstraints::default();
+    for point in 0..scene.stroke("vase").unwrap().points.len() {
+        everything.lock_radius("vase", point, Side::One);
+        everything.lock_radius("vase", point, Side::Two);
+    }
+    for method in [exact(), anneal(100, 1)] {
+        let error = deform_scene(
+            &scene,
+            &Selection::All,
+            &everything,
+            &Squash::new(0.6),
+            &options(AreaKind::Painted, method),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                error,
+                DeformError::TargetUnreachable {
+                    reason: Unreachable::EveryRadiusLocked,
+                    ..
+                }
+            ),
+            "{error}"
+        );
+        assert!(
+            error.to_string().contains("\"vase\"") && error.to_string().contains("locked"),
+            "{error}"
+        );
+    }
+    // Stretching with only a sliver free: even zero free radii leave too much area.
+    let mut most = SceneConstraints::default();
+    for point in 0..7 {
+        most.lock_radius("vase", point, Side::One);
+        if point != 3 {
+            most.lock_radius("vase", point, Side::Two);
+        }
+    }
+    let error = deform_scene(
+        &scene,
+        &Selection::All,
+        &most,
+        &Squash::new(3.0),
+        &DeformOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            error,
+            DeformError::TargetUnreachable {
+                reason: Unreachable::NeedsNegativeRadii { .. },
+                ..
+            }
+        ),
+        "{error}"
+    );
+    assert!(error.to_string().contains("negative"), "{error}");
+    assert_eq!(scene.to_json_string(), text);
+}
+
+#[test]
+fn bad_requests_name_what_is_wrong() {
+    let scene = vase();
+    let run = |selection: Selection, constraints: SceneConstraints, squash: Squash| {
+        deform_scene(
+            &scene,
+            &selection,
+            &constraints,
+            &squash,
+            &DeformOptions::default(),
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    let only_vase = || Selection::Strokes(vec!["vase".into()]);
+    let message = run(
+        Selection::Strokes(vec!["jug".into()]),
+        all(),
+        Squash::new(0.5),
+    );
+    assert!(message.contains("\"jug\""), "{message}");
+    let mut far = SceneConstraints::default();
+    far.fix_point("vase", 7);
+    let message = run(only_vase(), far, Squash::new(0.5));
+    assert!(
+        message.contains("control point 7") && message.contains("has 7"),
+        "{message}"
+    );
+    let mut on_marking = SceneConstraints::default();
+    on_marking.lock_radius("band", 0, Side::One);
+    let message = run(only_vase(), on_marking, Squash::new(0.5));
+    assert!(message.contains("\"band\""), "{message}");
+    for factor in [0.0, -2.0, f64::NAN, f64::INFINITY] {
+        let message = run(only_vase(), all(), Squash::new(factor));
+        assert!(message.contains("factor"), "{message}");
+    }
+    let message = run(Selection::Strokes(vec![]), all(), Squash::new(0.5));
+    assert!(message.contains("no stroke"), "{message}");
+}
+
+#[test]
+fn a_marking_selected_without_its_parent_is_solved_on_its_own() {
+    let scene = vase();
+    let deformed = deform_scene(
+        &scene,
+        &Selection::Strokes(vec!["band".into()]),
+        &all(),
+        &Squash::new(0.5),
+        &DeformOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(deformed.reports.len(), 1);
+    assert_eq!(deformed.reports[0].stroke, "band");
+    assert!(deformed.reports[0].relative_error <= 1e-9);
+    assert_eq!(deformed.scene.stroke("vase"), scene.stroke("vase"));
+}

@@ -1,0 +1,344 @@
+// The end-to-end scenarios, in order; they share one page, so later ones build on earlier ones.
+import { join } from "node:path";
+import { readFile } from "node:fs/promises";
+import { test, assert } from "./harness.mjs";
+
+/** Page position (CSS px) of a canvas point, from the editor's camera. */
+async function screenOf(page, x, y) {
+  return page.evaluate(
+    ([x, y]) => {
+      const { editor } = window.xbsc;
+      const rect = document.getElementById("stage").getBoundingClientRect();
+      const { zoom, x: ox, y: oy } = editor.camera;
+      return { x: rect.left + x * zoom + ox, y: rect.top + y * zoom + oy };
+    },
+    [x, y],
+  );
+}
+
+const scene = (page) => page.evaluate(() => window.xbsc.editor.scene);
+const status = (page) => page.locator("#status").textContent();
+const shot = (ctx, name) => ctx.page.screenshot({ path: join(ctx.shots, `${name}.png`) });
+
+async function waitFrames(page, n = 3) {
+  await page.evaluate(
+    (n) =>
+      new Promise((done) => {
+        let left = n;
+        const tick = () => (--left <= 0 ? done() : requestAnimationFrame(tick));
+        requestAnimationFrame(tick);
+      }),
+    n,
+  );
+}
+
+/** A small PNG made by the browser itself: a radial gradient, an eye-ish thing to trace. */
+async function makePng(page) {
+  const b64 = await page.evaluate(() => {
+    const c = document.createElement("canvas");
+    c.width = 320;
+    c.height = 200;
+    const g = c.getContext("2d");
+    const grad = g.createRadialGradient(160, 100, 10, 160, 100, 150);
+    grad.addColorStop(0, "#3a6ea5");
+    grad.addColorStop(0.3, "#f4e3c1");
+    grad.addColorStop(1, "#8a5a3b");
+    g.fillStyle = grad;
+    g.fillRect(0, 0, 320, 200);
+    return c.toDataURL("image/png").split(",")[1];
+  });
+  return Buffer.from(b64, "base64");
+}
+
+// Within a 700 × 400 canvas (the smallest among the examples), in canvas pixels.
+const POINTS = [
+  [120, 290, 18, 30],
+  [260, 110, 26, 14],
+  [420, 300, 20, 34],
+  [580, 140, 12, 22],
+];
+
+test("the editor starts with the wasm core and the eye example", async (ctx) => {
+  const { page, url } = ctx;
+  // A fresh browser profile: no autosave yet, so the editor opens on the eye example.
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]", { timeout: 20_000 });
+  const s = await scene(page);
+  assert.ok(s.strokes.length > 0, "the start scene has strokes");
+  await waitFrames(page);
+  await shot(ctx, "01-start-eye-construction");
+  assert.deepEqual(ctx.errors, []);
+});
+
+test("draw a stroke: four clicks through the point window and a right-click", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("New drawing").click();
+  assert.equal((await scene(page)).strokes.length, 0);
+  for (const [x, y, r0, r1] of POINTS) {
+    const at = await screenOf(page, x, y);
+    await page.mouse.click(at.x, at.y);
+    const win = page.getByRole("dialog", { name: "Control point" });
+    await win.waitFor({ state: "visible" });
+    await page.getByLabel("Side 1 radius").fill(String(r0));
+    await page.getByLabel("Side 2 radius").fill(String(r1));
+    if (x === POINTS[0][0]) {
+      await page.getByLabel("Side 1 colour", { exact: true }).fill("#ff4000");
+      await page.getByLabel("Side 2 colour", { exact: true }).fill("#2040ff");
+    }
+    await waitFrames(page, 2);
+    if (x === POINTS[2][0]) await shot(ctx, "02-point-window");
+    await page.getByRole("button", { name: "OK", exact: true }).click();
+    await win.waitFor({ state: "hidden" });
+  }
+  // The window remembers the last confirmed point.
+  const last = await screenOf(page, 620, 350);
+  await page.mouse.click(last.x, last.y);
+  assert.equal(await page.getByLabel("Side 1 radius").inputValue(), "12");
+  await page.getByRole("button", { name: "Cancel", exact: true }).click();
+
+  const mid = await screenOf(page, 350, 370);
+  await page.mouse.click(mid.x, mid.y, { button: "right" });
+  const s = await scene(page);
+  assert.equal(s.strokes.length, 1);
+  assert.equal(s.strokes[0].degree, 3);
+  // Clicks land on whole screen pixels: positions within a pixel at the fitted zoom.
+  s.strokes[0].points.forEach((p, i) => {
+    const [x, y, r0, r1] = POINTS[i];
+    assert.ok(Math.abs(p.x - x) < 1 && Math.abs(p.y - y) < 1, `point ${i} at ${p.x}, ${p.y}`);
+    assert.deepEqual(p.r, [r0, r1]);
+  });
+  assert.deepEqual(s.strokes[0].points[0].color, ["#ff4000", "#2040ff"]);
+  await waitFrames(page);
+  await shot(ctx, "03-stroke-drawn");
+});
+
+test("a right-click with too few points says how many more are needed", async (ctx) => {
+  const { page } = ctx;
+  const at = await screenOf(page, 650, 360);
+  await page.mouse.click(at.x, at.y);
+  await page.getByRole("button", { name: "OK", exact: true }).click();
+  await page.mouse.click(at.x - 40, at.y - 40, { button: "right" });
+  assert.match(await status(page), /needs 4 points: place 3 more/);
+  await page.keyboard.press("Backspace"); // nothing selected: drops the ungrouped point
+  assert.equal(await page.evaluate(() => window.xbsc.editor.pending.length), 0);
+});
+
+test("drag a radius circle; the outline follows while dragging; undo and redo", async (ctx) => {
+  const { page } = ctx;
+  const [x, y, r0] = POINTS[1];
+  // Side 1's circle of point 1, on its right-hand side (side 2's circle is smaller there).
+  const from = await screenOf(page, x + r0, y);
+  const to = await screenOf(page, x + 50, y);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move((from.x + to.x) / 2, from.y, { steps: 4 });
+  const during = await page.evaluate(() => window.xbsc.editor.scene.strokes[0].points[1].r[0]);
+  assert.ok(during > r0 + 5 && during < 50, `radius changes while dragging (${during})`);
+  await page.mouse.move(to.x, to.y, { steps: 4 });
+  await waitFrames(page);
+  await shot(ctx, "04-dragging-radius");
+  await page.mouse.up();
+  const after = (await scene(page)).strokes[0].points[1].r;
+  assert.ok(Math.abs(after[0] - 50) < 0.5, `side 1 radius is now 50 (${after[0]})`);
+  assert.equal(after[1], POINTS[1][3]);
+
+  await page.keyboard.press("Control+z");
+  assert.equal((await scene(page)).strokes[0].points[1].r[0], r0, "one undo undoes the whole drag");
+  await page.keyboard.press("Control+Shift+z");
+  assert.ok(Math.abs((await scene(page)).strokes[0].points[1].r[0] - 50) < 0.5, "redo");
+  await page.getByLabel("Undo").click();
+  assert.equal((await scene(page)).strokes[0].points[1].r[0], r0);
+  await page.getByLabel("Redo").click();
+  assert.ok(Math.abs((await scene(page)).strokes[0].points[1].r[0] - 50) < 0.5);
+});
+
+test("drag a control point to move it", async (ctx) => {
+  const { page } = ctx;
+  const [x, y] = POINTS[2];
+  const from = await screenOf(page, x, y);
+  const to = await screenOf(page, x + 30, y - 40);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(to.x, to.y, { steps: 6 });
+  await page.mouse.up();
+  const p = (await scene(page)).strokes[0].points[2];
+  assert.ok(Math.abs(p.x - (x + 30)) < 1 && Math.abs(p.y - (y - 40)) < 1, `moved to ${p.x}, ${p.y}`);
+});
+
+test("side panel: caps, degree, colour and outline modes", async (ctx) => {
+  const { page } = ctx;
+  await page.evaluate(() => window.xbsc.editor.select(["s1"]));
+  await page.getByLabel("Start cap").selectOption("flat");
+  await page.getByLabel("End cap").selectOption("point");
+  await page.getByLabel("Colour mode").selectOption("radial");
+  await page.getByLabel("Outline mode").selectOption("offset");
+  await page.getByLabel("Degree").selectOption("2");
+  let s = (await scene(page)).strokes[0];
+  assert.equal(s.caps.start.shape, "flat");
+  assert.equal(s.caps.end.shape, "point");
+  assert.equal(s.colorMode, "radial");
+  assert.equal(s.outlineMode, "offset");
+  assert.equal(s.degree, 2);
+  await page.getByLabel("Degree").selectOption("5");
+  assert.match(await status(page), /Degree 5 needs 6 control points/);
+  await page.getByLabel("Degree").selectOption("3");
+  await page.getByLabel("Outline mode").selectOption("exact");
+  await page.getByLabel("Start cap").selectOption("round");
+  s = (await scene(page)).strokes[0];
+  assert.equal(s.degree, 3);
+  await waitFrames(page);
+  await shot(ctx, "05-caps");
+});
+
+test("load a background image (file picker), and a failed load says so", async (ctx) => {
+  const { page } = ctx;
+  const png = await makePng(page);
+  await page.getByLabel("Background image file").setInputFiles({ name: "eye.png", mimeType: "image/png", buffer: png });
+  await page.waitForFunction(() => window.xbsc.stage.background !== null);
+  assert.match(await status(page), /Background image eye\.png \(320×200\)/);
+  await page.getByLabel("Background opacity").fill("0.8");
+  assert.equal(await page.evaluate(() => window.xbsc.stage.background.opacity), 0.8);
+  await waitFrames(page);
+  await shot(ctx, "06-background-image");
+  await page
+    .getByLabel("Background image file")
+    .setInputFiles({ name: "broken.png", mimeType: "image/png", buffer: Buffer.from("not a png at all") });
+  await page.waitForFunction(() => document.getElementById("status").textContent.includes("broken.png"));
+  assert.match(await status(page), /broken\.png could not be loaded/);
+  assert.equal(await page.evaluate(() => window.xbsc.stage.background.name), "eye.png", "the old image stays");
+});
+
+test("save, reload: the drawing is still there (autosave), and the saved file reopens", async (ctx) => {
+  const { page } = ctx;
+  const before = await scene(page);
+  const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
+  const text = await readFile(await download.path(), "utf8");
+  const saved = JSON.parse(text);
+  assert.equal(saved.format, "xbsc");
+  assert.equal(saved.strokes.length, 1);
+  assert.equal(saved.strokes[0].points.length, 4);
+
+  await page.reload();
+  await page.waitForSelector("body[data-ready=true]");
+  assert.deepEqual(await scene(page), before, "autosave brought the drawing back");
+  assert.match(await status(page), /restored/);
+
+  await page.getByLabel("New drawing").click();
+  assert.equal((await scene(page)).strokes.length, 0);
+  await page.getByLabel("Scene file", { exact: true }).setInputFiles({ name: "mine.json", mimeType: "application/json", buffer: Buffer.from(text) });
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.length === 1);
+  const reopened = await scene(page);
+  assert.deepEqual(reopened.strokes[0].points, before.strokes[0].points);
+});
+
+test("opening an invalid file shows the core's field-named error and keeps the drawing", async (ctx) => {
+  const { page } = ctx;
+  const before = await scene(page);
+  const bad = JSON.parse(JSON.stringify(before));
+  bad.strokes[0].points[1].r[0] = -3;
+  await page.getByLabel("Scene file", { exact: true }).setInputFiles({ name: "bad.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(bad)) });
+  await page.waitForFunction(() => document.getElementById("status").textContent.includes("bad.json"));
+  const message = await status(page);
+  assert.match(message, /bad\.json was not opened/);
+  assert.match(message, /strokes\[0\]\.points\[1\]\.r\[0\]/);
+  assert.deepEqual(await scene(page), before);
+  await shot(ctx, "07-invalid-file");
+});
+
+test("export SVG and PNG", async (ctx) => {
+  const { page } = ctx;
+  const [svg] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Export SVG").click()]);
+  const svgText = await readFile(await svg.path(), "utf8");
+  assert.match(svgText, /<svg[\s>]/);
+  assert.match(svg.suggestedFilename(), /\.svg$/);
+  const [png] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Export PNG").click()]);
+  const bytes = await readFile(await png.path());
+  assert.deepEqual([...bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], "a PNG signature");
+  assert.ok(bytes.length > 1000);
+});
+
+test("flat and diffused views; the diffused view updates while editing", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Flat colours view").check();
+  await waitFrames(page);
+  await shot(ctx, "08-flat");
+  await page.getByLabel("Diffused view").check();
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 20_000 });
+  await shot(ctx, "09-diffused");
+  // Move a point: the picture follows within about a tenth of a second (progressive is fine).
+  const [x, y] = POINTS[3];
+  const from = await screenOf(page, x, y);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(from.x - 40, from.y + 30, { steps: 5 });
+  await page.mouse.up();
+  const t0 = Date.now();
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 20_000 });
+  console.log(`       diffused view settled ${Date.now() - t0} ms after the drag ended`);
+  await shot(ctx, "10-diffused-after-edit");
+  assert.deepEqual(ctx.errors, []);
+  await page.getByLabel("Construction view").check();
+});
+
+test("squash a stroke: its area is kept", async (ctx) => {
+  const { page } = ctx;
+  await page.evaluate(() => window.xbsc.editor.select(["s1"]));
+  const areaOf = () => page.evaluate(() => window.xbsc.stage.geometry.get(window.xbsc.editor.scene, window.xbsc.editor.scene.strokes[0]).meshArea);
+  const before = await areaOf();
+  const width = () => page.evaluate(() => {
+    const xs = window.xbsc.editor.scene.strokes[0].points.map((p) => p.x);
+    return Math.max(...xs) - Math.min(...xs);
+  });
+  const w0 = await width();
+  await page.getByLabel("Deformation axis").selectOption("0");
+  await page.getByLabel("Deformation method").selectOption("exact");
+  await page.getByLabel("Squash or stretch factor").fill("0.7");
+  const after = await areaOf();
+  const w1 = await width();
+  console.log("       debug", await page.evaluate(() => [window.xbsc.editor.canUndo, window.xbsc.editor.inGesture]));
+  assert.ok(Math.abs(w1 / w0 - 0.7) < 0.02, `squashed to 0.7 of its width (${(w1 / w0).toFixed(3)})`);
+  assert.ok(Math.abs(after - before) / before < 0.01, `area kept: ${before.toFixed(1)} -> ${after.toFixed(1)}`);
+  const shown = [await page.getByLabel("Area before").textContent(), await page.getByLabel("Area after").textContent()].map(Number);
+  assert.ok(Math.abs(shown[0] - before) / before < 0.01 && Math.abs(shown[1] - after) / before < 0.01, `panel shows ${shown}`);
+  await waitFrames(page);
+  await shot(ctx, "11-squashed");
+  await page.keyboard.press("Control+z");
+  console.log("       debug2", w0, w1, await width(), await page.evaluate(() => [window.xbsc.editor.canUndo, window.xbsc.editor.inGesture, document.activeElement.id]));
+  assert.ok(Math.abs((await width()) - w0) < 1e-9, "one undo restores the shape");
+
+  await page.getByLabel("Deformation method").selectOption("annealing");
+  await page.getByLabel("Annealing iterations").fill("300");
+  await page.getByLabel("Squash or stretch factor").fill("1.3");
+  const annealed = await areaOf();
+  assert.ok(Math.abs(annealed - before) / before < 0.05, `annealing keeps the area: ${before.toFixed(1)} -> ${annealed.toFixed(1)}`);
+  await page.keyboard.press("Control+z");
+});
+
+test("measure frame times while dragging a control point of the eye example", async (ctx) => {
+  const { page } = ctx;
+  const names = await page.getByLabel("Example gallery").locator("option").allTextContents();
+  const pick = names.find((n) => /eye/i.test(n)) ?? names.find((n) => /apple/i.test(n)) ?? names[1];
+  assert.ok(pick && pick !== "—", "the gallery has examples");
+  await page.getByLabel("Example gallery").selectOption(pick);
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.length > 0);
+  await waitFrames(page);
+  await shot(ctx, `12-example-${pick}`);
+  const p = await page.evaluate(() => {
+    const s = window.xbsc.editor.scene.strokes[0];
+    return s.points[Math.floor(s.points.length / 2)];
+  });
+  const from = await screenOf(page, p.x, p.y);
+  await page.evaluate(() => (window.xbsc.stage.frameTimes.length = 0));
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 60; i++) {
+    await page.mouse.move(from.x + 40 * Math.sin(i / 6), from.y + 25 * Math.cos(i / 5) - 25);
+    await waitFrames(page, 1);
+  }
+  await page.mouse.up();
+  const times = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
+  const q = (f) => times[Math.min(times.length - 1, Math.floor(f * times.length))].toFixed(1);
+  console.log(`       frame times dragging a point of ${pick} (construction view, ${times.length} frames): median ${q(0.5)} ms, p95 ${q(0.95)} ms, max ${q(1)} ms`);
+  assert.ok(times.length > 10);
+  await page.keyboard.press("Control+z");
+});

@@ -1,0 +1,70 @@
+/**
+ * What the editor asks of the core. The only implementation is the WebAssembly module
+ * (`src/core/wasm.ts`); tests of the pure state layer may pass a small stand-in for the one or
+ * two calls they exercise. The editor computes no geometry of its own.
+ */
+import type { SceneDoc } from "../doc/scene";
+
+/** Polylines as flat `[x0, y0, x1, y1, ...]` arrays, canvas pixels. */
+export interface StrokeGeometry {
+  id: string;
+  skeleton: Float64Array;
+  /** Envelope of side 1 and of side 2, from the start of the skeleton to its end. */
+  envelopes: [Float64Array, Float64Array];
+  /** The start cap and the end cap, each from side 1's envelope end to side 2's. */
+  caps: [Float64Array, Float64Array];
+  /** Area of the stroke's triangle mesh, caps included (the paper's area), px². */
+  meshArea: number;
+}
+
+export interface DeformRequest {
+  strokeIds: string[];
+  /** Scale along the axis: < 1 squashes, > 1 stretches. */
+  factor: number;
+  /** Axis in degrees from +x toward +y (0 horizontal, 90 vertical; clockwise on screen). */
+  axisDegrees: number;
+  method: "exact" | "annealing";
+  /** Annealing: how many iterations. */
+  iterations: number;
+  /** Annealing: the largest change of a radius per iteration, as a fraction of the mean free radius. */
+  rate: number;
+  /** Radii kept as they are: `[strokeId, pointIndex, side]` (side 0 or 1). */
+  lockedRadii: Array<[string, number, 0 | 1]>;
+  /** Control points left where they are: `[strokeId, pointIndex]`. */
+  fixedPoints: Array<[string, number]>;
+  seed: number;
+}
+
+export interface DeformResult {
+  scene: SceneDoc;
+  /** Per deformed stroke, mesh area before and after, px². */
+  areas: Array<{ id: string; before: number; after: number }>;
+}
+
+/** The core's names for its picture modes. */
+export type RenderMode = "flat" | "diffuse";
+
+export interface DiffusionView {
+  /** Replace the scene; the solver keeps its current image as the starting guess. */
+  update(scene: SceneDoc): void;
+  /** Run the solver for about `budgetMs`; true once converged. */
+  step(budgetMs: number): boolean;
+  /** RGBA pixels, width × height × 4. */
+  pixels(): Uint8ClampedArray;
+  readonly width: number;
+  readonly height: number;
+  free(): void;
+}
+
+export interface Core {
+  /** Parse and validate a scene file; throws an Error with the core's field-named message. */
+  normalizeScene(json: string): SceneDoc;
+  geometry(scene: SceneDoc): StrokeGeometry[];
+  /** The innermost stroke whose painted region holds (x, y), or null. */
+  strokeAt(scene: SceneDoc, x: number, y: number): string | null;
+  deform(scene: SceneDoc, request: DeformRequest): DeformResult;
+  render(scene: SceneDoc, mode: RenderMode): Uint8ClampedArray;
+  diffusion(scene: SceneDoc): DiffusionView;
+  svg(scene: SceneDoc): string;
+  png(scene: SceneDoc, mode: RenderMode): Uint8Array;
+}

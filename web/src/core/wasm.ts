@@ -1,0 +1,107 @@
+/**
+ * The core, compiled to WebAssembly (crates/xbsc-wasm, built into web/pkg/ by
+ * scripts/build-wasm.sh), behind the `Core` interface.
+ *
+ * Freeing: the raw module's `SceneGeometry` and `DiffusionSession` live in wasm memory and must
+ * be freed. `geometry()` copies what it needs out and frees at once; a `DiffusionView` holds its
+ * session until its owner calls `free()`.
+ */
+import init, * as raw from "../../pkg/xbsc_wasm.js";
+import type { SceneDoc } from "../doc/scene";
+import type { Core, DeformRequest, DeformResult, DiffusionView, RenderMode, StrokeGeometry } from "./types";
+
+/** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
+export const OUTLINE_TOLERANCE_PX = 0.25;
+
+/** Load the module: in the browser from its URL, in Node (tests) from the file's bytes. */
+export async function loadCore(source?: BufferSource): Promise<Core> {
+  if (source) raw.initSync({ module: source });
+  else await init();
+  return wasmCore;
+}
+
+function errorOf(e: unknown): Error {
+  if (e instanceof Error) return e;
+  return new Error(String(e));
+}
+
+function call<T>(f: () => T): T {
+  try {
+    return f();
+  } catch (e) {
+    throw errorOf(e);
+  }
+}
+
+const json = (scene: SceneDoc): string => JSON.stringify(scene);
+
+export const wasmCore: Core = {
+  normalizeScene(text: string): SceneDoc {
+    return JSON.parse(call(() => raw.normalizeScene(text))) as SceneDoc;
+  },
+
+  geometry(scene: SceneDoc): StrokeGeometry[] {
+    const g = call(() => raw.sceneGeometry(json(scene), OUTLINE_TOLERANCE_PX));
+    try {
+      const out: StrokeGeometry[] = [];
+      for (let i = 0; i < g.count(); i++) {
+        out.push({
+          id: g.id(i),
+          skeleton: g.skeleton(i),
+          envelopes: [g.envelope(i, 0), g.envelope(i, 1)],
+          caps: [g.cap(i, 0), g.cap(i, 1)],
+          meshArea: g.meshArea(i),
+        });
+      }
+      return out;
+    } finally {
+      g.free();
+    }
+  },
+
+  strokeAt(scene: SceneDoc, x: number, y: number): string | null {
+    return call(() => raw.strokeAt(json(scene), x, y, OUTLINE_TOLERANCE_PX)) ?? null;
+  },
+
+  deform(scene: SceneDoc, request: DeformRequest): DeformResult {
+    return JSON.parse(call(() => raw.deform(json(scene), JSON.stringify(request)))) as DeformResult;
+  },
+
+  render(scene: SceneDoc, mode: RenderMode): Uint8ClampedArray {
+    return call(() => raw.render(json(scene), mode));
+  },
+
+  diffusion(scene: SceneDoc): DiffusionView {
+    const session = call(() => new raw.DiffusionSession(json(scene)));
+    return {
+      width: session.width(),
+      height: session.height(),
+      update(next: SceneDoc) {
+        call(() => session.update(json(next)));
+      },
+      step(budgetMs: number): boolean {
+        const start = performance.now();
+        let converged = false;
+        // One V-cycle at a time until the budget is spent, so a frame never stalls for long.
+        do {
+          converged = call(() => session.step(1));
+        } while (!converged && performance.now() - start < budgetMs);
+        return converged;
+      },
+      pixels(): Uint8ClampedArray {
+        return call(() => session.pixels());
+      },
+      free() {
+        session.free();
+      },
+    };
+  },
+
+  svg(scene: SceneDoc): string {
+    return call(() => raw.exportSvg(json(scene)));
+  },
+
+  png(scene: SceneDoc, mode: RenderMode): Uint8Array {
+    return call(() => raw.exportPng(json(scene), mode));
+  },
+};

@@ -1,0 +1,116 @@
+/**
+ * The document: plain JSON records in the scene file format (docs/FORMAT.md), the same files the
+ * CLI reads and writes. The editor never validates geometry itself; a file from outside goes
+ * through the core (`normalizeScene`) before it becomes a document.
+ *
+ * Coordinates are canvas pixels, y pointing down. Index 0 of every pair is side 1: on the left
+ * when walking from the first control point to the last, as seen on screen.
+ */
+
+/** A colour as `#rrggbb` or `#rrggbbaa`. */
+export type Hex = string;
+
+export type Pair<T> = [T, T];
+
+export interface PointDoc {
+  x: number;
+  y: number;
+  /** Radii of side 1 and side 2, in pixels. */
+  r: Pair<number>;
+  /** Inner colours of side 1 and side 2. */
+  color: Pair<Hex>;
+  /** Outer colours (for diffusion); `null` = none, the default. */
+  outer?: Pair<Hex | null>;
+}
+
+export type CapShape = "round" | "flat" | "point" | "custom";
+
+export type CapDoc =
+  | { shape: "round" }
+  | { shape: "flat" }
+  | { shape: "point"; length?: number }
+  | { shape: "custom"; points: Array<Pair<number>> };
+
+export type ColorMode = "linear" | "radial";
+export type OutlineMode = "exact" | "offset";
+
+export interface StrokeDoc {
+  id: string;
+  degree: number;
+  colorMode?: ColorMode;
+  outlineMode?: OutlineMode;
+  caps?: { start: CapDoc; end: CapDoc };
+  points: PointDoc[];
+  /** The id of the stroke this one is a marking inside of. */
+  parent?: string;
+}
+
+export interface CanvasDoc {
+  width: number;
+  height: number;
+  background?: Hex;
+  diffusion?: "strokes" | "canvas";
+}
+
+export interface SceneDoc {
+  format: "xbsc";
+  version: 1;
+  canvas: CanvasDoc;
+  strokes: StrokeDoc[];
+}
+
+/** The B-spline degree a new stroke gets (the paper's default p = 3). */
+export const DEFAULT_DEGREE = 3;
+
+/** A new stroke of degree p needs at least p + 1 control points. */
+export function minimumPoints(degree: number): number {
+  return degree + 1;
+}
+
+export function emptyScene(width = 700, height = 700): SceneDoc {
+  return { format: "xbsc", version: 1, canvas: { width, height, background: "#ffffff" }, strokes: [] };
+}
+
+/** A cap as the side panel names it, with the format's default point length. */
+export function capOfShape(shape: CapShape, previous?: CapDoc): CapDoc {
+  if (previous && previous.shape === shape) return previous;
+  switch (shape) {
+    case "round":
+      return { shape: "round" };
+    case "flat":
+      return { shape: "flat" };
+    case "point":
+      return { shape: "point", length: 1.5 };
+    case "custom":
+      // A gentle bulge in the end's local frame (see docs/FORMAT.md): from side 1's envelope end,
+      // out past the skeleton end, back to side 2's.
+      return {
+        shape: "custom",
+        points: [
+          [0, 1],
+          [0.6, 0.9],
+          [1, 0],
+          [0.6, -0.9],
+          [0, -1],
+        ],
+      };
+  }
+}
+
+export function strokeCaps(stroke: StrokeDoc): { start: CapDoc; end: CapDoc } {
+  return stroke.caps ?? { start: { shape: "round" }, end: { shape: "round" } };
+}
+
+/** The first id of the form `s<n>` that the scene does not use yet. */
+export function freshStrokeId(scene: SceneDoc): string {
+  const used = new Set(scene.strokes.map((s) => s.id));
+  for (let n = scene.strokes.length + 1; ; n++) {
+    const id = `s${n}`;
+    if (!used.has(id)) return id;
+  }
+}
+
+/** Deep copy through JSON: documents are plain data. */
+export function cloneScene(scene: SceneDoc): SceneDoc {
+  return JSON.parse(JSON.stringify(scene)) as SceneDoc;
+}

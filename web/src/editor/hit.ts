@@ -1,0 +1,42 @@
+/**
+ * What is under the pointer: a control point's centre, or one of its two radius circles.
+ * These are the editor's own handles (a disk of the point's radius about its position), not the
+ * stroke's geometry, which only the core computes.
+ */
+import type { Editor, PointRef } from "./editor";
+import type { PointDoc } from "../doc/scene";
+
+export type Hit = { kind: "point"; ref: PointRef } | { kind: "radius"; ref: PointRef; side: 0 | 1 };
+
+/** Handle sizes in screen pixels. */
+export const POINT_HANDLE_PX = 7;
+export const RING_HANDLE_PX = 5;
+
+/**
+ * The handle nearest (x, y) in canvas pixels, within the tolerances scaled by the zoom. Points
+ * drawn later lie on top, and a centre wins over a ring.
+ */
+export function hitTest(editor: Editor, x: number, y: number): Hit | null {
+  const zoom = editor.camera.zoom;
+  const pointTol = POINT_HANDLE_PX / zoom;
+  const ringTol = RING_HANDLE_PX / zoom;
+  const candidates: Array<{ ref: PointRef; p: PointDoc }> = [];
+  for (const s of editor.scene.strokes) s.points.forEach((p, index) => candidates.push({ ref: { stroke: s.id, index }, p }));
+  editor.pending.forEach((p, index) => candidates.push({ ref: { stroke: null, index }, p }));
+
+  let best: Hit | null = null;
+  let bestDistance = Infinity;
+  for (let i = candidates.length - 1; i >= 0; i--) {
+    const { ref, p } = candidates[i]!;
+    const d = Math.hypot(x - p.x, y - p.y);
+    if (d <= pointTol) return { kind: "point", ref };
+    for (const side of [0, 1] as const) {
+      const off = Math.abs(d - p.r[side]);
+      if (off <= ringTol && off < bestDistance) {
+        bestDistance = off;
+        best = { kind: "radius", ref, side };
+      }
+    }
+  }
+  return best;
+}

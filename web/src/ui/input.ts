@@ -1,0 +1,124 @@
+/**
+ * Canvas and keyboard input: pointer events become tool input in canvas coordinates; wheel and
+ * pinch zoom about the cursor; Space held pans; the shortcuts of the help dialog.
+ */
+import type { Editor } from "../editor/editor";
+import type { PointerInput, Tool } from "../editor/tools/tool";
+
+export interface Shortcuts {
+  save(): void;
+  open(): void;
+  fit(): void;
+}
+
+export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Tool, shortcuts: Shortcuts, coords: HTMLElement): void {
+  let space = false;
+  const toInput = (e: PointerEvent | MouseEvent): PointerInput => {
+    const rect = canvas.getBoundingClientRect();
+    const sx = e.clientX - rect.left;
+    const sy = e.clientY - rect.top;
+    const p = editor.toCanvas(sx, sy);
+    return { sx, sy, x: p.x, y: p.y, button: e.button, shift: e.shiftKey || e.ctrlKey || e.metaKey, space };
+  };
+
+  canvas.addEventListener("pointerdown", (e) => {
+    canvas.focus();
+    if (e.button === 2) return; // the context menu event groups
+    canvas.setPointerCapture(e.pointerId);
+    tool.down(toInput(e));
+    e.preventDefault();
+  });
+  canvas.addEventListener("pointermove", (e) => {
+    const input = toInput(e);
+    coords.textContent = `${input.x.toFixed(1)}, ${input.y.toFixed(1)} · ${Math.round(editor.camera.zoom * 100)}%`;
+    tool.move(input);
+  });
+  canvas.addEventListener("pointerup", (e) => {
+    if (e.button === 2) return;
+    tool.up(toInput(e));
+  });
+  canvas.addEventListener("pointercancel", () => tool.cancel());
+  canvas.addEventListener("dblclick", (e) => tool.doubleClick(toInput(e)));
+  canvas.addEventListener("contextmenu", (e) => {
+    e.preventDefault();
+    tool.contextMenu(toInput(e));
+  });
+  canvas.addEventListener(
+    "wheel",
+    (e) => {
+      e.preventDefault();
+      const rect = canvas.getBoundingClientRect();
+      // A trackpad pinch arrives as a wheel event with ctrlKey; its deltas are small.
+      const speed = e.ctrlKey ? 0.01 : 0.0015;
+      const delta = e.deltaMode === 1 ? e.deltaY * 16 : e.deltaY;
+      editor.zoomAt(e.clientX - rect.left, e.clientY - rect.top, Math.exp(-delta * speed));
+    },
+    { passive: false },
+  );
+
+  window.addEventListener("keydown", (e) => {
+    const target = e.target as HTMLElement | null;
+    const typing = target && (target.tagName === "INPUT" || target.tagName === "SELECT" || target.tagName === "TEXTAREA");
+    const mod = e.ctrlKey || e.metaKey;
+    if (mod && (e.key === "z" || e.key === "Z")) {
+      if (typing && target?.getAttribute("type") === "number") return;
+      e.preventDefault();
+      if (e.shiftKey) editor.redo();
+      else editor.undo();
+      return;
+    }
+    if (mod && (e.key === "y" || e.key === "Y")) {
+      e.preventDefault();
+      editor.redo();
+      return;
+    }
+    if (mod && (e.key === "s" || e.key === "S")) {
+      e.preventDefault();
+      shortcuts.save();
+      return;
+    }
+    if (mod && (e.key === "o" || e.key === "O")) {
+      e.preventDefault();
+      shortcuts.open();
+      return;
+    }
+    if (typing) return;
+    if (e.code === "Space") {
+      space = true;
+      canvas.style.cursor = "grab";
+      e.preventDefault();
+      return;
+    }
+    if (e.shiftKey && e.code === "Digit1") {
+      e.preventDefault();
+      shortcuts.fit();
+      return;
+    }
+    if (e.key === "Delete" || e.key === "Backspace") {
+      e.preventDefault();
+      editor.deleteSelection();
+      return;
+    }
+    if (e.key === "Escape") {
+      tool.cancel();
+      if (editor.placement) editor.cancelPlacement();
+      else editor.select([]);
+      return;
+    }
+    if (!mod && !e.shiftKey && !e.altKey) {
+      if (e.key === "1") editor.setView("construction");
+      if (e.key === "2") editor.setView("flat");
+      if (e.key === "3") editor.setView("diffused");
+    }
+  });
+  window.addEventListener("keyup", (e) => {
+    if (e.code === "Space") {
+      space = false;
+      canvas.style.cursor = "";
+    }
+  });
+  window.addEventListener("blur", () => {
+    space = false;
+    tool.cancel();
+  });
+}

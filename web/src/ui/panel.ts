@@ -1,0 +1,183 @@
+/**
+ * The side panel: the list of strokes (click to select, Shift/Ctrl-click to add), the selected
+ * stroke's caps, degree, colour mode and outline mode, and squash & stretch of the selection.
+ */
+import type { Editor } from "../editor/editor";
+import { capOfShape, strokeCaps, type CapShape, type ColorMode, type OutlineMode, DEFAULT_DEGREE, minimumPoints } from "../doc/scene";
+import type { Core, DeformRequest } from "../core/types";
+import type { Stage } from "../view/stage";
+import type { DrawTool } from "../editor/tools/draw";
+import { byId } from "./dom";
+
+const areaText = (a: number) => (Number.isFinite(a) ? a.toFixed(1) : "—");
+
+export class Panel {
+  private readonly list = byId<HTMLUListElement>("stroke-list");
+  private readonly props = byId("stroke-props");
+  private readonly deformSection = byId("deform");
+  private readonly capStart = byId<HTMLSelectElement>("cap-start");
+  private readonly capEnd = byId<HTMLSelectElement>("cap-end");
+  private readonly degree = byId<HTMLSelectElement>("degree");
+  private readonly colorMode = byId<HTMLSelectElement>("color-mode");
+  private readonly outlineMode = byId<HTMLSelectElement>("outline-mode");
+  private readonly factor = byId<HTMLInputElement>("deform-factor");
+  private readonly factorValue = byId<HTMLOutputElement>("deform-factor-value");
+  private listedScene: unknown = null;
+  private listedSelection: unknown = null;
+  /** The scene when the slider was grabbed: each slider value deforms it afresh. */
+  private deformBase: Editor["scene"] | null = null;
+  private seed = 1;
+
+  constructor(
+    private readonly editor: Editor,
+    private readonly core: Core,
+    private readonly stage: Stage,
+    tool: DrawTool,
+  ) {
+    const selected = () => this.single();
+    this.capStart.addEventListener("change", () => {
+      const s = selected();
+      if (s) editor.setStroke(s.id, { start: capOfShape(this.capStart.value as CapShape, strokeCaps(s).start) });
+    });
+    this.capEnd.addEventListener("change", () => {
+      const s = selected();
+      if (s) editor.setStroke(s.id, { end: capOfShape(this.capEnd.value as CapShape, strokeCaps(s).end) });
+    });
+    this.degree.addEventListener("change", () => {
+      const s = selected();
+      if (s && !editor.setStroke(s.id, { degree: Number(this.degree.value) })) this.degree.value = String(s.degree);
+    });
+    this.colorMode.addEventListener("change", () => {
+      const s = selected();
+      if (s) editor.setStroke(s.id, { colorMode: this.colorMode.value as ColorMode });
+    });
+    this.outlineMode.addEventListener("change", () => {
+      const s = selected();
+      if (s) editor.setStroke(s.id, { outlineMode: this.outlineMode.value as OutlineMode });
+    });
+    byId("group").addEventListener("click", () => editor.group());
+    byId("delete").addEventListener("click", () => editor.deleteSelection());
+    byId<HTMLInputElement>("lock-mode").addEventListener("change", (e) => {
+      tool.lockMode = (e.target as HTMLInputElement).checked;
+      editor.say(tool.lockMode ? "Lock mode: click a circle to lock that radius, a point to fix it" : "Lock mode off");
+    });
+
+    this.factor.addEventListener("pointerdown", () => this.beginDeform());
+    this.factor.addEventListener("keydown", () => this.beginDeform());
+    this.factor.addEventListener("input", () => this.deform());
+    this.factor.addEventListener("change", () => this.endDeform());
+    editor.subscribe(() => this.sync());
+    this.sync();
+  }
+
+  private single() {
+    if (this.editor.selection.size !== 1) return undefined;
+    const [id] = this.editor.selection;
+    return id === undefined ? undefined : this.editor.stroke(id);
+  }
+
+  private beginDeform(): void {
+    if (this.deformBase || this.editor.selection.size === 0) return;
+    this.deformBase = this.editor.scene;
+    this.seed++;
+    this.editor.beginGesture();
+  }
+
+  /** Deform the scene as it was when the slider was grabbed by the slider's factor. */
+  request(factor: number): DeformRequest {
+    const num = (id: string, fallback: number) => {
+      const v = byId<HTMLInputElement>(id).valueAsNumber;
+      return Number.isFinite(v) ? v : fallback;
+    };
+    const ids = [...this.editor.selection];
+    const picked = (key: string) => ids.includes(key.split(":")[0] ?? "");
+    return {
+      strokeIds: ids,
+      factor,
+      axisDegrees: Number(byId<HTMLSelectElement>("deform-axis").value),
+      method: byId<HTMLSelectElement>("deform-method").value === "annealing" ? "annealing" : "exact",
+      iterations: Math.round(num("deform-iterations", 200)),
+      rate: num("deform-rate", 0.02),
+      lockedRadii: [...this.editor.lockedRadii].filter(picked).map((k) => {
+        const [s, i, side] = k.split(":");
+        return [s ?? "", Number(i), side === "1" ? 1 : 0] as [string, number, 0 | 1];
+      }),
+      fixedPoints: [...this.editor.fixedPoints].filter(picked).map((k) => {
+        const [s, i] = k.split(":");
+        return [s ?? "", Number(i)] as [string, number];
+      }),
+      seed: this.seed,
+    };
+  }
+
+  private deform(): void {
+    const factor = this.factor.valueAsNumber;
+    this.factorValue.value = factor.toFixed(2);
+    this.beginDeform();
+    const base = this.deformBase;
+    if (!base) return;
+    try {
+      const result = this.core.deform(base, this.request(factor));
+      this.editor.replaceScene(result.scene);
+      const before = result.areas.reduce((a, r) => a + r.before, 0);
+      const after = result.areas.reduce((a, r) => a + r.after, 0);
+      byId<HTMLOutputElement>("area-before").value = areaText(before);
+      byId<HTMLOutputElement>("area-after").value = areaText(after);
+    } catch (e) {
+      this.editor.say(e instanceof Error ? e.message : String(e), true);
+    }
+  }
+
+  private endDeform(): void {
+    if (!this.deformBase) return;
+    this.deformBase = null;
+    this.editor.endGesture();
+    // The next grab starts from the deformed shape.
+    this.factor.value = "1";
+    this.factorValue.value = "1.00";
+  }
+
+  private sync(): void {
+    const editor = this.editor;
+    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection) {
+      this.listedScene = editor.scene;
+      this.listedSelection = editor.selection;
+      this.list.replaceChildren(
+        ...editor.scene.strokes.map((s) => {
+          const li = document.createElement("li");
+          li.className = editor.selection.has(s.id) ? "selected" : "";
+          const label = document.createElement("label");
+          const box = document.createElement("input");
+          box.type = "checkbox";
+          box.checked = editor.selection.has(s.id);
+          box.setAttribute("aria-label", `Select stroke ${s.id}`);
+          // A checkbox list: each click adds or removes that stroke.
+          box.addEventListener("change", () => editor.select([s.id], true));
+          label.append(box, ` ${s.id}`, s.parent ? ` (marking of ${s.parent})` : "", ` · ${s.points.length} pts`);
+          li.append(label);
+          return li;
+        }),
+      );
+    }
+    const n = editor.pending.length;
+    const need = minimumPoints(DEFAULT_DEGREE) - n;
+    byId("pending-info").textContent =
+      n === 0 ? "Click the canvas to place control points." : need > 0 ? `${n} ungrouped point(s): ${need} more for a stroke.` : `${n} ungrouped points: right-click to make a stroke.`;
+
+    const s = this.single();
+    this.props.hidden = !s;
+    if (s) {
+      byId("props-id").textContent = s.id;
+      const caps = strokeCaps(s);
+      this.capStart.value = caps.start.shape;
+      this.capEnd.value = caps.end.shape;
+      this.degree.value = String(s.degree);
+      this.colorMode.value = s.colorMode ?? "linear";
+      this.outlineMode.value = s.outlineMode ?? "exact";
+      const g = this.stage.geometry.get(editor.scene, s);
+      byId<HTMLOutputElement>("stroke-area").value = g instanceof Error ? "—" : areaText(g.meshArea);
+    }
+    this.deformSection.hidden = editor.selection.size === 0;
+    (byId("delete") as HTMLButtonElement).disabled = editor.selection.size === 0 && n === 0;
+  }
+}

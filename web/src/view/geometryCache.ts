@@ -1,0 +1,29 @@
+/**
+ * Stroke geometry from the core, cached per stroke record. Records are immutable, so an
+ * unchanged stroke keeps its object and its geometry: dragging one point recomputes one stroke.
+ */
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
+import type { Core, StrokeGeometry } from "../core/types";
+
+export class GeometryCache {
+  private readonly byStroke = new WeakMap<StrokeDoc, StrokeGeometry | Error>();
+
+  constructor(private readonly core: Pick<Core, "geometry">) {}
+
+  /** Geometry of the stroke, or the core's error for it. */
+  get(scene: SceneDoc, stroke: StrokeDoc): StrokeGeometry | Error {
+    const cached = this.byStroke.get(stroke);
+    if (cached) return cached;
+    let result: StrokeGeometry | Error;
+    try {
+      // Alone in a scene of its own: a stroke's geometry does not depend on its parent.
+      const { parent: _parent, ...alone } = stroke;
+      const geometry = this.core.geometry({ ...scene, strokes: [alone] })[0];
+      result = geometry ?? new Error(`stroke ${stroke.id}: the core returned no geometry`);
+    } catch (e) {
+      result = e instanceof Error ? e : new Error(String(e));
+    }
+    this.byStroke.set(stroke, result);
+    return result;
+  }
+}

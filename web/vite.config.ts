@@ -1,0 +1,13 @@
+import { defineConfig } from "vitest/config";
+
+// The examples live at the repository root (one scene per figure of the paper) and are bundled
+// into the gallery; the dev server needs leave to read them.
+export default defineConfig({
+  base: "./",
+  server: { fs: { allow: [".."] } },
+  build: { target: "es2022" },
+  test: {
+    include: ["test/**/*.test.ts"],
+    environment: "node",
+  },
+});
