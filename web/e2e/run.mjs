@@ -3,7 +3,7 @@
 //   node e2e/run.mjs            (after `npm run build`; scripts/e2e.sh does both)
 // Screenshots go to out/screenshots/ at the repository root (or E2E_SCREENSHOTS).
 import { spawn } from "node:child_process";
-import { mkdirSync } from "node:fs";
+import { mkdirSync, readdirSync, rmSync } from "node:fs";
 import { createServer } from "node:net";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -45,6 +45,8 @@ async function waitForServer(url, child, ms = 30_000) {
 
 async function main() {
   mkdirSync(shots, { recursive: true });
+  // Only this run's pictures: drop the PNGs an earlier run left.
+  for (const name of readdirSync(shots)) if (name.endsWith(".png")) rmSync(join(shots, name));
   const port = await freePort();
   const url = `http://127.0.0.1:${port}/`;
   const vite = join(web, "node_modules", "vite", "bin", "vite.js");

@@ -220,15 +220,15 @@ test("save, reload: the drawing is still there (autosave), and the saved file re
 
   await page.reload();
   await page.waitForSelector("body[data-ready=true]");
-  assert.deepEqual(await scene(page), before, "autosave brought the drawing back");
+  const canonical = (s) => page.evaluate((s) => window.xbsc.core.normalizeScene(JSON.stringify(s)), s);
+  assert.deepEqual(await canonical(await scene(page)), await canonical(before), "autosave brought the drawing back");
   assert.match(await status(page), /restored/);
 
   await page.getByLabel("New drawing").click();
   assert.equal((await scene(page)).strokes.length, 0);
   await page.getByLabel("Scene file", { exact: true }).setInputFiles({ name: "mine.json", mimeType: "application/json", buffer: Buffer.from(text) });
   await page.waitForFunction(() => window.xbsc.editor.scene.strokes.length === 1);
-  const reopened = await scene(page);
-  assert.deepEqual(reopened.strokes[0].points, before.strokes[0].points);
+  assert.deepEqual(await canonical(await scene(page)), await canonical(before), "the saved file holds the drawing");
 });
 
 test("opening an invalid file shows the core's field-named error and keeps the drawing", async (ctx) => {
@@ -273,8 +273,10 @@ test("flat and diffused views; the diffused view updates while editing", async (
   await page.mouse.move(from.x - 40, from.y + 30, { steps: 5 });
   await page.mouse.up();
   const t0 = Date.now();
-  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 20_000 });
-  console.log(`       diffused view settled ${Date.now() - t0} ms after the drag ended`);
+  await page.waitForFunction(() => window.xbsc.stage.diffusionCurrent, null, { timeout: 20_000, polling: "raf" });
+  const first = Date.now() - t0;
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 20_000, polling: "raf" });
+  console.log(`       diffused view after the drag: first picture of the new scene ${first} ms, converged ${Date.now() - t0} ms`);
   await shot(ctx, "10-diffused-after-edit");
   assert.deepEqual(ctx.errors, []);
   await page.getByLabel("Construction view").check();
@@ -295,7 +297,6 @@ test("squash a stroke: its area is kept", async (ctx) => {
   await page.getByLabel("Squash or stretch factor").fill("0.7");
   const after = await areaOf();
   const w1 = await width();
-  console.log("       debug", await page.evaluate(() => [window.xbsc.editor.canUndo, window.xbsc.editor.inGesture]));
   assert.ok(Math.abs(w1 / w0 - 0.7) < 0.02, `squashed to 0.7 of its width (${(w1 / w0).toFixed(3)})`);
   assert.ok(Math.abs(after - before) / before < 0.01, `area kept: ${before.toFixed(1)} -> ${after.toFixed(1)}`);
   const shown = [await page.getByLabel("Area before").textContent(), await page.getByLabel("Area after").textContent()].map(Number);
@@ -303,7 +304,6 @@ test("squash a stroke: its area is kept", async (ctx) => {
   await waitFrames(page);
   await shot(ctx, "11-squashed");
   await page.keyboard.press("Control+z");
-  console.log("       debug2", w0, w1, await width(), await page.evaluate(() => [window.xbsc.editor.canUndo, window.xbsc.editor.inGesture, document.activeElement.id]));
   assert.ok(Math.abs((await width()) - w0) < 1e-9, "one undo restores the shape");
 
   await page.getByLabel("Deformation method").selectOption("annealing");
@@ -312,6 +312,154 @@ test("squash a stroke: its area is kept", async (ctx) => {
   const annealed = await areaOf();
   assert.ok(Math.abs(annealed - before) / before < 0.05, `annealing keeps the area: ${before.toFixed(1)} -> ${annealed.toFixed(1)}`);
   await page.keyboard.press("Control+z");
+});
+
+test("double-click a point reopens its window; OK applies, as one undo step", async (ctx) => {
+  const { page } = ctx;
+  const [x, y] = POINTS[0];
+  const at = await screenOf(page, x, y);
+  await page.mouse.dblclick(at.x, at.y);
+  await page.getByRole("dialog", { name: "Control point" }).waitFor({ state: "visible" });
+  assert.equal(await page.getByLabel("Side 1 radius").inputValue(), String(POINTS[0][2]));
+  await page.getByLabel("Side 2 radius").fill("44");
+  // The stroke follows while the window is open.
+  assert.equal((await scene(page)).strokes[0].points[0].r[1], 44);
+  await page.getByRole("button", { name: "OK", exact: true }).click();
+  assert.equal((await scene(page)).strokes[0].points[0].r[1], 44);
+  await page.keyboard.press("Control+z");
+  assert.equal((await scene(page)).strokes[0].points[0].r[1], POINTS[0][3]);
+});
+
+test("lock mode: a locked radius and a fixed point stay through a squash", async (ctx) => {
+  const { page } = ctx;
+  await page.evaluate(() => window.xbsc.editor.select(["s1"]));
+  await page.getByLabel("Lock mode").check();
+  const [x0, y0] = POINTS[0];
+  const before = (await scene(page)).strokes[0].points;
+  const fixed = await screenOf(page, before[0].x, before[0].y);
+  await page.mouse.click(fixed.x, fixed.y);
+  const p2 = before[2];
+  const ring = await screenOf(page, p2.x, p2.y - p2.r[1]); // side 2's circle, at its top
+  await page.mouse.click(ring.x, ring.y);
+  assert.deepEqual(await page.evaluate(() => [[...window.xbsc.editor.fixedPoints], [...window.xbsc.editor.lockedRadii]]), [["s1:0"], ["s1:2:1"]]);
+  await waitFrames(page);
+  await shot(ctx, "13-lock-mode");
+  await page.getByLabel("Deformation method").selectOption("exact");
+  await page.getByLabel("Squash or stretch factor").fill("0.8");
+  const after = (await scene(page)).strokes[0].points;
+  assert.deepEqual([after[0].x, after[0].y], [before[0].x, before[0].y], "the fixed point stays");
+  assert.equal(after[2].r[1], before[2].r[1], "the locked radius stays");
+  assert.notEqual(after[1].r[0], before[1].r[0], "a free radius changes");
+  void x0;
+  void y0;
+  await page.keyboard.press("Control+z");
+  await page.getByLabel("Lock mode").uncheck();
+  await page.evaluate(() => {
+    for (const k of [...window.xbsc.editor.fixedPoints]) window.xbsc.editor.toggleFixedPoint(...k.split(":").map((v, i) => (i ? Number(v) : v)));
+    for (const k of [...window.xbsc.editor.lockedRadii]) window.xbsc.editor.toggleLockedRadius(...k.split(":").map((v, i) => (i ? Number(v) : v)));
+  });
+});
+
+test("a stroke drawn inside another is its marking and follows it when it deforms", async (ctx) => {
+  const { page } = ctx;
+  // Four points along the parent's skeleton, at a quarter of the way between its samples.
+  const inside = await page.evaluate(() => {
+    const { editor, stage } = window.xbsc;
+    const g = stage.geometry.get(editor.scene, editor.scene.strokes[0]);
+    const n = g.skeleton.length / 2;
+    return [0.3, 0.45, 0.6, 0.72].map((f) => {
+      const i = Math.round(f * (n - 1));
+      return [g.skeleton[2 * i], g.skeleton[2 * i + 1] + 4];
+    });
+  });
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  for (const [x, y] of inside) {
+    const at = await screenOf(page, x, y);
+    await page.mouse.click(at.x, at.y);
+    await page.getByLabel("Side 1 radius").fill("3");
+    await page.getByLabel("Side 2 radius").fill("3");
+    await page.getByRole("button", { name: "OK", exact: true }).click();
+  }
+  const mid = await screenOf(page, 350, 370);
+  await page.mouse.click(mid.x, mid.y, { button: "right" });
+  let s = await scene(page);
+  assert.equal(s.strokes.length, 2);
+  assert.equal(s.strokes[1].parent, "s1");
+  assert.match(await status(page), /a marking of s1/);
+  await page.evaluate(() => window.xbsc.editor.select(["s1"]));
+  await page.getByLabel("Deformation axis").selectOption("90");
+  await page.getByLabel("Squash or stretch factor").fill("0.6");
+  s = await scene(page);
+  const moved = s.strokes[1].points.some((p, i) => Math.hypot(p.x - inside[i][0], p.y - inside[i][1]) > 1);
+  assert.ok(moved, "the marking moved with its parent");
+  const stillInside = await page.evaluate((s) => {
+    const parentOnly = { ...s, strokes: [s.strokes[0]] };
+    return s.strokes[1].points.every((p) => window.xbsc.core.strokeAt(parentOnly, p.x, p.y) === "s1");
+  }, s);
+  assert.ok(stillInside, "every marking point is still inside its parent");
+  await waitFrames(page);
+  await shot(ctx, "14-marking-follows-squash");
+  await page.keyboard.press("Control+z");
+});
+
+test("zoom with the wheel, pan with Space+drag, zoom to fit with Shift+1", async (ctx) => {
+  const { page } = ctx;
+  const camera = () => page.evaluate(() => window.xbsc.editor.camera);
+  const fitted = await camera();
+  const box = await page.locator("#stage").boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.wheel(0, -400);
+  await page.waitForFunction((z) => window.xbsc.editor.camera.zoom > z * 1.3, fitted.zoom);
+  const zoomed = await camera();
+  await page.locator("#stage").focus();
+  await page.keyboard.down("Space");
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2 + 50, { steps: 4 });
+  await page.mouse.up();
+  await page.keyboard.up("Space");
+  const panned = await camera();
+  assert.ok(Math.abs(panned.x - zoomed.x - 80) < 1 && Math.abs(panned.y - zoomed.y - 50) < 1, "panned by the drag");
+  assert.equal((await scene(page)).strokes.length, 2, "panning placed no point");
+  await page.keyboard.press("Shift+Digit1");
+  const back = await camera();
+  assert.ok(Math.abs(back.zoom - fitted.zoom) < 1e-9 && Math.abs(back.x - fitted.x) < 1e-6);
+});
+
+test("drop an image on the canvas to trace over it", async (ctx) => {
+  const { page } = ctx;
+  const png = await makePng(page);
+  const dataTransfer = await page.evaluateHandle((b64) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const dt = new DataTransfer();
+    dt.items.add(new File([bytes], "dropped.png", { type: "image/png" }));
+    return dt;
+  }, png.toString("base64"));
+  await page.dispatchEvent("#stage-wrap", "dragover", { dataTransfer });
+  await page.dispatchEvent("#stage-wrap", "drop", { dataTransfer });
+  await page.waitForFunction(() => window.xbsc.stage.background?.name === "dropped.png");
+});
+
+test("select with a click, Delete removes the stroke, undo brings it back; help lists shortcuts", async (ctx) => {
+  const { page } = ctx;
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  const p = (await scene(page)).strokes[0].points[3];
+  const at = await screenOf(page, p.x, p.y);
+  await page.mouse.click(at.x, at.y);
+  assert.deepEqual(await page.evaluate(() => [...window.xbsc.editor.selection]), ["s1"]);
+  await page.keyboard.press("Delete");
+  let s = await scene(page);
+  assert.deepEqual(s.strokes.map((x) => x.id), ["s2"]);
+  assert.equal(s.strokes[0].parent, undefined, "the marking lost its deleted parent");
+  await page.keyboard.press("Control+z");
+  s = await scene(page);
+  assert.deepEqual(s.strokes.map((x) => x.id), ["s1", "s2"]);
+  await page.getByRole("button", { name: "Help", exact: true }).click();
+  const help = page.getByRole("dialog", { name: "Help" });
+  await help.waitFor({ state: "visible" });
+  assert.match(await help.textContent(), /Ctrl\/Cmd\+Shift\+Z/);
+  await shot(ctx, "15-help");
+  await page.getByLabel("Close help").click();
+  await help.waitFor({ state: "hidden" });
 });
 
 test("measure frame times while dragging a control point of the eye example", async (ctx) => {
@@ -323,6 +471,10 @@ test("measure frame times while dragging a control point of the eye example", as
   await page.waitForFunction(() => window.xbsc.editor.scene.strokes.length > 0);
   await waitFrames(page);
   await shot(ctx, `12-example-${pick}`);
+  // The picture for the README: the eye, one stroke selected, its panel open.
+  await page.evaluate(() => window.xbsc.editor.select([window.xbsc.editor.scene.strokes[0].id]));
+  await waitFrames(page);
+  await shot(ctx, "editor");
   const p = await page.evaluate(() => {
     const s = window.xbsc.editor.scene.strokes[0];
     return s.points[Math.floor(s.points.length / 2)];
@@ -340,5 +492,25 @@ test("measure frame times while dragging a control point of the eye example", as
   const q = (f) => times[Math.min(times.length - 1, Math.floor(f * times.length))].toFixed(1);
   console.log(`       frame times dragging a point of ${pick} (construction view, ${times.length} frames): median ${q(0.5)} ms, p95 ${q(0.95)} ms, max ${q(1)} ms`);
   assert.ok(times.length > 10);
+  await page.keyboard.press("Control+z");
+
+  // The same drag in the diffused view: each frame re-solves warm-started within its budget.
+  await page.getByLabel("Diffused view").check();
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
+  await page.evaluate(() => (window.xbsc.stage.frameTimes.length = 0));
+  const started = Date.now();
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 30; i++) {
+    await page.mouse.move(from.x + 40 * Math.sin(i / 6), from.y + 25 * Math.cos(i / 5) - 25);
+    await waitFrames(page, 1);
+  }
+  await page.mouse.up();
+  const dragMs = Date.now() - started;
+  const diffused = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
+  const d = (f) => diffused[Math.min(diffused.length - 1, Math.floor(f * diffused.length))].toFixed(1);
+  console.log(`       frame times dragging it in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
+  await shot(ctx, "16-diffused-eye-after-drag");
+  await page.getByLabel("Construction view").check();
   await page.keyboard.press("Control+z");
 });

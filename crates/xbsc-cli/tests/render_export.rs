@@ -220,3 +220,37 @@ fn bad_input_is_refused_with_a_clear_message() {
         "nothing written on failure"
     );
 }
+
+#[test]
+fn renders_diffusion_curve_files() {
+    let dir = workspace("xml");
+    let xml =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../xbsc-render/tests/data/orzan/lady_bug.xml");
+    let xml = xml.to_str().unwrap();
+    let output = xbsc(
+        &[
+            "render",
+            xml,
+            "-o",
+            "lady.png",
+            "--width",
+            "64",
+            "--stats",
+            "--constraints",
+            "c.png",
+        ],
+        &dir,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(png_size(&dir.join("lady.png")), (64, 64));
+    assert_eq!(png_size(&dir.join("c.png")), (64, 64));
+    let stats: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert!(stats["fixed_pixels"].as_u64().unwrap() > 0);
+    assert_fails(
+        &dir,
+        &["render", xml, "-o", "x.png", "--mode", "flat"],
+        "only in diffuse mode",
+    );
+    std::fs::write(dir.join("bad.xml"), "<curve_set>").unwrap();
+    assert_fails(&dir, &["render", "bad.xml", "-o", "x.png"], "bad.xml");
+}

@@ -53,7 +53,11 @@ impl Constraints {
     pub fn from_rgba8(width: u32, height: u32, rgba: &[u8]) -> Result<Self, DiffuseError> {
         let mut constraints = Constraints::new(width, height, 3)?;
         if rgba.len() != constraints.grid.pixel_count() * 4 {
-            return Err(DiffuseError::ImageSize { width, height, bytes: rgba.len() });
+            return Err(DiffuseError::ImageSize {
+                width,
+                height,
+                bytes: rgba.len(),
+            });
         }
         for (index, pixel) in rgba.chunks_exact(4).enumerate() {
             if pixel[3] == 255 {
@@ -141,7 +145,9 @@ impl Constraints {
     /// ignored), overriding any curve colour there. Pixels outside the grid are ignored, as a
     /// canvas clips what is drawn outside it.
     pub fn set_fixed(&mut self, x: u32, y: u32, value: &[f32]) {
-        let Some(index) = self.index(x, y) else { return };
+        let Some(index) = self.index(x, y) else {
+            return;
+        };
         let channels = self.grid.channels();
         let mut padded = [0.0f32; 4];
         for (slot, &component) in padded.iter_mut().zip(value) {
@@ -150,6 +156,22 @@ impl Constraints {
         self.write_pixel(index, &padded[..channels], 0.0);
         // A later curve never takes an explicitly set pixel.
         self.claim_distance[index] = f32::NEG_INFINITY;
+    }
+
+    /// Makes pixel `(x, y)` free again, as if nothing had been drawn there; later curves may
+    /// claim it. For painting order: a stroke drawn over others frees their curves' pixels
+    /// inside it before drawing its own. Pixels outside the grid are ignored.
+    pub fn set_free(&mut self, x: u32, y: u32) {
+        let Some(index) = self.index(x, y) else {
+            return;
+        };
+        if self.fixed[index] {
+            self.fixed[index] = false;
+            self.fixed_count -= 1;
+        }
+        let channels = self.grid.channels();
+        self.values[index * channels..(index + 1) * channels].fill(0.0);
+        self.claim_distance[index] = f32::INFINITY;
     }
 
     /// Rasterises a polyline whose vertices carry optional side colours.
@@ -185,7 +207,10 @@ impl Constraints {
             if !(position.0.is_finite() && position.1.is_finite()) {
                 continue;
             }
-            if vertices.last().is_some_and(|last| same_point(last.position, position)) {
+            if vertices
+                .last()
+                .is_some_and(|last| same_point(last.position, position))
+            {
                 continue;
             }
             vertices.push(Vertex {
@@ -194,7 +219,10 @@ impl Constraints {
                 right: right.get(k).copied().flatten(),
             });
         }
-        if closed && vertices.len() > 1 && same_point(vertices[0].position, vertices[vertices.len() - 1].position) {
+        if closed
+            && vertices.len() > 1
+            && same_point(vertices[0].position, vertices[vertices.len() - 1].position)
+        {
             vertices.pop();
         }
         let count = vertices.len();
@@ -212,8 +240,16 @@ impl Constraints {
         // The tangent at a vertex: the mean of the unit directions meeting there.
         let tangents: Vec<(f64, f64)> = (0..count)
             .map(|k| {
-                let outgoing = if closed || k + 1 < count { Some(direction(k)) } else { None };
-                let incoming = if closed || k > 0 { Some(direction((k + count - 1) % count)) } else { None };
+                let outgoing = if closed || k + 1 < count {
+                    Some(direction(k))
+                } else {
+                    None
+                };
+                let incoming = if closed || k > 0 {
+                    Some(direction((k + count - 1) % count))
+                } else {
+                    None
+                };
                 match (incoming, outgoing) {
                     (Some(i), Some(o)) => (i.0 + o.0, i.1 + o.1),
                     (Some(d), None) | (None, Some(d)) => d,
@@ -270,7 +306,8 @@ impl Constraints {
             return;
         }
         let channels = self.grid.channels();
-        let (x_first, x_last, y_first, y_last) = (x_first as u32, x_last as u32, y_first as u32, y_last as u32);
+        let (x_first, x_last, y_first, y_last) =
+            (x_first as u32, x_last as u32, y_first as u32, y_last as u32);
         for y in y_first..=y_last {
             let cy = f64::from(y) + 0.5;
             for x in x_first..=x_last {

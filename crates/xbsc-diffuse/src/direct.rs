@@ -12,7 +12,7 @@
 use crate::constraints::Constraints;
 use crate::dense::cholesky_in_place;
 use crate::grid::try_filled;
-use crate::solve::{validate, SolveOptions, SolveStats, Solution};
+use crate::solve::{validate, Solution, SolveOptions, SolveStats};
 use crate::DiffuseError;
 
 /// Rectangles with at most this many pixels are eliminated whole.
@@ -23,7 +23,11 @@ const LEAF_PIXELS: usize = 32;
 pub fn solve_direct(constraints: &Constraints) -> Result<Solution, DiffuseError> {
     let grid = constraints.grid();
     validate(grid, constraints, &SolveOptions::DEFAULT, None)?;
-    let (width, height, channels) = (grid.width() as usize, grid.height() as usize, grid.channels());
+    let (width, height, channels) = (
+        grid.width() as usize,
+        grid.height() as usize,
+        grid.channels(),
+    );
     let fixed = constraints.fixed_mask();
     let fixed_values = constraints.values();
     let unknown: Vec<bool> = fixed.iter().map(|&f| !f).collect();
@@ -46,13 +50,19 @@ pub fn solve_direct(constraints: &Constraints) -> Result<Solution, DiffuseError>
             for n in system.neighbours(x, y) {
                 if fixed[n] {
                     for c in 0..channels {
-                        system.rhs[index * channels + c] += f64::from(fixed_values[n * channels + c]);
+                        system.rhs[index * channels + c] +=
+                            f64::from(fixed_values[n * channels + c]);
                     }
                 }
             }
         }
     }
-    system.eliminate(Rect { x0: 0, x1: width, y0: 0, y1: height })?;
+    system.eliminate(Rect {
+        x0: 0,
+        x1: width,
+        y0: 0,
+        y1: height,
+    })?;
 
     // Back substitution, enclosing separators first: x_S = L11^-T (y_S - L21^T x_B).
     let mut solution = try_filled(grid.pixel_count() * channels, 0.0f64)?;
@@ -81,7 +91,8 @@ pub fn solve_direct(constraints: &Constraints) -> Result<Solution, DiffuseError>
             }
         }
         for (i, &pixel) in node.eliminated.iter().enumerate() {
-            solution[pixel * channels..(pixel + 1) * channels].copy_from_slice(&y[i * channels..(i + 1) * channels]);
+            solution[pixel * channels..(pixel + 1) * channels]
+                .copy_from_slice(&y[i * channels..(i + 1) * channels]);
         }
     }
 
@@ -182,13 +193,21 @@ impl System<'_> {
         } else if rect.x1 - rect.x0 >= rect.y1 - rect.y0 {
             let xm = (rect.x0 + rect.x1) / 2;
             (
-                Rect { x0: xm, x1: xm + 1, ..rect },
+                Rect {
+                    x0: xm,
+                    x1: xm + 1,
+                    ..rect
+                },
                 vec![Rect { x1: xm, ..rect }, Rect { x0: xm + 1, ..rect }],
             )
         } else {
             let ym = (rect.y0 + rect.y1) / 2;
             (
-                Rect { y0: ym, y1: ym + 1, ..rect },
+                Rect {
+                    y0: ym,
+                    y1: ym + 1,
+                    ..rect
+                },
                 vec![Rect { y1: ym, ..rect }, Rect { y0: ym + 1, ..rect }],
             )
         };
@@ -255,7 +274,11 @@ impl System<'_> {
             }
         }
         for update in &updates {
-            let local: Vec<usize> = update.boundary.iter().map(|&p| self.position[p] as usize).collect();
+            let local: Vec<usize> = update
+                .boundary
+                .iter()
+                .map(|&p| self.position[p] as usize)
+                .collect();
             let kc = local.len();
             for (a, &i) in local.iter().enumerate() {
                 for (b, &j) in local.iter().enumerate() {
@@ -295,7 +318,11 @@ impl System<'_> {
         // Schur complement F22 - L21 L21^T.
         for a in 0..k {
             for b in 0..=a {
-                let dot: f64 = l21[a * m..(a + 1) * m].iter().zip(&l21[b * m..(b + 1) * m]).map(|(p, q)| p * q).sum();
+                let dot: f64 = l21[a * m..(a + 1) * m]
+                    .iter()
+                    .zip(&l21[b * m..(b + 1) * m])
+                    .map(|(p, q)| p * q)
+                    .sum();
                 f22[a * k + b] -= dot;
                 if a != b {
                     f22[b * k + a] = f22[a * k + b];
@@ -323,9 +350,19 @@ impl System<'_> {
                 }
             }
         }
-        let update = Update { boundary: boundary.clone(), matrix: f22, rhs: rhs_b.to_vec() };
+        let update = Update {
+            boundary: boundary.clone(),
+            matrix: f22,
+            rhs: rhs_b.to_vec(),
+        };
         let forward = rhs_s.to_vec();
-        self.nodes.push(Node { eliminated, boundary, l11, l21, forward });
+        self.nodes.push(Node {
+            eliminated,
+            boundary,
+            l11,
+            l21,
+            forward,
+        });
         Ok(update)
     }
 }

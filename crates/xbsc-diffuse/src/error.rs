@@ -7,7 +7,11 @@ pub enum DiffuseError {
     /// Width or height is zero.
     ZeroSize { width: u32, height: u32 },
     /// More pixels than [`crate::MAX_PIXELS`]; refused before anything is allocated.
-    TooLarge { width: u32, height: u32, max_pixels: u64 },
+    TooLarge {
+        width: u32,
+        height: u32,
+        max_pixels: u64,
+    },
     /// The channel count is not 3 (RGB) or 4 (RGBA).
     Channels { channels: usize },
     /// No pixel is fixed, so the Laplace equation has no unique solution.
@@ -15,13 +19,24 @@ pub enum DiffuseError {
     /// A fixed value is NaN or infinite.
     NonFiniteValue { x: u32, y: u32, channel: usize },
     /// A warm start (or another buffer) has the wrong length.
-    Length { what: &'static str, expected: usize, got: usize },
+    Length {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
     /// A warm-start value is NaN or infinite.
     NonFiniteWarmStart { x: u32, y: u32, channel: usize },
     /// A constraint image does not match its stated size.
-    ImageSize { width: u32, height: u32, bytes: usize },
+    ImageSize {
+        width: u32,
+        height: u32,
+        bytes: usize,
+    },
     /// The solver was built for another grid than the constraints given to it.
-    GridMismatch { solver: (u32, u32, usize), constraints: (u32, u32, usize) },
+    GridMismatch {
+        solver: (u32, u32, usize),
+        constraints: (u32, u32, usize),
+    },
     /// An option is out of range (the message names it).
     Options(String),
     /// The buffers could not be allocated.
@@ -32,15 +47,25 @@ impl fmt::Display for DiffuseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             DiffuseError::ZeroSize { width, height } => {
-                write!(f, "grid size {width}x{height}: width and height must be at least 1")
+                write!(
+                    f,
+                    "grid size {width}x{height}: width and height must be at least 1"
+                )
             }
-            DiffuseError::TooLarge { width, height, max_pixels } => write!(
+            DiffuseError::TooLarge {
+                width,
+                height,
+                max_pixels,
+            } => write!(
                 f,
                 "grid size {width}x{height} has {} pixels, more than the maximum of {max_pixels}",
                 u64::from(*width) * u64::from(*height)
             ),
             DiffuseError::Channels { channels } => {
-                write!(f, "{channels} colour channels: only 3 (RGB) or 4 (RGBA) are supported")
+                write!(
+                    f,
+                    "{channels} colour channels: only 3 (RGB) or 4 (RGBA) are supported"
+                )
             }
             DiffuseError::NoFixedPixels => write!(
                 f,
@@ -48,27 +73,47 @@ impl fmt::Display for DiffuseError {
                  (in a constraint image, one pixel with alpha 255)"
             ),
             DiffuseError::NonFiniteValue { x, y, channel } => {
-                write!(f, "fixed pixel ({x}, {y}) channel {channel} is not a finite number")
+                write!(
+                    f,
+                    "fixed pixel ({x}, {y}) channel {channel} is not a finite number"
+                )
             }
-            DiffuseError::Length { what, expected, got } => {
+            DiffuseError::Length {
+                what,
+                expected,
+                got,
+            } => {
                 write!(f, "{what} has {got} values, expected {expected}")
             }
             DiffuseError::NonFiniteWarmStart { x, y, channel } => {
-                write!(f, "warm start at pixel ({x}, {y}) channel {channel} is not a finite number")
+                write!(
+                    f,
+                    "warm start at pixel ({x}, {y}) channel {channel} is not a finite number"
+                )
             }
-            DiffuseError::ImageSize { width, height, bytes } => write!(
+            DiffuseError::ImageSize {
+                width,
+                height,
+                bytes,
+            } => write!(
                 f,
                 "constraint image of {width}x{height} RGBA pixels needs {} bytes, got {bytes}",
                 u64::from(*width) * u64::from(*height) * 4
             ),
-            DiffuseError::GridMismatch { solver, constraints } => write!(
+            DiffuseError::GridMismatch {
+                solver,
+                constraints,
+            } => write!(
                 f,
                 "solver built for {}x{} with {} channels, constraints are {}x{} with {} channels",
                 solver.0, solver.1, solver.2, constraints.0, constraints.1, constraints.2
             ),
             DiffuseError::Options(message) => write!(f, "solve options: {message}"),
             DiffuseError::OutOfMemory { bytes } => {
-                write!(f, "could not allocate {bytes} bytes for the diffusion buffers")
+                write!(
+                    f,
+                    "could not allocate {bytes} bytes for the diffusion buffers"
+                )
             }
         }
     }

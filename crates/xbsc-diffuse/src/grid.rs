@@ -26,12 +26,20 @@ impl Grid {
             return Err(DiffuseError::ZeroSize { width, height });
         }
         if u64::from(width) * u64::from(height) > MAX_PIXELS {
-            return Err(DiffuseError::TooLarge { width, height, max_pixels: MAX_PIXELS });
+            return Err(DiffuseError::TooLarge {
+                width,
+                height,
+                max_pixels: MAX_PIXELS,
+            });
         }
         if channels != 3 && channels != 4 {
             return Err(DiffuseError::Channels { channels });
         }
-        Ok(Grid { width, height, channels })
+        Ok(Grid {
+            width,
+            height,
+            channels,
+        })
     }
 
     pub fn width(&self) -> u32 {
@@ -62,17 +70,25 @@ pub(crate) fn try_filled<T: Clone>(len: usize, value: T) -> Result<Vec<T>, Diffu
     let mut vector = Vec::new();
     vector
         .try_reserve_exact(len)
-        .map_err(|_| DiffuseError::OutOfMemory { bytes: len.saturating_mul(std::mem::size_of::<T>()) })?;
+        .map_err(|_| DiffuseError::OutOfMemory {
+            bytes: len.saturating_mul(std::mem::size_of::<T>()),
+        })?;
     vector.resize(len, value);
     Ok(vector)
 }
 
 /// Resizes `vector` to `len` elements all equal to `value`, reusing its allocation.
-pub(crate) fn try_refill<T: Clone>(vector: &mut Vec<T>, len: usize, value: T) -> Result<(), DiffuseError> {
+pub(crate) fn try_refill<T: Clone>(
+    vector: &mut Vec<T>,
+    len: usize,
+    value: T,
+) -> Result<(), DiffuseError> {
     vector.clear();
     vector
         .try_reserve_exact(len)
-        .map_err(|_| DiffuseError::OutOfMemory { bytes: len.saturating_mul(std::mem::size_of::<T>()) })?;
+        .map_err(|_| DiffuseError::OutOfMemory {
+            bytes: len.saturating_mul(std::mem::size_of::<T>()),
+        })?;
     vector.resize(len, value);
     Ok(())
 }

@@ -17,8 +17,8 @@ mod grid;
 mod multigrid;
 mod solve;
 
-pub use direct::solve_direct;
 pub use constraints::{Constraints, BAND_HALF_WIDTH};
+pub use direct::solve_direct;
 pub use error::DiffuseError;
 pub use grid::{Grid, MAX_PIXELS};
-pub use solve::{solve, Method, SolveOptions, SolveStats, Solution, Solver};
+pub use solve::{solve, Method, Solution, SolveOptions, SolveStats, Solver};

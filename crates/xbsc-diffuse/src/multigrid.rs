@@ -1,6 +1,6 @@
 //! The multigrid hierarchy: Galerkin coarsening of the 5-point operator on the free pixels,
-//! red-black Gauss-Seidel smoothing and a symmetric V-cycle, used as the preconditioner of the
-//! conjugate gradients in [`crate::solve`].
+//! red-black Gauss-Seidel smoothing and a symmetric W-cycle, used as the preconditioner of the
+//! conjugate gradients in [`crate::Solver`].
 //!
 //! Every level holds the same kind of operator, a 5-point stencil with variable weights on a
 //! grid of cells:
@@ -19,17 +19,24 @@
 //! So a coarse operator is again a 5-point stencil, and it keeps every Dirichlet coupling as
 //! the excess of `d_I` over its weights, however thin the fixed curves are: no curve is lost
 //! when coarsening. `A_c` is symmetric positive definite whenever `A` is (P has full column
-//! rank), so the V-cycle with symmetric smoothing is a valid preconditioner for conjugate
-//! gradients. Piecewise-constant interpolation under-corrects smooth errors; the coarse
-//! correction is scaled by [`COARSE_CORRECTION_SCALE`] (Braess, "Towards algebraic multigrid
-//! for elliptic problems of second order", Computing 55, 1995), which keeps the V-cycle
-//! symmetric and, for a scale below 2, positive definite.
+//! rank).
+//!
+//! The cycle: one red-black Gauss-Seidel sweep (red then black), the residual restricted by
+//! `P^T`, the coarse correction (two visits of the coarser level, a W-cycle), interpolated by
+//! `P` and scaled by [`COARSE_CORRECTION_SCALE`], then one sweep in the reverse order (black
+//! then red), so the cycle is a symmetric operator. Piecewise-constant interpolation
+//! under-corrects smooth errors; the scale compensates (Braess, "Towards algebraic multigrid
+//! for elliptic problems of second order", Computing 55, 1995). The W-cycle costs about twice
+//! the coarse work of a V-cycle, little next to the finest level, and halves the iteration
+//! count on curve images (6 instead of 13 at 700 x 700).
 //!
 //! Cells are stored with one ring of padding cells (weight 0, value 0) so the stencil needs no
 //! bounds checks, and every cell holds four `f32` lanes: up to four colour channels are smoothed
-//! in one pass over memory.
+//! in one pass over memory. The finest level is the one that costs: its smoothing, residual and
+//! restriction run as one pass over the rows (a row is relaxed red, the row above it black, the
+//! row above that gets its residual), and its interpolation and post-smoothing as another.
 
-use crate::dense::{cholesky_in_place, cholesky_solve};
+use crate::dense::{cholesky_in_place, cholesky_solve_lanes};
 use crate::grid::try_refill;
 use crate::DiffuseError;
 
@@ -38,41 +45,35 @@ pub(crate) type Px = [f32; 4];
 
 pub(crate) const ZERO: Px = [0.0; 4];
 
-/// The factor on the coarse-grid correction (see the module documentation).
+/// The factor on the coarse-grid correction (see the module documentation). Below 2, so the
+/// cycle stays a positive definite preconditioner; 1.6 gave the fewest iterations.
 pub(crate) const COARSE_CORRECTION_SCALE: f32 = 1.6;
 
-/// Red-black Gauss-Seidel sweeps before and after the coarse correction.
-pub(crate) const SMOOTHING_SWEEPS: usize = 1;
-
-/// How many times each level visits the next coarser one: 2 is a W-cycle. The coarse levels
-/// are small, so the second visit costs little and halves the iteration count.
+/// How many times each level visits the next coarser one: 2 is a W-cycle.
 pub(crate) const COARSE_VISITS: usize = 2;
 
 /// Coarsening stops at a level with at most this many cells, which is solved directly.
-const COARSEST_CELLS: usize = 256;
+const COARSEST_CELLS: usize = 64;
 
-/// One level: a padded grid of cells with its 5-point operator.
+/// The coefficients of one cell: `[1 / d, d, w_east, w_south]`, with `1 / d = 0` where the
+/// cell is not an unknown (so relaxation leaves it at 0).
+type Cell = [f32; 4];
+const INVERSE: usize = 0;
+const DIAGONAL: usize = 1;
+const EAST: usize = 2;
+const SOUTH: usize = 3;
+
+/// The 5-point operator of one level on a padded grid.
 #[derive(Default)]
-pub(crate) struct Level {
+pub(crate) struct Operator {
     pub width: usize,
     pub height: usize,
     /// `width + 2`: cells per padded row.
     pub stride: usize,
-    /// `d_p`; 0 where the cell is not an unknown.
-    pub diagonal: Vec<f32>,
-    /// `1 / d_p`; 0 where the cell is not an unknown, so smoothing leaves it at 0.
-    pub inverse_diagonal: Vec<f32>,
-    /// The weight between a cell and its east neighbour.
-    pub east: Vec<f32>,
-    /// The weight between a cell and its south neighbour.
-    pub south: Vec<f32>,
-    /// Solution, right-hand side and residual of the coarse problems (unused at level 0).
-    pub x: Vec<Px>,
-    pub b: Vec<Px>,
-    pub r: Vec<Px>,
+    cells: Vec<Cell>,
 }
 
-impl Level {
+impl Operator {
     pub fn cell_count(&self) -> usize {
         self.stride * (self.height + 2)
     }
@@ -83,95 +84,217 @@ impl Level {
         (y + 1) * self.stride + x + 1
     }
 
-    fn resize(&mut self, width: usize, height: usize, with_vectors: bool) -> Result<(), DiffuseError> {
+    pub fn is_unknown(&self, p: usize) -> bool {
+        self.cells[p][DIAGONAL] > 0.0
+    }
+
+    fn resize(&mut self, width: usize, height: usize) -> Result<(), DiffuseError> {
         self.width = width;
         self.height = height;
         self.stride = width + 2;
         let cells = self.cell_count();
-        try_refill(&mut self.diagonal, cells, 0.0)?;
-        try_refill(&mut self.inverse_diagonal, cells, 0.0)?;
-        try_refill(&mut self.east, cells, 0.0)?;
-        try_refill(&mut self.south, cells, 0.0)?;
-        let vector_cells = if with_vectors { cells } else { 0 };
-        try_refill(&mut self.x, vector_cells, ZERO)?;
-        try_refill(&mut self.b, vector_cells, ZERO)?;
-        try_refill(&mut self.r, vector_cells, ZERO)?;
-        Ok(())
+        try_refill(&mut self.cells, cells, [0.0; 4])
     }
 
     fn finish_diagonal(&mut self) {
-        for (inverse, &d) in self.inverse_diagonal.iter_mut().zip(&self.diagonal) {
-            *inverse = if d > 0.0 { 1.0 / d } else { 0.0 };
+        for cell in &mut self.cells {
+            cell[INVERSE] = if cell[DIAGONAL] > 0.0 { 1.0 / cell[DIAGONAL] } else { 0.0 };
         }
+    }
+
+    /// `sum_q w_pq x_q`, the neighbours' part of the stencil at `p`.
+    #[inline(always)]
+    fn neighbours(&self, x: &[Px], p: usize) -> Px {
+        let s = self.stride;
+        let (c, w, n) = (&self.cells[p], self.cells[p - 1][EAST], self.cells[p - s][SOUTH]);
+        let (xe, xw, xs, xn) = (&x[p + 1], &x[p - 1], &x[p + s], &x[p - s]);
+        std::array::from_fn(|k| (c[EAST] * xe[k] + w * xw[k]) + (c[SOUTH] * xs[k] + n * xn[k]))
+    }
+
+    /// `(A x)_p`.
+    #[inline(always)]
+    fn stencil(&self, x: &[Px], p: usize) -> Px {
+        let around = self.neighbours(x, p);
+        let d = self.cells[p][DIAGONAL];
+        std::array::from_fn(|k| d * x[p][k] - around[k])
     }
 
     /// `out = A x`.
     pub fn apply(&self, x: &[Px], out: &mut [Px]) {
-        let s = self.stride;
         for y in 1..=self.height {
-            for p in y * s + 1..y * s + 1 + self.width {
-                out[p] = self.stencil(x, p, self.diagonal[p]);
+            for p in self.row(y) {
+                out[p] = self.stencil(x, p);
             }
         }
     }
 
-    /// `d_p x_p - sum w_pq x_q` at cell `p`.
-    #[inline(always)]
-    fn stencil(&self, x: &[Px], p: usize, diagonal: f32) -> Px {
-        let s = self.stride;
-        let (we, ww, ws, wn) = (self.east[p], self.east[p - 1], self.south[p], self.south[p - s]);
-        let (c, e, w, so, n) = (x[p], x[p + 1], x[p - 1], x[p + s], x[p - s]);
-        std::array::from_fn(|k| diagonal * c[k] - (we * e[k] + ww * w[k] + ws * so[k] + wn * n[k]))
-    }
-
     /// `r = b - A x`.
     pub fn residual(&self, x: &[Px], b: &[Px], r: &mut [Px]) {
-        let s = self.stride;
         for y in 1..=self.height {
-            for p in y * s + 1..y * s + 1 + self.width {
-                let ax = self.stencil(x, p, self.diagonal[p]);
+            for p in self.row(y) {
+                let ax = self.stencil(x, p);
                 r[p] = std::array::from_fn(|k| b[p][k] - ax[k]);
             }
         }
     }
 
-    /// One Gauss-Seidel half-sweep over the cells with `(x + y) % 2 == colour`.
-    fn relax_colour(&self, x: &mut [Px], b: &[Px], colour: usize) {
-        let s = self.stride;
-        for y in 1..=self.height {
-            // Unpadded (x, y) with (x + y) % 2 == colour: first x is (colour + y - 1) % 2.
-            let first = (colour + y - 1) % 2;
-            let mut p = y * s + 1 + first;
-            let end = y * s + 1 + self.width;
-            while p < end {
-                let (we, ww, ws, wn) = (self.east[p], self.east[p - 1], self.south[p], self.south[p - s]);
-                let (e, w, so, n) = (x[p + 1], x[p - 1], x[p + s], x[p - s]);
-                let inverse = self.inverse_diagonal[p];
-                let bp = b[p];
-                x[p] = std::array::from_fn(|k| {
-                    inverse * (bp[k] + we * e[k] + ww * w[k] + ws * so[k] + wn * n[k])
-                });
-                p += 2;
+    /// The padded indices of the interior cells of padded row `y`.
+    #[inline]
+    fn row(&self, y: usize) -> std::ops::Range<usize> {
+        y * self.stride + 1..y * self.stride + 1 + self.width
+    }
+
+    /// Gauss-Seidel on the cells of padded row `y` with `(x + y) % 2 == colour` (unpadded
+    /// coordinates, the same parity as padded ones): `x_p = (b_p + sum_q w_pq x_q) / d_p`.
+    #[inline]
+    fn relax_row(&self, x: &mut [Px], b: &[Px], y: usize, colour: usize) {
+        let row = self.row(y);
+        let mut p = row.start + (colour + y + 1) % 2;
+        while p < row.end {
+            let around = self.neighbours(x, p);
+            let inverse = self.cells[p][INVERSE];
+            let bp = b[p];
+            x[p] = std::array::from_fn(|k| inverse * (bp[k] + around[k]));
+            p += 2;
+        }
+    }
+
+    /// The red half-sweep of padded row `y` from `x = 0`: red cells `b / d`, black cells 0.
+    #[inline]
+    fn relax_row_from_zero(&self, x: &mut [Px], b: &[Px], y: usize) {
+        let row = self.row(y);
+        let red_first = (y + 1) % 2 == 0;
+        for (offset, p) in row.enumerate() {
+            let red = (offset % 2 == 0) == red_first;
+            let inverse = if red { self.cells[p][INVERSE] } else { 0.0 };
+            x[p] = b[p].map(|v| inverse * v);
+        }
+    }
+
+    /// Pre-smoothing and restriction in one pass over the rows: a red then a black half-sweep
+    /// (from `x = 0` when `zero_start`), then `coarse_b = P^T (b - A x)`. `row_residual` is a
+    /// scratch row of `stride` cells.
+    fn smooth_and_restrict(
+        &self,
+        b: &[Px],
+        x: &mut [Px],
+        zero_start: bool,
+        row_residual: &mut [Px],
+        coarse: &Operator,
+        coarse_b: &mut [Px],
+    ) {
+        let h = self.height;
+        for i in 1..=h + 2 {
+            if i <= h {
+                if zero_start {
+                    self.relax_row_from_zero(x, b, i);
+                } else {
+                    self.relax_row(x, b, i, 0);
+                }
+            }
+            if (1..=h).contains(&(i - 1)) {
+                self.relax_row(x, b, i - 1, 1);
+            }
+            if i >= 3 {
+                // Row i - 2 is final: its neighbours' rows were relaxed in this step or before.
+                let y = i - 2;
+                for p in self.row(y) {
+                    let ax = self.stencil(x, p);
+                    row_residual[p - y * self.stride] = std::array::from_fn(|k| b[p][k] - ax[k]);
+                }
+                // Unpadded fine row y - 1 belongs to unpadded coarse row (y - 1) / 2.
+                let coarse_row = coarse.index(0, (y - 1) / 2);
+                let first_of_pair = (y - 1) % 2 == 0;
+                for cx in 0..coarse.width {
+                    let (a, c) = (row_residual[2 * cx + 1], row_residual[2 * cx + 2]);
+                    let sum: Px = std::array::from_fn(|k| a[k] + c[k]);
+                    let target = &mut coarse_b[coarse_row + cx];
+                    if first_of_pair {
+                        *target = sum;
+                    } else {
+                        *target = std::array::from_fn(|k| target[k] + sum[k]);
+                    }
+                }
             }
         }
     }
 
-    /// The first half-sweep from `x = 0`: the neighbours are all zero, so `x = b / d` on
-    /// `colour` and 0 elsewhere.
-    fn relax_colour_from_zero(&self, x: &mut [Px], b: &[Px], colour: usize) {
-        let s = self.stride;
-        x.fill(ZERO);
-        for y in 1..=self.height {
-            let first = (colour + y - 1) % 2;
-            let mut p = y * s + 1 + first;
-            let end = y * s + 1 + self.width;
-            while p < end {
-                let inverse = self.inverse_diagonal[p];
-                x[p] = b[p].map(|v| inverse * v);
-                p += 2;
+    /// Interpolation and post-smoothing in one pass over the rows: `x += s P coarse_x` on the
+    /// unknowns, then a black and a red half-sweep. Returns the per-lane `b . x` of the result.
+    fn correct_and_smooth(&self, b: &[Px], x: &mut [Px], coarse: &Operator, coarse_x: &[Px]) -> [f64; 4] {
+        let h = self.height;
+        let mut dot = [0.0f64; 4];
+        for i in 1..=h + 2 {
+            if i <= h {
+                let coarse_row = coarse.index(0, (i - 1) / 2);
+                for (offset, p) in self.row(i).enumerate() {
+                    let scale = if self.cells[p][INVERSE] > 0.0 { COARSE_CORRECTION_SCALE } else { 0.0 };
+                    let correction = coarse_x[coarse_row + offset / 2];
+                    let old = x[p];
+                    x[p] = std::array::from_fn(|k| old[k] + scale * correction[k]);
+                }
+            }
+            if (1..=h).contains(&(i - 1)) {
+                self.relax_row(x, b, i - 1, 1);
+            }
+            if i >= 3 {
+                let y = i - 2;
+                self.relax_row(x, b, y, 0);
+                let mut partial = [0.0f32; 4];
+                for p in self.row(y) {
+                    for k in 0..4 {
+                        partial[k] += b[p][k] * x[p][k];
+                    }
+                }
+                for k in 0..4 {
+                    dot[k] += f64::from(partial[k]);
+                }
             }
         }
+        dot
     }
+
+    /// `p = z + beta p` (`p = z` without `beta`), `q = A p`; returns the per-lane `p . q`. One
+    /// pass: row i of `p` is updated, then row i - 1 of `q` computed.
+    pub fn update_direction_and_apply(&self, z: &[Px], beta: Option<[f32; 4]>, p: &mut [Px], q: &mut [Px]) -> [f64; 4] {
+        let h = self.height;
+        let mut dot = [0.0f64; 4];
+        for i in 1..=h + 1 {
+            if i <= h {
+                for c in self.row(i) {
+                    p[c] = match beta {
+                        Some(beta) => std::array::from_fn(|k| z[c][k] + beta[k] * p[c][k]),
+                        None => z[c],
+                    };
+                }
+            }
+            if i >= 2 {
+                let mut partial = [0.0f32; 4];
+                for c in self.row(i - 1) {
+                    let value = self.stencil(p, c);
+                    q[c] = value;
+                    for k in 0..4 {
+                        partial[k] += p[c][k] * value[k];
+                    }
+                }
+                for k in 0..4 {
+                    dot[k] += f64::from(partial[k]);
+                }
+            }
+        }
+        dot
+    }
+}
+
+/// One level: its operator and, below the finest, its vectors.
+#[derive(Default)]
+pub(crate) struct Level {
+    pub op: Operator,
+    /// Solution and right-hand side of the coarse problems (empty at level 0).
+    x: Vec<Px>,
+    b: Vec<Px>,
+    /// One row of residuals.
+    row_residual: Vec<Px>,
 }
 
 /// The levels, finest first, and the factor of the coarsest one.
@@ -182,7 +305,7 @@ pub(crate) struct Hierarchy {
     coarsest_cells: Vec<usize>,
     /// Lower Cholesky factor of the coarsest operator on those unknowns.
     coarsest_factor: Vec<f64>,
-    coarsest_rhs: Vec<f64>,
+    coarsest_rhs: Vec<[f64; 4]>,
 }
 
 impl Hierarchy {
@@ -201,55 +324,65 @@ impl Hierarchy {
             self.levels.push(Level::default());
         }
         for (depth, (level, &(w, h))) in self.levels.iter_mut().zip(&sizes).enumerate() {
-            level.resize(w, h, depth > 0)?;
+            level.op.resize(w, h)?;
+            let vector_cells = if depth > 0 { level.op.cell_count() } else { 0 };
+            if level.x.len() != vector_cells {
+                try_refill(&mut level.x, vector_cells, ZERO)?;
+                try_refill(&mut level.b, vector_cells, ZERO)?;
+            }
+            try_refill(&mut level.row_residual, level.op.stride, ZERO)?;
         }
 
-        let fine = &mut self.levels[0];
+        let fine = &mut self.levels[0].op;
         for y in 0..height {
-            for x in 0..width {
-                if fixed[y * width + x] {
+            let row = &fixed[y * width..(y + 1) * width];
+            let below = (y + 1 < height).then(|| &fixed[(y + 1) * width..(y + 2) * width]);
+            let vertical = usize::from(y > 0) + usize::from(below.is_some());
+            let start = fine.index(0, y);
+            for (x, cell) in fine.cells[start..start + width].iter_mut().enumerate() {
+                if row[x] {
                     continue;
                 }
-                let p = fine.index(x, y);
-                let neighbours = usize::from(x > 0) + usize::from(x + 1 < width) + usize::from(y > 0) + usize::from(y + 1 < height);
-                fine.diagonal[p] = neighbours as f32;
-                if x + 1 < width && !fixed[y * width + x + 1] {
-                    fine.east[p] = 1.0;
-                }
-                if y + 1 < height && !fixed[(y + 1) * width + x] {
-                    fine.south[p] = 1.0;
-                }
+                let east = x + 1 < width && !row[x + 1];
+                let south = below.is_some_and(|below| !below[x]);
+                let neighbours = vertical + usize::from(x > 0) + usize::from(x + 1 < width);
+                *cell = [1.0 / neighbours as f32, neighbours as f32, f32::from(u8::from(east)), f32::from(u8::from(south))];
             }
         }
-        fine.finish_diagonal();
+        if width == 1 && height == 1 {
+            // A lone pixel has no neighbours; it is fixed (there is at least one fixed pixel).
+            let p = fine.index(0, 0);
+            fine.cells[p] = [0.0; 4];
+        }
 
         for depth in 1..self.levels.len() {
             let (finer, coarser) = self.levels.split_at_mut(depth);
-            coarsen(&finer[depth - 1], &mut coarser[0]);
+            coarsen(&finer[depth - 1].op, &mut coarser[0].op);
         }
         self.factor_coarsest()
     }
 
     fn factor_coarsest(&mut self) -> Result<(), DiffuseError> {
-        let level = self.levels.last().expect("a hierarchy has at least one level");
+        let op = &self.levels.last().expect("a hierarchy has at least one level").op;
         self.coarsest_cells.clear();
-        for y in 0..level.height {
-            for x in 0..level.width {
-                let p = level.index(x, y);
-                if level.diagonal[p] > 0.0 {
+        for y in 0..op.height {
+            for x in 0..op.width {
+                let p = op.index(x, y);
+                if op.is_unknown(p) {
                     self.coarsest_cells.push(p);
                 }
             }
         }
         let n = self.coarsest_cells.len();
-        let mut position = vec![usize::MAX; level.cell_count()];
+        let mut position = vec![usize::MAX; op.cell_count()];
         for (i, &p) in self.coarsest_cells.iter().enumerate() {
             position[p] = i;
         }
         try_refill(&mut self.coarsest_factor, n * n, 0.0)?;
         for (i, &p) in self.coarsest_cells.iter().enumerate() {
-            self.coarsest_factor[i * n + i] = f64::from(level.diagonal[p]);
-            for (q, weight) in [(p + 1, level.east[p]), (p + level.stride, level.south[p])] {
+            let cell = op.cells[p];
+            self.coarsest_factor[i * n + i] = f64::from(cell[DIAGONAL]);
+            for (q, weight) in [(p + 1, cell[EAST]), (p + op.stride, cell[SOUTH])] {
                 if weight != 0.0 {
                     let j = position[q];
                     self.coarsest_factor[i * n + j] = -f64::from(weight);
@@ -258,157 +391,108 @@ impl Hierarchy {
             }
         }
         if !cholesky_in_place(&mut self.coarsest_factor, n) {
-            // Cannot happen for the Galerkin operator of a problem without singular components;
-            // report it rather than return a wrong answer.
+            // Cannot happen for the Galerkin operator of a nonsingular problem; report it
+            // rather than return a wrong answer.
             return Err(DiffuseError::Options(
                 "internal error: the coarsest multigrid operator is not positive definite".into(),
             ));
         }
-        try_refill(&mut self.coarsest_rhs, n, 0.0)?;
+        try_refill(&mut self.coarsest_rhs, n, [0.0; 4])?;
         Ok(())
     }
 
-    /// Applies one symmetric V-cycle to `b` (level-0 layout) from a zero start: `z = B b`,
-    /// with `B` symmetric positive definite. `scratch` is a level-0 sized buffer.
-    pub fn precondition(&mut self, b: &[Px], z: &mut [Px], scratch: &mut [Px]) {
-        let (fine, coarse) = self.levels.split_at_mut(1);
-        cycle_level(&fine[0], b, z, scratch, coarse, &mut CoarsestSolve {
+    /// `z = B b` for the finest level (padded layout), `B` the symmetric positive definite
+    /// W-cycle from a zero start; returns the per-lane `b . z`.
+    pub fn precondition(&mut self, b: &[Px], z: &mut [Px]) -> [f64; 4] {
+        let mut coarsest = CoarsestSolve {
             cells: &self.coarsest_cells,
             factor: &self.coarsest_factor,
             rhs: &mut self.coarsest_rhs,
-        }, true);
+        };
+        let (fine, coarser) = self.levels.split_at_mut(1);
+        let fine = &mut fine[0];
+        if coarser.is_empty() {
+            coarsest.solve(&fine.op, b, z, true);
+            let mut dot = [0.0f64; 4];
+            for (bp, zp) in b.iter().zip(z.iter()) {
+                for k in 0..4 {
+                    dot[k] += f64::from(bp[k]) * f64::from(zp[k]);
+                }
+            }
+            return dot;
+        }
+        cycle(&fine.op, &mut fine.row_residual, b, z, coarser, &mut coarsest, true)
     }
 }
 
 struct CoarsestSolve<'a> {
     cells: &'a [usize],
     factor: &'a [f64],
-    rhs: &'a mut [f64],
+    rhs: &'a mut [[f64; 4]],
 }
 
 impl CoarsestSolve<'_> {
-    /// `x = A^-1 b`.
-    fn solve(&mut self, b: &[Px], x: &mut [Px]) {
-        x.fill(ZERO);
-        self.solve_add(b, x);
-    }
-
-    /// `x += A^-1 b`.
-    fn solve_add(&mut self, b: &[Px], x: &mut [Px]) {
-        let n = self.cells.len();
-        for lane in 0..4 {
-            for (value, &p) in self.rhs.iter_mut().zip(self.cells) {
-                *value = f64::from(b[p][lane]);
-            }
-            cholesky_solve(self.factor, n, self.rhs);
-            for (&value, &p) in self.rhs.iter().zip(self.cells) {
-                x[p][lane] += value as f32;
+    /// `x = A^-1 b`, or with `zero_start == false`, `x += A^-1 (b - A x)` (the same).
+    fn solve(&mut self, op: &Operator, b: &[Px], x: &mut [Px], zero_start: bool) {
+        for (value, &p) in self.rhs.iter_mut().zip(self.cells) {
+            let residual = if zero_start {
+                b[p]
+            } else {
+                let ax = op.stencil(x, p);
+                std::array::from_fn(|k| b[p][k] - ax[k])
+            };
+            *value = residual.map(f64::from);
+        }
+        cholesky_solve_lanes(self.factor, self.cells.len(), self.rhs);
+        if zero_start {
+            x.fill(ZERO);
+        }
+        for (value, &p) in self.rhs.iter().zip(self.cells) {
+            for k in 0..4 {
+                x[p][k] += value[k] as f32;
             }
         }
     }
 }
 
-/// `x = V(b)` on `level`, whose coarser levels are `coarser` (empty at the coarsest): smooth,
-/// restrict the residual, correct from the coarser level (twice, a W-cycle, see
-/// [`COARSE_VISITS`]), smooth in the reverse order. With `zero_start` the initial `x` is taken as
-/// 0 whatever it holds; otherwise the cycle improves the given `x`.
-fn cycle_level(
-    level: &Level,
+/// One cycle on the level `op` (whose coarser levels are `coarser`, not empty): smoothing and
+/// restriction, two visits of the coarser level, interpolation and smoothing. Improves `x`
+/// (taken as 0 with `zero_start`); returns the per-lane `b . x`.
+fn cycle(
+    op: &Operator,
+    row_residual: &mut [Px],
     b: &[Px],
     x: &mut [Px],
-    r: &mut [Px],
     coarser: &mut [Level],
     coarsest: &mut CoarsestSolve,
     zero_start: bool,
-) {
-    let Some((next, rest)) = coarser.split_first_mut() else {
-        if zero_start {
-            coarsest.solve(b, x);
-        } else {
-            level.residual(x, b, r);
-            coarsest.solve_add(r, x);
+) -> [f64; 4] {
+    let (next, rest) = coarser.split_first_mut().expect("a coarser level");
+    op.smooth_and_restrict(b, x, zero_start, row_residual, &next.op, &mut next.b);
+    for visit in 0..COARSE_VISITS {
+        let zero = visit == 0;
+        if rest.is_empty() {
+            coarsest.solve(&next.op, &next.b, &mut next.x, zero);
+            // The coarsest solve is exact: a second visit would change nothing.
+            break;
         }
-        return;
-    };
-    let sweeps = knob("XS", SMOOTHING_SWEEPS);
-    // Pre-smoothing: red then black; post-smoothing in the reverse order keeps B symmetric.
-    if zero_start {
-        level.relax_colour_from_zero(x, b, 0);
-    } else {
-        level.relax_colour(x, b, 0);
+        let Level { op: next_op, x: next_x, b: next_b, row_residual: next_row } = next;
+        cycle(next_op, next_row, next_b, next_x, rest, coarsest, zero);
     }
-    level.relax_colour(x, b, 1);
-    for _ in 1..sweeps {
-        level.relax_colour(x, b, 0);
-        level.relax_colour(x, b, 1);
-    }
-    level.residual(x, b, r);
-    restrict(level, r, next);
-    {
-        // Move the vectors out so that `next` can be borrowed as the operator meanwhile.
-        let (mut nx, nb, mut nr) = (std::mem::take(&mut next.x), std::mem::take(&mut next.b), std::mem::take(&mut next.r));
-        let visits = if rest.is_empty() { 1 } else { knob("XG", COARSE_VISITS) };
-        for visit in 0..visits {
-            cycle_level(next, &nb, &mut nx, &mut nr, rest, coarsest, visit == 0);
-        }
-        next.x = nx;
-        next.b = nb;
-        next.r = nr;
-    }
-    prolong_add(level, next, x);
-    for _ in 0..sweeps {
-        level.relax_colour(x, b, 1);
-        level.relax_colour(x, b, 0);
-    }
-}
-
-pub(crate) fn knob(name: &str, default: usize) -> usize { std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default) }
-fn scale() -> f32 { std::env::var("XA").ok().and_then(|v| v.parse().ok()).unwrap_or(COARSE_CORRECTION_SCALE) }
-
-/// `coarse.b[I] = sum of r over the children of I` (`P^T r`).
-fn restrict(fine: &Level, r: &[Px], coarse: &mut Level) {
-    for cy in 0..coarse.height {
-        for cx in 0..coarse.width {
-            let top = fine.index(2 * cx, 2 * cy);
-            let bottom = top + fine.stride;
-            let (a, b, c, d) = (r[top], r[top + 1], r[bottom], r[bottom + 1]);
-            let q = coarse.index(cx, cy);
-            coarse.b[q] = std::array::from_fn(|k| (a[k] + b[k]) + (c[k] + d[k]));
-        }
-    }
-}
-
-/// `x += s P x_c` on the free cells, `s` = [`COARSE_CORRECTION_SCALE`].
-fn prolong_add(fine: &Level, coarse: &Level, x: &mut [Px]) {
-    let sc = scale();
-    for y in 0..fine.height {
-        let coarse_row = coarse.index(0, y / 2);
-        let row = fine.index(0, y);
-        for fx in 0..fine.width {
-            let p = row + fx;
-            if fine.diagonal[p] > 0.0 {
-                let correction = coarse.x[coarse_row + fx / 2];
-                let old = x[p];
-                x[p] = std::array::from_fn(|k| old[k] + sc * correction[k]);
-            }
-        }
-    }
+    op.correct_and_smooth(b, x, &next.op, &next.x)
 }
 
 /// The Galerkin operator `P^T A P` of `fine` on the 2 x 2 blocks (see the module documentation).
-fn coarsen(fine: &Level, coarse: &mut Level) {
+fn coarsen(fine: &Operator, coarse: &mut Operator) {
     for cy in 0..coarse.height {
         for cx in 0..coarse.width {
             let p00 = fine.index(2 * cx, 2 * cy);
-            let p10 = p00 + 1;
-            let p01 = p00 + fine.stride;
-            let p11 = p01 + 1;
-            let diagonal_sum = fine.diagonal[p00] + fine.diagonal[p10] + fine.diagonal[p01] + fine.diagonal[p11];
-            let inner = fine.east[p00] + fine.east[p01] + fine.south[p00] + fine.south[p10];
+            let (c00, c10, c01, c11) =
+                (fine.cells[p00], fine.cells[p00 + 1], fine.cells[p00 + fine.stride], fine.cells[p00 + fine.stride + 1]);
+            let diagonal_sum = c00[DIAGONAL] + c10[DIAGONAL] + c01[DIAGONAL] + c11[DIAGONAL];
+            let inner = c00[EAST] + c01[EAST] + c00[SOUTH] + c10[SOUTH];
             let q = coarse.index(cx, cy);
-            coarse.diagonal[q] = diagonal_sum - 2.0 * inner;
-            coarse.east[q] = fine.east[p10] + fine.east[p11];
-            coarse.south[q] = fine.south[p01] + fine.south[p11];
+            coarse.cells[q] = [0.0, diagonal_sum - 2.0 * inner, c10[EAST] + c11[EAST], c01[SOUTH] + c11[SOUTH]];
         }
     }
     coarse.finish_diagonal();

@@ -31,14 +31,21 @@ pub struct SolveOptions {
 }
 
 impl SolveOptions {
-    pub const DEFAULT: SolveOptions = SolveOptions { tolerance: 1e-5, max_iterations: 200, method: Method::Multigrid };
+    pub const DEFAULT: SolveOptions = SolveOptions {
+        tolerance: 1e-5,
+        max_iterations: 200,
+        method: Method::Multigrid,
+    };
 
     pub fn with_tolerance(self, tolerance: f32) -> Self {
         SolveOptions { tolerance, ..self }
     }
 
     pub fn with_max_iterations(self, max_iterations: usize) -> Self {
-        SolveOptions { max_iterations, ..self }
+        SolveOptions {
+            max_iterations,
+            ..self
+        }
     }
 
     pub fn with_method(self, method: Method) -> Self {
@@ -53,7 +60,9 @@ impl SolveOptions {
             )));
         }
         if self.max_iterations == 0 {
-            return Err(DiffuseError::Options("max_iterations must be at least 1".into()));
+            return Err(DiffuseError::Options(
+                "max_iterations must be at least 1".into(),
+            ));
         }
         Ok(())
     }
@@ -107,13 +116,20 @@ pub struct Solver {
     z: Vec<Px>,
     p: Vec<Px>,
     q: Vec<Px>,
-    scratch: Vec<Px>,
 }
 
 /// `solve` with a fresh [`Solver`]; see [`Solver::solve`].
-pub fn solve(constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
+pub fn solve(
+    constraints: &Constraints,
+    options: &SolveOptions,
+    warm_start: Option<&[f32]>,
+) -> Result<Solution, DiffuseError> {
     let grid = constraints.grid();
-    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(constraints, options, warm_start)
+    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(
+        constraints,
+        options,
+        warm_start,
+    )
 }
 
 impl Solver {
@@ -129,7 +145,6 @@ impl Solver {
             z: Vec::new(),
             p: Vec::new(),
             q: Vec::new(),
-            scratch: Vec::new(),
         })
     }
 
@@ -152,16 +167,25 @@ impl Solver {
     ///
     /// Errors: the constraints were made for another grid, no pixel is fixed, a fixed or
     /// warm-start value is not finite, a warm start of the wrong length, options out of range.
-    pub fn solve(&mut self, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
+    pub fn solve(
+        &mut self,
+        constraints: &Constraints,
+        options: &SolveOptions,
+        warm_start: Option<&[f32]>,
+    ) -> Result<Solution, DiffuseError> {
         let grid = self.grid;
         validate(grid, constraints, options, warm_start)?;
         let (width, channels) = (grid.width() as usize, grid.channels());
         let fixed = constraints.fixed_mask();
         let fixed_values = constraints.values();
         self.hierarchy.build(width, grid.height() as usize, fixed)?;
-        let cells = self.hierarchy.levels[0].cell_count();
-        for buffer in [&mut self.u, &mut self.b, &mut self.r, &mut self.z, &mut self.p, &mut self.q, &mut self.scratch] {
-            try_refill(buffer, cells, ZERO)?;
+        let cells = self.hierarchy.levels[0].op.cell_count();
+        for buffer in [&mut self.u, &mut self.b, &mut self.r, &mut self.z, &mut self.p, &mut self.q] {
+            // Every kernel writes all interior cells and none of the padding, which stays 0:
+            // a buffer of the right size is reused as it is.
+            if buffer.len() != cells {
+                try_refill(buffer, cells, ZERO)?;
+            }
         }
         self.load(constraints, warm_start);
 
@@ -194,7 +218,7 @@ impl Solver {
                         Method::Multigrid => self.conjugate_gradients(threshold, left),
                         Method::BiCgStab => self.bicgstab(threshold, left),
                     };
-                    self.hierarchy.levels[0].residual(&self.u, &self.b, &mut self.r);
+                    self.hierarchy.levels[0].op.residual(&self.u, &self.b, &mut self.r);
                     let residual = norms(&self.r).into_iter().fold(0.0f64, f64::max);
                     if residual <= threshold || iterations >= options.max_iterations {
                         break residual / b_norm;
@@ -207,48 +231,82 @@ impl Solver {
         }
 
         let mut values = try_filled(grid.value_count(), 0.0f32)?;
-        let level = &self.hierarchy.levels[0];
-        for (index, out) in values.chunks_exact_mut(channels).enumerate() {
-            let (x, y) = (index % width, index / width);
-            if fixed[index] {
-                out.copy_from_slice(&fixed_values[index * channels..(index + 1) * channels]);
-            } else {
-                out.copy_from_slice(&self.u[level.index(x, y)][..channels]);
+        let op = &self.hierarchy.levels[0].op;
+        for (y, out_row) in values.chunks_exact_mut(width * channels).enumerate() {
+            let u_row = &self.u[op.index(0, y)..op.index(0, y) + width];
+            let start = y * width;
+            let fixed_row = &fixed[start..start + width];
+            let fixed_row_values = &fixed_values[start * channels..(start + width) * channels];
+            for (x, out) in out_row.chunks_exact_mut(channels).enumerate() {
+                if fixed_row[x] {
+                    out.copy_from_slice(&fixed_row_values[x * channels..(x + 1) * channels]);
+                } else {
+                    out.copy_from_slice(&u_row[x][..channels]);
+                }
             }
         }
-        Ok(Solution { width: grid.width(), height: grid.height(), channels, values, stats })
+        Ok(Solution {
+            width: grid.width(),
+            height: grid.height(),
+            channels,
+            values,
+            stats,
+        })
     }
 
-    /// Fills `b` (the sum of the fixed neighbours' values at each unknown) and the initial `u`.
+    /// Fills `b` (the sum of the fixed neighbours' values at each unknown, 0 elsewhere) and the
+    /// initial `u` (the warm start or 0 at the unknowns, 0 elsewhere).
     fn load(&mut self, constraints: &Constraints, warm_start: Option<&[f32]>) {
         let grid = self.grid;
         let (width, height, channels) = (grid.width() as usize, grid.height() as usize, grid.channels());
         let fixed = constraints.fixed_mask();
         let values = constraints.values();
-        let level = &self.hierarchy.levels[0];
+        let op = &self.hierarchy.levels[0].op;
+        let value = |n: usize| -> Px {
+            let mut px = ZERO;
+            if fixed[n] {
+                px[..channels].copy_from_slice(&values[n * channels..(n + 1) * channels]);
+            }
+            px
+        };
         for y in 0..height {
+            let start = op.index(0, y);
             for x in 0..width {
                 let index = y * width + x;
+                let p = start + x;
                 if fixed[index] {
+                    self.b[p] = ZERO;
+                    self.u[p] = ZERO;
                     continue;
                 }
                 let mut sum = ZERO;
-                let candidates = [
-                    (x > 0).then(|| index - 1),
-                    (x + 1 < width).then(|| index + 1),
-                    (y > 0).then(|| index - width),
-                    (y + 1 < height).then(|| index + width),
-                ];
-                for n in candidates.into_iter().flatten().filter(|&n| fixed[n]) {
-                    for (total, &v) in sum.iter_mut().zip(&values[n * channels..(n + 1) * channels]) {
-                        *total += v;
+                let mut add = |n: usize| {
+                    let v = value(n);
+                    for k in 0..4 {
+                        sum[k] += v[k];
                     }
+                };
+                if x > 0 {
+                    add(index - 1);
                 }
-                let p = level.index(x, y);
+                if x + 1 < width {
+                    add(index + 1);
+                }
+                if y > 0 {
+                    add(index - width);
+                }
+                if y + 1 < height {
+                    add(index + width);
+                }
                 self.b[p] = sum;
-                if let Some(warm) = warm_start {
-                    self.u[p][..channels].copy_from_slice(&warm[index * channels..(index + 1) * channels]);
-                }
+                self.u[p] = match warm_start {
+                    Some(warm) => {
+                        let mut px = ZERO;
+                        px[..channels].copy_from_slice(&warm[index * channels..(index + 1) * channels]);
+                        px
+                    }
+                    None => ZERO,
+                };
             }
         }
     }
@@ -256,17 +314,15 @@ impl Solver {
     /// Preconditioned conjugate gradients, one independent recurrence per lane; returns the
     /// iteration count.
     fn conjugate_gradients(&mut self, threshold: f64, max_iterations: usize) -> usize {
-        let Solver { hierarchy, u, b, r, z, p, q, scratch, .. } = self;
-        hierarchy.levels[0].residual(u, b, r);
+        let Solver { hierarchy, u, b, r, z, p, q, .. } = self;
+        hierarchy.levels[0].op.residual(u, b, r);
         if converged(&norms(r), threshold) {
             return 0;
         }
-        hierarchy.precondition(r, z, scratch);
-        p.copy_from_slice(z);
-        let mut rz = dot(r, z);
+        let mut rz = hierarchy.precondition(r, z);
+        let mut beta = None;
         for iteration in 1..=max_iterations {
-            hierarchy.levels[0].apply(p, q);
-            let pq = dot(p, q);
+            let pq = hierarchy.levels[0].op.update_direction_and_apply(z, beta, p, q);
             let alpha = lanes(|k| ratio(rz[k], pq[k]));
             let mut r_norm_squared = [0.0f64; 4];
             for ((uc, rc), (pc, qc)) in u.chunks_mut(CHUNK).zip(r.chunks_mut(CHUNK)).zip(p.chunks(CHUNK).zip(q.chunks(CHUNK))) {
@@ -285,15 +341,9 @@ impl Solver {
             if converged(&r_norm_squared.map(f64::sqrt), threshold) || iteration == max_iterations {
                 return iteration;
             }
-            hierarchy.precondition(r, z, scratch);
-            let rz_new = dot(r, z);
-            let beta = lanes(|k| ratio(rz_new[k], rz[k]));
+            let rz_new = hierarchy.precondition(r, z);
+            beta = Some(lanes(|k| ratio(rz_new[k], rz[k])));
             rz = rz_new;
-            for (pi, zi) in p.iter_mut().zip(z.iter()) {
-                for k in 0..4 {
-                    pi[k] = zi[k] + beta[k] * pi[k];
-                }
-            }
         }
         max_iterations
     }
@@ -301,12 +351,13 @@ impl Solver {
     /// Unpreconditioned BiCGSTAB, one independent recurrence per lane; returns the iteration
     /// count.
     fn bicgstab(&mut self, threshold: f64, max_iterations: usize) -> usize {
-        let Solver { hierarchy, u, b, r, z: r_hat, p, q: v, scratch: s, .. } = self;
-        let level = &hierarchy.levels[0];
-        level.residual(u, b, r);
+        let Solver { hierarchy, u, b, r, z: r_hat, p, q: v, .. } = self;
+        let op = &hierarchy.levels[0].op;
+        op.residual(u, b, r);
         if converged(&norms(r), threshold) {
             return 0;
         }
+        let mut s = vec![ZERO; r.len()];
         let mut t = vec![ZERO; r.len()];
         r_hat.copy_from_slice(r);
         p.fill(ZERO);
@@ -322,7 +373,7 @@ impl Solver {
                     pi[k] = ri[k] + beta[k] * (pi[k] - omega[k] * vi[k]);
                 }
             }
-            level.apply(p, v);
+            op.apply(p, v);
             let r_hat_v = dot(r_hat, v);
             alpha = lanes(|k| ratio(rho[k], r_hat_v[k]));
             for ((si, ri), vi) in s.iter_mut().zip(r.iter()).zip(v.iter()) {
@@ -330,7 +381,7 @@ impl Solver {
                     si[k] = ri[k] - alpha[k] * vi[k];
                 }
             }
-            if converged(&norms(s), threshold) {
+            if converged(&norms(&s), threshold) {
                 for (ui, pi) in u.iter_mut().zip(p.iter()) {
                     for k in 0..4 {
                         ui[k] += alpha[k] * pi[k];
@@ -338,8 +389,8 @@ impl Solver {
                 }
                 return iteration;
             }
-            level.apply(s, &mut t);
-            let ts = dot(&t, s);
+            op.apply(&s, &mut t);
+            let ts = dot(&t, &s);
             let tt = dot(&t, &t);
             omega = lanes(|k| ratio(ts[k], tt[k]));
             for (((ui, ri), (pi, si)), ti) in u.iter_mut().zip(r.iter_mut()).zip(p.iter().zip(s.iter())).zip(t.iter()) {
@@ -358,41 +409,40 @@ impl Solver {
 
 /// Checks the inputs of a solve on `grid` (see [`Solver::solve`] for the errors).
 pub(crate) fn validate(grid: Grid, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<(), DiffuseError> {
-        if constraints.grid() != grid {
-            return Err(DiffuseError::GridMismatch {
-                solver: (grid.width(), grid.height(), grid.channels()),
-                constraints: (constraints.width(), constraints.height(), constraints.channels()),
+    if constraints.grid() != grid {
+        return Err(DiffuseError::GridMismatch {
+            solver: (grid.width(), grid.height(), grid.channels()),
+            constraints: (constraints.width(), constraints.height(), constraints.channels()),
+        });
+    }
+    options.validate()?;
+    if constraints.fixed_count() == 0 {
+        return Err(DiffuseError::NoFixedPixels);
+    }
+    let (width, channels) = (grid.width() as usize, grid.channels());
+    let fixed = constraints.fixed_mask();
+    let fixed_values = constraints.values();
+    for (index, values) in fixed_values.chunks_exact(channels).enumerate() {
+        if fixed[index] {
+            if let Some(channel) = values.iter().position(|v| !v.is_finite()) {
+                return Err(DiffuseError::NonFiniteValue { x: (index % width) as u32, y: (index / width) as u32, channel });
+            }
+        }
+    }
+    if let Some(warm) = warm_start {
+        if warm.len() != grid.value_count() {
+            return Err(DiffuseError::Length { what: "warm start", expected: grid.value_count(), got: warm.len() });
+        }
+        if let Some(position) = warm.iter().position(|v| !v.is_finite()) {
+            let index = position / channels;
+            return Err(DiffuseError::NonFiniteWarmStart {
+                x: (index % width) as u32,
+                y: (index / width) as u32,
+                channel: position % channels,
             });
         }
-        options.validate()?;
-        if constraints.fixed_count() == 0 {
-            return Err(DiffuseError::NoFixedPixels);
-        }
-        let (width, channels) = (grid.width() as usize, grid.channels());
-        let fixed = constraints.fixed_mask();
-        let fixed_values = constraints.values();
-        for (index, &is_fixed) in fixed.iter().enumerate() {
-            if is_fixed {
-                if let Some(channel) = (0..channels).find(|&c| !fixed_values[index * channels + c].is_finite()) {
-                    return Err(DiffuseError::NonFiniteValue { x: (index % width) as u32, y: (index / width) as u32, channel });
-                }
-            }
-        }
-        if let Some(warm) = warm_start {
-            if warm.len() != grid.value_count() {
-                return Err(DiffuseError::Length { what: "warm start", expected: grid.value_count(), got: warm.len() });
-            }
-            if let Some(position) = warm.iter().position(|v| !v.is_finite()) {
-                let index = position / channels;
-                return Err(DiffuseError::NonFiniteWarmStart {
-                    x: (index % width) as u32,
-                    y: (index / width) as u32,
-                    channel: position % channels,
-                });
-            }
-        }
-
-        Ok(())
+    }
+    Ok(())
 }
 
 /// Rows of work between `f64` accumulations of the `f32` partial sums.

@@ -34,18 +34,27 @@ fn random_problem(width: u32, height: u32, channels: usize, seed: u64) -> Constr
         let count = 3 + (rng.next() % 20) as usize;
         let points: Vec<(f64, f64)> = (0..count)
             .map(|k| {
-                let angle = k as f64 / count as f64 * std::f64::consts::TAU * if closed { 1.0 } else { 0.7 };
+                let angle = k as f64 / count as f64
+                    * std::f64::consts::TAU
+                    * if closed { 1.0 } else { 0.7 };
                 let wobble = 0.7 + 0.6 * rng.unit();
-                (centre.0 + radius * wobble * angle.cos(), centre.1 + radius * wobble * angle.sin())
+                (
+                    centre.0 + radius * wobble * angle.cos(),
+                    centre.1 + radius * wobble * angle.sin(),
+                )
             })
             .collect();
-        let mut colour = |rng: &mut Rng| (rng.unit() < 0.85).then(|| std::array::from_fn(|_| rng.unit() as f32));
+        let mut colour =
+            |rng: &mut Rng| (rng.unit() < 0.85).then(|| std::array::from_fn(|_| rng.unit() as f32));
         let left: Vec<_> = (0..count).map(|_| colour(&mut rng)).collect();
         let right: Vec<_> = (0..count).map(|_| colour(&mut rng)).collect();
         constraints.draw_polyline(&points, &left, &right, closed);
     }
     for _ in 0..4 {
-        let (x, y) = ((rng.next() % u64::from(width)) as u32, (rng.next() % u64::from(height)) as u32);
+        let (x, y) = (
+            (rng.next() % u64::from(width)) as u32,
+            (rng.next() % u64::from(height)) as u32,
+        );
         let value: Vec<f32> = (0..channels).map(|_| rng.unit() as f32).collect();
         constraints.set_fixed(x, y, &value);
     }
@@ -55,7 +64,11 @@ fn random_problem(width: u32, height: u32, channels: usize, seed: u64) -> Constr
 /// The discrete system solved densely (Gaussian elimination with partial pivoting, `f64`):
 /// `deg(p) u_p - sum_{free q ~ p} u_q = sum_{fixed q ~ p} g_q`.
 fn dense_reference(constraints: &Constraints) -> Vec<f64> {
-    let (w, h, channels) = (constraints.width() as usize, constraints.height() as usize, constraints.channels());
+    let (w, h, channels) = (
+        constraints.width() as usize,
+        constraints.height() as usize,
+        constraints.channels(),
+    );
     let fixed = constraints.fixed_mask();
     let values = constraints.values();
     let free: Vec<usize> = (0..w * h).filter(|&i| !fixed[i]).collect();
@@ -86,7 +99,13 @@ fn dense_reference(constraints: &Constraints) -> Vec<f64> {
         }
     }
     for col in 0..n {
-        let pivot = (col..n).max_by(|&a, &b| m[a * columns + col].abs().total_cmp(&m[b * columns + col].abs())).unwrap();
+        let pivot = (col..n)
+            .max_by(|&a, &b| {
+                m[a * columns + col]
+                    .abs()
+                    .total_cmp(&m[b * columns + col].abs())
+            })
+            .unwrap();
         for k in 0..columns {
             m.swap(col * columns + k, pivot * columns + k);
         }
@@ -116,7 +135,10 @@ fn dense_reference(constraints: &Constraints) -> Vec<f64> {
 }
 
 fn max_difference(a: &[f32], b: impl IntoIterator<Item = f64>) -> f64 {
-    a.iter().zip(b).map(|(&x, y)| (f64::from(x) - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(&x, y)| (f64::from(x) - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -126,11 +148,21 @@ fn a_strip_between_two_fixed_ends_is_linear() {
     let mut constraints = Constraints::new(n, 1, 3).unwrap();
     constraints.set_fixed(0, 0, &[0.0, 1.0, 0.5]);
     constraints.set_fixed(n - 1, 0, &[1.0, 0.0, 0.5]);
-    let solution = solve(&constraints, &SolveOptions::DEFAULT.with_tolerance(1e-6), None).unwrap();
+    let solution = solve(
+        &constraints,
+        &SolveOptions::DEFAULT.with_tolerance(1e-6),
+        None,
+    )
+    .unwrap();
     for i in 0..n as usize {
         let t = i as f32 / (n - 1) as f32;
         let pixel = &solution.values[i * 3..i * 3 + 3];
-        assert!((pixel[0] - t).abs() < 1e-4 && (pixel[1] - (1.0 - t)).abs() < 1e-4 && (pixel[2] - 0.5).abs() < 1e-4, "pixel {i}: {pixel:?}");
+        assert!(
+            (pixel[0] - t).abs() < 1e-4
+                && (pixel[1] - (1.0 - t)).abs() < 1e-4
+                && (pixel[2] - 0.5).abs() < 1e-4,
+            "pixel {i}: {pixel:?}"
+        );
     }
 }
 
@@ -144,12 +176,20 @@ fn two_fixed_columns_give_a_linear_ramp_and_the_border_has_zero_flux() {
         constraints.set_fixed(0, y, &[0.0, 0.0, 0.0, 1.0]);
         constraints.set_fixed(w - 1, y, &[1.0, 1.0, 1.0, 1.0]);
     }
-    let solution = solve(&constraints, &SolveOptions::DEFAULT.with_tolerance(1e-6), None).unwrap();
+    let solution = solve(
+        &constraints,
+        &SolveOptions::DEFAULT.with_tolerance(1e-6),
+        None,
+    )
+    .unwrap();
     for y in 0..h as usize {
         for x in 0..w as usize {
             let t = x as f32 / (w - 1) as f32;
             let pixel = &solution.values[(y * w as usize + x) * 4..][..4];
-            assert!((pixel[0] - t).abs() < 1e-4 && (pixel[3] - 1.0).abs() < 1e-4, "({x}, {y}): {pixel:?}");
+            assert!(
+                (pixel[0] - t).abs() < 1e-4 && (pixel[3] - 1.0).abs() < 1e-4,
+                "({x}, {y}): {pixel:?}"
+            );
         }
     }
 }
@@ -160,7 +200,12 @@ fn one_fixed_pixel_floods_the_whole_grid() {
     constraints.set_fixed(7, 11, &[0.2, 0.4, 0.8]);
     let solution = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
     for pixel in solution.values.chunks(3) {
-        assert!((pixel[0] - 0.2).abs() < 1e-4 && (pixel[1] - 0.4).abs() < 1e-4 && (pixel[2] - 0.8).abs() < 1e-4, "{pixel:?}");
+        assert!(
+            (pixel[0] - 0.2).abs() < 1e-4
+                && (pixel[1] - 0.4).abs() < 1e-4
+                && (pixel[2] - 0.8).abs() < 1e-4,
+            "{pixel:?}"
+        );
     }
 }
 
@@ -175,7 +220,10 @@ fn the_direct_solve_matches_a_dense_solve() {
         let direct = solve_direct(&constraints).unwrap();
         let dense = dense_reference(&constraints);
         let difference = max_difference(&direct.values, dense);
-        assert!(difference < 1e-6, "seed {seed} ({w}x{h}): direct differs from dense by {difference}");
+        assert!(
+            difference < 1e-6,
+            "seed {seed} ({w}x{h}): direct differs from dense by {difference}"
+        );
     }
 }
 
@@ -189,20 +237,30 @@ fn multigrid_matches_the_dense_solve_on_small_grids() {
         }
         let solution = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
         let difference = max_difference(&solution.values, dense_reference(&constraints));
-        assert!(difference < f64::from(HALF_LEVEL), "seed {seed} ({w}x{h}): {difference}");
+        assert!(
+            difference < f64::from(HALF_LEVEL),
+            "seed {seed} ({w}x{h}): {difference}"
+        );
         assert!(solution.stats.converged);
     }
 }
 
 #[test]
 fn multigrid_matches_the_direct_solve_on_medium_grids() {
-    for (seed, (w, h)) in [(200, 97), (128, 128), (61, 150), (300, 11)].into_iter().enumerate() {
+    for (seed, (w, h)) in [(200, 97), (128, 128), (61, 150), (300, 11)]
+        .into_iter()
+        .enumerate()
+    {
         let constraints = random_problem(w, h, 3, seed as u64 + 7);
         let direct = solve_direct(&constraints).unwrap();
         let exact = || direct.values.iter().map(|&v| f64::from(v));
         let solution = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
         let difference = max_difference(&solution.values, exact());
-        assert!(difference < f64::from(HALF_LEVEL), "{w}x{h}: {difference} (stats {:?})", solution.stats);
+        assert!(
+            difference < f64::from(HALF_LEVEL),
+            "{w}x{h}: {difference} (stats {:?})",
+            solution.stats
+        );
         assert!(solution.stats.converged, "{w}x{h}: {:?}", solution.stats);
     }
 }
@@ -213,11 +271,21 @@ fn bicgstab_reaches_its_tolerance_and_a_tight_one_matches_the_direct_solve() {
     // 0.003 here at 1e-5), so the accuracy check uses a tolerance 10 times tighter.
     let constraints = random_problem(120, 90, 3, 8);
     let direct = solve_direct(&constraints).unwrap();
-    let options = SolveOptions::DEFAULT.with_method(Method::BiCgStab).with_tolerance(1e-6).with_max_iterations(20_000);
+    let options = SolveOptions::DEFAULT
+        .with_method(Method::BiCgStab)
+        .with_tolerance(1e-6)
+        .with_max_iterations(20_000);
     let solution = solve(&constraints, &options, None).unwrap();
     assert!(solution.stats.converged, "{:?}", solution.stats);
-    let difference = max_difference(&solution.values, direct.values.iter().map(|&v| f64::from(v)));
-    assert!(difference < f64::from(HALF_LEVEL), "{difference} ({:?})", solution.stats);
+    let difference = max_difference(
+        &solution.values,
+        direct.values.iter().map(|&v| f64::from(v)),
+    );
+    assert!(
+        difference < f64::from(HALF_LEVEL),
+        "{difference} ({:?})",
+        solution.stats
+    );
 }
 
 #[test]
@@ -227,7 +295,11 @@ fn fixed_pixels_keep_their_exact_values() {
     let fixed = constraints.fixed_mask();
     for (index, pixel) in solution.values.chunks(4).enumerate() {
         if fixed[index] {
-            assert_eq!(pixel, &constraints.values()[index * 4..index * 4 + 4], "pixel {index}");
+            assert_eq!(
+                pixel,
+                &constraints.values()[index * 4..index * 4 + 4],
+                "pixel {index}"
+            );
         }
     }
 }
@@ -238,13 +310,27 @@ fn a_warm_start_from_the_solution_needs_no_more_work_and_one_after_an_edit_needs
     let mut solver = Solver::new(160, 120, 3).unwrap();
     let options = SolveOptions::DEFAULT;
     let cold = solver.solve(&constraints, &options, None).unwrap();
-    let again = solver.solve(&constraints, &options, Some(&cold.values)).unwrap();
+    let again = solver
+        .solve(&constraints, &options, Some(&cold.values))
+        .unwrap();
     assert_eq!(again.stats.iterations, 0, "{:?}", again.stats);
     // A small edit: one short curve added.
-    constraints.draw_polyline(&[(40.0, 40.0), (52.0, 47.0)], &[Some([1.0, 0.0, 0.0, 1.0]); 2], &[Some([0.0, 0.0, 1.0, 1.0]); 2], false);
-    let warm = solver.solve(&constraints, &options, Some(&cold.values)).unwrap();
+    constraints.draw_polyline(
+        &[(40.0, 40.0), (52.0, 47.0)],
+        &[Some([1.0, 0.0, 0.0, 1.0]); 2],
+        &[Some([0.0, 0.0, 1.0, 1.0]); 2],
+        false,
+    );
+    let warm = solver
+        .solve(&constraints, &options, Some(&cold.values))
+        .unwrap();
     let fresh = solver.solve(&constraints, &options, None).unwrap();
-    assert!(warm.stats.iterations <= fresh.stats.iterations, "warm {:?} cold {:?}", warm.stats, fresh.stats);
+    assert!(
+        warm.stats.iterations <= fresh.stats.iterations,
+        "warm {:?} cold {:?}",
+        warm.stats,
+        fresh.stats
+    );
     let difference = max_difference(&warm.values, fresh.values.iter().map(|&v| f64::from(v)));
     assert!(difference < f64::from(HALF_LEVEL), "{difference}");
 }
@@ -254,7 +340,9 @@ fn a_solver_reused_across_problems_gives_the_same_answers_as_fresh_ones() {
     let mut solver = Solver::new(80, 60, 3).unwrap();
     for seed in 0..3 {
         let constraints = random_problem(80, 60, 3, seed + 40);
-        let reused = solver.solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
+        let reused = solver
+            .solve(&constraints, &SolveOptions::DEFAULT, None)
+            .unwrap();
         let fresh = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
         assert_eq!(reused.values, fresh.values);
     }

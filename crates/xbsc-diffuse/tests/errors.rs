@@ -4,14 +4,36 @@ use xbsc_diffuse::{solve, Constraints, DiffuseError, SolveOptions, Solver, MAX_P
 
 #[test]
 fn zero_and_huge_sizes_are_refused_before_allocating() {
-    assert_eq!(Constraints::new(0, 10, 3).unwrap_err(), DiffuseError::ZeroSize { width: 0, height: 10 });
-    assert_eq!(Constraints::new(10, 0, 3).unwrap_err(), DiffuseError::ZeroSize { width: 10, height: 0 });
+    assert_eq!(
+        Constraints::new(0, 10, 3).unwrap_err(),
+        DiffuseError::ZeroSize {
+            width: 0,
+            height: 10
+        }
+    );
+    assert_eq!(
+        Constraints::new(10, 0, 3).unwrap_err(),
+        DiffuseError::ZeroSize {
+            width: 10,
+            height: 0
+        }
+    );
     // 4 billion pixels would need hundreds of GB: the check comes first.
     let error = Constraints::new(u32::MAX, u32::MAX, 3).unwrap_err();
-    assert_eq!(error, DiffuseError::TooLarge { width: u32::MAX, height: u32::MAX, max_pixels: MAX_PIXELS });
+    assert_eq!(
+        error,
+        DiffuseError::TooLarge {
+            width: u32::MAX,
+            height: u32::MAX,
+            max_pixels: MAX_PIXELS
+        }
+    );
     assert!(error.to_string().contains("maximum"), "{error}");
     assert!(Solver::new(8193, 8192, 3).is_err());
-    assert_eq!(Constraints::new(4, 4, 2).unwrap_err(), DiffuseError::Channels { channels: 2 });
+    assert_eq!(
+        Constraints::new(4, 4, 2).unwrap_err(),
+        DiffuseError::Channels { channels: 2 }
+    );
 }
 
 #[test]
@@ -27,7 +49,14 @@ fn non_finite_values_name_the_pixel() {
     let mut constraints = Constraints::new(8, 8, 3).unwrap();
     constraints.set_fixed(3, 5, &[0.0, f32::NAN, 0.0]);
     let error = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap_err();
-    assert_eq!(error, DiffuseError::NonFiniteValue { x: 3, y: 5, channel: 1 });
+    assert_eq!(
+        error,
+        DiffuseError::NonFiniteValue {
+            x: 3,
+            y: 5,
+            channel: 1
+        }
+    );
     assert!(error.to_string().contains("(3, 5)"), "{error}");
 }
 
@@ -38,23 +67,44 @@ fn bad_warm_starts_options_and_grids_are_errors() {
     let options = SolveOptions::DEFAULT;
     assert_eq!(
         solve(&constraints, &options, Some(&[0.0; 5])).unwrap_err(),
-        DiffuseError::Length { what: "warm start", expected: 192, got: 5 }
+        DiffuseError::Length {
+            what: "warm start",
+            expected: 192,
+            got: 5
+        }
     );
     let mut warm = vec![0.0f32; 192];
     warm[3 * (8 * 2 + 1) + 2] = f32::INFINITY;
     assert_eq!(
         solve(&constraints, &options, Some(&warm)).unwrap_err(),
-        DiffuseError::NonFiniteWarmStart { x: 1, y: 2, channel: 2 }
+        DiffuseError::NonFiniteWarmStart {
+            x: 1,
+            y: 2,
+            channel: 2
+        }
     );
     for bad in [0.0, -1.0, 1.0, f32::NAN] {
-        assert!(matches!(solve(&constraints, &options.with_tolerance(bad), None), Err(DiffuseError::Options(_))));
+        assert!(matches!(
+            solve(&constraints, &options.with_tolerance(bad), None),
+            Err(DiffuseError::Options(_))
+        ));
     }
-    assert!(matches!(solve(&constraints, &options.with_max_iterations(0), None), Err(DiffuseError::Options(_))));
+    assert!(matches!(
+        solve(&constraints, &options.with_max_iterations(0), None),
+        Err(DiffuseError::Options(_))
+    ));
     let mut other = Solver::new(9, 8, 3).unwrap();
-    assert!(matches!(other.solve(&constraints, &options, None), Err(DiffuseError::GridMismatch { .. })));
+    assert!(matches!(
+        other.solve(&constraints, &options, None),
+        Err(DiffuseError::GridMismatch { .. })
+    ));
     assert_eq!(
         Constraints::from_rgba8(2, 2, &[0; 15]).unwrap_err(),
-        DiffuseError::ImageSize { width: 2, height: 2, bytes: 15 }
+        DiffuseError::ImageSize {
+            width: 2,
+            height: 2,
+            bytes: 15
+        }
     );
 }
 

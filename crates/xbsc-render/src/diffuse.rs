@@ -7,10 +7,16 @@
 //! `right = inner colour` and `left = outer colour` (free where the outer colour is unset).
 //! The interior of a stroke is free, so its two sides blend with no seam in the middle.
 //!
+//! Strokes are drawn in drawing order (file order, markings after their parents) with the
+//! painter's model: before a stroke's outline is drawn, the pixels whose centre it covers are
+//! freed, so the curves of the strokes below it do not show through. A stem drawn over an
+//! apple is coloured by its own envelopes alone.
+//!
 //! What shows: inside the strokes the diffused colours, cut out by the union of the strokes'
 //! anti-aliased coverage; outside, the canvas background, unless the canvas's `diffusion` is
 //! `canvas`, where the diffused image shows everywhere. One solve covers all strokes, so
-//! markings (drawn after their parent) constrain the colours inside it.
+//! strokes side by side blend through their outer colours, and a marking's outline constrains
+//! the colours of the parent around it.
 //!
 //! The stages are public so that a caller can time or cache them: [`DiffusionProblem::new`]
 //! (geometry and constraints), [`DiffusionSession::solve`] (the solver, warm-started from the
@@ -55,7 +61,23 @@ impl DiffusionProblem {
         let pixel_count = viewport.width as usize * viewport.height as usize;
         let mut coverage = vec![0.0f32; pixel_count];
         let scale = viewport.scale;
+        let width = viewport.width as usize;
         for (_, geometry) in stroke_layers(scene, &geometry_options(&viewport, options.tolerance)) {
+            if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {
+                for (index, (total, &c)) in coverage.iter_mut().zip(mask.data()).enumerate() {
+                    if c == 0 {
+                        continue;
+                    }
+                    // Painting order: this stroke covers the curves drawn before it, so their
+                    // pixels whose centre it covers (coverage at least one half) are freed.
+                    if c >= 128 {
+                        constraints.set_free((index % width) as u32, (index / width) as u32);
+                    }
+                    // The union of independent coverages: 1 − Π(1 − c).
+                    let c = f32::from(c) / 255.0;
+                    *total = 1.0 - (1.0 - *total) * (1.0 - c);
+                }
+            }
             let vertices = &geometry.outline.vertices;
             let points: Vec<(f64, f64)> = vertices
                 .iter()
@@ -70,13 +92,6 @@ impl DiffusionProblem {
                 .map(|v| v.outer.map(|o| o.map(|c| c as f32)))
                 .collect();
             constraints.draw_polyline(&points, &left, &right, true);
-            if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {
-                // The union of independent coverages: 1 − Π(1 − c).
-                for (total, &c) in coverage.iter_mut().zip(mask.data()) {
-                    let c = f32::from(c) / 255.0;
-                    *total = 1.0 - (1.0 - *total) * (1.0 - c);
-                }
-            }
         }
         Ok(DiffusionProblem {
             viewport,

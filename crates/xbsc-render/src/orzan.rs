@@ -97,7 +97,10 @@ impl From<OrzanError> for RenderError {
 
 impl From<DiffuseError> for OrzanError {
     fn from(error: DiffuseError) -> Self {
-        OrzanError { line: None, message: error.to_string() }
+        OrzanError {
+            line: None,
+            message: error.to_string(),
+        }
     }
 }
 
@@ -106,47 +109,82 @@ impl From<DiffuseError> for OrzanError {
 /// match their `nb_*` attribute are errors naming the line.
 pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
     // The files start with `<!DOCTYPE CurveSetXML>`, a DTD without declarations.
-    let parsing = roxmltree::ParsingOptions { allow_dtd: true, ..roxmltree::ParsingOptions::default() };
-    let document = roxmltree::Document::parse_with_options(xml, parsing).map_err(|error| OrzanError {
-        line: Some(error.pos().row),
-        message: format!("not well-formed XML: {error}"),
-    })?;
+    let parsing = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let document =
+        roxmltree::Document::parse_with_options(xml, parsing).map_err(|error| OrzanError {
+            line: Some(error.pos().row),
+            message: format!("not well-formed XML: {error}"),
+        })?;
     let line_of = |node: roxmltree::Node| line_of(&document, node);
     let fail = |node: roxmltree::Node, message: String| fail(&document, node, message);
     let number = |node: roxmltree::Node, name: &str| -> Result<f64, OrzanError> {
-        let text = node
-            .attribute(name)
-            .ok_or_else(|| fail(node, format!("<{}> has no attribute {name}", node.tag_name().name())))?;
+        let text = node.attribute(name).ok_or_else(|| {
+            fail(
+                node,
+                format!("<{}> has no attribute {name}", node.tag_name().name()),
+            )
+        })?;
         let value: f64 = text.trim().parse().map_err(|_| {
-            fail(node, format!("<{}> attribute {name}=\"{text}\" is not a number", node.tag_name().name()))
+            fail(
+                node,
+                format!(
+                    "<{}> attribute {name}=\"{text}\" is not a number",
+                    node.tag_name().name()
+                ),
+            )
         })?;
         if value.is_finite() {
             Ok(value)
         } else {
-            Err(fail(node, format!("<{}> attribute {name}=\"{text}\" is not finite", node.tag_name().name())))
+            Err(fail(
+                node,
+                format!(
+                    "<{}> attribute {name}=\"{text}\" is not finite",
+                    node.tag_name().name()
+                ),
+            ))
         }
     };
-    let check_count = |node: roxmltree::Node, name: &str, actual: usize| -> Result<(), OrzanError> {
-        if node.attribute(name).is_none() {
-            return Ok(());
-        }
-        let stated = number(node, name)?;
-        if stated == actual as f64 {
-            Ok(())
-        } else {
-            Err(fail(node, format!("<{}> says {name}=\"{stated}\" but has {actual}", node.tag_name().name())))
-        }
-    };
+    let check_count =
+        |node: roxmltree::Node, name: &str, actual: usize| -> Result<(), OrzanError> {
+            if node.attribute(name).is_none() {
+                return Ok(());
+            }
+            let stated = number(node, name)?;
+            if stated == actual as f64 {
+                Ok(())
+            } else {
+                Err(fail(
+                    node,
+                    format!(
+                        "<{}> says {name}=\"{stated}\" but has {actual}",
+                        node.tag_name().name()
+                    ),
+                ))
+            }
+        };
     let only = |parent, name| only(&document, parent, name);
 
     let root = document.root_element();
     if root.tag_name().name() != "curve_set" {
-        return Err(fail(root, format!("the root element is <{}>, expected <curve_set>", root.tag_name().name())));
+        return Err(fail(
+            root,
+            format!(
+                "the root element is <{}>, expected <curve_set>",
+                root.tag_name().name()
+            ),
+        ));
     }
     let image_width = number(root, "image_width")?;
     let image_height = number(root, "image_height")?;
     if !(image_width > 0.0 && image_height > 0.0) {
-        return Err(fail(root, format!("image size {image_width} x {image_height} must be positive")));
+        return Err(fail(
+            root,
+            format!("image size {image_width} x {image_height} must be positive"),
+        ));
     }
     let curve_nodes = elements(root, "curve");
     check_count(root, "nb_curves", curve_nodes.len())?;
@@ -159,7 +197,10 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
         if point_nodes.len() < 4 || point_nodes.len() % 3 != 1 {
             return Err(fail(
                 points_node,
-                format!("{} control points: a piecewise cubic Bézier needs 3k + 1 (4, 7, 10, ...)", point_nodes.len()),
+                format!(
+                    "{} control points: a piecewise cubic Bézier needs 3k + 1 (4, 7, 10, ...)",
+                    point_nodes.len()
+                ),
             ));
         }
         let control_points = point_nodes
@@ -167,9 +208,10 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
             .map(|&point| Ok((number(point, "y")?, number(point, "x")?)))
             .collect::<Result<Vec<_>, OrzanError>>()?;
         let mut sides = Vec::with_capacity(2);
-        for (set_name, colour_name, count_name) in
-            [("left_colors_set", "left_color", "nb_left_colors"), ("right_colors_set", "right_color", "nb_right_colors")]
-        {
+        for (set_name, colour_name, count_name) in [
+            ("left_colors_set", "left_color", "nb_left_colors"),
+            ("right_colors_set", "right_color", "nb_right_colors"),
+        ] {
             let set = only(curve, set_name)?;
             let colour_nodes = elements(set, colour_name);
             check_count(curve, count_name, colour_nodes.len())?;
@@ -180,30 +222,48 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
                     if (0.0..=255.0).contains(&value) {
                         Ok((value / 255.0) as f32)
                     } else {
-                        Err(fail(node, format!("<{colour_name}> {name}=\"{value}\" is outside 0..255")))
+                        Err(fail(
+                            node,
+                            format!("<{colour_name}> {name}=\"{value}\" is outside 0..255"),
+                        ))
                     }
                 };
                 // The file's B is red and its R blue.
                 let rgb = [channel("B")?, channel("G")?, channel("R")?];
                 let id = number(node, "globalID")?;
                 if id < 0.0 {
-                    return Err(fail(node, format!("<{colour_name}> globalID=\"{id}\" is negative")));
+                    return Err(fail(
+                        node,
+                        format!("<{colour_name}> globalID=\"{id}\" is negative"),
+                    ));
                 }
                 raw.push((id, rgb));
             }
             let largest = raw.iter().map(|&(id, _)| id).fold(0.0f64, f64::max);
             let mut stops: Vec<ColourStop> = raw
                 .into_iter()
-                .map(|(id, rgb)| ColourStop { position: if largest > 0.0 { id / largest } else { 0.0 }, rgb })
+                .map(|(id, rgb)| ColourStop {
+                    position: if largest > 0.0 { id / largest } else { 0.0 },
+                    rgb,
+                })
                 .collect();
             stops.sort_by(|a, b| a.position.total_cmp(&b.position));
             sides.push(stops);
         }
         let right = sides.pop().unwrap_or_default();
         let left = sides.pop().unwrap_or_default();
-        curves.push(DiffusionCurve { control_points, left, right, line: line_of(curve) });
+        curves.push(DiffusionCurve {
+            control_points,
+            left,
+            right,
+            line: line_of(curve),
+        });
     }
-    Ok(DiffusionCurves { image_width, image_height, curves })
+    Ok(DiffusionCurves {
+        image_width,
+        image_height,
+        curves,
+    })
 }
 
 impl DiffusionCurves {
@@ -231,16 +291,26 @@ impl DiffusionCurves {
 
     /// Diffuses the curves at `width` pixels across: an opaque RGBA8 image and the solver's
     /// statistics.
-    pub fn render(&self, width: u32, options: &SolveOptions) -> Result<(Image, SolveStats), RenderError> {
+    pub fn render(
+        &self,
+        width: u32,
+        options: &SolveOptions,
+    ) -> Result<(Image, SolveStats), RenderError> {
         let constraints = self.constraints(width)?;
         let solution = xbsc_diffuse::solve(&constraints, options, None)
             .map_err(|error| RenderError::Xml(format!("diffusing the curves: {error}")))?;
         let mut pixels = Vec::with_capacity(solution.values.len() / 3 * 4);
         for rgb in solution.values.chunks_exact(3) {
-            pixels.extend(rgb.iter().map(|&v| (v.clamp(0.0, 1.0) * 255.0).round() as u8));
+            pixels.extend(
+                rgb.iter()
+                    .map(|&v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
+            );
             pixels.push(255);
         }
-        Ok((Image::from_rgba(solution.width, solution.height, pixels)?, solution.stats))
+        Ok((
+            Image::from_rgba(solution.width, solution.height, pixels)?,
+            solution.stats,
+        ))
     }
 }
 
@@ -253,7 +323,14 @@ impl DiffusionCurve {
     /// The curve flattened to output pixels (`scale` output pixels per canvas pixel), with the
     /// two side colours at every vertex.
     #[allow(clippy::type_complexity)]
-    pub fn polyline(&self, scale: f64) -> (Vec<(f64, f64)>, Vec<Option<[f32; 4]>>, Vec<Option<[f32; 4]>>) {
+    pub fn polyline(
+        &self,
+        scale: f64,
+    ) -> (
+        Vec<(f64, f64)>,
+        Vec<Option<[f32; 4]>>,
+        Vec<Option<[f32; 4]>>,
+    ) {
         let segments = self.segment_count();
         let mut points = Vec::new();
         let mut parameters = Vec::new();
@@ -262,7 +339,10 @@ impl DiffusionCurve {
                 let (x, y) = self.control_points[3 * s + i];
                 (x * scale, y * scale)
             });
-            let polygon: f64 = p.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum();
+            let polygon: f64 = p
+                .windows(2)
+                .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+                .sum();
             let samples = ((polygon / SAMPLE_SPACING).ceil() as usize).clamp(1, 100_000);
             let first = if s == 0 { 0 } else { 1 };
             for i in first..=samples {
@@ -271,7 +351,8 @@ impl DiffusionCurve {
                 parameters.push((s as f64 + t) / segments as f64);
             }
         }
-        let colour = |stops: &[ColourStop], t: f64| colour_at(stops, t).map(|[r, g, b]| [r, g, b, 1.0]);
+        let colour =
+            |stops: &[ColourStop], t: f64| colour_at(stops, t).map(|[r, g, b]| [r, g, b, 1.0]);
         let left = parameters.iter().map(|&t| colour(&self.left, t)).collect();
         let right = parameters.iter().map(|&t| colour(&self.right, t)).collect();
         (points, left, right)
@@ -283,12 +364,20 @@ fn line_of(document: &roxmltree::Document, node: roxmltree::Node) -> u32 {
 }
 
 fn fail(document: &roxmltree::Document, node: roxmltree::Node, message: String) -> OrzanError {
-    OrzanError { line: Some(line_of(document, node)), message }
+    OrzanError {
+        line: Some(line_of(document, node)),
+        message,
+    }
 }
 
 /// The child elements of `node` named `name`.
-fn elements<'a, 'input>(node: roxmltree::Node<'a, 'input>, name: &str) -> Vec<roxmltree::Node<'a, 'input>> {
-    node.children().filter(|child| child.is_element() && child.tag_name().name() == name).collect()
+fn elements<'a, 'input>(
+    node: roxmltree::Node<'a, 'input>,
+    name: &str,
+) -> Vec<roxmltree::Node<'a, 'input>> {
+    node.children()
+        .filter(|child| child.is_element() && child.tag_name().name() == name)
+        .collect()
 }
 
 /// The one child element of `parent` named `name`.
@@ -300,10 +389,16 @@ fn only<'a, 'input>(
     let found = elements(parent, name);
     match found.as_slice() {
         [one] => Ok(*one),
-        [] => Err(fail(document, parent, format!("<{}> has no <{name}>", parent.tag_name().name()))),
-        [_, second, ..] => {
-            Err(fail(document, *second, format!("<{}> has more than one <{name}>", parent.tag_name().name())))
-        }
+        [] => Err(fail(
+            document,
+            parent,
+            format!("<{}> has no <{name}>", parent.tag_name().name()),
+        )),
+        [_, second, ..] => Err(fail(
+            document,
+            *second,
+            format!("<{}> has more than one <{name}>", parent.tag_name().name()),
+        )),
     }
 }
 
@@ -321,7 +416,9 @@ pub fn colour_at(stops: &[ColourStop], position: f64) -> Option<[f32; 3]> {
     }
     let (a, b) = (stops[after - 1], stops[after]);
     let t = ((position - a.position) / (b.position - a.position)) as f32;
-    Some(std::array::from_fn(|k| a.rgb[k] + (b.rgb[k] - a.rgb[k]) * t))
+    Some(std::array::from_fn(|k| {
+        a.rgb[k] + (b.rgb[k] - a.rgb[k]) * t
+    }))
 }
 
 /// The cubic Bézier `sum_i B_i^3(t) p_i`.

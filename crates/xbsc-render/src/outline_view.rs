@@ -32,14 +32,28 @@ pub fn render_outline(
 ) -> Result<Image, RenderError> {
     let mut painter = Painter::new(viewport, BACKGROUND)?;
     for (stroke, geometry) in stroke_layers(scene, &geometry_options(viewport, options.tolerance)) {
-        let outline = &geometry.outline;
-        let points = |part| outline.part(part).into_iter().map(|p| [p.x, p.y]);
+        // Construction lines first, so that the curves stay visible where they coincide (a
+        // round cap runs along its end point's radius circle).
         painter.polyline(
             stroke.points.iter().map(|p| [p.x, p.y]),
             false,
             CONTROL_POLYGON,
             THIN_WIDTH,
         );
+        for point in &stroke.points {
+            for side in 0..2 {
+                let c = point.color[side];
+                // Opaque, so that a transparent colour's circle still shows.
+                painter.circle(
+                    [point.x, point.y],
+                    point.r[side],
+                    [c.r, c.g, c.b, 255],
+                    THIN_WIDTH,
+                );
+            }
+        }
+        let outline = &geometry.outline;
+        let points = |part| outline.part(part).into_iter().map(|p| [p.x, p.y]);
         painter.polyline(
             points(OutlinePart::Envelope(Side::One)),
             false,
@@ -66,16 +80,6 @@ pub fn render_outline(
             .map(|s| [s.point.x, s.point.y]);
         painter.polyline(skeleton, false, SKELETON, CURVE_WIDTH);
         for point in &stroke.points {
-            for side in 0..2 {
-                let c = point.color[side];
-                // The circles show the colours opaque, so that a transparent colour still shows.
-                painter.circle(
-                    [point.x, point.y],
-                    point.r[side],
-                    [c.r, c.g, c.b, 255],
-                    THIN_WIDTH,
-                );
-            }
             painter.dot([point.x, point.y], DOT_RADIUS, SKELETON);
         }
     }

@@ -234,3 +234,33 @@ fn zero_and_huge_sizes_fail_before_allocating() {
         }
     }
 }
+
+#[test]
+fn diffuse_strokes_cover_the_curves_below_them() {
+    // A blue bar drawn across a red one: inside the blue bar, even on the red bar's envelopes,
+    // only the blue bar's own curves count, so it is uniformly blue.
+    let mut scene = bar("#ff0000", "#ff0000", "#ffffff", "strokes");
+    let mut cross = scene.strokes[0].clone();
+    cross.id = "cross".into();
+    for (point, (x, y)) in cross.points.iter_mut().zip([(60.0, 10.0), (60.0, 70.0)]) {
+        point.x = x;
+        point.y = y;
+        point.color = [xbsc::Color::rgb(0, 0, 255); 2];
+    }
+    scene.strokes.push(cross);
+    let image = render_rgba(&scene, RenderMode::Diffuse, &RenderOptions::DEFAULT).unwrap();
+    // (60, 28) and (60, 52) lie on the red bar's envelopes, inside the blue bar.
+    for y in [15, 28, 40, 52, 65] {
+        assert!(
+            close(pixel(&image, 60, y), [0, 0, 255, 255], 2),
+            "at 60,{y}: {:?}",
+            pixel(&image, 60, y)
+        );
+    }
+    // The red bar, bounded by its red envelopes and the blue bar's blue curves, is red far from
+    // the crossing, with blue spreading into it near the crossing.
+    let far = pixel(&image, 22, 40);
+    let near = pixel(&image, 45, 40);
+    assert!(far[0] > 200 && far[2] < 60, "far {far:?}");
+    assert!(near[2] > far[2], "near {near:?} far {far:?}");
+}

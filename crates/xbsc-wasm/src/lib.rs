@@ -14,9 +14,11 @@ use xbsc::{End, GeometryOptions, OutlinePart, Scene, Side, StrokeGeometry};
 
 mod deform;
 mod geometry;
+mod render;
 
 pub use deform::deform;
 pub use geometry::{scene_geometry, stroke_at, SceneGeometry};
+pub use render::{export_png, export_svg, render, DiffusionSession};
 
 /// Parse and validate a scene file; return it as the core writes it (canonical JSON).
 ///

@@ -22,8 +22,9 @@ use kurbo::Point;
 
 pub use crate::scene::MAX_DEGREE;
 
-/// The most derivatives [`ClampedBasis::eval`] computes: value, first and second derivative.
-pub const MAX_DERIVATIVES: usize = 2;
+/// The most derivatives [`ClampedBasis::eval`] computes: all the non-zero ones of the highest
+/// degree (the power form needs them).
+pub const MAX_DERIVATIVES: usize = MAX_DEGREE;
 
 /// The non-zero basis functions at one parameter and their derivatives.
 ///
@@ -196,6 +197,63 @@ impl ClampedBasis {
     }
 }
 
+/// A spline in power form on each knot span: on `[a_s, a_{s+1})`,
+/// `f(t) = Σ_k c_{s,k} (t − a_s)^k` with `c_{s,k} = f^{(k)}(a_s⁺) / k!` (the Taylor expansion of
+/// the span's polynomial, from [`ClampedBasis::eval`]'s derivatives). The same curve as the
+/// B-spline form, evaluated by Horner's rule in a fraction of the time: the tessellation's hot
+/// path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PowerForm<const D: usize> {
+    degree: usize,
+    starts: Vec<f64>,
+    coefficients: Vec<[[f64; D]; MAX_DEGREE + 1]>,
+}
+
+impl<const D: usize> PowerForm<D> {
+    /// The power form of the spline with control values `get(i)` on `basis`.
+    pub fn new(basis: &ClampedBasis, get: impl Fn(usize) -> [f64; D]) -> PowerForm<D> {
+        let p = basis.degree();
+        let spans: Vec<f64> = basis.breakpoints().collect();
+        let mut starts = Vec::with_capacity(spans.len());
+        let mut coefficients = Vec::with_capacity(spans.len());
+        for pair in spans.windows(2) {
+            let a = pair[0];
+            let values = basis.eval(a, p);
+            let mut c = [[0.0; D]; MAX_DEGREE + 1];
+            let mut factorial = 1.0;
+            for (k, ck) in c.iter_mut().enumerate().take(p + 1) {
+                if k > 0 {
+                    factorial *= k as f64;
+                }
+                *ck = values.blend(k, p, &get).map(|v| v / factorial);
+            }
+            starts.push(a);
+            coefficients.push(c);
+        }
+        PowerForm { degree: p, starts, coefficients }
+    }
+
+    /// `(f(t), f'(t), f''(t))`, `t` clamped into `[0, 1]`.
+    #[inline]
+    pub fn eval(&self, t: f64) -> [[f64; D]; 3] {
+        let t = clamp_parameter(t);
+        let span = self.starts.partition_point(|&a| a <= t).saturating_sub(1);
+        let c = &self.coefficients[span];
+        let u = t - self.starts[span];
+        let mut value = c[self.degree];
+        let mut d1 = [0.0; D];
+        let mut d2 = [0.0; D];
+        for k in (0..self.degree).rev() {
+            for j in 0..D {
+                d2[j] = d2[j] * u + 2.0 * d1[j];
+                d1[j] = d1[j] * u + value[j];
+                value[j] = value[j] * u + c[k][j];
+            }
+        }
+        [value, d1, d2]
+    }
+}
+
 /// Clamps a parameter into `[0, 1]`, reading NaN as 0 so that no caller ever indexes with it.
 #[inline]
 pub fn clamp_parameter(t: f64) -> f64 {
@@ -340,6 +398,29 @@ mod tests {
                     (value(t, 2) - fd2).abs() < 1e-4 * (1.0 + fd2.abs()),
                     "p={degree} t={t}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn power_form_matches_the_basis() {
+        for degree in 1..=MAX_DEGREE {
+            for count in [degree + 1, degree + 2, degree + 7] {
+                let basis = ClampedBasis::new(count, degree);
+                let get = |i: usize| [(i as f64 * 1.3).sin() * 100.0, (i as f64 * 0.7).cos() * 50.0 + 1e3];
+                let power = PowerForm::new(&basis, get);
+                for step in 0..=300 {
+                    let t = step as f64 / 300.0;
+                    let values = basis.eval(t, 2);
+                    let [f, d1, d2] = power.eval(t);
+                    for (k, got) in [f, d1, d2].iter().enumerate() {
+                        let expected = values.blend(k, degree, get);
+                        for j in 0..2 {
+                            let scale = 1.0 + expected[j].abs() + 1e3 * (count as f64).powi(k as i32);
+                            assert!((got[j] - expected[j]).abs() < 1e-10 * scale, "p={degree} n={count} t={t} k={k}");
+                        }
+                    }
+                }
             }
         }
     }

@@ -8,6 +8,7 @@
 
 pub mod bspline;
 pub mod cap;
+pub mod closest;
 pub mod deform;
 pub mod envelope;
 mod error;
@@ -28,6 +29,7 @@ pub use kurbo;
 
 pub use bspline::{BSplineCurve, ClampedBasis};
 pub use cap::{CapCurve, End};
+pub use closest::{ClosestPoint, Feature};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use error::GeometryError;
 pub use geometry::{mesh_area, painted_area, GeometryOptions, StrokeGeometry};

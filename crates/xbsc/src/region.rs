@@ -6,10 +6,11 @@
 //! the union of the stroke's disks, up to the flattening tolerance.
 //!
 //! The union is computed with `i_overlay` under the non-zero fill rule from contours whose
-//! winding numbers are never negative: runs of consecutive non-inverted strip quads or fan
-//! triangles become one polygon each (its winding is the number of its triangles covering a
-//! point, since inner edges cancel), and each inverted triangle is added reversed. Where no
-//! triangle is inverted the whole outline is such a polygon.
+//! winding numbers are never negative: runs of consecutive strip quads whose triangles all turn
+//! the same way become one polygon each (its winding is plus or minus the number of its
+//! triangles covering a point, since inner edges cancel; inverted runs are reversed), a cap fan
+//! with no inverted triangle is one polygon, and every other triangle is added on its own, turned
+//! positive. Where no triangle is inverted the whole outline is such a polygon.
 //!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
@@ -125,20 +126,36 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
     };
     let n = mesh.station_count();
     for side in 0..2 {
-        let mut run_start: Option<usize> = None;
-        for i in 0..=n.saturating_sub(1) {
+        // Runs of quads whose triangles all turn the same way, as (first quad, positive).
+        let mut run: Option<(usize, bool)> = None;
+        for i in 0..n {
             let quad = (i + 1 < n).then(|| mesh.strip_quad(side, i));
-            let good =
-                quad.is_some_and(|q| q.iter().all(|&t| mesh.signed_double_area(t) >= -slack));
-            if good {
-                run_start.get_or_insert(i);
-                continue;
+            let turn = quad.and_then(|q| {
+                let areas = q.map(|t| mesh.signed_double_area(t));
+                if areas.iter().all(|&a| a >= -slack) {
+                    Some(true)
+                } else if areas.iter().all(|&a| a <= slack) {
+                    Some(false)
+                } else {
+                    None
+                }
+            });
+            if let (Some((_, positive)), Some(turn)) = (run, turn) {
+                if positive == turn {
+                    continue;
+                }
             }
-            if let Some(start) = run_start.take() {
-                contours.push(strip_run(side, start, i, n).into_iter().map(xy).collect());
+            if let Some((start, positive)) = run.take() {
+                let mut boundary: Vec<[f64; 2]> = strip_run(side, start, i, n).into_iter().map(xy).collect();
+                if !positive {
+                    boundary.reverse();
+                }
+                contours.push(boundary);
             }
-            if let Some(quad) = quad {
-                contours.extend(quad.into_iter().map(oriented));
+            match (quad, turn) {
+                (Some(_), Some(turn)) => run = Some((i, turn)),
+                (Some(quad), None) => contours.extend(quad.into_iter().map(oriented)),
+                (None, _) => {}
             }
         }
     }
@@ -201,22 +218,21 @@ pub fn is_simple_polygon(points: &[Point]) -> bool {
     });
     let along_x = max.x - min.x >= max.y - min.y;
     let key = |q: Point| if along_x { q.x } else { q.y };
-    let range = |i: usize| {
-        let (a, b) = (key(p[i]), key(p[(i + 1) % n]));
-        (a.min(b), a.max(b))
-    };
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_unstable_by(|&a, &b| range(a).0.total_cmp(&range(b).0));
-    let mut active: Vec<usize> = Vec::new();
-    for &i in &order {
-        let (lo, _) = range(i);
-        active.retain(|&j| range(j).1 >= lo);
-        for &j in &active {
-            if edges_conflict(&p, i, j) {
-                return false;
-            }
+    // (low, high, edge) along the sweep axis, sorted by low end.
+    let mut edges: Vec<(f64, f64, usize)> = (0..n)
+        .map(|i| {
+            let (a, b) = (key(p[i]), key(p[(i + 1) % n]));
+            (a.min(b), a.max(b), i)
+        })
+        .collect();
+    edges.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let mut active: Vec<(f64, usize)> = Vec::new();
+    for &(lo, hi, i) in &edges {
+        active.retain(|&(high, _)| high >= lo);
+        if active.iter().any(|&(_, j)| edges_conflict(&p, i, j)) {
+            return false;
         }
-        active.push(i);
+        active.push((hi, i));
     }
     true
 }

@@ -10,7 +10,7 @@
 
 use kurbo::{Point, Vec2};
 
-use crate::bspline::{clamp_parameter, BasisValues, ClampedBasis};
+use crate::bspline::{clamp_parameter, BasisValues, ClampedBasis, PowerForm};
 use crate::error::GeometryError;
 use crate::scene::{
     Caps, Color, ColorMode, OutlineMode, Stroke, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
@@ -59,6 +59,8 @@ pub(crate) struct ShapeSample {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Skeleton {
     basis: ClampedBasis,
+    /// `[x, y, r1, r2]` in power form, for fast evaluation of positions and radii.
+    shape: PowerForm<4>,
     positions: Vec<[f64; 2]>,
     radii: Vec<[f64; 2]>,
     /// Side 1's colour in `[0..4]`, side 2's in `[4..8]`.
@@ -123,8 +125,10 @@ impl Skeleton {
         }
         let basis = ClampedBasis::new(positions.len(), stroke.degree);
         let extent = bounding_extent(&positions, &radii);
+        let shape = PowerForm::new(&basis, |i| [positions[i][0], positions[i][1], radii[i][0], radii[i][1]]);
         Skeleton {
             basis,
+            shape,
             positions,
             radii,
             colors,
@@ -226,8 +230,8 @@ impl Skeleton {
     /// Position, derivatives, radii and colours at `t` (clamped into the domain).
     pub fn eval(&self, t: f64) -> SkeletonSample {
         let t = clamp_parameter(t);
-        let basis = self.basis.eval(t, 2);
-        let shape = self.shape_from(&basis);
+        let basis = self.basis.eval(t, 0);
+        let shape = self.shape(t);
         let color = self.inner_from(&basis);
         SkeletonSample {
             t,
@@ -243,15 +247,14 @@ impl Skeleton {
 
     /// The skeleton point `c(t)`.
     pub fn point(&self, t: f64) -> Point {
-        let basis = self.basis.eval(t, 0);
-        let [x, y] = basis.blend(0, self.degree(), |i| self.positions[i]);
+        let [[x, y, _, _], _, _] = self.shape.eval(t);
         Point::new(x, y)
     }
 
     /// `[r_1(t), r_2(t)]`.
     pub fn radius(&self, t: f64) -> [f64; 2] {
-        let basis = self.basis.eval(t, 0);
-        self.radius_from(&basis, 0)
+        let [[_, _, r1, r2], _, _] = self.shape.eval(t);
+        [r1.max(0.0), r2.max(0.0)]
     }
 
     /// The inner colours of both sides at `t`.
@@ -279,8 +282,7 @@ impl Skeleton {
     /// and finally `(1, 0)`.
     pub fn tangent(&self, t: f64) -> Vec2 {
         let t = clamp_parameter(t);
-        let basis = self.basis.eval(t, 2);
-        let shape = self.shape_from(&basis);
+        let shape = self.shape(t);
         self.tangent_from(t, shape.d1, shape.d2)
     }
 
@@ -311,7 +313,7 @@ impl Skeleton {
         };
         match mode {
             ColorMode::Linear => {
-                let f = linear_fraction(self.radius_from(&basis, 0), across);
+                let f = linear_fraction(self.radius_from(&basis), across);
                 mix(c1, c2, f)
             }
             ColorMode::Radial => {
@@ -322,21 +324,16 @@ impl Skeleton {
         }
     }
 
+    /// Positions and radii at `t` with their derivatives, from the power form.
     pub(crate) fn shape(&self, t: f64) -> ShapeSample {
-        self.shape_from(&self.basis.eval(t, 2))
-    }
-
-    pub(crate) fn shape_from(&self, basis: &BasisValues) -> ShapeSample {
-        let p = self.degree();
-        let [x, y] = basis.blend(0, p, |i| self.positions[i]);
-        let [dx, dy] = basis.blend(1, p, |i| self.positions[i]);
-        let [ddx, ddy] = basis.blend(2, p, |i| self.positions[i]);
+        let [[x, y, r1, r2], [dx, dy, dr1, dr2], [ddx, ddy, _, _]] = self.shape.eval(t);
         ShapeSample {
             point: Point::new(x, y),
             d1: Vec2::new(dx, dy),
             d2: Vec2::new(ddx, ddy),
-            radius: self.radius_from(basis, 0),
-            radius_d1: self.radius_from(basis, 1),
+            // Non-negative weights keep the radii >= 0; the max guards against rounding.
+            radius: [r1.max(0.0), r2.max(0.0)],
+            radius_d1: [dr1, dr2],
         }
     }
 
@@ -374,14 +371,8 @@ impl Skeleton {
         }
     }
 
-    pub(crate) fn radius_from(&self, basis: &BasisValues, derivative: usize) -> [f64; 2] {
-        let r = basis.blend(derivative, self.degree(), |i| self.radii[i]);
-        if derivative == 0 {
-            // Non-negative weights keep this >= 0; the max guards against rounding.
-            r.map(|v| v.max(0.0))
-        } else {
-            r
-        }
+    fn radius_from(&self, basis: &BasisValues) -> [f64; 2] {
+        basis.blend(0, self.degree(), |i| self.radii[i]).map(|v| v.max(0.0))
     }
 
     fn inner_from(&self, basis: &BasisValues) -> [Rgba; 2] {

@@ -6,7 +6,7 @@
 //! the segment `x(a) x(b)` is at most `tolerance`. Subdivision starts from four intervals per
 //! knot span (one for degree 1, where every curve is straight within a span), so that an
 //! S-shaped piece whose midpoint happens to lie on its chord is not missed, and stops at
-//! [`MAX_DEPTH`] halvings. Each cap is flattened the same way over its own parameter.
+//! [`MAX_DEPTH`] halvings (or [`MAX_SAMPLES`] samples). Each cap is flattened the same way over its own parameter.
 //!
 //! The tolerance is in canvas pixels; [`GeometryOptions::DEFAULT`](crate::GeometryOptions)
 //! is 0.1 px. The sample count grows like `1/sqrt(tolerance)`.
@@ -20,6 +20,10 @@ use crate::skeleton::Skeleton;
 
 /// The most times an initial interval is halved.
 pub const MAX_DEPTH: u32 = 16;
+
+/// The most samples one flattened curve gets: past it, intervals are accepted as they are. Only
+/// extreme strokes (radii near the 1e5 px maximum with sharp turns, at a fine tolerance) get near.
+pub const MAX_SAMPLES: usize = 1 << 16;
 
 /// The smallest tolerance used, in pixels: smaller requests are raised to it.
 pub const MIN_TOLERANCE: f64 = 1e-4;
@@ -165,6 +169,7 @@ fn flatten<V: Clone, const K: usize>(
     for &b in breaks[1..].iter().rev() {
         stack.push((b, eval(b), 0));
     }
+    let mut emitted = 1;
     while let Some((b, value_b, depth)) = stack.pop() {
         let (a, ref value_a) = previous;
         let m = 0.5 * (a + b);
@@ -173,11 +178,13 @@ fn flatten<V: Clone, const K: usize>(
         let deviation = (0..K)
             .map(|k| segment_distance(pm[k], pa[k], pb[k]))
             .fold(0.0, f64::max);
-        if deviation > tolerance && depth < MAX_DEPTH && m > a && m < b {
+        let room = emitted + stack.len() < MAX_SAMPLES;
+        if deviation > tolerance && depth < MAX_DEPTH && room && m > a && m < b {
             stack.push((b, value_b, depth + 1));
             stack.push((m, value_m, depth + 1));
         } else {
             emit(b, value_b.clone());
+            emitted += 1;
             previous = (b, value_b);
         }
     }

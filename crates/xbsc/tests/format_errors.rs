@@ -657,3 +657,85 @@ fn deeply_nested_input_is_an_error_not_a_stack_overflow() {
     let text = "[".repeat(100_000);
     assert_single(&errors(&text), "", &["not valid JSON", "recursion limit"]);
 }
+
+mod never_panics {
+    use super::valid;
+    use proptest::prelude::*;
+    use xbsc::Scene;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+        /// Any text at all gives a scene or errors, each error with a message.
+        #[test]
+        fn on_any_text(text in "\\PC{0,200}") {
+            if let Err(errors) = Scene::from_json_str(&text) {
+                prop_assert!(errors.errors().iter().all(|e| !e.message.is_empty()));
+            }
+        }
+
+        /// A valid scene with one character deleted or replaced: near-misses reach deep into
+        /// the reader and the validator.
+        #[test]
+        fn on_a_damaged_scene(position in any::<prop::sample::Index>(), replacement in prop::option::of(any::<char>())) {
+            let mut text: Vec<char> = valid().to_string().chars().collect();
+            let i = position.index(text.len());
+            match replacement {
+                Some(c) => text[i] = c,
+                None => { text.remove(i); }
+            }
+            let text: String = text.into_iter().collect();
+            match Scene::from_json_str(&text) {
+                Ok(scene) => prop_assert!(scene.validate().is_ok()),
+                Err(errors) => prop_assert!(!errors.is_empty() && errors.to_string().lines().count() == errors.len()),
+            }
+        }
+
+        /// Any JSON value in any field position: replace one value in the valid scene.
+        #[test]
+        fn on_any_value_anywhere(path in prop::collection::vec(any::<prop::sample::Index>(), 1..6), value in json_value()) {
+            let mut document = valid();
+            // Walk down read-only to find a JSON pointer, then replace what it points at.
+            let mut pointer = String::new();
+            let mut current = &document;
+            for step in &path {
+                let (key, next) = match current {
+                    serde_json::Value::Object(map) if !map.is_empty() => {
+                        let (key, next) = map.iter().nth(step.index(map.len())).unwrap();
+                        (key.replace('~', "~0").replace('/', "~1"), next)
+                    }
+                    serde_json::Value::Array(items) if !items.is_empty() => {
+                        let i = step.index(items.len());
+                        (i.to_string(), &items[i])
+                    }
+                    _ => break,
+                };
+                pointer.push('/');
+                pointer.push_str(&key);
+                current = next;
+            }
+            let target = document.pointer_mut(&pointer).unwrap();
+            *target = value;
+            let _ = Scene::from_json_str(&document.to_string());
+        }
+    }
+
+    fn json_value() -> impl Strategy<Value = serde_json::Value> {
+        let leaf = prop_oneof![
+            Just(serde_json::Value::Null),
+            any::<bool>().prop_map(serde_json::Value::from),
+            any::<f64>()
+                .prop_filter("JSON numbers are finite", |v| v.is_finite())
+                .prop_map(serde_json::Value::from),
+            any::<i64>().prop_map(serde_json::Value::from),
+            "[#a-z0-9 ]{0,10}".prop_map(serde_json::Value::from),
+        ];
+        leaf.prop_recursive(3, 16, 4, |inner| {
+            prop_oneof![
+                prop::collection::vec(inner.clone(), 0..4).prop_map(serde_json::Value::from),
+                prop::collection::btree_map("[a-z]{1,6}", inner, 0..4)
+                    .prop_map(|map| serde_json::Value::Object(map.into_iter().collect())),
+            ]
+        })
+    }
+}

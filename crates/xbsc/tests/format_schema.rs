@@ -111,6 +111,9 @@ fn lookup<'a>(document: &'a mut Value, path: &[String]) -> &'a mut Value {
     target
 }
 
+/// A change to a scene document.
+type Edit = Box<dyn Fn(&mut Value)>;
+
 #[test]
 fn the_full_scene_passes_both() {
     let document = full();
@@ -125,7 +128,7 @@ fn the_full_scene_passes_both() {
 fn schema_and_reader_reject_the_same_broken_scenes() {
     let validator = schema_validator();
     let p = ["strokes", "0", "points", "1"];
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         ("wrong format", Box::new(set(&["format"], json!("svg")))),
         ("wrong version", Box::new(set(&["version"], json!(2)))),
         ("unknown top field", Box::new(set(&["title"], json!("x")))),

@@ -5,15 +5,20 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use xbsc::region::is_simple_polygon;
 use xbsc::{
-    Cap, Caps, Color, ColorMode, ControlPoint, End, GeometryOptions, OutlineMode, OutlinePart, Region, Side, Stroke,
-    StrokeGeometry,
+    Cap, Caps, Color, ColorMode, ControlPoint, End, GeometryOptions, OutlineMode, OutlinePart,
+    Region, Side, Stroke, StrokeGeometry,
 };
 
 /// A fixed seed: every run checks the same cases.
 const SEED: u64 = 0x5eed_0b5c;
 
 fn config(cases: u32) -> Config {
-    Config { cases, rng_seed: RngSeed::Fixed(SEED), failure_persistence: None, ..Config::default() }
+    Config {
+        cases,
+        rng_seed: RngSeed::Fixed(SEED),
+        failure_persistence: None,
+        ..Config::default()
+    }
 }
 
 fn cap() -> impl Strategy<Value = Cap> {
@@ -21,7 +26,8 @@ fn cap() -> impl Strategy<Value = Cap> {
         Just(Cap::Round),
         Just(Cap::Flat),
         (0.0..3.0f64).prop_map(|length| Cap::Point { length }),
-        prop::collection::vec([-2.0..2.0f64, -2.0..2.0f64], 1..5).prop_map(|points| Cap::Custom { points }),
+        prop::collection::vec([-2.0..2.0f64, -2.0..2.0f64], 1..5)
+            .prop_map(|points| Cap::Custom { points }),
     ]
 }
 
@@ -144,5 +150,44 @@ proptest! {
         }
         let after = xbsc::painted_area(&stroke, 0.1);
         prop_assert!(after > before, "{} -> {}", before, after);
+    }
+}
+
+prop_compose! {
+    /// Strokes at the limits of the format: coordinates up to 1e6 px, radii up to 1e5 px.
+    fn extreme_stroke()(degree in 1usize..=5, extra in 0usize..4)(
+        degree in Just(degree),
+        raw in prop::collection::vec(((-1e6..1e6f64, -1e6..1e6f64), [0.0..1e5f64, 0.0..1e5f64]), degree + 1 + extra),
+        start in cap(),
+        end in cap(),
+    ) -> Stroke {
+        let points = raw
+            .into_iter()
+            .map(|((x, y), r)| ControlPoint { x, y, r, color: [Color::BLACK; 2], outer: [None; 2] })
+            .collect();
+        Stroke {
+            id: "s".into(),
+            degree,
+            color_mode: ColorMode::Linear,
+            outline_mode: OutlineMode::Exact,
+            caps: Caps { start, end },
+            points,
+            parent: None,
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(40))]
+
+    #[test]
+    fn extreme_strokes_stay_finite(stroke in extreme_stroke()) {
+        let geometry = StrokeGeometry::new(&stroke, &GeometryOptions::DEFAULT);
+        prop_assert!(geometry.outline.vertices.iter().all(|v| finite(v.position)));
+        let mesh = geometry.mesh_area();
+        let painted = geometry.painted_area();
+        prop_assert!(mesh.is_finite() && painted.is_finite());
+        prop_assert!(painted <= mesh * (1.0 + 1e-6) + 1e-6);
+        prop_assert!(geometry.tessellation.stations.len() <= xbsc::tessellation::MAX_SAMPLES);
     }
 }

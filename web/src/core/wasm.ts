@@ -73,6 +73,8 @@ export const wasmCore: Core = {
 
   diffusion(scene: SceneDoc): DiffusionView {
     const session = call(() => new raw.DiffusionSession(json(scene)));
+    // V-cycles per call, adapted so that one call takes about the frame budget.
+    let cycles = 1;
     return {
       width: session.width(),
       height: session.height(),
@@ -81,11 +83,10 @@ export const wasmCore: Core = {
       },
       step(budgetMs: number): boolean {
         const start = performance.now();
-        let converged = false;
-        // One V-cycle at a time until the budget is spent, so a frame never stalls for long.
-        do {
-          converged = call(() => session.step(1));
-        } while (!converged && performance.now() - start < budgetMs);
+        const converged = call(() => session.step(cycles));
+        const spent = performance.now() - start;
+        if (spent < budgetMs / 2 && cycles < 64) cycles *= 2;
+        else if (spent > budgetMs && cycles > 1) cycles = Math.max(1, Math.floor(cycles / 2));
         return converged;
       },
       pixels(): Uint8ClampedArray {

@@ -82,16 +82,14 @@ export function capOfShape(shape: CapShape, previous?: CapDoc): CapDoc {
     case "point":
       return { shape: "point", length: 1.5 };
     case "custom":
-      // A gentle bulge in the end's local frame (see docs/FORMAT.md): from side 1's envelope end,
-      // out past the skeleton end, back to side 2's.
+      // A bulge, in the end's local frame (docs/FORMAT.md): u along the outward tangent in mean
+      // end radii, v toward side 1 in that side's end radius.
       return {
         shape: "custom",
         points: [
-          [0, 1],
-          [0.6, 0.9],
-          [1, 0],
-          [0.6, -0.9],
-          [0, -1],
+          [1.2, 1.4],
+          [2.2, 0],
+          [1.2, -1.4],
         ],
       };
   }

@@ -390,6 +390,8 @@ export class Editor {
 
   undo(): boolean {
     if (this.placement) this.cancelPlacement();
+    // An unfinished gesture (a slider still held) becomes a step of its own first.
+    if (this.history.inGesture) this.history.end();
     const done = this.history.undo();
     if (done) this.afterTimeTravel();
     return done;

@@ -63,7 +63,9 @@ export class Panel {
     });
 
     this.factor.addEventListener("pointerdown", () => this.beginDeform());
-    this.factor.addEventListener("keydown", () => this.beginDeform());
+    this.factor.addEventListener("keydown", (e) => {
+      if (/^(Arrow|Page|Home|End)/.test(e.key)) this.beginDeform();
+    });
     this.factor.addEventListener("input", () => this.deform());
     this.factor.addEventListener("change", () => this.endDeform());
     editor.subscribe(() => this.sync());

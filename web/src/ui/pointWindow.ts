@@ -71,6 +71,10 @@ export class PointWindow {
   private sync(): void {
     const placement = this.editor.placement;
     if (!placement) {
+      if (!this.form.hidden && this.form.contains(document.activeElement)) {
+        // Hand the keyboard back to the canvas, so shortcuts work at once.
+        document.getElementById("stage")?.focus();
+      }
       this.form.hidden = true;
       this.shownSerial = 0;
       return;

@@ -61,6 +61,11 @@ export class Stage {
     return this.editor.view !== "diffused" || (this.diffusionConverged && this.diffusionScene === this.editor.scene);
   }
 
+  /** Whether the diffused picture on screen was solved for the current scene (maybe not converged). */
+  get diffusionCurrent(): boolean {
+    return this.editor.view === "diffused" && this.pictureMode === "diffused" && this.diffusionScene === this.editor.scene;
+  }
+
   invalidate(): void {
     if (!this.dirty) this.dirtySince = performance.now();
     this.dirty = true;
@@ -173,7 +178,6 @@ export class Stage {
     const view = editor.view;
     if (view === "flat" && this.ensureFlatPicture()) ctx.drawImage(this.picture, 0, 0, width, height);
     if (view === "diffused" && this.pictureMode === "diffused") ctx.drawImage(this.picture, 0, 0, width, height);
-    if (this.background) this.drawBackground(this.background, width, height, view === "construction" ? 1 : 0.35);
 
     ctx.save();
     ctx.beginPath();
@@ -186,6 +190,8 @@ export class Stage {
       ctx.fillRect(0, 0, width, height);
     }
     ctx.restore();
+    // The tracing image is a guide for construction; the flat and diffused views show the picture.
+    if (this.background && view === "construction") this.drawBackground(this.background, width, height);
 
     for (const stroke of scene.strokes) {
       const selected = editor.selection.has(stroke.id);
@@ -207,13 +213,13 @@ export class Stage {
     ctx.strokeRect(x - 0.5, y - 0.5, width * zoom + 1, height * zoom + 1);
   }
 
-  private drawBackground(bg: BackgroundImage, width: number, height: number, weight: number): void {
+  private drawBackground(bg: BackgroundImage, width: number, height: number): void {
     const ctx = this.ctx;
     // Fit the image inside the canvas, centred, keeping its aspect ratio.
     const scale = Math.min(width / bg.image.width, height / bg.image.height);
     const w = bg.image.width * scale;
     const h = bg.image.height * scale;
-    ctx.globalAlpha = bg.opacity * weight;
+    ctx.globalAlpha = bg.opacity;
     ctx.drawImage(bg.image, (width - w) / 2, (height - h) / 2, w, h);
     ctx.globalAlpha = 1;
   }

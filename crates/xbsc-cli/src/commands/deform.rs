@@ -64,7 +64,7 @@ pub struct SolveArgs {
     pub iterations: Option<usize>,
     /// The largest change of a radius per annealing iteration, as a fraction of the stroke's
     /// mean free radius (with --method anneal; default 0.02).
-    #[arg(long, value_name = "R")]
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub rate: Option<f64>,
     /// The annealing seed: the same seed gives the same result (with --method anneal; default 1).
     #[arg(long, value_name = "K")]
@@ -92,11 +92,12 @@ pub struct Args {
         long,
         value_name = "F",
         required_unless_present = "stretch",
-        conflicts_with = "stretch"
+        conflicts_with = "stretch",
+        allow_hyphen_values = true
     )]
     pub squash: Option<f64>,
     /// Stretch by this factor along the axis, F >= 1.
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
     pub stretch: Option<f64>,
     #[command(flatten)]
     pub solve: SolveArgs,

@@ -1,8 +1,118 @@
+//! `xbsc diffuse IN.png -o OUT.png [--stats]`: solves the diffusion problem given as an RGBA
+//! constraint image. A pixel with alpha 255 is fixed at its colour; every other pixel is free
+//! and gets the solution of the Laplace equation. The output keeps the fixed pixels exactly and
+//! is opaque.
+
+use super::files::write_atomically;
 use super::CliError;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use xbsc_diffuse::{solve, Constraints, SolveOptions};
+use xbsc_render::Image;
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The constraint image: an 8-bit RGBA PNG, alpha 255 = fixed, anything else = free.
+    input: PathBuf,
+    /// Where to write the diffused image (opaque 8-bit RGBA PNG).
+    #[arg(short = 'o', long = "output")]
+    output: PathBuf,
+    /// Print one JSON line: width, height, fixed_pixels, free_pixels, ms, iterations, residual,
+    /// converged, levels.
+    #[arg(long)]
+    stats: bool,
+    /// Relative residual at which the solver stops.
+    #[arg(long, default_value_t = SolveOptions::DEFAULT.tolerance)]
+    tolerance: f32,
+}
 
-pub fn run(_args: Args) -> Result<(), CliError> {
-    Err(CliError::new("xbsc diffuse: under construction"))
+pub fn run(args: Args) -> Result<(), CliError> {
+    let bytes = std::fs::read(&args.input)
+        .map_err(|e| CliError::new(format!("cannot read {}: {e}", args.input.display())))?;
+    let image = read_constraint_image(&args.input, &bytes)?;
+    let (width, height) = (image.width(), image.height());
+    let constraints = Constraints::from_rgba8(width, height, image.pixels())
+        .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
+    if constraints.fixed_count() == 0 {
+        return Err(CliError::new(format!(
+            "{}: no fixed pixel: nothing to diffuse (fixed pixels are those with alpha 255)",
+            args.input.display()
+        )));
+    }
+    let options = SolveOptions::DEFAULT.with_tolerance(args.tolerance);
+    let start = Instant::now();
+    let solution = solve(&constraints, &options, None)
+        .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
+    let milliseconds = start.elapsed().as_secs_f64() * 1e3;
+
+    let mut pixels = image.pixels().to_vec();
+    for (pixel, rgb) in pixels
+        .chunks_exact_mut(4)
+        .zip(solution.values.chunks_exact(3))
+    {
+        if pixel[3] != 255 {
+            for (byte, &value) in pixel.iter_mut().zip(rgb) {
+                *byte = (value.clamp(0.0, 1.0) * 255.0).round() as u8;
+            }
+            pixel[3] = 255;
+        }
+    }
+    let png = Image::from_rgba(width, height, pixels)
+        .and_then(|image| image.encode_png())
+        .map_err(|e| CliError::new(format!("encoding {}: {e}", args.output.display())))?;
+    write_atomically(&args.output, &png)?;
+
+    let stats = solution.stats;
+    if !stats.converged {
+        eprintln!(
+            "warning: the solver stopped after {} iterations at relative residual {:.2e}, above the tolerance {:.1e}",
+            stats.iterations, stats.residual, args.tolerance
+        );
+    }
+    if args.stats {
+        let line = serde_json::json!({
+            "width": width,
+            "height": height,
+            "fixed_pixels": stats.fixed_pixels,
+            "free_pixels": stats.free_pixels,
+            "ms": (milliseconds * 1000.0).round() / 1000.0,
+            "iterations": stats.iterations,
+            "residual": stats.residual,
+            "converged": stats.converged,
+            "levels": stats.levels,
+        });
+        println!("{line}");
+    }
+    Ok(())
+}
+
+/// Decodes `bytes` as an 8-bit RGBA PNG; any other kind of file or PNG is an error saying what
+/// it is.
+fn read_constraint_image(path: &Path, bytes: &[u8]) -> Result<Image, CliError> {
+    let fail = |message: String| CliError::new(format!("{}: {message}", path.display()));
+    const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
+    if bytes.len() < 8 || bytes[..8] != SIGNATURE {
+        return Err(fail("not a PNG file (no PNG signature)".into()));
+    }
+    // The PNG specification puts IHDR first: length, "IHDR", width, height, bit depth, colour type.
+    if bytes.len() < 8 + 8 + 10 || &bytes[12..16] != b"IHDR" {
+        return Err(fail(
+            "not a readable PNG: the IHDR header is missing or truncated".into(),
+        ));
+    }
+    let (depth, colour_type) = (bytes[24], bytes[25]);
+    let colour = match colour_type {
+        0 => "greyscale",
+        2 => "RGB",
+        3 => "indexed-colour",
+        4 => "greyscale with alpha",
+        6 => "RGBA",
+        _ => "an unknown colour type",
+    };
+    if colour_type != 6 || depth != 8 {
+        return Err(fail(format!(
+            "the constraint image must be an 8-bit RGBA PNG (alpha 255 marks the fixed pixels), got {depth}-bit {colour}"
+        )));
+    }
+    Image::decode_png(bytes).map_err(|e| fail(format!("cannot decode the PNG: {e}")))
 }

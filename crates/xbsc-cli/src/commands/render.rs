@@ -1,16 +1,19 @@
-//! `xbsc render SCENE -o OUT.png`: a scene (JSON) or an SVG written by `xbsc export`, to a PNG.
+//! `xbsc render SCENE -o OUT.png`: a scene (JSON), an SVG written by `xbsc export`, or a
+//! diffusion-curve XML file (Orzan et al.), to a PNG.
 
 use super::files::{read_text, write_atomically};
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use xbsc_render::{
-    DiffusionProblem, DiffusionSession, Image, OutputSize, RenderError, RenderMode, RenderOptions,
+    orzan, DiffusionProblem, DiffusionSession, Image, OutputSize, RenderError, RenderMode,
+    RenderOptions, Viewport,
 };
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The scene: a `.json` scene file or an `.svg` written by `xbsc export`.
+    /// The scene: a `.json` scene file, an `.svg` written by `xbsc export`, or a diffusion-curve
+    /// `.xml` file (Orzan et al. 2008; diffuse mode only).
     pub scene: PathBuf,
     /// The PNG to write.
     #[arg(short, long)]
@@ -43,20 +46,35 @@ struct Output {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
+    render_file(args).map_err(|e| CliError::new(format!("xbsc render: {e}")))
+}
+
+fn render_file(args: Args) -> Result<(), CliError> {
     let mode: RenderMode = args
         .mode
         .parse()
-        .map_err(|e: RenderError| CliError::new(format!("xbsc render: {e}")))?;
+        .map_err(|e: RenderError| CliError::new(e.to_string()))?;
     if args.constraints.is_some() && mode != RenderMode::Diffuse {
-        return Err(CliError::new(
-            "xbsc render: --constraints needs --mode diffuse",
-        ));
+        return Err(CliError::new("--constraints needs --mode diffuse"));
     }
     let options = RenderOptions::DEFAULT.with_size(output_size(args.scale, args.width));
-    let scene = read_scene(&args.scene)?;
-    let fail =
-        |e: RenderError| CliError::new(format!("xbsc render: {}: {e}", args.scene.display()));
-    let output = render(&scene, mode, &options).map_err(fail)?;
+    let fail = |e: RenderError| CliError::new(format!("{}: {e}", args.scene.display()));
+    let output = if has_extension(&args.scene, "xml") {
+        if mode != RenderMode::Diffuse {
+            return Err(CliError::new(format!(
+                "{}: a diffusion-curve file renders only in diffuse mode",
+                args.scene.display()
+            )));
+        }
+        render_diffusion_curves(
+            &read_text(&args.scene)?,
+            &options,
+            args.constraints.is_some(),
+        )
+        .map_err(fail)?
+    } else {
+        render(&read_scene(&args.scene)?, mode, &options).map_err(fail)?
+    };
 
     write_atomically(&args.output, &output.image.encode_png().map_err(fail)?)?;
     if let (Some(path), Some(constraints)) = (&args.constraints, &output.constraints) {
@@ -114,17 +132,50 @@ fn render(
     })
 }
 
+/// A diffusion-curve XML file (Orzan et al.), diffused with the same solver.
+fn render_diffusion_curves(
+    xml: &str,
+    options: &RenderOptions,
+    with_constraints: bool,
+) -> Result<Output, RenderError> {
+    let curves = orzan::parse(xml)?;
+    // Checks the size before anything is allocated.
+    let viewport = Viewport::new(curves.image_width, curves.image_height, options.size)?;
+    let started = Instant::now();
+    let (image, stats) = curves.render(viewport.width, &options.solve)?;
+    let solver_ms = started.elapsed().as_secs_f64() * 1000.0;
+    let constraints = if with_constraints {
+        let constraints = curves.constraints(viewport.width)?;
+        Some(Image::from_rgba(
+            constraints.width(),
+            constraints.height(),
+            constraints.to_rgba8(),
+        )?)
+    } else {
+        None
+    };
+    Ok(Output {
+        image,
+        constraints,
+        fixed_pixels: Some(stats.fixed_pixels),
+        solver_ms: Some(solver_ms),
+        iterations: Some(stats.iterations),
+    })
+}
+
+fn has_extension(path: &Path, extension: &str) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case(extension))
+}
+
 /// A scene from a JSON scene file, or from the metadata of an SVG written by `xbsc export`.
 pub fn read_scene(path: &Path) -> Result<xbsc::Scene, CliError> {
     let text = read_text(path)?;
-    let is_svg = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if is_svg {
+    if has_extension(path, "svg") {
         xbsc_render::scene_from_svg(&text)
-            .map_err(|e| CliError::new(format!("xbsc render: {}: {e}", path.display())))
+            .map_err(|e| CliError::new(format!("{}: {e}", path.display())))
     } else {
         xbsc::Scene::from_json_str(&text)
-            .map_err(|e| CliError::new(format!("xbsc render: {}:\n{e}", path.display())))
+            .map_err(|e| CliError::new(format!("{}:\n{e}", path.display())))
     }
 }

@@ -104,45 +104,71 @@ pub fn restore_area_exact_with(
         return unreachable(stroke, Unreachable::FreeRadiiAllZero);
     }
 
-    // Bracket: excess(low) < 0 < excess(high).
+    // Bracket the root from a first guess. The area grows between linearly (a long thin
+    // stroke: A ≈ 2sRL) and quadratically (a round blob: A ≈ πs²R²) in s, so
+    // s ≈ (target / A(1))^(2/3) is usually within a few percent. While the guess falls short,
+    // step on by an overshooting secant, at least doubling the step, until the sign changes or
+    // s reaches 0 (radii would have to go negative) or the radius limit.
+    let largest_scale = MAX_RADIUS / largest_base;
+    let shrinking = at_one > 0.0;
+    let (mut near, mut near_value) = (1.0, at_one);
+    let mut guess = (target / (at_one + target)).powf(2.0 / 3.0);
+    guess = if guess.is_nan() {
+        1.0
+    } else {
+        guess.clamp(0.0, largest_scale)
+    };
     let (mut low, mut low_value, mut high, mut high_value);
-    if at_one > 0.0 {
-        let at_zero = excess(stroke, 0.0);
-        if at_zero.abs() <= tolerance {
-            return done(0.0, at_zero);
+    loop {
+        let value = excess(stroke, guess);
+        if value.abs() <= tolerance {
+            return done(guess, value);
         }
-        if at_zero > 0.0 {
+        if (value > 0.0) != shrinking {
+            (low, low_value, high, high_value) = if shrinking {
+                (guess, value, near, near_value)
+            } else {
+                (near, near_value, guess, value)
+            };
+            break;
+        }
+        if shrinking && guess <= 0.0 {
             return unreachable(
                 stroke,
                 Unreachable::NeedsNegativeRadii {
-                    smallest: at_zero + target,
+                    smallest: value + target,
                 },
             );
         }
-        (low, low_value, high, high_value) = (0.0, at_zero, 1.0, at_one);
-    } else {
-        let largest_scale = MAX_RADIUS / largest_base;
-        let (mut scale, mut value) = (1.0, at_one);
-        loop {
-            if scale >= largest_scale {
-                return unreachable(
-                    stroke,
-                    Unreachable::NeedsRadiusAboveMaximum {
-                        largest: value + target,
-                    },
-                );
-            }
-            let next = (2.0 * scale).min(largest_scale);
-            let next_value = excess(stroke, next);
-            if next_value.abs() <= tolerance {
-                return done(next, next_value);
-            }
-            if next_value > 0.0 {
-                (low, low_value, high, high_value) = (scale, value, next, next_value);
-                break;
-            }
-            (scale, value) = (next, next_value);
+        if !shrinking && guess >= largest_scale {
+            return unreachable(
+                stroke,
+                Unreachable::NeedsRadiusAboveMaximum {
+                    largest: value + target,
+                },
+            );
         }
+        let secant = guess - value * (guess - near) / (value - near_value);
+        let least = (2.0 * (guess - near).abs()).max(1e-6);
+        let next = if shrinking {
+            let step = guess - secant;
+            guess
+                - if step.is_finite() {
+                    (1.5 * step).max(least)
+                } else {
+                    least
+                }
+        } else {
+            let step = secant - guess;
+            guess
+                + if step.is_finite() {
+                    (1.5 * step).max(least)
+                } else {
+                    least
+                }
+        };
+        (near, near_value) = (guess, value);
+        guess = next.clamp(0.0, largest_scale);
     }
 
     let mut best = if -low_value < high_value {
@@ -182,9 +208,12 @@ pub fn restore_area_exact_with(
             }
             last_kept = Kept::High;
         }
-        // A bracket this narrow cannot be split further in floating point: the area jumps
-        // across the target here (a change in the tessellation), keep the closer end.
-        if high - low <= 4.0 * f64::EPSILON * high {
+        // The area's relative change over the bracket is about (s A'/A) times its relative
+        // width, and s A'/A is between 1 and 2: once the bracket is a thousandth of the
+        // tolerance wide, a continuous area would have met the tolerance, so the area jumps
+        // across the target here (the tessellation changing its sample count, or the
+        // painted region's boolean union rounding its vertices): keep the closer end.
+        if high - low <= (1e-3 * options.relative_tolerance).max(4.0 * f64::EPSILON) * high {
             break;
         }
     }

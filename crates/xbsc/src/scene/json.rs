@@ -233,3 +233,79 @@ fn push_indent(width: usize, out: &mut String) {
         out.push(' ');
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn number(value: f64) -> String {
+        let mut out = String::new();
+        format_number(value, &mut out);
+        out
+    }
+
+    #[test]
+    fn numbers_are_short_and_read_back_exactly() {
+        assert_eq!(number(100.0), "100");
+        assert_eq!(number(-3.0), "-3");
+        assert_eq!(number(1.5), "1.5");
+        assert_eq!(number(-0.0), "-0.0");
+        assert_eq!(number(f64::NAN), "null");
+        assert_eq!(number(f64::INFINITY), "null");
+        for value in [
+            0.1 + 0.2,
+            1e-300,
+            123456.789,
+            9_007_199_254_740_993.0,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ] {
+            let text = number(value);
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                value.to_bits(),
+                "{text}"
+            );
+            assert_eq!(parse(&text).unwrap(), Json::Number(value), "{text}");
+        }
+    }
+
+    #[test]
+    fn short_containers_stay_on_one_line_and_long_ones_break() {
+        let point = Json::Object(vec![
+            ("x".into(), Json::Number(1.0)),
+            (
+                "r".into(),
+                Json::Array(vec![Json::Number(2.0), Json::Number(3.0)]),
+            ),
+        ]);
+        let mut out = String::new();
+        write_pretty(&point, &mut out);
+        assert_eq!(out, "{ \"x\": 1, \"r\": [2, 3] }\n");
+        let long = Json::Array((0..40).map(|i| Json::Number(f64::from(i))).collect());
+        let mut out = String::new();
+        write_pretty(&Json::Object(vec![("k".into(), long.clone())]), &mut out);
+        assert!(out.starts_with("{\n  \"k\": [\n    0,\n    1,\n"), "{out}");
+        assert!(out.lines().all(|line| line.len() < LINE_WIDTH));
+        assert_eq!(parse(&out).unwrap(), Json::Object(vec![("k".into(), long)]));
+    }
+
+    #[test]
+    fn duplicate_fields_are_kept_in_order() {
+        let tree = parse(r#"{"a": 1, "b": 2, "a": 3}"#).unwrap();
+        let Json::Object(fields) = tree else {
+            panic!("not an object")
+        };
+        let keys: Vec<&str> = fields.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys, ["a", "b", "a"]);
+    }
+
+    #[test]
+    fn excerpts_are_cut_short() {
+        let long = Json::String("x".repeat(100));
+        let excerpt = long.excerpt();
+        assert_eq!(excerpt.chars().count(), 40);
+        assert!(excerpt.ends_with("..."));
+        assert_eq!(Json::String("é".repeat(50)).excerpt().chars().count(), 40);
+    }
+}

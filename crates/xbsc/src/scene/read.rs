@@ -7,7 +7,7 @@
 //! remembered path are dropped, being about placeholders rather than about the file.
 
 use super::json::{self, Json};
-use super::validate::validate_scene;
+use super::validate::{stroke_index, validate_scene};
 use super::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
     SceneError, SceneErrors, Stroke, DEFAULT_DEGREE, FORMAT_NAME, FORMAT_VERSION, MAX_DEGREE,
@@ -46,12 +46,6 @@ fn is_within(path: &str, prefix: &str) -> bool {
         || path == prefix
         || (path.starts_with(prefix)
             && matches!(path.as_bytes().get(prefix.len()), Some(b'.') | Some(b'[')))
-}
-
-/// The `i` of a path under `strokes[i]`, `None` (sorting first) for the rest of the document.
-fn stroke_index(path: &str) -> Option<usize> {
-    let rest = path.strip_prefix("strokes[")?;
-    rest[..rest.find(']')?].parse().ok()
 }
 
 /// `path.name`, or `path["odd name"]` for a name that is not an identifier.
@@ -617,4 +611,45 @@ fn edit_distance(a: &str, b: &str) -> usize {
         previous = current;
     }
     previous[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_nest_at_segment_boundaries_only() {
+        assert!(is_within(
+            "strokes[1].points[2].r[0]",
+            "strokes[1].points[2]"
+        ));
+        assert!(is_within("strokes[1].points", "strokes[1].points"));
+        assert!(is_within("canvas.width", ""));
+        assert!(!is_within("strokes[1].pointsy", "strokes[1].points"));
+        assert!(!is_within("strokes[10]", "strokes[1]"));
+        assert!(!is_within("strokes", "strokes[1]"));
+    }
+
+    #[test]
+    fn field_paths_quote_names_that_are_not_identifiers() {
+        assert_eq!(field_path("", "canvas"), "canvas");
+        assert_eq!(field_path("canvas", "width"), "canvas.width");
+        assert_eq!(field_path("", "$schema"), "$schema");
+        assert_eq!(field_path("canvas", "my size"), "canvas[\"my size\"]");
+        assert_eq!(field_path("canvas", "2x"), "canvas[\"2x\"]");
+        assert_eq!(field_path("canvas", ""), "canvas[\"\"]");
+    }
+
+    #[test]
+    fn suggestions_find_near_misses_only() {
+        let known = STROKE_FIELDS;
+        assert_eq!(closest_name("colour_mode", known), Some("colorMode"));
+        assert_eq!(closest_name("ColorMode", known), Some("colorMode"));
+        assert_eq!(closest_name("point", known), Some("points"));
+        assert_eq!(closest_name("degre", known), Some("degree"));
+        assert_eq!(closest_name("width", known), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("same", "same"), 0);
+    }
 }

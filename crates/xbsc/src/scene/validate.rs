@@ -15,12 +15,13 @@ pub(super) fn validate_scene(scene: &Scene) -> Vec<SceneError> {
         check_stroke(stroke, &format!("strokes[{i}]"), &mut errors);
     }
     check_ids_and_parents(&scene.strokes, &mut errors);
-    errors.sort_by_key(|error| stroke_order(&error.path));
+    errors.sort_by_key(|error| stroke_index(&error.path));
     errors
 }
 
-/// Document order of the groups: canvas, then each stroke.
-fn stroke_order(path: &str) -> Option<usize> {
+/// The `i` of a path under `strokes[i]`, `None` for the rest of the document: sorting by it
+/// (stably) puts errors in document order by group, the canvas first, then each stroke.
+pub(super) fn stroke_index(path: &str) -> Option<usize> {
     let rest = path.strip_prefix("strokes[")?;
     rest[..rest.find(']')?].parse().ok()
 }

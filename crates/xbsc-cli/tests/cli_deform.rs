@@ -1,0 +1,336 @@
+//! `xbsc deform` and `xbsc animate` run as a user would: files written, stats printed, bad
+//! requests refused with exit 1 and a message naming what is wrong.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const VASE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../xbsc/tests/deform_vase.json"
+);
+
+fn xbsc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xbsc"))
+        .args(args)
+        .output()
+        .expect("the xbsc binary runs")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// A scratch directory for one test, removed on drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        let directory =
+            std::env::temp_dir().join(format!("xbsc-cli-deform-{}-{test}", std::process::id()));
+        std::fs::create_dir_all(&directory).unwrap();
+        Scratch(directory)
+    }
+
+    fn path(&self, name: &str) -> String {
+        self.0.join(name).to_str().unwrap().to_owned()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn scene(path: &str) -> xbsc::Scene {
+    xbsc::Scene::from_json_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn deform_writes_a_valid_scene_and_one_stats_line_per_stroke() {
+    let scratch = Scratch::new("stats");
+    let out = scratch.path("squashed.json");
+    let run = xbsc(&[
+        "deform", VASE, "-o", &out, "--all", "--squash", "0.6", "--stats",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let lines: Vec<Value> = stdout(&run)
+        .lines()
+        .map(|line| serde_json::from_str(line).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 1);
+    let stats = &lines[0];
+    assert_eq!(stats["stroke"], "vase");
+    for key in [
+        "area_before",
+        "area_after",
+        "relative_error",
+        "iterations",
+        "ms",
+    ] {
+        assert!(stats[key].is_number(), "{key} missing in {stats}");
+    }
+    assert!(stats["relative_error"].as_f64().unwrap() <= 1e-9);
+    let (before, after) = (scene(VASE), scene(&out));
+    assert_ne!(before.stroke("vase"), after.stroke("vase"));
+    assert_ne!(
+        before.stroke("band"),
+        after.stroke("band"),
+        "the marking did not follow"
+    );
+    let area = |s: &xbsc::Scene| {
+        xbsc::painted_area(
+            s.stroke("vase").unwrap(),
+            xbsc::GeometryOptions::DEFAULT.tolerance,
+        )
+    };
+    assert!((area(&after) / area(&before) - 1.0).abs() <= 1e-9);
+}
+
+#[test]
+fn anneal_with_the_same_seed_writes_the_same_file() {
+    let scratch = Scratch::new("seed");
+    let (a, b) = (scratch.path("a.json"), scratch.path("b.json"));
+    for out in [&a, &b] {
+        let args = [
+            "deform",
+            VASE,
+            "-o",
+            out,
+            "--stroke",
+            "vase",
+            "--stretch",
+            "1.4",
+            "--method",
+            "anneal",
+            "--iterations",
+            "150",
+            "--rate",
+            "0.03",
+            "--seed",
+            "9",
+            "--lock",
+            "vase:2:1",
+            "--fix",
+            "vase:0",
+            "--area",
+            "mesh",
+            "--axis",
+            "80",
+        ];
+        let run = xbsc(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+    }
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let (before, after) = (scene(VASE), scene(&a));
+    let (v0, v1) = (
+        before.stroke("vase").unwrap(),
+        after.stroke("vase").unwrap(),
+    );
+    // SIDE 1 is r[0].
+    assert_eq!(v0.points[2].r[0].to_bits(), v1.points[2].r[0].to_bits());
+    assert_ne!(v0.points[2].r[1], v1.points[2].r[1]);
+    assert_eq!(
+        (v0.points[0].x.to_bits(), v0.points[0].y.to_bits()),
+        (v1.points[0].x.to_bits(), v1.points[0].y.to_bits())
+    );
+}
+
+#[test]
+fn bad_requests_exit_1_with_a_clear_message_and_write_nothing() {
+    let scratch = Scratch::new("errors");
+    let out = scratch.path("never.json");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--stroke", "jug", "--squash", "0.5"],
+            "no stroke with id \"jug\"",
+        ),
+        (
+            &["--all", "--squash", "0.5", "--lock", "vase:9:1"],
+            "control point 9 does not exist",
+        ),
+        (
+            &["--all", "--squash", "0.5", "--fix", "vase:12"],
+            "control point 12 does not exist",
+        ),
+        (
+            &["--all", "--squash", "0.5", "--lock", "vase:1:3"],
+            "SIDE must be 1 or 2",
+        ),
+        (
+            &["--all", "--squash", "0.5", "--lock", "band:1:1"],
+            "\"band\"",
+        ),
+        (&["--all", "--squash", "1.5"], "--squash takes a factor"),
+        (&["--all", "--stretch", "0"], "--stretch takes"),
+        (&["--all", "--squash", "0.5", "--axis", "z"], "--axis"),
+        (&["--all", "--squash", "0.5", "--pivot", "1"], "--pivot"),
+        (
+            &["--all", "--squash", "0.5", "--seed", "3"],
+            "--seed applies to --method anneal",
+        ),
+        (
+            &[
+                "--all", "--squash", "0.5", "--method", "anneal", "--rate", "-1",
+            ],
+            "rate",
+        ),
+        (
+            &[
+                "--all",
+                "--squash",
+                "0.5",
+                "--method",
+                "anneal",
+                "--iterations",
+                "0",
+            ],
+            "iterations",
+        ),
+    ];
+    for (extra, expected) in cases {
+        let mut args = vec!["deform", VASE, "-o", &out];
+        args.extend_from_slice(extra);
+        let run = xbsc(&args);
+        assert_eq!(run.status.code(), Some(1), "{args:?}: {}", stderr(&run));
+        assert!(
+            stderr(&run).contains(expected),
+            "{args:?}: expected {expected:?} in {}",
+            stderr(&run)
+        );
+        assert!(!Path::new(&out).exists(), "{args:?} wrote a file");
+    }
+}
+
+#[test]
+fn an_impossible_target_exits_1_and_names_the_stroke() {
+    let scratch = Scratch::new("impossible");
+    let out = scratch.path("never.json");
+    let mut args = vec![
+        "deform".to_owned(),
+        VASE.to_owned(),
+        "-o".into(),
+        out.clone(),
+        "--all".into(),
+        "--squash".into(),
+        "0.6".into(),
+    ];
+    for point in 0..7 {
+        for side in 1..=2 {
+            args.push("--lock".into());
+            args.push(format!("vase:{point}:{side}"));
+        }
+    }
+    let run = Command::new(env!("CARGO_BIN_EXE_xbsc"))
+        .args(&args)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert!(
+        stderr(&run).contains("stroke \"vase\": cannot restore the area"),
+        "{}",
+        stderr(&run)
+    );
+    assert!(
+        stderr(&run).contains("every radius is locked"),
+        "{}",
+        stderr(&run)
+    );
+    assert!(!Path::new(&out).exists());
+}
+
+#[test]
+fn a_missing_scene_file_is_named() {
+    let run = xbsc(&[
+        "deform",
+        "no-such-vase.json",
+        "-o",
+        "x.json",
+        "--all",
+        "--squash",
+        "0.5",
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(
+        stderr(&run).contains("no-such-vase.json"),
+        "{}",
+        stderr(&run)
+    );
+}
+
+#[test]
+fn animate_writes_every_frame_with_the_area_held() {
+    let scratch = Scratch::new("animate");
+    let directory = scratch.path("frames");
+    let run = xbsc(&[
+        "animate",
+        VASE,
+        "--squash-to",
+        "0.7",
+        "--frames",
+        "4",
+        "-o",
+        &directory,
+        "--all",
+        "--width",
+        "140",
+        "--stats",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let lines: Vec<Value> = stdout(&run)
+        .lines()
+        .map(|line| serde_json::from_str(line).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4);
+    let factors: Vec<f64> = lines
+        .iter()
+        .map(|line| line["factor"].as_f64().unwrap())
+        .collect();
+    assert!(
+        (factors[1] - 0.7).abs() < 1e-12 && (factors[3] - 1.0 / 0.7).abs() < 1e-12,
+        "{factors:?}"
+    );
+    for (k, line) in lines.iter().enumerate() {
+        assert!(line["relative_error"].as_f64().unwrap() <= 1e-9, "{line}");
+        let bytes = std::fs::read(Path::new(&directory).join(format!("frame-{k:04}.png"))).unwrap();
+        let image = xbsc_render::Image::decode_png(&bytes).unwrap();
+        assert_eq!(image.width(), 140);
+    }
+    // Frame 1 is squashed, frame 3 stretched: different pictures.
+    let frame =
+        |k: usize| std::fs::read(Path::new(&directory).join(format!("frame-{k:04}.png"))).unwrap();
+    assert_ne!(frame(1), frame(3));
+}
+
+#[test]
+fn animate_refuses_bad_cycles() {
+    let scratch = Scratch::new("animate-errors");
+    let directory = scratch.path("frames");
+    for (extra, expected) in [
+        (["--squash-to", "1.5", "--frames", "4"], "--squash-to"),
+        (["--squash-to", "0.5", "--frames", "1"], "--frames"),
+    ] {
+        let mut args = vec!["animate", VASE, "-o", &directory, "--all"];
+        args.extend_from_slice(&extra);
+        let run = xbsc(&args);
+        assert_eq!(run.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&run).contains(expected), "{}", stderr(&run));
+    }
+    let run = xbsc(&[
+        "animate",
+        VASE,
+        "-o",
+        &directory,
+        "--stroke",
+        "jug",
+        "--squash-to",
+        "0.5",
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(stderr(&run).contains("\"jug\""), "{}", stderr(&run));
+}

@@ -1,0 +1,155 @@
+//! Pictures for the editor: the flat view, the live diffused view (a warm-started session
+//! advanced a few multigrid cycles per animation frame), and PNG and SVG export.
+
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::Clamped;
+use xbsc::Scene;
+use xbsc_render::{DiffusionProblem, Image, RenderMode, RenderOptions};
+
+use crate::parse;
+
+fn render_error(e: xbsc_render::RenderError) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn mode(name: &str) -> Result<RenderMode, JsError> {
+    name.parse::<RenderMode>().map_err(render_error)
+}
+
+fn picture(scene_json: &str, mode_name: &str) -> Result<Image, JsError> {
+    let scene = parse(scene_json)?;
+    xbsc_render::render_rgba(&scene, mode(mode_name)?, &RenderOptions::DEFAULT)
+        .map_err(render_error)
+}
+
+/// The scene rendered in `mode` (`"outline"`, `"flat"` or `"diffuse"`) at one output pixel per
+/// canvas pixel: RGBA8, straight alpha, row-major from the top-left, `width × height × 4` bytes.
+#[wasm_bindgen]
+pub fn render(scene_json: &str, mode: &str) -> Result<Clamped<Vec<u8>>, JsError> {
+    Ok(Clamped(picture(scene_json, mode)?.into_pixels()))
+}
+
+/// The scene rendered in `mode` as PNG file bytes (the CLI's `render` output).
+#[wasm_bindgen(js_name = exportPng)]
+pub fn export_png(scene_json: &str, mode: &str) -> Result<Vec<u8>, JsError> {
+    picture(scene_json, mode)?
+        .encode_png()
+        .map_err(render_error)
+}
+
+/// The scene as an SVG document (the CLI's `export` output: filled outlines, the scene JSON in
+/// its metadata so the file opens again).
+#[wasm_bindgen(js_name = exportSvg)]
+pub fn export_svg(scene_json: &str) -> Result<String, JsError> {
+    let scene = parse(scene_json)?;
+    xbsc_render::export_svg(&scene, &RenderOptions::DEFAULT).map_err(render_error)
+}
+
+/// The live diffused view: the scene's diffusion problem and a solver session that keeps its
+/// last solution, so each edit starts from the previous picture. Free it when the view closes.
+#[wasm_bindgen]
+pub struct DiffusionSession {
+    session: xbsc_render::DiffusionSession,
+    scene: Scene,
+    options: RenderOptions,
+    /// Built on the first step after a change: the constraints of the current scene.
+    problem: Option<DiffusionProblem>,
+    image: Option<Image>,
+    converged: bool,
+}
+
+#[wasm_bindgen]
+impl DiffusionSession {
+    /// A session for `scene_json` at `scale` output pixels per canvas pixel (the editor
+    /// previews at a lower scale while the user drags: the cost is about proportional to the
+    /// pixel count). Nothing is solved until [`DiffusionSession::step`].
+    #[wasm_bindgen(constructor)]
+    pub fn new(scene_json: &str, scale: f64) -> Result<DiffusionSession, JsError> {
+        let scene = parse(scene_json)?;
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(JsError::new(&format!(
+                "scale must be a positive number, not {scale}"
+            )));
+        }
+        let options = RenderOptions::DEFAULT.with_scale(scale);
+        // Check the size now, so that a canvas too large fails here rather than mid-view.
+        xbsc_render::Viewport::new(scene.canvas.width, scene.canvas.height, options.size)
+            .map_err(render_error)?;
+        Ok(DiffusionSession {
+            session: xbsc_render::DiffusionSession::new(),
+            scene,
+            options,
+            problem: None,
+            image: None,
+            converged: false,
+        })
+    }
+
+    /// Replace the scene. The next step solves its problem warm-started from the current
+    /// solution (a new canvas size starts cold).
+    pub fn update(&mut self, scene_json: &str) -> Result<(), JsError> {
+        self.scene = parse(scene_json)?;
+        self.problem = None;
+        self.converged = false;
+        Ok(())
+    }
+
+    /// Run at most `cycles` multigrid V-cycles (at least one) and compose the picture; true
+    /// once the solver has reached its tolerance for the current scene.
+    pub fn step(&mut self, cycles: u32) -> Result<bool, JsError> {
+        if self.converged && self.image.is_some() {
+            return Ok(true);
+        }
+        let options = self.options;
+        if self.problem.is_none() {
+            self.problem =
+                Some(DiffusionProblem::new(&self.scene, &options).map_err(render_error)?);
+        }
+        let Some(problem) = self.problem.as_ref() else {
+            return Err(JsError::new("the diffusion problem could not be built"));
+        };
+        let step_options =
+            options.with_solve(options.solve.with_max_iterations(cycles.max(1) as usize));
+        let solution = self
+            .session
+            .solve(problem, &step_options)
+            .map_err(render_error)?;
+        self.converged = solution.as_ref().map_or(true, |s| s.stats.converged);
+        self.image = Some(problem.compose(solution.as_ref()).map_err(render_error)?);
+        Ok(self.converged)
+    }
+
+    /// The current picture, RGBA8 `width × height × 4` (the background alone before the first
+    /// step).
+    pub fn pixels(&self) -> Result<Clamped<Vec<u8>>, JsError> {
+        match &self.image {
+            Some(image) => Ok(Clamped(image.pixels().to_vec())),
+            None => {
+                let (w, h) = (self.width(), self.height());
+                let c = self.scene.canvas.background;
+                let image = Image::filled(w, h, [c.r, c.g, c.b, c.a]).map_err(render_error)?;
+                Ok(Clamped(image.into_pixels()))
+            }
+        }
+    }
+
+    /// Output width in pixels (the canvas width times the scale, rounded as the renderer does).
+    pub fn width(&self) -> u32 {
+        self.viewport().map_or(0, |v| v.width)
+    }
+
+    pub fn height(&self) -> u32 {
+        self.viewport().map_or(0, |v| v.height)
+    }
+}
+
+impl DiffusionSession {
+    fn viewport(&self) -> Option<xbsc_render::Viewport> {
+        xbsc_render::Viewport::new(
+            self.scene.canvas.width,
+            self.scene.canvas.height,
+            RenderOptions::DEFAULT.size,
+        )
+        .ok()
+    }
+}

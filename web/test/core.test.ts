@@ -1,0 +1,192 @@
+/**
+ * The editor against the real core: the WebAssembly module built by scripts/build-wasm.sh,
+ * loaded from its file. These check the facade's conversions and the editor's use of them;
+ * the geometry itself is tested in the Rust crates.
+ */
+import { readFileSync, readdirSync } from "node:fs";
+import { fileURLToPath } from "node:url";
+import { beforeAll, describe, expect, it } from "vitest";
+import { loadCore } from "../src/core/wasm";
+import type { Core } from "../src/core/types";
+import type { SceneDoc } from "../src/doc/scene";
+import { TestEditor, FIG8_POINTS } from "./helpers";
+
+const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
+const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
+let core: Core;
+
+beforeAll(async () => {
+  core = await loadCore(readFileSync(wasmFile));
+});
+
+/** A straight stroke along y = 200 from x = 100 to 500, both radii `r`, round caps. */
+function straight(r: number): SceneDoc {
+  return {
+    format: "xbsc",
+    version: 1,
+    canvas: { width: 700, height: 400, background: "#ffffff" },
+    strokes: [
+      {
+        id: "bar",
+        degree: 3,
+        points: [100, 233.3333333333, 366.6666666667, 500].map((x) => ({ x, y: 200, r: [r, r], color: ["#ff0000", "#0000ff"] })),
+      },
+    ],
+  };
+}
+
+describe("scene files through the core", () => {
+  it("every example normalizes, and normalizing again changes nothing", () => {
+    const files = readdirSync(examplesDir).filter((f) => f.endsWith(".json"));
+    expect(files.length).toBeGreaterThan(0);
+    for (const f of files) {
+      const once = core.normalizeScene(readFileSync(examplesDir + f, "utf8"));
+      expect(core.normalizeScene(JSON.stringify(once)), f).toEqual(once);
+    }
+  });
+
+  it("an invalid scene throws the core's field-named message", () => {
+    const bad = straight(10);
+    bad.strokes[0]!.points[1]!.r[0] = -1;
+    expect(() => core.normalizeScene(JSON.stringify(bad))).toThrow(/^strokes\[0\]\.points\[1\]\.r\[0\]: /);
+    expect(() => core.normalizeScene("{")).toThrow();
+  });
+
+  it("a drawing made in the editor saves and loads back equal", () => {
+    const t = new TestEditor(core);
+    FIG8_POINTS.forEach(([x, y], i) => t.place(x, y, { r: [12 + i, 20 - i], color: ["#123456", "#abcdef"] }));
+    t.rightClick();
+    t.editor.setStroke("s1", { end: { shape: "point", length: 2 }, colorMode: "radial" });
+    const saved = JSON.stringify(core.normalizeScene(JSON.stringify(t.editor.scene)));
+    const fresh = new TestEditor(core);
+    fresh.editor.loadScene(core.normalizeScene(saved));
+    expect(core.normalizeScene(JSON.stringify(fresh.editor.scene))).toEqual(core.normalizeScene(saved));
+    expect(fresh.editor.scene.strokes[0]?.points.map((p) => [p.x, p.y])).toEqual(FIG8_POINTS);
+  });
+});
+
+describe("geometry for the construction view", () => {
+  it("a straight stroke: envelopes at distance r on the right sides, area 2rL + πr²", () => {
+    const r = 15;
+    const [g] = core.geometry(straight(r));
+    expect(g?.id).toBe("bar");
+    if (!g) return;
+    // Side 1 is on the left walking +x with y down: above the skeleton (smaller y).
+    for (let i = 1; i < g.envelopes[0].length; i += 2) expect(g.envelopes[0][i]).toBeCloseTo(200 - r, 6);
+    for (let i = 1; i < g.envelopes[1].length; i += 2) expect(g.envelopes[1][i]).toBeCloseTo(200 + r, 6);
+    // Both envelopes run from the start to the end.
+    expect(g.envelopes[0][0]).toBeCloseTo(100, 6);
+    expect(g.envelopes[1].at(-2)).toBeCloseTo(500, 6);
+    expect(g.skeleton[0]).toBeCloseTo(100, 9);
+    expect(g.skeleton.at(-2)).toBeCloseTo(500, 9);
+    const exact = 2 * r * 400 + Math.PI * r * r;
+    expect(Math.abs(g.meshArea - exact) / exact).toBeLessThan(1e-3);
+    // Caps join the envelope ends: the start cap from side 2's start to side 1's start.
+    expect(g.caps[1][0]).toBeCloseTo(500, 6);
+    expect(g.caps[1].at(-2)).toBeCloseTo(500, 6);
+  });
+
+  it("strokeAt finds the innermost stroke holding a point, and none outside", () => {
+    const scene = straight(30);
+    const inner = structuredClone(scene.strokes[0]!);
+    inner.id = "inner";
+    inner.points.forEach((p) => (p.r = [5, 5]));
+    scene.strokes.push(inner);
+    expect(core.strokeAt(scene, 300, 200)).toBe("inner");
+    expect(core.strokeAt(scene, 300, 220)).toBe("bar");
+    expect(core.strokeAt(scene, 300, 260)).toBeNull();
+  });
+
+  it("points placed inside a stroke group into a marking of it", () => {
+    const t = new TestEditor(core, straight(40));
+    [150, 250, 350, 450].forEach((x, i) => t.place(x, 195 + (i % 2) * 10, { r: [3, 3] }));
+    t.rightClick();
+    expect(t.editor.scene.strokes[1]?.parent).toBe("bar");
+  });
+});
+
+describe("deformation and pictures", () => {
+  it("an exact squash keeps the painted area and scales along the axis", () => {
+    const scene = straight(20);
+    const result = core.deform(scene, {
+      strokeIds: ["bar"],
+      factor: 0.6,
+      axisDegrees: 0,
+      method: "exact",
+      iterations: 100,
+      rate: 0.02,
+      lockedRadii: [],
+      fixedPoints: [],
+      seed: 1,
+    });
+    const [area] = result.areas;
+    expect(area?.id).toBe("bar");
+    if (!area) return;
+    expect(Math.abs(area.after - area.before) / area.before).toBeLessThan(1e-6);
+    const xs = result.scene.strokes[0]!.points.map((p) => p.x);
+    expect(Math.max(...xs) - Math.min(...xs)).toBeCloseTo(400 * 0.6, 6);
+    // Thinner ends would lose area: the radii grew.
+    expect(result.scene.strokes[0]!.points[0]!.r[0]).toBeGreaterThan(20);
+  });
+
+  it("a locked radius stays exactly as it was", () => {
+    const result = core.deform(straight(20), {
+      strokeIds: ["bar"],
+      factor: 1.4,
+      axisDegrees: 0,
+      method: "annealing",
+      iterations: 300,
+      rate: 0.02,
+      lockedRadii: [["bar", 1, 0]],
+      fixedPoints: [["bar", 0]],
+      seed: 7,
+    });
+    const p = result.scene.strokes[0]!.points;
+    expect(p[1]!.r[0]).toBe(20);
+    expect(p[0]).toMatchObject({ x: 100, y: 200 });
+  });
+
+  it("a bad request throws the core's message", () => {
+    const request = { strokeIds: ["nope"], factor: 0.5, axisDegrees: 0, method: "exact" as const, iterations: 1, rate: 0.02, lockedRadii: [], fixedPoints: [], seed: 1 };
+    expect(() => core.deform(straight(10), request)).toThrow(/nope/);
+    expect(() => core.deform(straight(10), { ...request, strokeIds: ["bar"], factor: -1 })).toThrow();
+  });
+
+  it("the flat picture has the canvas size and the stroke's colours inside it", () => {
+    const px = core.render(straight(20), "flat");
+    expect(px.length).toBe(700 * 400 * 4);
+    const at = (x: number, y: number) => Array.from(px.slice((y * 700 + x) * 4, (y * 700 + x) * 4 + 4));
+    expect(at(10, 10)).toEqual([255, 255, 255, 255]);
+    const [r, , b] = at(300, 188); // near side 1's envelope: mostly red
+    expect(r).toBeGreaterThan(b!);
+  });
+
+  it("the diffusion session converges step by step and follows an update", () => {
+    const view = core.diffusion(straight(20));
+    try {
+      expect([view.width, view.height]).toEqual([700, 400]);
+      let steps = 0;
+      while (!view.step(50) && steps < 200) steps++;
+      expect(steps).toBeLessThan(200);
+      const first = view.pixels().slice();
+      const moved = straight(20);
+      moved.strokes[0]!.points.forEach((p) => (p.y += 60));
+      view.update(moved);
+      steps = 0;
+      while (!view.step(50) && steps < 200) steps++;
+      expect(steps).toBeLessThan(200);
+      const second = view.pixels();
+      expect(second.length).toBe(first.length);
+      const i = (200 * 700 + 300) * 4; // on the old skeleton: stroke colour before, background after
+      expect(first.slice(i, i + 3)).not.toEqual(second.slice(i, i + 3));
+      expect(Array.from(second.slice(i, i + 4))).toEqual([255, 255, 255, 255]);
+    } finally {
+      view.free();
+    }
+  });
+
+  it("SVG and PNG export", () => {
+    expect(core.svg(straight(10))).toMatch(/<svg[\s>]/);
+    expect(Array.from(core.png(straight(10), "flat").slice(0, 4))).toEqual([137, 80, 78, 71]);
+  });
+});
