@@ -168,14 +168,16 @@ test("drag a control point to move it", async (ctx) => {
 test("side panel: caps, degree, colour and outline modes", async (ctx) => {
   const { page } = ctx;
   await page.evaluate(() => window.xbsc.editor.select(["s1"]));
-  await page.getByLabel("Start cap").selectOption("flat");
-  await page.getByLabel("End cap").selectOption("point");
+  await page.getByLabel("Start cap", { exact: true }).selectOption("flat");
+  await page.getByLabel("End cap", { exact: true }).selectOption("point");
+  await page.getByLabel("End cap length").fill("2.5");
+  await page.getByLabel("End cap length").press("Enter");
   await page.getByLabel("Colour mode").selectOption("radial");
   await page.getByLabel("Outline mode").selectOption("offset");
   await page.getByLabel("Degree").selectOption("2");
   let s = (await scene(page)).strokes[0];
   assert.equal(s.caps.start.shape, "flat");
-  assert.equal(s.caps.end.shape, "point");
+  assert.deepEqual(s.caps.end, { shape: "point", length: 2.5 });
   assert.equal(s.colorMode, "radial");
   assert.equal(s.outlineMode, "offset");
   assert.equal(s.degree, 2);
@@ -183,7 +185,7 @@ test("side panel: caps, degree, colour and outline modes", async (ctx) => {
   assert.match(await status(page), /Degree 5 needs 6 control points/);
   await page.getByLabel("Degree").selectOption("3");
   await page.getByLabel("Outline mode").selectOption("exact");
-  await page.getByLabel("Start cap").selectOption("round");
+  await page.getByLabel("Start cap", { exact: true }).selectOption("round");
   s = (await scene(page)).strokes[0];
   assert.equal(s.degree, 3);
   await waitFrames(page);
@@ -240,7 +242,7 @@ test("opening an invalid file shows the core's field-named error and keeps the d
   await page.waitForFunction(() => document.getElementById("status").textContent.includes("bad.json"));
   const message = await status(page);
   assert.match(message, /bad\.json was not opened/);
-  assert.match(message, /strokes\[0\]\.points\[1\]\.r\[0\]/);
+  assert.match(message, /^bad\.json: strokes\[0\]\.points\[1\]\.r\[0\]: radius must be/m);
   assert.deepEqual(await scene(page), before);
   await shot(ctx, "07-invalid-file");
 });
@@ -299,8 +301,10 @@ test("squash a stroke: its area is kept", async (ctx) => {
   const w1 = await width();
   assert.ok(Math.abs(w1 / w0 - 0.7) < 0.02, `squashed to 0.7 of its width (${(w1 / w0).toFixed(3)})`);
   assert.ok(Math.abs(after - before) / before < 0.01, `area kept: ${before.toFixed(1)} -> ${after.toFixed(1)}`);
+  // The panel shows the painted area the core kept: equal to its solver's tolerance.
   const shown = [await page.getByLabel("Area before").textContent(), await page.getByLabel("Area after").textContent()].map(Number);
-  assert.ok(Math.abs(shown[0] - before) / before < 0.01 && Math.abs(shown[1] - after) / before < 0.01, `panel shows ${shown}`);
+  assert.ok(shown[0] > 0 && Math.abs(shown[1] - shown[0]) <= 0.1, `panel shows ${shown}`);
+  assert.ok(Math.abs(shown[0] - before) / before < 0.02, `painted ${shown[0]} vs mesh ${before.toFixed(1)} area`);
   await waitFrames(page);
   await shot(ctx, "11-squashed");
   await page.keyboard.press("Control+z");
@@ -472,6 +476,7 @@ test("measure frame times while dragging a control point of the eye example", as
   await waitFrames(page);
   await shot(ctx, `12-example-${pick}`);
   // The picture for the README: the eye, one stroke selected, its panel open.
+  await page.getByLabel("Remove background image").click();
   await page.evaluate(() => window.xbsc.editor.select([window.xbsc.editor.scene.strokes[0].id]));
   await waitFrames(page);
   await shot(ctx, "editor");
@@ -497,7 +502,10 @@ test("measure frame times while dragging a control point of the eye example", as
   // The same drag in the diffused view: each frame re-solves warm-started within its budget.
   await page.getByLabel("Diffused view").check();
   await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
-  await page.evaluate(() => (window.xbsc.stage.frameTimes.length = 0));
+  await page.evaluate(() => {
+    window.xbsc.stage.frameTimes.length = 0;
+    window.xbsc.stage.diffusionLatencies.length = 0;
+  });
   const started = Date.now();
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
@@ -510,6 +518,10 @@ test("measure frame times while dragging a control point of the eye example", as
   const diffused = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
   const d = (f) => diffused[Math.min(diffused.length - 1, Math.floor(f * diffused.length))].toFixed(1);
   console.log(`       frame times dragging it in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
+  const lat = (await page.evaluate(() => [...window.xbsc.stage.diffusionLatencies])).sort((a, b) => a - b);
+  const l = (f) => lat[Math.min(lat.length - 1, Math.floor(f * lat.length))].toFixed(1);
+  console.log(`       edit to its first diffused picture (${lat.length} edits, preview scale while dragging): median ${l(0.5)} ms, p95 ${l(0.95)} ms, max ${l(1)} ms`);
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
   await shot(ctx, "16-diffused-eye-after-drag");
   await page.getByLabel("Construction view").check();
   await page.keyboard.press("Control+z");

@@ -106,8 +106,9 @@ async function main(): Promise<void> {
       fit();
       editor.say(`Opened ${name}`);
     } catch (e) {
-      // The drawing stays as it was; the message is the core's, as the CLI prints it.
-      editor.say(`${name} was not opened:\n${e instanceof Error ? e.message : String(e)}`, true);
+      // The drawing stays as it was; the lines are the core's, as `xbsc validate` prints them.
+      const lines = (e instanceof Error ? e.message : String(e)).split("\n").map((line) => `${name}: ${line}`);
+      editor.say(`${name} was not opened; the drawing is unchanged.\n${lines.join("\n")}`, true);
     }
   };
   const openInput = byId<HTMLInputElement>("open-file");

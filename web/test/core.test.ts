@@ -153,18 +153,24 @@ describe("deformation and pictures", () => {
   });
 
   it("the flat picture has the canvas size and the stroke's colours inside it", () => {
-    const px = core.render(straight(20), "flat");
+    const picture = core.render(straight(20), "flat", 1);
+    expect([picture.width, picture.height]).toEqual([700, 400]);
+    const px = picture.pixels;
     expect(px.length).toBe(700 * 400 * 4);
     const at = (x: number, y: number) => Array.from(px.slice((y * 700 + x) * 4, (y * 700 + x) * 4 + 4));
     expect(at(10, 10)).toEqual([255, 255, 255, 255]);
     const [r, , b] = at(300, 188); // near side 1's envelope: mostly red
     expect(r).toBeGreaterThan(b!);
+    // A preview at a third of the size: sides rounded to the nearest pixel.
+    const small = core.render(straight(20), "flat", 1 / 3);
+    expect([small.width, small.height, small.pixels.length]).toEqual([233, 133, 233 * 133 * 4]);
+    expect(() => core.render(straight(20), "flat", 0)).toThrow(/scale/);
   });
 
   it("the diffusion session converges step by step and follows an update", () => {
-    const view = core.diffusion(straight(20));
+    const view = core.diffusion(straight(20), 1);
     try {
-      expect([view.width, view.height]).toEqual([700, 400]);
+      expect([view.width, view.height, view.scale]).toEqual([700, 400, 1]);
       let steps = 0;
       while (!view.step(50) && steps < 200) steps++;
       expect(steps).toBeLessThan(200);
@@ -183,6 +189,19 @@ describe("deformation and pictures", () => {
     } finally {
       view.free();
     }
+  });
+
+  it("a diffusion session at a preview scale has the scaled size, before and after a step", () => {
+    const view = core.diffusion(straight(20), 0.3);
+    try {
+      expect([view.width, view.height]).toEqual([210, 120]);
+      expect(view.pixels().length).toBe(210 * 120 * 4);
+      view.step(50);
+      expect(view.pixels().length).toBe(210 * 120 * 4);
+    } finally {
+      view.free();
+    }
+    expect(() => core.diffusion(straight(20), Number.NaN)).toThrow(/scale/);
   });
 
   it("SVG and PNG export", () => {

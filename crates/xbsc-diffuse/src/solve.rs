@@ -3,7 +3,7 @@
 
 use crate::constraints::Constraints;
 use crate::grid::{try_filled, try_refill, Grid};
-use crate::multigrid::{Hierarchy, Px, ZERO};
+use crate::multigrid::{Hierarchy, Lanes};
 use crate::DiffuseError;
 
 /// The iterative method.
@@ -20,8 +20,9 @@ pub enum Method {
 pub struct SolveOptions {
     /// Stop when, for every channel `c`, `||b_c - A u_c||_2 <= tolerance * max_k ||b_k||_2`,
     /// where `A` is the 5-point operator on the free pixels and `b` the right-hand side made of
-    /// the fixed neighbours' values. Relative, unitless; default `1e-5`, which keeps every free
-    /// pixel well within 0.5/255 of the exact discrete solution on the test scenes.
+    /// the fixed neighbours' values. Relative, unitless; default `3e-5`, which keeps every free
+    /// pixel within 1e-4 of the exact discrete solution on the three diffusion-curve test scenes
+    /// at 700 x 700 (20 times under 0.5/255; `1e-4` saves an iteration but leaves up to 8e-4).
     pub tolerance: f32,
     /// Give up after this many iterations (the solution so far is returned, with
     /// `SolveStats::converged == false`). Default 200.
@@ -32,7 +33,7 @@ pub struct SolveOptions {
 
 impl SolveOptions {
     pub const DEFAULT: SolveOptions = SolveOptions {
-        tolerance: 1e-5,
+        tolerance: 3e-5,
         max_iterations: 200,
         method: Method::Multigrid,
     };
@@ -105,31 +106,31 @@ pub struct Solution {
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count, about 130 bytes per pixel.
+/// pixel count: about 90 bytes per pixel for RGB, 115 for RGBA.
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
-    // Level-0 vectors in the padded layout of `multigrid::Level`.
-    u: Vec<Px>,
-    b: Vec<Px>,
-    r: Vec<Px>,
-    z: Vec<Px>,
-    p: Vec<Px>,
-    q: Vec<Px>,
+    rgb: Vectors<3>,
+    rgba: Vectors<4>,
+}
+
+/// The iteration vectors on the pixels (padded layout), one lane per channel.
+#[derive(Default)]
+struct Vectors<const N: usize> {
+    u: Vec<Lanes<N>>,
+    b: Vec<Lanes<N>>,
+    r: Vec<Lanes<N>>,
+    z: Vec<Lanes<N>>,
+    p: Vec<Lanes<N>>,
+    q: Vec<Lanes<N>>,
+    /// One row, for the residual in the cycle.
+    row: Vec<Lanes<N>>,
 }
 
 /// `solve` with a fresh [`Solver`]; see [`Solver::solve`].
-pub fn solve(
-    constraints: &Constraints,
-    options: &SolveOptions,
-    warm_start: Option<&[f32]>,
-) -> Result<Solution, DiffuseError> {
+pub fn solve(constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
     let grid = constraints.grid();
-    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(
-        constraints,
-        options,
-        warm_start,
-    )
+    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(constraints, options, warm_start)
 }
 
 impl Solver {
@@ -139,12 +140,8 @@ impl Solver {
         Ok(Solver {
             grid: Grid::new(width, height, channels)?,
             hierarchy: Hierarchy::default(),
-            u: Vec::new(),
-            b: Vec::new(),
-            r: Vec::new(),
-            z: Vec::new(),
-            p: Vec::new(),
-            q: Vec::new(),
+            rgb: Vectors::default(),
+            rgba: Vectors::default(),
         })
     }
 
@@ -167,47 +164,57 @@ impl Solver {
     ///
     /// Errors: the constraints were made for another grid, no pixel is fixed, a fixed or
     /// warm-start value is not finite, a warm start of the wrong length, options out of range.
-    pub fn solve(
-        &mut self,
-        constraints: &Constraints,
-        options: &SolveOptions,
-        warm_start: Option<&[f32]>,
-    ) -> Result<Solution, DiffuseError> {
+    pub fn solve(&mut self, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
         let grid = self.grid;
         validate(grid, constraints, options, warm_start)?;
-        let (width, channels) = (grid.width() as usize, grid.channels());
-        let fixed = constraints.fixed_mask();
-        let fixed_values = constraints.values();
-        self.hierarchy.build(width, grid.height() as usize, fixed)?;
-        let cells = self.hierarchy.levels[0].op.cell_count();
-        for buffer in [&mut self.u, &mut self.b, &mut self.r, &mut self.z, &mut self.p, &mut self.q] {
-            // Every kernel writes all interior cells and none of the padding, which stays 0:
-            // a buffer of the right size is reused as it is.
-            if buffer.len() != cells {
-                try_refill(buffer, cells, ZERO)?;
-            }
-        }
-        self.load(constraints, warm_start);
-
-        let free_pixels = grid.pixel_count() - constraints.fixed_count();
-        let b_norm = norms(&self.b).into_iter().fold(0.0f64, f64::max);
+        self.hierarchy.build(grid.width() as usize, grid.height() as usize, constraints.fixed_mask())?;
         let mut stats = SolveStats {
             iterations: 0,
             residual: 0.0,
             converged: true,
-            levels: self.hierarchy.levels.len(),
+            levels: self.hierarchy.depth(),
             fixed_pixels: constraints.fixed_count(),
-            free_pixels,
+            free_pixels: grid.pixel_count() - constraints.fixed_count(),
         };
-        if free_pixels > 0 {
+        let values = match grid.channels() {
+            3 => self.rgb.solve(&mut self.hierarchy, constraints, options, warm_start, &mut stats)?,
+            _ => self.rgba.solve(&mut self.hierarchy, constraints, options, warm_start, &mut stats)?,
+        };
+        if options.method == Method::BiCgStab {
+            stats.levels = 1;
+        }
+        Ok(Solution { width: grid.width(), height: grid.height(), channels: grid.channels(), values, stats })
+    }
+}
+
+impl<const N: usize> Vectors<N> {
+    /// Solves with `hierarchy` built for `constraints`; fills in `stats` and returns the values.
+    fn solve(
+        &mut self,
+        hierarchy: &mut Hierarchy,
+        constraints: &Constraints,
+        options: &SolveOptions,
+        warm_start: Option<&[f32]>,
+        stats: &mut SolveStats,
+    ) -> Result<Vec<f32>, DiffuseError> {
+        let cells = hierarchy.fine.cell_count();
+        for buffer in [&mut self.u, &mut self.b, &mut self.r, &mut self.z, &mut self.p, &mut self.q] {
+            // Every kernel writes all interior cells and none of the padding, which stays 0:
+            // a buffer of the right size is reused as it is.
+            if buffer.len() != cells {
+                try_refill(buffer, cells, [0.0; N])?;
+            }
+        }
+        try_refill(&mut self.row, hierarchy.fine.stride, [0.0; N])?;
+        self.load(hierarchy, constraints, warm_start);
+
+        let b_norm = norms(&self.b).into_iter().fold(0.0f64, f64::max);
+        if stats.free_pixels > 0 {
             if b_norm == 0.0 {
                 // A nonsingular system with a zero right-hand side: u = 0 exactly.
-                self.u.fill(ZERO);
+                self.u.fill([0.0; N]);
             } else {
                 let threshold = f64::from(options.tolerance) * b_norm;
-                if options.method == Method::BiCgStab {
-                    stats.levels = 1;
-                }
                 // The recurrences update the residual rather than recompute it, and in f32 the
                 // two drift apart: when a method stops, check the true residual and restart
                 // from it if it is still too large.
@@ -215,10 +222,10 @@ impl Solver {
                 let residual = loop {
                     let left = options.max_iterations - iterations;
                     iterations += match options.method {
-                        Method::Multigrid => self.conjugate_gradients(threshold, left),
-                        Method::BiCgStab => self.bicgstab(threshold, left),
+                        Method::Multigrid => self.conjugate_gradients(hierarchy, threshold, left),
+                        Method::BiCgStab => self.bicgstab(hierarchy, threshold, left),
                     };
-                    self.hierarchy.levels[0].op.residual(&self.u, &self.b, &mut self.r);
+                    hierarchy.fine.residual(&self.u, &self.b, &mut self.r);
                     let residual = norms(&self.r).into_iter().fold(0.0f64, f64::max);
                     if residual <= threshold || iterations >= options.max_iterations {
                         break residual / b_norm;
@@ -230,59 +237,56 @@ impl Solver {
             }
         }
 
+        let grid = constraints.grid();
+        let width = grid.width() as usize;
+        let fixed = constraints.fixed_mask();
+        let fixed_values = constraints.values();
         let mut values = try_filled(grid.value_count(), 0.0f32)?;
-        let op = &self.hierarchy.levels[0].op;
-        for (y, out_row) in values.chunks_exact_mut(width * channels).enumerate() {
-            let u_row = &self.u[op.index(0, y)..op.index(0, y) + width];
+        let fine = &hierarchy.fine;
+        for (y, out_row) in values.chunks_exact_mut(width * N).enumerate() {
+            let u_row = &self.u[fine.index(0, y)..fine.index(0, y) + width];
             let start = y * width;
             let fixed_row = &fixed[start..start + width];
-            let fixed_row_values = &fixed_values[start * channels..(start + width) * channels];
-            for (x, out) in out_row.chunks_exact_mut(channels).enumerate() {
+            let fixed_row_values = &fixed_values[start * N..(start + width) * N];
+            for (x, out) in out_row.chunks_exact_mut(N).enumerate() {
                 if fixed_row[x] {
-                    out.copy_from_slice(&fixed_row_values[x * channels..(x + 1) * channels]);
+                    out.copy_from_slice(&fixed_row_values[x * N..(x + 1) * N]);
                 } else {
-                    out.copy_from_slice(&u_row[x][..channels]);
+                    out.copy_from_slice(&u_row[x]);
                 }
             }
         }
-        Ok(Solution {
-            width: grid.width(),
-            height: grid.height(),
-            channels,
-            values,
-            stats,
-        })
+        Ok(values)
     }
 
     /// Fills `b` (the sum of the fixed neighbours' values at each unknown, 0 elsewhere) and the
     /// initial `u` (the warm start or 0 at the unknowns, 0 elsewhere).
-    fn load(&mut self, constraints: &Constraints, warm_start: Option<&[f32]>) {
-        let grid = self.grid;
-        let (width, height, channels) = (grid.width() as usize, grid.height() as usize, grid.channels());
+    fn load(&mut self, hierarchy: &Hierarchy, constraints: &Constraints, warm_start: Option<&[f32]>) {
+        let grid = constraints.grid();
+        let (width, height) = (grid.width() as usize, grid.height() as usize);
         let fixed = constraints.fixed_mask();
         let values = constraints.values();
-        let op = &self.hierarchy.levels[0].op;
-        let value = |n: usize| -> Px {
-            let mut px = ZERO;
+        let value = |n: usize| -> Lanes<N> {
             if fixed[n] {
-                px[..channels].copy_from_slice(&values[n * channels..(n + 1) * channels]);
+                std::array::from_fn(|k| values[n * N + k])
+            } else {
+                [0.0; N]
             }
-            px
         };
         for y in 0..height {
-            let start = op.index(0, y);
+            let start = hierarchy.fine.index(0, y);
             for x in 0..width {
                 let index = y * width + x;
                 let p = start + x;
                 if fixed[index] {
-                    self.b[p] = ZERO;
-                    self.u[p] = ZERO;
+                    self.b[p] = [0.0; N];
+                    self.u[p] = [0.0; N];
                     continue;
                 }
-                let mut sum = ZERO;
+                let mut sum = [0.0f32; N];
                 let mut add = |n: usize| {
                     let v = value(n);
-                    for k in 0..4 {
+                    for k in 0..N {
                         sum[k] += v[k];
                     }
                 };
@@ -300,12 +304,8 @@ impl Solver {
                 }
                 self.b[p] = sum;
                 self.u[p] = match warm_start {
-                    Some(warm) => {
-                        let mut px = ZERO;
-                        px[..channels].copy_from_slice(&warm[index * channels..(index + 1) * channels]);
-                        px
-                    }
-                    None => ZERO,
+                    Some(warm) => std::array::from_fn(|k| warm[index * N + k]),
+                    None => [0.0; N],
                 };
             }
         }
@@ -313,36 +313,36 @@ impl Solver {
 
     /// Preconditioned conjugate gradients, one independent recurrence per lane; returns the
     /// iteration count.
-    fn conjugate_gradients(&mut self, threshold: f64, max_iterations: usize) -> usize {
-        let Solver { hierarchy, u, b, r, z, p, q, .. } = self;
-        hierarchy.levels[0].op.residual(u, b, r);
+    fn conjugate_gradients(&mut self, hierarchy: &mut Hierarchy, threshold: f64, max_iterations: usize) -> usize {
+        let Vectors { u, b, r, z, p, q, row } = self;
+        hierarchy.fine.residual(u, b, r);
         if converged(&norms(r), threshold) {
             return 0;
         }
-        let mut rz = hierarchy.precondition(r, z);
+        let mut rz = hierarchy.precondition(r, z, row);
         let mut beta = None;
         for iteration in 1..=max_iterations {
-            let pq = hierarchy.levels[0].op.update_direction_and_apply(z, beta, p, q);
-            let alpha = lanes(|k| ratio(rz[k], pq[k]));
-            let mut r_norm_squared = [0.0f64; 4];
+            let pq = hierarchy.fine.update_direction_and_apply(z, beta, p, q);
+            let alpha: [f32; N] = std::array::from_fn(|k| ratio(rz[k], pq[k]));
+            let mut r_norm_squared = [0.0f64; N];
             for ((uc, rc), (pc, qc)) in u.chunks_mut(CHUNK).zip(r.chunks_mut(CHUNK)).zip(p.chunks(CHUNK).zip(q.chunks(CHUNK))) {
-                let mut partial = [0.0f32; 4];
+                let mut partial = [0.0f32; N];
                 for (((ui, ri), pi), qi) in uc.iter_mut().zip(rc.iter_mut()).zip(pc).zip(qc) {
-                    for k in 0..4 {
+                    for k in 0..N {
                         ui[k] += alpha[k] * pi[k];
                         ri[k] -= alpha[k] * qi[k];
                         partial[k] += ri[k] * ri[k];
                     }
                 }
-                for k in 0..4 {
+                for k in 0..N {
                     r_norm_squared[k] += f64::from(partial[k]);
                 }
             }
             if converged(&r_norm_squared.map(f64::sqrt), threshold) || iteration == max_iterations {
                 return iteration;
             }
-            let rz_new = hierarchy.precondition(r, z);
-            beta = Some(lanes(|k| ratio(rz_new[k], rz[k])));
+            let rz_new = hierarchy.precondition(r, z, row);
+            beta = Some(std::array::from_fn(|k| ratio(rz_new[k], rz[k])));
             rz = rz_new;
         }
         max_iterations
@@ -350,40 +350,40 @@ impl Solver {
 
     /// Unpreconditioned BiCGSTAB, one independent recurrence per lane; returns the iteration
     /// count.
-    fn bicgstab(&mut self, threshold: f64, max_iterations: usize) -> usize {
-        let Solver { hierarchy, u, b, r, z: r_hat, p, q: v, .. } = self;
-        let op = &hierarchy.levels[0].op;
+    fn bicgstab(&mut self, hierarchy: &Hierarchy, threshold: f64, max_iterations: usize) -> usize {
+        let Vectors { u, b, r, z: r_hat, p, q: v, .. } = self;
+        let op = &hierarchy.fine;
         op.residual(u, b, r);
         if converged(&norms(r), threshold) {
             return 0;
         }
-        let mut s = vec![ZERO; r.len()];
-        let mut t = vec![ZERO; r.len()];
+        let mut s = vec![[0.0f32; N]; r.len()];
+        let mut t = vec![[0.0f32; N]; r.len()];
         r_hat.copy_from_slice(r);
-        p.fill(ZERO);
-        v.fill(ZERO);
-        let mut rho = [1.0f64; 4];
-        let (mut alpha, mut omega) = ([1.0f32; 4], [1.0f32; 4]);
+        p.fill([0.0; N]);
+        v.fill([0.0; N]);
+        let mut rho = [1.0f64; N];
+        let (mut alpha, mut omega) = ([1.0f32; N], [1.0f32; N]);
         for iteration in 1..=max_iterations {
             let rho_new = dot(r_hat, r);
-            let beta = lanes(|k| ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k])));
+            let beta: [f32; N] = std::array::from_fn(|k| ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k])));
             rho = rho_new;
             for ((pi, ri), vi) in p.iter_mut().zip(r.iter()).zip(v.iter()) {
-                for k in 0..4 {
+                for k in 0..N {
                     pi[k] = ri[k] + beta[k] * (pi[k] - omega[k] * vi[k]);
                 }
             }
             op.apply(p, v);
             let r_hat_v = dot(r_hat, v);
-            alpha = lanes(|k| ratio(rho[k], r_hat_v[k]));
+            alpha = std::array::from_fn(|k| ratio(rho[k], r_hat_v[k]));
             for ((si, ri), vi) in s.iter_mut().zip(r.iter()).zip(v.iter()) {
-                for k in 0..4 {
+                for k in 0..N {
                     si[k] = ri[k] - alpha[k] * vi[k];
                 }
             }
             if converged(&norms(&s), threshold) {
                 for (ui, pi) in u.iter_mut().zip(p.iter()) {
-                    for k in 0..4 {
+                    for k in 0..N {
                         ui[k] += alpha[k] * pi[k];
                     }
                 }
@@ -392,9 +392,9 @@ impl Solver {
             op.apply(&s, &mut t);
             let ts = dot(&t, &s);
             let tt = dot(&t, &t);
-            omega = lanes(|k| ratio(ts[k], tt[k]));
+            omega = std::array::from_fn(|k| ratio(ts[k], tt[k]));
             for (((ui, ri), (pi, si)), ti) in u.iter_mut().zip(r.iter_mut()).zip(p.iter().zip(s.iter())).zip(t.iter()) {
-                for k in 0..4 {
+                for k in 0..N {
                     ui[k] += alpha[k] * pi[k] + omega[k] * si[k];
                     ri[k] = si[k] - omega[k] * ti[k];
                 }
@@ -445,15 +445,11 @@ pub(crate) fn validate(grid: Grid, constraints: &Constraints, options: &SolveOpt
     Ok(())
 }
 
-/// Rows of work between `f64` accumulations of the `f32` partial sums.
+/// Cells between `f64` accumulations of the `f32` partial sums.
 const CHUNK: usize = 1024;
 
-fn lanes(f: impl Fn(usize) -> f32) -> [f32; 4] {
-    std::array::from_fn(f)
-}
-
 /// `numerator / denominator`, or 0 when that is not a finite number (a lane that has converged
-/// exactly or carries no channel).
+/// exactly).
 fn ratio(numerator: f64, denominator: f64) -> f32 {
     let value = numerator / denominator;
     if value.is_finite() {
@@ -463,21 +459,21 @@ fn ratio(numerator: f64, denominator: f64) -> f32 {
     }
 }
 
-fn converged(norms: &[f64; 4], threshold: f64) -> bool {
+fn converged<const N: usize>(norms: &[f64; N], threshold: f64) -> bool {
     norms.iter().all(|&n| n <= threshold)
 }
 
 /// Per-lane dot product, accumulated in `f64` over chunks of `f32` sums.
-fn dot(a: &[Px], b: &[Px]) -> [f64; 4] {
-    let mut total = [0.0f64; 4];
+fn dot<const N: usize>(a: &[Lanes<N>], b: &[Lanes<N>]) -> [f64; N] {
+    let mut total = [0.0f64; N];
     for (ac, bc) in a.chunks(CHUNK).zip(b.chunks(CHUNK)) {
-        let mut partial = [0.0f32; 4];
+        let mut partial = [0.0f32; N];
         for (x, y) in ac.iter().zip(bc) {
-            for k in 0..4 {
+            for k in 0..N {
                 partial[k] += x[k] * y[k];
             }
         }
-        for k in 0..4 {
+        for k in 0..N {
             total[k] += f64::from(partial[k]);
         }
     }
@@ -485,6 +481,6 @@ fn dot(a: &[Px], b: &[Px]) -> [f64; 4] {
 }
 
 /// Per-lane Euclidean norms.
-fn norms(a: &[Px]) -> [f64; 4] {
+fn norms<const N: usize>(a: &[Lanes<N>]) -> [f64; N] {
     dot(a, a).map(f64::sqrt)
 }

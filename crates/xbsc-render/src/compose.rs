@@ -4,10 +4,10 @@
 use crate::{Image, RenderError, Viewport};
 use tiny_skia::{FillRule, Mask, PathBuilder, Transform};
 
-/// A picture being composed, premultiplied linear-in-sRGB-values RGBA in `0..=1`.
+/// A picture being composed: premultiplied RGBA in `0..=1`, one `[f32; 4]` a pixel.
 ///
-/// Blending happens on sRGB values, as SVG and browsers do by default, so a flat render and
-/// its SVG export agree.
+/// Blending works on the sRGB-encoded values directly (no conversion to linear light), as SVG
+/// and browsers do by default, so a render and its SVG export agree.
 #[derive(Clone, Debug)]
 pub struct Composition {
     width: u32,

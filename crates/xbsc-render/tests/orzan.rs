@@ -71,6 +71,31 @@ fn the_sample_scenes_at_700_match_a_direct_solve() {
     }
 }
 
+/// The benchmarks of `xbsc-diffuse` solve the ladybug's constraint images at 700 and 2048,
+/// kept as PNGs there (that crate does not read XML): they must be what the reader and the
+/// rasteriser make now.
+#[test]
+fn the_benchmark_constraint_images_are_current() {
+    for width in [700, 2048] {
+        let name = "lady_bug";
+        let constraints = scene(name).constraints(width).unwrap();
+        let image = xbsc_render::Image::from_rgba(width, width, constraints.to_rgba8()).unwrap();
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../xbsc-diffuse/benches/data")
+            .join(format!("{name}-{width}.png"));
+        let fresh = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{width}-constraints.png"));
+        std::fs::write(&fresh, image.encode_png().unwrap()).unwrap();
+        let stored = std::fs::read(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+        let stored = xbsc_render::Image::decode_png(&stored).unwrap();
+        assert!(
+            stored.pixels() == image.pixels(),
+            "{} is stale: replace it with {}",
+            path.display(),
+            fresh.display()
+        );
+    }
+}
+
 #[test]
 fn the_ladybug_is_red_not_blue() {
     // Read with B as red, the ladybug's shell is red: far more strongly red pixels than blue.

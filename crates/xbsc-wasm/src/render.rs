@@ -16,23 +16,25 @@ fn mode(name: &str) -> Result<RenderMode, JsError> {
     name.parse::<RenderMode>().map_err(render_error)
 }
 
-fn picture(scene_json: &str, mode_name: &str) -> Result<Image, JsError> {
+fn picture(scene_json: &str, mode_name: &str, scale: f64) -> Result<Image, JsError> {
     let scene = parse(scene_json)?;
-    xbsc_render::render_rgba(&scene, mode(mode_name)?, &RenderOptions::DEFAULT)
-        .map_err(render_error)
+    let options = RenderOptions::DEFAULT.with_scale(scale);
+    xbsc_render::render_rgba(&scene, mode(mode_name)?, &options).map_err(render_error)
 }
 
-/// The scene rendered in `mode` (`"outline"`, `"flat"` or `"diffuse"`) at one output pixel per
-/// canvas pixel: RGBA8, straight alpha, row-major from the top-left, `width × height × 4` bytes.
+/// The scene rendered in `mode` (`"outline"`, `"flat"` or `"diffuse"`) at `scale` output
+/// pixels per canvas pixel: RGBA8, straight alpha, row-major from the top-left,
+/// `round(width × scale) × round(height × scale) × 4` bytes.
 #[wasm_bindgen]
-pub fn render(scene_json: &str, mode: &str) -> Result<Clamped<Vec<u8>>, JsError> {
-    Ok(Clamped(picture(scene_json, mode)?.into_pixels()))
+pub fn render(scene_json: &str, mode: &str, scale: f64) -> Result<Clamped<Vec<u8>>, JsError> {
+    Ok(Clamped(picture(scene_json, mode, scale)?.into_pixels()))
 }
 
-/// The scene rendered in `mode` as PNG file bytes (the CLI's `render` output).
+/// The scene rendered in `mode` at one pixel per canvas pixel, as PNG file bytes (what the
+/// CLI's `render` writes).
 #[wasm_bindgen(js_name = exportPng)]
 pub fn export_png(scene_json: &str, mode: &str) -> Result<Vec<u8>, JsError> {
-    picture(scene_json, mode)?
+    picture(scene_json, mode, 1.0)?
         .encode_png()
         .map_err(render_error)
 }
@@ -66,13 +68,8 @@ impl DiffusionSession {
     #[wasm_bindgen(constructor)]
     pub fn new(scene_json: &str, scale: f64) -> Result<DiffusionSession, JsError> {
         let scene = parse(scene_json)?;
-        if !(scale.is_finite() && scale > 0.0) {
-            return Err(JsError::new(&format!(
-                "scale must be a positive number, not {scale}"
-            )));
-        }
         let options = RenderOptions::DEFAULT.with_scale(scale);
-        // Check the size now, so that a canvas too large fails here rather than mid-view.
+        // Check the size and scale now, so that a bad one fails here rather than mid-view.
         xbsc_render::Viewport::new(scene.canvas.width, scene.canvas.height, options.size)
             .map_err(render_error)?;
         Ok(DiffusionSession {
@@ -148,7 +145,7 @@ impl DiffusionSession {
         xbsc_render::Viewport::new(
             self.scene.canvas.width,
             self.scene.canvas.height,
-            RenderOptions::DEFAULT.size,
+            self.options.size,
         )
         .ok()
     }

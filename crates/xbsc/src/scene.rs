@@ -31,7 +31,7 @@ pub const MAX_RADIUS: f64 = 1e5;
 /// The largest canvas width and height, in pixels; the diffusion solver holds a few floats a
 /// pixel, so this bounds its memory to about a gigabyte.
 pub const MAX_CANVAS_SIZE: f64 = 8192.0;
-/// The largest `length` of a pointed cap, in units of the end radius.
+/// The largest `length` of a pointed cap, in units of the mean end radius.
 pub const MAX_CAP_LENGTH: f64 = 100.0;
 /// The largest `|u|` and `|v|` of a custom cap point, in units of the end radii.
 pub const MAX_CAP_COORDINATE: f64 = 100.0;

@@ -23,9 +23,13 @@ fn schema_errors(validator: &jsonschema::Validator, document: &Value) -> Vec<Str
         .collect()
 }
 
+/// The example scenes, and the scenes FORMAT.md's pictures are rendered from.
 fn example_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(repository_root().join("examples"))
-        .expect("the examples folder")
+    let mut files: Vec<PathBuf> = ["examples", "docs/images"]
+        .iter()
+        .flat_map(|folder| {
+            std::fs::read_dir(repository_root().join(folder)).expect("a scene folder")
+        })
         .map(|entry| entry.expect("a directory entry").path())
         .filter(|path| path.extension().is_some_and(|e| e == "json"))
         .collect();

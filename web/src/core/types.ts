@@ -44,6 +44,13 @@ export interface DeformResult {
 /** The core's names for its picture modes. */
 export type RenderMode = "flat" | "diffuse";
 
+export interface Picture {
+  /** RGBA8, straight alpha, row-major from the top-left. */
+  pixels: Uint8ClampedArray;
+  width: number;
+  height: number;
+}
+
 export interface DiffusionView {
   /** Replace the scene; the solver keeps its current image as the starting guess. */
   update(scene: SceneDoc): void;
@@ -53,6 +60,7 @@ export interface DiffusionView {
   pixels(): Uint8ClampedArray;
   readonly width: number;
   readonly height: number;
+  readonly scale: number;
   free(): void;
 }
 
@@ -63,8 +71,10 @@ export interface Core {
   /** The innermost stroke whose painted region holds (x, y), or null. */
   strokeAt(scene: SceneDoc, x: number, y: number): string | null;
   deform(scene: SceneDoc, request: DeformRequest): DeformResult;
-  render(scene: SceneDoc, mode: RenderMode): Uint8ClampedArray;
-  diffusion(scene: SceneDoc): DiffusionView;
+  /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
+  render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;
+  /** A live diffused view at `scale` output pixels per canvas pixel; free it when done. */
+  diffusion(scene: SceneDoc, scale: number): DiffusionView;
   svg(scene: SceneDoc): string;
   png(scene: SceneDoc, mode: RenderMode): Uint8Array;
 }

@@ -8,7 +8,7 @@
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import type { SceneDoc } from "../doc/scene";
-import type { Core, DeformRequest, DeformResult, DiffusionView, RenderMode, StrokeGeometry } from "./types";
+import type { Core, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -67,17 +67,21 @@ export const wasmCore: Core = {
     return JSON.parse(call(() => raw.deform(json(scene), JSON.stringify(request)))) as DeformResult;
   },
 
-  render(scene: SceneDoc, mode: RenderMode): Uint8ClampedArray {
-    return call(() => raw.render(json(scene), mode));
+  render(scene: SceneDoc, mode: RenderMode, scale: number): Picture {
+    const pixels = call(() => raw.render(json(scene), mode, scale));
+    // The core rounds each scaled side to the nearest pixel.
+    const height = Math.round(scene.canvas.height * scale);
+    return { pixels, width: pixels.length / 4 / height, height };
   },
 
-  diffusion(scene: SceneDoc): DiffusionView {
-    const session = call(() => new raw.DiffusionSession(json(scene)));
+  diffusion(scene: SceneDoc, scale: number): DiffusionView {
+    const session = call(() => new raw.DiffusionSession(json(scene), scale));
     // V-cycles per call, adapted so that one call takes about the frame budget.
     let cycles = 1;
     return {
       width: session.width(),
       height: session.height(),
+      scale,
       update(next: SceneDoc) {
         call(() => session.update(json(next)));
       },

@@ -21,23 +21,67 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     return { sx, sy, x: p.x, y: p.y, button: e.button, shift: e.shiftKey || e.ctrlKey || e.metaKey, space };
   };
 
+  // Touch pinch: with two pointers down the gesture zooms and pans, and the tool lets go.
+  const touches = new Map<number, { x: number; y: number }>();
+  let pinch: { distance: number; x: number; y: number } | null = null;
+  const local = (e: PointerEvent) => {
+    const rect = canvas.getBoundingClientRect();
+    return { x: e.clientX - rect.left, y: e.clientY - rect.top };
+  };
+  const pinchState = () => {
+    const [a, b] = [...touches.values()];
+    if (!a || !b) return null;
+    return { distance: Math.hypot(a.x - b.x, a.y - b.y), x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
+  };
+
   canvas.addEventListener("pointerdown", (e) => {
     canvas.focus();
     if (e.button === 2) return; // the context menu event groups
     canvas.setPointerCapture(e.pointerId);
+    if (e.pointerType === "touch") {
+      touches.set(e.pointerId, local(e));
+      if (touches.size === 2) {
+        tool.cancel();
+        pinch = pinchState();
+        return;
+      }
+    }
+    if (pinch) return;
     tool.down(toInput(e));
     e.preventDefault();
   });
   canvas.addEventListener("pointermove", (e) => {
+    if (touches.has(e.pointerId)) touches.set(e.pointerId, local(e));
+    if (pinch) {
+      const next = pinchState();
+      if (next && pinch.distance > 0) {
+        const { zoom, x, y } = editor.camera;
+        editor.setCamera({ zoom, x: x + next.x - pinch.x, y: y + next.y - pinch.y });
+        editor.zoomAt(next.x, next.y, next.distance / pinch.distance);
+        pinch = next;
+      }
+      return;
+    }
     const input = toInput(e);
     coords.textContent = `${input.x.toFixed(1)}, ${input.y.toFixed(1)} · ${Math.round(editor.camera.zoom * 100)}%`;
     tool.move(input);
   });
+  const release = (e: PointerEvent) => {
+    touches.delete(e.pointerId);
+    if (pinch) {
+      if (touches.size === 0) pinch = null;
+      return true;
+    }
+    return false;
+  };
   canvas.addEventListener("pointerup", (e) => {
-    if (e.button === 2) return;
+    if (release(e) || e.button === 2) return;
     tool.up(toInput(e));
   });
-  canvas.addEventListener("pointercancel", () => tool.cancel());
+  canvas.addEventListener("pointercancel", (e) => {
+    release(e);
+    tool.cancel();
+  });
   canvas.addEventListener("dblclick", (e) => tool.doubleClick(toInput(e)));
   canvas.addEventListener("contextmenu", (e) => {
     e.preventDefault();

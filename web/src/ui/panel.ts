@@ -43,6 +43,19 @@ export class Panel {
       const s = selected();
       if (s) editor.setStroke(s.id, { end: capOfShape(this.capEnd.value as CapShape, strokeCaps(s).end) });
     });
+    for (const end of ["start", "end"] as const) {
+      const input = byId<HTMLInputElement>(`cap-${end}-length`);
+      input.addEventListener("change", () => {
+        const s = selected();
+        const length = input.valueAsNumber;
+        if (!s) return;
+        if (!(Number.isFinite(length) && length > 0 && length <= 100)) {
+          editor.say(`A pointed cap's length is a number above 0 and at most 100 (end radii), not ${input.value}`, true);
+          return;
+        }
+        editor.setStroke(s.id, { [end]: { shape: "point", length } });
+      });
+    }
     this.degree.addEventListener("change", () => {
       const s = selected();
       if (s && !editor.setStroke(s.id, { degree: Number(this.degree.value) })) this.degree.value = String(s.degree);
@@ -141,6 +154,11 @@ export class Panel {
 
   private sync(): void {
     const editor = this.editor;
+    if (this.listedSelection !== editor.selection && !this.deformBase) {
+      // The areas shown belong to the last deformation of the previous selection.
+      byId<HTMLOutputElement>("area-before").value = "—";
+      byId<HTMLOutputElement>("area-after").value = "—";
+    }
     if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection) {
       this.listedScene = editor.scene;
       this.listedSelection = editor.selection;
@@ -173,6 +191,11 @@ export class Panel {
       const caps = strokeCaps(s);
       this.capStart.value = caps.start.shape;
       this.capEnd.value = caps.end.shape;
+      for (const [end, cap] of [["start", caps.start], ["end", caps.end]] as const) {
+        byId(`cap-${end}-length-row`).hidden = cap.shape !== "point";
+        const input = byId<HTMLInputElement>(`cap-${end}-length`);
+        if (cap.shape === "point" && document.activeElement !== input) input.value = String(cap.length ?? 1);
+      }
       this.degree.value = String(s.degree);
       this.colorMode.value = s.colorMode ?? "linear";
       this.outlineMode.value = s.outlineMode ?? "exact";

@@ -22,17 +22,33 @@ export interface BackgroundImage {
 
 /** Time budget of the diffusion solver per animation frame, ms. */
 const DIFFUSION_BUDGET_MS = 12;
+/**
+ * While the user edits (a drag, or within `SETTLE_MS` of the last change) the flat and
+ * diffused pictures are computed at a reduced scale of about this many output pixels, so they
+ * keep up with the pointer; then again at full resolution. The cost of both is about
+ * proportional to the pixel count.
+ */
+const PREVIEW_PIXELS = 240 * 240;
+const SETTLE_MS = 250;
 
 export class Stage {
   readonly geometry: GeometryCache;
   background: BackgroundImage | null = null;
   /** Frame times (ms, from input to drawn) of the last frames, for the e2e measurement. */
   readonly frameTimes: number[] = [];
+  /** For each edit the diffused view showed: ms from the edit to its first diffused picture. */
+  readonly diffusionLatencies: number[] = [];
 
   private readonly ctx: CanvasRenderingContext2D;
   private readonly picture: HTMLCanvasElement;
-  private pictureRevision = -1;
+  /** What the picture canvas holds: mode, revision and scale it was made for. */
+  private pictureKey = "";
   private pictureMode: string | null = null;
+  private lastRevision = -1;
+  /** The revision whose diffused picture is on screen. */
+  private shownRevision = -1;
+  private lastChange = 0;
+  private settleTimer: ReturnType<typeof setTimeout> | null = null;
   private diffusion: DiffusionView | null = null;
   private diffusionScene: SceneDoc | null = null;
   private diffusionConverged = false;
@@ -51,14 +67,37 @@ export class Stage {
     this.ctx = ctx;
     this.picture = document.createElement("canvas");
     this.geometry = new GeometryCache(core);
-    editor.subscribe(() => this.invalidate());
+    editor.subscribe(() => {
+      if (editor.revision !== this.lastRevision) {
+        this.lastRevision = editor.revision;
+        this.lastChange = performance.now();
+        // Once the edits stop, draw the pictures again at full resolution.
+        if (this.settleTimer) clearTimeout(this.settleTimer);
+        this.settleTimer = setTimeout(() => {
+          this.settleTimer = null;
+          this.invalidate();
+        }, SETTLE_MS + 10);
+      }
+      this.invalidate();
+    });
     new ResizeObserver(() => this.resize()).observe(canvas);
     this.resize();
   }
 
-  /** Whether the diffused picture has converged for the current scene. */
+  /** Whether the diffused picture has converged, at full resolution, for the current scene. */
   get diffusionSettled(): boolean {
-    return this.editor.view !== "diffused" || (this.diffusionConverged && this.diffusionScene === this.editor.scene);
+    return (
+      this.editor.view !== "diffused" ||
+      (this.diffusionConverged && this.diffusionScene === this.editor.scene && this.diffusion?.scale === 1)
+    );
+  }
+
+  /** The scale the pictures are made at now: reduced while the user edits. */
+  private pictureScale(): number {
+    const editing = this.editor.inGesture || performance.now() - this.lastChange < SETTLE_MS;
+    if (!editing) return 1;
+    const { width, height } = this.editor.scene.canvas;
+    return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
   }
 
   /** Whether the diffused picture on screen was solved for the current scene (maybe not converged). */
@@ -103,28 +142,41 @@ export class Stage {
   /** Advance the warm-started solver; true while it has more to do. */
   private stepDiffusion(): boolean {
     const scene = this.editor.scene;
+    const scale = this.pictureScale();
     try {
-      if (!this.diffusion || this.diffusion.width !== Math.round(scene.canvas.width) || this.diffusion.height !== Math.round(scene.canvas.height)) {
+      const { width, height } = scene.canvas;
+      const fits =
+        this.diffusion !== null &&
+        this.diffusion.scale === scale &&
+        this.diffusion.width === Math.round(width * scale) &&
+        this.diffusion.height === Math.round(height * scale);
+      if (!fits) {
+        // A new size starts cold; the old picture stays on screen until the first step.
         this.diffusion?.free();
-        this.diffusion = this.core.diffusion(scene);
+        this.diffusion = this.core.diffusion(scene, scale);
         this.diffusionScene = scene;
         this.diffusionConverged = false;
       } else if (this.diffusionScene !== scene) {
-        this.diffusion.update(scene);
+        this.diffusion?.update(scene);
         this.diffusionScene = scene;
         this.diffusionConverged = false;
       }
-      if (this.diffusionConverged) return false;
-      this.diffusionConverged = this.diffusion.step(DIFFUSION_BUDGET_MS);
-      this.putPicture(this.diffusion.pixels(), this.diffusion.width, this.diffusion.height);
+      const view = this.diffusion;
+      if (!view || this.diffusionConverged) return false;
+      const fresh = this.shownRevision !== this.editor.revision;
+      this.diffusionConverged = view.step(DIFFUSION_BUDGET_MS);
+      this.putPicture(view.pixels(), view.width, view.height);
+      if (fresh) {
+        this.shownRevision = this.editor.revision;
+        this.diffusionLatencies.push(performance.now() - this.lastChange);
+        if (this.diffusionLatencies.length > 600) this.diffusionLatencies.shift();
+      }
       this.pictureMode = "diffused";
-      this.pictureRevision = this.editor.revision;
+      this.pictureKey = "";
       return !this.diffusionConverged;
     } catch (e) {
       this.onError(e instanceof Error ? e.message : String(e));
-      this.diffusion?.free();
-      this.diffusion = null;
-      this.diffusionScene = null;
+      this.releaseDiffusion();
       return false;
     }
   }
@@ -148,12 +200,14 @@ export class Stage {
 
   private ensureFlatPicture(): boolean {
     const editor = this.editor;
-    if (this.pictureMode === "flat" && this.pictureRevision === editor.revision) return true;
-    const { width, height } = editor.scene.canvas;
+    const scale = this.pictureScale();
+    const key = `flat ${editor.revision} ${scale}`;
+    if (this.pictureKey === key) return true;
     try {
-      this.putPicture(this.core.render(editor.scene, "flat"), Math.round(width), Math.round(height));
+      const picture = this.core.render(editor.scene, "flat", scale);
+      this.putPicture(picture.pixels, picture.width, picture.height);
       this.pictureMode = "flat";
-      this.pictureRevision = editor.revision;
+      this.pictureKey = key;
       return true;
     } catch (e) {
       this.onError(e instanceof Error ? e.message : String(e));

@@ -62,8 +62,8 @@ pub struct SolveArgs {
     /// Annealing iterations (with --method anneal; default 1000).
     #[arg(long, value_name = "N")]
     pub iterations: Option<usize>,
-    /// The largest change of a radius per annealing iteration, as a fraction of the stroke's
-    /// mean free radius (with --method anneal; default 0.02).
+    /// The largest relative change of a radius per annealing iteration, 0 < R < 1 (with
+    /// --method anneal; default 0.05).
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub rate: Option<f64>,
     /// The annealing seed: the same seed gives the same result (with --method anneal; default 1).

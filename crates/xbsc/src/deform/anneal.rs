@@ -1,24 +1,35 @@
 //! The paper's simulated annealing of the radii (Kirkpatrick, Gelatt and Vecchi, "Optimization
 //! by simulated annealing", Science 220 (1983) 671–680, doi:10.1126/science.220.4598.671).
 //!
-//! The state is the free radii; its energy is the relative area error
-//! `E = |A − A*| / A*`. Each iteration, for every free radius, draws `u` uniform in `[0, 1)`
-//! and a fair sign and adds or subtracts `u · rate · unit` (radii clamp at 0 and
-//! [`MAX_RADIUS`]: they never go negative), recomputes the area, and accepts the move when it
-//! does not raise the energy, or otherwise with the Metropolis probability
-//! `exp(−(E_new − E_old) / T_k)`; a rejected move reverts the radii. `unit` is the mean free
-//! radius at the start (the mean of all radii when the free ones are all zero), so that `rate`
-//! is a fraction of the stroke's own width and means the same at any size.
+//! The state is the free radii; its energy is the relative area error `E = |A − A*| / A*`.
+//! Each iteration draws a fair sign (the paper's "added or deducted") and, for every free
+//! radius, its own `u_i` uniform in `[0, 1)` (the paper's random value times the user's rate),
+//! and moves `r_i ← r_i (1 ± u_i δ)`; it recomputes the area and accepts the move when it does
+//! not raise the energy, or otherwise with the Metropolis probability
+//! `exp(−(E_new − E_old) / T_k)`; a rejected move reverts the radii.
 //!
-//! Temperature schedule: geometric cooling, `T_k = T_0 · (T_end / T_0)^(k / (N − 1))` for
-//! iteration `k` of `N`, with `T_0 = E_0 / 10` and `T_end = T_0 · 10⁻⁶`, `E_0` being the error
-//! at the start. Scaling by `E_0` makes the schedule independent of the stroke's size and of
-//! how hard it was squashed; at the start a move that worsens the error by a tenth of the
-//! initial error passes with probability 1/e, which lets the radii wander among the many
-//! shapes of nearly the right area (the paper's "constant area but not the same shape"); at the
-//! end only moves worse by less than about `10⁻⁷ E_0` pass, so the last iterations descend.
-//! The best state seen is the result, so more iterations never end worse than fewer with the
-//! same schedule's early part.
+//! Choices the paper leaves open, and why:
+//! * One sign for all radii per iteration: with a sign per radius the changes mostly cancel,
+//!   the area creeps toward the target (hundreds of iterations for a squash to 0.6) and the
+//!   radii random-walk apart, leaving a lumpy stroke. With one sign every move is a clear step
+//!   up or down in area, and the independent `u_i` still vary the shape.
+//! * Relative steps (`r_i · u_i δ`, not `u_i δ` pixels): `rate` means the same on a stroke of
+//!   any size, radii never go negative (`δ < 1`), and a radius at zero stays zero, so pointed
+//!   tips stay pointed. With every free radius at zero nothing can move: an error.
+//! * Step control after Corana, Marchesi, Martini and Ridella, "Minimizing multimodal functions
+//!   of continuous variables with the simulated annealing algorithm", ACM TOMS 13 (1987)
+//!   262–280, doi:10.1145/29380.29864: `δ` starts at `rate` and, every 10 iterations, halves
+//!   when fewer than 3 moves were accepted and doubles (up to `rate`) when more than 4 were.
+//!   Near the target big steps overshoot and are rejected, so `δ` shrinks with the error and
+//!   the error keeps falling geometrically instead of stalling at the step size.
+//! * Temperature schedule: geometric cooling, `T_k = T_0 · (T_end / T_0)^(k / (N − 1))` for
+//!   iteration `k` of `N`, with `T_0 = E_0 / 10` and `T_end = T_0 · 10⁻⁶`, `E_0` the error at
+//!   the start. Scaling by `E_0` makes the schedule independent of the stroke's size and of
+//!   how hard it was squashed; at the start a move that worsens the error by a tenth of the
+//!   initial error passes with probability 1/e, letting the radii wander among the shapes of
+//!   nearly the right area (the paper's "constant area but not the same shape"); at the end
+//!   only moves worse by about `10⁻⁷ E_0` pass, so the last iterations descend.
+//! * The best state seen is the result.
 //!
 //! A seed gives the same result on every platform: the generator is SplitMix64 and the
 //! exponential is [`super::rng::exp_neg`], both basic IEEE arithmetic.
@@ -28,14 +39,20 @@ use super::error::{DeformError, Unreachable};
 use super::rng::{exp_neg, SplitMix64};
 use crate::scene::{Stroke, MAX_RADIUS};
 
+/// Iterations between step-size adjustments, and the accepted-move counts (of that many)
+/// below which the step halves and above which it doubles (see the module docs).
+const STEP_WINDOW: usize = 10;
+const STEP_SHRINK_BELOW: usize = 3;
+const STEP_GROW_ABOVE: usize = 4;
+
 /// The user's settings for [`restore_area_anneal_with`] (paper §4: number of iterations, rate
 /// of change of the radii, and which radii stay unchanged, the latter given as constraints).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AnnealOptions {
     /// Iterations, each one area evaluation; at least 1.
     pub iterations: usize,
-    /// The largest change of a radius in one iteration, as a fraction of the mean free radius
-    /// at the start; finite and > 0.
+    /// The largest relative change of a radius in one iteration (0.05: up to 5 %);
+    /// `0 < rate < 1`.
     pub rate: f64,
     /// The seed of the random sequence: the same seed gives the same result.
     pub seed: u64,
@@ -71,11 +88,11 @@ impl AnnealOptions {
                 expected: "at least 1",
             });
         }
-        if !(self.rate.is_finite() && self.rate > 0.0) {
+        if !(self.rate > 0.0 && self.rate < 1.0) {
             return Err(DeformError::InvalidParameter {
                 name: "rate",
                 value: self.rate,
-                expected: "a finite number > 0",
+                expected: "a fraction with 0 < rate < 1",
             });
         }
         Ok(())
@@ -140,37 +157,24 @@ pub fn restore_area_anneal_with(
         .iter()
         .map(|radius| stroke.points[radius.point].r[radius.side.index()])
         .collect();
-    let mean = |values: &mut dyn Iterator<Item = f64>| {
-        let (sum, count) = values.fold((0.0, 0usize), |(sum, count), r| (sum + r, count + 1));
-        if count == 0 {
-            0.0
-        } else {
-            sum / count as f64
-        }
-    };
-    let mut unit = mean(&mut current.iter().copied());
-    if unit == 0.0 {
-        unit = mean(&mut stroke.points.iter().flat_map(|point| point.r));
-    }
-    if unit == 0.0 {
-        // Every radius is zero yet the area differs from the target: no width to scale from.
+    if current.iter().all(|&r| r == 0.0) {
         return Err(DeformError::TargetUnreachable {
             stroke: stroke.id.clone(),
             target,
             reason: Unreachable::FreeRadiiAllZero,
         });
     }
-    let step = options.rate * unit;
 
     let mut rng = SplitMix64::new(options.seed);
-    let initial_temperature = start_error / 10.0;
     // T_{k+1} = T_k · cooling, cooling = 10^(-6/(N-1)) = e^(-6 ln 10/(N-1)).
     let cooling = if options.iterations > 1 {
         exp_neg(6.0 * std::f64::consts::LN_10 / (options.iterations - 1) as f64)
     } else {
         1.0
     };
-    let mut temperature = initial_temperature;
+    let mut temperature = start_error / 10.0;
+    let mut step = options.rate;
+    let mut accepted_in_window = 0;
     let mut current_error = start_error;
     let mut best = current.clone();
     let mut best_error = start_error;
@@ -180,14 +184,15 @@ pub fn restore_area_anneal_with(
     let mut trace = Vec::with_capacity(options.iterations);
     let mut candidate = current.clone();
     for iteration in 0..options.iterations {
+        let grow = rng.next_bool();
         for (value, &r) in candidate.iter_mut().zip(&current) {
             let change = rng.next_f64() * step;
-            let moved = if rng.next_bool() {
-                r + change
+            let moved = if grow {
+                r * (1.0 + change)
             } else {
-                r - change
+                r * (1.0 - change)
             };
-            *value = moved.clamp(0.0, MAX_RADIUS);
+            *value = moved.min(MAX_RADIUS);
         }
         write_radii(stroke, free, &candidate);
         let candidate_area = area(stroke);
@@ -201,6 +206,7 @@ pub fn restore_area_anneal_with(
             std::mem::swap(&mut current, &mut candidate);
             current_error = candidate_error;
             accepted += 1;
+            accepted_in_window += 1;
             if current_error < best_error {
                 best_error = current_error;
                 best_area = candidate_area;
@@ -210,6 +216,14 @@ pub fn restore_area_anneal_with(
         }
         trace.push(current_error);
         temperature *= cooling;
+        if (iteration + 1) % STEP_WINDOW == 0 {
+            if accepted_in_window < STEP_SHRINK_BELOW {
+                step *= 0.5;
+            } else if accepted_in_window > STEP_GROW_ABOVE {
+                step = (2.0 * step).min(options.rate);
+            }
+            accepted_in_window = 0;
+        }
     }
     write_radii(stroke, free, &best);
     Ok(AnnealOutcome {
