@@ -7,7 +7,11 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib-web.sh"
 
-if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+if [ ! -d "$(rustc --print sysroot)/lib/rustlib/wasm32-unknown-unknown" ]; then
+  if ! command -v rustup > /dev/null; then
+    echo "ensure-web-tools: the wasm32-unknown-unknown target is missing and there is no rustup to add it" >&2
+    exit 1
+  fi
   echo "ensure-web-tools: adding the wasm32-unknown-unknown target"
   rustup target add wasm32-unknown-unknown
 fi

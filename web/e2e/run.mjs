@@ -50,7 +50,7 @@ async function main() {
   const port = await freePort();
   const url = `http://127.0.0.1:${port}/`;
   const vite = join(web, "node_modules", "vite", "bin", "vite.js");
-  const server = spawn(process.execPath, [vite, "preview", "--host", "127.0.0.1", "--port", String(port), "--strictPort"], {
+  const server = spawn(process.execPath, [vite, "preview", "--host", "127.0.0.1", "--port", String(port), "--strictPort", "--bypass-lock"], {
     cwd: web,
     stdio: ["ignore", "pipe", "pipe"],
   });

@@ -225,6 +225,7 @@ test("save, reload: the drawing is still there (autosave), and the saved file re
   const canonical = (s) => page.evaluate((s) => window.xbsc.core.normalizeScene(JSON.stringify(s)), s);
   assert.deepEqual(await canonical(await scene(page)), await canonical(before), "autosave brought the drawing back");
   assert.match(await status(page), /restored/);
+  await page.waitForFunction(() => window.xbsc.stage.background?.name === "eye.png", null, { timeout: 5000 });
 
   await page.getByLabel("New drawing").click();
   assert.equal((await scene(page)).strokes.length, 0);
@@ -256,6 +257,7 @@ test("export SVG and PNG", async (ctx) => {
   const [png] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Export PNG").click()]);
   const bytes = await readFile(await png.path());
   assert.deepEqual([...bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], "a PNG signature");
+  assert.match(png.suggestedFilename(), /-outline\.png$/, "the construction view exports the core's outline picture");
   assert.ok(bytes.length > 1000);
 });
 
@@ -338,7 +340,6 @@ test("lock mode: a locked radius and a fixed point stay through a squash", async
   const { page } = ctx;
   await page.evaluate(() => window.xbsc.editor.select(["s1"]));
   await page.getByLabel("Lock mode").check();
-  const [x0, y0] = POINTS[0];
   const before = (await scene(page)).strokes[0].points;
   const fixed = await screenOf(page, before[0].x, before[0].y);
   await page.mouse.click(fixed.x, fixed.y);
@@ -354,8 +355,6 @@ test("lock mode: a locked radius and a fixed point stay through a squash", async
   assert.deepEqual([after[0].x, after[0].y], [before[0].x, before[0].y], "the fixed point stays");
   assert.equal(after[2].r[1], before[2].r[1], "the locked radius stays");
   assert.notEqual(after[1].r[0], before[1].r[0], "a free radius changes");
-  void x0;
-  void y0;
   await page.keyboard.press("Control+z");
   await page.getByLabel("Lock mode").uncheck();
   await page.evaluate(() => {

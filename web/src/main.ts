@@ -154,7 +154,8 @@ async function main(): Promise<void> {
     }
   });
   byId("export-png").addEventListener("click", () => {
-    const mode = editor.view === "diffused" ? "diffuse" : "flat";
+    // The picture of the view on screen, at one pixel per canvas pixel.
+    const mode = editor.view === "diffused" ? "diffuse" : editor.view === "flat" ? "flat" : "outline";
     try {
       download(`${base()}-${mode}.png`, core.png(editor.scene, mode) as Uint8Array<ArrayBuffer>, "image/png");
       editor.say(`Exported ${base()}-${mode}.png`);
@@ -165,16 +166,47 @@ async function main(): Promise<void> {
 
   // ---- background image to trace over ----
   const opacity = byId<HTMLInputElement>("background-opacity");
+  const BACKGROUND_KEY = "xbsc.editor.background";
+  const showBackground = async (blob: Blob, name: string) => {
+    const image = await createImageBitmap(blob);
+    stage.background = { image, name, opacity: opacity.valueAsNumber };
+    stage.invalidate();
+    return image;
+  };
+  /** Keep the image for a reload too, as a data URL, when the browser's storage has room. */
+  const keepBackground = (file: File) => {
+    const reader = new FileReader();
+    reader.onload = () => {
+      try {
+        localStorage.setItem(BACKGROUND_KEY, JSON.stringify({ name: file.name, url: reader.result }));
+      } catch {
+        localStorage.removeItem(BACKGROUND_KEY);
+        editor.say(`Background image ${file.name} shown, but too large to keep in this browser for a reload`);
+      }
+    };
+    reader.readAsDataURL(file);
+  };
   const loadBackground = async (file: File) => {
     try {
-      const image = await createImageBitmap(file);
-      stage.background = { image, name: file.name, opacity: opacity.valueAsNumber };
-      stage.invalidate();
+      const image = await showBackground(file, file.name);
       editor.say(`Background image ${file.name} (${image.width}×${image.height})`);
+      keepBackground(file);
     } catch {
       editor.say(`The background image ${file.name} could not be loaded: not an image this browser can decode`, true);
     }
   };
+  try {
+    const kept = JSON.parse(localStorage.getItem(BACKGROUND_KEY) ?? "null") as { name?: unknown; url?: unknown } | null;
+    if (kept && typeof kept.name === "string" && typeof kept.url === "string" && kept.url.startsWith("data:image/")) {
+      const name = kept.name;
+      void fetch(kept.url)
+        .then((r) => r.blob())
+        .then((blob) => showBackground(blob, name))
+        .catch(() => localStorage.removeItem(BACKGROUND_KEY));
+    }
+  } catch {
+    localStorage.removeItem(BACKGROUND_KEY);
+  }
   const bgInput = byId<HTMLInputElement>("background-file");
   byId("background").addEventListener("click", () => bgInput.click());
   bgInput.addEventListener("change", () => {
@@ -187,6 +219,7 @@ async function main(): Promise<void> {
     stage.invalidate();
   });
   byId("background-clear").addEventListener("click", () => {
+    localStorage.removeItem(BACKGROUND_KEY);
     stage.background = null;
     stage.invalidate();
   });

@@ -118,10 +118,13 @@ describe("editing by dragging", () => {
   it("handle tolerances are in screen pixels, whatever the zoom", () => {
     const t = drawFig8(new TestEditor());
     t.editor.setCamera({ zoom: 4, x: 0, y: 0 });
-    // 6 canvas px off the point is 24 screen px at zoom 4: empty canvas, so the window opens.
-    t.click(400 + 6 * 4 - 4 * 0, 300 * 4 + 6 * 4);
+    // Point 1 is at (250, 150) with radii 11 and 21. Three canvas pixels off it is 12 screen
+    // pixels at zoom 4: past the point handle and far from both circles, so empty canvas.
+    t.click(250 * 4, (150 + 3) * 4);
     expect(t.editor.placement?.editing).toBeNull();
+    expect(t.editor.placement).toMatchObject({ x: 250, y: 153 });
     t.editor.cancelPlacement();
+    // One canvas pixel off (4 screen pixels) grabs the point.
     t.pointerDown(100 * 4 + 4, 300 * 4).pointerMove(100 * 4 + 40, 300 * 4).pointerUp(100 * 4 + 40, 300 * 4);
     expect(t.editor.scene.strokes[0]?.points[0]).toMatchObject({ x: 109, y: 300 });
   });

@@ -11,12 +11,19 @@ use std::time::{Duration, Instant};
 use xbsc_diffuse::{Constraints, Method, SolveOptions, Solver};
 
 fn constraint_image(name: &str) -> Constraints {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data").join(name);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("benches/data")
+        .join(name);
     let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
     let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut pixels).unwrap();
-    assert_eq!((info.color_type, info.bit_depth), (png::ColorType::Rgba, png::BitDepth::Eight));
+    assert_eq!(
+        (info.color_type, info.bit_depth),
+        (png::ColorType::Rgba, png::BitDepth::Eight)
+    );
     Constraints::from_rgba8(info.width, info.height, &pixels[..info.buffer_size()]).unwrap()
 }
 
@@ -24,8 +31,20 @@ fn constraint_image(name: &str) -> Constraints {
 fn edited(constraints: &Constraints) -> Constraints {
     let mut edited = constraints.clone();
     let scale = f64::from(edited.width()) / 700.0;
-    let stroke: Vec<(f64, f64)> = (0..20).map(|k| ((420.0 + 3.0 * k as f64) * scale, (300.0 + (k as f64 * 0.4).sin() * 12.0) * scale)).collect();
-    edited.draw_polyline(&stroke, &[Some([0.9, 0.1, 0.1, 1.0]); 20], &[Some([0.1, 0.1, 0.9, 1.0]); 20], false);
+    let stroke: Vec<(f64, f64)> = (0..20)
+        .map(|k| {
+            (
+                (420.0 + 3.0 * k as f64) * scale,
+                (300.0 + (k as f64 * 0.4).sin() * 12.0) * scale,
+            )
+        })
+        .collect();
+    edited.draw_polyline(
+        &stroke,
+        &[Some([0.9, 0.1, 0.1, 1.0]); 20],
+        &[Some([0.1, 0.1, 0.9, 1.0]); 20],
+        false,
+    );
     edited
 }
 
@@ -37,7 +56,10 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     let previous = solver.solve(&constraints, &options, None).unwrap();
     let edit = edited(&constraints);
     let cold_stats = solver.solve(&edit, &options, None).unwrap().stats;
-    let warm_stats = solver.solve(&edit, &options, Some(&previous.values)).unwrap().stats;
+    let warm_stats = solver
+        .solve(&edit, &options, Some(&previous.values))
+        .unwrap()
+        .stats;
     eprintln!(
         "{label}: cold {} iterations, warm start after the edit {} iterations",
         cold_stats.iterations, warm_stats.iterations
@@ -52,7 +74,13 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
         b.iter(|| black_box(xbsc_diffuse::solve(&constraints, &options, None).unwrap()))
     });
     group.bench_function("multigrid warm after a small edit", |b| {
-        b.iter(|| black_box(solver.solve(&edit, &options, Some(&previous.values)).unwrap()))
+        b.iter(|| {
+            black_box(
+                solver
+                    .solve(&edit, &options, Some(&previous.values))
+                    .unwrap(),
+            )
+        })
     });
     group.finish();
 }
@@ -82,7 +110,9 @@ fn baseline() {
             .unwrap()
     };
     let (multigrid, multigrid_stats) = best(&mut solver, &options, 5);
-    let bicgstab_options = options.with_method(Method::BiCgStab).with_max_iterations(100_000);
+    let bicgstab_options = options
+        .with_method(Method::BiCgStab)
+        .with_max_iterations(100_000);
     let (bicgstab, bicgstab_stats) = best(&mut solver, &bicgstab_options, 2);
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     eprintln!(

@@ -63,8 +63,11 @@ impl Constraints {
             if pixel[3] == 255 {
                 constraints.fixed[index] = true;
                 constraints.claim_distance[index] = 0.0;
-                for channel in 0..3 {
-                    constraints.values[index * 3 + channel] = f32::from(pixel[channel]) / 255.0;
+                for (value, &byte) in constraints.values[index * 3..index * 3 + 3]
+                    .iter_mut()
+                    .zip(pixel)
+                {
+                    *value = f32::from(byte) / 255.0;
                 }
                 constraints.fixed_count += 1;
             }
@@ -81,8 +84,11 @@ impl Constraints {
         let mut rgba = vec![0u8; self.grid.pixel_count() * 4];
         for (index, pixel) in rgba.chunks_exact_mut(4).enumerate() {
             if self.fixed[index] {
-                for channel in 0..3 {
-                    pixel[channel] = unit_to_u8(self.values[index * channels + channel]);
+                for (byte, &value) in pixel
+                    .iter_mut()
+                    .zip(&self.values[index * channels..index * channels + 3])
+                {
+                    *byte = unit_to_u8(value);
                 }
                 pixel[3] = 255;
             }

@@ -15,7 +15,8 @@ pub(crate) fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
             row_j[k] = (row_j[k] - dot) / row_k[k];
         }
         let pivot = row_j[j] - row_j[..j].iter().map(|x| x * x).sum::<f64>();
-        if !(pivot > 0.0) {
+        // Also false for NaN.
+        if pivot.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         row_j[j] = pivot.sqrt();
@@ -86,8 +87,15 @@ mod tests {
     fn four_lanes_match_four_single_solves() {
         let mut a = vec![4.0, 2.0, 0.0, 2.0, 5.0, 1.0, 0.0, 1.0, 3.0];
         assert!(cholesky_in_place(&mut a, 3));
-        let columns = [[0.0, -5.0, 7.0], [1.0, 0.0, 0.0], [0.0, 2.0, -1.0], [3.0, 3.0, 3.0]];
-        let mut lanes: Vec<[f64; 4]> = (0..3).map(|i| std::array::from_fn(|lane| columns[lane][i])).collect();
+        let columns = [
+            [0.0, -5.0, 7.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 2.0, -1.0],
+            [3.0, 3.0, 3.0],
+        ];
+        let mut lanes: Vec<[f64; 4]> = (0..3)
+            .map(|i| std::array::from_fn(|lane| columns[lane][i]))
+            .collect();
         cholesky_solve_lanes(&a, 3, &mut lanes);
         for (lane, column) in columns.iter().enumerate() {
             let mut single = column.to_vec();

@@ -2,8 +2,9 @@ use crate::DiffuseError;
 
 /// The largest number of pixels a grid may have: 8192 x 8192 = 2^26.
 ///
-/// The solver keeps about 130 bytes per pixel (coefficients, the conjugate-gradient vectors and
-/// the coarse levels), so the largest grid needs about 8.7 GB.
+/// The solver keeps about 90 bytes per pixel for RGB and 115 for RGBA (the conjugate-gradient
+/// vectors, one flag byte, the coarse levels), the constraints and the solution another 35, so
+/// the largest grid needs 8 to 10 GB.
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// The size of a diffusion problem: `width` x `height` pixels, `channels` interleaved `f32`

@@ -122,7 +122,14 @@ impl Coefficients for CellWeights {
     #[inline(always)]
     fn stencil(&self, p: usize, stride: usize) -> Stencil {
         let [inverse, diagonal, east, south] = self.0[p];
-        Stencil { inverse, diagonal, east, west: self.0[p - 1][2], south, north: self.0[p - stride][3] }
+        Stencil {
+            inverse,
+            diagonal,
+            east,
+            west: self.0[p - 1][2],
+            south,
+            north: self.0[p - stride][3],
+        }
     }
 }
 
@@ -171,7 +178,9 @@ impl<C: Coefficients> Operator<C> {
     fn neighbours<const N: usize>(&self, s: &Stencil, x: &[Lanes<N>], p: usize) -> Lanes<N> {
         let stride = self.stride;
         let (xe, xw, xs, xn) = (&x[p + 1], &x[p - 1], &x[p + stride], &x[p - stride]);
-        std::array::from_fn(|k| (s.east * xe[k] + s.west * xw[k]) + (s.south * xs[k] + s.north * xn[k]))
+        std::array::from_fn(|k| {
+            (s.east * xe[k] + s.west * xw[k]) + (s.south * xs[k] + s.north * xn[k])
+        })
     }
 
     /// `(A x)_p`.
@@ -204,7 +213,13 @@ impl<C: Coefficients> Operator<C> {
     /// Gauss-Seidel on the cells of padded row `y` with `(x + y) % 2 == colour` (unpadded
     /// coordinates, the same parity as padded ones): `x_p = (b_p + sum_q w_pq x_q) / d_p`.
     #[inline]
-    fn relax_row<const N: usize>(&self, x: &mut [Lanes<N>], b: &[Lanes<N>], y: usize, colour: usize) {
+    fn relax_row<const N: usize>(
+        &self,
+        x: &mut [Lanes<N>],
+        b: &[Lanes<N>],
+        y: usize,
+        colour: usize,
+    ) {
         let row = self.row(y);
         let mut p = row.start + (colour + y + 1) % 2;
         while p < row.end {
@@ -219,9 +234,9 @@ impl<C: Coefficients> Operator<C> {
     /// The red half-sweep of padded row `y` from `x = 0`: red cells `b / d`, black cells 0.
     #[inline]
     fn relax_row_from_zero<const N: usize>(&self, x: &mut [Lanes<N>], b: &[Lanes<N>], y: usize) {
-        let red_first = (y + 1) % 2 == 0;
+        let red_first = (y + 1) & 1 == 0;
         for (offset, p) in self.row(y).enumerate() {
-            let red = (offset % 2 == 0) == red_first;
+            let red = (offset & 1 == 0) == red_first;
             let inverse = if red { self.at(p).inverse } else { 0.0 };
             x[p] = b[p].map(|v| inverse * v);
         }
@@ -261,12 +276,18 @@ impl<C: Coefficients> Operator<C> {
                 }
                 // Unpadded fine row y - 1 belongs to unpadded coarse row (y - 1) / 2.
                 let coarse_row = coarse.index(0, (y - 1) / 2);
-                let first_of_pair = (y - 1) % 2 == 0;
+                let first_of_pair = (y - 1) & 1 == 0;
                 let targets = &mut coarse_b[coarse_row..coarse_row + coarse.width];
                 for (cx, target) in targets.iter_mut().enumerate() {
                     let (a, c) = (&row_residual[2 * cx + 1], &row_residual[2 * cx + 2]);
                     let keep = if first_of_pair { 0.0 } else { 1.0 };
-                    *target = std::array::from_fn(|k| if k < N { keep * target[k] + (a[k] + c[k]) } else { 0.0 });
+                    *target = std::array::from_fn(|k| {
+                        if k < N {
+                            keep * target[k] + (a[k] + c[k])
+                        } else {
+                            0.0
+                        }
+                    });
                 }
             }
         }
@@ -287,7 +308,11 @@ impl<C: Coefficients> Operator<C> {
             if i <= h {
                 let coarse_row = coarse.index(0, (i - 1) / 2);
                 for (offset, p) in self.row(i).enumerate() {
-                    let scale = if self.at(p).inverse > 0.0 { COARSE_CORRECTION_SCALE } else { 0.0 };
+                    let scale = if self.at(p).inverse > 0.0 {
+                        COARSE_CORRECTION_SCALE
+                    } else {
+                        0.0
+                    };
                     let correction = &coarse_x[coarse_row + offset / 2];
                     let old = x[p];
                     x[p] = std::array::from_fn(|k| old[k] + scale * correction[k]);
@@ -387,7 +412,12 @@ impl Hierarchy {
 
     /// Builds all levels for a `width` x `height` grid whose pixel `(x, y)` is fixed where
     /// `fixed[y * width + x]`, the others being the unknowns. Reuses the buffers it has.
-    pub fn build(&mut self, width: usize, height: usize, fixed: &[bool]) -> Result<(), DiffuseError> {
+    pub fn build(
+        &mut self,
+        width: usize,
+        height: usize,
+        fixed: &[bool],
+    ) -> Result<(), DiffuseError> {
         let mut sizes = Vec::new();
         let (mut w, mut h) = (width, height);
         while w * h > COARSEST_CELLS && !(w == 1 && h == 1) {
@@ -416,14 +446,19 @@ impl Hierarchy {
             let below = (y + 1 < height).then(|| &fixed[(y + 1) * width..(y + 2) * width]);
             let vertical = u8::from(y > 0) + u8::from(below.is_some());
             let start = (y + 1) * stride + 1;
-            for (x, flags) in fine.coefficients.0[start..start + width].iter_mut().enumerate() {
+            for (x, flags) in fine.coefficients.0[start..start + width]
+                .iter_mut()
+                .enumerate()
+            {
                 if row[x] {
                     continue;
                 }
                 let neighbours = vertical + u8::from(x > 0) + u8::from(x + 1 < width);
                 let east = x + 1 < width && !row[x + 1];
                 let south = below.is_some_and(|below| !below[x]);
-                *flags = neighbours | if east { EAST_BIT } else { 0 } | if south { SOUTH_BIT } else { 0 };
+                *flags = neighbours
+                    | if east { EAST_BIT } else { 0 }
+                    | if south { SOUTH_BIT } else { 0 };
             }
         }
 
@@ -442,7 +477,12 @@ impl Hierarchy {
 
     /// `z = B b` on the pixels (padded layout), `B` the symmetric positive definite W-cycle
     /// from a zero start; returns the per-lane `b . z`. `row_residual` holds a row of pixels.
-    pub fn precondition<const N: usize>(&mut self, b: &[Lanes<N>], z: &mut [Lanes<N>], row_residual: &mut [Lanes<N>]) -> [f64; N] {
+    pub fn precondition<const N: usize>(
+        &mut self,
+        b: &[Lanes<N>],
+        z: &mut [Lanes<N>],
+        row_residual: &mut [Lanes<N>],
+    ) -> [f64; N] {
         let mut coarsest = CoarsestSolve {
             cells: &self.coarsest.cells,
             factor: &self.coarsest.factor,
@@ -513,7 +553,13 @@ struct CoarsestSolve<'a> {
 
 impl CoarsestSolve<'_> {
     /// `x = A^-1 b`, or with `zero_start == false`, `x += A^-1 (b - A x)` (the same).
-    fn solve<C: Coefficients, const N: usize>(&mut self, op: &Operator<C>, b: &[Lanes<N>], x: &mut [Lanes<N>], zero_start: bool) {
+    fn solve<C: Coefficients, const N: usize>(
+        &mut self,
+        op: &Operator<C>,
+        b: &[Lanes<N>],
+        x: &mut [Lanes<N>],
+        zero_start: bool,
+    ) {
         for (value, &p) in self.rhs.iter_mut().zip(self.cells) {
             let residual: Lanes<N> = if zero_start {
                 b[p]
@@ -551,7 +597,12 @@ fn visit_coarser(level: &mut Level, coarser: &mut [Level], coarsest: &mut Coarse
 /// interpolation and smoothing. Improves `level.x` (taken as 0 with `zero_start`).
 fn cycle(level: &mut Level, coarser: &mut [Level], coarsest: &mut CoarsestSolve, zero_start: bool) {
     let (next, rest) = coarser.split_first_mut().expect("a coarser level");
-    let Level { op, x, b, row_residual } = level;
+    let Level {
+        op,
+        x,
+        b,
+        row_residual,
+    } = level;
     op.smooth_and_restrict(b, x, zero_start, row_residual, &next.op, &mut next.b);
     visit_coarser(next, rest, coarsest);
     op.correct_and_smooth(b, x, &next.op, &next.x);
@@ -562,13 +613,23 @@ fn coarsen<C: Coefficients>(fine: &Operator<C>, coarse: &mut Operator<CellWeight
     for cy in 0..coarse.height {
         for cx in 0..coarse.width {
             let p00 = fine.index(2 * cx, 2 * cy);
-            let (c00, c10, c01, c11) = (fine.at(p00), fine.at(p00 + 1), fine.at(p00 + fine.stride), fine.at(p00 + fine.stride + 1));
+            let (c00, c10, c01, c11) = (
+                fine.at(p00),
+                fine.at(p00 + 1),
+                fine.at(p00 + fine.stride),
+                fine.at(p00 + fine.stride + 1),
+            );
             let diagonal_sum = c00.diagonal + c10.diagonal + c01.diagonal + c11.diagonal;
             let inner = c00.east + c01.east + c00.south + c10.south;
             let diagonal = diagonal_sum - 2.0 * inner;
             let inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
             let q = coarse.index(cx, cy);
-            coarse.coefficients.0[q] = [inverse, diagonal, c10.east + c11.east, c01.south + c11.south];
+            coarse.coefficients.0[q] = [
+                inverse,
+                diagonal,
+                c10.east + c11.east,
+                c01.south + c11.south,
+            ];
         }
     }
 }

@@ -128,9 +128,17 @@ struct Vectors<const N: usize> {
 }
 
 /// `solve` with a fresh [`Solver`]; see [`Solver::solve`].
-pub fn solve(constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
+pub fn solve(
+    constraints: &Constraints,
+    options: &SolveOptions,
+    warm_start: Option<&[f32]>,
+) -> Result<Solution, DiffuseError> {
     let grid = constraints.grid();
-    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(constraints, options, warm_start)
+    Solver::new(grid.width(), grid.height(), grid.channels())?.solve(
+        constraints,
+        options,
+        warm_start,
+    )
 }
 
 impl Solver {
@@ -164,10 +172,19 @@ impl Solver {
     ///
     /// Errors: the constraints were made for another grid, no pixel is fixed, a fixed or
     /// warm-start value is not finite, a warm start of the wrong length, options out of range.
-    pub fn solve(&mut self, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<Solution, DiffuseError> {
+    pub fn solve(
+        &mut self,
+        constraints: &Constraints,
+        options: &SolveOptions,
+        warm_start: Option<&[f32]>,
+    ) -> Result<Solution, DiffuseError> {
         let grid = self.grid;
         validate(grid, constraints, options, warm_start)?;
-        self.hierarchy.build(grid.width() as usize, grid.height() as usize, constraints.fixed_mask())?;
+        self.hierarchy.build(
+            grid.width() as usize,
+            grid.height() as usize,
+            constraints.fixed_mask(),
+        )?;
         let mut stats = SolveStats {
             iterations: 0,
             residual: 0.0,
@@ -177,13 +194,31 @@ impl Solver {
             free_pixels: grid.pixel_count() - constraints.fixed_count(),
         };
         let values = match grid.channels() {
-            3 => self.rgb.solve(&mut self.hierarchy, constraints, options, warm_start, &mut stats)?,
-            _ => self.rgba.solve(&mut self.hierarchy, constraints, options, warm_start, &mut stats)?,
+            3 => self.rgb.solve(
+                &mut self.hierarchy,
+                constraints,
+                options,
+                warm_start,
+                &mut stats,
+            )?,
+            _ => self.rgba.solve(
+                &mut self.hierarchy,
+                constraints,
+                options,
+                warm_start,
+                &mut stats,
+            )?,
         };
         if options.method == Method::BiCgStab {
             stats.levels = 1;
         }
-        Ok(Solution { width: grid.width(), height: grid.height(), channels: grid.channels(), values, stats })
+        Ok(Solution {
+            width: grid.width(),
+            height: grid.height(),
+            channels: grid.channels(),
+            values,
+            stats,
+        })
     }
 }
 
@@ -198,7 +233,14 @@ impl<const N: usize> Vectors<N> {
         stats: &mut SolveStats,
     ) -> Result<Vec<f32>, DiffuseError> {
         let cells = hierarchy.fine.cell_count();
-        for buffer in [&mut self.u, &mut self.b, &mut self.r, &mut self.z, &mut self.p, &mut self.q] {
+        for buffer in [
+            &mut self.u,
+            &mut self.b,
+            &mut self.r,
+            &mut self.z,
+            &mut self.p,
+            &mut self.q,
+        ] {
             // Every kernel writes all interior cells and none of the padding, which stays 0:
             // a buffer of the right size is reused as it is.
             if buffer.len() != cells {
@@ -261,7 +303,12 @@ impl<const N: usize> Vectors<N> {
 
     /// Fills `b` (the sum of the fixed neighbours' values at each unknown, 0 elsewhere) and the
     /// initial `u` (the warm start or 0 at the unknowns, 0 elsewhere).
-    fn load(&mut self, hierarchy: &Hierarchy, constraints: &Constraints, warm_start: Option<&[f32]>) {
+    fn load(
+        &mut self,
+        hierarchy: &Hierarchy,
+        constraints: &Constraints,
+        warm_start: Option<&[f32]>,
+    ) {
         let grid = constraints.grid();
         let (width, height) = (grid.width() as usize, grid.height() as usize);
         let fixed = constraints.fixed_mask();
@@ -313,8 +360,21 @@ impl<const N: usize> Vectors<N> {
 
     /// Preconditioned conjugate gradients, one independent recurrence per lane; returns the
     /// iteration count.
-    fn conjugate_gradients(&mut self, hierarchy: &mut Hierarchy, threshold: f64, max_iterations: usize) -> usize {
-        let Vectors { u, b, r, z, p, q, row } = self;
+    fn conjugate_gradients(
+        &mut self,
+        hierarchy: &mut Hierarchy,
+        threshold: f64,
+        max_iterations: usize,
+    ) -> usize {
+        let Vectors {
+            u,
+            b,
+            r,
+            z,
+            p,
+            q,
+            row,
+        } = self;
         hierarchy.fine.residual(u, b, r);
         if converged(&norms(r), threshold) {
             return 0;
@@ -325,7 +385,11 @@ impl<const N: usize> Vectors<N> {
             let pq = hierarchy.fine.update_direction_and_apply(z, beta, p, q);
             let alpha: [f32; N] = std::array::from_fn(|k| ratio(rz[k], pq[k]));
             let mut r_norm_squared = [0.0f64; N];
-            for ((uc, rc), (pc, qc)) in u.chunks_mut(CHUNK).zip(r.chunks_mut(CHUNK)).zip(p.chunks(CHUNK).zip(q.chunks(CHUNK))) {
+            for ((uc, rc), (pc, qc)) in u
+                .chunks_mut(CHUNK)
+                .zip(r.chunks_mut(CHUNK))
+                .zip(p.chunks(CHUNK).zip(q.chunks(CHUNK)))
+            {
                 let mut partial = [0.0f32; N];
                 for (((ui, ri), pi), qi) in uc.iter_mut().zip(rc.iter_mut()).zip(pc).zip(qc) {
                     for k in 0..N {
@@ -351,7 +415,15 @@ impl<const N: usize> Vectors<N> {
     /// Unpreconditioned BiCGSTAB, one independent recurrence per lane; returns the iteration
     /// count.
     fn bicgstab(&mut self, hierarchy: &Hierarchy, threshold: f64, max_iterations: usize) -> usize {
-        let Vectors { u, b, r, z: r_hat, p, q: v, .. } = self;
+        let Vectors {
+            u,
+            b,
+            r,
+            z: r_hat,
+            p,
+            q: v,
+            ..
+        } = self;
         let op = &hierarchy.fine;
         op.residual(u, b, r);
         if converged(&norms(r), threshold) {
@@ -366,7 +438,9 @@ impl<const N: usize> Vectors<N> {
         let (mut alpha, mut omega) = ([1.0f32; N], [1.0f32; N]);
         for iteration in 1..=max_iterations {
             let rho_new = dot(r_hat, r);
-            let beta: [f32; N] = std::array::from_fn(|k| ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k])));
+            let beta: [f32; N] = std::array::from_fn(|k| {
+                ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k]))
+            });
             rho = rho_new;
             for ((pi, ri), vi) in p.iter_mut().zip(r.iter()).zip(v.iter()) {
                 for k in 0..N {
@@ -393,7 +467,12 @@ impl<const N: usize> Vectors<N> {
             let ts = dot(&t, &s);
             let tt = dot(&t, &t);
             omega = std::array::from_fn(|k| ratio(ts[k], tt[k]));
-            for (((ui, ri), (pi, si)), ti) in u.iter_mut().zip(r.iter_mut()).zip(p.iter().zip(s.iter())).zip(t.iter()) {
+            for (((ui, ri), (pi, si)), ti) in u
+                .iter_mut()
+                .zip(r.iter_mut())
+                .zip(p.iter().zip(s.iter()))
+                .zip(t.iter())
+            {
                 for k in 0..N {
                     ui[k] += alpha[k] * pi[k] + omega[k] * si[k];
                     ri[k] = si[k] - omega[k] * ti[k];
@@ -408,11 +487,20 @@ impl<const N: usize> Vectors<N> {
 }
 
 /// Checks the inputs of a solve on `grid` (see [`Solver::solve`] for the errors).
-pub(crate) fn validate(grid: Grid, constraints: &Constraints, options: &SolveOptions, warm_start: Option<&[f32]>) -> Result<(), DiffuseError> {
+pub(crate) fn validate(
+    grid: Grid,
+    constraints: &Constraints,
+    options: &SolveOptions,
+    warm_start: Option<&[f32]>,
+) -> Result<(), DiffuseError> {
     if constraints.grid() != grid {
         return Err(DiffuseError::GridMismatch {
             solver: (grid.width(), grid.height(), grid.channels()),
-            constraints: (constraints.width(), constraints.height(), constraints.channels()),
+            constraints: (
+                constraints.width(),
+                constraints.height(),
+                constraints.channels(),
+            ),
         });
     }
     options.validate()?;
@@ -425,13 +513,21 @@ pub(crate) fn validate(grid: Grid, constraints: &Constraints, options: &SolveOpt
     for (index, values) in fixed_values.chunks_exact(channels).enumerate() {
         if fixed[index] {
             if let Some(channel) = values.iter().position(|v| !v.is_finite()) {
-                return Err(DiffuseError::NonFiniteValue { x: (index % width) as u32, y: (index / width) as u32, channel });
+                return Err(DiffuseError::NonFiniteValue {
+                    x: (index % width) as u32,
+                    y: (index / width) as u32,
+                    channel,
+                });
             }
         }
     }
     if let Some(warm) = warm_start {
         if warm.len() != grid.value_count() {
-            return Err(DiffuseError::Length { what: "warm start", expected: grid.value_count(), got: warm.len() });
+            return Err(DiffuseError::Length {
+                what: "warm start",
+                expected: grid.value_count(),
+                got: warm.len(),
+            });
         }
         if let Some(position) = warm.iter().position(|v| !v.is_finite()) {
             let index = position / channels;

@@ -44,7 +44,7 @@ fn random_problem(width: u32, height: u32, channels: usize, seed: u64) -> Constr
                 )
             })
             .collect();
-        let mut colour =
+        let colour =
             |rng: &mut Rng| (rng.unit() < 0.85).then(|| std::array::from_fn(|_| rng.unit() as f32));
         let left: Vec<_> = (0..count).map(|_| colour(&mut rng)).collect();
         let right: Vec<_> = (0..count).map(|_| colour(&mut rng)).collect();

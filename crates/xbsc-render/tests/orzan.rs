@@ -83,9 +83,11 @@ fn the_benchmark_constraint_images_are_current() {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
             .join("../xbsc-diffuse/benches/data")
             .join(format!("{name}-{width}.png"));
-        let fresh = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{width}-constraints.png"));
+        let fresh = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("{name}-{width}-constraints.png"));
         std::fs::write(&fresh, image.encode_png().unwrap()).unwrap();
-        let stored = std::fs::read(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+        let stored =
+            std::fs::read(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
         let stored = xbsc_render::Image::decode_png(&stored).unwrap();
         assert!(
             stored.pixels() == image.pixels(),

@@ -133,7 +133,7 @@ pub fn stroke_at(
                 path.winding(point)
             })
             .sum();
-        if winding != 0 && best.map_or(true, |(area, _)| region.area < area) {
+        if winding != 0 && best.is_none_or(|(area, _)| region.area < area) {
             best = Some((region.area, &stroke.id));
         }
     }

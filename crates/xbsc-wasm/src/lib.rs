@@ -70,3 +70,70 @@ pub(crate) fn end(index: u32) -> Result<End, JsError> {
 pub(crate) fn envelope_polyline(g: &StrokeGeometry, side: Side) -> Vec<f64> {
     flatten(g.outline.part(OutlinePart::Envelope(side)))
 }
+
+/// Success paths only: building a `JsError` needs a JavaScript host, so the error paths are
+/// tested from JavaScript (`web/test/core.test.ts`) against the built module.
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A straight stroke along y = 200 from x = 100 to 500, radii 15, round caps.
+    const STRAIGHT: &str = r##"{"format":"xbsc","version":1,
+        "canvas":{"width":700,"height":400,"background":"#ffffff"},
+        "strokes":[{"id":"bar","degree":3,"points":[
+          {"x":100,"y":200,"r":[15,15],"color":["#ff0000","#0000ff"]},
+          {"x":233.33333333333334,"y":200,"r":[15,15],"color":["#ff0000","#0000ff"]},
+          {"x":366.6666666666667,"y":200,"r":[15,15],"color":["#ff0000","#0000ff"]},
+          {"x":500,"y":200,"r":[15,15],"color":["#ff0000","#0000ff"]}]}]}"##;
+
+    #[test]
+    fn normalize_is_idempotent() {
+        let once = normalize_scene(STRAIGHT).ok().unwrap();
+        assert_eq!(normalize_scene(&once).ok().unwrap(), once);
+    }
+
+    #[test]
+    fn envelopes_run_start_to_end_with_side_one_above_on_screen() {
+        let g = scene_geometry(STRAIGHT, 0.25).ok().unwrap();
+        assert_eq!(g.count(), 1);
+        for (side, y) in [(0, 185.0), (1, 215.0)] {
+            let e = g.envelope(0, side).ok().unwrap();
+            assert!((e[0] - 100.0).abs() < 1e-9 && (e[e.len() - 2] - 500.0).abs() < 1e-9);
+            assert!(
+                e.chunks_exact(2).all(|p| (p[1] - y).abs() < 1e-6),
+                "side {side}"
+            );
+        }
+        let exact = 2.0 * 15.0 * 400.0 + std::f64::consts::PI * 15.0 * 15.0;
+        assert!((g.mesh_area(0).ok().unwrap() - exact).abs() / exact < 1e-3);
+    }
+
+    #[test]
+    fn stroke_at_is_inside_only() {
+        assert_eq!(
+            stroke_at(STRAIGHT, 300.0, 205.0, 0.25)
+                .ok()
+                .unwrap()
+                .as_deref(),
+            Some("bar")
+        );
+        assert_eq!(stroke_at(STRAIGHT, 300.0, 230.0, 0.25).ok().unwrap(), None);
+    }
+
+    #[test]
+    fn the_editors_deform_request_keeps_the_area() {
+        let request = r#"{"strokeIds":["bar"],"factor":0.6,"axisDegrees":0,"method":"exact",
+            "iterations":200,"rate":0.02,"lockedRadii":[["bar",1,0]],"fixedPoints":[],"seed":2}"#;
+        let out: serde_json::Value =
+            serde_json::from_str(&deform(STRAIGHT, request).ok().unwrap()).unwrap();
+        let area = &out["areas"][0];
+        let (before, after) = (
+            area["before"].as_f64().unwrap(),
+            area["after"].as_f64().unwrap(),
+        );
+        assert!((after - before).abs() / before < 1e-6);
+        assert_eq!(out["scene"]["strokes"][0]["points"][1]["r"][0], 15.0);
+        // The scene in the answer is a valid scene file.
+        assert!(normalize_scene(&out["scene"].to_string()).is_ok());
+    }
+}

@@ -111,7 +111,7 @@ impl DiffusionSession {
             .session
             .solve(problem, &step_options)
             .map_err(render_error)?;
-        self.converged = solution.as_ref().map_or(true, |s| s.stats.converged);
+        self.converged = solution.as_ref().is_none_or(|s| s.stats.converged);
         self.image = Some(problem.compose(solution.as_ref()).map_err(render_error)?);
         Ok(self.converged)
     }

@@ -230,7 +230,11 @@ impl<const D: usize> PowerForm<D> {
             starts.push(a);
             coefficients.push(c);
         }
-        PowerForm { degree: p, starts, coefficients }
+        PowerForm {
+            degree: p,
+            starts,
+            coefficients,
+        }
     }
 
     /// `(f(t), f'(t), f''(t))`, `t` clamped into `[0, 1]`.
@@ -407,7 +411,12 @@ mod tests {
         for degree in 1..=MAX_DEGREE {
             for count in [degree + 1, degree + 2, degree + 7] {
                 let basis = ClampedBasis::new(count, degree);
-                let get = |i: usize| [(i as f64 * 1.3).sin() * 100.0, (i as f64 * 0.7).cos() * 50.0 + 1e3];
+                let get = |i: usize| {
+                    [
+                        (i as f64 * 1.3).sin() * 100.0,
+                        (i as f64 * 0.7).cos() * 50.0 + 1e3,
+                    ]
+                };
                 let power = PowerForm::new(&basis, get);
                 for step in 0..=300 {
                     let t = step as f64 / 300.0;
@@ -416,8 +425,12 @@ mod tests {
                     for (k, got) in [f, d1, d2].iter().enumerate() {
                         let expected = values.blend(k, degree, get);
                         for j in 0..2 {
-                            let scale = 1.0 + expected[j].abs() + 1e3 * (count as f64).powi(k as i32);
-                            assert!((got[j] - expected[j]).abs() < 1e-10 * scale, "p={degree} n={count} t={t} k={k}");
+                            let scale =
+                                1.0 + expected[j].abs() + 1e3 * (count as f64).powi(k as i32);
+                            assert!(
+                                (got[j] - expected[j]).abs() < 1e-10 * scale,
+                                "p={degree} n={count} t={t} k={k}"
+                            );
                         }
                     }
                 }

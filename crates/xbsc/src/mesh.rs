@@ -113,11 +113,16 @@ impl Mesh {
     /// The two triangles between stations `i` and `i + 1` on side `side` (0 or 1), oriented like
     /// the outline.
     pub(crate) fn strip_quad(&self, side: usize, i: usize) -> [[u32; 3]; 2] {
+        self.strip_quad_between(side, i, i + 1)
+    }
+
+    /// The two triangles between stations `i` and `j` on side `side`, as in
+    /// [`Mesh::strip_quad`].
+    pub(crate) fn strip_quad_between(&self, side: usize, i: usize, j: usize) -> [[u32; 3]; 2] {
         let n = self.stations as u32;
-        let i = i as u32;
-        let (c0, c1) = (i, i + 1);
+        let (c0, c1) = (i as u32, j as u32);
         let envelope = n * (1 + side as u32);
-        let (e0, e1) = (envelope + i, envelope + i + 1);
+        let (e0, e1) = (envelope + c0, envelope + c1);
         if side == 0 {
             [[c0, e0, e1], [c0, e1, c1]]
         } else {

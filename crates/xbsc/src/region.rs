@@ -116,7 +116,6 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
     if !mesh.has_inverted_triangle(slack) {
         return vec![outline.iter().map(|p| [p.x, p.y]).collect()];
     }
-    let mut contours: Vec<Vec<[f64; 2]>> = Vec::new();
     let oriented = |triangle: [u32; 3]| {
         let mut points = triangle.map(xy).to_vec();
         if mesh.signed_double_area(triangle) < 0.0 {
@@ -125,38 +124,53 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
         points
     };
     let n = mesh.station_count();
-    for side in 0..2 {
-        // Runs of quads whose triangles all turn the same way, as (first quad, positive).
-        let mut run: Option<(usize, bool)> = None;
-        for i in 0..n {
-            let quad = (i + 1 < n).then(|| mesh.strip_quad(side, i));
-            let turn = quad.and_then(|q| {
-                let areas = q.map(|t| mesh.signed_double_area(t));
+    let turns: [Vec<Turn>; 2] = [0, 1].map(|side| {
+        (0..n.saturating_sub(1))
+            .map(|i| {
+                let areas = mesh.strip_quad(side, i).map(|t| mesh.signed_double_area(t));
                 if areas.iter().all(|&a| a >= -slack) {
-                    Some(true)
+                    Turn::Positive
                 } else if areas.iter().all(|&a| a <= slack) {
-                    Some(false)
+                    Turn::Negative
                 } else {
-                    None
+                    Turn::Mixed
                 }
-            });
-            if let (Some((_, positive)), Some(turn)) = (run, turn) {
-                if positive == turn {
-                    continue;
+            })
+            .collect()
+    });
+    // Mixed quads (a fold: the radial segments cross) go in as separate triangles, long thin
+    // overlapping slivers whose arrangement costs the boolean union quadratically. Past
+    // MAX_MIXED_QUADS, consecutive mixed quads are merged `step` at a time into one coarser quad:
+    // the region then is that of a coarser mesh in the folds only.
+    let mixed = turns
+        .iter()
+        .flatten()
+        .filter(|&&t| t == Turn::Mixed)
+        .count();
+    let step = mixed.div_ceil(MAX_MIXED_QUADS).max(1);
+    let mut contours: Vec<Vec<[f64; 2]>> = Vec::new();
+    for (side, turns) in turns.iter().enumerate() {
+        let mut start = 0;
+        while start < turns.len() {
+            let turn = turns[start];
+            let end = start + turns[start..].iter().take_while(|&&t| t == turn).count();
+            match turn {
+                Turn::Positive | Turn::Negative => {
+                    let mut boundary: Vec<[f64; 2]> =
+                        strip_run(side, start, end, n).into_iter().map(xy).collect();
+                    if turn == Turn::Negative {
+                        boundary.reverse();
+                    }
+                    contours.push(boundary);
+                }
+                Turn::Mixed => {
+                    for i in (start..end).step_by(step) {
+                        let quad = mesh.strip_quad_between(side, i, (i + step).min(end));
+                        contours.extend(quad.into_iter().map(oriented));
+                    }
                 }
             }
-            if let Some((start, positive)) = run.take() {
-                let mut boundary: Vec<[f64; 2]> = strip_run(side, start, i, n).into_iter().map(xy).collect();
-                if !positive {
-                    boundary.reverse();
-                }
-                contours.push(boundary);
-            }
-            match (quad, turn) {
-                (Some(_), Some(turn)) => run = Some((i, turn)),
-                (Some(quad), None) => contours.extend(quad.into_iter().map(oriented)),
-                (None, _) => {}
-            }
+            start = end;
         }
     }
     for cap in 0..2 {
@@ -169,11 +183,27 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
                     .collect(),
             );
         } else {
-            contours.extend(mesh.fan(cap).map(oriented));
+            let step = boundary.len().div_ceil(MAX_MIXED_QUADS).max(1);
+            let mut corners: Vec<u32> = boundary.iter().copied().step_by(step).collect();
+            if corners.last() != boundary.last() {
+                corners.extend(boundary.last());
+            }
+            contours.extend(corners.windows(2).map(|w| oriented([apex, w[0], w[1]])));
         }
     }
     contours
 }
+
+/// How the two triangles of a strip quad turn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Turn {
+    Positive,
+    Negative,
+    Mixed,
+}
+
+/// The most mixed strip quads handed to the boolean union as they are (see `union_input`).
+const MAX_MIXED_QUADS: usize = 256;
 
 /// The boundary of strip quads `start..end` (stations `start..=end`) of `side`, oriented like
 /// the triangles it holds.

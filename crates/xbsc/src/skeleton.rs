@@ -125,7 +125,9 @@ impl Skeleton {
         }
         let basis = ClampedBasis::new(positions.len(), stroke.degree);
         let extent = bounding_extent(&positions, &radii);
-        let shape = PowerForm::new(&basis, |i| [positions[i][0], positions[i][1], radii[i][0], radii[i][1]]);
+        let shape = PowerForm::new(&basis, |i| {
+            [positions[i][0], positions[i][1], radii[i][0], radii[i][1]]
+        });
         Skeleton {
             basis,
             shape,
@@ -372,7 +374,9 @@ impl Skeleton {
     }
 
     fn radius_from(&self, basis: &BasisValues) -> [f64; 2] {
-        basis.blend(0, self.degree(), |i| self.radii[i]).map(|v| v.max(0.0))
+        basis
+            .blend(0, self.degree(), |i| self.radii[i])
+            .map(|v| v.max(0.0))
     }
 
     fn inner_from(&self, basis: &BasisValues) -> [Rgba; 2] {

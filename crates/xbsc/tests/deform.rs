@@ -125,34 +125,35 @@ fn squash_scales_the_skeleton_along_the_axis_only_and_widens_the_stroke() {
 
 #[test]
 fn annealing_meets_half_a_percent_in_1000_iterations_and_improves_with_more() {
-    let scene = vase();
-    let error = |iterations: usize, factor: f64| {
-        let deformed = deform_scene(
-            &scene,
-            &Selection::All,
-            &all(),
-            &Squash::new(factor),
-            &options(AreaKind::Painted, anneal(iterations, 7)),
-        )
-        .unwrap();
-        let report = &deformed.reports[0];
-        let trace = &report.anneal.as_ref().unwrap().trace;
-        assert_eq!(trace.len(), iterations);
-        assert!(trace.iter().all(|e| e.is_finite() && *e >= 0.0));
-        let stroke = deformed.scene.stroke("vase").unwrap();
-        assert!(stroke.points.iter().all(|p| p.r[0] >= 0.0 && p.r[1] >= 0.0));
-        report.relative_error
-    };
-    for factor in [0.6, 1.5] {
-        let (e100, e1000) = (error(100, factor), error(1000, factor));
-        assert!(
-            e1000 <= 0.005,
-            "squash {factor}: 1000 iterations left {e1000}"
-        );
-        assert!(
-            e1000 < e100,
-            "squash {factor}: {e100} after 100, {e1000} after 1000"
-        );
+    for (name, scene) in vases() {
+        let error = |iterations: usize, factor: f64| {
+            let deformed = deform_scene(
+                &scene,
+                &Selection::All,
+                &all(),
+                &Squash::new(factor),
+                &options(AreaKind::Painted, anneal(iterations, 7)),
+            )
+            .unwrap();
+            let report = &deformed.reports[0];
+            let trace = &report.anneal.as_ref().unwrap().trace;
+            assert_eq!(trace.len(), iterations);
+            assert!(trace.iter().all(|e| e.is_finite() && *e >= 0.0));
+            let stroke = deformed.scene.stroke("vase").unwrap();
+            assert!(stroke.points.iter().all(|p| p.r[0] >= 0.0 && p.r[1] >= 0.0));
+            report.relative_error
+        };
+        for factor in [0.6, 1.5] {
+            let (e100, e1000) = (error(100, factor), error(1000, factor));
+            assert!(
+                e1000 <= 0.005,
+                "{name} squash {factor}: 1000 iterations left {e1000}"
+            );
+            assert!(
+                e1000 < e100,
+                "{name} squash {factor}: {e100} after 100, {e1000} after 1000"
+            );
+        }
     }
 }
 
@@ -488,4 +489,94 @@ fn a_marking_selected_without_its_parent_is_solved_on_its_own() {
     assert_eq!(deformed.reports[0].stroke, "band");
     assert!(deformed.reports[0].relative_error <= 1e-9);
     assert_eq!(deformed.scene.stroke("vase"), scene.stroke("vase"));
+}
+
+#[test]
+fn markings_of_markings_follow_in_order_and_listed_markings_follow_their_listed_parent() {
+    let mut scene = vase();
+    let mut dot = scene.stroke("band").unwrap().clone();
+    dot.id = "dot".into();
+    dot.parent = Some("band".into());
+    dot.points.truncate(2);
+    dot.degree = 1;
+    for point in &mut dot.points {
+        point.x += 40.0;
+        point.y += 1.0;
+        point.r = [1.5, 1.5];
+    }
+    scene.strokes.insert(0, dot);
+    let selection = Selection::Strokes(vec!["dot".into(), "band".into(), "vase".into()]);
+    let plan = DeformPlan::new(&scene, &selection, &all()).unwrap();
+    assert_eq!(plan.solved_ids().collect::<Vec<_>>(), ["vase"]);
+    let followers: Vec<&str> = plan.follower_ids().collect();
+    let position = |id: &str| followers.iter().position(|f| *f == id).unwrap();
+    assert!(position("band") < position("dot"), "{followers:?}");
+    let deformed = plan
+        .apply(&Squash::new(0.6), &DeformOptions::default())
+        .unwrap();
+    let (before, after) = (
+        scene.stroke("dot").unwrap(),
+        deformed.scene.stroke("dot").unwrap(),
+    );
+    assert!(after
+        .points
+        .iter()
+        .zip(&before.points)
+        .all(|(a, b)| a.y != b.y && a.r[0] != b.r[0]));
+}
+
+#[test]
+fn extreme_factors_are_errors_not_panics() {
+    let scene = vase();
+    for factor in [1e9, 1e-9] {
+        let result = deform_scene(
+            &scene,
+            &Selection::All,
+            &all(),
+            &Squash::new(factor),
+            &DeformOptions::default(),
+        );
+        match result {
+            Ok(deformed) => deformed.scene.validate().unwrap(),
+            Err(error) => assert!(!error.to_string().is_empty()),
+        }
+    }
+    let error = deform_scene(
+        &scene,
+        &Selection::All,
+        &all(),
+        &Squash::new(1e9),
+        &DeformOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(error, DeformError::CoordinateOutOfRange { .. }),
+        "{error}"
+    );
+}
+
+#[test]
+fn squashing_one_stroke_alone_matches_the_scene_deformation() {
+    let scene = vase();
+    let stroke = scene.stroke("vase").unwrap();
+    let mut constraints = SceneConstraints::default();
+    constraints.lock_radius("vase", 2, Side::Two);
+    let squash = Squash::new(0.75).with_axis(Axis::X);
+    let (alone, report) = xbsc::deform::squash_stroke(
+        stroke,
+        &squash,
+        &constraints.get("vase"),
+        &DeformOptions::default(),
+    )
+    .unwrap();
+    let deformed = deform_scene(
+        &scene,
+        &Selection::Strokes(vec!["vase".into()]),
+        &constraints,
+        &squash,
+        &DeformOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(&alone, deformed.scene.stroke("vase").unwrap());
+    assert_eq!(report, deformed.reports[0]);
 }

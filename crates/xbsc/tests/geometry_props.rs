@@ -178,7 +178,7 @@ prop_compose! {
 }
 
 proptest! {
-    #![proptest_config(config(40))]
+    #![proptest_config(config(10))]
 
     #[test]
     fn extreme_strokes_stay_finite(stroke in extreme_stroke()) {

@@ -42,7 +42,7 @@ export interface DeformResult {
 }
 
 /** The core's names for its picture modes. */
-export type RenderMode = "flat" | "diffuse";
+export type RenderMode = "outline" | "flat" | "diffuse";
 
 export interface Picture {
   /** RGBA8, straight alpha, row-major from the top-left. */

@@ -4,6 +4,7 @@
  */
 import type { Editor } from "../editor/editor";
 import type { PointerInput, Tool } from "../editor/tools/tool";
+import { hitTest } from "../editor/hit";
 
 export interface Shortcuts {
   save(): void;
@@ -65,6 +66,11 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     const input = toInput(e);
     coords.textContent = `${input.x.toFixed(1)}, ${input.y.toFixed(1)} · ${Math.round(editor.camera.zoom * 100)}%`;
     tool.move(input);
+    if (!space && tool.state === "idle") {
+      // Say what a press would grab: a point moves, a circle sets a radius.
+      const hit = hitTest(editor, input.x, input.y);
+      canvas.style.cursor = hit?.kind === "point" ? "move" : hit ? "ew-resize" : "";
+    }
   });
   const release = (e: PointerEvent) => {
     touches.delete(e.pointerId);

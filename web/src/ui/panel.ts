@@ -98,7 +98,7 @@ export class Panel {
     this.editor.beginGesture();
   }
 
-  /** Deform the scene as it was when the slider was grabbed by the slider's factor. */
+  /** The core's deformation request for the selection, the panel's settings and `factor`. */
   request(factor: number): DeformRequest {
     const num = (id: string, fallback: number) => {
       const v = byId<HTMLInputElement>(id).valueAsNumber;
@@ -125,6 +125,7 @@ export class Panel {
     };
   }
 
+  /** Deform the scene as it was when the slider was grabbed by the slider's factor. */
   private deform(): void {
     const factor = this.factor.valueAsNumber;
     this.factorValue.value = factor.toFixed(2);

@@ -21,7 +21,10 @@ export class GeometryCache {
       const geometry = this.core.geometry({ ...scene, strokes: [alone] })[0];
       result = geometry ?? new Error(`stroke ${stroke.id}: the core returned no geometry`);
     } catch (e) {
-      result = e instanceof Error ? e : new Error(String(e));
+      // The core named the stroke as the only one of its scene: give its place in this one.
+      const index = scene.strokes.indexOf(stroke);
+      const message = (e instanceof Error ? e.message : String(e)).replace(/^strokes\[0\]/gm, `strokes[${index}]`);
+      result = new Error(message);
     }
     this.byStroke.set(stroke, result);
     return result;

@@ -45,6 +45,7 @@ export class Stage {
   private pictureKey = "";
   private pictureMode: string | null = null;
   private lastRevision = -1;
+  private reportedError: Error | null = null;
   /** The revision whose diffused picture is on screen. */
   private shownRevision = -1;
   private lastChange = 0;
@@ -281,7 +282,14 @@ export class Stage {
   private drawStrokeLines(scene: SceneDoc, stroke: SceneDoc["strokes"][number], px: number, selected: boolean): void {
     const ctx = this.ctx;
     const g = this.geometry.get(scene, stroke);
-    if (g instanceof Error) return;
+    if (g instanceof Error) {
+      // Once per failure (the cache keeps the error object), not once per frame.
+      if (g !== this.reportedError) {
+        this.reportedError = g;
+        queueMicrotask(() => this.onError(g.message));
+      }
+      return;
+    }
     const line = (points: Float64Array, color: string, widthPx: number, halo: boolean) => {
       if (points.length < 4) return;
       ctx.beginPath();

@@ -45,11 +45,14 @@ const STEP_WINDOW: usize = 10;
 const STEP_SHRINK_BELOW: usize = 3;
 const STEP_GROW_ABOVE: usize = 4;
 
+/// The most iterations a run may ask for (the trace keeps one number per iteration).
+pub const MAX_ITERATIONS: usize = 1_000_000;
+
 /// The user's settings for [`restore_area_anneal_with`] (paper §4: number of iterations, rate
 /// of change of the radii, and which radii stay unchanged, the latter given as constraints).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AnnealOptions {
-    /// Iterations, each one area evaluation; at least 1.
+    /// Iterations, each one area evaluation; `1..=MAX_ITERATIONS`.
     pub iterations: usize,
     /// The largest relative change of a radius in one iteration (0.05: up to 5 %);
     /// `0 < rate < 1`.
@@ -61,7 +64,7 @@ pub struct AnnealOptions {
 impl AnnealOptions {
     pub const DEFAULT: AnnealOptions = AnnealOptions {
         iterations: 1000,
-        rate: 0.02,
+        rate: 0.05,
         seed: 1,
     };
 
@@ -81,11 +84,11 @@ impl AnnealOptions {
     }
 
     pub fn check(&self) -> Result<(), DeformError> {
-        if self.iterations == 0 {
+        if !(1..=MAX_ITERATIONS).contains(&self.iterations) {
             return Err(DeformError::InvalidParameter {
                 name: "iterations",
-                value: 0.0,
-                expected: "at least 1",
+                value: self.iterations as f64,
+                expected: "from 1 to 1000000",
             });
         }
         if !(self.rate > 0.0 && self.rate < 1.0) {
@@ -198,10 +201,9 @@ pub fn restore_area_anneal_with(
         let candidate_area = area(stroke);
         let candidate_error = relative_error(candidate_area);
         let rise = candidate_error - current_error;
-        // NaN areas (never expected from the core) are rejected: `rise <= 0.0` is false and so
-        // is the probability test.
-        let accept =
-            rise <= 0.0 || (temperature > 0.0 && rng.next_f64() < exp_neg(rise / temperature));
+        // A NaN area (never expected from the core) is rejected outright.
+        let accept = !rise.is_nan()
+            && (rise <= 0.0 || (temperature > 0.0 && rng.next_f64() < exp_neg(rise / temperature)));
         if accept {
             std::mem::swap(&mut current, &mut candidate);
             current_error = candidate_error;
@@ -332,11 +334,52 @@ mod tests {
     }
 
     #[test]
+    fn zero_radii_stay_zero_and_nan_areas_are_never_accepted() {
+        let mut s = stroke();
+        s.points[3].r = [0.0, 0.0];
+        let free = StrokeConstraints::default().free_radii(&s);
+        let target = 1.3 * model_area(&s);
+        // An area function that fails (NaN) on every other call.
+        let mut calls = 0;
+        let flaky = |stroke: &Stroke| {
+            calls += 1;
+            if calls % 2 == 0 {
+                f64::NAN
+            } else {
+                model_area(stroke)
+            }
+        };
+        let outcome =
+            restore_area_anneal_with(&mut s, &free, target, &AnnealOptions::DEFAULT, flaky)
+                .unwrap();
+        assert!(outcome.trace.iter().all(|e| e.is_finite()));
+        assert!(outcome.area.is_finite());
+        assert_eq!(s.points[3].r, [0.0, 0.0]);
+        let mut zero = stroke();
+        for point in &mut zero.points {
+            point.r = [0.0, 0.0];
+        }
+        let error =
+            restore_area_anneal_with(&mut zero, &free, 100.0, &AnnealOptions::DEFAULT, model_area)
+                .unwrap_err();
+        assert!(matches!(
+            error,
+            DeformError::TargetUnreachable {
+                reason: Unreachable::FreeRadiiAllZero,
+                ..
+            }
+        ));
+    }
+
+    #[test]
     fn bad_options_are_errors() {
         let mut s = stroke();
         let free = StrokeConstraints::default().free_radii(&s);
         for options in [
             AnnealOptions::DEFAULT.with_iterations(0),
+            AnnealOptions::DEFAULT.with_iterations(MAX_ITERATIONS + 1),
+            AnnealOptions::DEFAULT.with_rate(1.0),
+            AnnealOptions::DEFAULT.with_rate(f64::NAN),
             AnnealOptions::DEFAULT.with_rate(-1.0),
         ] {
             assert!(restore_area_anneal_with(&mut s, &free, 100.0, &options, model_area).is_err());

@@ -3,15 +3,26 @@
 //!
 //! With base radii `r_i` (the free ones) and the locked radii as they are, the area as a
 //! function of a common factor `s`, `A(s)` = area with `r_i ← s r_i`, is continuous and
-//! nondecreasing (a wider stroke covers a superset of the narrower one's region: every disk of
-//! the family grows). So `A(s) = target` has a solution iff `A(0) <= target <= A(s_max)`, where
-//! `s_max` puts the largest free radius at [`MAX_RADIUS`]. We bracket it and run the Illinois
+//! increasing: for round caps the painted region is the union of the stroke's disks, and every
+//! disk grows with `s`; other caps and the mesh area behave alike in practice, and the method
+//! below needs only a sign change, not monotonicity. So `A(s) = target` is solvable when
+//! `A(0) <= target <= A(s_max)`, where `s_max` puts the largest free radius at
+//! [`MAX_RADIUS`]; outside that range the error says which end fails. We bracket the root
+//! and run the Illinois
 //! variant of regula falsi (Dowell and Jarratt, "A modified regula falsi method for computing
 //! the root of an equation", BIT 11 (1971) 168–174, doi:10.1007/BF01934364): a secant step
 //! inside the bracket, halving the stale end's value when the same end is kept twice, which
 //! restores superlinear convergence (order ≈ 1.44); a bisection when the secant point falls
 //! outside the bracket. The area of a stroke is close to quadratic in `s` (for a straight
-//! round-capped stroke `2sRL + π s²R²`), so it takes a handful of area evaluations.
+//! round-capped stroke `2sRL + π s²R²`), so it takes a handful of area evaluations (7 to 10
+//! for the gallery's strokes).
+//!
+//! The tolerance is met whenever the area is continuous in `s`. Two things make the measured
+//! area jump a little: the adaptive tessellation adding a sample (rare at the root), and, for
+//! the painted area of a stroke whose mesh folds or overlaps, the boolean union rounding its
+//! vertices to an integer grid (steps of about 1e-8 of a thin stroke's area). When the target
+//! sits in such a step the bracket closes on it and the solver keeps the closer side; the
+//! reported area and error are then the measured ones.
 
 use super::constraints::RadiusRef;
 use super::error::{DeformError, Unreachable};

@@ -64,6 +64,7 @@ impl DeformPlan {
             .map_err(|errors| DeformError::InvalidScene {
                 message: errors.to_string(),
             })?;
+        constraints.check(scene)?;
         let index_of = |id: &str| {
             scene
                 .strokes
@@ -95,7 +96,7 @@ impl DeformPlan {
             }
         }
         // A stroke follows when its parent is solved or follows; validation guarantees the
-        // parent chains end, so depth-first order from the roots puts parents first.
+        // parent chains end, so sorting by depth (parents above a stroke) puts parents first.
         let depth = |mut index: usize| {
             let mut depth = 0;
             while let Some(parent) = parent_index[index] {
@@ -132,7 +133,6 @@ impl DeformPlan {
             return Err(DeformError::EmptySelection);
         }
         solved.sort_unstable();
-        constraints.check(scene)?;
         for id in constraints.strokes.keys() {
             let index = index_of(id)?;
             if !solved.contains(&index) && !constraints.get(id).is_empty() {
@@ -185,7 +185,11 @@ impl DeformPlan {
         options: &DeformOptions,
     ) -> Result<StrokeReport, DeformError> {
         let direction = squash.check()?;
-        let &index = self.solved.get(k).ok_or(DeformError::EmptySelection)?;
+        let &index = self.solved.get(k).ok_or(DeformError::InvalidParameter {
+            name: "solved stroke number",
+            value: k as f64,
+            expected: "below the number of solved strokes",
+        })?;
         let original = &self.original.strokes[index];
         let constraints = self.constraints.get(&original.id);
         let target = options.area.measure(original);

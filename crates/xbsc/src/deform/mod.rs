@@ -15,10 +15,10 @@
 //!
 //! ```
 //! use xbsc::deform::{deform_scene, DeformOptions, SceneConstraints, Selection, Squash};
-//! # let text = r#"{"format":"xbsc","version":1,"canvas":{"width":200,"height":200,"background":"#ffffff"},
+//! # let text = r##"{"format":"xbsc","version":1,"canvas":{"width":200,"height":200,"background":"#ffffff"},
 //! #   "strokes":[{"id":"s","points":[{"x":50,"y":40,"r":[10,10],"color":["#000000","#000000"]},
 //! #   {"x":60,"y":80,"r":[12,12],"color":["#000000","#000000"]},{"x":50,"y":120,"r":[12,12],"color":["#000000","#000000"]},
-//! #   {"x":60,"y":160,"r":[10,10],"color":["#000000","#000000"]}]}]}"#;
+//! #   {"x":60,"y":160,"r":[10,10],"color":["#000000","#000000"]}]}]}"##;
 //! let scene = xbsc::Scene::from_json_str(text).unwrap();
 //! let squashed = deform_scene(
 //!     &scene,
