@@ -300,8 +300,8 @@ impl System<'_> {
         }
 
         if !cholesky_in_place(&mut f11, m) {
-            return Err(DiffuseError::Options(
-                "internal error: the diffusion matrix is not positive definite".into(),
+            return Err(DiffuseError::Internal(
+                "the diffusion matrix is not positive definite",
             ));
         }
         let l11 = f11;

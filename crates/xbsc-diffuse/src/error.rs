@@ -41,6 +41,8 @@ pub enum DiffuseError {
     Options(String),
     /// The buffers could not be allocated.
     OutOfMemory { bytes: usize },
+    /// A failure of the solver itself, not of its input (a bug: please report it).
+    Internal(&'static str),
 }
 
 impl fmt::Display for DiffuseError {
@@ -109,6 +111,7 @@ impl fmt::Display for DiffuseError {
                 solver.0, solver.1, solver.2, constraints.0, constraints.1, constraints.2
             ),
             DiffuseError::Options(message) => write!(f, "solve options: {message}"),
+            DiffuseError::Internal(message) => write!(f, "internal error: {message}"),
             DiffuseError::OutOfMemory { bytes } => {
                 write!(
                     f,

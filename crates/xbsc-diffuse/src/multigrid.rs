@@ -28,7 +28,7 @@
 //! under-corrects smooth errors; the scale compensates (Braess, "Towards algebraic multigrid
 //! for elliptic problems of second order", Computing 55, 1995). The W-cycle costs about twice
 //! the coarse work of a V-cycle, little next to the finest level, and halves the iteration
-//! count on curve images (6 instead of 13 at 700 x 700).
+//! count on curve images (6 instead of 12 on the ladybug scene at 700 x 700).
 //!
 //! Cells are stored with one ring of padding cells (weight 0, value 0) so the stencil needs no
 //! bounds checks, and every cell holds its channels side by side: all colour channels are
@@ -536,8 +536,8 @@ impl CoarsestFactor {
         if !cholesky_in_place(&mut self.factor, n) {
             // Cannot happen for the Galerkin operator of a nonsingular problem; report it
             // rather than return a wrong answer.
-            return Err(DiffuseError::Options(
-                "internal error: the coarsest multigrid operator is not positive definite".into(),
+            return Err(DiffuseError::Internal(
+                "the coarsest multigrid operator is not positive definite",
             ));
         }
         try_refill(&mut self.rhs, n, [0.0; 4])?;

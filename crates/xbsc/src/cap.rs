@@ -326,6 +326,52 @@ mod tests {
     }
 
     #[test]
+    fn caps_follow_the_stroke_when_it_moves() {
+        // Rotating and translating the control points moves every cap point the same way.
+        let base = skeleton([10.0, 4.0], 3);
+        let (sin, cos) = 0.7f64.sin_cos();
+        let shift = Vec2::new(35.0, -12.0);
+        let motion = |p: Point| Point::new(p.x * cos - p.y * sin, p.x * sin + p.y * cos) + shift;
+        let mut stroke = Stroke {
+            id: "s".into(),
+            degree: 3,
+            color_mode: ColorMode::Linear,
+            outline_mode: OutlineMode::Exact,
+            caps: Caps::default(),
+            points: Vec::new(),
+            parent: None,
+        };
+        for (i, p) in base.control_points().enumerate() {
+            let q = motion(p);
+            let r = if i == 0 { [6.0, 14.0] } else { [10.0, 4.0] };
+            stroke.points.push(ControlPoint {
+                x: q.x,
+                y: q.y,
+                r,
+                color: [Color::BLACK; 2],
+                outer: [None; 2],
+            });
+        }
+        let moved = Skeleton::new(&stroke);
+        let custom = Cap::Custom {
+            points: vec![[0.5, 1.2], [1.4, 0.2], [0.3, -0.8]],
+        };
+        for cap in [Cap::Round, Cap::Point { length: 1.3 }, custom] {
+            for end in [End::Start, End::End] {
+                let a = CapCurve::new(&base, end, &cap, OutlineMode::Exact);
+                let b = CapCurve::new(&moved, end, &cap, OutlineMode::Exact);
+                for k in 0..=10 {
+                    let s = k as f64 / 10.0;
+                    assert!(
+                        (motion(a.eval(s)) - b.eval(s)).hypot() < 1e-9,
+                        "{cap:?} {end:?} s={s}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn across_spans_minus_one_to_one() {
         let skeleton = skeleton([10.0, 4.0], 3);
         let curve = CapCurve::new(&skeleton, End::End, &Cap::Round, OutlineMode::Exact);

@@ -120,8 +120,10 @@ impl StrokeGeometry {
 }
 
 /// The painted area of `stroke` at `tolerance` pixels, without colours or contours: the fast
-/// call for the deformation loop. A coarser tolerance (0.5 px) is faster and still accurate to
-/// well under a percent for strokes a few pixels wide.
+/// call for the deformation loop. Every flattened curve is within `tolerance` of the exact one,
+/// so the area is off by at most about `tolerance` times the outline's length (from below on
+/// convex parts); a coarser tolerance such as 0.5 px is about twice as fast as 0.1 px. The
+/// value is deterministic, so comparing areas computed at the same tolerance is exact.
 pub fn painted_area(stroke: &Stroke, tolerance: f64) -> f64 {
     let skeleton = Skeleton::new(stroke);
     let tessellation = Tessellation::new(&skeleton, tolerance, skeleton.outline_mode());

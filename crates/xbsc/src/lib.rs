@@ -5,6 +5,24 @@
 //! turns geometry into pictures. Deformation maps a scene to a scene.
 //!
 //! No I/O and no rendering here, so the crate builds for `wasm32-unknown-unknown`.
+//!
+//! # Geometry of a stroke, stage by stage
+//!
+//! 1. [`Skeleton`] ([`skeleton`], [`bspline`]): the clamped uniform B-spline on `[0, 1]` through
+//!    the control points, with radii and colours blended by the same basis.
+//! 2. Envelopes ([`envelope`]): side 1 on the left of the walking direction on screen (y down),
+//!    `N1 = (T.y, −T.x)`; the exact envelope of each side's disks or the plain normal offset.
+//! 3. Caps ([`cap`]): each end's curve from side 1's envelope end to side 2's, going outward.
+//! 4. [`Tessellation`] ([`tessellation`]): adaptive samples shared by the outline and the mesh,
+//!    to a tolerance in pixels ([`GeometryOptions::DEFAULT`]: 0.1 px).
+//! 5. [`Outline`] ([`outline`]): the closed polyline, interior on the walker's right on screen,
+//!    every vertex with its part, parameter and inner/outer colours.
+//! 6. [`Mesh`] ([`mesh`]): the paper's triangle strips and cap fans, vertices carrying
+//!    `(t, across)` for [`Skeleton::color_at`]; [`Mesh::area`] is the paper's area.
+//! 7. [`Region`] ([`region`]): the painted region, the union of the mesh triangles, with its area.
+//!
+//! [`StrokeGeometry`] holds all of it; [`painted_area`] and [`mesh_area`] are the fast calls for
+//! the deformation loop, and [`Skeleton::closest_point`] ([`closest`]) binds markings.
 
 pub mod bspline;
 pub mod cap;

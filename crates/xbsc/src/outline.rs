@@ -60,13 +60,14 @@ impl Outline {
         let envelope_vertex = |index: usize, side: Side| {
             let station = &stations[index];
             let k = side.index();
+            let sample = skeleton.eval(station.t);
             OutlineVertex {
                 position: station.envelope[k],
                 t: station.t,
                 part: OutlinePart::Envelope(side),
                 across: [-1.0, 1.0][k],
-                inner: skeleton.inner_colors(station.t)[k],
-                outer: skeleton.outer_color(station.t, k),
+                inner: sample.color[k],
+                outer: sample.outer[k],
             }
         };
         let cap_vertices = |end: End| {

@@ -292,9 +292,10 @@ fn winding(polygon: &[Point], p: Point) -> i32 {
 }
 
 /// The area of the union of the stroke's disks `{ |x − c(t)| <= r(t) }` (symmetric radius),
-/// rasterised: the disks at skeleton samples 0.05 px apart marked on a grid of `cell` px.
+/// rasterised: the disks at 12 000 skeleton samples (a few hundredths of a pixel apart on these
+/// strokes) marked on a grid of `cell` px.
 fn union_of_disks_area(skeleton: &Skeleton, cell: f64) -> f64 {
-    let samples = 40_000;
+    let samples = 12_000;
     let disks: Vec<(Point, f64)> = (0..=samples)
         .map(|k| {
             let t = k as f64 / samples as f64;

@@ -89,14 +89,19 @@ proptest! {
         prop_assert!(outline.vertices.iter().all(|v| finite(v.position) && v.t.is_finite() && v.across.is_finite()));
         prop_assert!(outline.vertices.iter().all(|v| v.inner.iter().all(|c| (0.0..=1.0).contains(c))));
         prop_assert!(geometry.mesh.vertices.iter().all(|v| finite(v.position)));
-        // Closed: envelope 1, end cap, envelope 2, start cap, in that order, once each.
+        // Closed: envelope 1, end cap, envelope 2, start cap, in that order, each at most once
+        // (a flat cap has no vertex of its own).
         let mut parts: Vec<OutlinePart> = outline.vertices.iter().map(|v| v.part).collect();
         parts.dedup();
-        parts.retain(|p| matches!(p, OutlinePart::Envelope(_)) || outline.vertices.iter().any(|v| v.part == *p));
-        let envelopes: Vec<&OutlinePart> = parts.iter().filter(|p| matches!(p, OutlinePart::Envelope(_))).collect();
-        prop_assert_eq!(envelopes, vec![&OutlinePart::Envelope(Side::One), &OutlinePart::Envelope(Side::Two)]);
-        prop_assert!(parts.iter().filter(|p| **p == OutlinePart::Cap(End::End)).count() <= 1);
-        prop_assert_eq!(parts[0], OutlinePart::Envelope(Side::One));
+        let order = [
+            OutlinePart::Envelope(Side::One),
+            OutlinePart::Cap(End::End),
+            OutlinePart::Envelope(Side::Two),
+            OutlinePart::Cap(End::Start),
+        ];
+        let expected: Vec<OutlinePart> = order.iter().copied().filter(|p| parts.contains(p)).collect();
+        prop_assert_eq!(&parts, &expected);
+        prop_assert!(parts.contains(&order[0]) && parts.contains(&order[2]));
         // The cap polylines join the envelopes end to end.
         let side_one = outline.part(OutlinePart::Envelope(Side::One));
         let side_two = outline.part(OutlinePart::Envelope(Side::Two));
