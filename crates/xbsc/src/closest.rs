@@ -5,8 +5,14 @@
 use kurbo::Point;
 
 use crate::envelope::Side;
-use crate::scene::OutlineMode;
+use crate::scene::{OutlineMode, Stroke};
 use crate::skeleton::Skeleton;
+
+/// The closest point to `target` on `stroke`'s skeleton or envelopes: [`Skeleton::closest_point`]
+/// of `Skeleton::new(stroke)`. Build the skeleton once and call the method to bind many points.
+pub fn closest_point(stroke: &Stroke, target: Point) -> ClosestPoint {
+    Skeleton::new(stroke).closest_point(target)
+}
 
 /// A curve of a stroke a point can be bound to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

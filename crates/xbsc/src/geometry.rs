@@ -47,7 +47,7 @@ impl Default for GeometryOptions {
 }
 
 /// The skeleton, outline, mesh and painted region of one stroke.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct StrokeGeometry {
     pub skeleton: Skeleton,
     /// The samples the outline and the mesh share.

@@ -39,7 +39,8 @@ pub mod skeleton;
 pub mod tessellation;
 
 pub use scene::{
-    Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene, SceneError, SceneErrors, Stroke,
+    Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
+    SceneError, SceneErrors, Stroke,
 };
 
 /// The 2D geometry types of the public API (`Point`, `Vec2`, `BezPath`).
@@ -47,7 +48,7 @@ pub use kurbo;
 
 pub use bspline::{BSplineCurve, ClampedBasis};
 pub use cap::{CapCurve, End};
-pub use closest::{ClosestPoint, Feature};
+pub use closest::{closest_point, ClosestPoint, Feature};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use error::GeometryError;
 pub use geometry::{mesh_area, painted_area, GeometryOptions, StrokeGeometry};

@@ -64,7 +64,7 @@ impl Region {
     }
 
     fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let shapes = union_input(mesh, outline, slack).simplify_shape(FillRule::NonZero);
+        let shapes = union_input(mesh, outline, slack).simplify_shape_as::<i64>(FillRule::NonZero);
         let contours: Vec<Vec<Point>> = shapes
             .into_iter()
             .flatten()
