@@ -9,7 +9,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "xbsc", version, about = "eXpressive B-Spline Curves: validate, inspect, render, deform and export vector strokes")]
+#[command(
+    name = "xbsc",
+    version,
+    about = "eXpressive B-Spline Curves: validate, inspect, render, deform and export vector strokes"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
