@@ -12,6 +12,17 @@
 //! with no inverted triangle is one polygon, and every other triangle is added on its own, turned
 //! positive. Where no triangle is inverted the whole outline is such a polygon.
 //!
+//! Precision: `i_overlay` rounds every vertex, and every intersection point it creates, to an
+//! integer grid scaled to the input's bounds. Its default 32-bit engine keeps 29 bits, a grid of
+//! about 5e-7 px on a 500 px stroke, which made the painted area of a folded stroke move in steps
+//! of about 1e-9 of itself as the radii change continuously: too coarse for the exact
+//! deformation solver's 1e-9 tolerance. The 64-bit engine used here keeps 61 bits, a grid of
+//! `2^-61` of the half-extent (about 1e-16 px at 500 px), finer than the f64 spacing of the
+//! coordinates themselves; the area is then a smooth function of the vertices up to f64
+//! rounding (neighbouring radius factors 1e-7 apart give first differences that agree to about
+//! 4e-14 of the area on the gallery's folded strokes, against 1e-9 on the 32-bit grid), at
+//! about 1.6 times the cost of the 32-bit union.
+//!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
 //! which then equals the mesh area. This skips the boolean operation, the common case for the
@@ -64,12 +75,7 @@ impl Region {
     }
 
     fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let shapes = union_input(mesh, outline, slack).simplify_shape_as::<i64>(FillRule::NonZero);
-        let contours: Vec<Vec<Point>> = shapes
-            .into_iter()
-            .flatten()
-            .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
-            .collect();
+        let contours = non_zero_union(&union_input(mesh, outline, slack));
         let area = contours
             .iter()
             .map(|c| shoelace(c.iter().copied()))
@@ -81,6 +87,17 @@ impl Region {
             area: area.abs(),
         }
     }
+}
+
+/// The contours of the non-zero union of `contours`, by `i_overlay` on its 64-bit integer
+/// engine (see the module docs for why not the default 32-bit one).
+fn non_zero_union(contours: &[Vec<[f64; 2]>]) -> Vec<Vec<Point>> {
+    contours
+        .simplify_shape_as::<i64>(FillRule::NonZero)
+        .into_iter()
+        .flatten()
+        .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
+        .collect()
 }
 
 fn outline_points(mesh: &Mesh) -> Vec<Point> {
@@ -371,6 +388,59 @@ mod tests {
         ])));
     }
 
+    /// Sutherland–Hodgman: the part of polygon `subject` inside the convex polygon `clip`,
+    /// both with positive shoelace area.
+    fn clip_convex(subject: &[Point], clip: &[Point]) -> Vec<Point> {
+        let mut out = subject.to_vec();
+        for i in 0..clip.len() {
+            let (a, b) = (clip[i], clip[(i + 1) % clip.len()]);
+            let inside = |p: Point| orient(a, b, p) >= 0.0;
+            let input = std::mem::take(&mut out);
+            for j in 0..input.len() {
+                let (p, q) = (input[j], input[(j + 1) % input.len()]);
+                if inside(p) {
+                    out.push(p);
+                }
+                if inside(p) != inside(q) {
+                    let (dp, dq) = (orient(a, b, p), orient(a, b, q));
+                    out.push(p + (q - p) * (dp / (dp - dq)));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn union_area_is_exact_to_f64_rounding() {
+        // Two overlapping triangles at awkward coordinates: area(A ∪ B) = |A| + |B| − |A ∩ B|,
+        // the intersection clipped in f64. The 32-bit engine's grid was off by about 1e-9.
+        let a = pts(&[
+            (12.345678901, 3.25169),
+            (480.261838, 77.7777),
+            (50.5, 433.0001),
+        ]);
+        let b = pts(&[(300.000123, 10.1), (470.98765, 420.4242), (99.9, 300.3)]);
+        let [a, b] = [a, b].map(|t| {
+            if shoelace(t.iter().copied()) < 0.0 {
+                t.into_iter().rev().collect()
+            } else {
+                t
+            }
+        });
+        let overlap = shoelace(clip_convex(&a, &b).into_iter());
+        let expected = shoelace(a.iter().copied()) + shoelace(b.iter().copied()) - overlap;
+        assert!(overlap > 1000.0, "the triangles must overlap: {overlap}");
+        let xy = |t: &[Point]| t.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>();
+        let got: f64 = non_zero_union(&[xy(&a), xy(&b)])
+            .iter()
+            .map(|c| shoelace(c.iter().copied()))
+            .sum();
+        assert!(
+            (got - expected).abs() <= 1e-13 * expected,
+            "union {got} vs {expected}"
+        );
+    }
+
     #[test]
     fn i_overlay_outer_contours_turn_like_the_outline() {
         // Positive shoelace in, positive out; the nested square is a hole with negative area.
@@ -378,19 +448,23 @@ mod tests {
         let a = square(10.0);
         assert!(shoelace(a.iter().map(|&[x, y]| Point::new(x, y))) < 0.0);
         let b: Vec<[f64; 2]> = a.iter().rev().copied().collect();
-        let shapes = vec![b].simplify_shape(FillRule::NonZero);
-        let area = shoelace(shapes[0][0].iter().map(|&[x, y]| Point::new(x, y)));
-        assert!((area - 100.0).abs() < 1e-9, "{area}");
+        let contours = non_zero_union(&[b]);
+        assert_eq!(contours.len(), 1);
+        let area = shoelace(contours[0].iter().copied());
+        assert!((area - 100.0).abs() < 1e-12, "{area}");
         let ring = vec![
             square(10.0).into_iter().rev().collect::<Vec<_>>(),
             vec![[2.0, 2.0], [2.0, 8.0], [8.0, 8.0], [8.0, 2.0]],
         ];
-        let shapes = ring.simplify_shape(FillRule::NonZero);
-        let total: f64 = shapes
+        let areas: Vec<f64> = non_zero_union(&ring)
             .iter()
-            .flatten()
-            .map(|c| shoelace(c.iter().map(|&[x, y]| Point::new(x, y))))
-            .sum();
-        assert!((total - 64.0).abs() < 1e-9, "{total}");
+            .map(|c| shoelace(c.iter().copied()))
+            .collect();
+        assert_eq!(areas.len(), 2);
+        assert!(
+            areas.iter().any(|&a| (a - 100.0).abs() < 1e-12),
+            "{areas:?}"
+        );
+        assert!(areas.iter().any(|&a| (a + 36.0).abs() < 1e-12), "{areas:?}");
     }
 }

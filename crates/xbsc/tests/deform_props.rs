@@ -123,10 +123,10 @@ fn random_strokes_deform_or_fail_cleanly() {
                         report.area_after.is_finite() && report.relative_error.is_finite()
                     );
                     if !anneal && report.area_before > 1.0 {
-                        // The painted region's boolean union rounds its vertices, which leaves
-                        // steps of about 1e-8 of a thin stroke's area (see the exact solver).
+                        // The exact solver's tolerance, met also on folded strokes: the painted
+                        // area is smooth in the radii (see `xbsc::region`).
                         prop_assert!(
-                            report.relative_error <= 1e-7,
+                            report.relative_error <= 1e-9,
                             "relative error {}",
                             report.relative_error
                         );

@@ -473,7 +473,7 @@ fn fast_path_agrees_with_the_boolean_union() {
     let geometry = StrokeGeometry::new(&s, &GeometryOptions::DEFAULT);
     let union = Region::union(&geometry.mesh);
     assert!(
-        relative_error(union.area, geometry.painted_area()) < 1e-6,
+        relative_error(union.area, geometry.painted_area()) < 1e-12,
         "{} vs {}",
         union.area,
         geometry.painted_area()

@@ -118,8 +118,8 @@ proptest! {
         let mesh = geometry.mesh_area();
         let painted = geometry.painted_area();
         prop_assert!(mesh.is_finite() && painted.is_finite() && painted >= 0.0);
-        // The region never exceeds the mesh (the boolean union snaps to a fine integer grid).
-        prop_assert!(painted <= mesh * (1.0 + 1e-6) + 1e-6, "painted {} > mesh {}", painted, mesh);
+        // The region never exceeds the mesh (up to the boolean union's grid, about 1e-16 px).
+        prop_assert!(painted <= mesh * (1.0 + 1e-11) + 1e-11, "painted {} > mesh {}", painted, mesh);
         prop_assert!(geometry.region_contours().iter().flatten().all(|&p| finite(p)));
         // The fast functions give the same numbers.
         prop_assert!((xbsc::painted_area(&stroke, 0.25) - painted).abs() <= 1e-9 * (1.0 + painted));
@@ -136,12 +136,12 @@ proptest! {
         let geometry = StrokeGeometry::new(&stroke, &GeometryOptions::tolerance(0.25));
         let union = Region::union(&geometry.mesh).area;
         let painted = geometry.painted_area();
-        prop_assert!((union - painted).abs() <= 1e-6 * (1.0 + painted), "union {} vs painted {}", union, painted);
+        prop_assert!((union - painted).abs() <= 1e-11 * (1.0 + painted), "union {} vs painted {}", union, painted);
         // Where nothing folds or overlaps, the region is the mesh.
         let outline: Vec<_> = geometry.outline.points().collect();
         if !geometry.mesh.has_inverted_triangle(0.0) && is_simple_polygon(&outline) {
             let mesh = geometry.mesh_area();
-            prop_assert!((union - mesh).abs() <= 1e-6 * (1.0 + mesh), "union {} vs mesh {}", union, mesh);
+            prop_assert!((union - mesh).abs() <= 1e-11 * (1.0 + mesh), "union {} vs mesh {}", union, mesh);
         }
     }
 
@@ -192,7 +192,7 @@ proptest! {
         let mesh = geometry.mesh_area();
         let painted = geometry.painted_area();
         prop_assert!(mesh.is_finite() && painted.is_finite());
-        prop_assert!(painted <= mesh * (1.0 + 1e-6) + 1e-6);
+        prop_assert!(painted <= mesh * (1.0 + 1e-11) + 1e-11);
         prop_assert!(geometry.tessellation.stations.len() <= xbsc::tessellation::MAX_SAMPLES);
     }
 }

@@ -44,8 +44,10 @@ fn scaled(stroke: &Stroke, factor: f64) -> Stroke {
     out
 }
 
-/// The largest deviation, relative to the area, of the first differences of `area(s)` at
-/// `s = base + k h` from their mean: zero up to the curvature term `A'' h²` for a smooth area.
+/// Over `s = base + k h`, `k = 0..=16`, with every radius scaled by `s`: the largest deviation
+/// of the first differences of the painted area from their mean, and that mean, both relative
+/// to the area. For a smooth area the deviation is the curvature term `A'' h²` (about 1e-14 of
+/// the area for h = 1e-7) plus f64 rounding.
 fn roughness(stroke: &Stroke, base: f64, h: f64, tolerance: f64) -> (f64, f64) {
     let areas: Vec<f64> = (0..=16)
         .map(|k| painted_area(&scaled(stroke, base + k as f64 * h), tolerance))
@@ -67,13 +69,32 @@ fn painted_area_of_folded_strokes_is_smooth_in_the_radii() {
     let cases = [
         ("u-turn", u_turn, 1.0),
         ("apple stem x3", example_stroke("apple.json", "stem"), 3.0),
-        ("apple body-left", example_stroke("apple.json", "body-left"), 1.0),
-        ("apple body-right", example_stroke("apple.json", "body-right"), 1.0),
+        (
+            "apple body-left",
+            example_stroke("apple.json", "body-left"),
+            1.0,
+        ),
+        (
+            "apple body-right",
+            example_stroke("apple.json", "body-right"),
+            1.0,
+        ),
     ];
     for (name, s, base) in cases {
         let geometry = StrokeGeometry::new(&scaled(&s, base), &Default::default());
-        let folds = geometry.mesh.has_inverted_triangle(0.0);
+        assert!(
+            geometry.mesh.has_inverted_triangle(0.0),
+            "{name} must fold to exercise the union"
+        );
+        // Measured: at most 4e-14 of the area (the 32-bit union grid gave 4e-10 to 2e-9).
         let (rough, slope) = roughness(&s, base, 1e-7, 0.1);
-        eprintln!("{name}: folds {folds}, roughness {rough:.3e}, mean step {slope:.3e}");
+        assert!(
+            slope > 1e-8,
+            "{name}: the area must grow with the radii ({slope:e})"
+        );
+        assert!(
+            rough <= 1e-12,
+            "{name}: first differences vary by {rough:e} of the area"
+        );
     }
 }

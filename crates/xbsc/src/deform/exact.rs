@@ -17,12 +17,11 @@
 //! round-capped stroke `2sRL + π s²R²`), so it takes a handful of area evaluations (7 to 10
 //! for the gallery's strokes).
 //!
-//! The tolerance is met whenever the area is continuous in `s`. Two things make the measured
-//! area jump a little: the adaptive tessellation adding a sample (rare at the root), and, for
-//! the painted area of a stroke whose mesh folds or overlaps, the boolean union rounding its
-//! vertices to an integer grid (steps of about 1e-8 of a thin stroke's area). When the target
-//! sits in such a step the bracket closes on it and the solver keeps the closer side; the
-//! reported area and error are then the measured ones.
+//! The tolerance is met whenever the area is continuous in `s`. The measured area can jump a
+//! little where the adaptive tessellation adds a sample (rare at the root; the painted-region
+//! union itself is smooth to about 1e-14, see `region.rs`). When the target sits in such a
+//! step the bracket closes on it and the solver keeps the closer side; the reported area and
+//! error are then the measured ones.
 
 use super::constraints::RadiusRef;
 use super::error::{DeformError, Unreachable};
@@ -253,28 +252,15 @@ mod tests {
     use super::*;
     use crate::deform::constraints::StrokeConstraints;
     use crate::envelope::Side;
-    use crate::scene::{Caps, Color, ColorMode, ControlPoint, OutlineMode};
+    use crate::test_support::point;
 
     fn stroke(radii: &[[f64; 2]]) -> Stroke {
-        Stroke {
-            id: "s".into(),
-            degree: 1,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points: radii
-                .iter()
-                .enumerate()
-                .map(|(i, &r)| ControlPoint {
-                    x: 100.0 * i as f64,
-                    y: 0.0,
-                    r,
-                    color: [Color::BLACK; 2],
-                    outer: [None; 2],
-                })
-                .collect(),
-            parent: None,
-        }
+        let points = radii
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| point(100.0 * i as f64, 0.0, r))
+            .collect();
+        crate::test_support::stroke(points, 1)
     }
 
     /// A closed-form stand-in for the painted area of a polyline stroke: each segment a
