@@ -189,30 +189,17 @@ impl CapCurve {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{Caps, Color, ColorMode, ControlPoint, Stroke};
+    use crate::scene::ControlPoint;
+    use crate::test_support::{point, stroke};
 
     fn skeleton(r_end: [f64; 2], degree: usize) -> Skeleton {
-        let points = [(0.0, 0.0), (40.0, 30.0), (90.0, -20.0), (140.0, 10.0)]
-            .iter()
-            .map(|&(x, y)| ControlPoint {
-                x,
-                y,
-                r: r_end,
-                color: [Color::BLACK; 2],
-                outer: [None; 2],
-            })
-            .collect();
-        let mut points: Vec<ControlPoint> = points;
+        let mut points: Vec<ControlPoint> =
+            [(0.0, 0.0), (40.0, 30.0), (90.0, -20.0), (140.0, 10.0)]
+                .iter()
+                .map(|&(x, y)| point(x, y, r_end))
+                .collect();
         points[0].r = [6.0, 14.0];
-        Skeleton::new(&Stroke {
-            id: "s".into(),
-            degree,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points,
-            parent: None,
-        })
+        Skeleton::new(&stroke(points, degree))
     }
 
     #[test]
@@ -332,27 +319,16 @@ mod tests {
         let (sin, cos) = 0.7f64.sin_cos();
         let shift = Vec2::new(35.0, -12.0);
         let motion = |p: Point| Point::new(p.x * cos - p.y * sin, p.x * sin + p.y * cos) + shift;
-        let mut stroke = Stroke {
-            id: "s".into(),
-            degree: 3,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points: Vec::new(),
-            parent: None,
-        };
-        for (i, p) in base.control_points().enumerate() {
-            let q = motion(p);
-            let r = if i == 0 { [6.0, 14.0] } else { [10.0, 4.0] };
-            stroke.points.push(ControlPoint {
-                x: q.x,
-                y: q.y,
-                r,
-                color: [Color::BLACK; 2],
-                outer: [None; 2],
-            });
-        }
-        let moved = Skeleton::new(&stroke);
+        let points = base
+            .control_points()
+            .enumerate()
+            .map(|(i, p)| {
+                let q = motion(p);
+                let r = if i == 0 { [6.0, 14.0] } else { [10.0, 4.0] };
+                point(q.x, q.y, r)
+            })
+            .collect();
+        let moved = Skeleton::new(&stroke(points, 3));
         let custom = Cap::Custom {
             points: vec![[0.5, 1.2], [1.4, 0.2], [0.3, -0.8]],
         };

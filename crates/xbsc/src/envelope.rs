@@ -139,27 +139,15 @@ fn radius_slope(radius_d1: f64, speed: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{Caps, Color, ColorMode, ControlPoint, Stroke};
+    use crate::scene::Stroke;
+    use crate::test_support::point;
 
     fn stroke(points: &[(f64, f64, f64, f64)], degree: usize) -> Stroke {
-        Stroke {
-            id: "s".into(),
-            degree,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points: points
-                .iter()
-                .map(|&(x, y, r1, r2)| ControlPoint {
-                    x,
-                    y,
-                    r: [r1, r2],
-                    color: [Color::BLACK; 2],
-                    outer: [None; 2],
-                })
-                .collect(),
-            parent: None,
-        }
+        let points = points
+            .iter()
+            .map(|&(x, y, r1, r2)| point(x, y, [r1, r2]))
+            .collect();
+        crate::test_support::stroke(points, degree)
     }
 
     fn wavy() -> Skeleton {

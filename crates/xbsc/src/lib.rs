@@ -37,6 +37,8 @@ pub mod region;
 pub mod scene;
 pub mod skeleton;
 pub mod tessellation;
+#[cfg(test)]
+mod test_support;
 
 pub use scene::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
@@ -48,7 +50,7 @@ pub use kurbo;
 
 pub use bspline::{BSplineCurve, ClampedBasis};
 pub use cap::{CapCurve, End};
-pub use closest::{closest_point, ClosestPoint, Feature};
+pub use closest::{closest_point, ClosestPoint, Feature, FeatureSamples};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use error::GeometryError;
 pub use geometry::{mesh_area, painted_area, GeometryOptions, StrokeGeometry};

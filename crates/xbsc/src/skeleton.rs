@@ -470,27 +470,14 @@ fn bounding_extent(positions: &[[f64; 2]], radii: &[[f64; 2]]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{ControlPoint, Stroke};
+    use crate::scene::ControlPoint;
+    use crate::test_support::stroke;
 
-    pub(crate) fn point(x: f64, y: f64, r: [f64; 2]) -> ControlPoint {
+    /// Red on side 1, blue on side 2.
+    fn point(x: f64, y: f64, r: [f64; 2]) -> ControlPoint {
         ControlPoint {
-            x,
-            y,
-            r,
             color: [Color::rgb(255, 0, 0), Color::rgb(0, 0, 255)],
-            outer: [None, None],
-        }
-    }
-
-    fn stroke(points: Vec<ControlPoint>, degree: usize) -> Stroke {
-        Stroke {
-            id: "s".into(),
-            degree,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points,
-            parent: None,
+            ..crate::test_support::point(x, y, r)
         }
     }
 

@@ -207,28 +207,14 @@ pub(crate) fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{Caps, Color, ColorMode, ControlPoint, Stroke};
+    use crate::test_support::{point, stroke};
 
     fn skeleton(radius: f64) -> Skeleton {
         let points = [(0.0, 0.0), (60.0, 80.0), (120.0, -40.0), (200.0, 30.0)]
             .iter()
-            .map(|&(x, y)| ControlPoint {
-                x,
-                y,
-                r: [radius, radius * 0.5],
-                color: [Color::BLACK; 2],
-                outer: [None; 2],
-            })
+            .map(|&(x, y)| point(x, y, [radius, radius * 0.5]))
             .collect();
-        Skeleton::new(&Stroke {
-            id: "s".into(),
-            degree: 3,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points,
-            parent: None,
-        })
+        Skeleton::new(&stroke(points, 3))
     }
 
     #[test]

@@ -247,29 +247,16 @@ mod tests {
     use super::*;
     use crate::deform::constraints::StrokeConstraints;
     use crate::envelope::Side;
-    use crate::scene::{Caps, Color, ColorMode, ControlPoint, OutlineMode};
+    use crate::test_support::point;
 
     fn stroke() -> Stroke {
         let radii = [[30.0, 20.0], [40.0, 35.0], [25.0, 30.0], [10.0, 12.0]];
-        Stroke {
-            id: "s".into(),
-            degree: 1,
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points: radii
-                .iter()
-                .enumerate()
-                .map(|(i, &r)| ControlPoint {
-                    x: 0.0,
-                    y: 80.0 * i as f64,
-                    r,
-                    color: [Color::BLACK; 2],
-                    outer: [None; 2],
-                })
-                .collect(),
-            parent: None,
-        }
+        let points = radii
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| point(0.0, 80.0 * i as f64, r))
+            .collect();
+        crate::test_support::stroke(points, 1)
     }
 
     /// Trapezoids per side along a polyline, no caps: linear in the radii.

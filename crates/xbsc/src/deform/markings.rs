@@ -2,7 +2,9 @@
 //! when it deforms (paper §4 and Fig. 13).
 //!
 //! Each control point `p` of a marking is bound to the closest point of its parent among the
-//! side-1 envelope, the side-2 envelope and the skeleton, at parent parameter `t`. Its position
+//! side-1 envelope, the side-2 envelope and the skeleton, at parent parameter `t` (found by
+//! [`FeatureSamples::closest_point`], sampled once per parent; a tie, where a zero radius makes
+//! an envelope the skeleton itself, goes to the envelope, side 1 first). Its position
 //! is kept in the parent's local frame at `t`: with `c` the skeleton point, `a` the unit vector
 //! from `c` toward side `k`'s envelope point (`k`: the envelope's side, or for the skeleton the
 //! side `p` lies on), `b = a` turned by +90° (`(−a.y, a.x)`), and `r = r_k(t)` that side's
@@ -22,17 +24,12 @@
 
 use kurbo::{Point, Vec2};
 
+use super::squash::check_moved_point;
 use super::DeformError;
+use crate::closest::{Feature, FeatureSamples};
 use crate::envelope::{CrossSection, Side};
-use crate::scene::{Stroke, MAX_COORDINATE, MAX_RADIUS};
+use crate::scene::{Stroke, MAX_RADIUS};
 use crate::skeleton::Skeleton;
-
-/// Which part of the parent a marking point is tied to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Anchor {
-    Skeleton,
-    Envelope(Side),
-}
 
 /// The length unit of a binding's frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,7 +47,8 @@ pub enum FrameUnit {
 pub struct PointBinding {
     /// The parent's curve parameter of the closest point.
     pub t: f64,
-    pub anchor: Anchor,
+    /// The curve of the parent the point is tied to.
+    pub anchor: Feature,
     /// The side whose envelope direction is the frame's first axis.
     pub side: Side,
     /// Toward the envelope, in units of `unit`.
@@ -70,32 +68,24 @@ pub struct MarkingBinding {
     pub points: Vec<PointBinding>,
 }
 
-/// Samples per B-spline span for the closest-point search, before refinement.
-const SAMPLES_PER_SPAN: usize = 32;
-
 impl MarkingBinding {
     /// Binds every control point of `marking` to `parent` as it is now.
     pub fn bind(marking: &Stroke, parent: &Stroke) -> MarkingBinding {
         let skeleton = Skeleton::new(parent);
         let mode = parent.outline_mode;
-        let spans = parent.points.len().saturating_sub(parent.degree).max(1);
-        let samples: Vec<f64> = (0..=spans * SAMPLES_PER_SPAN)
-            .map(|i| i as f64 / (spans * SAMPLES_PER_SPAN) as f64)
-            .collect();
-        let sections: Vec<CrossSection> = samples
-            .iter()
-            .map(|&t| skeleton.cross_section(t, mode))
-            .collect();
+        let samples = FeatureSamples::new(&skeleton, mode);
         let points = marking
             .points
             .iter()
             .map(|point| {
                 let p = Point::new(point.x, point.y);
-                let (t, anchor, distance) = closest_point(&skeleton, mode, &samples, &sections, p);
+                // Ties (an envelope of zero radius is the skeleton) go to the envelope.
+                let closest = samples.closest_point(p);
+                let t = closest.t;
                 let section = skeleton.cross_section(t, mode);
-                let side = match anchor {
-                    Anchor::Envelope(side) => side,
-                    Anchor::Skeleton => {
+                let side = match closest.feature {
+                    Feature::Envelope(side) => side,
+                    Feature::Skeleton => {
                         if (p - section.point).dot(section.normal) >= 0.0 {
                             Side::One
                         } else {
@@ -108,13 +98,13 @@ impl MarkingBinding {
                 let offset = p - section.point;
                 PointBinding {
                     t,
-                    anchor,
+                    anchor: closest.feature,
                     side,
                     along: offset.dot(a) / unit_length,
                     sideways: offset.dot(b) / unit_length,
                     unit,
                     unit_length,
-                    distance,
+                    distance: closest.distance,
                 }
             })
             .collect();
@@ -138,15 +128,7 @@ impl MarkingBinding {
             let length = unit_length_now(&section, binding.side, binding.unit);
             let (a, b) = frame_axes(&section, binding.side);
             let p = section.point + (a * binding.along + b * binding.sideways) * length;
-            for value in [p.x, p.y] {
-                if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
-                    return Err(DeformError::CoordinateOutOfRange {
-                        stroke: original.id.clone(),
-                        index,
-                        value,
-                    });
-                }
-            }
+            check_moved_point(&original.id, index, p)?;
             let scale = if binding.unit == FrameUnit::Pixel {
                 1.0
             } else {
@@ -200,110 +182,21 @@ fn unit_length_now(section: &CrossSection, side: Side, unit: FrameUnit) -> f64 {
     }
 }
 
-/// The point of a cross-section on `anchor`.
-fn anchor_point(section: &CrossSection, anchor: Anchor) -> Point {
-    match anchor {
-        Anchor::Skeleton => section.point,
-        Anchor::Envelope(side) => section.envelope[side.index()],
-    }
-}
-
-/// The closest point to `p` on the skeleton and the two envelopes: `(t, anchor, distance)`.
-/// A dense sampling finds the best sample of each curve, then a golden-section search on the
-/// two neighbouring sample intervals refines it (distance along a smooth curve is unimodal
-/// that close to its minimum).
-fn closest_point(
-    skeleton: &Skeleton,
-    mode: crate::scene::OutlineMode,
-    samples: &[f64],
-    sections: &[CrossSection],
-    p: Point,
-) -> (f64, Anchor, f64) {
-    let anchors = [
-        Anchor::Envelope(Side::One),
-        Anchor::Envelope(Side::Two),
-        Anchor::Skeleton,
-    ];
-    let mut best = (0.0, Anchor::Skeleton, f64::INFINITY);
-    for anchor in anchors {
-        let (index, _) = sections
-            .iter()
-            .map(|section| anchor_point(section, anchor).distance_squared(p))
-            .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |best, (i, d)| if d < best.1 { (i, d) } else { best },
-            );
-        let low = samples[index.saturating_sub(1)];
-        let high = samples[(index + 1).min(samples.len() - 1)];
-        let distance = |t: f64| anchor_point(&skeleton.cross_section(t, mode), anchor).distance(p);
-        let t = golden_section_minimum(distance, low, high);
-        let d = distance(t);
-        // Ties (a point on the skeleton of a zero-width stroke) go to the earlier anchor.
-        if d < best.2 {
-            best = (t, anchor, d);
-        }
-    }
-    best
-}
-
-/// The minimum of a unimodal `f` on `[low, high]`, to a bracket of `1e-10` of the interval.
-fn golden_section_minimum(f: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
-    const INVERSE_PHI: f64 = 0.618_033_988_749_894_9;
-    let mut x1 = high - INVERSE_PHI * (high - low);
-    let mut x2 = low + INVERSE_PHI * (high - low);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    let width = (high - low) * 1e-10;
-    while high - low > width {
-        if f1 <= f2 {
-            high = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = high - INVERSE_PHI * (high - low);
-            f1 = f(x1);
-        } else {
-            low = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = low + INVERSE_PHI * (high - low);
-            f2 = f(x2);
-        }
-    }
-    let ends = [(low, f(low)), (high, f(high)), (x1, f1), (x2, f2)];
-    ends.iter()
-        .fold(ends[0], |best, &candidate| {
-            if candidate.1 < best.1 {
-                candidate
-            } else {
-                best
-            }
-        })
-        .0
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{Caps, Color, ColorMode, ControlPoint, OutlineMode};
+    use crate::test_support;
 
     fn stroke(id: &str, points: &[(f64, f64, [f64; 2])], parent: Option<&str>) -> Stroke {
+        let degree = 3.min(points.len() - 1);
+        let points = points
+            .iter()
+            .map(|&(x, y, r)| test_support::point(x, y, r))
+            .collect();
         Stroke {
             id: id.into(),
-            degree: 3.min(points.len() - 1),
-            color_mode: ColorMode::Linear,
-            outline_mode: OutlineMode::Exact,
-            caps: Caps::default(),
-            points: points
-                .iter()
-                .map(|&(x, y, r)| ControlPoint {
-                    x,
-                    y,
-                    r,
-                    color: [Color::BLACK; 2],
-                    outer: [None; 2],
-                })
-                .collect(),
             parent: parent.map(Into::into),
+            ..test_support::stroke(points, degree)
         }
     }
 
@@ -368,13 +261,13 @@ mod tests {
             Some("body"),
         );
         let binding = MarkingBinding::bind(&marking, &parent);
-        let anchors: Vec<Anchor> = binding.points.iter().map(|b| b.anchor).collect();
+        let anchors: Vec<Feature> = binding.points.iter().map(|b| b.anchor).collect();
         assert_eq!(
             anchors,
             [
-                Anchor::Envelope(Side::One),
-                Anchor::Skeleton,
-                Anchor::Envelope(Side::Two)
+                Feature::Envelope(Side::One),
+                Feature::Skeleton,
+                Feature::Envelope(Side::Two)
             ]
         );
         assert!((binding.points[0].distance - 2.0).abs() < 1e-6);

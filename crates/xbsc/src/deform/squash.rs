@@ -143,21 +143,28 @@ pub fn scale_control_points(
             continue;
         }
         let p = scale_along_axis(Point::new(point.x, point.y), pivot, direction, factor);
-        for value in [p.x, p.y] {
-            if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
-                return Err(DeformError::CoordinateOutOfRange {
-                    stroke: stroke.id.clone(),
-                    index,
-                    value,
-                });
-            }
-        }
+        check_moved_point(&stroke.id, index, p)?;
         moved.push(Some(p));
     }
     for (point, target) in stroke.points.iter_mut().zip(moved) {
         if let Some(p) = target {
             point.x = p.x;
             point.y = p.y;
+        }
+    }
+    Ok(())
+}
+
+/// Checks that control point `index` of stroke `stroke`, moved to `p`, keeps both coordinates
+/// finite and within the format's range (`|x|, |y| <= MAX_COORDINATE`).
+pub(crate) fn check_moved_point(stroke: &str, index: usize, p: Point) -> Result<(), DeformError> {
+    for value in [p.x, p.y] {
+        if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
+            return Err(DeformError::CoordinateOutOfRange {
+                stroke: stroke.to_owned(),
+                index,
+                value,
+            });
         }
     }
     Ok(())
