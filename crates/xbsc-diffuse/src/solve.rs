@@ -9,7 +9,8 @@ use crate::DiffuseError;
 /// The iterative method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
-    /// Conjugate gradients preconditioned by one symmetric multigrid V-cycle per iteration.
+    /// Conjugate gradients preconditioned by one symmetric multigrid cycle per iteration (a
+    /// V-cycle at the pixels, W-cycles on the coarse levels).
     Multigrid,
     /// Unpreconditioned BiCGSTAB (van der Vorst 1992), the solver of the XBSC paper; a baseline.
     BiCgStab,
@@ -21,8 +22,9 @@ pub struct SolveOptions {
     /// Stop when, for every channel `c`, `||b_c - A u_c||_2 <= tolerance * max_k ||b_k||_2`,
     /// where `A` is the 5-point operator on the free pixels and `b` the right-hand side made of
     /// the fixed neighbours' values. Relative, unitless; default `3e-5`, which keeps every free
-    /// pixel within 1e-4 of the exact discrete solution on the three diffusion-curve test scenes
-    /// at 700 x 700 (20 times under 0.5/255; `1e-4` saves an iteration but leaves up to 8e-4).
+    /// pixel within 1.7e-4 of the exact discrete solution on the three diffusion-curve test
+    /// scenes at 700 x 700 (more than 10 times under 0.5/255; `1e-4` saves an iteration on two
+    /// of them but leaves up to 5e-4, and a warm start after an edit up to three times more).
     pub tolerance: f32,
     /// Give up after this many iterations (the solution so far is returned, with
     /// `SolveStats::converged == false`). Default 200.
@@ -78,7 +80,7 @@ impl Default for SolveOptions {
 /// What a solve did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveStats {
-    /// Iterations of the method (each multigrid iteration applies one V-cycle).
+    /// Iterations of the method (each multigrid iteration applies one multigrid cycle).
     pub iterations: usize,
     /// The final relative residual `max_c ||b_c - A u_c|| / max_c ||b_c||`, recomputed from the
     /// solution (0 when nothing was free).
@@ -164,6 +166,11 @@ impl Solver {
     /// 4-neighbours `q` inside the grid (zero flux through the border), fixed pixels holding
     /// their values. `warm_start` (`width * height * channels` values, e.g. the previous
     /// solution) is the initial guess at the free pixels; without it the iteration starts from 0.
+    /// Either way [`Method::Multigrid`] first adds the solution of the first coarse level's
+    /// problem for the initial residual (nested iteration), then iterates. With the default
+    /// tolerance the ladybug scene takes 4 iterations at 700 x 700 and at 2048 x 2048 from 0,
+    /// and 4 and 3 from the previous solution after a short stroke is drawn: a warm start saves
+    /// little, since the change an edit makes is as large as the coarse start's error.
     ///
     /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
     /// region of free pixels then touches a fixed pixel (its neighbours outside it are all fixed,
@@ -261,17 +268,31 @@ impl<const N: usize> Vectors<N> {
                 // two drift apart: when a method stops, check the true residual and restart
                 // from it if it is still too large.
                 let mut iterations = 0;
+                // r = b - A u; from a zero start, b itself.
+                let mut residual_norms = if warm_start.is_none() {
+                    self.r.copy_from_slice(&self.b);
+                    norms(&self.b)
+                } else {
+                    hierarchy.fine.residual(&self.u, &self.b, &mut self.r)
+                };
+                // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and
+                // for the change a warm start leaves alike.
+                let unconverged = residual_norms.iter().any(|&norm| norm > threshold);
+                if options.method == Method::Multigrid && unconverged {
+                    hierarchy.add_coarse_solution(&self.r, &mut self.u);
+                    residual_norms = hierarchy.fine.residual(&self.u, &self.b, &mut self.r);
+                }
                 let residual = loop {
+                    let residual = residual_norms.into_iter().fold(0.0f64, f64::max);
+                    if residual <= threshold || iterations >= options.max_iterations {
+                        break residual / b_norm;
+                    }
                     let left = options.max_iterations - iterations;
                     iterations += match options.method {
                         Method::Multigrid => self.conjugate_gradients(hierarchy, threshold, left),
                         Method::BiCgStab => self.bicgstab(hierarchy, threshold, left),
                     };
-                    hierarchy.fine.residual(&self.u, &self.b, &mut self.r);
-                    let residual = norms(&self.r).into_iter().fold(0.0f64, f64::max);
-                    if residual <= threshold || iterations >= options.max_iterations {
-                        break residual / b_norm;
-                    }
+                    residual_norms = hierarchy.fine.residual(&self.u, &self.b, &mut self.r);
                 };
                 stats.iterations = iterations;
                 stats.residual = residual;
@@ -290,11 +311,14 @@ impl<const N: usize> Vectors<N> {
             let start = y * width;
             let fixed_row = &fixed[start..start + width];
             let fixed_row_values = &fixed_values[start * N..(start + width) * N];
-            for (x, out) in out_row.chunks_exact_mut(N).enumerate() {
-                if fixed_row[x] {
-                    out.copy_from_slice(&fixed_row_values[x * N..(x + 1) * N]);
-                } else {
-                    out.copy_from_slice(&u_row[x]);
+            for (((out, u), &is_fixed), fixed_value) in out_row
+                .chunks_exact_mut(N)
+                .zip(u_row)
+                .zip(fixed_row)
+                .zip(fixed_row_values.chunks_exact(N))
+            {
+                for k in 0..N {
+                    out[k] = if is_fixed { fixed_value[k] } else { u[k] };
                 }
             }
         }
@@ -358,8 +382,8 @@ impl<const N: usize> Vectors<N> {
         }
     }
 
-    /// Preconditioned conjugate gradients, one independent recurrence per lane; returns the
-    /// iteration count.
+    /// Preconditioned conjugate gradients from `u` with `r = b - A u` not yet small enough, one
+    /// independent recurrence per lane; returns the iteration count (at least 1).
     fn conjugate_gradients(
         &mut self,
         hierarchy: &mut Hierarchy,
@@ -367,41 +391,14 @@ impl<const N: usize> Vectors<N> {
         max_iterations: usize,
     ) -> usize {
         let Vectors {
-            u,
-            b,
-            r,
-            z,
-            p,
-            q,
-            row,
+            u, r, z, p, q, row, ..
         } = self;
-        hierarchy.fine.residual(u, b, r);
-        if converged(&norms(r), threshold) {
-            return 0;
-        }
         let mut rz = hierarchy.precondition(r, z, row);
         let mut beta = None;
         for iteration in 1..=max_iterations {
             let pq = hierarchy.fine.update_direction_and_apply(z, beta, p, q);
             let alpha: [f32; N] = std::array::from_fn(|k| ratio(rz[k], pq[k]));
-            let mut r_norm_squared = [0.0f64; N];
-            for ((uc, rc), (pc, qc)) in u
-                .chunks_mut(CHUNK)
-                .zip(r.chunks_mut(CHUNK))
-                .zip(p.chunks(CHUNK).zip(q.chunks(CHUNK)))
-            {
-                let mut partial = [0.0f32; N];
-                for (((ui, ri), pi), qi) in uc.iter_mut().zip(rc.iter_mut()).zip(pc).zip(qc) {
-                    for k in 0..N {
-                        ui[k] += alpha[k] * pi[k];
-                        ri[k] -= alpha[k] * qi[k];
-                        partial[k] += ri[k] * ri[k];
-                    }
-                }
-                for k in 0..N {
-                    r_norm_squared[k] += f64::from(partial[k]);
-                }
-            }
+            let r_norm_squared = update_solution_and_residual(u, r, p, q, alpha);
             if converged(&r_norm_squared.map(f64::sqrt), threshold) || iteration == max_iterations {
                 return iteration;
             }
@@ -412,12 +409,11 @@ impl<const N: usize> Vectors<N> {
         max_iterations
     }
 
-    /// Unpreconditioned BiCGSTAB, one independent recurrence per lane; returns the iteration
-    /// count.
+    /// Unpreconditioned BiCGSTAB from `u` with `r = b - A u` not yet small enough, one
+    /// independent recurrence per lane; returns the iteration count (at least 1).
     fn bicgstab(&mut self, hierarchy: &Hierarchy, threshold: f64, max_iterations: usize) -> usize {
         let Vectors {
             u,
-            b,
             r,
             z: r_hat,
             p,
@@ -425,10 +421,6 @@ impl<const N: usize> Vectors<N> {
             ..
         } = self;
         let op = &hierarchy.fine;
-        op.residual(u, b, r);
-        if converged(&norms(r), threshold) {
-            return 0;
-        }
         let mut s = vec![[0.0f32; N]; r.len()];
         let mut t = vec![[0.0f32; N]; r.len()];
         r_hat.copy_from_slice(r);
@@ -544,6 +536,60 @@ pub(crate) fn validate(
 /// Cells between `f64` accumulations of the `f32` partial sums.
 const CHUNK: usize = 1024;
 
+/// Floats in one SIMD-friendly group: whole cells of 3 or of 4 lanes (4 or 3 cells).
+const WIDE: usize = 12;
+
+/// `u += alpha p`, `r -= alpha q` per lane; returns the per-lane `r . r` after the update.
+///
+/// On the flat arrays in groups of [`WIDE`] floats, `alpha` repeated along a group, so the
+/// compiler uses full-width SIMD whatever the lane count.
+fn update_solution_and_residual<const N: usize>(
+    u: &mut [Lanes<N>],
+    r: &mut [Lanes<N>],
+    p: &[Lanes<N>],
+    q: &[Lanes<N>],
+    alpha: [f32; N],
+) -> [f64; N] {
+    let alpha_wide: [f32; WIDE] = std::array::from_fn(|j| alpha[j % N]);
+    let mut total = [0.0f64; N];
+    for (((uc, rc), pc), qc) in u
+        .chunks_mut(CHUNK)
+        .zip(r.chunks_mut(CHUNK))
+        .zip(p.chunks(CHUNK))
+        .zip(q.chunks(CHUNK))
+    {
+        let (uc, rc) = (uc.as_flattened_mut(), rc.as_flattened_mut());
+        let (pc, qc) = (pc.as_flattened(), qc.as_flattened());
+        let mut partial = [0.0f32; WIDE];
+        let mut groups = uc
+            .chunks_exact_mut(WIDE)
+            .zip(rc.chunks_exact_mut(WIDE))
+            .zip(pc.chunks_exact(WIDE).zip(qc.chunks_exact(WIDE)));
+        for ((ug, rg), (pg, qg)) in &mut groups {
+            // Fixed-size groups, so the loop below is straight-line SIMD code.
+            let ug: &mut [f32; WIDE] = ug.try_into().expect("a whole group");
+            let rg: &mut [f32; WIDE] = rg.try_into().expect("a whole group");
+            let pg: &[f32; WIDE] = pg.try_into().expect("a whole group");
+            let qg: &[f32; WIDE] = qg.try_into().expect("a whole group");
+            *ug = std::array::from_fn(|j| ug[j] + alpha_wide[j] * pg[j]);
+            let residual: [f32; WIDE] = std::array::from_fn(|j| rg[j] - alpha_wide[j] * qg[j]);
+            *rg = residual;
+            partial = std::array::from_fn(|j| partial[j] + residual[j] * residual[j]);
+        }
+        // The cells past the last whole group (fewer than WIDE floats, a whole number of cells).
+        let done = uc.len() / WIDE * WIDE;
+        for j in done..uc.len() {
+            uc[j] += alpha_wide[j % WIDE] * pc[j];
+            rc[j] -= alpha_wide[j % WIDE] * qc[j];
+            partial[j % WIDE] += rc[j] * rc[j];
+        }
+        for (j, value) in partial.iter().enumerate() {
+            total[j % N] += f64::from(*value);
+        }
+    }
+    total
+}
+
 /// `numerator / denominator`, or 0 when that is not a finite number (a lane that has converged
 /// exactly).
 fn ratio(numerator: f64, denominator: f64) -> f32 {
@@ -555,21 +601,21 @@ fn ratio(numerator: f64, denominator: f64) -> f32 {
     }
 }
 
-fn converged<const N: usize>(norms: &[f64; N], threshold: f64) -> bool {
+fn converged<const L: usize>(norms: &[f64; L], threshold: f64) -> bool {
     norms.iter().all(|&n| n <= threshold)
 }
 
 /// Per-lane dot product, accumulated in `f64` over chunks of `f32` sums.
-fn dot<const N: usize>(a: &[Lanes<N>], b: &[Lanes<N>]) -> [f64; N] {
-    let mut total = [0.0f64; N];
+fn dot<const L: usize>(a: &[Lanes<L>], b: &[Lanes<L>]) -> [f64; L] {
+    let mut total = [0.0f64; L];
     for (ac, bc) in a.chunks(CHUNK).zip(b.chunks(CHUNK)) {
-        let mut partial = [0.0f32; N];
+        let mut partial = [0.0f32; L];
         for (x, y) in ac.iter().zip(bc) {
-            for k in 0..N {
+            for k in 0..L {
                 partial[k] += x[k] * y[k];
             }
         }
-        for k in 0..N {
+        for k in 0..L {
             total[k] += f64::from(partial[k]);
         }
     }
@@ -577,6 +623,6 @@ fn dot<const N: usize>(a: &[Lanes<N>], b: &[Lanes<N>]) -> [f64; N] {
 }
 
 /// Per-lane Euclidean norms.
-fn norms<const N: usize>(a: &[Lanes<N>]) -> [f64; N] {
+fn norms<const L: usize>(a: &[Lanes<L>]) -> [f64; L] {
     dot(a, a).map(f64::sqrt)
 }
