@@ -39,4 +39,4 @@ web-test:
 test: rust-checks rust-test web-test
 
 bench:
-	$(CARGO) bench --workspace
+	XBSC_BENCH_BASELINE=1 $(CARGO) bench --workspace
