@@ -5,6 +5,9 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib-web.sh"
 cd "$ROOT"
 
+# WebAssembly SIMD (every current browser and Node.js has it) lets the solver's inner loops
+# vectorise: about 20 % off a 700 x 460 diffused refresh in the editor.
+export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="${CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS:--C target-feature=+simd128}"
 cargo build -p xbsc-wasm --release --target wasm32-unknown-unknown
 want="$(pinned_wasm_bindgen_version)"
 have="$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)"
