@@ -513,7 +513,8 @@ test("measure frame times while dragging a control point of the eye example", as
     await waitFrames(page, 1);
   }
   await page.mouse.up();
-  const dragMs = Date.now() - started;
+  const released = Date.now();
+  const dragMs = released - started;
   const diffused = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
   const d = (f) => diffused[Math.min(diffused.length - 1, Math.floor(f * diffused.length))].toFixed(1);
   console.log(`       frame times dragging it in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
@@ -521,6 +522,9 @@ test("measure frame times while dragging a control point of the eye example", as
   const l = (f) => lat[Math.min(lat.length - 1, Math.floor(f * lat.length))].toFixed(1);
   console.log(`       edit to its first diffused picture (${lat.length} edits, preview scale while dragging): median ${l(0.5)} ms, p95 ${l(0.95)} ms, max ${l(1)} ms`);
   await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
+  // The full-resolution picture follows once the pointer has rested (the stage waits for that
+  // before leaving the preview scale), so this includes the rest period.
+  console.log(`       last change to the full-resolution diffused picture: ${Date.now() - released} ms`);
   await shot(ctx, "16-diffused-eye-after-drag");
   await page.getByLabel("Construction view").check();
   await page.keyboard.press("Control+z");

@@ -95,7 +95,9 @@ export class Stage {
 
   /** The scale the pictures are made at now: reduced while the user edits. */
   private pictureScale(): number {
-    const editing = this.editor.inGesture || performance.now() - this.lastChange < SETTLE_MS;
+    // Only a gesture in progress (a drag whose pointer moved within SETTLE_MS) keeps the
+    // preview scale: once it ends, or the pointer rests, the full-resolution picture follows.
+    const editing = this.editor.inGesture && performance.now() - this.lastChange < SETTLE_MS;
     if (!editing) return 1;
     const { width, height } = this.editor.scene.canvas;
     return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
