@@ -131,9 +131,13 @@ criterion_group!(benches, solve_700, solve_2048);
 
 fn main() {
     let filter_mentions_baseline = std::env::args().any(|a| a == "baseline");
+    // `make bench` sets XBSC_BENCH_BASELINE so that the ratio to BiCGSTAB comes from the same
+    // run as the criterion figures; the filter `baseline` runs the comparison alone.
     if filter_mentions_baseline || std::env::var_os("XBSC_BENCH_BASELINE").is_some() {
         baseline();
-        return;
+        if filter_mentions_baseline {
+            return;
+        }
     }
     benches();
     Criterion::default().configure_from_args().final_summary();
