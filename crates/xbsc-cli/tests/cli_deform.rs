@@ -334,3 +334,32 @@ fn animate_refuses_bad_cycles() {
     assert_eq!(run.status.code(), Some(1));
     assert!(stderr(&run).contains("\"jug\""), "{}", stderr(&run));
 }
+
+/// A stroke whose measured area jumps across the target (a radius far above its neighbours',
+/// where the envelope falls back): the exact method keeps the closest area it found, and says
+/// on stderr that it missed its tolerance rather than passing over it in silence.
+#[test]
+fn a_missed_exact_tolerance_is_reported() {
+    let scratch = Scratch::new("jump");
+    let out = scratch.path("stretched.json");
+    let input = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/deform_jump.json");
+    let run = xbsc(&[
+        "deform",
+        input,
+        "-o",
+        &out,
+        "--all",
+        "--stretch",
+        "1.3",
+        "--stats",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let line: Value = serde_json::from_str(stdout(&run).trim()).unwrap();
+    let error = line["relative_error"].as_f64().unwrap();
+    assert_eq!(
+        error > 1e-9,
+        stderr(&run).contains("warning: stroke \"fold\""),
+        "{}",
+        stderr(&run)
+    );
+}

@@ -118,6 +118,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .deform_stroke(&mut deformed, k, &squash, &options)
             .map_err(deform_error)?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
+        let tolerance = xbsc::deform::ExactOptions::DEFAULT.relative_tolerance;
+        if report.anneal.is_none() && report.relative_error > tolerance {
+            // Not an error (the stroke is as close as the measured area allows), but never silent.
+            eprintln!(
+                "xbsc deform: warning: stroke \"{}\": the area was restored only to a relative error of {:.1e} (the exact method aims at {tolerance:.0e}): the measured area jumps across the target, where the outline's sampling or an envelope's fallback changes",
+                report.stroke, report.relative_error
+            );
+        }
         if args.stats {
             println!("{}", stats_line(&report, ms));
         }
