@@ -335,11 +335,12 @@ fn animate_refuses_bad_cycles() {
     assert!(stderr(&run).contains("\"jug\""), "{}", stderr(&run));
 }
 
-/// A stroke whose measured area jumps across the target (a radius far above its neighbours',
-/// where the envelope falls back): the exact method keeps the closest area it found, and says
-/// on stderr that it missed its tolerance rather than passing over it in silence.
+/// A stroke with a stationary end (its last two control points equal, radii from 0 to 90 px),
+/// whose end envelope used to jump with the radii so that the exact method missed its
+/// tolerance: it now converges, and the warning on stderr appears exactly when the error is
+/// above the tolerance.
 #[test]
-fn a_missed_exact_tolerance_is_reported() {
+fn exact_deform_of_a_stationary_end_converges_and_warns_only_on_a_miss() {
     let scratch = Scratch::new("jump");
     let out = scratch.path("stretched.json");
     let input = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/deform_jump.json");
@@ -356,10 +357,6 @@ fn a_missed_exact_tolerance_is_reported() {
     assert!(run.status.success(), "{}", stderr(&run));
     let line: Value = serde_json::from_str(stdout(&run).trim()).unwrap();
     let error = line["relative_error"].as_f64().unwrap();
-    assert_eq!(
-        error > 1e-9,
-        stderr(&run).contains("warning: stroke \"fold\""),
-        "{}",
-        stderr(&run)
-    );
+    assert!(error <= 1e-9, "relative error {error}");
+    assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
 }

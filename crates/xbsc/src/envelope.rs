@@ -17,9 +17,24 @@
 //!
 //! Where `|r_k'| >= |c'|` a disk contains its neighbour and the family has no envelope. There
 //! `q_k` is clamped to `±MAX_RADIUS_SLOPE`, which keeps `e_k` continuous in `t`, on the disk,
-//! and never NaN; the point then sits about 8° off the tangent. Where `c' = 0` the tangent is
-//! the limit direction of [`Skeleton::tangent`] and `q_k = ±MAX_RADIUS_SLOPE` by the sign of
-//! `r_k'` (0 when `r_k'` is zero too), the limit of the clamp.
+//! and never NaN; the point then sits about 8° off the tangent.
+//!
+//! Where `c' = 0` (repeated control points; "zero" is `|c'| <= 1e-10 (1 + extent)`, since
+//! rounding leaves noise of about 1e-13 there) the tangent is the limit direction of
+//! [`Skeleton::tangent`] and `q_k` is the limit of `r_k'/|c'|` from the same side `σ` (`+1`
+//! for `t → t₀⁺`, `−1` at `t = 1`), clamped as above:
+//!
+//! * `r_k' ≠ 0`: `q_k → ±∞`, so `q_k = ±MAX_RADIUS_SLOPE` by the sign of `r_k'`;
+//! * `r_k' = 0` too (within the same threshold, e.g. the last two control points equal in
+//!   position *and* radius): with `c'(t₀ + σh) ≈ σh c''` and `r'(t₀ + σh) ≈ σh r''`,
+//!   L'Hôpital gives `q_k = σ r_k''/|c''|`; `±MAX_RADIUS_SLOPE` by the sign of `σ r_k''` when
+//!   `c''` vanishes too, and 0 when `r_k''` does as well.
+//!
+//! Taking the ratio of the two rounding noises instead put the end's envelope point anywhere
+//! between `q = −0.99` and `+0.99`, and made the areas jump by tens of square pixels under a
+//! 0.02 % change of the radii. The limit itself is discontinuous in the data where `r_k'`
+//! crosses zero at a stationary end (any `r_k' ≠ 0` gives `±0.99`): that is the exact
+//! envelope's own behaviour (a disk family with `|r'| > |c'|` has none), not a sampling effect.
 //!
 //! [`OutlineMode::Offset`] is the plain normal offset `c ± r_k N1` (`q_k = 0`).
 
@@ -98,11 +113,11 @@ impl Skeleton {
     ) -> CrossSection {
         let tangent = self.tangent_from(t, shape.d1, shape.d2);
         let normal = side_one_normal(tangent);
-        let speed = shape.d1.hypot();
+        let zero = self.zero_derivative();
         let direction = Side::BOTH.map(|side| {
             let q = match mode {
                 OutlineMode::Offset => 0.0,
-                OutlineMode::Exact => radius_slope(shape.radius_d1[side.index()], speed),
+                OutlineMode::Exact => radius_slope(shape, side.index(), zero, t),
             };
             let across = (1.0 - q * q).sqrt();
             tangent * -q + normal * (side.normal_sign() * across)
@@ -120,17 +135,30 @@ impl Skeleton {
     }
 }
 
-/// `q = r'/|c'|` clamped to `±MAX_RADIUS_SLOPE`; `c' = 0` gives the clamp's limit.
-fn radius_slope(radius_d1: f64, speed: f64) -> f64 {
-    if speed > 0.0 {
-        let q = radius_d1 / speed;
+/// `q = r_k'/|c'|` clamped to `±MAX_RADIUS_SLOPE`; where `|c'| <= zero`, its one-sided limit
+/// (see the module docs).
+fn radius_slope(shape: &ShapeSample, k: usize, zero: f64, t: f64) -> f64 {
+    let clamp = |q: f64| {
         if q.is_nan() {
             0.0
         } else {
             q.clamp(-MAX_RADIUS_SLOPE, MAX_RADIUS_SLOPE)
         }
-    } else if radius_d1 != 0.0 {
-        MAX_RADIUS_SLOPE.copysign(radius_d1)
+    };
+    let speed = shape.d1.hypot();
+    if speed > zero {
+        return clamp(shape.radius_d1[k] / speed);
+    }
+    let radius_d1 = shape.radius_d1[k];
+    if radius_d1.abs() > zero {
+        return MAX_RADIUS_SLOPE.copysign(radius_d1);
+    }
+    let radius_d2 = Skeleton::limit_side(t) * shape.radius_d2[k];
+    let curvature_length = shape.d2.hypot();
+    if curvature_length > zero {
+        clamp(radius_d2 / curvature_length)
+    } else if radius_d2.abs() > zero {
+        MAX_RADIUS_SLOPE.copysign(radius_d2)
     } else {
         0.0
     }

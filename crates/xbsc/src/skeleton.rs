@@ -53,6 +53,7 @@ pub(crate) struct ShapeSample {
     pub d2: Vec2,
     pub radius: [f64; 2],
     pub radius_d1: [f64; 2],
+    pub radius_d2: [f64; 2],
 }
 
 /// The B-spline skeleton of one stroke and its blended radii and colours.
@@ -328,7 +329,7 @@ impl Skeleton {
 
     /// Positions and radii at `t` with their derivatives, from the power form.
     pub(crate) fn shape(&self, t: f64) -> ShapeSample {
-        let [[x, y, r1, r2], [dx, dy, dr1, dr2], [ddx, ddy, _, _]] = self.shape.eval(t);
+        let [[x, y, r1, r2], [dx, dy, dr1, dr2], [ddx, ddy, ddr1, ddr2]] = self.shape.eval(t);
         ShapeSample {
             point: Point::new(x, y),
             d1: Vec2::new(dx, dy),
@@ -336,18 +337,35 @@ impl Skeleton {
             // Non-negative weights keep the radii >= 0; the max guards against rounding.
             radius: [r1.max(0.0), r2.max(0.0)],
             radius_d1: [dr1, dr2],
+            radius_d2: [ddr1, ddr2],
+        }
+    }
+
+    /// Derivative lengths at or below this count as zero: `1e-10 (1 + extent)`. Where the
+    /// control points repeat, `c'` is exactly zero in real arithmetic but rounding noise in
+    /// floating point, so the degenerate cases must be decided against a threshold.
+    pub(crate) fn zero_derivative(&self) -> f64 {
+        1e-10 * (1.0 + self.extent)
+    }
+
+    /// The side a degenerate point's limits are taken from: `+1` for `t → t₀⁺` inside the
+    /// domain, `−1` for `t → 1⁻` (see [`Skeleton::tangent`]).
+    pub(crate) fn limit_side(t: f64) -> f64 {
+        if t >= 1.0 {
+            -1.0
+        } else {
+            1.0
         }
     }
 
     /// The tangent of [`Skeleton::tangent`] from derivatives already evaluated at `t`.
     pub(crate) fn tangent_from(&self, t: f64, d1: Vec2, d2: Vec2) -> Vec2 {
-        let zero = 1e-10 * (1.0 + self.extent);
+        let zero = self.zero_derivative();
         let speed = d1.hypot();
         if speed > zero {
             return d1 / speed;
         }
-        let from_left = t >= 1.0;
-        let sign = if from_left { -1.0 } else { 1.0 };
+        let sign = Skeleton::limit_side(t);
         let curvature_length = d2.hypot();
         if curvature_length > zero {
             return d2 * (sign / curvature_length);
