@@ -1,39 +1,23 @@
 //! `xbsc deform` and `xbsc animate` run as a user would: files written, stats printed, bad
 //! requests refused with exit 1 and a message naming what is wrong.
 
+mod common;
+
+use common::{fresh_directory, stderr, stdout, xbsc};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 const VASE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../xbsc/tests/deform_vase.json"
 );
 
-fn xbsc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xbsc"))
-        .args(args)
-        .output()
-        .expect("the xbsc binary runs")
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
 /// A scratch directory for one test, removed on drop.
 struct Scratch(PathBuf);
 
 impl Scratch {
     fn new(test: &str) -> Scratch {
-        let directory =
-            std::env::temp_dir().join(format!("xbsc-cli-deform-{}-{test}", std::process::id()));
-        std::fs::create_dir_all(&directory).unwrap();
-        Scratch(directory)
+        Scratch(fresh_directory("deform", test))
     }
 
     fn path(&self, name: &str) -> String {
@@ -226,10 +210,8 @@ fn an_impossible_target_exits_1_and_names_the_stroke() {
             args.push(format!("vase:{point}:{side}"));
         }
     }
-    let run = Command::new(env!("CARGO_BIN_EXE_xbsc"))
-        .args(&args)
-        .output()
-        .unwrap();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let run = xbsc(&args);
     assert_eq!(run.status.code(), Some(1));
     assert!(
         stderr(&run).contains("stroke \"vase\": cannot restore the area"),

@@ -1,30 +1,16 @@
 //! `xbsc diffuse` end to end: the output keeps the fixed pixels and fills the others; bad input
 //! is refused with exit 1 and a message that names the problem.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::{stderr, xbsc_in as xbsc};
+use std::path::PathBuf;
 use xbsc_diffuse::Constraints;
 use xbsc_render::Image;
 
 /// A fresh directory for one test.
 fn workspace(name: &str) -> PathBuf {
-    let directory =
-        std::env::temp_dir().join(format!("xbsc-cli-diffuse-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&directory);
-    std::fs::create_dir_all(&directory).unwrap();
-    directory
-}
-
-fn xbsc(args: &[&str], directory: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xbsc"))
-        .args(args)
-        .current_dir(directory)
-        .output()
-        .unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
+    common::fresh_directory("diffuse", name)
 }
 
 /// A 64 x 48 constraint image: a closed red/blue curve and a green corner pixel.

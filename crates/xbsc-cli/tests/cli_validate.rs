@@ -1,23 +1,10 @@
 //! `xbsc validate` and `xbsc geometry`, run as a user would: messages, exit codes, output.
 
+mod common;
+
+use common::{stderr, stdout, xbsc};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn xbsc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xbsc"))
-        .args(args)
-        .output()
-        .expect("the xbsc binary runs")
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
 
 /// A scratch file with `text`, removed on drop.
 struct Scratch(PathBuf);

@@ -1,8 +1,10 @@
 //! `xbsc render` and `xbsc export` end to end: files written, bad input refused with exit 1 and
 //! a message that names the problem.
 
+mod common;
+
+use common::{stderr, xbsc_in as xbsc};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 const SCENE: &str = r##"{
   "format": "xbsc", "version": 1,
@@ -18,24 +20,9 @@ const SCENE: &str = r##"{
 
 /// A fresh directory for one test, holding the scene as `scene.json`.
 fn workspace(name: &str) -> PathBuf {
-    let directory =
-        std::env::temp_dir().join(format!("xbsc-cli-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&directory);
-    std::fs::create_dir_all(&directory).unwrap();
+    let directory = common::fresh_directory("render", name);
     std::fs::write(directory.join("scene.json"), SCENE).unwrap();
     directory
-}
-
-fn xbsc(args: &[&str], directory: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xbsc"))
-        .args(args)
-        .current_dir(directory)
-        .output()
-        .unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
