@@ -69,12 +69,7 @@ impl Grid {
 /// A zero-filled vector of `len` elements, or [`DiffuseError::OutOfMemory`] instead of an abort.
 pub(crate) fn try_filled<T: Clone>(len: usize, value: T) -> Result<Vec<T>, DiffuseError> {
     let mut vector = Vec::new();
-    vector
-        .try_reserve_exact(len)
-        .map_err(|_| DiffuseError::OutOfMemory {
-            bytes: len.saturating_mul(std::mem::size_of::<T>()),
-        })?;
-    vector.resize(len, value);
+    try_refill(&mut vector, len, value)?;
     Ok(vector)
 }
 

@@ -56,31 +56,24 @@ pub fn scene_from_svg(svg: &str) -> Result<xbsc::Scene, RenderError> {
 /// Escapes text for an XML text node: `& < >`, and carriage returns, which XML parsers would
 /// otherwise turn into line feeds. Quotes stay as they are, so embedded JSON stays readable.
 pub fn escape_xml_text(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '\r' => out.push_str("&#13;"),
-            _ => out.push(c),
-        }
-    }
-    out
+    escape(text, false)
 }
 
-/// Escapes text for an XML attribute value or text node: `& < > " '`, and carriage returns,
-/// which XML parsers would otherwise turn into line feeds.
+/// Escapes text for an XML attribute value or text node: as [`escape_xml_text`], and `" '`.
 pub fn escape_xml(text: &str) -> String {
+    escape(text, true)
+}
+
+fn escape(text: &str, quotes: bool) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
             '&' => out.push_str("&amp;"),
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
             '\r' => out.push_str("&#13;"),
+            '"' if quotes => out.push_str("&quot;"),
+            '\'' if quotes => out.push_str("&apos;"),
             _ => out.push(c),
         }
     }
