@@ -5,8 +5,8 @@
 //! Curves carry colours on their two sides; [`Constraints::draw_polyline`] turns them into fixed
 //! pixels; [`solve`] fills every other pixel with the solution of the discrete Laplace equation
 //! (the 5-point stencil, zero flux through the image border), per colour channel, by conjugate
-//! gradients preconditioned with a multigrid cycle (a V-cycle at the pixels, W-cycles below)
-//! whose coarse levels keep the thin fixed curves (Galerkin coarsening, see [`Solver`]). A [`Solver`] keeps its buffers for repeated
+//! gradients preconditioned with a multigrid W-cycle whose coarse levels keep the thin fixed
+//! curves (Galerkin coarsening, see [`Solver`]). A [`Solver`] keeps its buffers for repeated
 //! solves and takes a warm start. [`solve_direct`] solves the same system exactly (sparse
 //! Cholesky), the reference of the tests; [`Method::BiCgStab`] is the XBSC paper's method, a
 //! baseline for the benchmarks.
@@ -19,6 +19,7 @@ mod direct;
 mod error;
 mod grid;
 mod multigrid;
+mod simd;
 mod solve;
 
 pub use constraints::{Constraints, BAND_HALF_WIDTH};

@@ -21,645 +21,1095 @@
 //! when coarsening. `A_c` is symmetric positive definite whenever `A` is (P has full column
 //! rank).
 //!
-//! The cycle: one red-black Gauss-Seidel sweep (red then black), the residual restricted by
-//! `P^T`, the coarse correction, interpolated by `P` and scaled by [`COARSE_CORRECTION_SCALE`],
-//! then one sweep in the reverse order (black then red), so the cycle is a symmetric operator.
-//! Piecewise-constant interpolation under-corrects smooth errors; the scale compensates
-//! (Braess, "Towards algebraic multigrid for elliptic problems of second order", Computing 55,
-//! 1995). The pixels visit the first coarse level once; every coarser level is visited twice
-//! by the one above it (a W-cycle below the first coarse level). On the ladybug scene at
-//! 700 x 700 from a zero start (no nested iteration) a V-cycle everywhere takes 12 iterations,
-//! W-cycles everywhere 6, and this mix 7 in about 5% less time than all W: the first coarse
-//! level, a quarter of the pixels, is the one whose second visit costs; below it a W-cycle
-//! costs little and saves many iterations.
+//! The cycle: red-black Gauss-Seidel sweeps (red then black; two at the pixels, one on the
+//! coarse levels), the residual restricted by `P^T`, the coarse correction, interpolated by `P`
+//! and scaled by [`COARSE_CORRECTION_SCALE`], then as many sweeps in the reverse order (black
+//! then red), so the cycle is a symmetric operator. Piecewise-constant interpolation
+//! under-corrects smooth errors; the scale compensates (Braess, "Towards algebraic multigrid
+//! for elliptic problems of second order", Computing 55, 1995). Every level solves its coarse
+//! problem with two cycles of the level below (a W-cycle).
 //!
-//! A solve starts with nested iteration ([`Hierarchy::add_coarse_solution`]): the residual's
-//! problem on the first coarse level, solved by a few cycles, interpolated to the pixels.
+//! A solve starts with nested iteration ([`Hierarchy::add_coarse_solution`]): full multigrid
+//! on the residual's problem, from an exact solve on the coarsest level up to the first
+//! coarse level, interpolated to the pixels.
 //!
 //! After a red-black sweep the residual is 0 at the black cells (relaxed last, from their final
 //! red neighbours), so the restriction computes it at the red cells only.
 //!
-//! Cells are stored with one ring of padding cells (weight 0, value 0) so the stencil needs no
-//! neighbour test, and every cell holds its channels side by side: all colour channels are
-//! smoothed in one pass over memory. The kernels work on row slices (the rows above, at and
-//! below), so the compiler removes most bounds checks. The finest level is the one that
-//! costs: its cells hold exactly the channels of the image (3 or 4 `f32`), its operator is one
-//! flag byte per pixel, and since every vector is 0 at the fixed pixels and on the padding, its
-//! kernels need no weights at all: the neighbours' sum is the plain sum of the four
-//! neighbours, masked at the fixed pixels (see [`PixelFlags`]). The coarse levels, small, hold
-//! four lanes and a whole stencil per cell. The finest level's smoothing, residual and
-//! restriction run as one pass over the rows (a row is relaxed red, the row above it black, the
-//! row above that gets its residual), and its interpolation and post-smoothing as another.
+//! These choices were measured on the ladybug scene at 700 x 700 and 2048 x 2048: as they
+//! are, 2 iterations of the conjugate gradients at both sizes; one sweep at the pixels, one
+//! cycle on the first coarse level instead of two, or two nested cycles instead of three each
+//! leave 3 iterations and take longer in all; more sweeps, or two on the coarse levels, save
+//! no iteration.
+//!
+//! ## Memory layout
+//!
+//! Red-black Gauss-Seidel updates every other cell of a row, so a row of interleaved cells
+//! would be read and written at a stride of two, which defeats SIMD. Instead every level keeps
+//! its red and its black cells apart ([`Layout`]): each grid row is two *colour rows*, the red
+//! cells then the black ones, each channel in a row of its own, with one padding slot at each
+//! end and a padding grid row above and below (padding is 0). The cell `j` of a colour row sits
+//! at `x = 2j + shift`; its neighbours of the other colour are the slots `j` of the rows above
+//! and below and the slots `j - 1 + shift` and `j + shift` of its own row, so every kernel is a
+//! plain loop over contiguous slices, which the compiler turns into full-width SIMD whatever
+//! the channel count. The same layout makes the transfers simple: the block of coarse cell
+//! `(cx, cy)` is slot `cx` of the four colour rows of grid rows `2 cy` and `2 cy + 1`.
+//!
+//! Every vector is 0 at the cells that are not unknowns (fixed pixels, coarse cells with no
+//! free child, padding, the unused end slot of a short colour row), which lets the finest level
+//! store no weights at all: between pixels the weight is 1, and the neighbours' sum is the
+//! plain sum of the four neighbours, masked at the fixed pixels. The coarse levels store their
+//! four weights per cell.
+//!
+//! The finest level's smoothing, residual and restriction run as one pass over the rows (a row
+//! is relaxed red, the row above it black, and so on for the second sweep, the row above those
+//! gets its residual), and its interpolation and post-smoothing as another; the conjugate
+//! gradients' update of the solution and the residual rides along the first pass
+//! ([`Hierarchy::update_and_smooth`]). Each pass runs through [`crate::simd::wide`], compiled
+//! for AVX2 where the processor has it.
 
 use crate::dense::{cholesky_in_place, cholesky_solve_lanes};
 use crate::grid::try_refill;
+use crate::simd::wide;
 use crate::DiffuseError;
-
-/// The values of one cell, one lane per channel.
-pub(crate) type Lanes<const N: usize> = [f32; N];
-
-/// Four lanes: every cell of every level (an RGB pixel has a zero fourth lane), so that a cell
-/// operation is one SIMD operation.
-pub(crate) type Px = Lanes<4>;
-
-pub(crate) const ZERO: Px = [0.0; 4];
 
 /// The factor on the coarse-grid correction (see the module documentation). Below 2, so the
 /// cycle stays a positive definite preconditioner; 1.6 gave the fewest iterations.
 pub(crate) const COARSE_CORRECTION_SCALE: f32 = 1.6;
 
-/// How many times each coarse level visits the next coarser one: 2 is a W-cycle. The pixels
-/// visit the first coarse level once (see the module documentation).
+/// How many cycles each level spends on the problem of the level below: 2 is a W-cycle (see
+/// the module documentation).
 pub(crate) const COARSE_VISITS: usize = 2;
 
-/// Cycles on the first coarse level in [`Hierarchy::add_coarse_solution`]: 4 gave the fastest
-/// solves on the ladybug scene (4 iterations at 700 x 700 and at 2048 x 2048; 2 cycles leave 5,
-/// more than 4 cycles none fewer).
-const NESTED_CYCLES: usize = 4;
+/// Cycles on the first coarse level in the full multigrid of
+/// [`Hierarchy::add_coarse_solution`] (one on each coarser level).
+const NESTED_CYCLES: usize = 3;
+
+/// Red-black sweeps before and after the coarse correction at the pixels.
+const FINE_SWEEPS: usize = 2;
+
+/// Red-black sweeps before and after the coarse correction on the coarse levels.
+const COARSE_SWEEPS: usize = 1;
 
 /// Coarsening stops at a level with at most this many cells, which is solved directly.
 const COARSEST_CELLS: usize = 64;
 
-#[inline(always)]
-fn add<const N: usize>(a: Lanes<N>, b: Lanes<N>) -> Lanes<N> {
-    std::array::from_fn(|k| a[k] + b[k])
+/// Where the cells of one level sit in memory (see the module documentation).
+///
+/// A *plane* holds one number per cell (a coefficient): colour row `(yp, colour)` starts at
+/// slot `(2 yp + colour) span`, `yp` the padded row (`y + 1`). A vector of `channels` channels
+/// puts the channels of each colour row one after the other: channel `k` of colour row
+/// `(yp, colour)` starts at `((2 yp + colour) channels + k) span`. Slot 0 and the slots after a
+/// colour row's cells are padding.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Layout {
+    pub width: usize,
+    pub height: usize,
+    /// Slots per colour row: `ceil(width / 2)` cells and a padding slot at each end.
+    pub span: usize,
 }
 
-#[inline(always)]
-fn sub<const N: usize>(a: Lanes<N>, b: Lanes<N>) -> Lanes<N> {
-    std::array::from_fn(|k| a[k] - b[k])
+impl Layout {
+    pub fn new(width: usize, height: usize) -> Layout {
+        Layout {
+            width,
+            height,
+            span: width.div_ceil(2) + 2,
+        }
+    }
+
+    /// Slots of one plane.
+    pub fn plane_len(&self) -> usize {
+        2 * (self.height + 2) * self.span
+    }
+
+    /// Slots of a vector of `channels` channels.
+    pub fn len(&self, channels: usize) -> usize {
+        channels * self.plane_len()
+    }
+
+    /// Cell `j` of colour row `(yp, colour)` is at `x = 2 j + shift`: red cells (colour 0) have
+    /// `x + y` even.
+    #[inline(always)]
+    pub fn shift(yp: usize, colour: usize) -> usize {
+        (yp + 1 + colour) & 1
+    }
+
+    /// The number of cells of colour row `(yp, colour)`.
+    #[inline(always)]
+    pub fn count(&self, yp: usize, colour: usize) -> usize {
+        (self.width + 1 - Self::shift(yp, colour)) / 2
+    }
+
+    /// The first slot of colour row `(yp, colour)` of a plane.
+    #[inline(always)]
+    pub fn plane_row(&self, yp: usize, colour: usize) -> usize {
+        (2 * yp + colour) * self.span
+    }
+
+    /// The first slot of channel `k` of colour row `(yp, colour)` of a vector.
+    #[inline(always)]
+    pub fn row(&self, channels: usize, yp: usize, colour: usize, k: usize) -> usize {
+        ((2 * yp + colour) * channels + k) * self.span
+    }
+
+    /// The slot of channel `k` of cell `(x, y)` (unpadded) in a vector.
+    #[inline]
+    pub fn index(&self, channels: usize, x: usize, y: usize, k: usize) -> usize {
+        self.row(channels, y + 1, (x + y) & 1, k) + 1 + x / 2
+    }
+
+    /// Copies `values` (`N` interleaved per cell, row by row) into the cells of the vector
+    /// `x`; the padding is left as it is.
+    pub fn scatter<const N: usize>(&self, values: &[f32], x: &mut [f32]) {
+        for yp in 1..=self.height {
+            let source = &values[(yp - 1) * self.width * N..yp * self.width * N];
+            for colour in 0..2 {
+                let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
+                for k in 0..N {
+                    let start = self.row(N, yp, colour, k) + 1;
+                    let cells = source[shift * N + k..].iter().step_by(2 * N);
+                    for (slot, &value) in x[start..start + n].iter_mut().zip(cells) {
+                        *slot = value;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Row `y` (unpadded) of the vector `x` into `values` (`N` interleaved per cell): the
+    /// inverse of [`Layout::scatter`], a row at a time.
+    pub fn gather_row<const N: usize>(&self, x: &[f32], y: usize, values: &mut [f32]) {
+        let yp = y + 1;
+        for colour in 0..2 {
+            let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
+            for k in 0..N {
+                let start = self.row(N, yp, colour, k) + 1;
+                let cells = values[shift * N + k..].iter_mut().step_by(2 * N);
+                for (value, &slot) in cells.zip(&x[start..start + n]) {
+                    *value = slot;
+                }
+            }
+        }
+    }
+
+    /// The first slot of grid row `yp` (both colours, all channels) of a vector; the row holds
+    /// `2 channels span` slots.
+    #[inline(always)]
+    fn grid_row(&self, channels: usize, yp: usize) -> usize {
+        2 * yp * channels * self.span
+    }
 }
 
+/// `sum_j a_j b_j` in `f32` with eight partial sums, so that it vectorises; for one row.
 #[inline(always)]
-fn scale<const N: usize>(s: f32, a: Lanes<N>) -> Lanes<N> {
-    std::array::from_fn(|k| s * a[k])
+pub(crate) fn row_dot(a: &[f32], b: &[f32]) -> f32 {
+    let mut partial = [0.0f32; 8];
+    let (a_groups, b_groups) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f32 = a_groups
+        .remainder()
+        .iter()
+        .zip(b_groups.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in a_groups.zip(b_groups) {
+        for lane in 0..8 {
+            partial[lane] += x[lane] * y[lane];
+        }
+    }
+    tail + partial.iter().sum::<f32>()
 }
 
-#[inline(always)]
-fn mul<const N: usize>(a: Lanes<N>, b: Lanes<N>) -> Lanes<N> {
-    std::array::from_fn(|k| a[k] * b[k])
-}
-
-/// The first `N` lanes of a coarse cell.
-#[inline(always)]
-fn narrow<const N: usize>(a: Px) -> Lanes<N> {
-    std::array::from_fn(|k| a[k])
-}
-
-/// `N` lanes as a coarse cell, the others 0.
-#[inline(always)]
-fn widen<const N: usize>(a: Lanes<N>) -> Px {
-    std::array::from_fn(|k| if k < N { a[k] } else { 0.0 })
-}
-
-/// Padded rows `y - 1`, `y` (mutable) and `y + 1` of `x`, `stride` cells each.
-#[inline(always)]
-fn rows_mut<T>(x: &mut [T], y: usize, stride: usize) -> (&[T], &mut [T], &[T]) {
-    let (before, rest) = x.split_at_mut(y * stride);
-    let (row, after) = rest.split_at_mut(stride);
-    (&before[(y - 1) * stride..], row, &after[..stride])
-}
-
-/// Padded rows `y - 1`, `y` and `y + 1` of `x`, `stride` cells each.
-#[inline(always)]
-fn rows<T>(x: &[T], y: usize, stride: usize) -> (&[T], &[T], &[T]) {
-    (
-        &x[(y - 1) * stride..y * stride],
-        &x[y * stride..(y + 1) * stride],
-        &x[(y + 1) * stride..(y + 2) * stride],
+/// Per-channel `a . b` of two vectors of `N` channels with rows of `span` slots, accumulated in
+/// `f64` over the `f32` sums of the rows.
+pub(crate) fn channel_dots<const N: usize>(span: usize, a: &[f32], b: &[f32]) -> [f64; N] {
+    wide(
+        #[inline(always)]
+        || channel_dots_rows::<N>(span, a, b),
     )
 }
 
-/// The first padded column of colour `colour` (0 red, 1 black) in padded row `y`: red cells
-/// have `x + y` even (padded coordinates, the same parity as unpadded ones).
 #[inline(always)]
-fn first_of_colour(y: usize, colour: usize) -> usize {
-    1 + (y + 1 + colour) % 2
+fn channel_dots_rows<const N: usize>(span: usize, a: &[f32], b: &[f32]) -> [f64; N] {
+    let mut total = [0.0f64; N];
+    for (m, (a_row, b_row)) in a.chunks_exact(span).zip(b.chunks_exact(span)).enumerate() {
+        total[m % N] += f64::from(row_dot(a_row, b_row));
+    }
+    total
 }
 
-/// The stencil of one cell: `(A x)_p = diagonal x_p - (east x_e + west x_w + south x_s + north x_n)`;
-/// `inverse = 1 / diagonal`, 0 where the cell is not an unknown (so relaxation leaves it at 0).
+/// The weights towards the four neighbours in one colour row's kernel: all 1 at the pixels
+/// (every vector being 0 where a neighbour is not an unknown), stored at the coarse levels.
+trait Couplings: Copy {
+    /// These couplings for the `n` cells from slot 1 on.
+    fn cells(self, n: usize) -> Self;
+    /// `w_east right + w_west left + w_south below + w_north above` at cell `j`.
+    fn sum(&self, j: usize, left: f32, right: f32, above: f32, below: f32) -> f32;
+}
+
+#[derive(Clone, Copy)]
+struct UnitWeights;
+
+impl Couplings for UnitWeights {
+    #[inline(always)]
+    fn cells(self, _n: usize) -> Self {
+        self
+    }
+
+    #[inline(always)]
+    fn sum(&self, _j: usize, left: f32, right: f32, above: f32, below: f32) -> f32 {
+        (left + right) + (above + below)
+    }
+}
+
+/// One colour row of the four weight planes: east, west, south, north.
+#[derive(Clone, Copy)]
+struct StoredWeights<'a>([&'a [f32]; 4]);
+
+impl Couplings for StoredWeights<'_> {
+    #[inline(always)]
+    fn cells(self, n: usize) -> Self {
+        StoredWeights(self.0.map(|plane| &plane[1..1 + n]))
+    }
+
+    #[inline(always)]
+    fn sum(&self, j: usize, left: f32, right: f32, above: f32, below: f32) -> f32 {
+        let [east, west, south, north] = self.0;
+        (east[j] * right + west[j] * left) + (south[j] * below + north[j] * above)
+    }
+}
+
+/// The other colour's rows around a colour row, for one channel: the row above, the same grid
+/// row and the row below.
+#[derive(Clone, Copy)]
+struct Around<'a> {
+    above: &'a [f32],
+    same: &'a [f32],
+    below: &'a [f32],
+}
+
+impl<'a> Around<'a> {
+    /// The neighbours of the `n` cells from slot 1 on of a colour row with `shift`: left,
+    /// right, above, below.
+    #[inline(always)]
+    fn cells(self, n: usize, shift: usize) -> [&'a [f32]; 4] {
+        [
+            &self.same[shift..shift + n],
+            &self.same[shift + 1..shift + 1 + n],
+            &self.above[1..1 + n],
+            &self.below[1..1 + n],
+        ]
+    }
+}
+
+/// `x_j = (b_j + sum of weighted neighbours) / d_j` on the `n` cells of a colour row, 0 where
+/// `d_j = 0` (not an unknown).
+#[inline(always)]
+fn relax_cells<W: Couplings>(
+    n: usize,
+    shift: usize,
+    target: &mut [f32],
+    b: &[f32],
+    around: Around,
+    inverse: &[f32],
+    weights: W,
+) {
+    let target = &mut target[1..1 + n];
+    let b = &b[1..1 + n];
+    let inverse = &inverse[1..1 + n];
+    let [left, right, above, below] = around.cells(n, shift);
+    let weights = weights.cells(n);
+    for j in 0..n {
+        let around = weights.sum(j, left[j], right[j], above[j], below[j]);
+        target[j] = inverse[j] * (b[j] + around);
+    }
+}
+
+/// `out_j = b_j - (A x)_j` ([`RESIDUAL`]), `(A x)_j` ([`PRODUCT`], `b` ignored) or
+/// `-(A x)_j` ([`NEGATED_PRODUCT`], `b` ignored) on the `n` cells of a colour row.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn residual_cells<W: Couplings, const MODE: u8>(
+    n: usize,
+    shift: usize,
+    out: &mut [f32],
+    b: &[f32],
+    x: &[f32],
+    around: Around,
+    diagonal: &[f32],
+    weights: W,
+) {
+    let out = &mut out[1..1 + n];
+    let b = &b[1..1 + n];
+    let x = &x[1..1 + n];
+    let diagonal = &diagonal[1..1 + n];
+    let [left, right, above, below] = around.cells(n, shift);
+    let weights = weights.cells(n);
+    for j in 0..n {
+        let around = weights.sum(j, left[j], right[j], above[j], below[j]);
+        let around = if diagonal[j] > 0.0 { around } else { 0.0 };
+        let ax = diagonal[j] * x[j] - around;
+        out[j] = match MODE {
+            RESIDUAL => b[j] - ax,
+            PRODUCT => ax,
+            _ => -ax,
+        };
+    }
+}
+
+/// What [`residual_cells`] computes.
+const RESIDUAL: u8 = 0;
+const PRODUCT: u8 = 1;
+const NEGATED_PRODUCT: u8 = 2;
+
+/// Colour row `target` (`span` slots) of `x`, mutable, and three other rows of it, starting at
+/// the slots `others`.
+#[inline(always)]
+fn split_rows(
+    x: &mut [f32],
+    target: usize,
+    span: usize,
+    others: [usize; 3],
+) -> (&mut [f32], [&[f32]; 3]) {
+    let (before, rest) = x.split_at_mut(target);
+    let (row, after) = rest.split_at_mut(span);
+    let (before, after) = (&*before, &*after);
+    let pick = |start: usize| -> &[f32] {
+        if start < target {
+            &before[start..start + span]
+        } else {
+            &after[start - target - span..start - target]
+        }
+    };
+    (row, others.map(pick))
+}
+
+/// The 5-point operator of one level.
+#[derive(Default)]
+pub(crate) struct Operator {
+    pub layout: Layout,
+    /// `d_p`, 0 where `p` is not an unknown (where the kernels keep every vector at 0).
+    diagonal: Vec<f32>,
+    /// `1 / d_p`, 0 where `p` is not an unknown: relaxation multiplies rather than divides.
+    inverse: Vec<f32>,
+    /// The east, west, south and north weight planes, one after the other; empty at the
+    /// pixels, whose weights are all 1.
+    weights: Vec<f32>,
+    /// Every cell's stencil towards east and south, row by row: what coarsening reads.
+    half_stencils: Vec<HalfStencil>,
+}
+
+/// The conjugate gradients' update that [`Hierarchy::update_and_smooth`] applies on the way.
+pub(crate) struct Update<'a, const N: usize> {
+    pub alpha: [f32; N],
+    pub p: &'a [f32],
+    pub u: &'a mut [f32],
+}
+
+/// The stencil of one cell towards its east and south neighbours.
 #[derive(Clone, Copy, Default)]
-pub(crate) struct Stencil {
-    inverse: f32,
+struct HalfStencil {
     diagonal: f32,
     east: f32,
-    west: f32,
     south: f32,
-    north: f32,
 }
 
-/// Where a level keeps its stencils, and the row kernels that read them. The padding of every
-/// vector is 0; the finest level's kernels also need every vector to be 0 at the fixed pixels
-/// (see [`PixelFlags`]), while the coarse levels' weights are 0 towards any cell that is not an
-/// unknown, whatever its value.
-pub(crate) trait Coefficients: Default {
-    fn resize(&mut self, cells: usize) -> Result<(), DiffuseError>;
-    /// The exact stencil at padded index `p` of a grid with `stride` cells per row.
-    fn stencil(&self, p: usize, stride: usize) -> Stencil;
-    /// `1 / d_p`, 0 where `p` is not an unknown.
-    fn inverse(&self, p: usize) -> f32;
-    /// The factor of the interpolated correction at `p`: 0 where a kernel needs the value to
-    /// stay 0 (a fixed pixel), 1 elsewhere.
-    fn correction_weight(&self, p: usize) -> f32;
-    /// Gauss-Seidel on the cells `first, first + 2, ...` of padded row `y`:
+impl Operator {
+    /// Sizes the planes for a `width` x `height` grid. Every cell is written by
+    /// [`Operator::fill_planes`] and nothing else, so planes of the right size are kept as
+    /// they are: their padding is still 0.
+    fn resize(&mut self, width: usize, height: usize, weighted: bool) -> Result<(), DiffuseError> {
+        let layout = Layout::new(width, height);
+        if layout == self.layout && weighted != self.weights.is_empty() && !self.diagonal.is_empty()
+        {
+            return Ok(());
+        }
+        self.layout = layout;
+        try_refill(
+            &mut self.half_stencils,
+            width * height,
+            HalfStencil::default(),
+        )?;
+        let cells = self.layout.plane_len();
+        try_refill(&mut self.diagonal, cells, 0.0)?;
+        try_refill(&mut self.inverse, cells, 0.0)?;
+        if weighted {
+            try_refill(&mut self.weights, 4 * cells, 0.0)
+        } else {
+            self.weights = Vec::new();
+            Ok(())
+        }
+    }
+
+    /// Fills the planes from [`Operator::half_stencils`]: `d` and, at a coarse level, the four weights (west and north being the east and south weights
+    /// of the neighbours).
+    fn fill_planes(&mut self) {
+        let layout = self.layout;
+        let (width, span, plane) = (layout.width, layout.span, layout.plane_len());
+        let stencils = &self.half_stencils;
+        for yp in 1..=layout.height {
+            let y = yp - 1;
+            let row = &stencils[y * width..(y + 1) * width];
+            let above = (y > 0).then(|| &stencils[(y - 1) * width..y * width]);
+            for colour in 0..2 {
+                let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
+                let start = layout.plane_row(yp, colour) + 1;
+                let cells = || row[shift..].iter().step_by(2);
+                let slots = start..start + n;
+                for ((d, inverse), stencil) in self.diagonal[slots.clone()]
+                    .iter_mut()
+                    .zip(&mut self.inverse[slots.clone()])
+                    .zip(cells())
+                {
+                    *d = stencil.diagonal;
+                    *inverse = if *d > 0.0 { 1.0 / *d } else { 0.0 };
+                }
+                if self.weights.is_empty() {
+                    continue;
+                }
+                let [east, west, south, north] = [0, 1, 2, 3].map(|w| w * plane + start);
+                for (weight, stencil) in self.weights[east..east + n].iter_mut().zip(cells()) {
+                    *weight = stencil.east;
+                }
+                for (weight, stencil) in self.weights[south..south + n].iter_mut().zip(cells()) {
+                    *weight = stencil.south;
+                }
+                // West: the east weight of the cell to the left (none left of x = 0).
+                for (j, weight) in self.weights[west..west + n].iter_mut().enumerate() {
+                    let x = 2 * j + shift;
+                    *weight = if x > 0 { row[x - 1].east } else { 0.0 };
+                }
+                // North: the south weight of the cell above (none above y = 0).
+                let norths = &mut self.weights[north..north + n];
+                match above {
+                    Some(above) => {
+                        for (weight, stencil) in
+                            norths.iter_mut().zip(above[shift..].iter().step_by(2))
+                        {
+                            *weight = stencil.south;
+                        }
+                    }
+                    None => norths.fill(0.0),
+                }
+                let _ = span;
+            }
+        }
+    }
+
+    fn is_unknown(&self, x: usize, y: usize) -> bool {
+        self.half_stencils[y * self.layout.width + x].diagonal > 0.0
+    }
+
+    /// The stencil of cell `(x, y)` towards `(x + 1, y)` and `(x, y + 1)`; 0 outside the grid.
+    fn half_stencil(&self, x: usize, y: usize) -> HalfStencil {
+        let layout = &self.layout;
+        if x >= layout.width || y >= layout.height {
+            return HalfStencil::default();
+        }
+        self.half_stencils[y * layout.width + x]
+    }
+
+    /// `x = 0` at the cells that are not unknowns (`keep_unknowns`) or at the unknowns.
+    pub fn mask<const N: usize>(&self, x: &mut [f32], keep_unknowns: bool) {
+        let span = self.layout.span;
+        for (m, row) in x.chunks_exact_mut(span).enumerate() {
+            // Vector row m is channel m % N of plane row m / N.
+            let plane_row = m / N * span;
+            let diagonal = &self.diagonal[plane_row..plane_row + span];
+            for (value, &d) in row.iter_mut().zip(diagonal) {
+                if (d > 0.0) != keep_unknowns {
+                    *value = 0.0;
+                }
+            }
+        }
+    }
+
+    /// The diagonal of colour row `(yp, colour)`.
+    #[inline(always)]
+    fn diagonal_row(&self, yp: usize, colour: usize) -> &[f32] {
+        let start = self.layout.plane_row(yp, colour);
+        &self.diagonal[start..start + self.layout.span]
+    }
+
+    /// The inverse diagonal of colour row `(yp, colour)`.
+    #[inline(always)]
+    fn inverse_row(&self, yp: usize, colour: usize) -> &[f32] {
+        let start = self.layout.plane_row(yp, colour);
+        &self.inverse[start..start + self.layout.span]
+    }
+
+    /// The stored weights of colour row `(yp, colour)`, `None` at the pixels.
+    #[inline(always)]
+    fn stored_weights(&self, yp: usize, colour: usize) -> Option<StoredWeights<'_>> {
+        if self.weights.is_empty() {
+            return None;
+        }
+        let start = self.layout.plane_row(yp, colour);
+        let (span, plane) = (self.layout.span, self.layout.plane_len());
+        Some(StoredWeights(std::array::from_fn(|w| {
+            &self.weights[w * plane + start..w * plane + start + span]
+        })))
+    }
+
+    /// The slots where the other colour's rows around colour row `(yp, colour)` of channel `k`
+    /// start.
+    #[inline(always)]
+    fn around_rows(&self, channels: usize, yp: usize, colour: usize, k: usize) -> [usize; 3] {
+        let other = 1 - colour;
+        let layout = &self.layout;
+        [
+            layout.row(channels, yp - 1, other, k),
+            layout.row(channels, yp, other, k),
+            layout.row(channels, yp + 1, other, k),
+        ]
+    }
+
+    /// Gauss-Seidel on the cells of colour `colour` of padded row `yp`, all channels:
     /// `x_p = (b_p + sum_q w_pq x_q) / d_p`.
-    fn relax_row<const N: usize>(
-        &self,
-        stride: usize,
-        y: usize,
-        first: usize,
-        x: &mut [Lanes<N>],
-        b: &[Lanes<N>],
-    );
-    /// `out[i] = (A x)_p` at the cells `p = y * stride + i` of padded row `y`, `i = first,
-    /// first + STEP, ...` (the interior only); `out` holds one row.
-    fn apply_cells<const N: usize, const STEP: usize>(
-        &self,
-        stride: usize,
-        y: usize,
-        first: usize,
-        x: &[Lanes<N>],
-        out: &mut [Lanes<N>],
-    );
-}
-
-/// The finest level's stencils, one byte per pixel: bits 0-2 the diagonal (the number of
-/// neighbours inside the grid, 0 for a fixed pixel), bit 3 the east weight, bit 4 the south
-/// weight (1 between two free pixels).
-///
-/// The kernels use only the diagonal: a fixed pixel's value is 0 in every vector, and so is
-/// the padding, so `sum_q w_pq x_q` is the plain sum of the four neighbours, and `(A x)_p` is
-/// masked to 0 at fixed pixels. The weight bits serve the coarsening.
-#[derive(Default)]
-pub(crate) struct PixelFlags(Vec<u8>);
-
-const EAST_BIT: u8 = 1 << 3;
-const SOUTH_BIT: u8 = 1 << 4;
-const INVERSE_OF_COUNT: [f32; 8] = [0.0, 1.0, 0.5, 1.0 / 3.0, 0.25, 0.0, 0.0, 0.0];
-const DIAGONAL_OF_COUNT: [f32; 8] = [0.0, 1.0, 2.0, 3.0, 4.0, 0.0, 0.0, 0.0];
-const UNKNOWN_OF_COUNT: [f32; 8] = [0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
-
-impl Coefficients for PixelFlags {
-    fn resize(&mut self, cells: usize) -> Result<(), DiffuseError> {
-        try_refill(&mut self.0, cells, 0)
-    }
-
-    fn stencil(&self, p: usize, stride: usize) -> Stencil {
-        let flags = self.0[p];
-        let bit = |value: u8, mask: u8| if value & mask != 0 { 1.0 } else { 0.0 };
-        Stencil {
-            inverse: INVERSE_OF_COUNT[usize::from(flags & 7)],
-            diagonal: f32::from(flags & 7),
-            east: bit(flags, EAST_BIT),
-            west: bit(self.0[p - 1], EAST_BIT),
-            south: bit(flags, SOUTH_BIT),
-            north: bit(self.0[p - stride], SOUTH_BIT),
-        }
-    }
-
     #[inline(always)]
-    fn inverse(&self, p: usize) -> f32 {
-        INVERSE_OF_COUNT[usize::from(self.0[p] & 7)]
-    }
-
-    #[inline(always)]
-    fn correction_weight(&self, p: usize) -> f32 {
-        UNKNOWN_OF_COUNT[usize::from(self.0[p] & 7)]
-    }
-
-    #[inline(always)]
-    fn relax_row<const N: usize>(
-        &self,
-        stride: usize,
-        y: usize,
-        first: usize,
-        x: &mut [Lanes<N>],
-        b: &[Lanes<N>],
-    ) {
-        let flags = &self.0[y * stride..(y + 1) * stride];
-        let b = &b[y * stride..(y + 1) * stride];
-        let (above, row, below) = rows_mut(x, y, stride);
-        let mut i = first;
-        while i + 1 < stride {
-            let inverse = INVERSE_OF_COUNT[usize::from(flags[i] & 7)];
-            let around = add(add(row[i - 1], row[i + 1]), add(above[i], below[i]));
-            row[i] = scale(inverse, add(b[i], around));
-            i += 2;
-        }
-    }
-
-    #[inline(always)]
-    fn apply_cells<const N: usize, const STEP: usize>(
-        &self,
-        stride: usize,
-        y: usize,
-        first: usize,
-        x: &[Lanes<N>],
-        out: &mut [Lanes<N>],
-    ) {
-        let flags = &self.0[y * stride..(y + 1) * stride];
-        let (above, row, below) = rows(x, y, stride);
-        let out = &mut out[..stride];
-        for i in (first..stride - 1).step_by(STEP) {
-            let count = usize::from(flags[i] & 7);
-            let around = add(add(row[i - 1], row[i + 1]), add(above[i], below[i]));
-            out[i] = sub(
-                scale(DIAGONAL_OF_COUNT[count], row[i]),
-                scale(UNKNOWN_OF_COUNT[count], around),
-            );
-        }
-    }
-}
-
-/// The coarse levels' stencils, whole.
-#[derive(Default)]
-pub(crate) struct CellWeights(Vec<Stencil>);
-
-impl Coefficients for CellWeights {
-    fn resize(&mut self, cells: usize) -> Result<(), DiffuseError> {
-        try_refill(&mut self.0, cells, Stencil::default())
-    }
-
-    fn stencil(&self, p: usize, _stride: usize) -> Stencil {
-        self.0[p]
-    }
-
-    #[inline(always)]
-    fn inverse(&self, p: usize) -> f32 {
-        self.0[p].inverse
-    }
-
-    /// A coarse cell that is not an unknown may take a correction: its weights are 0, so no
-    /// neighbour reads it, and relaxation resets it to 0.
-    #[inline(always)]
-    fn correction_weight(&self, _p: usize) -> f32 {
-        1.0
-    }
-
-    #[inline(always)]
-    fn relax_row<const N: usize>(
-        &self,
-        stride: usize,
-        y: usize,
-        first: usize,
-        x: &mut [Lanes<N>],
-        b: &[Lanes<N>],
-    ) {
-        let stencils = &self.0[y * stride..(y + 1) * stride];
-        let b = &b[y * stride..(y + 1) * stride];
-        let (above, row, below) = rows_mut(x, y, stride);
-        let mut i = first;
-        while i + 1 < stride {
-            let s = stencils[i];
-            let around = add(
-                add(scale(s.east, row[i + 1]), scale(s.west, row[i - 1])),
-                add(scale(s.south, below[i]), scale(s.north, above[i])),
-            );
-            row[i] = scale(s.inverse, add(b[i], around));
-            i += 2;
-        }
-    }
-
-    #[inline(always)]
-    fn apply_cells<const N: usize, const STEP: usize>(
-        &self,
-        stride: usize,
-        y: usize,
-        first: usize,
-        x: &[Lanes<N>],
-        out: &mut [Lanes<N>],
-    ) {
-        let stencils = &self.0[y * stride..(y + 1) * stride];
-        let (above, row, below) = rows(x, y, stride);
-        let out = &mut out[..stride];
-        for i in (first..stride - 1).step_by(STEP) {
-            let s = stencils[i];
-            let around = add(
-                add(scale(s.east, row[i + 1]), scale(s.west, row[i - 1])),
-                add(scale(s.south, below[i]), scale(s.north, above[i])),
-            );
-            out[i] = sub(scale(s.diagonal, row[i]), around);
-        }
-    }
-}
-
-/// The 5-point operator of one level on a padded grid.
-#[derive(Default)]
-pub(crate) struct Operator<C> {
-    pub width: usize,
-    pub height: usize,
-    /// `width + 2`: cells per padded row.
-    pub stride: usize,
-    coefficients: C,
-}
-
-impl<C: Coefficients> Operator<C> {
-    pub fn cell_count(&self) -> usize {
-        self.stride * (self.height + 2)
-    }
-
-    /// The padded index of unpadded cell `(x, y)`.
-    #[inline]
-    pub fn index(&self, x: usize, y: usize) -> usize {
-        (y + 1) * self.stride + x + 1
-    }
-
-    fn at(&self, p: usize) -> Stencil {
-        self.coefficients.stencil(p, self.stride)
-    }
-
-    fn resize(&mut self, width: usize, height: usize) -> Result<(), DiffuseError> {
-        self.width = width;
-        self.height = height;
-        self.stride = width + 2;
-        let cells = self.cell_count();
-        self.coefficients.resize(cells)
-    }
-
-    /// The padded row `y` of `x`.
-    #[inline(always)]
-    fn row<'a, T>(&self, x: &'a [T], y: usize) -> &'a [T] {
-        &x[y * self.stride..(y + 1) * self.stride]
-    }
-
-    /// `(A x)_p` from the exact stencil, for the few cells of the coarsest level.
-    fn apply_at<const N: usize>(&self, x: &[Lanes<N>], p: usize) -> Lanes<N> {
-        let s = self.at(p);
-        let stride = self.stride;
-        let around = add(
-            add(scale(s.east, x[p + 1]), scale(s.west, x[p - 1])),
-            add(scale(s.south, x[p + stride]), scale(s.north, x[p - stride])),
+    fn relax_row<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize, colour: usize) {
+        let layout = &self.layout;
+        let (n, shift, span) = (
+            layout.count(yp, colour),
+            Layout::shift(yp, colour),
+            layout.span,
         );
-        sub(scale(s.diagonal, x[p]), around)
+        let inverse = self.inverse_row(yp, colour);
+        let weights = self.stored_weights(yp, colour);
+        for k in 0..N {
+            let start = layout.row(N, yp, colour, k);
+            let (target, [above, same, below]) =
+                split_rows(x, start, span, self.around_rows(N, yp, colour, k));
+            let around = Around { above, same, below };
+            let b = &b[start..start + span];
+            match weights {
+                None => relax_cells(n, shift, target, b, around, inverse, UnitWeights),
+                Some(weights) => relax_cells(n, shift, target, b, around, inverse, weights),
+            }
+        }
+    }
+
+    /// The red half-sweep of padded row `yp` from `x = 0`: `x = b / d` at the red cells (the
+    /// black cells are all overwritten by the black half-sweep that follows).
+    #[inline(always)]
+    fn relax_row_from_zero<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize) {
+        let n = self.layout.count(yp, 0);
+        let inverse = &self.inverse_row(yp, 0)[1..1 + n];
+        for k in 0..N {
+            let start = self.layout.row(N, yp, 0, k) + 1;
+            let (target, b) = (&mut x[start..start + n], &b[start..start + n]);
+            for j in 0..n {
+                target[j] = inverse[j] * b[j];
+            }
+        }
+    }
+
+    /// Channel `k` of colour row `(yp, colour)` of `b - A x` (`MODE`) or of `A x`, into
+    /// `out` (`span` slots; the cells from slot 1 on are written, nothing else).
+    #[inline(always)]
+    fn residual_row<const N: usize, const MODE: u8>(
+        &self,
+        x: &[f32],
+        b: &[f32],
+        yp: usize,
+        colour: usize,
+        k: usize,
+        out: &mut [f32],
+    ) {
+        let layout = &self.layout;
+        let (n, shift, span) = (
+            layout.count(yp, colour),
+            Layout::shift(yp, colour),
+            layout.span,
+        );
+        let diagonal = self.diagonal_row(yp, colour);
+        let [above, same, below] = self
+            .around_rows(N, yp, colour, k)
+            .map(|start| &x[start..start + span]);
+        let around = Around { above, same, below };
+        let start = layout.row(N, yp, colour, k);
+        let (x_row, b_row) = (&x[start..start + span], &b[start..start + span]);
+        match self.stored_weights(yp, colour) {
+            None => residual_cells::<_, MODE>(
+                n,
+                shift,
+                out,
+                b_row,
+                x_row,
+                around,
+                diagonal,
+                UnitWeights,
+            ),
+            Some(w) => residual_cells::<_, MODE>(n, shift, out, b_row, x_row, around, diagonal, w),
+        }
+    }
+
+    /// `(A x)` at cell `(cx, cy)`, channel `k`, from the stencil: the reference of the tests.
+    #[cfg(test)]
+    fn apply_at<const N: usize>(&self, x: &[f32], cx: usize, cy: usize, k: usize) -> f32 {
+        let layout = &self.layout;
+        let value = |x_at: usize, y_at: usize| x[layout.index(N, x_at, y_at, k)];
+        let centre = self.half_stencil(cx, cy);
+        let mut sum = centre.diagonal * value(cx, cy);
+        if cx + 1 < layout.width {
+            sum -= centre.east * value(cx + 1, cy);
+        }
+        if cy + 1 < layout.height {
+            sum -= centre.south * value(cx, cy + 1);
+        }
+        if cx > 0 {
+            sum -= self.half_stencil(cx - 1, cy).east * value(cx - 1, cy);
+        }
+        if cy > 0 {
+            sum -= self.half_stencil(cx, cy - 1).south * value(cx, cy - 1);
+        }
+        sum
     }
 
     /// `out = A x`.
-    pub fn apply<const N: usize>(&self, x: &[Lanes<N>], out: &mut [Lanes<N>]) {
-        let stride = self.stride;
-        for y in 1..=self.height {
-            let out_row = &mut out[y * stride..(y + 1) * stride];
-            self.coefficients
-                .apply_cells::<N, 1>(stride, y, 1, x, out_row);
-        }
+    pub fn apply<const N: usize>(&self, x: &[f32], out: &mut [f32]) {
+        wide(
+            #[inline(always)]
+            || self.apply_rows::<N, PRODUCT>(x, out),
+        )
     }
 
-    /// Row `y` of `b - A x` into `out` (one row).
+    /// `out = -A x`.
+    pub fn apply_negated<const N: usize>(&self, x: &[f32], out: &mut [f32]) {
+        wide(
+            #[inline(always)]
+            || self.apply_rows::<N, NEGATED_PRODUCT>(x, out),
+        )
+    }
+
     #[inline(always)]
-    fn residual_row<const N: usize>(
-        &self,
-        x: &[Lanes<N>],
-        b: &[Lanes<N>],
-        y: usize,
-        out: &mut [Lanes<N>],
-    ) {
-        let stride = self.stride;
-        let out = &mut out[..stride];
-        self.coefficients.apply_cells::<N, 1>(stride, y, 1, x, out);
-        let b = self.row(b, y);
-        for (r, &bp) in out[1..stride - 1].iter_mut().zip(&b[1..stride - 1]) {
-            *r = sub(bp, *r);
+    fn apply_rows<const N: usize, const MODE: u8>(&self, x: &[f32], out: &mut [f32]) {
+        let span = self.layout.span;
+        for yp in 1..=self.layout.height {
+            for colour in 0..2 {
+                for k in 0..N {
+                    let start = self.layout.row(N, yp, colour, k);
+                    self.residual_row::<N, MODE>(
+                        x,
+                        x,
+                        yp,
+                        colour,
+                        k,
+                        &mut out[start..start + span],
+                    );
+                }
+            }
         }
     }
 
-    /// Row `y` of `b - A x` into `out` (one row) right after a red-black sweep, which leaves
-    /// the residual 0 at the black cells (they were relaxed last, from their final red
-    /// neighbours): computed at the red cells only, 0 at the others.
+    /// `r = b - A x`; returns the per-channel `||r||_2`.
+    pub fn residual<const N: usize>(&self, x: &[f32], b: &[f32], r: &mut [f32]) -> [f64; N] {
+        wide(
+            #[inline(always)]
+            || self.residual_rows::<N>(x, b, r),
+        )
+    }
+
     #[inline(always)]
-    fn red_residual_row<const N: usize>(
-        &self,
-        x: &[Lanes<N>],
-        b: &[Lanes<N>],
-        y: usize,
-        out: &mut [Lanes<N>],
-    ) {
-        let stride = self.stride;
-        let out = &mut out[..stride];
-        out.fill([0.0; N]);
-        let red = first_of_colour(y, 0);
-        self.coefficients
-            .apply_cells::<N, 2>(stride, y, red, x, out);
-        let b = self.row(b, y);
-        for (r, &bp) in out[red..stride - 1]
-            .iter_mut()
-            .zip(&b[red..stride - 1])
-            .step_by(2)
-        {
-            *r = sub(bp, *r);
-        }
-    }
-
-    /// `r = b - A x`; returns the per-lane `||r||_2`.
-    pub fn residual<const N: usize>(
-        &self,
-        x: &[Lanes<N>],
-        b: &[Lanes<N>],
-        r: &mut [Lanes<N>],
-    ) -> [f64; N] {
-        let stride = self.stride;
+    fn residual_rows<const N: usize>(&self, x: &[f32], b: &[f32], r: &mut [f32]) -> [f64; N] {
+        let span = self.layout.span;
         let mut squares = [0.0f64; N];
-        for y in 1..=self.height {
-            let row = &mut r[y * stride..(y + 1) * stride];
-            self.residual_row(x, b, y, row);
-            let partial = row
-                .iter()
-                .fold([0.0; N], |sum, &value| add(sum, mul(value, value)));
-            for k in 0..N {
-                squares[k] += f64::from(partial[k]);
+        for yp in 1..=self.layout.height {
+            for colour in 0..2 {
+                for (k, square) in squares.iter_mut().enumerate() {
+                    let start = self.layout.row(N, yp, colour, k);
+                    let row = &mut r[start..start + span];
+                    self.residual_row::<N, RESIDUAL>(x, b, yp, colour, k, row);
+                    *square += f64::from(row_dot(row, row));
+                }
             }
         }
         squares.map(f64::sqrt)
     }
 
-    #[inline(always)]
-    fn relax_row<const N: usize>(
-        &self,
-        x: &mut [Lanes<N>],
-        b: &[Lanes<N>],
-        y: usize,
-        colour: usize,
-    ) {
-        let first = first_of_colour(y, colour);
-        self.coefficients.relax_row(self.stride, y, first, x, b);
-    }
-
-    /// The red half-sweep of padded row `y` from `x = 0`: red cells `b / d`, black cells 0.
-    #[inline]
-    fn relax_row_from_zero<const N: usize>(&self, x: &mut [Lanes<N>], b: &[Lanes<N>], y: usize) {
-        let stride = self.stride;
-        let base = y * stride;
-        let red = first_of_colour(y, 0);
-        let b_row = &b[base..base + stride];
-        let x_row = &mut x[base..base + stride];
-        for i in 1..stride - 1 {
-            x_row[i] = if (i + red) & 1 == 0 {
-                scale(self.coefficients.inverse(base + i), b_row[i])
-            } else {
-                [0.0; N]
-            };
-        }
-    }
-
-    /// Pre-smoothing and restriction in one pass over the rows: a red then a black half-sweep
-    /// (from `x = 0` when `zero_start`), then `coarse_b = P^T (b - A x)`.
-    /// `row_residual` is a scratch row of `stride` cells.
+    /// Pre-smoothing and restriction in one pass over the rows: `sweeps` red-black sweeps
+    /// (from `x = 0` when `zero_start`), then `coarse_b = P^T (b - A x)`. With `update`, each
+    /// row of `b` first gets the conjugate gradients' update ([`Operator::update_row`]), and
+    /// the per-channel `b . b` after it is returned (0 without). `scratch` holds `N` rows of
+    /// `span` slots.
+    #[allow(clippy::too_many_arguments)]
     fn smooth_and_restrict<const N: usize>(
         &self,
-        b: &[Lanes<N>],
-        x: &mut [Lanes<N>],
+        b: &mut [f32],
+        x: &mut [f32],
         zero_start: bool,
-        row_residual: &mut [Lanes<N>],
-        coarse: &Operator<CellWeights>,
-        coarse_b: &mut [Px],
-    ) {
-        let h = self.height;
-        for i in 1..=h + 2 {
-            if i <= h {
-                if zero_start {
-                    self.relax_row_from_zero(x, b, i);
-                } else {
-                    self.relax_row(x, b, i, 0);
+        sweeps: usize,
+        scratch: &mut [f32],
+        coarse: &Layout,
+        coarse_b: &mut [f32],
+        update: Option<Update<N>>,
+    ) -> [f64; N] {
+        wide(
+            #[inline(always)]
+            || {
+                self.smooth_and_restrict_rows::<N>(
+                    b, x, zero_start, sweeps, scratch, coarse, coarse_b, update,
+                )
+            },
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn smooth_and_restrict_rows<const N: usize>(
+        &self,
+        b: &mut [f32],
+        x: &mut [f32],
+        zero_start: bool,
+        sweeps: usize,
+        scratch: &mut [f32],
+        coarse: &Layout,
+        coarse_b: &mut [f32],
+        mut update: Option<Update<N>>,
+    ) -> [f64; N] {
+        let h = self.layout.height;
+        let span = self.layout.span;
+        let (scratch, product) = scratch.split_at_mut(span);
+        let mut squares = [0.0f64; N];
+        let row = |i: usize, offset: usize| i.checked_sub(offset).filter(|y| (1..=h).contains(y));
+        for i in 1..=h + 2 * sweeps {
+            if let (Some(update), true) = (update.as_mut(), i <= h) {
+                self.update_row::<N>(i, update, b, &mut product[..span], &mut squares);
+            }
+            let b = &*b;
+            // Sweep s relaxes red row i - 2 s, then black row i - 2 s - 1: each reads rows
+            // that the sweep before has finished, and that this one has not reached.
+            for sweep in 0..sweeps {
+                if let Some(yp) = row(i, 2 * sweep) {
+                    if zero_start && sweep == 0 {
+                        self.relax_row_from_zero::<N>(x, b, yp);
+                    } else {
+                        self.relax_row::<N>(x, b, yp, 0);
+                    }
+                }
+                if let Some(yp) = row(i, 2 * sweep + 1) {
+                    self.relax_row::<N>(x, b, yp, 1);
                 }
             }
-            if (1..=h).contains(&(i - 1)) {
-                self.relax_row(x, b, i - 1, 1);
-            }
-            if i >= 3 {
-                // Row i - 2 is final: its neighbours' rows were relaxed in this step or before.
-                let y = i - 2;
-                self.red_residual_row(x, b, y, row_residual);
-                // Unpadded fine row y - 1 belongs to unpadded coarse row (y - 1) / 2.
-                let coarse_row = coarse.index(0, (y - 1) / 2);
-                let targets = &mut coarse_b[coarse_row..coarse_row + coarse.width];
-                let pairs = row_residual[1..].chunks(2);
-                if (y - 1) & 1 == 0 {
-                    for (target, pair) in targets.iter_mut().zip(pairs) {
-                        *target = widen(pair.iter().fold([0.0; N], |sum, &r| add(sum, r)));
-                    }
-                } else {
-                    for (target, pair) in targets.iter_mut().zip(pairs) {
-                        *target = pair.iter().fold(*target, |sum, &r| add(sum, widen(r)));
-                    }
+            if let Some(yp) = row(i, 2 * sweeps) {
+                // Row yp is final: its neighbours' rows were relaxed in this step or before.
+                // The black residual is 0 after the sweep; the red one is restricted.
+                let (n, cells) = (self.layout.count(yp, 0), coarse.width);
+                for k in 0..N {
+                    self.residual_row::<N, RESIDUAL>(x, b, yp, 0, k, scratch);
+                    scratch[1 + n..1 + cells].fill(0.0);
+                    restrict_row::<N>(coarse, coarse_b, &scratch[1..1 + cells], yp, k);
                 }
             }
         }
+        squares
     }
 
     /// Interpolation and post-smoothing in one pass over the rows: `x += s P coarse_x` on the
-    /// unknowns, then a black and a red half-sweep. Returns the per-lane `b . x` of the result.
+    /// unknowns, then a black and a red half-sweep. Returns the per-channel `b . x` of the
+    /// result. `scratch` holds `N` rows of `span` slots.
     fn correct_and_smooth<const N: usize>(
         &self,
-        b: &[Lanes<N>],
-        x: &mut [Lanes<N>],
-        coarse: &Operator<CellWeights>,
-        coarse_x: &[Px],
+        b: &[f32],
+        x: &mut [f32],
+        sweeps: usize,
+        scratch: &mut [f32],
+        coarse: &Layout,
+        coarse_x: &[f32],
     ) -> [f64; N] {
-        let h = self.height;
-        let stride = self.stride;
+        wide(
+            #[inline(always)]
+            || self.correct_and_smooth_rows::<N>(b, x, sweeps, scratch, coarse, coarse_x),
+        )
+    }
+
+    #[inline(always)]
+    fn correct_and_smooth_rows<const N: usize>(
+        &self,
+        b: &[f32],
+        x: &mut [f32],
+        sweeps: usize,
+        scratch: &mut [f32],
+        coarse: &Layout,
+        coarse_x: &[f32],
+    ) -> [f64; N] {
+        let h = self.layout.height;
+        let span = self.layout.span;
+        let row = |i: usize, offset: usize| i.checked_sub(offset).filter(|y| (1..=h).contains(y));
         let mut dot = [0.0f64; N];
-        for i in 1..=h + 2 {
+        for i in 1..=h + 2 * sweeps {
             if i <= h {
-                let coarse_row = coarse.index(0, (i - 1) / 2);
-                let corrections = &coarse_x[coarse_row..coarse_row + coarse.width];
-                let base = i * stride;
-                let x_row = &mut x[base + 1..base + 1 + self.width];
-                for (offset, (value, correction)) in x_row
-                    .iter_mut()
-                    .zip(corrections.iter().flat_map(|c| [c, c]))
+                self.add_correction::<N>(x, i, COARSE_CORRECTION_SCALE, scratch, coarse, coarse_x);
+            }
+            // Sweep s relaxes black row i - 2 s - 1, then red row i - 2 s - 2.
+            for sweep in 0..sweeps {
+                if let Some(yp) = row(i, 2 * sweep + 1) {
+                    self.relax_row::<N>(x, b, yp, 1);
+                }
+                if let Some(yp) = row(i, 2 * sweep + 2) {
+                    self.relax_row::<N>(x, b, yp, 0);
+                }
+            }
+            if let Some(yp) = row(i, 2 * sweeps) {
+                let start = self.layout.grid_row(N, yp);
+                let end = start + 2 * N * span;
+                for (m, (b_row, x_row)) in b[start..end]
+                    .chunks_exact(span)
+                    .zip(x[start..end].chunks_exact(span))
                     .enumerate()
                 {
-                    let weight = self.coefficients.correction_weight(base + 1 + offset);
-                    *value = add(
-                        *value,
-                        scale(COARSE_CORRECTION_SCALE * weight, narrow(*correction)),
-                    );
-                }
-            }
-            if (1..=h).contains(&(i - 1)) {
-                self.relax_row(x, b, i - 1, 1);
-            }
-            if i >= 3 {
-                let y = i - 2;
-                self.relax_row(x, b, y, 0);
-                let mut partial = [0.0; N];
-                for (&bp, &xp) in self.row(b, y).iter().zip(self.row(x, y)) {
-                    partial = add(partial, mul(bp, xp));
-                }
-                for k in 0..N {
-                    dot[k] += f64::from(partial[k]);
+                    dot[m % N] += f64::from(row_dot(b_row, x_row));
                 }
             }
         }
         dot
     }
 
-    /// `p = z + beta p` (`p = z` without `beta`), `q = A p`; returns the per-lane `p . q`. One
-    /// pass: row i of `p` is updated, then row i - 1 of `q` computed.
-    pub fn update_direction_and_apply<const N: usize>(
+    /// `x += s P coarse_x` on the unknowns of padded row `yp`. `scratch` holds `N` rows of
+    /// `span` slots; the coarse row is put in x order there at the first fine row of a block,
+    /// and reused at the second, so the rows must come in order.
+    #[inline(always)]
+    fn add_correction<const N: usize>(
         &self,
-        z: &[Lanes<N>],
-        beta: Option<Lanes<N>>,
-        p: &mut [Lanes<N>],
-        q: &mut [Lanes<N>],
+        x: &mut [f32],
+        yp: usize,
+        scale: f32,
+        scratch: &mut [f32],
+        coarse: &Layout,
+        coarse_x: &[f32],
+    ) {
+        let span = self.layout.span;
+        if (yp - 1).is_multiple_of(2) {
+            let coarse_yp = (yp - 1) / 2 + 1;
+            for (k, out) in scratch.chunks_exact_mut(span).take(N).enumerate() {
+                coarse_row_in_order::<N>(coarse, coarse_x, coarse_yp, k, out);
+            }
+        }
+        for (k, in_order) in scratch.chunks_exact(span).take(N).enumerate() {
+            for colour in 0..2 {
+                let n = self.layout.count(yp, colour);
+                let diagonal = &self.diagonal_row(yp, colour)[1..1 + n];
+                let start = self.layout.row(N, yp, colour, k) + 1;
+                let target = &mut x[start..start + n];
+                let corrections = &in_order[..n];
+                for j in 0..n {
+                    let correction = if diagonal[j] > 0.0 {
+                        scale * corrections[j]
+                    } else {
+                        0.0
+                    };
+                    target[j] += correction;
+                }
+            }
+        }
+    }
+
+    /// `p = z + beta p` (`p = z` without `beta`); returns the per-channel `p . A p`. One
+    /// pass: row i of `p` is updated, then row i - 1 of `A p` computed (into `scratch`, a row
+    /// of `span` slots) for the product; `A p` is not kept, [`Hierarchy::update_and_smooth`]
+    /// computes it again rather than read it from memory.
+    pub fn update_direction<const N: usize>(
+        &self,
+        z: &[f32],
+        beta: Option<[f32; N]>,
+        p: &mut [f32],
+        scratch: &mut [f32],
     ) -> [f64; N] {
-        let h = self.height;
-        let stride = self.stride;
+        wide(
+            #[inline(always)]
+            || self.update_direction_rows::<N>(z, beta, p, scratch),
+        )
+    }
+
+    #[inline(always)]
+    fn update_direction_rows<const N: usize>(
+        &self,
+        z: &[f32],
+        beta: Option<[f32; N]>,
+        p: &mut [f32],
+        scratch: &mut [f32],
+    ) -> [f64; N] {
+        let h = self.layout.height;
+        let span = self.layout.span;
+        let row_len = 2 * N * span;
+        let product = &mut scratch[..span];
         let mut dot = [0.0f64; N];
         for i in 1..=h + 1 {
             if i <= h {
-                let z_row = self.row(z, i);
-                let p_row = &mut p[i * stride..(i + 1) * stride];
+                let start = self.layout.grid_row(N, i);
+                let (z_rows, p_rows) = (&z[start..start + row_len], &mut p[start..start + row_len]);
                 match beta {
                     Some(beta) => {
-                        for (pc, &zc) in p_row.iter_mut().zip(z_row) {
-                            let old = *pc;
-                            *pc = std::array::from_fn(|k| zc[k] + beta[k] * old[k]);
+                        for (m, (p_row, z_row)) in p_rows
+                            .chunks_exact_mut(span)
+                            .zip(z_rows.chunks_exact(span))
+                            .enumerate()
+                        {
+                            let beta = beta[m % N];
+                            for (pc, &zc) in p_row.iter_mut().zip(z_row) {
+                                *pc = zc + beta * *pc;
+                            }
                         }
                     }
-                    None => p_row.copy_from_slice(z_row),
+                    None => p_rows.copy_from_slice(z_rows),
                 }
             }
             if i >= 2 {
-                let y = i - 1;
-                let q_row = &mut q[y * stride..(y + 1) * stride];
-                self.coefficients
-                    .apply_cells::<N, 1>(stride, y, 1, p, q_row);
-                let mut partial = [0.0; N];
-                for (&pc, &qc) in self.row(p, y).iter().zip(q_row.iter()) {
-                    partial = add(partial, mul(pc, qc));
-                }
-                for k in 0..N {
-                    dot[k] += f64::from(partial[k]);
+                let yp = i - 1;
+                for colour in 0..2 {
+                    for (k, dot) in dot.iter_mut().enumerate() {
+                        let start = self.layout.row(N, yp, colour, k);
+                        self.residual_row::<N, PRODUCT>(p, p, yp, colour, k, product);
+                        let cells = 1..1 + self.layout.count(yp, colour);
+                        let p_row = &p[start..start + span];
+                        *dot += f64::from(row_dot(&p_row[cells.clone()], &product[cells]));
+                    }
                 }
             }
         }
         dot
+    }
+
+    /// The conjugate gradients' update of padded row `yp`: `u += alpha p`, `r -= alpha A p`
+    /// (`A p` computed into `product`, a row of `span` slots); adds the row's `r . r` to
+    /// `squares`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn update_row<const N: usize>(
+        &self,
+        yp: usize,
+        update: &mut Update<N>,
+        r: &mut [f32],
+        product: &mut [f32],
+        squares: &mut [f64; N],
+    ) {
+        for colour in 0..2 {
+            // The cells only: the product row's other slots may hold a longer row's end.
+            let n = self.layout.count(yp, colour);
+            for (k, square) in squares.iter_mut().enumerate() {
+                let alpha = update.alpha[k];
+                let start = self.layout.row(N, yp, colour, k);
+                self.residual_row::<N, PRODUCT>(update.p, update.p, yp, colour, k, product);
+                let cells = start + 1..start + 1 + n;
+                let r_row = &mut r[cells.clone()];
+                for (ri, &qi) in r_row.iter_mut().zip(&product[1..1 + n]) {
+                    *ri -= alpha * qi;
+                }
+                *square += f64::from(row_dot(r_row, r_row));
+                for (ui, &pi) in update.u[cells.clone()].iter_mut().zip(&update.p[cells]) {
+                    *ui += alpha * pi;
+                }
+            }
+        }
+    }
+}
+
+/// Adds channel `k` of the restriction of padded fine row `fine_yp` to `coarse_b`: `values` in
+/// x order (coarse cell `cx` at `cx`, one value per cell of the coarse row), the fine row's
+/// contribution to the blocks; the first fine row of a block sets them, the second adds.
+#[inline(always)]
+fn restrict_row<const N: usize>(
+    coarse: &Layout,
+    coarse_b: &mut [f32],
+    values: &[f32],
+    fine_yp: usize,
+    k: usize,
+) {
+    let coarse_yp = (fine_yp - 1) / 2 + 1;
+    let first_of_block = (fine_yp - 1).is_multiple_of(2);
+    let width = coarse.width;
+    let values = &values[..width];
+    // Even x belongs to the colour row with shift 0, odd x to the other.
+    let even_colour = Layout::shift(coarse_yp, 0);
+    let (red, black) = (
+        coarse.row(N, coarse_yp, 0, k) + 1,
+        coarse.row(N, coarse_yp, 1, k) + 1,
+    );
+    let (red_row, black_row) = coarse_b.split_at_mut(black);
+    let (red_row, black_row) = (&mut red_row[red..], &mut black_row[..width / 2 + 1]);
+    let (even, odd) = if even_colour == 0 {
+        (red_row, black_row)
+    } else {
+        (black_row, red_row)
+    };
+    let pairs = values.chunks_exact(2);
+    let last = pairs.remainder().first().copied();
+    let targets = even.iter_mut().zip(odd.iter_mut());
+    if first_of_block {
+        for (pair, (e, o)) in pairs.zip(targets) {
+            *e = pair[0];
+            *o = pair[1];
+        }
+        if let Some(value) = last {
+            even[width / 2] = value;
+        }
+    } else {
+        for (pair, (e, o)) in pairs.zip(targets) {
+            *e += pair[0];
+            *o += pair[1];
+        }
+        if let Some(value) = last {
+            even[width / 2] += value;
+        }
+    }
+}
+
+/// Channel `k` of coarse row `coarse_yp` of `coarse_x` in x order into `out` (`coarse.width`
+/// values): the two colour rows interleaved.
+#[inline(always)]
+fn coarse_row_in_order<const N: usize>(
+    coarse: &Layout,
+    coarse_x: &[f32],
+    coarse_yp: usize,
+    k: usize,
+    out: &mut [f32],
+) {
+    let width = coarse.width;
+    let out = &mut out[..width];
+    let row = |colour: usize| {
+        let start = coarse.row(N, coarse_yp, colour, k) + 1;
+        &coarse_x[start..start + coarse.count(coarse_yp, colour)]
+    };
+    let (even, odd) = if Layout::shift(coarse_yp, 0) == 0 {
+        (row(0), row(1))
+    } else {
+        (row(1), row(0))
+    };
+    let mut pairs = out.chunks_exact_mut(2);
+    for (pair, (&e, &o)) in (&mut pairs).zip(even.iter().zip(odd)) {
+        pair[0] = e;
+        pair[1] = o;
+    }
+    if let Some(last) = pairs.into_remainder().first_mut() {
+        *last = even[width / 2];
     }
 }
 
 /// A coarse level: its operator and vectors.
 #[derive(Default)]
 pub(crate) struct Level {
-    pub op: Operator<CellWeights>,
-    x: Vec<Px>,
-    b: Vec<Px>,
-    /// One row of residuals.
-    row_residual: Vec<Px>,
+    pub op: Operator,
+    x: Vec<f32>,
+    b: Vec<f32>,
+    /// `N + 1` rows of `span` slots, for the transfers and the products.
+    scratch: Vec<f32>,
 }
 
 /// The finest level (the pixels) and the coarse levels, and the factor of the coarsest one.
 #[derive(Default)]
 pub(crate) struct Hierarchy {
-    pub fine: Operator<PixelFlags>,
+    pub fine: Operator,
     levels: Vec<Level>,
     coarsest: CoarsestFactor,
+    /// `N + 1` rows of the finest level's `span` slots, for the transfers and the products.
+    fine_scratch: Vec<f32>,
 }
 
 /// The direct solve of the coarsest level.
 #[derive(Default)]
 struct CoarsestFactor {
-    /// Padded indices of the unknowns of the coarsest level.
-    cells: Vec<usize>,
+    /// The unknowns `(x, y)` of the coarsest level.
+    cells: Vec<(usize, usize)>,
     /// Lower Cholesky factor of the coarsest operator on those unknowns.
     factor: Vec<f64>,
     rhs: Vec<[f64; 4]>,
@@ -671,12 +1121,14 @@ impl Hierarchy {
         1 + self.levels.len()
     }
 
-    /// Builds all levels for a `width` x `height` grid whose pixel `(x, y)` is fixed where
-    /// `fixed[y * width + x]`, the others being the unknowns. Reuses the buffers it has.
+    /// Builds all levels for a `width` x `height` grid of `channels` channels whose pixel
+    /// `(x, y)` is fixed where `fixed[y * width + x]`, the others being the unknowns. Reuses
+    /// the buffers it has.
     pub fn build(
         &mut self,
         width: usize,
         height: usize,
+        channels: usize,
         fixed: &[bool],
     ) -> Result<(), DiffuseError> {
         let mut sizes = Vec::new();
@@ -690,38 +1142,55 @@ impl Hierarchy {
             self.levels.push(Level::default());
         }
         for (level, &(w, h)) in self.levels.iter_mut().zip(&sizes) {
-            level.op.resize(w, h)?;
-            let cells = level.op.cell_count();
-            if level.x.len() != cells {
-                try_refill(&mut level.x, cells, ZERO)?;
-                try_refill(&mut level.b, cells, ZERO)?;
+            level.op.resize(w, h, true)?;
+            let len = level.op.layout.len(channels);
+            if level.x.len() != len {
+                try_refill(&mut level.x, len, 0.0)?;
+                try_refill(&mut level.b, len, 0.0)?;
             }
-            try_refill(&mut level.row_residual, level.op.stride, ZERO)?;
+            try_refill(
+                &mut level.scratch,
+                (channels + 1) * level.op.layout.span,
+                0.0,
+            )?;
         }
 
         let fine = &mut self.fine;
-        fine.resize(width, height)?;
-        let stride = fine.stride;
-        for y in 0..height {
+        fine.resize(width, height, false)?;
+        try_refill(
+            &mut self.fine_scratch,
+            (channels + 1) * fine.layout.span,
+            0.0,
+        )?;
+        // Rows without branches: a free pixel's diagonal counts its neighbours inside the
+        // grid; a weight is 1 between two free pixels.
+        let none_below = vec![true; width];
+        for (y, stencils) in fine.half_stencils.chunks_exact_mut(width).enumerate() {
             let row = &fixed[y * width..(y + 1) * width];
-            let below = (y + 1 < height).then(|| &fixed[(y + 1) * width..(y + 2) * width]);
-            let vertical = u8::from(y > 0) + u8::from(below.is_some());
-            let start = (y + 1) * stride + 1;
-            for (x, flags) in fine.coefficients.0[start..start + width]
+            let below = if y + 1 < height {
+                &fixed[(y + 1) * width..(y + 2) * width]
+            } else {
+                &none_below
+            };
+            let vertical = f32::from(u8::from(y > 0) + u8::from(y + 1 < height));
+            let free = |is_fixed: bool| if is_fixed { 0.0 } else { 1.0 };
+            let east_neighbours = row[1..].iter().copied().chain([true]);
+            for (x, ((stencil, (&here, east)), &south)) in stencils
                 .iter_mut()
+                .zip(row.iter().zip(east_neighbours))
+                .zip(below)
                 .enumerate()
             {
-                if row[x] {
-                    continue;
-                }
-                let neighbours = vertical + u8::from(x > 0) + u8::from(x + 1 < width);
-                let east = x + 1 < width && !row[x + 1];
-                let south = below.is_some_and(|below| !below[x]);
-                *flags = neighbours
-                    | if east { EAST_BIT } else { 0 }
-                    | if south { SOUTH_BIT } else { 0 };
+                let horizontal = f32::from(u8::from(x > 0) + u8::from(x + 1 < width));
+                let here = free(here);
+                *stencil = HalfStencil {
+                    diagonal: here * (vertical + horizontal),
+                    east: here * free(east),
+                    south: here * free(south),
+                };
             }
         }
+        fine.fill_planes();
 
         if let Some(first) = self.levels.first_mut() {
             coarsen(&self.fine, &mut first.op);
@@ -736,14 +1205,70 @@ impl Hierarchy {
         }
     }
 
-    /// `z = B b` on the pixels (padded layout), `B` the symmetric positive definite cycle from a
-    /// zero start; returns the per-lane `b . z`. `row_residual` holds a row of pixels.
-    pub fn precondition<const N: usize>(
+    /// `z = B r` on the pixels, `B` the symmetric positive definite cycle from a zero start;
+    /// returns the per-channel `r . z`.
+    pub fn precondition<const N: usize>(&mut self, r: &mut [f32], z: &mut [f32]) -> [f64; N] {
+        self.start_cycle::<N>(r, z, None);
+        self.finish_cycle::<N>(r, z)
+    }
+
+    /// The conjugate gradients' update `u += alpha p`, `r -= alpha A p`, and the first half of
+    /// the cycle `z = B r` on the new `r`, in one pass; returns the per-channel `r . r` after
+    /// the update. If `r` is not yet small enough, [`Hierarchy::finish_cycle`] completes `z`.
+    pub fn update_and_smooth<const N: usize>(
         &mut self,
-        b: &[Lanes<N>],
-        z: &mut [Lanes<N>],
-        row_residual: &mut [Lanes<N>],
+        alpha: [f32; N],
+        p: &[f32],
+        u: &mut [f32],
+        r: &mut [f32],
+        z: &mut [f32],
     ) -> [f64; N] {
+        self.start_cycle::<N>(r, z, Some(Update { alpha, p, u }))
+    }
+
+    /// The fine level's smoothing and restriction (after `update`, if any).
+    fn start_cycle<const N: usize>(
+        &mut self,
+        r: &mut [f32],
+        z: &mut [f32],
+        update: Option<Update<N>>,
+    ) -> [f64; N] {
+        let fine = &self.fine;
+        let scratch = &mut self.fine_scratch;
+        match self.levels.first_mut() {
+            Some(next) => fine.smooth_and_restrict::<N>(
+                r,
+                z,
+                true,
+                FINE_SWEEPS,
+                scratch,
+                &next.op.layout,
+                &mut next.b,
+                update,
+            ),
+            None => {
+                // No coarse level: the cycle is the exact solve, all in `finish_cycle`.
+                let mut squares = [0.0; N];
+                if let Some(mut update) = update {
+                    let span = fine.layout.span;
+                    for yp in 1..=fine.layout.height {
+                        fine.update_row::<N>(
+                            yp,
+                            &mut update,
+                            r,
+                            &mut scratch[..span],
+                            &mut squares,
+                        );
+                    }
+                }
+                squares
+            }
+        }
+    }
+
+    /// The rest of the cycle after [`Hierarchy::start_cycle`]: the coarse correction and the
+    /// post-smoothing; returns the per-channel `r . z`.
+    pub fn finish_cycle<const N: usize>(&mut self, r: &[f32], z: &mut [f32]) -> [f64; N] {
         let mut coarsest = CoarsestSolve {
             cells: &self.coarsest.cells,
             factor: &self.coarsest.factor,
@@ -751,94 +1276,135 @@ impl Hierarchy {
         };
         let fine = &self.fine;
         let Some((next, rest)) = self.levels.split_first_mut() else {
-            coarsest.solve(fine, b, z, true);
-            let mut dot = [0.0f64; N];
-            for (bp, zp) in b.iter().zip(z.iter()) {
-                for k in 0..N {
-                    dot[k] += f64::from(bp[k]) * f64::from(zp[k]);
-                }
-            }
-            return dot;
+            coarsest.solve::<N>(fine, r, z);
+            return channel_dots::<N>(fine.layout.span, r, z);
         };
-        fine.smooth_and_restrict(b, z, true, row_residual, &next.op, &mut next.b);
-        visit_coarser(next, rest, &mut coarsest, 1);
-        fine.correct_and_smooth(b, z, &next.op, &next.x)
+        let scratch = &mut self.fine_scratch;
+        visit_coarser::<N>(next, rest, &mut coarsest);
+        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, scratch, &next.op.layout, &next.x)
     }
-}
 
-impl Hierarchy {
-    /// Nested iteration, the start of a solve: `u += P x_1` at the unknowns, with `x_1` from
-    /// [`NESTED_CYCLES`] cycles from zero on the first coarse level for `A_1 x_1 = P^T r`, the
-    /// Galerkin problem of the residual `r = b - A u` (nothing when there is no coarse level).
+    /// Nested iteration, the start of a solve: `u += P x_1` at the unknowns, `x_1` an
+    /// approximate solution of `A_1 x_1 = P^T r` on the first coarse level, the Galerkin problem
+    /// of the residual `r = b - A u` (nothing when there is no coarse level). `x_1` comes from
+    /// full multigrid: the right-hand side restricted to every level, the coarsest solved
+    /// exactly, then level by level upwards the solution interpolated and improved by cycles
+    /// ([`NESTED_CYCLES`] on the first coarse level, one below).
     ///
     /// `P x_1` is close to the energy projection of the error onto the piecewise-constant
     /// functions, so what is left is mostly the jumps between blocks, which the first smoothing
-    /// removes: from a zero start on the ladybug scene at 700 x 700 the conjugate gradients then
-    /// need 4 iterations instead of 7, for the price of about one.
-    pub fn add_coarse_solution<const N: usize>(&mut self, r: &[Lanes<N>], u: &mut [Lanes<N>]) {
+    /// removes.
+    pub fn add_coarse_solution<const N: usize>(&mut self, r: &[f32], u: &mut [f32]) {
         let fine = &self.fine;
-        let Some((first, rest)) = self.levels.split_first_mut() else {
+        let Some(first) = self.levels.first_mut() else {
             return;
         };
-        first.b.fill(ZERO);
-        for y in 0..fine.height {
-            for column in 0..fine.width {
-                let q = first.op.index(column / 2, y / 2);
-                first.b[q] = add(first.b[q], widen(r[fine.index(column, y)]));
-            }
+        let first_layout = first.op.layout;
+        restrict_all::<N>(
+            &fine.layout,
+            r,
+            &first_layout,
+            &mut first.b,
+            &mut self.fine_scratch,
+        );
+        // The right-hand side on every coarser level.
+        for depth in 1..self.levels.len() {
+            let (finer, coarser) = self.levels.split_at_mut(depth);
+            let (finer, coarser) = (&mut finer[depth - 1], &mut coarser[0]);
+            let layout = coarser.op.layout;
+            restrict_all::<N>(
+                &finer.op.layout,
+                &finer.b,
+                &layout,
+                &mut coarser.b,
+                &mut finer.scratch,
+            );
         }
         let mut coarsest = CoarsestSolve {
             cells: &self.coarsest.cells,
             factor: &self.coarsest.factor,
             rhs: &mut self.coarsest.rhs,
         };
-        if rest.is_empty() {
-            coarsest.solve(&first.op, &first.b, &mut first.x, true);
-        } else {
-            for cycle_index in 0..NESTED_CYCLES {
-                cycle(first, rest, &mut coarsest, 1, cycle_index == 0);
+        // Full multigrid: the coarsest level exactly, then up, level by level: interpolate, cycle.
+        let last = self.levels.len() - 1;
+        {
+            let level = &mut self.levels[last];
+            coarsest.solve::<N>(&level.op, &level.b, &mut level.x);
+        }
+        for index in (0..last).rev() {
+            let (upper, lower) = self.levels.split_at_mut(index + 1);
+            let (level, below) = (&mut upper[index], &lower[0]);
+            level.x.fill(0.0);
+            for yp in 1..=level.op.layout.height {
+                level.op.add_correction::<N>(
+                    &mut level.x,
+                    yp,
+                    1.0,
+                    &mut level.scratch,
+                    &below.op.layout,
+                    &below.x,
+                );
+            }
+            let cycles = if index == 0 { NESTED_CYCLES } else { 1 };
+            for _ in 0..cycles {
+                cycle::<N>(level, lower, &mut coarsest, false);
             }
         }
-        for y in 0..fine.height {
-            let coarse_row = first.op.index(0, y / 2);
-            let corrections = &first.x[coarse_row..coarse_row + first.op.width];
-            let base = fine.index(0, y);
-            let u_row = &mut u[base..base + fine.width];
-            for (offset, (value, correction)) in u_row
-                .iter_mut()
-                .zip(corrections.iter().flat_map(|c| [c, c]))
-                .enumerate()
-            {
-                let weight = fine.coefficients.correction_weight(base + offset);
-                *value = add(*value, scale(weight, narrow(*correction)));
+        let first = &self.levels[0];
+        for yp in 1..=fine.layout.height {
+            fine.add_correction::<N>(u, yp, 1.0, &mut self.fine_scratch, &first_layout, &first.x);
+        }
+    }
+}
+
+/// `coarse_b = P^T r`: the sums of `r` over the blocks.
+fn restrict_all<const N: usize>(
+    fine: &Layout,
+    r: &[f32],
+    coarse: &Layout,
+    coarse_b: &mut [f32],
+    scratch: &mut [f32],
+) {
+    for yp in 1..=fine.height {
+        for k in 0..N {
+            // Both colours of the fine row, in block order: slot j of each is block j.
+            let sums = &mut scratch[..coarse.width];
+            sums.fill(0.0);
+            for colour in 0..2 {
+                let n = fine.count(yp, colour);
+                let start = fine.row(N, yp, colour, k) + 1;
+                for (sum, &value) in sums.iter_mut().zip(&r[start..start + n]) {
+                    *sum += value;
+                }
             }
+            restrict_row::<N>(coarse, coarse_b, sums, yp, k);
         }
     }
 }
 
 impl CoarsestFactor {
-    fn build<C: Coefficients>(&mut self, op: &Operator<C>) -> Result<(), DiffuseError> {
+    fn build(&mut self, op: &Operator) -> Result<(), DiffuseError> {
+        let layout = op.layout;
         self.cells.clear();
-        for y in 0..op.height {
-            for x in 0..op.width {
-                let p = op.index(x, y);
-                if op.at(p).diagonal > 0.0 {
-                    self.cells.push(p);
+        for y in 0..layout.height {
+            for x in 0..layout.width {
+                if op.is_unknown(x, y) {
+                    self.cells.push((x, y));
                 }
             }
         }
         let n = self.cells.len();
-        let mut position = vec![usize::MAX; op.cell_count()];
-        for (i, &p) in self.cells.iter().enumerate() {
-            position[p] = i;
+        let mut position = vec![usize::MAX; layout.width * layout.height];
+        for (i, &(x, y)) in self.cells.iter().enumerate() {
+            position[y * layout.width + x] = i;
         }
         try_refill(&mut self.factor, n * n, 0.0)?;
-        for (i, &p) in self.cells.iter().enumerate() {
-            let s = op.at(p);
+        for (i, &(x, y)) in self.cells.iter().enumerate() {
+            let s = op.half_stencil(x, y);
             self.factor[i * n + i] = f64::from(s.diagonal);
-            for (q, weight) in [(p + 1, s.east), (p + op.stride, s.south)] {
+            for ((nx, ny), weight) in [((x + 1, y), s.east), ((x, y + 1), s.south)] {
                 if weight != 0.0 {
-                    let j = position[q];
+                    let j = position[ny * layout.width + nx];
                     self.factor[i * n + j] = -f64::from(weight);
                     self.factor[j * n + i] = -f64::from(weight);
                 }
@@ -857,114 +1423,96 @@ impl CoarsestFactor {
 }
 
 struct CoarsestSolve<'a> {
-    cells: &'a [usize],
+    cells: &'a [(usize, usize)],
     factor: &'a [f64],
     rhs: &'a mut [[f64; 4]],
 }
 
 impl CoarsestSolve<'_> {
-    /// `x = A^-1 b`, or with `zero_start == false`, `x += A^-1 (b - A x)` (the same).
-    fn solve<C: Coefficients, const N: usize>(
-        &mut self,
-        op: &Operator<C>,
-        b: &[Lanes<N>],
-        x: &mut [Lanes<N>],
-        zero_start: bool,
-    ) {
-        for (value, &p) in self.rhs.iter_mut().zip(self.cells) {
-            let residual = if zero_start {
-                b[p]
-            } else {
-                sub(b[p], op.apply_at(x, p))
-            };
-            *value = std::array::from_fn(|k| if k < N { f64::from(residual[k]) } else { 0.0 });
+    /// `x = A^-1 b` (at most 4 channels).
+    fn solve<const N: usize>(&mut self, op: &Operator, b: &[f32], x: &mut [f32]) {
+        let layout = &op.layout;
+        for (value, &(cx, cy)) in self.rhs.iter_mut().zip(self.cells) {
+            *value = std::array::from_fn(|k| {
+                if k < N {
+                    f64::from(b[layout.index(N, cx, cy, k)])
+                } else {
+                    0.0
+                }
+            });
         }
         cholesky_solve_lanes(self.factor, self.cells.len(), self.rhs);
-        if zero_start {
-            x.fill([0.0; N]);
-        }
-        for (value, &p) in self.rhs.iter().zip(self.cells) {
+        x.fill(0.0);
+        for (value, &(cx, cy)) in self.rhs.iter().zip(self.cells) {
             for k in 0..N {
-                x[p][k] += value[k] as f32;
+                x[layout.index(N, cx, cy, k)] = value[k] as f32;
             }
         }
     }
 }
 
-/// Solves for `level.x` from `level.b` (already restricted) with cycles from zero, one at
-/// `depth` 1 (the first coarse level) and [`COARSE_VISITS`] below, or exactly when `level` is
-/// the coarsest.
-fn visit_coarser(
+/// Solves for `level.x` from `level.b` (already restricted): [`COARSE_VISITS`] cycles from
+/// zero, or exactly when `level` is the coarsest.
+fn visit_coarser<const N: usize>(
     level: &mut Level,
     coarser: &mut [Level],
     coarsest: &mut CoarsestSolve,
-    depth: usize,
 ) {
     if coarser.is_empty() {
-        coarsest.solve(&level.op, &level.b, &mut level.x, true);
+        coarsest.solve::<N>(&level.op, &level.b, &mut level.x);
         return;
     }
-    let visits = if depth == 1 { 1 } else { COARSE_VISITS };
-    for visit in 0..visits {
-        cycle(level, coarser, coarsest, depth, visit == 0);
+    for visit in 0..COARSE_VISITS {
+        cycle::<N>(level, coarser, coarsest, visit == 0);
     }
 }
 
 /// One cycle on a coarse level: smoothing and restriction, the coarser level's correction,
 /// interpolation and smoothing. Improves `level.x` (taken as 0 with `zero_start`).
-fn cycle(
+fn cycle<const N: usize>(
     level: &mut Level,
     coarser: &mut [Level],
     coarsest: &mut CoarsestSolve,
-    depth: usize,
     zero_start: bool,
 ) {
     let (next, rest) = coarser.split_first_mut().expect("a coarser level");
-    let Level {
-        op,
-        x,
-        b,
-        row_residual,
-    } = level;
-    op.smooth_and_restrict(b, x, zero_start, row_residual, &next.op, &mut next.b);
-    visit_coarser(next, rest, coarsest, depth + 1);
-    op.correct_and_smooth(b, x, &next.op, &next.x);
+    let Level { op, x, b, scratch } = level;
+    let (layout, sweeps) = (&next.op.layout, COARSE_SWEEPS);
+    op.smooth_and_restrict::<N>(b, x, zero_start, sweeps, scratch, layout, &mut next.b, None);
+    visit_coarser::<N>(next, rest, coarsest);
+    op.correct_and_smooth::<N>(b, x, sweeps, scratch, &next.op.layout, &next.x);
 }
 
 /// The Galerkin operator `P^T A P` of `fine` on the 2 x 2 blocks (see the module documentation).
-fn coarsen<C: Coefficients>(fine: &Operator<C>, coarse: &mut Operator<CellWeights>) {
-    for cy in 0..coarse.height {
-        for cx in 0..coarse.width {
-            let p00 = fine.index(2 * cx, 2 * cy);
-            let (c00, c10, c01, c11) = (
-                fine.at(p00),
-                fine.at(p00 + 1),
-                fine.at(p00 + fine.stride),
-                fine.at(p00 + fine.stride + 1),
-            );
+fn coarsen(fine: &Operator, coarse: &mut Operator) {
+    let (fine_width, fine_height) = (fine.layout.width, fine.layout.height);
+    let width = coarse.layout.width;
+    // A missing row or column of children (odd sizes) has the zero stencil.
+    let zeros = vec![HalfStencil::default(); fine_width];
+    let fine_row = |y: usize| -> &[HalfStencil] {
+        if y < fine_height {
+            &fine.half_stencils[y * fine_width..(y + 1) * fine_width]
+        } else {
+            &zeros
+        }
+    };
+    for (cy, stencils) in coarse.half_stencils.chunks_exact_mut(width).enumerate() {
+        let (top, bottom) = (fine_row(2 * cy), fine_row(2 * cy + 1));
+        for (cx, stencil) in stencils.iter_mut().enumerate() {
+            let x = 2 * cx;
+            let at = |row: &[HalfStencil], x: usize| row.get(x).copied().unwrap_or_default();
+            let (c00, c10, c01, c11) =
+                (at(top, x), at(top, x + 1), at(bottom, x), at(bottom, x + 1));
             let diagonal_sum = c00.diagonal + c10.diagonal + c01.diagonal + c11.diagonal;
             let inner = c00.east + c01.east + c00.south + c10.south;
-            let diagonal = diagonal_sum - 2.0 * inner;
-            let inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
-            let q = coarse.index(cx, cy);
-            coarse.coefficients.0[q] = Stencil {
-                inverse,
-                diagonal,
+            *stencil = HalfStencil {
+                diagonal: diagonal_sum - 2.0 * inner,
                 east: c10.east + c11.east,
-                west: 0.0,
                 south: c01.south + c11.south,
-                north: 0.0,
             };
         }
     }
-    // The west and north weights are the east and south weights of the neighbours (0 on the
-    // padding), kept in each stencil so that a kernel reads one record per cell.
-    let stride = coarse.stride;
-    let stencils = &mut coarse.coefficients.0;
-    for q in stride + 1..stencils.len() - stride {
-        stencils[q].west = stencils[q - 1].east;
-        stencils[q].north = stencils[q - stride].south;
-    }
+    coarse.fill_planes();
 }
 
 #[cfg(test)]
@@ -984,68 +1532,104 @@ mod tests {
         }
     }
 
-    /// A hierarchy for a `width` x `height` grid with about a third of the pixels fixed.
-    fn hierarchy(width: usize, height: usize, seed: u64) -> (Hierarchy, Vec<bool>) {
+    /// A hierarchy for a `width` x `height` grid of `N` channels with about a third of the
+    /// pixels fixed, the first always.
+    fn hierarchy<const N: usize>(width: usize, height: usize, seed: u64) -> Hierarchy {
         let mut rng = Lcg(seed);
-        let fixed: Vec<bool> = (0..width * height).map(|_| rng.unit() < 0.3).collect();
+        let mut fixed: Vec<bool> = (0..width * height).map(|_| rng.unit() < 0.3).collect();
+        // At least one, so that the problem is nonsingular even on a tiny grid.
+        fixed[0] = true;
         let mut hierarchy = Hierarchy::default();
-        hierarchy.build(width, height, &fixed).unwrap();
-        (hierarchy, fixed)
+        hierarchy.build(width, height, N, &fixed).unwrap();
+        hierarchy
     }
 
     /// Random values at the unknowns of `op`, 0 elsewhere (the solver's invariant).
-    fn random_vector<C: Coefficients, const N: usize>(
-        op: &Operator<C>,
-        rng: &mut Lcg,
-    ) -> Vec<Lanes<N>> {
-        let mut x = vec![[0.0; N]; op.cell_count()];
-        for y in 0..op.height {
-            for column in 0..op.width {
-                let p = op.index(column, y);
-                if op.at(p).diagonal > 0.0 {
-                    x[p] = std::array::from_fn(|_| rng.unit() - 0.5);
+    fn random_vector<const N: usize>(op: &Operator, rng: &mut Lcg) -> Vec<f32> {
+        let layout = op.layout;
+        let mut x = vec![0.0; layout.len(N)];
+        for y in 0..layout.height {
+            for column in 0..layout.width {
+                if op.is_unknown(column, y) {
+                    for k in 0..N {
+                        x[layout.index(N, column, y, k)] = rng.unit() - 0.5;
+                    }
                 }
             }
         }
         x
     }
 
-    fn assert_close<const N: usize>(a: Lanes<N>, b: Lanes<N>, what: &str) {
-        for k in 0..N {
-            assert!((a[k] - b[k]).abs() < 1e-5, "{what}: {a:?} against {b:?}");
+    fn assert_close(a: f32, b: f32, what: &str) {
+        assert!((a - b).abs() < 1e-5, "{what}: {a} against {b}");
+    }
+
+    #[test]
+    fn the_layout_gives_every_cell_its_own_slot_and_leaves_padding_between() {
+        for (width, height) in [(1, 1), (2, 3), (7, 4), (8, 5)] {
+            let layout = Layout::new(width, height);
+            let mut seen = vec![false; layout.len(3)];
+            for y in 0..height {
+                for x in 0..width {
+                    let (yp, colour) = (y + 1, (x + y) & 1);
+                    let j = x / 2;
+                    assert_eq!(2 * j + Layout::shift(yp, colour), x);
+                    assert!(j < layout.count(yp, colour));
+                    for k in 0..3 {
+                        let slot = layout.index(3, x, y, k);
+                        assert!(!seen[slot], "({x}, {y}) channel {k} shares a slot");
+                        seen[slot] = true;
+                        // Never the first or the last slot of a colour row.
+                        let column = slot % layout.span;
+                        assert!(column >= 1 && column + 1 < layout.span);
+                    }
+                }
+            }
+            let cells: usize = (1..=height)
+                .map(|yp| layout.count(yp, 0) + layout.count(yp, 1))
+                .sum();
+            assert_eq!(cells, width * height);
         }
     }
 
     #[test]
     fn the_row_kernels_apply_the_exact_stencils() {
-        let (hierarchy, _) = hierarchy(13, 9, 1);
-        let mut rng = Lcg(2);
-        let fine = &hierarchy.fine;
-        let x = random_vector::<_, 3>(fine, &mut rng);
-        let mut out = vec![[0.0; 3]; fine.cell_count()];
-        fine.apply(&x, &mut out);
-        for y in 0..fine.height {
-            for column in 0..fine.width {
-                let p = fine.index(column, y);
-                assert_close(
-                    out[p],
-                    fine.apply_at(&x, p),
-                    &format!("pixel ({column}, {y})"),
-                );
-            }
-        }
-        let coarse = &hierarchy.levels[0].op;
-        let x = random_vector::<_, 4>(coarse, &mut rng);
-        let mut out = vec![ZERO; coarse.cell_count()];
-        coarse.apply(&x, &mut out);
-        for y in 0..coarse.height {
-            for column in 0..coarse.width {
-                let p = coarse.index(column, y);
-                assert_close(
-                    out[p],
-                    coarse.apply_at(&x, p),
-                    &format!("cell ({column}, {y})"),
-                );
+        for (width, height) in [(13, 9), (12, 10), (1, 7), (6, 1)] {
+            let hierarchy = hierarchy::<3>(width, height, 1);
+            let mut rng = Lcg(2);
+            let mut operators = vec![&hierarchy.fine];
+            operators.extend(hierarchy.levels.iter().map(|level| &level.op));
+            for op in operators {
+                let layout = op.layout;
+                let x = random_vector::<3>(op, &mut rng);
+                let mut out = vec![0.0; layout.len(3)];
+                op.apply::<3>(&x, &mut out);
+                for y in 0..layout.height {
+                    for column in 0..layout.width {
+                        for k in 0..3 {
+                            assert_close(
+                                out[layout.index(3, column, y, k)],
+                                op.apply_at::<3>(&x, column, y, k),
+                                &format!("{width}x{height}, cell ({column}, {y}) channel {k}"),
+                            );
+                        }
+                    }
+                }
+                // A x stays 0 off the cells (padding and unused slots).
+                let mut on_cells = vec![false; out.len()];
+                for y in 0..layout.height {
+                    for column in 0..layout.width {
+                        for k in 0..3 {
+                            on_cells[layout.index(3, column, y, k)] = true;
+                        }
+                    }
+                }
+                for (slot, (&value, &cell)) in out.iter().zip(&on_cells).enumerate() {
+                    assert!(
+                        cell || value == 0.0,
+                        "slot {slot} off the cells holds {value}"
+                    );
+                }
             }
         }
     }
@@ -1053,34 +1637,39 @@ mod tests {
     #[test]
     fn the_coarse_operator_is_the_galerkin_product() {
         // A_c x_c = P^T A P x_c, P the piecewise-constant interpolation onto the unknowns.
-        let (hierarchy, _) = hierarchy(11, 14, 3);
+        let hierarchy = hierarchy::<4>(11, 14, 3);
         let mut rng = Lcg(4);
         let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0].op);
-        let xc = random_vector::<_, 4>(coarse, &mut rng);
-        let mut x = vec![ZERO; fine.cell_count()];
-        for y in 0..fine.height {
-            for column in 0..fine.width {
-                let p = fine.index(column, y);
-                if fine.at(p).diagonal > 0.0 {
-                    x[p] = xc[coarse.index(column / 2, y / 2)];
+        let (fl, cl) = (fine.layout, coarse.layout);
+        let xc = random_vector::<4>(coarse, &mut rng);
+        let mut x = vec![0.0; fl.len(4)];
+        for y in 0..fl.height {
+            for column in 0..fl.width {
+                if fine.is_unknown(column, y) {
+                    for k in 0..4 {
+                        x[fl.index(4, column, y, k)] = xc[cl.index(4, column / 2, y / 2, k)];
+                    }
                 }
             }
         }
-        let mut ax = vec![ZERO; fine.cell_count()];
-        fine.apply(&x, &mut ax);
-        let mut restricted = vec![ZERO; coarse.cell_count()];
-        for y in 0..fine.height {
-            for column in 0..fine.width {
-                let q = coarse.index(column / 2, y / 2);
-                restricted[q] = add(restricted[q], ax[fine.index(column, y)]);
+        let mut ax = vec![0.0; fl.len(4)];
+        fine.apply::<4>(&x, &mut ax);
+        let mut restricted = vec![0.0f32; cl.len(4)];
+        for y in 0..fl.height {
+            for column in 0..fl.width {
+                for k in 0..4 {
+                    restricted[cl.index(4, column / 2, y / 2, k)] += ax[fl.index(4, column, y, k)];
+                }
             }
         }
-        let mut axc = vec![ZERO; coarse.cell_count()];
-        coarse.apply(&xc, &mut axc);
-        for y in 0..coarse.height {
-            for column in 0..coarse.width {
-                let q = coarse.index(column, y);
-                assert_close(axc[q], restricted[q], &format!("cell ({column}, {y})"));
+        let mut axc = vec![0.0; cl.len(4)];
+        coarse.apply::<4>(&xc, &mut axc);
+        for y in 0..cl.height {
+            for column in 0..cl.width {
+                for k in 0..4 {
+                    let q = cl.index(4, column, y, k);
+                    assert_close(axc[q], restricted[q], &format!("cell ({column}, {y})"));
+                }
             }
         }
     }
@@ -1089,57 +1678,96 @@ mod tests {
     fn the_nested_iteration_leaves_a_residual_orthogonal_to_the_coarse_space() {
         // 12 x 10 pixels coarsen once, to 6 x 5 cells, solved exactly: then P^T (b - A u) = 0
         // after u = P A_1^-1 P^T b (Galerkin orthogonality).
-        let (mut hierarchy, _) = hierarchy(12, 10, 7);
+        let mut hierarchy = hierarchy::<3>(12, 10, 7);
         assert_eq!(hierarchy.depth(), 2);
         let mut rng = Lcg(8);
-        let b = random_vector::<_, 3>(&hierarchy.fine, &mut rng);
-        let mut u = vec![[0.0; 3]; hierarchy.fine.cell_count()];
-        hierarchy.add_coarse_solution(&b, &mut u);
+        let b = random_vector::<3>(&hierarchy.fine, &mut rng);
+        let mut u = vec![0.0; hierarchy.fine.layout.len(3)];
+        hierarchy.add_coarse_solution::<3>(&b, &mut u);
         let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0].op);
-        let mut r = vec![[0.0; 3]; fine.cell_count()];
-        fine.residual(&u, &b, &mut r);
-        let mut restricted = vec![[0.0f32; 3]; coarse.cell_count()];
-        let mut restricted_b = vec![[0.0f32; 3]; coarse.cell_count()];
-        for y in 0..fine.height {
-            for column in 0..fine.width {
-                let (p, q) = (fine.index(column, y), coarse.index(column / 2, y / 2));
-                restricted[q] = add(restricted[q], r[p]);
-                restricted_b[q] = add(restricted_b[q], b[p]);
+        let (fl, cl) = (fine.layout, coarse.layout);
+        let mut r = vec![0.0; fl.len(3)];
+        fine.residual::<3>(&u, &b, &mut r);
+        let mut restricted = vec![0.0f32; cl.len(3)];
+        let mut restricted_b = vec![0.0f32; cl.len(3)];
+        for y in 0..fl.height {
+            for column in 0..fl.width {
+                for k in 0..3 {
+                    let (p, q) = (fl.index(3, column, y, k), cl.index(3, column / 2, y / 2, k));
+                    restricted[q] += r[p];
+                    restricted_b[q] += b[p];
+                }
             }
         }
-        let size = |v: &[Lanes<3>]| v.iter().flatten().fold(0.0f32, |m, &x| m.max(x.abs()));
+        let size = |v: &[f32]| v.iter().fold(0.0f32, |m, &x| m.max(x.abs()));
         assert!(size(&restricted_b) > 0.1);
         assert!(size(&restricted) < 1e-5, "{}", size(&restricted));
-        assert!(u.iter().flatten().any(|&v| v != 0.0));
+        assert!(u.iter().any(|&v| v != 0.0));
+        // The correction leaves the fixed pixels at 0.
+        for y in 0..fl.height {
+            for column in 0..fl.width {
+                if !fine.is_unknown(column, y) {
+                    assert_eq!(u[fl.index(3, column, y, 0)], 0.0);
+                }
+            }
+        }
     }
 
     #[test]
     fn a_red_black_sweep_leaves_no_residual_at_the_black_cells() {
         // What lets the restriction compute the residual at the red cells only.
-        let (hierarchy, _) = hierarchy(12, 10, 5);
+        let hierarchy = hierarchy::<3>(12, 10, 5);
         let mut rng = Lcg(6);
         let fine = &hierarchy.fine;
-        let b = random_vector::<_, 3>(fine, &mut rng);
-        let mut x = vec![[0.0; 3]; fine.cell_count()];
-        for y in 1..=fine.height {
-            fine.relax_row_from_zero(&mut x, &b, y);
+        let layout = fine.layout;
+        let b = random_vector::<3>(fine, &mut rng);
+        let mut x = vec![0.0; layout.len(3)];
+        for yp in 1..=layout.height {
+            fine.relax_row_from_zero::<3>(&mut x, &b, yp);
         }
-        for y in 1..=fine.height {
-            fine.relax_row(&mut x, &b, y, 1);
+        for yp in 1..=layout.height {
+            fine.relax_row::<3>(&mut x, &b, yp, 1);
         }
-        let mut full = vec![[0.0; 3]; fine.stride];
-        let mut red_only = vec![[0.0; 3]; fine.stride];
+        let mut r = vec![0.0; layout.len(3)];
+        fine.residual::<3>(&x, &b, &mut r);
         let mut red_residual = 0.0f32;
-        for y in 1..=fine.height {
-            fine.residual_row(&x, &b, y, &mut full);
-            fine.red_residual_row(&x, &b, y, &mut red_only);
-            for i in 1..=fine.width {
-                assert_close(full[i], red_only[i], &format!("padded ({i}, {y})"));
-                if (i + y) & 1 == 0 {
-                    red_residual = red_residual.max(full[i][0].abs());
+        for y in 0..layout.height {
+            for column in 0..layout.width {
+                let value = r[layout.index(3, column, y, 0)].abs();
+                if (column + y) & 1 == 1 {
+                    assert!(value < 1e-5, "black ({column}, {y}): {value}");
+                } else {
+                    red_residual = red_residual.max(value);
                 }
             }
         }
         assert!(red_residual > 1e-3, "the red residual is {red_residual}");
+    }
+
+    #[test]
+    fn a_preconditioner_cycle_is_symmetric() {
+        // (B b1) . b2 == b1 . (B b2): what the conjugate gradients need of it.
+        let mut hierarchy = hierarchy::<3>(37, 29, 9);
+        assert!(hierarchy.depth() >= 3);
+        let mut rng = Lcg(10);
+        let mut b1 = random_vector::<3>(&hierarchy.fine, &mut rng);
+        let mut b2 = random_vector::<3>(&hierarchy.fine, &mut rng);
+        let len = hierarchy.fine.layout.len(3);
+        let (mut z1, mut z2) = (vec![0.0; len], vec![0.0; len]);
+        hierarchy.precondition::<3>(&mut b1, &mut z1);
+        hierarchy.precondition::<3>(&mut b2, &mut z2);
+        let span = hierarchy.fine.layout.span;
+        let (a, b) = (
+            channel_dots::<3>(span, &z1, &b2),
+            channel_dots::<3>(span, &b1, &z2),
+        );
+        for k in 0..3 {
+            assert!(
+                (a[k] - b[k]).abs() < 1e-4 * a[k].abs().max(1.0),
+                "channel {k}: {} against {}",
+                a[k],
+                b[k]
+            );
+        }
     }
 }

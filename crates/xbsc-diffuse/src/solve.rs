@@ -3,14 +3,14 @@
 
 use crate::constraints::Constraints;
 use crate::grid::{try_filled, try_refill, Grid};
-use crate::multigrid::{Hierarchy, Lanes};
+use crate::multigrid::{channel_dots, Hierarchy};
+use crate::simd::wide;
 use crate::DiffuseError;
 
 /// The iterative method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
-    /// Conjugate gradients preconditioned by one symmetric multigrid cycle per iteration (a
-    /// V-cycle at the pixels, W-cycles on the coarse levels).
+    /// Conjugate gradients preconditioned by one symmetric multigrid W-cycle per iteration.
     Multigrid,
     /// Unpreconditioned BiCGSTAB (van der Vorst 1992), the solver of the XBSC paper; a baseline.
     BiCgStab,
@@ -22,9 +22,9 @@ pub struct SolveOptions {
     /// Stop when, for every channel `c`, `||b_c - A u_c||_2 <= tolerance * max_k ||b_k||_2`,
     /// where `A` is the 5-point operator on the free pixels and `b` the right-hand side made of
     /// the fixed neighbours' values. Relative, unitless; default `3e-5`, which keeps every free
-    /// pixel within 1.7e-4 of the exact discrete solution on the three diffusion-curve test
-    /// scenes at 700 x 700 (more than 10 times under 0.5/255; `1e-4` saves an iteration on two
-    /// of them but leaves up to 5e-4, and a warm start after an edit up to three times more).
+    /// pixel within 5.3e-4 of the exact discrete solution on the three diffusion-curve test
+    /// scenes at 700 x 700, from a zero start and from the previous solution after an edit
+    /// (3.7 times under 0.5/255).
     pub tolerance: f32,
     /// Give up after this many iterations (the solution so far is returned, with
     /// `SolveStats::converged == false`). Default 200.
@@ -108,7 +108,7 @@ pub struct Solution {
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count: about 90 bytes per pixel for RGB, 115 for RGBA.
+/// pixel count: about 100 bytes per pixel for RGB, 125 for RGBA.
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
@@ -116,17 +116,17 @@ pub struct Solver {
     rgba: Vectors<4>,
 }
 
-/// The iteration vectors on the pixels (padded layout), one lane per channel.
+/// The iteration vectors on the pixels, `N` channels, in the finest level's layout (see
+/// [`crate::multigrid::Layout`]).
 #[derive(Default)]
 struct Vectors<const N: usize> {
-    u: Vec<Lanes<N>>,
-    b: Vec<Lanes<N>>,
-    r: Vec<Lanes<N>>,
-    z: Vec<Lanes<N>>,
-    p: Vec<Lanes<N>>,
-    q: Vec<Lanes<N>>,
-    /// One row, for the residual in the cycle.
-    row: Vec<Lanes<N>>,
+    u: Vec<f32>,
+    b: Vec<f32>,
+    r: Vec<f32>,
+    z: Vec<f32>,
+    p: Vec<f32>,
+    /// One row, for the products of [`Hierarchy::update_direction`].
+    row: Vec<f32>,
 }
 
 /// `solve` with a fresh [`Solver`]; see [`Solver::solve`].
@@ -168,9 +168,10 @@ impl Solver {
     /// solution) is the initial guess at the free pixels; without it the iteration starts from 0.
     /// Either way [`Method::Multigrid`] first adds the solution of the first coarse level's
     /// problem for the initial residual (nested iteration), then iterates. With the default
-    /// tolerance the ladybug scene takes 4 iterations at 700 x 700 and at 2048 x 2048 from 0,
-    /// and 4 and 3 from the previous solution after a short stroke is drawn: a warm start saves
-    /// little, since the change an edit makes is as large as the coarse start's error.
+    /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048, from 0
+    /// and from the previous solution after a short stroke is drawn alike: a warm start saves
+    /// nothing, since the change an edit makes needs as large a reduction (relative to the
+    /// whole right-hand side) as the nested start leaves from 0.
     ///
     /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
     /// region of free pixels then touches a fixed pixel (its neighbours outside it are all fixed,
@@ -190,6 +191,7 @@ impl Solver {
         self.hierarchy.build(
             grid.width() as usize,
             grid.height() as usize,
+            grid.channels(),
             constraints.fixed_mask(),
         )?;
         let mut stats = SolveStats {
@@ -239,29 +241,30 @@ impl<const N: usize> Vectors<N> {
         warm_start: Option<&[f32]>,
         stats: &mut SolveStats,
     ) -> Result<Vec<f32>, DiffuseError> {
-        let cells = hierarchy.fine.cell_count();
+        let layout = hierarchy.fine.layout;
+        let span = layout.span;
+        let cells = layout.len(N);
         for buffer in [
             &mut self.u,
             &mut self.b,
             &mut self.r,
             &mut self.z,
             &mut self.p,
-            &mut self.q,
         ] {
             // Every kernel writes all interior cells and none of the padding, which stays 0:
             // a buffer of the right size is reused as it is.
             if buffer.len() != cells {
-                try_refill(buffer, cells, [0.0; N])?;
+                try_refill(buffer, cells, 0.0)?;
             }
         }
-        try_refill(&mut self.row, hierarchy.fine.stride, [0.0; N])?;
+        try_refill(&mut self.row, span, 0.0)?;
         self.load(hierarchy, constraints, warm_start);
 
-        let b_norm = norms(&self.b).into_iter().fold(0.0f64, f64::max);
+        let b_norm = norms::<N>(span, &self.b).into_iter().fold(0.0f64, f64::max);
         if stats.free_pixels > 0 {
             if b_norm == 0.0 {
                 // A nonsingular system with a zero right-hand side: u = 0 exactly.
-                self.u.fill([0.0; N]);
+                self.u.fill(0.0);
             } else {
                 let threshold = f64::from(options.tolerance) * b_norm;
                 // The recurrences update the residual rather than recompute it, and in f32 the
@@ -271,16 +274,16 @@ impl<const N: usize> Vectors<N> {
                 // r = b - A u; from a zero start, b itself.
                 let mut residual_norms = if warm_start.is_none() {
                     self.r.copy_from_slice(&self.b);
-                    norms(&self.b)
+                    norms::<N>(span, &self.b)
                 } else {
-                    hierarchy.fine.residual(&self.u, &self.b, &mut self.r)
+                    hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r)
                 };
                 // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and
                 // for the change a warm start leaves alike.
                 let unconverged = residual_norms.iter().any(|&norm| norm > threshold);
                 if options.method == Method::Multigrid && unconverged {
-                    hierarchy.add_coarse_solution(&self.r, &mut self.u);
-                    residual_norms = hierarchy.fine.residual(&self.u, &self.b, &mut self.r);
+                    hierarchy.add_coarse_solution::<N>(&self.r, &mut self.u);
+                    residual_norms = hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r);
                 }
                 let residual = loop {
                     let residual = residual_norms.into_iter().fold(0.0f64, f64::max);
@@ -292,7 +295,7 @@ impl<const N: usize> Vectors<N> {
                         Method::Multigrid => self.conjugate_gradients(hierarchy, threshold, left),
                         Method::BiCgStab => self.bicgstab(hierarchy, threshold, left),
                     };
-                    residual_norms = hierarchy.fine.residual(&self.u, &self.b, &mut self.r);
+                    residual_norms = hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r);
                 };
                 stats.iterations = iterations;
                 stats.residual = residual;
@@ -302,25 +305,28 @@ impl<const N: usize> Vectors<N> {
 
         let grid = constraints.grid();
         let width = grid.width() as usize;
-        let fixed = constraints.fixed_mask();
-        let fixed_values = constraints.values();
-        let mut values = try_filled(grid.value_count(), 0.0f32)?;
-        let fine = &hierarchy.fine;
-        for (y, out_row) in values.chunks_exact_mut(width * N).enumerate() {
-            let u_row = &self.u[fine.index(0, y)..fine.index(0, y) + width];
-            let start = y * width;
-            let fixed_row = &fixed[start..start + width];
-            let fixed_row_values = &fixed_values[start * N..(start + width) * N];
-            for (((out, u), &is_fixed), fixed_value) in out_row
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(grid.value_count())
+            .map_err(|_| DiffuseError::OutOfMemory {
+                bytes: grid.value_count() * std::mem::size_of::<f32>(),
+            })?;
+        // Row by row through a scratch row, so the fresh memory is written once, in order.
+        let mut row = try_filled(width * N, 0.0f32)?;
+        let fixed_values = constraints.values().chunks_exact(width * N);
+        let fixed_rows = constraints.fixed_mask().chunks_exact(width);
+        for (y, (fixed_row_values, fixed_row)) in fixed_values.zip(fixed_rows).enumerate() {
+            layout.gather_row::<N>(&self.u, y, &mut row);
+            for ((out, fixed_value), &is_fixed) in row
                 .chunks_exact_mut(N)
-                .zip(u_row)
-                .zip(fixed_row)
                 .zip(fixed_row_values.chunks_exact(N))
+                .zip(fixed_row)
             {
-                for k in 0..N {
-                    out[k] = if is_fixed { fixed_value[k] } else { u[k] };
+                if is_fixed {
+                    out.copy_from_slice(fixed_value);
                 }
             }
+            values.extend_from_slice(&row);
         }
         Ok(values)
     }
@@ -333,52 +339,21 @@ impl<const N: usize> Vectors<N> {
         constraints: &Constraints,
         warm_start: Option<&[f32]>,
     ) {
-        let grid = constraints.grid();
-        let (width, height) = (grid.width() as usize, grid.height() as usize);
-        let fixed = constraints.fixed_mask();
-        let values = constraints.values();
-        let value = |n: usize| -> Lanes<N> {
-            if fixed[n] {
-                std::array::from_fn(|k| values[n * N + k])
-            } else {
-                [0.0; N]
+        let fine = &hierarchy.fine;
+        let layout = fine.layout;
+        // f, the fixed values, in r until the iteration starts; `Constraints` keeps 0 at the
+        // free pixels, so f is 0 at the unknowns. Since the diagonal is 0 where f is not and
+        // the pixels' weights are all 1, (A f)_p at an unknown p is minus the sum of its fixed
+        // neighbours' values: b = -A f.
+        let f = &mut self.r;
+        layout.scatter::<N>(constraints.values(), f);
+        fine.apply_negated::<N>(f, &mut self.b);
+        match warm_start {
+            Some(warm) => {
+                layout.scatter::<N>(warm, &mut self.u);
+                fine.mask::<N>(&mut self.u, true);
             }
-        };
-        for y in 0..height {
-            let start = hierarchy.fine.index(0, y);
-            for x in 0..width {
-                let index = y * width + x;
-                let p = start + x;
-                if fixed[index] {
-                    self.b[p] = [0.0; N];
-                    self.u[p] = [0.0; N];
-                    continue;
-                }
-                let mut sum = [0.0f32; N];
-                let mut add = |n: usize| {
-                    let v = value(n);
-                    for k in 0..N {
-                        sum[k] += v[k];
-                    }
-                };
-                if x > 0 {
-                    add(index - 1);
-                }
-                if x + 1 < width {
-                    add(index + 1);
-                }
-                if y > 0 {
-                    add(index - width);
-                }
-                if y + 1 < height {
-                    add(index + width);
-                }
-                self.b[p] = sum;
-                self.u[p] = match warm_start {
-                    Some(warm) => std::array::from_fn(|k| warm[index * N + k]),
-                    None => [0.0; N],
-                };
-            }
+            None => self.u.fill(0.0),
         }
     }
 
@@ -391,18 +366,19 @@ impl<const N: usize> Vectors<N> {
         max_iterations: usize,
     ) -> usize {
         let Vectors {
-            u, r, z, p, q, row, ..
+            u, r, z, p, row, ..
         } = self;
-        let mut rz = hierarchy.precondition(r, z, row);
+        let mut rz = hierarchy.precondition::<N>(r, z);
         let mut beta = None;
         for iteration in 1..=max_iterations {
-            let pq = hierarchy.fine.update_direction_and_apply(z, beta, p, q);
+            let pq = hierarchy.fine.update_direction::<N>(z, beta, p, row);
             let alpha: [f32; N] = std::array::from_fn(|k| ratio(rz[k], pq[k]));
-            let r_norm_squared = update_solution_and_residual(u, r, p, q, alpha);
+            // u += alpha p, r -= alpha A p, and the cycle's first half on the new r.
+            let r_norm_squared = hierarchy.update_and_smooth::<N>(alpha, p, u, r, z);
             if converged(&r_norm_squared.map(f64::sqrt), threshold) || iteration == max_iterations {
                 return iteration;
             }
-            let rz_new = hierarchy.precondition(r, z, row);
+            let rz_new = hierarchy.finish_cycle::<N>(r, z);
             beta = Some(std::array::from_fn(|k| ratio(rz_new[k], rz[k])));
             rz = rz_new;
         }
@@ -410,72 +386,101 @@ impl<const N: usize> Vectors<N> {
     }
 
     /// Unpreconditioned BiCGSTAB from `u` with `r = b - A u` not yet small enough, one
-    /// independent recurrence per lane; returns the iteration count (at least 1).
+    /// independent recurrence per channel; returns the iteration count (at least 1).
     fn bicgstab(&mut self, hierarchy: &Hierarchy, threshold: f64, max_iterations: usize) -> usize {
         let Vectors {
-            u,
-            r,
-            z: r_hat,
-            p,
-            q: v,
-            ..
+            u, r, z: r_hat, p, ..
         } = self;
         let op = &hierarchy.fine;
-        let mut s = vec![[0.0f32; N]; r.len()];
-        let mut t = vec![[0.0f32; N]; r.len()];
+        let span = op.layout.span;
+        let mut v = vec![0.0f32; r.len()];
+        let mut s = vec![0.0f32; r.len()];
+        let mut t = vec![0.0f32; r.len()];
         r_hat.copy_from_slice(r);
-        p.fill([0.0; N]);
-        v.fill([0.0; N]);
+        p.fill(0.0);
         let mut rho = [1.0f64; N];
         let (mut alpha, mut omega) = ([1.0f32; N], [1.0f32; N]);
+        // Rows of `span` slots, each of one channel.
         for iteration in 1..=max_iterations {
-            let rho_new = dot(r_hat, r);
+            let rho_new = channel_dots::<N>(span, r_hat, r);
             let beta: [f32; N] = std::array::from_fn(|k| {
                 ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k]))
             });
             rho = rho_new;
-            for ((pi, ri), vi) in p.iter_mut().zip(r.iter()).zip(v.iter()) {
-                for k in 0..N {
-                    pi[k] = ri[k] + beta[k] * (pi[k] - omega[k] * vi[k]);
+            for ((k, p_row), (r_row, v_row)) in
+                rows::<N>(p, span).zip(r.chunks_exact(span).zip(v.chunks_exact(span)))
+            {
+                for ((pi, ri), vi) in p_row.iter_mut().zip(r_row).zip(v_row) {
+                    *pi = ri + beta[k] * (*pi - omega[k] * vi);
                 }
             }
-            op.apply(p, v);
-            let r_hat_v = dot(r_hat, v);
+            op.apply::<N>(p, &mut v);
+            let r_hat_v = channel_dots::<N>(span, r_hat, &v);
             alpha = std::array::from_fn(|k| ratio(rho[k], r_hat_v[k]));
-            for ((si, ri), vi) in s.iter_mut().zip(r.iter()).zip(v.iter()) {
-                for k in 0..N {
-                    si[k] = ri[k] - alpha[k] * vi[k];
+            for ((k, s_row), (r_row, v_row)) in
+                rows::<N>(&mut s, span).zip(r.chunks_exact(span).zip(v.chunks_exact(span)))
+            {
+                for ((si, ri), vi) in s_row.iter_mut().zip(r_row).zip(v_row) {
+                    *si = ri - alpha[k] * vi;
                 }
             }
-            if converged(&norms(&s), threshold) {
-                for (ui, pi) in u.iter_mut().zip(p.iter()) {
-                    for k in 0..N {
-                        ui[k] += alpha[k] * pi[k];
+            if converged(&norms::<N>(span, &s), threshold) {
+                for ((k, u_row), p_row) in rows::<N>(u, span).zip(p.chunks_exact(span)) {
+                    for (ui, pi) in u_row.iter_mut().zip(p_row) {
+                        *ui += alpha[k] * pi;
                     }
                 }
                 return iteration;
             }
-            op.apply(&s, &mut t);
-            let ts = dot(&t, &s);
-            let tt = dot(&t, &t);
+            op.apply::<N>(&s, &mut t);
+            let ts = channel_dots::<N>(span, &t, &s);
+            let tt = channel_dots::<N>(span, &t, &t);
             omega = std::array::from_fn(|k| ratio(ts[k], tt[k]));
-            for (((ui, ri), (pi, si)), ti) in u
-                .iter_mut()
-                .zip(r.iter_mut())
-                .zip(p.iter().zip(s.iter()))
-                .zip(t.iter())
+            for (((k, u_row), r_row), ((p_row, s_row), t_row)) in
+                rows::<N>(u, span).zip(r.chunks_exact_mut(span)).zip(
+                    p.chunks_exact(span)
+                        .zip(s.chunks_exact(span))
+                        .zip(t.chunks_exact(span)),
+                )
             {
-                for k in 0..N {
-                    ui[k] += alpha[k] * pi[k] + omega[k] * si[k];
-                    ri[k] = si[k] - omega[k] * ti[k];
+                for (((ui, ri), (pi, si)), ti) in u_row
+                    .iter_mut()
+                    .zip(r_row.iter_mut())
+                    .zip(p_row.iter().zip(s_row))
+                    .zip(t_row)
+                {
+                    *ui += alpha[k] * pi + omega[k] * si;
+                    *ri = si - omega[k] * ti;
                 }
             }
-            if converged(&norms(r), threshold) {
+            if converged(&norms::<N>(span, r), threshold) {
                 return iteration;
             }
         }
         max_iterations
     }
+}
+
+/// Whether every value is finite: the largest magnitude's bits below those of infinity (NaNs
+/// are above), an integer maximum that vectorises.
+fn all_finite(values: &[f32]) -> bool {
+    let largest = wide(
+        #[inline(always)]
+        || {
+            values
+                .iter()
+                .map(|v| v.to_bits() & 0x7fff_ffff)
+                .fold(0, u32::max)
+        },
+    );
+    largest < f32::INFINITY.to_bits()
+}
+
+/// The rows of `span` slots of a vector with `N` channels, each with its channel.
+fn rows<const N: usize>(x: &mut [f32], span: usize) -> impl Iterator<Item = (usize, &mut [f32])> {
+    x.chunks_exact_mut(span)
+        .enumerate()
+        .map(|(m, row)| (m % N, row))
 }
 
 /// Checks the inputs of a solve on `grid` (see [`Solver::solve`] for the errors).
@@ -502,8 +507,13 @@ pub(crate) fn validate(
     let (width, channels) = (grid.width() as usize, grid.channels());
     let fixed = constraints.fixed_mask();
     let fixed_values = constraints.values();
-    for (index, values) in fixed_values.chunks_exact(channels).enumerate() {
-        if fixed[index] {
+    // Nearly always every value is finite: one pass that vectorises, and the search only when
+    // something is not (perhaps at a free pixel, which does not count).
+    if !all_finite(fixed_values) {
+        for (index, values) in fixed_values.chunks_exact(channels).enumerate() {
+            if !fixed[index] {
+                continue;
+            }
             if let Some(channel) = values.iter().position(|v| !v.is_finite()) {
                 return Err(DiffuseError::NonFiniteValue {
                     x: (index % width) as u32,
@@ -521,7 +531,10 @@ pub(crate) fn validate(
                 got: warm.len(),
             });
         }
-        if let Some(position) = warm.iter().position(|v| !v.is_finite()) {
+        if let Some(position) = (!all_finite(warm))
+            .then(|| warm.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
             let index = position / channels;
             return Err(DiffuseError::NonFiniteWarmStart {
                 x: (index % width) as u32,
@@ -533,65 +546,8 @@ pub(crate) fn validate(
     Ok(())
 }
 
-/// Cells between `f64` accumulations of the `f32` partial sums.
-const CHUNK: usize = 1024;
-
-/// Floats in one SIMD-friendly group: whole cells of 3 or of 4 lanes (4 or 3 cells).
-const WIDE: usize = 12;
-
-/// `u += alpha p`, `r -= alpha q` per lane; returns the per-lane `r . r` after the update.
-///
-/// On the flat arrays in groups of [`WIDE`] floats, `alpha` repeated along a group, so the
-/// compiler uses full-width SIMD whatever the lane count.
-fn update_solution_and_residual<const N: usize>(
-    u: &mut [Lanes<N>],
-    r: &mut [Lanes<N>],
-    p: &[Lanes<N>],
-    q: &[Lanes<N>],
-    alpha: [f32; N],
-) -> [f64; N] {
-    let alpha_wide: [f32; WIDE] = std::array::from_fn(|j| alpha[j % N]);
-    let mut total = [0.0f64; N];
-    for (((uc, rc), pc), qc) in u
-        .chunks_mut(CHUNK)
-        .zip(r.chunks_mut(CHUNK))
-        .zip(p.chunks(CHUNK))
-        .zip(q.chunks(CHUNK))
-    {
-        let (uc, rc) = (uc.as_flattened_mut(), rc.as_flattened_mut());
-        let (pc, qc) = (pc.as_flattened(), qc.as_flattened());
-        let mut partial = [0.0f32; WIDE];
-        let mut groups = uc
-            .chunks_exact_mut(WIDE)
-            .zip(rc.chunks_exact_mut(WIDE))
-            .zip(pc.chunks_exact(WIDE).zip(qc.chunks_exact(WIDE)));
-        for ((ug, rg), (pg, qg)) in &mut groups {
-            // Fixed-size groups, so the loop below is straight-line SIMD code.
-            let ug: &mut [f32; WIDE] = ug.try_into().expect("a whole group");
-            let rg: &mut [f32; WIDE] = rg.try_into().expect("a whole group");
-            let pg: &[f32; WIDE] = pg.try_into().expect("a whole group");
-            let qg: &[f32; WIDE] = qg.try_into().expect("a whole group");
-            *ug = std::array::from_fn(|j| ug[j] + alpha_wide[j] * pg[j]);
-            let residual: [f32; WIDE] = std::array::from_fn(|j| rg[j] - alpha_wide[j] * qg[j]);
-            *rg = residual;
-            partial = std::array::from_fn(|j| partial[j] + residual[j] * residual[j]);
-        }
-        // The cells past the last whole group (fewer than WIDE floats, a whole number of cells).
-        let done = uc.len() / WIDE * WIDE;
-        for j in done..uc.len() {
-            uc[j] += alpha_wide[j % WIDE] * pc[j];
-            rc[j] -= alpha_wide[j % WIDE] * qc[j];
-            partial[j % WIDE] += rc[j] * rc[j];
-        }
-        for (j, value) in partial.iter().enumerate() {
-            total[j % N] += f64::from(*value);
-        }
-    }
-    total
-}
-
-/// `numerator / denominator`, or 0 when that is not a finite number (a lane that has converged
-/// exactly).
+/// `numerator / denominator`, or 0 when that is not a finite number (a channel that has
+/// converged exactly).
 fn ratio(numerator: f64, denominator: f64) -> f32 {
     let value = numerator / denominator;
     if value.is_finite() {
@@ -605,24 +561,7 @@ fn converged<const L: usize>(norms: &[f64; L], threshold: f64) -> bool {
     norms.iter().all(|&n| n <= threshold)
 }
 
-/// Per-lane dot product, accumulated in `f64` over chunks of `f32` sums.
-fn dot<const L: usize>(a: &[Lanes<L>], b: &[Lanes<L>]) -> [f64; L] {
-    let mut total = [0.0f64; L];
-    for (ac, bc) in a.chunks(CHUNK).zip(b.chunks(CHUNK)) {
-        let mut partial = [0.0f32; L];
-        for (x, y) in ac.iter().zip(bc) {
-            for k in 0..L {
-                partial[k] += x[k] * y[k];
-            }
-        }
-        for k in 0..L {
-            total[k] += f64::from(partial[k]);
-        }
-    }
-    total
-}
-
-/// Per-lane Euclidean norms.
-fn norms<const L: usize>(a: &[Lanes<L>]) -> [f64; L] {
-    dot(a, a).map(f64::sqrt)
+/// Per-channel Euclidean norms of a vector with rows of `span` slots.
+fn norms<const N: usize>(span: usize, a: &[f32]) -> [f64; N] {
+    channel_dots::<N>(span, a, a).map(f64::sqrt)
 }

@@ -45,17 +45,15 @@ fn the_sample_scenes_at_700_match_a_direct_solve() {
         assert_eq!((constraints.width(), constraints.height()), (700, 700));
         let solution = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
         assert!(solution.stats.converged, "{name}: {:?}", solution.stats);
-        let direct = solve_direct(&constraints).unwrap();
-        let worst = solution
-            .values
-            .iter()
-            .zip(&direct.values)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0f32, f32::max);
+        let worst = worst_difference(&solution.values, &constraints);
         assert!(
             worst < 0.5 / 255.0,
             "{name}: {worst} ({:?})",
             solution.stats
+        );
+        eprintln!(
+            "{name}: worst {worst:.2e} after {} iterations",
+            solution.stats.iterations
         );
 
         let pixels: Vec<u8> = solution
@@ -68,6 +66,49 @@ fn the_sample_scenes_at_700_match_a_direct_solve() {
         let image = xbsc_render::Image::from_rgba(700, 700, pixels).unwrap();
         let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("orzan-{name}-700.png"));
         std::fs::write(&out, image.encode_png().unwrap()).unwrap();
+    }
+}
+
+/// The largest difference of `values` from the direct solve of `constraints`.
+fn worst_difference(values: &[f32], constraints: &xbsc_diffuse::Constraints) -> f32 {
+    let direct = solve_direct(constraints).unwrap();
+    values
+        .iter()
+        .zip(&direct.values)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max)
+}
+
+/// What the editor does while a user drags: a short stroke drawn, then a solve from the
+/// previous solution. It too stays within 0.5/255 of the direct solve.
+#[test]
+fn a_warm_start_after_an_edit_matches_a_direct_solve() {
+    for (name, _) in SCENES {
+        let constraints = scene(name).constraints(700).unwrap();
+        let previous = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
+        let mut edited = constraints.clone();
+        let stroke: Vec<(f64, f64)> = (0..20)
+            .map(|k| {
+                (
+                    420.0 + 3.0 * k as f64,
+                    300.0 + (k as f64 * 0.4).sin() * 12.0,
+                )
+            })
+            .collect();
+        edited.draw_polyline(
+            &stroke,
+            &[Some([0.9, 0.1, 0.1, 1.0]); 20],
+            &[Some([0.1, 0.1, 0.9, 1.0]); 20],
+            false,
+        );
+        let warm = solve(&edited, &SolveOptions::DEFAULT, Some(&previous.values)).unwrap();
+        assert!(warm.stats.converged, "{name}: {:?}", warm.stats);
+        let worst = worst_difference(&warm.values, &edited);
+        eprintln!(
+            "{name}, warm after an edit: worst {worst:.2e} after {} iterations",
+            warm.stats.iterations
+        );
+        assert!(worst < 0.5 / 255.0, "{name}: {worst} ({:?})", warm.stats);
     }
 }
 
