@@ -94,6 +94,9 @@ const COARSE_SWEEPS: usize = 1;
 /// Coarsening stops at a level with at most this many cells, which is solved directly.
 const COARSEST_CELLS: usize = 64;
 
+/// The widest SIMD register in `f32` lanes (AVX2).
+const LANE_GROUP: usize = 8;
+
 /// Where the cells of one level sit in memory (see the module documentation).
 ///
 /// A *plane* holds one number per cell (a coefficient): colour row `(yp, colour)` starts at
@@ -105,7 +108,8 @@ const COARSEST_CELLS: usize = 64;
 pub(crate) struct Layout {
     pub width: usize,
     pub height: usize,
-    /// Slots per colour row: `ceil(width / 2)` cells and a padding slot at each end.
+    /// Slots per colour row: `ceil(width / 2)` cells and padding, a slot before them and at
+    /// least one after (see [`Layout::lanes`]).
     pub span: usize,
 }
 
@@ -114,8 +118,16 @@ impl Layout {
         Layout {
             width,
             height,
-            span: width.div_ceil(2) + 2,
+            span: width.div_ceil(2).next_multiple_of(LANE_GROUP) + 2,
         }
+    }
+
+    /// The slots from slot 1 on that the kernels run over in every colour row: all the cells
+    /// and the padding after them, a multiple of [`LANE_GROUP`] so that the vectorised loops
+    /// have no scalar remainder. Every kernel leaves the padding at 0 (its diagonal is 0).
+    #[inline(always)]
+    pub fn lanes(&self) -> usize {
+        self.span - 2
     }
 
     /// Slots of one plane.
@@ -396,7 +408,34 @@ pub(crate) struct Operator {
     /// pixels, whose weights are all 1.
     weights: Vec<f32>,
     /// Every cell's stencil towards east and south, row by row: what coarsening reads.
-    half_stencils: Vec<HalfStencil>,
+    row_stencils: RowStencils,
+}
+
+/// The stencils of a level's cells towards east and south, each part in its own array, row by
+/// row (`width` values a row), so that building them and coarsening them vectorise.
+#[derive(Default)]
+struct RowStencils {
+    diagonal: Vec<f32>,
+    east: Vec<f32>,
+    south: Vec<f32>,
+}
+
+impl RowStencils {
+    fn resize(&mut self, cells: usize) -> Result<(), DiffuseError> {
+        try_refill(&mut self.diagonal, cells, 0.0)?;
+        try_refill(&mut self.east, cells, 0.0)?;
+        try_refill(&mut self.south, cells, 0.0)
+    }
+
+    /// Row `y` of a grid `width` cells wide: diagonal, east, south.
+    fn row(&self, y: usize, width: usize) -> [&[f32]; 3] {
+        let cells = y * width..(y + 1) * width;
+        [
+            &self.diagonal[cells.clone()],
+            &self.east[cells.clone()],
+            &self.south[cells],
+        ]
+    }
 }
 
 /// The conjugate gradients' update that [`Hierarchy::update_and_smooth`] applies on the way.
@@ -404,6 +443,11 @@ pub(crate) struct Update<'a, const N: usize> {
     pub alpha: [f32; N],
     pub p: &'a [f32],
     pub u: &'a mut [f32],
+}
+
+/// `row[start]`, `row[start + 2]`, ...
+fn every_other(row: &[f32], start: usize) -> impl Iterator<Item = f32> + '_ {
+    row[start..].iter().step_by(2).copied()
 }
 
 /// The stencil of one cell towards its east and south neighbours.
@@ -425,11 +469,7 @@ impl Operator {
             return Ok(());
         }
         self.layout = layout;
-        try_refill(
-            &mut self.half_stencils,
-            width * height,
-            HalfStencil::default(),
-        )?;
+        self.row_stencils.resize(width * height)?;
         let cells = self.layout.plane_len();
         try_refill(&mut self.diagonal, cells, 0.0)?;
         try_refill(&mut self.inverse, cells, 0.0)?;
@@ -441,63 +481,66 @@ impl Operator {
         }
     }
 
-    /// Fills the planes from [`Operator::half_stencils`]: `d` and, at a coarse level, the four weights (west and north being the east and south weights
-    /// of the neighbours).
+    /// Fills the planes from [`Operator::row_stencils`]: `d`, `1 / d` and, at a coarse level,
+    /// the four weights (west and north being the east and south weights of the neighbours).
     fn fill_planes(&mut self) {
         let layout = self.layout;
-        let (width, span, plane) = (layout.width, layout.span, layout.plane_len());
-        let stencils = &self.half_stencils;
+        let (width, plane) = (layout.width, layout.plane_len());
         for yp in 1..=layout.height {
             let y = yp - 1;
-            let row = &stencils[y * width..(y + 1) * width];
-            let above = (y > 0).then(|| &stencils[(y - 1) * width..y * width]);
+            let [diagonals, easts, souths] = self.row_stencils.row(y, width);
             for colour in 0..2 {
                 let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
                 let start = layout.plane_row(yp, colour) + 1;
-                let cells = || row[shift..].iter().step_by(2);
+                let cells = |row| every_other(row, shift);
                 let slots = start..start + n;
-                for ((d, inverse), stencil) in self.diagonal[slots.clone()]
+                for ((d, inverse), diagonal) in self.diagonal[slots.clone()]
                     .iter_mut()
                     .zip(&mut self.inverse[slots.clone()])
-                    .zip(cells())
+                    .zip(cells(diagonals))
                 {
-                    *d = stencil.diagonal;
-                    *inverse = if *d > 0.0 { 1.0 / *d } else { 0.0 };
+                    *d = diagonal;
+                    *inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
                 }
                 if self.weights.is_empty() {
                     continue;
                 }
                 let [east, west, south, north] = [0, 1, 2, 3].map(|w| w * plane + start);
-                for (weight, stencil) in self.weights[east..east + n].iter_mut().zip(cells()) {
-                    *weight = stencil.east;
+                for (weight, value) in self.weights[east..east + n].iter_mut().zip(cells(easts)) {
+                    *weight = value;
                 }
-                for (weight, stencil) in self.weights[south..south + n].iter_mut().zip(cells()) {
-                    *weight = stencil.south;
+                for (weight, value) in self.weights[south..south + n].iter_mut().zip(cells(souths))
+                {
+                    *weight = value;
                 }
                 // West: the east weight of the cell to the left (none left of x = 0).
-                for (j, weight) in self.weights[west..west + n].iter_mut().enumerate() {
-                    let x = 2 * j + shift;
-                    *weight = if x > 0 { row[x - 1].east } else { 0.0 };
+                let wests = &mut self.weights[west..west + n];
+                if shift == 1 {
+                    for (weight, value) in wests.iter_mut().zip(easts.iter().step_by(2)) {
+                        *weight = *value;
+                    }
+                } else if let Some((first, rest)) = wests.split_first_mut() {
+                    *first = 0.0;
+                    for (weight, value) in rest.iter_mut().zip(easts[1..].iter().step_by(2)) {
+                        *weight = *value;
+                    }
                 }
                 // North: the south weight of the cell above (none above y = 0).
                 let norths = &mut self.weights[north..north + n];
-                match above {
-                    Some(above) => {
-                        for (weight, stencil) in
-                            norths.iter_mut().zip(above[shift..].iter().step_by(2))
-                        {
-                            *weight = stencil.south;
-                        }
+                if y > 0 {
+                    let [_, _, above] = self.row_stencils.row(y - 1, width);
+                    for (weight, value) in norths.iter_mut().zip(cells(above)) {
+                        *weight = value;
                     }
-                    None => norths.fill(0.0),
+                } else {
+                    norths.fill(0.0);
                 }
-                let _ = span;
             }
         }
     }
 
     fn is_unknown(&self, x: usize, y: usize) -> bool {
-        self.half_stencils[y * self.layout.width + x].diagonal > 0.0
+        self.row_stencils.diagonal[y * self.layout.width + x] > 0.0
     }
 
     /// The stencil of cell `(x, y)` towards `(x + 1, y)` and `(x, y + 1)`; 0 outside the grid.
@@ -506,7 +549,13 @@ impl Operator {
         if x >= layout.width || y >= layout.height {
             return HalfStencil::default();
         }
-        self.half_stencils[y * layout.width + x]
+        let i = y * layout.width + x;
+        let stencils = &self.row_stencils;
+        HalfStencil {
+            diagonal: stencils.diagonal[i],
+            east: stencils.east[i],
+            south: stencils.south[i],
+        }
     }
 
     /// `x = 0` at the cells that are not unknowns (`keep_unknowns`) or at the unknowns.
@@ -569,11 +618,7 @@ impl Operator {
     #[inline(always)]
     fn relax_row<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize, colour: usize) {
         let layout = &self.layout;
-        let (n, shift, span) = (
-            layout.count(yp, colour),
-            Layout::shift(yp, colour),
-            layout.span,
-        );
+        let (n, shift, span) = (layout.lanes(), Layout::shift(yp, colour), layout.span);
         let inverse = self.inverse_row(yp, colour);
         let weights = self.stored_weights(yp, colour);
         for k in 0..N {
@@ -593,7 +638,7 @@ impl Operator {
     /// black cells are all overwritten by the black half-sweep that follows).
     #[inline(always)]
     fn relax_row_from_zero<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize) {
-        let n = self.layout.count(yp, 0);
+        let n = self.layout.lanes();
         let inverse = &self.inverse_row(yp, 0)[1..1 + n];
         for k in 0..N {
             let start = self.layout.row(N, yp, 0, k) + 1;
@@ -617,11 +662,7 @@ impl Operator {
         out: &mut [f32],
     ) {
         let layout = &self.layout;
-        let (n, shift, span) = (
-            layout.count(yp, colour),
-            Layout::shift(yp, colour),
-            layout.span,
-        );
+        let (n, shift, span) = (layout.lanes(), Layout::shift(yp, colour), layout.span);
         let diagonal = self.diagonal_row(yp, colour);
         let [above, same, below] = self
             .around_rows(N, yp, colour, k)
@@ -794,10 +835,10 @@ impl Operator {
             if let Some(yp) = row(i, 2 * sweeps) {
                 // Row yp is final: its neighbours' rows were relaxed in this step or before.
                 // The black residual is 0 after the sweep; the red one is restricted.
-                let (n, cells) = (self.layout.count(yp, 0), coarse.width);
+                let cells = coarse.width;
                 for k in 0..N {
+                    // 0 past the cells (see `Layout::lanes`).
                     self.residual_row::<N, RESIDUAL>(x, b, yp, 0, k, scratch);
-                    scratch[1 + n..1 + cells].fill(0.0);
                     restrict_row::<N>(coarse, coarse_b, &scratch[1..1 + cells], yp, k);
                 }
             }
@@ -887,7 +928,7 @@ impl Operator {
         }
         for (k, in_order) in scratch.chunks_exact(span).take(N).enumerate() {
             for colour in 0..2 {
-                let n = self.layout.count(yp, colour);
+                let n = self.layout.lanes();
                 let diagonal = &self.diagonal_row(yp, colour)[1..1 + n];
                 let start = self.layout.row(N, yp, colour, k) + 1;
                 let target = &mut x[start..start + n];
@@ -960,7 +1001,7 @@ impl Operator {
                     for (k, dot) in dot.iter_mut().enumerate() {
                         let start = self.layout.row(N, yp, colour, k);
                         self.residual_row::<N, PRODUCT>(p, p, yp, colour, k, product);
-                        let cells = 1..1 + self.layout.count(yp, colour);
+                        let cells = 1..1 + self.layout.lanes();
                         let p_row = &p[start..start + span];
                         *dot += f64::from(row_dot(&p_row[cells.clone()], &product[cells]));
                     }
@@ -984,8 +1025,7 @@ impl Operator {
         squares: &mut [f64; N],
     ) {
         for colour in 0..2 {
-            // The cells only: the product row's other slots may hold a longer row's end.
-            let n = self.layout.count(yp, colour);
+            let n = self.layout.lanes();
             for (k, square) in squares.iter_mut().enumerate() {
                 let alpha = update.alpha[k];
                 let start = self.layout.row(N, yp, colour, k);
@@ -1162,32 +1202,34 @@ impl Hierarchy {
             (channels + 1) * fine.layout.span,
             0.0,
         )?;
-        // Rows without branches: a free pixel's diagonal counts its neighbours inside the
-        // grid; a weight is 1 between two free pixels.
-        let none_below = vec![true; width];
-        for (y, stencils) in fine.half_stencils.chunks_exact_mut(width).enumerate() {
-            let row = &fixed[y * width..(y + 1) * width];
-            let below = if y + 1 < height {
-                &fixed[(y + 1) * width..(y + 2) * width]
-            } else {
-                &none_below
-            };
+        // Row by row, each part in a loop of its own that vectorises: a free pixel's diagonal
+        // counts its neighbours inside the grid; a weight is 1 between two free pixels.
+        let free = |is_fixed: &bool| if *is_fixed { 0.0 } else { 1.0 };
+        let stencils = &mut fine.row_stencils;
+        for y in 0..height {
+            let cells = y * width..(y + 1) * width;
+            let row = &fixed[cells.clone()];
             let vertical = f32::from(u8::from(y > 0) + u8::from(y + 1 < height));
-            let free = |is_fixed: bool| if is_fixed { 0.0 } else { 1.0 };
-            let east_neighbours = row[1..].iter().copied().chain([true]);
-            for (x, ((stencil, (&here, east)), &south)) in stencils
-                .iter_mut()
-                .zip(row.iter().zip(east_neighbours))
-                .zip(below)
-                .enumerate()
-            {
-                let horizontal = f32::from(u8::from(x > 0) + u8::from(x + 1 < width));
-                let here = free(here);
-                *stencil = HalfStencil {
-                    diagonal: here * (vertical + horizontal),
-                    east: here * free(east),
-                    south: here * free(south),
-                };
+            let diagonals = &mut stencils.diagonal[cells.clone()];
+            for (d, is_fixed) in diagonals.iter_mut().zip(row) {
+                *d = free(is_fixed) * (vertical + 2.0);
+            }
+            // The ends have one horizontal neighbour fewer (a single column none).
+            diagonals[0] -= free(&row[0]);
+            diagonals[width - 1] -= free(&row[width - 1]);
+            let easts = &mut stencils.east[cells.clone()];
+            for (e, pair) in easts.iter_mut().zip(row.windows(2)) {
+                *e = free(&pair[0]) * free(&pair[1]);
+            }
+            easts[width - 1] = 0.0;
+            let souths = &mut stencils.south[cells];
+            if y + 1 < height {
+                let below = &fixed[(y + 1) * width..(y + 2) * width];
+                for ((s, is_fixed), below) in souths.iter_mut().zip(row).zip(below) {
+                    *s = free(is_fixed) * free(below);
+                }
+            } else {
+                souths.fill(0.0);
             }
         }
         fine.fill_planes();
@@ -1487,29 +1529,32 @@ fn cycle<const N: usize>(
 fn coarsen(fine: &Operator, coarse: &mut Operator) {
     let (fine_width, fine_height) = (fine.layout.width, fine.layout.height);
     let width = coarse.layout.width;
-    // A missing row or column of children (odd sizes) has the zero stencil.
-    let zeros = vec![HalfStencil::default(); fine_width];
-    let fine_row = |y: usize| -> &[HalfStencil] {
-        if y < fine_height {
-            &fine.half_stencils[y * fine_width..(y + 1) * fine_width]
+    // A missing row of children (odd height) has the zero stencil.
+    let zeros = vec![0.0; fine_width];
+    for cy in 0..coarse.layout.height {
+        let [d0, e0, s0] = fine.row_stencils.row(2 * cy, fine_width);
+        let [d1, e1, s1] = if 2 * cy + 1 < fine_height {
+            fine.row_stencils.row(2 * cy + 1, fine_width)
         } else {
-            &zeros
-        }
-    };
-    for (cy, stencils) in coarse.half_stencils.chunks_exact_mut(width).enumerate() {
-        let (top, bottom) = (fine_row(2 * cy), fine_row(2 * cy + 1));
-        for (cx, stencil) in stencils.iter_mut().enumerate() {
-            let x = 2 * cx;
-            let at = |row: &[HalfStencil], x: usize| row.get(x).copied().unwrap_or_default();
-            let (c00, c10, c01, c11) =
-                (at(top, x), at(top, x + 1), at(bottom, x), at(bottom, x + 1));
-            let diagonal_sum = c00.diagonal + c10.diagonal + c01.diagonal + c11.diagonal;
-            let inner = c00.east + c01.east + c00.south + c10.south;
-            *stencil = HalfStencil {
-                diagonal: diagonal_sum - 2.0 * inner,
-                east: c10.east + c11.east,
-                south: c01.south + c11.south,
-            };
+            [&zeros[..], &zeros[..], &zeros[..]]
+        };
+        let cells = cy * width..(cy + 1) * width;
+        let stencils = &mut coarse.row_stencils;
+        let (diagonals, easts, souths) = (
+            &mut stencils.diagonal[cells.clone()],
+            &mut stencils.east[cells.clone()],
+            &mut stencils.south[cells],
+        );
+        // Children (x, y) = (2 cx + i, 2 cy + j) as cij; a missing column (odd width) is 0.
+        let child = |row: &[f32], x: usize| row.get(x).copied().unwrap_or(0.0);
+        for cx in 0..width {
+            let (x, x1) = (2 * cx, 2 * cx + 1);
+            let diagonal_sum = d0[x] + child(d0, x1) + d1[x] + child(d1, x1);
+            // The block's inner edges: c00-c10, c01-c11, c00-c01, c10-c11.
+            let inner = e0[x] + e1[x] + s0[x] + child(s0, x1);
+            diagonals[cx] = diagonal_sum - 2.0 * inner;
+            easts[cx] = child(e0, x1) + child(e1, x1);
+            souths[cx] = s1[x] + child(s1, x1);
         }
     }
     coarse.fill_planes();
