@@ -18,6 +18,11 @@
 //! strokes side by side blend through their outer colours, and a marking's outline constrains
 //! the colours of the parent around it.
 //!
+//! With `diffusion: canvas` the solution shows across the strokes' outlines too, where it
+//! jumps from one side's colour to the other's between two pixels; left so, the edges would
+//! be stair-stepped. Each pixel an outline crosses is instead blended from the two sides by
+//! the outline's anti-aliased coverage ([`EdgeCoverage`]), as a filled path's edge is.
+//!
 //! The stages are public so that a caller can time or cache them: [`DiffusionProblem::new`]
 //! (geometry and constraints), [`DiffusionSession::solve`] (the solver, warm-started from the
 //! previous solution), [`DiffusionProblem::compose`] (the picture).
@@ -36,6 +41,125 @@ pub struct DiffusionProblem {
     coverage: Vec<f32>,
     background: xbsc::Color,
     extent: DiffusionExtent,
+    /// With `diffusion: canvas`, how the topmost outline crosses each pixel.
+    edges: Option<EdgeCoverage>,
+}
+
+/// Where strokes' outlines cross pixels, for anti-aliasing them in canvas diffusion: the
+/// topmost stroke's coverage of each pixel it covers in part (0 where none does), and which of
+/// the pixel's four neighbours have their centre inside that stroke.
+struct EdgeCoverage {
+    width: usize,
+    /// 0 = no outline crosses the pixel; 1..=254 the coverage in 255ths.
+    coverage: Vec<u8>,
+    /// Bits [`LEFT`], [`RIGHT`], [`UP`], [`DOWN`]: that neighbour's centre is inside.
+    inside: Vec<u8>,
+}
+
+const LEFT: u8 = 1;
+const RIGHT: u8 = 2;
+const UP: u8 = 4;
+const DOWN: u8 = 8;
+
+impl EdgeCoverage {
+    fn new(width: usize, height: usize) -> EdgeCoverage {
+        EdgeCoverage {
+            width,
+            coverage: vec![0; width * height],
+            inside: vec![0; width * height],
+        }
+    }
+
+    /// Records a stroke laid over the ones before, `mask` its coverage per pixel (0..=255).
+    fn add_stroke(&mut self, mask: &[u8]) {
+        let width = self.width;
+        let height = mask.len() / width;
+        for (index, &c) in mask.iter().enumerate() {
+            match c {
+                0 => {}
+                // Covered whole: an outline below no longer shows here.
+                255 => self.coverage[index] = 0,
+                _ => {
+                    let (x, y) = (index % width, index / width);
+                    let inside = |neighbour: usize| mask[neighbour] >= 128;
+                    let mut bits = 0;
+                    if x > 0 && inside(index - 1) {
+                        bits |= LEFT;
+                    }
+                    if x + 1 < width && inside(index + 1) {
+                        bits |= RIGHT;
+                    }
+                    if y > 0 && inside(index - width) {
+                        bits |= UP;
+                    }
+                    if y + 1 < height && inside(index + width) {
+                        bits |= DOWN;
+                    }
+                    self.coverage[index] = c;
+                    self.inside[index] = bits;
+                }
+            }
+        }
+    }
+
+    /// The value at `index` with the outline crossing it anti-aliased: `values` holds
+    /// `channels` values a pixel. The pixel's own value stands for its centre's side; the
+    /// mean of its neighbours across the outline for the other side; the two are mixed by the
+    /// coverage. Unchanged where no outline crosses or no neighbour is across.
+    fn blend(&self, values: &[f32], channels: usize, index: usize) -> [f32; 4] {
+        let own = &values[index * channels..(index + 1) * channels];
+        let mut result = [
+            own[0],
+            own[1],
+            own[2],
+            if channels == 4 { own[3] } else { 1.0 },
+        ];
+        let c = self.coverage[index];
+        if c == 0 {
+            return result;
+        }
+        let centre_inside = c >= 128;
+        let width = self.width;
+        let bits = self.inside[index];
+        let neighbours = [
+            (LEFT, index.checked_sub(1).filter(|_| !index.is_multiple_of(width))),
+            (RIGHT, Some(index + 1).filter(|_| index % width + 1 < width)),
+            (UP, index.checked_sub(width)),
+            (
+                DOWN,
+                Some(index + width).filter(|&n| n < self.coverage.len()),
+            ),
+        ];
+        let mut across = [0.0f32; 4];
+        let mut count = 0;
+        for (bit, neighbour) in neighbours {
+            let Some(n) = neighbour else { continue };
+            if (bits & bit != 0) != centre_inside {
+                let value = &values[n * channels..(n + 1) * channels];
+                for k in 0..channels {
+                    across[k] += value[k];
+                }
+                if channels == 3 {
+                    across[3] += 1.0;
+                }
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return result;
+        }
+        let inside_share = f32::from(c) / 255.0;
+        let own_share = if centre_inside {
+            inside_share
+        } else {
+            1.0 - inside_share
+        };
+        for k in 0..4 {
+            let other = across[k] / count as f32;
+            result[k] = own_share * result[k] + (1.0 - own_share) * other;
+        }
+        result
+    }
 }
 
 /// What a diffuse render did, for `--stats` and `--constraints`.
@@ -62,8 +186,13 @@ impl DiffusionProblem {
         let mut coverage = vec![0.0f32; pixel_count];
         let scale = viewport.scale;
         let width = viewport.width as usize;
+        let mut edges = (scene.canvas.diffusion == DiffusionExtent::Canvas)
+            .then(|| EdgeCoverage::new(width, viewport.height as usize));
         for (_, geometry) in stroke_layers(scene, &geometry_options(&viewport, options.tolerance)) {
             if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {
+                if let Some(edges) = &mut edges {
+                    edges.add_stroke(mask.data());
+                }
                 for (index, (total, &c)) in coverage.iter_mut().zip(mask.data()).enumerate() {
                     if c == 0 {
                         continue;
@@ -99,6 +228,7 @@ impl DiffusionProblem {
             coverage,
             background: scene.canvas.background,
             extent: scene.canvas.diffusion,
+            edges,
         })
     }
 
@@ -135,8 +265,16 @@ impl DiffusionProblem {
             )));
         }
         for (index, value) in solution.values.chunks_exact(channels).enumerate() {
-            let alpha = if channels == 4 { value[3] } else { 1.0 };
-            let rgba = [value[0], value[1], value[2], alpha].map(|v| v.clamp(0.0, 1.0));
+            let rgba = match &self.edges {
+                Some(edges) => edges.blend(&solution.values, channels, index),
+                None => [
+                    value[0],
+                    value[1],
+                    value[2],
+                    if channels == 4 { value[3] } else { 1.0 },
+                ],
+            };
+            let rgba = rgba.map(|v| v.clamp(0.0, 1.0));
             let cover = match self.extent {
                 DiffusionExtent::Canvas => 1.0,
                 DiffusionExtent::Strokes => self.coverage[index],

@@ -33,3 +33,36 @@ fn outline_looks_the_same_at_twice_the_size() {
 fn diffuse_looks_the_same_at_twice_the_size() {
     check(RenderMode::Diffuse, 40.0);
 }
+
+/// A slanted stroke with outer colours, diffused over the whole canvas: its outline is a jump
+/// in the solution, which the render anti-aliases by the outline's coverage.
+fn slanted_canvas_stroke() -> xbsc::Scene {
+    let text = r##"{
+  "format": "xbsc", "version": 1,
+  "canvas": { "width": 160, "height": 120, "background": "#000000", "diffusion": "canvas" },
+  "strokes": [ {
+    "id": "slant", "degree": 1,
+    "caps": { "start": { "shape": "round" }, "end": { "shape": "round" } },
+    "points": [
+      { "x": 25, "y": 95, "r": [14, 14], "color": ["#e03020", "#f0d040"], "outer": ["#2040c0", "#20a0c0"] },
+      { "x": 135, "y": 25, "r": [14, 14], "color": ["#e03020", "#f0d040"], "outer": ["#2040c0", "#20a0c0"] }
+    ]
+  } ]
+}"##;
+    xbsc::Scene::from_json_str(text).unwrap()
+}
+
+#[test]
+fn canvas_diffusion_edges_look_the_same_at_twice_the_size() {
+    let scene = slanted_canvas_stroke();
+    let single = render_rgba(&scene, RenderMode::Diffuse, &RenderOptions::DEFAULT).unwrap();
+    let double = render_rgba(
+        &scene,
+        RenderMode::Diffuse,
+        &RenderOptions::DEFAULT.with_scale(2.0),
+    )
+    .unwrap();
+    let difference = compare(&single, &double.downsample_2x().unwrap()).unwrap();
+    // 35 dB with the stair-stepped edges of the plain solution.
+    assert!(difference.psnr_db >= 42.0, "{difference:?}");
+}
