@@ -180,7 +180,8 @@ impl Layout {
                 let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
                 for k in 0..N {
                     let start = self.row(N, yp, colour, k) + 1;
-                    let cells = source[shift * N + k..].iter().step_by(2 * N);
+                    // `skip`, not a slice: a row one cell wide has no cell at shift 1.
+                    let cells = source.iter().skip(shift * N + k).step_by(2 * N);
                     for (slot, &value) in x[start..start + n].iter_mut().zip(cells) {
                         *slot = value;
                     }
@@ -197,7 +198,7 @@ impl Layout {
             let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
             for k in 0..N {
                 let start = self.row(N, yp, colour, k) + 1;
-                let cells = values[shift * N + k..].iter_mut().step_by(2 * N);
+                let cells = values.iter_mut().skip(shift * N + k).step_by(2 * N);
                 for (value, &slot) in cells.zip(&x[start..start + n]) {
                     *value = slot;
                 }

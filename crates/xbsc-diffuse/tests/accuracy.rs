@@ -246,6 +246,29 @@ fn multigrid_matches_the_dense_solve_on_small_grids() {
 }
 
 #[test]
+fn one_pixel_wide_and_one_pixel_high_grids_solve() {
+    // A strip with its two ends fixed: the solution is the linear ramp between them, on a
+    // column as on a row, with 3 and with 4 channels (a single column has no cell of its
+    // second colour in any row).
+    for channels in [3, 4] {
+        for (w, h) in [(1u32, 9u32), (9, 1), (1, 200), (130, 1)] {
+            let mut constraints = Constraints::new(w, h, channels).unwrap();
+            let last = (w - 1, h - 1);
+            constraints.set_fixed(0, 0, &vec![0.0; channels]);
+            constraints.set_fixed(last.0, last.1, &vec![1.0; channels]);
+            let solution = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
+            let length = f64::from(w.max(h) - 1);
+            let ramp = (0..w.max(h)).flat_map(|i| vec![f64::from(i) / length; channels]);
+            let difference = max_difference(&solution.values, ramp);
+            assert!(
+                difference < f64::from(HALF_LEVEL),
+                "{w}x{h}x{channels}: {difference}"
+            );
+        }
+    }
+}
+
+#[test]
 fn multigrid_matches_the_direct_solve_on_medium_grids() {
     for (seed, (w, h)) in [(200, 97), (128, 128), (61, 150), (300, 11)]
         .into_iter()

@@ -45,120 +45,123 @@ pub struct DiffusionProblem {
     edges: Option<EdgeCoverage>,
 }
 
-/// Where strokes' outlines cross pixels, for anti-aliasing them in canvas diffusion: the
-/// topmost stroke's coverage of each pixel it covers in part (0 where none does), and which of
-/// the pixel's four neighbours have their centre inside that stroke.
+/// Where strokes' outlines cross pixels, for anti-aliasing them in canvas diffusion.
+///
+/// Each pixel has an *owner*, the topmost stroke covering its centre (whose constraints hold
+/// there), and possibly an *edge*: the topmost stroke whose outline crosses it, with that
+/// stroke's coverage of the pixel. The two sides of the edge are the edge stroke's pixels and
+/// the others; a neighbour owned by a third stroke (drawn later, over the edge's surroundings)
+/// is on neither side and is left out.
 struct EdgeCoverage {
     width: usize,
-    /// 0 = no outline crosses the pixel; 1..=254 the coverage in 255ths.
+    /// The topmost stroke covering each pixel's centre, [`NO_STROKE`] where none does.
+    owner: Vec<u32>,
+    /// The stroke whose outline crosses each pixel ([`NO_STROKE`] where none does)...
+    edge: Vec<u32>,
+    /// ... and its coverage of the pixel in 255ths (1..=254).
     coverage: Vec<u8>,
-    /// Bits [`LEFT`], [`RIGHT`], [`UP`], [`DOWN`]: that neighbour's centre is inside.
-    inside: Vec<u8>,
 }
 
-const LEFT: u8 = 1;
-const RIGHT: u8 = 2;
-const UP: u8 = 4;
-const DOWN: u8 = 8;
+const NO_STROKE: u32 = u32::MAX;
 
 impl EdgeCoverage {
     fn new(width: usize, height: usize) -> EdgeCoverage {
         EdgeCoverage {
             width,
+            owner: vec![NO_STROKE; width * height],
+            edge: vec![NO_STROKE; width * height],
             coverage: vec![0; width * height],
-            inside: vec![0; width * height],
         }
     }
 
-    /// Records a stroke laid over the ones before, `mask` its coverage per pixel (0..=255).
-    fn add_stroke(&mut self, mask: &[u8]) {
-        let width = self.width;
-        let height = mask.len() / width;
+    /// Records stroke number `stroke`, laid over the ones before, `mask` its coverage per
+    /// pixel (0..=255).
+    fn add_stroke(&mut self, stroke: u32, mask: &[u8]) {
         for (index, &c) in mask.iter().enumerate() {
+            if c >= 128 {
+                self.owner[index] = stroke;
+            }
             match c {
                 0 => {}
                 // Covered whole: an outline below no longer shows here.
-                255 => self.coverage[index] = 0,
+                255 => self.edge[index] = NO_STROKE,
                 _ => {
-                    let (x, y) = (index % width, index / width);
-                    let inside = |neighbour: usize| mask[neighbour] >= 128;
-                    let mut bits = 0;
-                    if x > 0 && inside(index - 1) {
-                        bits |= LEFT;
-                    }
-                    if x + 1 < width && inside(index + 1) {
-                        bits |= RIGHT;
-                    }
-                    if y > 0 && inside(index - width) {
-                        bits |= UP;
-                    }
-                    if y + 1 < height && inside(index + width) {
-                        bits |= DOWN;
-                    }
+                    self.edge[index] = stroke;
                     self.coverage[index] = c;
-                    self.inside[index] = bits;
                 }
             }
         }
     }
 
-    /// The value at `index` with the outline crossing it anti-aliased: `values` holds
-    /// `channels` values a pixel. The pixel's own value stands for its centre's side; the
-    /// mean of its neighbours across the outline for the other side; the two are mixed by the
-    /// coverage. Unchanged where no outline crosses or no neighbour is across.
+    /// The straight-alpha colour at `index` with the outline crossing it anti-aliased:
+    /// `values` holds `channels` values a pixel. The pixel's own value stands for its centre's
+    /// side, the mean of its 4-neighbours on the other side for that side, and the two are
+    /// mixed by the coverage (premultiplied, so that a transparent side adds no colour).
+    /// Unchanged where no outline crosses or no neighbour is on the other side.
     fn blend(&self, values: &[f32], channels: usize, index: usize) -> [f32; 4] {
-        let own = &values[index * channels..(index + 1) * channels];
-        let mut result = [
-            own[0],
-            own[1],
-            own[2],
-            if channels == 4 { own[3] } else { 1.0 },
-        ];
-        let c = self.coverage[index];
-        if c == 0 {
-            return result;
+        let rgba = |i: usize| -> [f32; 4] {
+            let v = &values[i * channels..(i + 1) * channels];
+            [v[0], v[1], v[2], if channels == 4 { v[3] } else { 1.0 }]
+        };
+        let own = rgba(index);
+        let stroke = self.edge[index];
+        if stroke == NO_STROKE {
+            return own;
         }
-        let centre_inside = c >= 128;
+        let owner = self.owner[index];
+        let centre_inside = owner == stroke;
         let width = self.width;
-        let bits = self.inside[index];
+        let (x, count) = (index % width, self.owner.len());
         let neighbours = [
-            (LEFT, index.checked_sub(1).filter(|_| !index.is_multiple_of(width))),
-            (RIGHT, Some(index + 1).filter(|_| index % width + 1 < width)),
-            (UP, index.checked_sub(width)),
-            (
-                DOWN,
-                Some(index + width).filter(|&n| n < self.coverage.len()),
-            ),
+            (x > 0).then(|| index - 1),
+            (x + 1 < width).then(|| index + 1),
+            index.checked_sub(width),
+            Some(index + width).filter(|&n| n < count),
         ];
-        let mut across = [0.0f32; 4];
-        let mut count = 0;
-        for (bit, neighbour) in neighbours {
-            let Some(n) = neighbour else { continue };
-            if (bits & bit != 0) != centre_inside {
-                let value = &values[n * channels..(n + 1) * channels];
-                for k in 0..channels {
-                    across[k] += value[k];
-                }
-                if channels == 3 {
-                    across[3] += 1.0;
-                }
-                count += 1;
+        // Premultiplied sums of the other side.
+        let (mut across, mut taken) = ([0.0f32; 4], 0);
+        for n in neighbours.into_iter().flatten() {
+            let other = self.owner[n];
+            let is_across = if centre_inside {
+                other != stroke
+            } else {
+                other == stroke
+            };
+            if is_across {
+                let [r, g, b, a] = rgba(n);
+                across = [
+                    across[0] + r * a,
+                    across[1] + g * a,
+                    across[2] + b * a,
+                    across[3] + a,
+                ];
+                taken += 1;
             }
         }
-        if count == 0 {
-            return result;
+        if taken == 0 {
+            return own;
         }
-        let inside_share = f32::from(c) / 255.0;
+        let inside_share = f32::from(self.coverage[index]) / 255.0;
         let own_share = if centre_inside {
             inside_share
         } else {
             1.0 - inside_share
         };
-        for k in 0..4 {
-            let other = across[k] / count as f32;
-            result[k] = own_share * result[k] + (1.0 - own_share) * other;
+        let other_share = (1.0 - own_share) / taken as f32;
+        let premultiplied: [f32; 4] = std::array::from_fn(|k| {
+            let own_value = if k == 3 { own[3] } else { own[k] * own[3] };
+            own_share * own_value + other_share * across[k]
+        });
+        let alpha = premultiplied[3];
+        if alpha <= 0.0 {
+            return [0.0; 4];
         }
-        result
+        [
+            premultiplied[0] / alpha,
+            premultiplied[1] / alpha,
+            premultiplied[2] / alpha,
+            alpha,
+        ]
     }
 }
 
@@ -188,10 +191,11 @@ impl DiffusionProblem {
         let width = viewport.width as usize;
         let mut edges = (scene.canvas.diffusion == DiffusionExtent::Canvas)
             .then(|| EdgeCoverage::new(width, viewport.height as usize));
-        for (_, geometry) in stroke_layers(scene, &geometry_options(&viewport, options.tolerance)) {
+        let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
+        for (number, (_, geometry)) in layers.into_iter().enumerate() {
             if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {
                 if let Some(edges) = &mut edges {
-                    edges.add_stroke(mask.data());
+                    edges.add_stroke(number as u32, mask.data());
                 }
                 for (index, (total, &c)) in coverage.iter_mut().zip(mask.data()).enumerate() {
                     if c == 0 {

@@ -143,6 +143,39 @@ fn diffuse_over_the_canvas_spreads_colour_outside() {
 }
 
 #[test]
+fn canvas_diffusion_edges_against_a_transparent_side_have_no_dark_fringe() {
+    // A red disc whose outside is held transparent, over white: its anti-aliased edge mixes
+    // red into white, so red stays full everywhere; mixing straight-alpha colours would pull
+    // the transparent side's black into the edge.
+    let text = r##"{
+  "format": "xbsc", "version": 1,
+  "canvas": { "width": 100, "height": 100, "background": "#ffffff", "diffusion": "canvas" },
+  "strokes": [ {
+    "id": "disc", "degree": 1,
+    "caps": { "start": { "shape": "round" }, "end": { "shape": "round" } },
+    "points": [
+      { "x": 40, "y": 45, "r": [22, 22], "color": ["#ff0000", "#ff0000"], "outer": ["#00000000", "#00000000"] },
+      { "x": 60, "y": 55, "r": [22, 22], "color": ["#ff0000", "#ff0000"], "outer": ["#00000000", "#00000000"] }
+    ]
+  } ]
+}"##;
+    let scene = xbsc::Scene::from_json_str(text).unwrap();
+    let image = render_rgba(&scene, RenderMode::Diffuse, &RenderOptions::DEFAULT).unwrap();
+    let (mut edge, mut darkest_red) = (0, 255);
+    for p in image.pixels().chunks_exact(4) {
+        darkest_red = darkest_red.min(p[0]);
+        if (30..225).contains(&p[1]) {
+            edge += 1;
+        }
+    }
+    assert!(
+        edge > 50,
+        "{edge} edge pixels: the edge is not anti-aliased"
+    );
+    assert!(darkest_red >= 250, "a pixel has red {darkest_red}");
+}
+
+#[test]
 fn diffuse_of_an_empty_scene_is_the_background() {
     let mut scene = bar("#ff0000", "#ff0000", "#102030", "strokes");
     scene.strokes.clear();
