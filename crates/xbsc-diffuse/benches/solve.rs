@@ -1,6 +1,6 @@
 //! Solve times, one thread: the ladybug diffusion-curve scene (its constraint image, made by the
 //! XML reader in `xbsc-render` and checked there to be current) at 700 x 700 and 2048 x 2048,
-//! RGB, cold and warm after a small edit; and, once, BiCGSTAB, the XBSC paper's method, at the
+//! RGB, cold, and after a small edit cold and warm-started; and, once, BiCGSTAB, the XBSC paper's method, at the
 //! same tolerance, with the ratio of the two.
 //!
 //! `cargo bench -p xbsc-diffuse --bench solve -- --warm-up-time 1 --measurement-time 3`
@@ -55,14 +55,14 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     let mut solver = Solver::new(width, height, 3).unwrap();
     let previous = solver.solve(&constraints, &options, None).unwrap();
     let edit = edited(&constraints);
-    let cold_stats = solver.solve(&edit, &options, None).unwrap().stats;
+    let edit_cold_stats = solver.solve(&edit, &options, None).unwrap().stats;
     let warm_stats = solver
         .solve(&edit, &options, Some(&previous.values))
         .unwrap()
         .stats;
     eprintln!(
-        "{label}: cold {} iterations, warm start after the edit {} iterations",
-        cold_stats.iterations, warm_stats.iterations
+        "{label}: cold {} iterations; after the edit, cold {} and warm-started {}",
+        previous.stats.iterations, edit_cold_stats.iterations, warm_stats.iterations
     );
 
     let mut group = c.benchmark_group(label);
@@ -72,6 +72,9 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     });
     group.bench_function("multigrid cold (fresh solver)", |b| {
         b.iter(|| black_box(xbsc_diffuse::solve(&constraints, &options, None).unwrap()))
+    });
+    group.bench_function("multigrid cold, the edited scene", |b| {
+        b.iter(|| black_box(solver.solve(&edit, &options, None).unwrap()))
     });
     group.bench_function("multigrid warm after a small edit", |b| {
         b.iter(|| {

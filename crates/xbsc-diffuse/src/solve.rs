@@ -168,10 +168,10 @@ impl Solver {
     /// solution) is the initial guess at the free pixels; without it the iteration starts from 0.
     /// Either way [`Method::Multigrid`] first adds the solution of the first coarse level's
     /// problem for the initial residual (nested iteration), then iterates. With the default
-    /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048, from 0
-    /// and from the previous solution after a short stroke is drawn alike: a warm start saves
-    /// nothing, since the change an edit makes needs as large a reduction (relative to the
-    /// whole right-hand side) as the nested start leaves from 0.
+    /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048; with a
+    /// short stroke drawn on it, 3 from 0 and 2 from the previous solution. A warm start saves
+    /// no more, since the change an edit makes needs about as large a reduction (relative to
+    /// the whole right-hand side) as the nested start leaves from 0.
     ///
     /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
     /// region of free pixels then touches a fixed pixel (its neighbours outside it are all fixed,
