@@ -1,7 +1,7 @@
 //! Solve times, one thread: the ladybug diffusion-curve scene (its constraint image, made by the
 //! XML reader in `xbsc-render` and checked there to be current) at 700 x 700 and 2048 x 2048,
-//! RGB, cold, and after a small edit cold and warm-started; and, once, BiCGSTAB, the XBSC paper's method, at the
-//! same tolerance, with the ratio of the two.
+//! RGB, cold, and after a small edit cold and warm-started; and, once, BiCGSTAB, the XBSC
+//! paper's method, at the same tolerance, with the ratio of the two.
 //!
 //! `cargo bench -p xbsc-diffuse --bench solve -- --warm-up-time 1 --measurement-time 3`
 
