@@ -76,6 +76,22 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     group.bench_function("multigrid cold, the edited scene", |b| {
         b.iter(|| black_box(solver.solve(&edit, &options, None).unwrap()))
     });
+    // Solver::resolve: only the regions the edit touches are solved again. Each sample is the
+    // edit and its undo, two re-solves of the same regions.
+    let mut resolver = Solver::new(width, height, 3).unwrap();
+    resolver.resolve(&constraints, &options).unwrap();
+    let resolved = resolver.resolve(&edit, &options).unwrap().stats;
+    eprintln!(
+        "{label}: resolve after the edit, {} iterations ({} free pixels in all)",
+        resolved.iterations, resolved.free_pixels
+    );
+    resolver.resolve(&constraints, &options).unwrap();
+    group.bench_function("multigrid resolve after a small edit, then its undo", |b| {
+        b.iter(|| {
+            black_box(resolver.resolve(&edit, &options).unwrap());
+            black_box(resolver.resolve(&constraints, &options).unwrap())
+        })
+    });
     group.bench_function("multigrid warm after a small edit", |b| {
         b.iter(|| {
             black_box(

@@ -7,7 +7,8 @@
 //! (the 5-point stencil, zero flux through the image border), per colour channel, by conjugate
 //! gradients preconditioned with a multigrid W-cycle whose coarse levels keep the thin fixed
 //! curves (Galerkin coarsening, see [`Solver`]). A [`Solver`] keeps its buffers for repeated
-//! solves and takes a warm start. [`solve_direct`] solves the same system exactly (sparse
+//! solves and takes a warm start; after an edit, [`Solver::resolve`] solves again only the
+//! free regions the edit touches. [`solve_direct`] solves the same system exactly (sparse
 //! Cholesky), the reference of the tests; [`Method::BiCgStab`] is the XBSC paper's method, a
 //! baseline for the benchmarks.
 //!
@@ -19,6 +20,7 @@ mod direct;
 mod error;
 mod grid;
 mod multigrid;
+mod resolve;
 mod simd;
 mod solve;
 

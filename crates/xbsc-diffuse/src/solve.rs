@@ -114,6 +114,8 @@ pub struct Solver {
     hierarchy: Hierarchy,
     rgb: Vectors<3>,
     rgba: Vectors<4>,
+    /// What [`Solver::resolve`] solved last.
+    pub(crate) last: Option<crate::resolve::LastSolve>,
 }
 
 /// The iteration vectors on the pixels, `N` channels, in the finest level's layout (see
@@ -152,6 +154,7 @@ impl Solver {
             hierarchy: Hierarchy::default(),
             rgb: Vectors::default(),
             rgba: Vectors::default(),
+            last: None,
         })
     }
 
@@ -171,7 +174,8 @@ impl Solver {
     /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048; with a
     /// short stroke drawn on it, 3 from 0 and 2 from the previous solution. A warm start saves
     /// no more, since the change an edit makes needs about as large a reduction (relative to
-    /// the whole right-hand side) as the nested start leaves from 0.
+    /// the whole right-hand side) as the nested start leaves from 0; [`Solver::resolve`] saves
+    /// more, by solving only the regions the edit touches.
     ///
     /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
     /// region of free pixels then touches a fixed pixel (its neighbours outside it are all fixed,

@@ -370,3 +370,92 @@ fn a_solver_reused_across_problems_gives_the_same_answers_as_fresh_ones() {
         assert_eq!(reused.values, fresh.values);
     }
 }
+
+/// A closed ring of `count` points around `centre`, red inside and blue outside.
+fn ring(constraints: &mut Constraints, centre: (f64, f64), radius: f64) {
+    let count = 48;
+    let points: Vec<(f64, f64)> = (0..count)
+        .map(|k| {
+            let angle = k as f64 / count as f64 * std::f64::consts::TAU;
+            (
+                centre.0 + radius * angle.cos(),
+                centre.1 + radius * angle.sin(),
+            )
+        })
+        .collect();
+    constraints.draw_polyline(
+        &points,
+        &vec![Some([0.1, 0.2, 0.9, 1.0]); count],
+        &vec![Some([0.9, 0.2, 0.1, 1.0]); count],
+        true,
+    );
+}
+
+#[test]
+fn resolving_after_an_edit_matches_the_direct_solve_and_keeps_the_regions_it_does_not_touch() {
+    let mut first = Constraints::new(160, 100, 3).unwrap();
+    ring(&mut first, (45.0, 50.0), 30.0);
+    ring(&mut first, (115.0, 50.0), 30.0);
+    let mut solver = Solver::new(160, 100, 3).unwrap();
+    let before = solver.resolve(&first, &SolveOptions::DEFAULT).unwrap();
+    assert!(before.stats.converged);
+
+    // A short stroke inside the left ring.
+    let mut edited = first.clone();
+    edited.draw_polyline(
+        &[(35.0, 45.0), (50.0, 52.0), (58.0, 48.0)],
+        &[Some([1.0, 1.0, 0.0, 1.0]); 3],
+        &[Some([0.0, 1.0, 0.0, 1.0]); 3],
+        false,
+    );
+    let after = solver.resolve(&edited, &SolveOptions::DEFAULT).unwrap();
+    assert!(after.stats.converged && after.stats.iterations > 0);
+    let direct = solve_direct(&edited).unwrap();
+    let difference = max_difference(&after.values, direct.values.iter().map(|&v| f64::from(v)));
+    assert!(difference < f64::from(HALF_LEVEL), "{difference}");
+    // The right ring's inside is a region the edit does not touch: unchanged to the bit.
+    for y in 30..70 {
+        for x in 100..130 {
+            let i = (y * 160 + x) * 3;
+            assert_eq!(
+                after.values[i..i + 3],
+                before.values[i..i + 3],
+                "({x}, {y})"
+            );
+        }
+    }
+    // ... while the left ring's inside did change.
+    let i = (50 * 160 + 45) * 3;
+    assert_ne!(after.values[i..i + 3], before.values[i..i + 3]);
+
+    // Undoing the stroke (its pixels freed) brings back the first solution.
+    let undone = solver.resolve(&first, &SolveOptions::DEFAULT).unwrap();
+    let difference = max_difference(&undone.values, before.values.iter().map(|&v| f64::from(v)));
+    assert!(difference < f64::from(HALF_LEVEL), "{difference}");
+
+    // Nothing changed: the same solution, no iteration.
+    let again = solver.resolve(&first, &SolveOptions::DEFAULT).unwrap();
+    assert_eq!(again.values, undone.values);
+    assert_eq!(again.stats.iterations, 0);
+}
+
+#[test]
+fn resolving_after_an_unconverged_solve_solves_the_whole_grid() {
+    // An unconverged solution is no exact start for the untouched regions: the next resolve
+    // must not keep them.
+    let mut first = Constraints::new(160, 100, 3).unwrap();
+    ring(&mut first, (45.0, 50.0), 30.0);
+    ring(&mut first, (115.0, 50.0), 30.0);
+    let mut solver = Solver::new(160, 100, 3).unwrap();
+    // One BiCGSTAB iteration from zero: far from the solution.
+    let rough = SolveOptions::DEFAULT
+        .with_method(Method::BiCgStab)
+        .with_max_iterations(1);
+    assert!(!solver.resolve(&first, &rough).unwrap().stats.converged);
+    let mut edited = first.clone();
+    edited.set_fixed(40, 50, &[1.0, 1.0, 1.0]);
+    let after = solver.resolve(&edited, &SolveOptions::DEFAULT).unwrap();
+    let direct = solve_direct(&edited).unwrap();
+    let difference = max_difference(&after.values, direct.values.iter().map(|&v| f64::from(v)));
+    assert!(difference < f64::from(HALF_LEVEL), "{difference}");
+}

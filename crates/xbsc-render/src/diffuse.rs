@@ -24,8 +24,8 @@
 //! the outline's anti-aliased coverage ([`EdgeCoverage`]), as a filled path's edge is.
 //!
 //! The stages are public so that a caller can time or cache them: [`DiffusionProblem::new`]
-//! (geometry and constraints), [`DiffusionSession::solve`] (the solver, warm-started from the
-//! previous solution), [`DiffusionProblem::compose`] (the picture).
+//! (geometry and constraints), [`DiffusionSession::solve`] (the solver, from the previous
+//! solution), [`DiffusionProblem::compose`] (the picture).
 
 use crate::compose::{coverage_mask, Composition};
 use crate::layers::{geometry_options, region_polygons, stroke_layers};
@@ -301,12 +301,12 @@ fn has_translucent_color(scene: &Scene) -> bool {
     })
 }
 
-/// Keeps the solver's buffers and the last solution between renders, so that an editor
-/// re-rendering after each edit starts the solve from the previous picture (warm start).
+/// Keeps the solver, its buffers and its last solution between renders, so that an editor
+/// re-rendering after each edit solves again only the regions the edit touches
+/// ([`Solver::resolve`]).
 #[derive(Default)]
 pub struct DiffusionSession {
     solver: Option<Solver>,
-    previous: Option<Vec<f32>>,
 }
 
 impl DiffusionSession {
@@ -316,11 +316,13 @@ impl DiffusionSession {
 
     /// Forgets the previous solution (the next solve starts cold).
     pub fn reset(&mut self) {
-        self.previous = None;
+        if let Some(solver) = &mut self.solver {
+            solver.forget();
+        }
     }
 
-    /// Solves `problem`, warm-started from the previous solution when it has the same size and
-    /// channels. `None` when no pixel is fixed (nothing to diffuse).
+    /// Solves `problem`, from the previous solution when it has the same size and channels.
+    /// `None` when no pixel is fixed (nothing to diffuse).
     pub fn solve(
         &mut self,
         problem: &DiffusionProblem,
@@ -328,7 +330,7 @@ impl DiffusionSession {
     ) -> Result<Option<Solution>, RenderError> {
         let constraints = &problem.constraints;
         if constraints.fixed_count() == 0 {
-            self.previous = None;
+            self.reset();
             return Ok(None);
         }
         let grid = (
@@ -342,18 +344,14 @@ impl DiffusionSession {
         };
         let solver = match &mut self.solver {
             Some(solver) if fits(solver) => solver,
-            slot => {
-                self.previous = None;
-                slot.insert(
-                    Solver::new(grid.0, grid.1, grid.2)
-                        .map_err(|e| RenderError::Diffusion(e.to_string()))?,
-                )
-            }
+            slot => slot.insert(
+                Solver::new(grid.0, grid.1, grid.2)
+                    .map_err(|e| RenderError::Diffusion(e.to_string()))?,
+            ),
         };
         let solution = solver
-            .solve(constraints, &options.solve, self.previous.as_deref())
+            .resolve(constraints, &options.solve)
             .map_err(|e| RenderError::Diffusion(e.to_string()))?;
-        self.previous = Some(solution.values.clone());
         Ok(Some(solution))
     }
 

@@ -2,7 +2,7 @@
 //! and diffused at 700 pixels across, against a direct solve of the same system.
 
 use std::path::PathBuf;
-use xbsc_diffuse::{solve, solve_direct, SolveOptions};
+use xbsc_diffuse::{solve, solve_direct, SolveOptions, Solver};
 use xbsc_render::orzan::{self, DiffusionCurves};
 
 const SCENES: [(&str, usize); 3] = [("lady_bug", 71), ("zephyr", 87), ("poivron", 38)];
@@ -71,21 +71,28 @@ fn the_sample_scenes_at_700_match_a_direct_solve() {
 
 /// The largest difference of `values` from the direct solve of `constraints`.
 fn worst_difference(values: &[f32], constraints: &xbsc_diffuse::Constraints) -> f32 {
-    let direct = solve_direct(constraints).unwrap();
+    worst_against(values, &solve_direct(constraints).unwrap().values)
+}
+
+fn worst_against(values: &[f32], reference: &[f32]) -> f32 {
     values
         .iter()
-        .zip(&direct.values)
+        .zip(reference)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0f32, f32::max)
 }
 
 /// What the editor does while a user drags: a short stroke drawn, then a solve from the
-/// previous solution. It too stays within 0.5/255 of the direct solve.
+/// previous solution, both warm-started over the whole grid and by `Solver::resolve` (the
+/// touched regions only). Both stay within 0.5/255 of the direct solve.
 #[test]
-fn a_warm_start_after_an_edit_matches_a_direct_solve() {
+fn a_solve_after_an_edit_matches_a_direct_solve() {
     for (name, _) in SCENES {
         let constraints = scene(name).constraints(700).unwrap();
-        let previous = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
+        let mut solver = Solver::new(700, 700, 3).unwrap();
+        let previous = solver
+            .resolve(&constraints, &SolveOptions::DEFAULT)
+            .unwrap();
         let mut edited = constraints.clone();
         let stroke: Vec<(f64, f64)> = (0..20)
             .map(|k| {
@@ -101,14 +108,26 @@ fn a_warm_start_after_an_edit_matches_a_direct_solve() {
             &[Some([0.1, 0.1, 0.9, 1.0]); 20],
             false,
         );
+        let direct = solve_direct(&edited).unwrap();
         let warm = solve(&edited, &SolveOptions::DEFAULT, Some(&previous.values)).unwrap();
-        assert!(warm.stats.converged, "{name}: {:?}", warm.stats);
-        let worst = worst_difference(&warm.values, &edited);
-        eprintln!(
-            "{name}, warm after an edit: worst {worst:.2e} after {} iterations",
-            warm.stats.iterations
-        );
-        assert!(worst < 0.5 / 255.0, "{name}: {worst} ({:?})", warm.stats);
+        let resolved = solver.resolve(&edited, &SolveOptions::DEFAULT).unwrap();
+        for (how, solution) in [("warm-started", &warm), ("resolved", &resolved)] {
+            assert!(
+                solution.stats.converged,
+                "{name}, {how}: {:?}",
+                solution.stats
+            );
+            let worst = worst_against(&solution.values, &direct.values);
+            eprintln!(
+                "{name}, {how} after an edit: worst {worst:.2e} after {} iterations",
+                solution.stats.iterations
+            );
+            assert!(
+                worst < 0.5 / 255.0,
+                "{name}, {how}: {worst} ({:?})",
+                solution.stats
+            );
+        }
     }
 }
 

@@ -1,0 +1,245 @@
+//! Solving again after an edit ([`Solver::resolve`]): only the free regions the edit touches.
+//!
+//! The free pixels fall into regions, the 4-connected sets of free pixels, and each region's
+//! solution depends on nothing but the fixed pixels around it: the discrete Laplace equation
+//! couples a free pixel to its neighbours only, and the neighbours of a region that are not in
+//! it are fixed. So after an edit (pixels fixed, freed or given other colours), a region that
+//! contains no changed pixel and borders none has exactly its previous solution. Diffusion
+//! curves often close up into many regions (the ladybug's constraints at 700 x 700 have 28); a
+//! short stroke drawn on one touches one or two of them, and only their bounding box is solved
+//! again, as a problem of its own in which every pixel outside them is fixed.
+//!
+//! That is exact only when the previous solution was converged; otherwise, or when the touched
+//! regions span most of the grid, `resolve` solves the whole grid, warm-started.
+
+use crate::constraints::Constraints;
+use crate::grid::try_filled;
+use crate::solve::{validate, Solution, SolveOptions, SolveStats, Solver};
+use crate::DiffuseError;
+
+/// Above this share of the grid's pixels, the touched regions' bounding box is not worth a
+/// problem of its own: the whole grid is solved, warm-started.
+const MAX_REGION_SHARE: f64 = 0.5;
+
+/// What [`Solver::resolve`] keeps of the problem it solved last.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct LastSolve {
+    fixed: Vec<bool>,
+    /// The fixed values, as [`Constraints::values`] holds them.
+    values: Vec<f32>,
+    solution: Vec<f32>,
+    stats: Option<SolveStats>,
+}
+
+/// The pixels to solve again: the touched regions and their bounding box, widened by the one
+/// pixel of fixed border around them.
+struct Touched {
+    /// 1 at the pixels of the touched regions.
+    member: Vec<u8>,
+    /// `(x0, y0, x1, y1)`, inclusive.
+    bounds: (usize, usize, usize, usize),
+    any: bool,
+}
+
+impl Solver {
+    /// Solves `constraints` after an edit of the problem this solver solved last by
+    /// `resolve`: only the free regions that the edit touches are solved again (see the module
+    /// documentation), starting from the previous solution; the result is what
+    /// [`Solver::solve`] would give, to the same tolerance. Without such a previous solution,
+    /// or when it had not converged, this is `solve` warm-started from it, or cold.
+    ///
+    /// The stats' iterations, residual and levels are those of the problem solved: the
+    /// touched regions' box, or the whole grid. Keeps a copy of the constraints and the
+    /// solution (about 25 bytes a pixel for RGB) for the next call; [`Solver::forget`] drops
+    /// them.
+    pub fn resolve(
+        &mut self,
+        constraints: &Constraints,
+        options: &SolveOptions,
+    ) -> Result<Solution, DiffuseError> {
+        validate(self.grid(), constraints, options, None)?;
+        let last = self.last.take();
+        let exact_start = last.as_ref().filter(|last| {
+            last.stats.is_some_and(|stats| stats.converged)
+                && last.fixed.len() == constraints.fixed_mask().len()
+        });
+        let solution = match exact_start {
+            Some(last) => self.solve_touched(constraints, options, last)?,
+            None => {
+                let warm = last
+                    .as_ref()
+                    .map(|last| last.solution.as_slice())
+                    .filter(|solution| solution.len() == constraints.values().len());
+                self.solve(constraints, options, warm)?
+            }
+        };
+        self.last = Some(LastSolve {
+            fixed: constraints.fixed_mask().to_vec(),
+            values: constraints.values().to_vec(),
+            solution: solution.values.clone(),
+            stats: Some(solution.stats),
+        });
+        Ok(solution)
+    }
+
+    /// Forgets the previous solution that [`Solver::resolve`] starts from.
+    pub fn forget(&mut self) {
+        self.last = None;
+    }
+
+    fn solve_touched(
+        &mut self,
+        constraints: &Constraints,
+        options: &SolveOptions,
+        last: &LastSolve,
+    ) -> Result<Solution, DiffuseError> {
+        let grid = self.grid();
+        let (width, height, channels) = (
+            grid.width() as usize,
+            grid.height() as usize,
+            grid.channels(),
+        );
+        let changed = changed_pixels(last, constraints, channels);
+        let touched = touched_regions(constraints, &changed, width, height)?;
+        let (x0, y0, x1, y1) = touched.bounds;
+        let (box_width, box_height) = (x1 + 1 - x0, y1 + 1 - y0);
+        let pixel_count = width * height;
+        if touched.any && (box_width * box_height) as f64 > MAX_REGION_SHARE * pixel_count as f64 {
+            return self.solve(constraints, options, Some(&last.solution));
+        }
+
+        let mut values = last.solution.clone();
+        let fixed = constraints.fixed_mask();
+        let fixed_values = constraints.values();
+        for &index in &changed {
+            if fixed[index] {
+                let cells = index * channels..(index + 1) * channels;
+                values[cells.clone()].copy_from_slice(&fixed_values[cells]);
+            }
+        }
+        let mut stats = SolveStats {
+            iterations: 0,
+            residual: 0.0,
+            converged: true,
+            levels: 0,
+            fixed_pixels: constraints.fixed_count(),
+            free_pixels: pixel_count - constraints.fixed_count(),
+        };
+        if touched.any {
+            // The box as a problem of its own: the touched regions free, every other pixel
+            // fixed (at its fixed value, or at its unchanged solution, which the touched
+            // regions do not see: fixed pixels part them).
+            let mut sub = Constraints::new(box_width as u32, box_height as u32, channels)?;
+            let mut start = try_filled(box_width * box_height * channels, 0.0f32)?;
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    let index = y * width + x;
+                    let cells = index * channels..(index + 1) * channels;
+                    let (sx, sy) = ((x - x0) as u32, (y - y0) as u32);
+                    let sub_index = (y - y0) * box_width + (x - x0);
+                    if touched.member[index] == 1 {
+                        start[sub_index * channels..(sub_index + 1) * channels]
+                            .copy_from_slice(&values[cells]);
+                    } else {
+                        sub.set_fixed(sx, sy, &values[cells]);
+                    }
+                }
+            }
+            let mut solver = Solver::new(box_width as u32, box_height as u32, channels)?;
+            let solved = solver.solve(&sub, options, Some(&start))?;
+            for y in y0..=y1 {
+                let row = (y - y0) * box_width * channels;
+                let source = &solved.values[row..row + box_width * channels];
+                let target = (y * width + x0) * channels;
+                values[target..target + box_width * channels].copy_from_slice(source);
+            }
+            stats = SolveStats {
+                fixed_pixels: stats.fixed_pixels,
+                free_pixels: stats.free_pixels,
+                ..solved.stats
+            };
+        }
+        Ok(Solution {
+            width: grid.width(),
+            height: grid.height(),
+            channels,
+            values,
+            stats,
+        })
+    }
+}
+
+/// The pixels whose constraint changed: fixed or freed, or fixed at another value.
+fn changed_pixels(last: &LastSolve, constraints: &Constraints, channels: usize) -> Vec<usize> {
+    let (fixed, values) = (constraints.fixed_mask(), constraints.values());
+    let mut changed = Vec::new();
+    for (index, (&was, &is)) in last.fixed.iter().zip(fixed).enumerate() {
+        let cells = index * channels..(index + 1) * channels;
+        if was != is || (is && last.values[cells.clone()] != values[cells]) {
+            changed.push(index);
+        }
+    }
+    changed
+}
+
+/// The free regions of `constraints` that contain or border a changed pixel, by flood fill.
+fn touched_regions(
+    constraints: &Constraints,
+    changed: &[usize],
+    width: usize,
+    height: usize,
+) -> Result<Touched, DiffuseError> {
+    let fixed = constraints.fixed_mask();
+    let mut member = try_filled(width * height, 0u8)?;
+    let mut stack: Vec<usize> = Vec::new();
+    let neighbours = |index: usize| {
+        let (x, y) = (index % width, index / width);
+        [
+            (x > 0).then(|| index - 1),
+            (x + 1 < width).then(|| index + 1),
+            (y > 0).then(|| index - width),
+            (y + 1 < height).then(|| index + width),
+        ]
+    };
+    let visit = |index: usize, member: &mut Vec<u8>, stack: &mut Vec<usize>| {
+        if !fixed[index] && member[index] == 0 {
+            member[index] = 1;
+            stack.push(index);
+        }
+    };
+    for &index in changed {
+        visit(index, &mut member, &mut stack);
+        for neighbour in neighbours(index).into_iter().flatten() {
+            visit(neighbour, &mut member, &mut stack);
+        }
+    }
+    let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+    let mut any = false;
+    while let Some(index) = stack.pop() {
+        let (x, y) = (index % width, index / width);
+        (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+        any = true;
+        for neighbour in neighbours(index).into_iter().flatten() {
+            visit(neighbour, &mut member, &mut stack);
+        }
+    }
+    if !any {
+        return Ok(Touched {
+            member,
+            bounds: (0, 0, 0, 0),
+            any,
+        });
+    }
+    // The fixed border around the regions, for the box's problem.
+    let bounds = (
+        x0.saturating_sub(1),
+        y0.saturating_sub(1),
+        (x1 + 1).min(width - 1),
+        (y1 + 1).min(height - 1),
+    );
+    Ok(Touched {
+        member,
+        bounds,
+        any,
+    })
+}
