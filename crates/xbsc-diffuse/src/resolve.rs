@@ -73,12 +73,13 @@ impl Solver {
                 self.solve(constraints, options, warm)?
             }
         };
-        self.last = Some(LastSolve {
-            fixed: constraints.fixed_mask().to_vec(),
-            values: constraints.values().to_vec(),
-            solution: solution.values.clone(),
-            stats: Some(solution.stats),
-        });
+        // Into the last buffers when they fit: fresh ones of this size cost page faults.
+        let mut kept = last.unwrap_or_default();
+        refill(&mut kept.fixed, constraints.fixed_mask());
+        refill(&mut kept.values, constraints.values());
+        refill(&mut kept.solution, &solution.values);
+        kept.stats = Some(solution.stats);
+        self.last = Some(kept);
         Ok(solution)
     }
 
@@ -166,6 +167,15 @@ impl Solver {
             values,
             stats,
         })
+    }
+}
+
+/// `target = source`, in place when the lengths agree.
+fn refill<T: Copy>(target: &mut Vec<T>, source: &[T]) {
+    if target.len() == source.len() {
+        target.copy_from_slice(source);
+    } else {
+        *target = source.to_vec();
     }
 }
 
