@@ -304,14 +304,34 @@ fn has_translucent_color(scene: &Scene) -> bool {
 /// Keeps the solver, its buffers and its last solution between renders, so that an editor
 /// re-rendering after each edit solves again only the regions the edit touches
 /// ([`Solver::resolve`]).
-#[derive(Default)]
 pub struct DiffusionSession {
     solver: Option<Solver>,
+    /// Whether solves go through [`Solver::resolve`] (which keeps a copy of each problem and
+    /// solution for the next) or start cold.
+    incremental: bool,
+}
+
+impl Default for DiffusionSession {
+    fn default() -> DiffusionSession {
+        DiffusionSession::new()
+    }
 }
 
 impl DiffusionSession {
     pub fn new() -> DiffusionSession {
-        DiffusionSession::default()
+        DiffusionSession {
+            solver: None,
+            incremental: true,
+        }
+    }
+
+    /// A session for one solve (a render from the command line): nothing is kept for a next
+    /// one, which saves the copies.
+    pub fn single() -> DiffusionSession {
+        DiffusionSession {
+            solver: None,
+            incremental: false,
+        }
     }
 
     /// Forgets the previous solution (the next solve starts cold).
@@ -349,9 +369,12 @@ impl DiffusionSession {
                     .map_err(|e| RenderError::Diffusion(e.to_string()))?,
             ),
         };
-        let solution = solver
-            .resolve(constraints, &options.solve)
-            .map_err(|e| RenderError::Diffusion(e.to_string()))?;
+        let solution = if self.incremental {
+            solver.resolve(constraints, &options.solve)
+        } else {
+            solver.solve(constraints, &options.solve, None)
+        }
+        .map_err(|e| RenderError::Diffusion(e.to_string()))?;
         Ok(Some(solution))
     }
 

@@ -52,7 +52,7 @@ pub fn render(
             diffusion: None,
         }),
         RenderMode::Diffuse => {
-            let (image, report) = DiffusionSession::new().render(scene, options)?;
+            let (image, report) = DiffusionSession::single().render(scene, options)?;
             Ok(Rendered {
                 image,
                 diffusion: Some(report),

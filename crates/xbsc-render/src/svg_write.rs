@@ -33,7 +33,7 @@ const GRADIENT_STOPS: usize = 17;
 
 /// The SVG of `scene`, its diffused image rendered at `options.size`.
 pub fn export_svg(scene: &Scene, options: &RenderOptions) -> Result<String, RenderError> {
-    let (diffused, _) = DiffusionSession::new().render(scene, options)?;
+    let (diffused, _) = DiffusionSession::single().render(scene, options)?;
     export_svg_with_image(scene, options, &diffused)
 }
 

@@ -121,7 +121,7 @@ fn render(
     // The stages separately, to time the solve alone.
     let problem = DiffusionProblem::new(scene, options)?;
     let started = Instant::now();
-    let solution = DiffusionSession::new().solve(&problem, options)?;
+    let solution = DiffusionSession::single().solve(&problem, options)?;
     let solver_ms = started.elapsed().as_secs_f64() * 1000.0;
     Ok(Output {
         image: problem.compose(solution.as_ref())?,
