@@ -315,8 +315,8 @@ impl<'a> Around<'a> {
     }
 }
 
-/// `x_j = (b_j + sum of weighted neighbours) / d_j` on the `n` cells of a colour row, 0 where
-/// `d_j = 0` (not an unknown).
+/// `x_j = (b_j + sum of weighted neighbours) / d_j` on the `n` cells of a colour row, by the
+/// stored inverse, which is 0 where `d_j = 0` (not an unknown).
 #[inline(always)]
 fn relax_cells<W: Couplings>(
     n: usize,
