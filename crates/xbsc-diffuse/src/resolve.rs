@@ -118,9 +118,11 @@ impl Solver {
                 values[cells.clone()].copy_from_slice(&fixed_values[cells]);
             }
         }
+        // With no free pixel to solve again, the solution is the last one, and so is its
+        // residual.
         let mut stats = SolveStats {
             iterations: 0,
-            residual: 0.0,
+            residual: last.stats.map_or(0.0, |stats| stats.residual),
             converged: true,
             levels: 0,
             fixed_pixels: constraints.fixed_count(),
