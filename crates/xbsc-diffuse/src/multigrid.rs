@@ -75,11 +75,11 @@ use crate::DiffuseError;
 
 /// The factor on the coarse-grid correction (see the module documentation). Below 2, so the
 /// cycle stays a positive definite preconditioner; 1.6 gave the fewest iterations.
-pub(crate) const COARSE_CORRECTION_SCALE: f32 = 1.6;
+const COARSE_CORRECTION_SCALE: f32 = 1.6;
 
 /// How many cycles each level spends on the problem of the level below: 2 is a W-cycle (see
 /// the module documentation).
-pub(crate) const COARSE_VISITS: usize = 2;
+const COARSE_VISITS: usize = 2;
 
 /// Cycles on the first coarse level in the full multigrid of
 /// [`Hierarchy::add_coarse_solution`] (one on each coarser level).
@@ -216,7 +216,7 @@ impl Layout {
 
 /// `sum_j a_j b_j` in `f32` with eight partial sums, so that it vectorises; for one row.
 #[inline(always)]
-pub(crate) fn row_dot(a: &[f32], b: &[f32]) -> f32 {
+fn row_dot(a: &[f32], b: &[f32]) -> f32 {
     let mut partial = [0.0f32; 8];
     let (a_groups, b_groups) = (a.chunks_exact(8), b.chunks_exact(8));
     let tail: f32 = a_groups
@@ -559,15 +559,15 @@ impl Operator {
         }
     }
 
-    /// `x = 0` at the cells that are not unknowns (`keep_unknowns`) or at the unknowns.
-    pub fn mask<const N: usize>(&self, x: &mut [f32], keep_unknowns: bool) {
+    /// `x = 0` at the cells that are not unknowns (the fixed pixels of a warm start).
+    pub fn keep_unknowns<const N: usize>(&self, x: &mut [f32]) {
         let span = self.layout.span;
         for (m, row) in x.chunks_exact_mut(span).enumerate() {
             // Vector row m is channel m % N of plane row m / N.
             let plane_row = m / N * span;
             let diagonal = &self.diagonal[plane_row..plane_row + span];
             for (value, &d) in row.iter_mut().zip(diagonal) {
-                if (d > 0.0) != keep_unknowns {
+                if d <= 0.0 {
                     *value = 0.0;
                 }
             }

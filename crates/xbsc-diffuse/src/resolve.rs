@@ -36,9 +36,8 @@ pub(crate) struct LastSolve {
 struct Touched {
     /// 1 at the pixels of the touched regions.
     member: Vec<u8>,
-    /// `(x0, y0, x1, y1)`, inclusive.
-    bounds: (usize, usize, usize, usize),
-    any: bool,
+    /// `(x0, y0, x1, y1)`, inclusive; `None` when no free pixel is touched.
+    bounds: Option<(usize, usize, usize, usize)>,
 }
 
 impl Solver {
@@ -57,14 +56,15 @@ impl Solver {
         constraints: &Constraints,
         options: &SolveOptions,
     ) -> Result<Solution, DiffuseError> {
-        validate(self.grid(), constraints, options, None)?;
         let last = self.last.take();
-        let exact_start = last.as_ref().filter(|last| {
-            last.stats.is_some_and(|stats| stats.converged)
-                && last.fixed.len() == constraints.fixed_mask().len()
-        });
+        let exact_start = last
+            .as_ref()
+            .filter(|last| last.stats.is_some_and(|stats| stats.converged));
         let solution = match exact_start {
-            Some(last) => self.solve_touched(constraints, options, last)?,
+            Some(last) => {
+                validate(self.grid(), constraints, options, None)?;
+                self.solve_touched(constraints, options, last)?
+            }
             None => {
                 let warm = last
                     .as_ref()
@@ -102,11 +102,12 @@ impl Solver {
         );
         let changed = changed_pixels(last, constraints, channels);
         let touched = touched_regions(constraints, &changed, width, height)?;
-        let (x0, y0, x1, y1) = touched.bounds;
-        let (box_width, box_height) = (x1 + 1 - x0, y1 + 1 - y0);
         let pixel_count = width * height;
-        if touched.any && (box_width * box_height) as f64 > MAX_REGION_SHARE * pixel_count as f64 {
-            return self.solve(constraints, options, Some(&last.solution));
+        if let Some((x0, y0, x1, y1)) = touched.bounds {
+            let area = (x1 + 1 - x0) * (y1 + 1 - y0);
+            if area as f64 > MAX_REGION_SHARE * pixel_count as f64 {
+                return self.solve(constraints, options, Some(&last.solution));
+            }
         }
 
         let mut values = last.solution.clone();
@@ -128,7 +129,8 @@ impl Solver {
             fixed_pixels: constraints.fixed_count(),
             free_pixels: pixel_count - constraints.fixed_count(),
         };
-        if touched.any {
+        if let Some((x0, y0, x1, y1)) = touched.bounds {
+            let (box_width, box_height) = (x1 + 1 - x0, y1 + 1 - y0);
             // The box as a problem of its own: the touched regions free, every other pixel
             // fixed (at its fixed value, or at its unchanged solution, which the touched
             // regions do not see: fixed pixels part them).
@@ -225,33 +227,25 @@ fn touched_regions(
             visit(neighbour, &mut member, &mut stack);
         }
     }
-    let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
-    let mut any = false;
+    let mut bounds: Option<(usize, usize, usize, usize)> = None;
     while let Some(index) = stack.pop() {
         let (x, y) = (index % width, index / width);
-        (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
-        any = true;
+        bounds = Some(match bounds {
+            None => (x, y, x, y),
+            Some((x0, y0, x1, y1)) => (x0.min(x), y0.min(y), x1.max(x), y1.max(y)),
+        });
         for neighbour in neighbours(index).into_iter().flatten() {
             visit(neighbour, &mut member, &mut stack);
         }
     }
-    if !any {
-        return Ok(Touched {
-            member,
-            bounds: (0, 0, 0, 0),
-            any,
-        });
-    }
-    // The fixed border around the regions, for the box's problem.
-    let bounds = (
-        x0.saturating_sub(1),
-        y0.saturating_sub(1),
-        (x1 + 1).min(width - 1),
-        (y1 + 1).min(height - 1),
-    );
-    Ok(Touched {
-        member,
-        bounds,
-        any,
-    })
+    // With the fixed border around the regions, for the box's problem.
+    let bounds = bounds.map(|(x0, y0, x1, y1)| {
+        (
+            x0.saturating_sub(1),
+            y0.saturating_sub(1),
+            (x1 + 1).min(width - 1),
+            (y1 + 1).min(height - 1),
+        )
+    });
+    Ok(Touched { member, bounds })
 }

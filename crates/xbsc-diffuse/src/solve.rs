@@ -355,7 +355,7 @@ impl<const N: usize> Vectors<N> {
         match warm_start {
             Some(warm) => {
                 layout.scatter::<N>(warm, &mut self.u);
-                fine.mask::<N>(&mut self.u, true);
+                fine.keep_unknowns::<N>(&mut self.u);
             }
             None => self.u.fill(0.0),
         }

@@ -99,10 +99,7 @@ impl EdgeCoverage {
     /// mixed by the coverage (premultiplied, so that a transparent side adds no colour).
     /// Unchanged where no outline crosses or no neighbour is on the other side.
     fn blend(&self, values: &[f32], channels: usize, index: usize) -> [f32; 4] {
-        let rgba = |i: usize| -> [f32; 4] {
-            let v = &values[i * channels..(i + 1) * channels];
-            [v[0], v[1], v[2], if channels == 4 { v[3] } else { 1.0 }]
-        };
+        let rgba = |i: usize| pixel_rgba(values, channels, i);
         let own = rgba(index);
         let stroke = self.edge[index];
         if stroke == NO_STROKE {
@@ -163,6 +160,12 @@ impl EdgeCoverage {
             alpha,
         ]
     }
+}
+
+/// Pixel `index` of a solution with `channels` (3 or 4) values a pixel, as straight-alpha RGBA.
+fn pixel_rgba(values: &[f32], channels: usize, index: usize) -> [f32; 4] {
+    let v = &values[index * channels..(index + 1) * channels];
+    [v[0], v[1], v[2], if channels == 4 { v[3] } else { 1.0 }]
 }
 
 /// What a diffuse render did, for `--stats` and `--constraints`.
@@ -268,15 +271,10 @@ impl DiffusionProblem {
                 solution.width, solution.height, self.viewport.width, self.viewport.height
             )));
         }
-        for (index, value) in solution.values.chunks_exact(channels).enumerate() {
+        for index in 0..pixel_count {
             let rgba = match &self.edges {
                 Some(edges) => edges.blend(&solution.values, channels, index),
-                None => [
-                    value[0],
-                    value[1],
-                    value[2],
-                    if channels == 4 { value[3] } else { 1.0 },
-                ],
+                None => pixel_rgba(&solution.values, channels, index),
             };
             let rgba = rgba.map(|v| v.clamp(0.0, 1.0));
             let cover = match self.extent {
