@@ -13,6 +13,7 @@ pub fn drawing_order(scene: &Scene) -> Vec<usize> {
         Visiting,
         Done,
     }
+    let parent_of = scene.parent_indices();
     let mut state = vec![State::New; scene.strokes.len()];
     let mut order = Vec::with_capacity(scene.strokes.len());
     for start in 0..scene.strokes.len() {
@@ -25,10 +26,7 @@ pub fn drawing_order(scene: &Scene) -> Vec<usize> {
             }
             state[index] = State::Visiting;
             chain.push(index);
-            current = scene.strokes[index]
-                .parent
-                .as_deref()
-                .and_then(|parent| scene.strokes.iter().position(|s| s.id == parent));
+            current = parent_of[index];
         }
         for &index in chain.iter().rev() {
             state[index] = State::Done;

@@ -118,7 +118,6 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
             line: Some(error.pos().row),
             message: format!("not well-formed XML: {error}"),
         })?;
-    let line_of = |node: roxmltree::Node| line_of(&document, node);
     let fail = |node: roxmltree::Node, message: String| fail(&document, node, message);
     let number = |node: roxmltree::Node, name: &str| -> Result<f64, OrzanError> {
         let text = node.attribute(name).ok_or_else(|| {
@@ -190,6 +189,7 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
     check_count(root, "nb_curves", curve_nodes.len())?;
 
     let mut curves = Vec::with_capacity(curve_nodes.len());
+    let mut offsets = Vec::with_capacity(curve_nodes.len());
     for curve in curve_nodes {
         let points_node = only(curve, "control_points_set")?;
         let point_nodes = elements(points_node, "control_point");
@@ -256,8 +256,13 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
             control_points,
             left,
             right,
-            line: line_of(curve),
+            // Filled in below, for all curves in one pass.
+            line: 0,
         });
+        offsets.push(curve.range().start);
+    }
+    for (curve, line) in curves.iter_mut().zip(lines_at(xml, &offsets)) {
+        curve.line = line;
     }
     Ok(DiffusionCurves {
         image_width,
@@ -359,6 +364,28 @@ impl DiffusionCurve {
     }
 }
 
+/// The 1-based line of each byte offset in `offsets` (ascending, as nodes in document order
+/// are), in one pass over the text: roxmltree's own lookup scans from the start each time,
+/// which made reading n curves cost n² / 2.
+fn lines_at(text: &str, offsets: &[usize]) -> Vec<u32> {
+    let bytes = text.as_bytes();
+    let (mut line, mut scanned) = (1u32, 0usize);
+    offsets
+        .iter()
+        .map(|&offset| {
+            let offset = offset.clamp(scanned, bytes.len());
+            let newlines = bytes[scanned..offset]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count();
+            line = line.saturating_add(u32::try_from(newlines).unwrap_or(u32::MAX));
+            scanned = offset;
+            line
+        })
+        .collect()
+}
+
+/// The line of `node`, for the one error reported (a scan of the text up to it).
 fn line_of(document: &roxmltree::Document, node: roxmltree::Node) -> u32 {
     document.text_pos_at(node.range().start).row
 }
@@ -429,4 +456,24 @@ fn cubic_bezier(p: &[(f64, f64); 4], t: f64) -> (f64, f64) {
         b0 * p[0].0 + b1 * p[1].0 + b2 * p[2].0 + b3 * p[3].0,
         b0 * p[0].1 + b1 * p[1].1 + b2 * p[2].1 + b3 * p[3].1,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_are_counted_in_one_pass_as_roxmltree_counts_them() {
+        let xml = "<curve_set image_width=\"4\" image_height=\"4\">\n<a/>\n\n<b/><c/>\n<d/>\n</curve_set>";
+        let document = roxmltree::Document::parse(xml).unwrap();
+        let nodes: Vec<_> = document
+            .root_element()
+            .children()
+            .filter(|n| n.is_element())
+            .collect();
+        let offsets: Vec<usize> = nodes.iter().map(|n| n.range().start).collect();
+        let expected: Vec<u32> = nodes.iter().map(|&n| line_of(&document, n)).collect();
+        assert_eq!(expected, [2, 4, 4, 5]);
+        assert_eq!(lines_at(xml, &offsets), expected);
+    }
 }

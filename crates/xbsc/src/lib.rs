@@ -42,7 +42,8 @@ mod test_support;
 
 pub use scene::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
-    SceneError, SceneErrors, Stroke,
+    SceneError, SceneErrors, Stroke, MAX_FILE_BYTES, MAX_JSON_VALUES, MAX_POINTS_PER_STROKE,
+    MAX_STROKES,
 };
 
 /// The 2D geometry types of the public API (`Point`, `Vec2`, `BezPath`).

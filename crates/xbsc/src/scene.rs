@@ -37,6 +37,23 @@ pub const MAX_CAP_LENGTH: f64 = 100.0;
 pub const MAX_CAP_COORDINATE: f64 = 100.0;
 /// The most points a custom cap may have.
 pub const MAX_CAP_POINTS: usize = 64;
+/// The largest scene file read, in bytes (64 MiB). The limit is checked before the text is
+/// parsed: a larger text is refused whole.
+pub const MAX_FILE_BYTES: usize = 64 << 20;
+/// The most JSON values (every number, string, array, object, ... at any depth) a scene file may
+/// hold, counted while it is parsed so that the tree built from it stays within a few hundred
+/// megabytes. A control point is 9 values.
+pub const MAX_JSON_VALUES: usize = 4_000_000;
+/// The most strokes a scene may have.
+pub const MAX_STROKES: usize = 100_000;
+/// The most control points a stroke may have. The outline and the area of a stroke take time
+/// and memory in proportion to its points; freehand strokes are fitted to far fewer.
+pub const MAX_POINTS_PER_STROKE: usize = 10_000;
+/// The most errors a [`SceneErrors`] lists; the rest are counted (`and K more errors`).
+pub const MAX_REPORTED_ERRORS: usize = 100;
+/// The most characters of a value from the file (a name, an id, a colour) echoed in a message;
+/// a longer one is cut and ends with `…`.
+pub const MAX_ECHO_CHARS: usize = 40;
 
 /// An sRGB colour with straight (not premultiplied) alpha, 8 bits a channel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -207,6 +224,8 @@ impl Scene {
     ///
     /// On failure, every error found, each naming where it is (`strokes[2].points[1].r[0]`);
     /// nothing is repaired or guessed.
+    /// A text longer than [`MAX_FILE_BYTES`], or holding more than [`MAX_JSON_VALUES`] values, is
+    /// refused with one error naming the limit; a leading UTF-8 byte-order mark is skipped.
     pub fn from_json_str(text: &str) -> Result<Scene, SceneErrors> {
         read::read_scene(text)
     }
@@ -231,6 +250,26 @@ impl Scene {
     /// The strokes that are markings inside another stroke.
     pub fn markings(&self) -> impl Iterator<Item = &Stroke> {
         self.strokes.iter().filter(|stroke| stroke.parent.is_some())
+    }
+
+    /// For each stroke, the index of its parent: the first stroke with the parent's id, `None`
+    /// for a stroke that is not a marking or whose parent is missing. Linear in the strokes
+    /// (one hash map of the ids), so that deep chains of markings cost no more than flat ones.
+    pub fn parent_indices(&self) -> Vec<Option<usize>> {
+        let mut index_of: std::collections::HashMap<&str, usize> =
+            std::collections::HashMap::with_capacity(self.strokes.len());
+        for (i, stroke) in self.strokes.iter().enumerate() {
+            index_of.entry(stroke.id.as_str()).or_insert(i);
+        }
+        self.strokes
+            .iter()
+            .map(|stroke| {
+                stroke
+                    .parent
+                    .as_deref()
+                    .and_then(|parent| index_of.get(parent).copied())
+            })
+            .collect()
     }
 
     /// The stroke with this id, if any.

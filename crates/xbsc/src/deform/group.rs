@@ -72,16 +72,7 @@ impl DeformPlan {
                 .position(|stroke| stroke.id == id)
                 .ok_or_else(|| DeformError::UnknownStroke { id: id.to_owned() })
         };
-        let parent_index: Vec<Option<usize>> = scene
-            .strokes
-            .iter()
-            .map(|stroke| {
-                stroke
-                    .parent
-                    .as_deref()
-                    .and_then(|id| scene.strokes.iter().position(|s| s.id == id))
-            })
-            .collect();
+        let parent_index = scene.parent_indices();
         let mut selected = vec![false; scene.strokes.len()];
         match selection {
             Selection::All => {
@@ -97,16 +88,9 @@ impl DeformPlan {
         }
         // A stroke follows when its parent is solved or follows; validation guarantees the
         // parent chains end, so sorting by depth (parents above a stroke) puts parents first.
-        let depth = |mut index: usize| {
-            let mut depth = 0;
-            while let Some(parent) = parent_index[index] {
-                depth += 1;
-                index = parent;
-            }
-            depth
-        };
+        let depth = depths(&parent_index);
         let mut order: Vec<usize> = (0..scene.strokes.len()).collect();
-        order.sort_by_key(|&index| depth(index));
+        order.sort_by_key(|&index| depth[index]);
         let mut moves = vec![false; scene.strokes.len()];
         let mut solved = Vec::new();
         let mut followers = Vec::new();
@@ -247,4 +231,50 @@ pub fn deform_scene(
     options: &DeformOptions,
 ) -> Result<Deformed, DeformError> {
     DeformPlan::new(scene, selection, constraints)?.apply(squash, options)
+}
+/// How many parents above each stroke, for acyclic `parent_index` (validation guarantees it):
+/// each chain is walked once and its depths filled in on the way back, so that a chain of n
+/// markings costs n steps, not n² / 2.
+fn depths(parent_index: &[Option<usize>]) -> Vec<usize> {
+    let mut depth: Vec<Option<usize>> = vec![None; parent_index.len()];
+    let mut walk = Vec::new();
+    for start in 0..parent_index.len() {
+        let mut current = Some(start);
+        // Up to the first stroke whose depth is known, or the top of the chain.
+        let mut base = 0;
+        while let Some(index) = current {
+            if let Some(known) = depth[index] {
+                base = known + 1;
+                break;
+            }
+            if walk.len() > parent_index.len() {
+                break; // a cycle, which validation rules out; never loop on it
+            }
+            walk.push(index);
+            current = parent_index[index];
+        }
+        for index in walk.drain(..).rev() {
+            depth[index] = Some(base);
+            base += 1;
+        }
+    }
+    depth.into_iter().map(|d| d.unwrap_or(0)).collect()
+}
+
+#[cfg(test)]
+mod depth_tests {
+    use super::depths;
+
+    #[test]
+    fn depths_count_the_parents_above_in_any_order() {
+        // 3 -> 1 -> 0 (3's parent is 1, 1's is 0), 2 alone, 4 -> 3.
+        let parents = [None, Some(0), None, Some(1), Some(3)];
+        assert_eq!(depths(&parents), [0, 1, 0, 2, 3]);
+        // A long chain, each stroke the parent of the one before it.
+        let n = 10_000;
+        let chain: Vec<Option<usize>> = (0..n).map(|i| (i + 1 < n).then_some(i + 1)).collect();
+        let depth = depths(&chain);
+        assert_eq!(depth[0], n - 1);
+        assert_eq!(depth[n - 1], 0);
+    }
 }

@@ -2,7 +2,10 @@
 //! any field given twice, so that the reader can report duplicates instead of silently keeping
 //! the last one, and the writer can put fields in a readable order.
 
-use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
+use super::error::echo;
+use super::MAX_JSON_VALUES;
+use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
+use std::cell::Cell;
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -29,30 +32,67 @@ impl Json {
         }
     }
 
-    /// The value as written compactly, cut short when long, for messages.
+    /// The value as written compactly, cut short when long (see [`echo`]), for messages.
     pub(crate) fn excerpt(&self) -> String {
-        const MAX_CHARS: usize = 40;
         let mut text = String::new();
-        write_compact(self, &mut text);
-        if text.chars().count() > MAX_CHARS {
-            let mut cut: String = text.chars().take(MAX_CHARS - 3).collect();
-            cut.push_str("...");
-            cut
-        } else {
-            text
+        match self {
+            // Only the start of a long string is needed.
+            Json::String(s) => {
+                format_string(&s[..floor_char_boundary(s, MAX_ECHO_BYTES)], &mut text)
+            }
+            _ => write_compact(self, &mut text),
         }
+        echo(&text)
     }
 }
 
-impl<'de> Deserialize<'de> for Json {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Json, D::Error> {
-        deserializer.deserialize_any(JsonVisitor)
+/// Enough bytes of a string for any excerpt of it.
+const MAX_ECHO_BYTES: usize = 4 * super::MAX_ECHO_CHARS;
+
+/// The largest char boundary of `s` at or below `index`.
+fn floor_char_boundary(s: &str, index: usize) -> usize {
+    if index >= s.len() {
+        return s.len();
+    }
+    (0..=index)
+        .rev()
+        .find(|&i| s.is_char_boundary(i))
+        .unwrap_or(0)
+}
+
+/// Reads one JSON value, counting it and everything in it against a budget shared by the whole
+/// document, so that a hostile file fails while it is parsed, not after its tree has filled
+/// memory.
+#[derive(Clone, Copy)]
+struct Budgeted<'a> {
+    left: &'a Cell<usize>,
+    exceeded: &'a Cell<bool>,
+    limit: usize,
+}
+
+impl<'de> DeserializeSeed<'de> for Budgeted<'_> {
+    type Value = Json;
+
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Json, D::Error> {
+        match self.left.get().checked_sub(1) {
+            Some(left) => self.left.set(left),
+            None => {
+                self.exceeded.set(true);
+                let limit = self.limit;
+                return Err(de::Error::custom(format!(
+                    "more than {limit} values (numbers, strings, arrays, objects); a scene file may hold at most {limit}"
+                )));
+            }
+        }
+        deserializer.deserialize_any(JsonVisitor { budget: self })
     }
 }
 
-struct JsonVisitor;
+struct JsonVisitor<'a> {
+    budget: Budgeted<'a>,
+}
 
-impl<'de> Visitor<'de> for JsonVisitor {
+impl<'de> Visitor<'de> for JsonVisitor<'_> {
     type Value = Json;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -93,7 +133,7 @@ impl<'de> Visitor<'de> for JsonVisitor {
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Json, A::Error> {
         let mut items = Vec::new();
-        while let Some(item) = seq.next_element()? {
+        while let Some(item) = seq.next_element_seed(self.budget)? {
             items.push(item);
         }
         Ok(Json::Array(items))
@@ -101,16 +141,35 @@ impl<'de> Visitor<'de> for JsonVisitor {
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Json, A::Error> {
         let mut fields = Vec::new();
-        while let Some((key, value)) = map.next_entry::<String, Json>()? {
+        while let Some(key) = map.next_key::<String>()? {
+            let value = map.next_value_seed(self.budget)?;
             fields.push((key, value));
         }
         Ok(Json::Object(fields))
     }
 }
 
-/// Parses JSON text; on failure, a message naming the line and column.
+/// Parses JSON text, after a UTF-8 byte-order mark if there is one; on failure, a message
+/// naming the line and column. At most [`MAX_JSON_VALUES`] values are read.
 pub(crate) fn parse(text: &str) -> Result<Json, String> {
-    serde_json::from_str::<Json>(text).map_err(|error| {
+    parse_with_budget(text, MAX_JSON_VALUES)
+}
+
+fn parse_with_budget(text: &str, budget: usize) -> Result<Json, String> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let (left, exceeded) = (Cell::new(budget), Cell::new(false));
+    let mut deserializer = serde_json::Deserializer::from_str(text);
+    Budgeted {
+        left: &left,
+        exceeded: &exceeded,
+        limit: budget,
+    }
+    .deserialize(&mut deserializer)
+    .and_then(|value| deserializer.end().map(|()| value))
+    .map_err(|error| {
+        if exceeded.get() {
+            return format!("the file is too large: {error}");
+        }
         let hint = if error.to_string().starts_with("number out of range") {
             " (numbers must fit a 64-bit float)"
         } else {
@@ -302,10 +361,29 @@ mod tests {
 
     #[test]
     fn excerpts_are_cut_short() {
-        let long = Json::String("x".repeat(100));
+        let long = Json::String("x".repeat(1_000_000));
         let excerpt = long.excerpt();
         assert_eq!(excerpt.chars().count(), 40);
-        assert!(excerpt.ends_with("..."));
+        assert!(excerpt.ends_with('…'));
         assert_eq!(Json::String("é".repeat(50)).excerpt().chars().count(), 40);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped() {
+        assert_eq!(
+            parse("\u{feff}[1]").unwrap(),
+            Json::Array(vec![Json::Number(1.0)])
+        );
+    }
+
+    #[test]
+    fn values_are_counted_while_reading_at_every_depth() {
+        // 1 array + 3 numbers; 1 object + 1 array + 2 numbers.
+        assert!(parse_with_budget("[1, 2, 3]", 4).is_ok());
+        let error = parse_with_budget("[1, 2, 3]", 3).unwrap_err();
+        assert!(error.contains("more than 3 values"), "{error}");
+        assert!(error.contains("line 1 column"), "{error}");
+        assert!(parse_with_budget(r#"{"a": [1, 2]}"#, 4).is_ok());
+        assert!(parse_with_budget(r#"{"a": [1, 2]}"#, 3).is_err());
     }
 }

@@ -6,28 +6,38 @@
 //! remembers the path. The second is [`validate_scene`] on that model; its errors at or under a
 //! remembered path are dropped, being about placeholders rather than about the file.
 
+use super::error::echo;
 use super::json::{self, Json};
 use super::validate::{stroke_index, validate_scene};
 use super::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
     SceneError, SceneErrors, Stroke, DEFAULT_DEGREE, FORMAT_NAME, FORMAT_VERSION, MAX_DEGREE,
-    MIN_DEGREE,
+    MAX_FILE_BYTES, MAX_POINTS_PER_STROKE, MAX_STROKES, MIN_DEGREE,
 };
+use std::collections::HashSet;
 
 pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
+    if text.len() > MAX_FILE_BYTES {
+        return Err(SceneErrors::single(SceneError::new(
+            "",
+            format!(
+                "the text is {} bytes; a scene file may be at most {MAX_FILE_BYTES} bytes ({} MiB)",
+                text.len(),
+                MAX_FILE_BYTES >> 20
+            ),
+        )));
+    }
     let tree =
         json::parse(text).map_err(|message| SceneErrors::single(SceneError::new("", message)))?;
     let mut reader = Reader::default();
     let scene = reader.scene(&tree);
     let mut errors = reader.errors;
+    // Linear in the number of errors: each validator error looks up its own path's prefixes.
     errors.extend(
         validate_scene(&scene)
             .into_iter()
             .filter(|error| {
-                !reader
-                    .replaced
-                    .iter()
-                    .any(|path| is_within(&error.path, path))
+                !path_prefixes(&error.path).any(|prefix| reader.replaced.contains(prefix))
             })
             .filter(|error| !reader.unchecked.contains(&error.path)),
     );
@@ -39,6 +49,7 @@ pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
     }
 }
 
+#[cfg(test)]
 /// Whether `path` is `prefix` or lies under it (`a.b[1]` lies under `a.b` and under `a`, not
 /// under `a.bc`); everything lies under the empty path.
 fn is_within(path: &str, prefix: &str) -> bool {
@@ -48,15 +59,29 @@ fn is_within(path: &str, prefix: &str) -> bool {
             && matches!(path.as_bytes().get(prefix.len()), Some(b'.') | Some(b'[')))
 }
 
-/// `path.name`, or `path["odd name"]` for a name that is not an identifier.
+/// `path` and every path it lies under (see [`is_within`]), longest first, down to the empty
+/// path: `a.b[1]`, `a.b`, `a`, ``.
+fn path_prefixes(path: &str) -> impl Iterator<Item = &str> {
+    let cuts = path
+        .char_indices()
+        .filter(|&(_, c)| c == '.' || c == '[')
+        .map(|(i, _)| i)
+        .rev();
+    std::iter::once(path)
+        .chain(cuts.map(move |i| &path[..i]))
+        .chain((!path.is_empty()).then_some(""))
+}
+
+/// `path.name`, or `path["odd name"]` for a name that is not an identifier (cut to a bounded
+/// length, see [`echo`]).
 fn field_path(path: &str, name: &str) -> String {
     let is_identifier = !name.is_empty()
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '$')
         && !name.starts_with(|c: char| c.is_ascii_digit());
-    if !is_identifier {
-        let quoted = serde_json::to_string(name).unwrap_or_default();
+    if !is_identifier || name.chars().count() > super::MAX_ECHO_CHARS {
+        let quoted = serde_json::to_string(&echo(name)).unwrap_or_default();
         format!("{path}[{quoted}]")
     } else if path.is_empty() {
         name.to_owned()
@@ -105,16 +130,16 @@ const CAP_SHAPES: &[&str] = &["round", "flat", "point", "custom"];
 struct Reader {
     errors: Vec<SceneError>,
     /// Paths whose value was wrong and replaced by a placeholder in the model.
-    replaced: Vec<String>,
+    replaced: HashSet<String>,
     /// Paths whose own check depends on a replaced value elsewhere (a stroke's point count on
     /// its degree), so that the validator's verdict on them means nothing.
-    unchecked: Vec<String>,
+    unchecked: HashSet<String>,
 }
 
 impl Reader {
     fn fail(&mut self, path: &str, message: impl Into<String>) {
         self.errors.push(SceneError::new(path, message));
-        self.replaced.push(path.to_owned());
+        self.replaced.insert(path.to_owned());
     }
 
     fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
@@ -138,22 +163,29 @@ impl Reader {
             self.fail_expected(path, &format!("{what} (an object)"), value);
             return None;
         };
-        for (i, (key, _)) in fields.iter().enumerate() {
+        // Which known fields were seen: linear however many fields the object has.
+        let mut seen = vec![false; known.len()];
+        for (key, _) in fields {
             let key_path = field_path(path, key);
-            if !known.contains(&key.as_str()) {
-                let hint = match closest_name(key, known) {
-                    Some(name) => format!(" (did you mean `{name}`?)"),
-                    None => String::new(),
-                };
-                self.fail(
-                    &key_path,
-                    format!(
-                        "unknown field `{key}` in {what}{hint}; expected one of: {}",
-                        known.join(", ")
-                    ),
-                );
-            } else if fields[..i].iter().any(|(earlier, _)| earlier == key) {
-                self.fail(&key_path, format!("field `{key}` is given more than once"));
+            match known.iter().position(|name| name == key) {
+                None => {
+                    let hint = match closest_name(key, known) {
+                        Some(name) => format!(" (did you mean `{name}`?)"),
+                        None => String::new(),
+                    };
+                    self.fail(
+                        &key_path,
+                        format!(
+                            "unknown field `{}` in {what}{hint}; expected one of: {}",
+                            echo(key),
+                            known.join(", ")
+                        ),
+                    );
+                }
+                Some(k) if seen[k] => {
+                    self.fail(&key_path, format!("field `{key}` is given more than once"));
+                }
+                Some(k) => seen[k] = true,
             }
         }
         Some(Object { fields })
@@ -289,6 +321,10 @@ impl Reader {
         }
         if let Some(strokes) = self.required(&object, "", "strokes") {
             match strokes {
+                Json::Array(items) if items.len() > MAX_STROKES => self.fail(
+                    "strokes",
+                    too_many(items.len(), "strokes", "a scene", MAX_STROKES),
+                ),
                 Json::Array(items) => {
                     scene.strokes = items
                         .iter()
@@ -362,7 +398,7 @@ impl Reader {
             let errors_before = self.errors.len();
             stroke.degree = self.degree(degree, &field_path(path, "degree"));
             if self.errors.len() > errors_before {
-                self.unchecked.push(field_path(path, "points"));
+                self.unchecked.insert(field_path(path, "points"));
             }
         }
         if let Some(mode) = object.get("colorMode") {
@@ -386,6 +422,19 @@ impl Reader {
         if let Some(points) = self.required(&object, path, "points") {
             let points_path = field_path(path, "points");
             match points {
+                Json::Array(items) if items.len() > MAX_POINTS_PER_STROKE => {
+                    self.fail(
+                        &points_path,
+                        too_many(
+                            items.len(),
+                            "control points",
+                            "a stroke",
+                            MAX_POINTS_PER_STROKE,
+                        ),
+                    );
+                    // Without this the placeholder would also fail "needs at least N points".
+                    self.unchecked.insert(points_path.clone());
+                }
                 Json::Array(items) => {
                     stroke.points = items
                         .iter()
@@ -452,7 +501,8 @@ impl Reader {
                 self.fail(
                     &shape_path,
                     format!(
-                        "unknown cap shape \"{name}\"{hint}; expected one of: {}",
+                        "unknown cap shape \"{}\"{hint}; expected one of: {}",
+                        echo(name),
                         CAP_SHAPES.join(", ")
                     ),
                 );
@@ -558,6 +608,11 @@ impl Reader {
     }
 }
 
+/// `got 150000 strokes; a scene may have at most 100000`.
+pub(super) fn too_many(count: usize, items: &str, owner: &str, limit: usize) -> String {
+    format!("{owner} may have at most {limit} {items}, got {count}")
+}
+
 fn placeholder_canvas() -> Canvas {
     Canvas {
         width: 1.0,
@@ -586,6 +641,11 @@ fn closest_name<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
             .collect::<String>()
             .to_lowercase()
     };
+    // Levenshtein distance is at least the difference in length: a long name is near nothing.
+    let longest = known.iter().map(|k| k.len()).max().unwrap_or(0);
+    if name.len() > 2 * longest + 2 {
+        return None;
+    }
     let wanted = normalise(name);
     if let Some(exact) = known.iter().find(|k| normalise(k) == wanted) {
         return Some(exact);
@@ -628,6 +688,101 @@ mod tests {
         assert!(!is_within("strokes[1].pointsy", "strokes[1].points"));
         assert!(!is_within("strokes[10]", "strokes[1]"));
         assert!(!is_within("strokes", "strokes[1]"));
+    }
+
+    fn scene_with_strokes(strokes: &str) -> String {
+        format!(
+            r#"{{"format": "xbsc", "version": 1, "canvas": {{"width": 10, "height": 10}}, "strokes": [{strokes}]}}"#
+        )
+    }
+
+    #[test]
+    fn a_text_over_the_size_limit_is_refused_naming_the_limit_and_the_size() {
+        let text = " ".repeat(MAX_FILE_BYTES + 1);
+        let errors = read_scene(&text).unwrap_err();
+        let message = errors.to_string();
+        assert_eq!(errors.len(), 1);
+        assert!(
+            message.contains(&format!("{} bytes", MAX_FILE_BYTES + 1)),
+            "{message}"
+        );
+        assert!(
+            message.contains(&format!("at most {MAX_FILE_BYTES} bytes (64 MiB)")),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn too_many_strokes_or_points_is_one_error_naming_the_limit() {
+        let strokes = vec!["1"; MAX_STROKES + 1].join(",");
+        let errors = read_scene(&scene_with_strokes(&strokes)).unwrap_err();
+        assert_eq!(errors.len(), 1, "{errors}");
+        assert_eq!(errors.errors()[0].path, "strokes");
+        assert!(
+            errors.to_string().contains(&format!(
+                "at most {MAX_STROKES} strokes, got {}",
+                MAX_STROKES + 1
+            )),
+            "{errors}"
+        );
+        let points = vec!["1"; MAX_POINTS_PER_STROKE + 1].join(",");
+        let stroke = format!(r#"{{"id": "a", "points": [{points}]}}"#);
+        let errors = read_scene(&scene_with_strokes(&stroke)).unwrap_err();
+        assert_eq!(errors.len(), 1, "{errors}");
+        assert_eq!(errors.errors()[0].path, "strokes[0].points");
+        assert!(
+            errors.to_string().contains("at most 10000 control points"),
+            "{errors}"
+        );
+    }
+
+    #[test]
+    fn many_wrong_strokes_are_each_reported_once_and_the_report_is_bounded() {
+        // Each empty stroke misses its id and its points; the validator's "id must not be
+        // empty" on the placeholder is about the placeholder and dropped.
+        let strokes = vec!["{}"; 30_000].join(",");
+        let errors = read_scene(&scene_with_strokes(&strokes)).unwrap_err();
+        assert_eq!(errors.len(), crate::scene::MAX_REPORTED_ERRORS);
+        assert_eq!(errors.len() + errors.omitted(), 60_000);
+        assert_eq!(errors.errors()[0].path, "strokes[0].id");
+        assert_eq!(errors.errors()[1].path, "strokes[0].points");
+        let strokes = vec!["1"; 100_000].join(",");
+        let errors = read_scene(&scene_with_strokes(&strokes)).unwrap_err();
+        assert_eq!(errors.len() + errors.omitted(), 100_000);
+        assert!(errors.to_string().ends_with("and 99900 more errors"));
+    }
+
+    #[test]
+    fn a_long_unknown_field_name_is_echoed_cut() {
+        let name = "q".repeat(1 << 20);
+        let text = format!(
+            r#"{{"format": "xbsc", "version": 1, "canvas": {{"width": 10, "height": 10, "{name}": 1}}, "strokes": []}}"#
+        );
+        let message = read_scene(&text).unwrap_err().to_string();
+        assert!(message.len() < 1000, "{} bytes", message.len());
+        assert!(message.contains("unknown field `qqq"), "{message}");
+        assert!(message.contains('…'), "{message}");
+    }
+
+    #[test]
+    fn prefixes_are_the_paths_a_path_lies_under() {
+        let prefixes: Vec<&str> = path_prefixes("strokes[1].points[2].r[0]").collect();
+        assert_eq!(
+            prefixes,
+            [
+                "strokes[1].points[2].r[0]",
+                "strokes[1].points[2].r",
+                "strokes[1].points[2]",
+                "strokes[1].points",
+                "strokes[1]",
+                "strokes",
+                ""
+            ]
+        );
+        for prefix in &prefixes {
+            assert!(is_within("strokes[1].points[2].r[0]", prefix));
+        }
+        assert_eq!(path_prefixes("").collect::<Vec<_>>(), [""]);
     }
 
     #[test]

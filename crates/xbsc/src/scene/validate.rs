@@ -1,9 +1,12 @@
 //! The checks on a model that JSON cannot express by itself: ranges, point counts, ids and
 //! parents. Run by the reader on every file, and by [`Scene::validate`] on models built in code.
 
+use super::error::echo;
+use super::read::too_many;
 use super::{
     Canvas, Cap, ControlPoint, Scene, SceneError, Stroke, MAX_CANVAS_SIZE, MAX_CAP_COORDINATE,
-    MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
+    MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE, MAX_POINTS_PER_STROKE, MAX_RADIUS,
+    MAX_STROKES, MIN_DEGREE,
 };
 use std::collections::HashMap;
 
@@ -11,6 +14,12 @@ use std::collections::HashMap;
 pub(super) fn validate_scene(scene: &Scene) -> Vec<SceneError> {
     let mut errors = Vec::new();
     check_canvas(&scene.canvas, &mut errors);
+    if scene.strokes.len() > MAX_STROKES {
+        errors.push(SceneError::new(
+            "strokes",
+            too_many(scene.strokes.len(), "strokes", "a scene", MAX_STROKES),
+        ));
+    }
     for (i, stroke) in scene.strokes.iter().enumerate() {
         check_stroke(stroke, &format!("strokes[{i}]"), &mut errors);
     }
@@ -74,6 +83,17 @@ fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneError>) {
                 stroke.degree,
                 stroke.degree + 1,
                 stroke.points.len()
+            ),
+        ));
+    }
+    if stroke.points.len() > MAX_POINTS_PER_STROKE {
+        errors.push(SceneError::new(
+            format!("{path}.points"),
+            too_many(
+                stroke.points.len(),
+                "control points",
+                "a stroke",
+                MAX_POINTS_PER_STROKE,
             ),
         ));
     }
@@ -172,7 +192,7 @@ fn check_ids_and_parents(strokes: &[Stroke], errors: &mut Vec<SceneError>) {
                 format!("strokes[{i}].id"),
                 format!(
                     "duplicate id \"{}\" (already the id of strokes[{first}])",
-                    stroke.id
+                    echo(&stroke.id)
                 ),
             ));
         } else {
@@ -188,12 +208,15 @@ fn check_ids_and_parents(strokes: &[Stroke], errors: &mut Vec<SceneError>) {
         match first_with_id.get(parent.as_str()) {
             Some(&p) if p == i => errors.push(SceneError::new(
                 format!("strokes[{i}].parent"),
-                format!("stroke \"{parent}\" cannot be a marking inside itself"),
+                format!(
+                    "stroke \"{}\" cannot be a marking inside itself",
+                    echo(parent)
+                ),
             )),
             Some(&p) => parent_of[i] = Some(p),
             None => errors.push(SceneError::new(
                 format!("strokes[{i}].parent"),
-                format!("parent \"{parent}\" is not the id of any stroke"),
+                format!("parent \"{}\" is not the id of any stroke", echo(parent)),
             )),
         }
     }
@@ -246,11 +269,14 @@ fn report_cycle(strokes: &[Stroke], cycle: &[usize], errors: &mut Vec<SceneError
         .chain(&cycle[..offset])
         .copied()
         .collect();
-    let mut names: Vec<String> = ordered
-        .iter()
-        .map(|&i| format!("\"{}\"", strokes[i].id))
-        .collect();
-    names.push(names[0].clone());
+    /// The most strokes of a cycle named in its message.
+    const MAX_NAMED: usize = 10;
+    let name = |i: usize| format!("\"{}\"", echo(&strokes[i].id));
+    let mut names: Vec<String> = ordered.iter().take(MAX_NAMED).map(|&i| name(i)).collect();
+    if ordered.len() > MAX_NAMED {
+        names.push(format!("… ({} strokes in all)", ordered.len()));
+    }
+    names.push(name(ordered[0]));
     errors.push(SceneError::new(
         format!("strokes[{}].parent", ordered[0]),
         format!(
