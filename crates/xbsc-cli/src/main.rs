@@ -1,7 +1,8 @@
 //! The `xbsc` command-line program: argument parsing and files, nothing clever.
 //!
 //! Each subcommand lives in its own module under `commands/`, and returns `Result<(), CliError>`;
-//! `main` prints the error and exits with status 1.
+//! `main` prints the error and exits with status 1. A closed stdout pipe (`xbsc validate big.json
+//! | head -1`) ends the program quietly with status 0, as ripgrep does: the reader chose to stop.
 
 mod commands;
 
@@ -50,8 +51,9 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(error) if error.is_broken_pipe() => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("{error}");
+            commands::output::print_error_line(&error.to_string());
             ExitCode::FAILURE
         }
     }

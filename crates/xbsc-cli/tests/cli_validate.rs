@@ -118,6 +118,98 @@ fn validate_reports_text_that_is_not_json_with_its_position() {
 }
 
 #[test]
+fn a_byte_order_mark_is_accepted() {
+    let file = Scratch::new("bom.json", &format!("\u{feff}{BAR}"));
+    let output = xbsc(&["validate", file.path()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stdout(&output).contains("valid: 2 strokes"));
+}
+
+#[test]
+fn a_file_in_another_format_is_named_with_what_the_subcommand_reads() {
+    let xml = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../xbsc-render/tests/data/orzan/zephyr.xml")
+        .to_str()
+        .unwrap()
+        .to_owned();
+    let svg = Scratch::new(
+        "picture.svg",
+        r#"<?xml version="1.0"?><svg xmlns="http://www.w3.org/2000/svg"/>"#,
+    );
+    let png = Scratch::new("picture.json", "\u{89}PNG");
+    std::fs::write(&png.0, b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR").unwrap();
+    for (args, reads, looks) in [
+        (
+            vec!["validate", xml.as_str()],
+            "xbsc validate reads scene files (JSON)",
+            "a diffusion-curve XML file",
+        ),
+        (
+            vec!["geometry", xml.as_str()],
+            "xbsc geometry reads scene files (JSON)",
+            "a diffusion-curve XML file",
+        ),
+        (
+            vec!["export", xml.as_str(), "-o", "-"],
+            "xbsc export reads scene files (JSON) and SVGs",
+            "a diffusion-curve XML file",
+        ),
+        (
+            vec!["validate", svg.path()],
+            "xbsc validate reads scene files (JSON)",
+            "an SVG image",
+        ),
+        (
+            vec!["validate", png.path()],
+            "xbsc validate reads scene files (JSON)",
+            "a PNG image",
+        ),
+    ] {
+        let output = xbsc(&args);
+        let errors = stderr(&output);
+        assert_eq!(output.status.code(), Some(1), "{args:?}: {errors}");
+        assert!(
+            errors.contains(reads) && errors.contains(&format!("this file looks like {looks}")),
+            "{args:?}: {errors}"
+        );
+        assert!(!errors.contains("not valid JSON"), "{args:?}: {errors}");
+    }
+}
+
+#[test]
+fn a_long_report_lists_the_first_errors_and_counts_the_rest() {
+    // 1000 strokes that are numbers, and an unknown field with a name of a megabyte.
+    let strokes = vec!["1"; 1000].join(",");
+    let long_name = "k".repeat(1 << 20);
+    let text = format!(
+        r#"{{"format": "xbsc", "version": 1, "canvas": {{"width": 10, "height": 10, "{long_name}": 1}}, "strokes": [{strokes}]}}"#
+    );
+    let file = Scratch::new("many-errors.json", &text);
+    let output = xbsc(&["validate", file.path()]);
+    assert_eq!(output.status.code(), Some(1));
+    let errors = stderr(&output);
+    assert_eq!(
+        errors.lines().count(),
+        xbsc::scene::MAX_REPORTED_ERRORS + 1,
+        "{errors}"
+    );
+    assert!(
+        errors.trim_end().ends_with("and 901 more errors"),
+        "{errors}"
+    );
+    assert!(
+        errors.len() < 100_000,
+        "the long name is echoed cut: {} bytes",
+        errors.len()
+    );
+    assert!(
+        errors.contains("kkkk…"),
+        "{}",
+        &errors[..errors.len().min(2000)]
+    );
+}
+
+#[test]
 fn a_missing_file_is_named() {
     for command in ["validate", "geometry"] {
         let output = xbsc(&[command, "no-such-scene.json"]);

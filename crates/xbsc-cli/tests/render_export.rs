@@ -176,7 +176,7 @@ fn bad_input_is_refused_with_a_clear_message() {
     assert_fails(
         &dir,
         &["render", "scene.json", "-o", "no-such-dir/x.png"],
-        "cannot write no-such-dir/x.png",
+        "the folder no-such-dir does not exist",
     );
     assert_fails(
         &dir,
@@ -192,6 +192,18 @@ fn bad_input_is_refused_with_a_clear_message() {
         ],
         "--constraints",
     );
+    for command in ["render", "export"] {
+        let output = if command == "render" {
+            "x.png"
+        } else {
+            "x.svg"
+        };
+        assert_fails(
+            &dir,
+            &[command, "scene.json", "-o", output, "--max-memory", "1M"],
+            "needs about 64 MiB (136 bytes a pixel), more than the 1 MiB allowed by --max-memory; give --max-memory 65M",
+        );
+    }
     assert_fails(
         &dir,
         &["export", "missing.json", "-o", "x.svg"],

@@ -1,6 +1,7 @@
 //! `xbsc deform`: squash or stretch strokes, keeping each stroke's area; markings follow.
 
-use super::{files, validate::read_scene, CliError};
+use super::output::{self, Outputs};
+use super::{files, CliError};
 use std::path::PathBuf;
 use std::time::Instant;
 use xbsc::deform::{
@@ -84,7 +85,7 @@ pub struct SolveArgs {
 pub struct Args {
     /// The scene file.
     pub scene: PathBuf,
-    /// Where to write the deformed scene (a normal scene file, written atomically).
+    /// Where to write the deformed scene (a normal scene file; `-` for stdout).
     #[arg(short, long, value_name = "OUT.json")]
     pub output: PathBuf,
     /// Squash by this factor along the axis, 0 < F <= 1.
@@ -109,36 +110,40 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let factor = squash_factor(args.squash, args.stretch)?;
-    let scene = read_scene(&args.scene)?;
-    let (plan, squash, options) = args.solve.prepare(&scene, factor)?;
+    let outputs = Outputs::check(&[&args.scene], &[("-o", &args.output)])?;
+    outputs.check_stdout_free(args.stats, "--stats")?;
+    let scene = files::read_scene_json(&args.scene, "deform")?;
+    let (plan, squash, options) = args.solve.prepare(&scene, factor, "deform")?;
     let mut deformed = plan.scene().clone();
     for k in 0..plan.solved_ids().len() {
         let start = Instant::now();
         let report = plan
             .deform_stroke(&mut deformed, k, &squash, &options)
-            .map_err(deform_error)?;
+            .map_err(|e| deform_error("deform", e))?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
         let tolerance = xbsc::deform::ExactOptions::DEFAULT.relative_tolerance;
         if report.anneal.is_none() && report.relative_error > tolerance {
             // Not an error (the stroke is as close as the measured area allows), but never silent.
-            eprintln!(
+            output::print_error_line(&format!(
                 "xbsc deform: warning: stroke \"{}\": the area was restored only to a relative error of {:.1e} (the exact method aims at {tolerance:.0e}): the measured area jumps across the target, where the outline's sampling or an envelope's fallback changes",
                 report.stroke, report.relative_error
-            );
+            ));
         }
         if args.stats {
-            println!("{}", stats_line(&report, ms));
+            output::print_line(&stats_line(&report, ms))?;
         }
     }
-    plan.follow_markings(&mut deformed).map_err(deform_error)?;
-    files::write_atomically(&args.output, deformed.to_json_string().as_bytes())?;
-    if !args.stats {
-        println!(
+    plan.follow_markings(&mut deformed)
+        .map_err(|e| deform_error("deform", e))?;
+    outputs.write_all(&[Some(deformed.to_json_string().as_bytes())])?;
+    // With the scene on stdout, the summary would corrupt it.
+    if !args.stats && !outputs.any_stdout() {
+        output::print_line(&format!(
             "{}: {} deformed, {} following",
             args.output.display(),
             plan.solved_ids().collect::<Vec<_>>().join(", "),
             plan.follower_ids().len()
-        );
+        ))?;
     }
     Ok(())
 }
@@ -157,8 +162,9 @@ fn squash_factor(squash: Option<f64>, stretch: Option<f64>) -> Result<f64, CliEr
     }
 }
 
-pub fn deform_error(error: xbsc::deform::DeformError) -> CliError {
-    CliError::new(format!("xbsc deform: {error}"))
+/// A deformation error, named by the subcommand that met it (`deform` or `animate`).
+pub fn deform_error(subcommand: &str, error: xbsc::deform::DeformError) -> CliError {
+    CliError::new(format!("xbsc {subcommand}: {error}"))
 }
 
 fn stats_line(report: &StrokeReport, ms: f64) -> String {
@@ -182,7 +188,9 @@ impl SolveArgs {
         &self,
         scene: &xbsc::Scene,
         factor: f64,
+        subcommand: &str,
     ) -> Result<(DeformPlan, Squash, DeformOptions), CliError> {
+        let fail = |e| deform_error(subcommand, e);
         let method = match self.method {
             MethodArg::Exact => {
                 for (given, flag) in [
@@ -215,13 +223,13 @@ impl SolveArgs {
             method,
             area: AreaMeasure::new(kind).with_tolerance(self.tolerance),
         };
-        options.check().map_err(deform_error)?;
+        options.check().map_err(fail)?;
         let mut squash = Squash::new(factor).with_axis(parse_axis(&self.axis)?);
         if let Some(pivot) = &self.pivot {
             let [x, y] = parse_numbers::<2>(pivot, "--pivot", "X,Y")?;
             squash = squash.with_pivot(kurbo_point(x, y));
         }
-        squash.check().map_err(deform_error)?;
+        squash.check().map_err(fail)?;
         let mut constraints = SceneConstraints::default();
         for lock in &self.locks {
             let (id, index, side) = parse_lock(lock)?;
@@ -236,7 +244,7 @@ impl SolveArgs {
         } else {
             Selection::Strokes(self.strokes.clone())
         };
-        let plan = DeformPlan::new(scene, &selection, &constraints).map_err(deform_error)?;
+        let plan = DeformPlan::new(scene, &selection, &constraints).map_err(fail)?;
         Ok((plan, squash, options))
     }
 }

@@ -3,7 +3,9 @@
 //! and gets the solution of the Laplace equation. The output keeps the fixed pixels exactly and
 //! is opaque.
 
-use super::files::write_atomically;
+use super::files;
+use super::memory::{self, MemoryArgs};
+use super::output::{self, Outputs};
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -14,7 +16,7 @@ use xbsc_render::Image;
 pub struct Args {
     /// The constraint image: an 8-bit RGBA PNG, alpha 255 = fixed, anything else = free.
     input: PathBuf,
-    /// Where to write the diffused image (opaque 8-bit RGBA PNG).
+    /// Where to write the diffused image (opaque 8-bit RGBA PNG; `-` for stdout).
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
     /// Print one JSON line: width, height, fixed_pixels, free_pixels, ms, iterations, residual,
@@ -24,11 +26,24 @@ pub struct Args {
     /// Relative residual at which the solver stops.
     #[arg(long, default_value_t = SolveOptions::DEFAULT.tolerance)]
     tolerance: f32,
+    #[command(flatten)]
+    memory: MemoryArgs,
 }
 
+/// The largest constraint PNG read: more than an uncompressed RGBA image of the largest
+/// canvas (8192 x 8192 x 4 bytes) would need.
+pub const MAX_PNG_BYTES: usize = 320 << 20;
+
 pub fn run(args: Args) -> Result<(), CliError> {
-    let bytes = std::fs::read(&args.input)
-        .map_err(|e| CliError::new(format!("cannot read {}: {e}", args.input.display())))?;
+    let outputs = Outputs::check(&[&args.input], &[("-o", &args.output)])?;
+    outputs.check_stdout_free(args.stats, "--stats")?;
+    let bytes = files::read_bytes(&args.input, MAX_PNG_BYTES)?;
+    let (width, height) = png_size(&bytes);
+    args.memory.check(
+        &format!("diffusing a {width}x{height} image"),
+        u64::from(width) * u64::from(height),
+        memory::DIFFUSE_BYTES_PER_PIXEL,
+    )?;
     let image = read_constraint_image(&args.input, &bytes)?;
     let (width, height) = (image.width(), image.height());
     let constraints = Constraints::from_rgba8(width, height, image.pixels())
@@ -45,7 +60,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
 
-    let mut pixels = image.pixels().to_vec();
+    let mut pixels = Vec::new();
+    pixels
+        .try_reserve_exact(image.pixels().len())
+        .map_err(|_| {
+            CliError::new(format!(
+                "out of memory: cannot allocate the {width}x{height} output image"
+            ))
+        })?;
+    pixels.extend_from_slice(image.pixels());
     for (pixel, rgb) in pixels
         .chunks_exact_mut(4)
         .zip(solution.values.chunks_exact(3))
@@ -60,14 +83,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let png = Image::from_rgba(width, height, pixels)
         .and_then(|image| image.encode_png())
         .map_err(|e| CliError::new(format!("encoding {}: {e}", args.output.display())))?;
-    write_atomically(&args.output, &png)?;
+    outputs.write_all(&[Some(&png)])?;
 
     let stats = solution.stats;
     if !stats.converged {
-        eprintln!(
+        output::print_error_line(&format!(
             "warning: the solver stopped after {} iterations at relative residual {:.2e}, above the tolerance {:.1e}",
             stats.iterations, stats.residual, args.tolerance
-        );
+        ));
     }
     if args.stats {
         let line = serde_json::json!({
@@ -81,9 +104,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "converged": stats.converged,
             "levels": stats.levels,
         });
-        println!("{line}");
+        output::print_line(&line.to_string())?;
     }
     Ok(())
+}
+
+/// The width and height in a PNG's IHDR header, `(0, 0)` when there is none (the decoder then
+/// says what is wrong).
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    let be = |i: usize| {
+        bytes
+            .get(i..i + 4)
+            .map_or(0, |b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    (be(16), be(20))
 }
 
 /// Decodes `bytes` as an 8-bit RGBA PNG; any other kind of file or PNG is an error saying what
@@ -92,7 +126,16 @@ fn read_constraint_image(path: &Path, bytes: &[u8]) -> Result<Image, CliError> {
     let fail = |message: String| CliError::new(format!("{}: {message}", path.display()));
     const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
     if bytes.len() < 8 || bytes[..8] != SIGNATURE {
-        return Err(fail("not a PNG file (no PNG signature)".into()));
+        let format = files::sniff(bytes);
+        return Err(fail(format!(
+            "not a PNG file (no PNG signature); xbsc diffuse reads constraint images (8-bit RGBA PNG), and this file looks like {}{}",
+            format.description(),
+            if matches!(format, files::Format::Png | files::Format::Unknown) {
+                ""
+            } else {
+                " (xbsc render reads scenes)"
+            }
+        )));
     }
     // The PNG specification puts IHDR first: length, "IHDR", width, height, bit depth, colour type.
     if bytes.len() < 8 + 8 + 10 || &bytes[12..16] != b"IHDR" {

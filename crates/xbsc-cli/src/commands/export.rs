@@ -1,17 +1,18 @@
 //! `xbsc export SCENE -o OUT.svg`: filled stroke outlines with their flat colours, the diffused
 //! image clipped to the strokes, and the scene itself in the metadata.
 
-use super::files::write_atomically;
-use super::render::{output_size, read_scene};
+use super::memory::MemoryArgs;
+use super::output::Outputs;
+use super::render::{check_memory, output_size, read_scene};
 use super::CliError;
 use std::path::PathBuf;
-use xbsc_render::RenderOptions;
+use xbsc_render::{RenderMode, RenderOptions, Viewport};
 
 #[derive(clap::Args)]
 pub struct Args {
     /// The scene: a `.json` scene file or an `.svg` written by `xbsc export`.
     pub scene: PathBuf,
-    /// The SVG to write.
+    /// The SVG to write (`-` for stdout).
     #[arg(short, long)]
     pub output: PathBuf,
     /// Pixels of the embedded diffused image per canvas pixel.
@@ -20,16 +21,27 @@ pub struct Args {
     /// The width in pixels of the embedded diffused image; the height keeps the aspect ratio.
     #[arg(long)]
     pub width: Option<u32>,
+    #[command(flatten)]
+    pub memory: MemoryArgs,
 }
 
+/// What `export` reads.
+const READS: &str = "scene files (JSON) and SVGs written by xbsc export";
+
 pub fn run(args: Args) -> Result<(), CliError> {
-    export_file(args).map_err(|e| CliError::new(format!("xbsc export: {e}")))
+    export_file(args).map_err(|e| e.prefixed("xbsc export: "))
 }
 
 fn export_file(args: Args) -> Result<(), CliError> {
+    let outputs = Outputs::check(&[&args.scene], &[("-o", &args.output)])?;
     let options = RenderOptions::DEFAULT.with_size(output_size(args.scale, args.width));
-    let scene = read_scene(&args.scene)?;
+    let scene = read_scene(&args.scene, "export", READS)?;
+    let fail =
+        |e: xbsc_render::RenderError| CliError::new(format!("{}: {e}", args.scene.display()));
+    let viewport =
+        Viewport::new(scene.canvas.width, scene.canvas.height, options.size).map_err(fail)?;
+    check_memory(&args.memory, &viewport, RenderMode::Diffuse)?;
     let svg = xbsc_render::export_svg(&scene, &options)
         .map_err(|e| CliError::new(format!("{}: {e}", args.scene.display())))?;
-    write_atomically(&args.output, svg.as_bytes())
+    outputs.write_all(&[Some(svg.as_bytes())])
 }

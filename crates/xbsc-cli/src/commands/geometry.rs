@@ -12,9 +12,7 @@
 //! walked in order (see `xbsc::Outline`). `area.mesh`: the paper's triangle-sum area;
 //! `area.region`: the painted area, every covered point counted once. Canvas pixels throughout.
 
-use super::validate::read_scene;
-use super::CliError;
-use std::io::Write;
+use super::{files, output, CliError};
 use std::path::PathBuf;
 use xbsc::tessellation::MIN_TOLERANCE;
 use xbsc::{GeometryOptions, Side, Stroke, StrokeGeometry};
@@ -47,7 +45,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.tolerance
         )));
     }
-    let scene = read_scene(&args.scene)?;
+    let scene = files::read_scene_json(&args.scene, "geometry")?;
     let options = GeometryOptions::tolerance(args.tolerance);
     let mut out = String::from("{\"strokes\":[");
     for (i, stroke) in scene.strokes.iter().enumerate() {
@@ -62,11 +60,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         );
     }
     out.push_str("]}\n");
-    let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(out.as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(|e| CliError::new(format!("xbsc geometry: cannot write the output: {e}")))
+    output::write_stdout(out.as_bytes()).map_err(|e| e.prefixed("xbsc geometry: "))
 }
 
 /// The `i`-th of `count` parameters spread evenly over `[start, end]`, the last exactly `end`.

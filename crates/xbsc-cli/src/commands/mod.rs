@@ -7,6 +7,8 @@ pub mod error;
 pub mod export;
 pub mod files;
 pub mod geometry;
+pub mod memory;
+pub mod output;
 pub mod render;
 pub mod validate;
 

@@ -1,7 +1,9 @@
 //! `xbsc render SCENE -o OUT.png`: a scene (JSON), an SVG written by `xbsc export`, or a
 //! diffusion-curve XML file (Orzan et al.), to a PNG.
 
-use super::files::{read_text, write_atomically};
+use super::files::{self, Format};
+use super::memory::{self, MemoryArgs};
+use super::output::{self, Outputs};
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -15,7 +17,7 @@ pub struct Args {
     /// The scene: a `.json` scene file, an `.svg` written by `xbsc export`, or a diffusion-curve
     /// `.xml` file (Orzan et al. 2008; diffuse mode only).
     pub scene: PathBuf,
-    /// The PNG to write.
+    /// The PNG to write (`-` for stdout).
     #[arg(short, long)]
     pub output: PathBuf,
     /// outline (construction view), flat (filled strokes) or diffuse (diffused colours).
@@ -34,6 +36,8 @@ pub struct Args {
     /// format `xbsc diffuse` reads.
     #[arg(long, value_name = "C.png")]
     pub constraints: Option<PathBuf>,
+    #[command(flatten)]
+    pub memory: MemoryArgs,
 }
 
 /// What a render produced, with what `--stats` and `--constraints` report.
@@ -46,7 +50,7 @@ struct Output {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    render_file(args).map_err(|e| CliError::new(format!("xbsc render: {e}")))
+    render_file(args).map_err(|e| e.prefixed("xbsc render: "))
 }
 
 fn render_file(args: Args) -> Result<(), CliError> {
@@ -57,29 +61,43 @@ fn render_file(args: Args) -> Result<(), CliError> {
     if args.constraints.is_some() && mode != RenderMode::Diffuse {
         return Err(CliError::new("--constraints needs --mode diffuse"));
     }
+    let mut targets = vec![("-o", args.output.as_path())];
+    if let Some(path) = &args.constraints {
+        targets.push(("--constraints", path.as_path()));
+    }
+    let outputs = Outputs::check(&[&args.scene], &targets)?;
+    outputs.check_stdout_free(args.stats, "--stats")?;
     let options = RenderOptions::DEFAULT.with_size(output_size(args.scale, args.width));
     let fail = |e: RenderError| CliError::new(format!("{}: {e}", args.scene.display()));
-    let output = if has_extension(&args.scene, "xml") {
+    let (text, format) = files::read_text(&args.scene, "render", READS)?;
+    let output = if is_diffusion_curves(&args.scene, format) {
         if mode != RenderMode::Diffuse {
             return Err(CliError::new(format!(
                 "{}: a diffusion-curve file renders only in diffuse mode",
                 args.scene.display()
             )));
         }
-        render_diffusion_curves(
-            &read_text(&args.scene)?,
-            &options,
-            args.constraints.is_some(),
-        )
-        .map_err(fail)?
+        let curves = orzan::parse(&text).map_err(|e| fail(e.into()))?;
+        // Checks the size before anything is allocated.
+        let viewport =
+            Viewport::new(curves.image_width, curves.image_height, options.size).map_err(fail)?;
+        check_memory(&args.memory, &viewport, mode)?;
+        render_diffusion_curves(&curves, &viewport, &options, args.constraints.is_some())
+            .map_err(fail)?
     } else {
-        render(&read_scene(&args.scene)?, mode, &options).map_err(fail)?
+        let scene = scene_from_text(&args.scene, &text, format, "render", READS)?;
+        let viewport =
+            Viewport::new(scene.canvas.width, scene.canvas.height, options.size).map_err(fail)?;
+        check_memory(&args.memory, &viewport, mode)?;
+        render(&scene, mode, &options).map_err(fail)?
     };
 
-    write_atomically(&args.output, &output.image.encode_png().map_err(fail)?)?;
-    if let (Some(path), Some(constraints)) = (&args.constraints, &output.constraints) {
-        write_atomically(path, &constraints.encode_png().map_err(fail)?)?;
-    }
+    let image = output.image.encode_png().map_err(fail)?;
+    let constraints = match (&args.constraints, &output.constraints) {
+        (Some(_), Some(constraints)) => Some(constraints.encode_png().map_err(fail)?),
+        _ => None,
+    };
+    outputs.write_all(&[Some(&image), constraints.as_deref()])?;
     if args.stats {
         let stats = serde_json::json!({
             "width": output.image.width(),
@@ -89,7 +107,7 @@ fn render_file(args: Args) -> Result<(), CliError> {
             "solver_ms": output.solver_ms,
             "iterations": output.iterations,
         });
-        println!("{stats}");
+        output::print_line(&stats.to_string())?;
     }
     Ok(())
 }
@@ -132,15 +150,35 @@ fn render(
     })
 }
 
+/// Refuses a render of `viewport` in `mode` that would need more memory than allowed.
+pub fn check_memory(
+    memory: &MemoryArgs,
+    viewport: &Viewport,
+    mode: RenderMode,
+) -> Result<(), CliError> {
+    let bytes_per_pixel = match mode {
+        RenderMode::Diffuse => memory::DIFFUSE_BYTES_PER_PIXEL,
+        _ => memory::FLAT_BYTES_PER_PIXEL,
+    };
+    memory.check(
+        &format!(
+            "a {}x{} {} render",
+            viewport.width,
+            viewport.height,
+            mode.name()
+        ),
+        u64::from(viewport.width) * u64::from(viewport.height),
+        bytes_per_pixel,
+    )
+}
+
 /// A diffusion-curve XML file (Orzan et al.), diffused with the same solver.
 fn render_diffusion_curves(
-    xml: &str,
+    curves: &orzan::DiffusionCurves,
+    viewport: &Viewport,
     options: &RenderOptions,
     with_constraints: bool,
 ) -> Result<Output, RenderError> {
-    let curves = orzan::parse(xml)?;
-    // Checks the size before anything is allocated.
-    let viewport = Viewport::new(curves.image_width, curves.image_height, options.size)?;
     let started = Instant::now();
     let (image, stats) = curves.render(viewport.width, &options.solve)?;
     let solver_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -163,19 +201,54 @@ fn render_diffusion_curves(
     })
 }
 
+/// What `render` reads.
+const READS: &str =
+    "scene files (JSON), SVGs written by xbsc export and diffusion-curve files (XML)";
+
 fn has_extension(path: &Path, extension: &str) -> bool {
     path.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case(extension))
 }
 
-/// A scene from a JSON scene file, or from the metadata of an SVG written by `xbsc export`.
-pub fn read_scene(path: &Path) -> Result<xbsc::Scene, CliError> {
-    let text = read_text(path)?;
-    if has_extension(path, "svg") {
-        xbsc_render::scene_from_svg(&text)
+/// A diffusion-curve file by its content, or by its name when the content says nothing clear.
+fn is_diffusion_curves(path: &Path, format: Format) -> bool {
+    match format {
+        Format::DiffusionCurves => true,
+        Format::Xml | Format::Unknown => has_extension(path, "xml"),
+        _ => false,
+    }
+}
+
+/// A scene from a JSON scene file, or from the metadata of an SVG written by `xbsc export`;
+/// the format is told by the content, or by the name when the content says nothing clear.
+pub fn read_scene(path: &Path, subcommand: &str, reads: &str) -> Result<xbsc::Scene, CliError> {
+    let (text, format) = files::read_text(path, subcommand, reads)?;
+    if format == Format::DiffusionCurves {
+        return Err(files::wrong_format(path, subcommand, reads, format));
+    }
+    scene_from_text(path, &text, format, subcommand, reads)
+}
+
+fn scene_from_text(
+    path: &Path,
+    text: &str,
+    format: Format,
+    subcommand: &str,
+    reads: &str,
+) -> Result<xbsc::Scene, CliError> {
+    let svg = match format {
+        Format::Svg => true,
+        Format::Xml if has_extension(path, "svg") => true,
+        Format::Unknown => has_extension(path, "svg"),
+        Format::Json => false,
+        Format::Xml | Format::Png | Format::DiffusionCurves => {
+            return Err(files::wrong_format(path, subcommand, reads, format));
+        }
+    };
+    if svg {
+        xbsc_render::scene_from_svg(text)
             .map_err(|e| CliError::new(format!("{}: {e}", path.display())))
     } else {
-        xbsc::Scene::from_json_str(&text)
-            .map_err(|e| CliError::new(format!("{}:\n{e}", path.display())))
+        files::parse_scene(path, text)
     }
 }

@@ -1,8 +1,7 @@
 //! `xbsc validate SCENE`: read and check a scene file.
 
-use super::{files, CliError};
-use std::path::{Path, PathBuf};
-use xbsc::Scene;
+use super::{files, output, CliError};
+use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -13,10 +12,10 @@ pub struct Args {
 /// Prints `FILE: valid: ...` on stdout, or every error as `FILE: path: message` on stderr and
 /// fails.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let scene = read_scene(&args.scene)?;
+    let scene = files::read_scene_json(&args.scene, "validate")?;
     let markings = scene.markings().count();
     let points: usize = scene.strokes.iter().map(|stroke| stroke.points.len()).sum();
-    println!(
+    output::print_line(&format!(
         "{}: valid: {} {}, {} {}, {} {}; canvas {}x{}",
         args.scene.display(),
         scene.strokes.len(),
@@ -27,8 +26,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         plural(markings, "marking", "markings"),
         scene.canvas.width,
         scene.canvas.height,
-    );
-    Ok(())
+    ))
 }
 
 fn plural<'a>(count: usize, one: &'a str, many: &'a str) -> &'a str {
@@ -37,18 +35,4 @@ fn plural<'a>(count: usize, one: &'a str, many: &'a str) -> &'a str {
     } else {
         many
     }
-}
-
-/// Reads and validates a scene file, for every subcommand that takes one. The error names the
-/// file, and lists every problem in it one a line, each as `FILE: path: message`.
-pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
-    let text = files::read_text(path)?;
-    Scene::from_json_str(&text).map_err(|errors| {
-        let lines: Vec<String> = errors
-            .errors()
-            .iter()
-            .map(|error| format!("{}: {error}", path.display()))
-            .collect();
-        CliError::new(lines.join("\n"))
-    })
 }

@@ -1,0 +1,186 @@
+//! The memory a run will need, estimated before the work from the output's size, against
+//! `--max-memory` (by default half the physical memory), so that a run too large for the machine
+//! is refused with the figure instead of being killed, or aborting, half-way.
+//!
+//! The bytes a pixel costs were measured (peak resident size from `/usr/bin/time -v` of
+//! `xbsc render` at several sizes, fitted as a constant plus bytes times pixels); see
+//! `docs/FORMAT.md`, "Limits".
+
+use super::CliError;
+
+/// Bytes a pixel of the output costs a flat or outline render at its peak (the pixmap, the
+/// coverage and the PNG encoder's copy).
+pub const FLAT_BYTES_PER_PIXEL: u64 = 22;
+/// Bytes a pixel costs a diffuse render at its peak (the solver's grids at every level, the
+/// constraint rasters, the composed image and the PNG encoder's copy).
+pub const DIFFUSE_BYTES_PER_PIXEL: u64 = 136;
+/// What a run needs besides its pixels: the program, the scene, the geometry.
+pub const BASE_BYTES: u64 = 64 << 20;
+/// The allowance when the physical memory cannot be read (not Linux).
+pub const FALLBACK_LIMIT: u64 = 4 << 30;
+
+/// `--max-memory`, shared by the subcommands that render.
+#[derive(clap::Args, Clone, Debug)]
+pub struct MemoryArgs {
+    /// The most memory the run may use, such as 2G, 512M or 1000000000 (bytes) [default:
+    /// half the physical memory]. A run estimated to need more is refused before it starts.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
+}
+
+impl MemoryArgs {
+    /// Refuses a run of `pixels` output pixels at `bytes_per_pixel` (`what` says what it is,
+    /// such as "a 8192x8192 diffuse render") when it exceeds the allowance.
+    pub fn check(&self, what: &str, pixels: u64, bytes_per_pixel: u64) -> Result<(), CliError> {
+        let (limit, source) = match &self.max_memory {
+            Some(text) => (parse_size(text)?, "--max-memory"),
+            None => default_limit(),
+        };
+        let needed = estimate(pixels, bytes_per_pixel);
+        if needed <= limit {
+            return Ok(());
+        }
+        Err(CliError::new(format!(
+            "{what} needs about {} ({bytes_per_pixel} bytes a pixel), more than the {} allowed by {source}; \
+             give --max-memory {} to allow it, or render smaller",
+            show_bytes(needed),
+            show_bytes(limit),
+            round_up_size(needed)
+        )))
+    }
+}
+
+/// The estimated peak of a run of `pixels` at `bytes_per_pixel`.
+pub fn estimate(pixels: u64, bytes_per_pixel: u64) -> u64 {
+    BASE_BYTES.saturating_add(pixels.saturating_mul(bytes_per_pixel))
+}
+
+/// Half the physical memory (`MemTotal` of `/proc/meminfo`), or [`FALLBACK_LIMIT`] where it
+/// cannot be read, with where the figure comes from.
+fn default_limit() -> (u64, &'static str) {
+    match physical_memory() {
+        Some(total) => (total / 2, "default (half the physical memory)"),
+        None => (
+            FALLBACK_LIMIT,
+            "default (4 GiB: the physical memory is unknown)",
+        ),
+    }
+}
+
+fn physical_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    parse_meminfo(&text)
+}
+
+/// `MemTotal:  16314312 kB` in bytes.
+fn parse_meminfo(text: &str) -> Option<u64> {
+    let line = text.lines().find(|line| line.starts_with("MemTotal:"))?;
+    let kilobytes: u64 = line
+        .trim_start_matches("MemTotal:")
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    kilobytes.checked_mul(1024)
+}
+
+/// `2G`, `512M`, `64K` (powers of 1024, `B`/`iB` suffixes allowed) or a number of bytes.
+pub fn parse_size(text: &str) -> Result<u64, CliError> {
+    let bad = || {
+        CliError::new(format!(
+            "--max-memory takes a size such as 2G, 512M or a number of bytes, got \"{text}\""
+        ))
+    };
+    let trimmed = text.trim();
+    let upper = trimmed.to_ascii_uppercase();
+    let without = upper
+        .strip_suffix("IB")
+        .or_else(|| upper.strip_suffix('B'))
+        .unwrap_or(&upper);
+    let (digits, unit) = match without.char_indices().last() {
+        Some((i, 'K')) => (&without[..i], 1u64 << 10),
+        Some((i, 'M')) => (&without[..i], 1 << 20),
+        Some((i, 'G')) => (&without[..i], 1 << 30),
+        Some((i, 'T')) => (&without[..i], 1 << 40),
+        _ => (without, 1),
+    };
+    let value: f64 = digits.trim().parse().map_err(|_| bad())?;
+    if !(value.is_finite() && value > 0.0) {
+        return Err(bad());
+    }
+    let bytes = value * unit as f64;
+    if bytes >= u64::MAX as f64 {
+        return Err(bad());
+    }
+    Ok(bytes as u64)
+}
+
+/// `1.4 GiB`, `300 MiB`.
+fn show_bytes(bytes: u64) -> String {
+    let gib = bytes as f64 / f64::from(1u32 << 30);
+    if gib >= 1.0 {
+        format!("{gib:.1} GiB")
+    } else {
+        format!("{:.0} MiB", bytes as f64 / f64::from(1u32 << 20))
+    }
+}
+
+/// A `--max-memory` value at or above `bytes`: whole GiB, or whole MiB below one GiB.
+fn round_up_size(bytes: u64) -> String {
+    let gib = 1u64 << 30;
+    if bytes >= gib {
+        format!("{}G", bytes.div_ceil(gib))
+    } else {
+        format!("{}M", bytes.div_ceil(1 << 20))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_in_powers_of_1024() {
+        assert_eq!(parse_size("2G").unwrap(), 2 << 30);
+        assert_eq!(parse_size("512m").unwrap(), 512 << 20);
+        assert_eq!(parse_size("1.5GiB").unwrap(), 3 << 29);
+        assert_eq!(parse_size("64KB").unwrap(), 64 << 10);
+        assert_eq!(parse_size("1000").unwrap(), 1000);
+        for bad in ["", "G", "-1G", "0", "lots", "1e30T"] {
+            assert!(parse_size(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn physical_memory_reads_from_meminfo() {
+        let text = "MemTotal:       16314312 kB\nMemFree:  1 kB\n";
+        assert_eq!(parse_meminfo(text), Some(16_314_312 * 1024));
+        assert_eq!(parse_meminfo("nothing"), None);
+    }
+
+    #[test]
+    fn a_run_over_the_allowance_is_refused_with_the_figure_and_the_option() {
+        let args = MemoryArgs {
+            max_memory: Some("1G".to_owned()),
+        };
+        let pixels = 8192 * 8192;
+        let error = args
+            .check(
+                "a 8192x8192 diffuse render",
+                pixels,
+                DIFFUSE_BYTES_PER_PIXEL,
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("needs about 8.6 GiB"), "{error}");
+        assert!(
+            error.contains("the 1.0 GiB allowed by --max-memory"),
+            "{error}"
+        );
+        assert!(error.contains("--max-memory 9G"), "{error}");
+        assert!(args
+            .check("a small render", 100 * 100, DIFFUSE_BYTES_PER_PIXEL)
+            .is_ok());
+    }
+}
