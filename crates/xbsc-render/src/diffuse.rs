@@ -28,6 +28,7 @@
 //! solution), [`DiffusionProblem::compose`] (the picture).
 
 use crate::compose::{coverage_mask, Composition};
+use crate::image::try_filled;
 use crate::layers::{geometry_options, region_polygons, stroke_layers};
 use crate::{Image, RenderError, RenderOptions, Viewport};
 use xbsc::{DiffusionExtent, Scene};
@@ -65,13 +66,14 @@ struct EdgeCoverage {
 const NO_STROKE: u32 = u32::MAX;
 
 impl EdgeCoverage {
-    fn new(width: usize, height: usize) -> EdgeCoverage {
-        EdgeCoverage {
+    fn new(width: usize, height: usize) -> Result<EdgeCoverage, RenderError> {
+        let count = width * height;
+        Ok(EdgeCoverage {
             width,
-            owner: vec![NO_STROKE; width * height],
-            edge: vec![NO_STROKE; width * height],
-            coverage: vec![0; width * height],
-        }
+            owner: try_filled(count, NO_STROKE, "the edge owners")?,
+            edge: try_filled(count, NO_STROKE, "the edge strokes")?,
+            coverage: try_filled(count, 0, "the edge coverage")?,
+        })
     }
 
     /// Records stroke number `stroke`, laid over the ones before, `mask` its coverage per
@@ -189,11 +191,12 @@ impl DiffusionProblem {
         let mut constraints = Constraints::new(viewport.width, viewport.height, channels)
             .map_err(|e| RenderError::Diffusion(e.to_string()))?;
         let pixel_count = viewport.width as usize * viewport.height as usize;
-        let mut coverage = vec![0.0f32; pixel_count];
+        let mut coverage = try_filled(pixel_count, 0.0f32, "the coverage raster")?;
         let scale = viewport.scale;
         let width = viewport.width as usize;
         let mut edges = (scene.canvas.diffusion == DiffusionExtent::Canvas)
-            .then(|| EdgeCoverage::new(width, viewport.height as usize));
+            .then(|| EdgeCoverage::new(width, viewport.height as usize))
+            .transpose()?;
         let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
         for (number, (_, geometry)) in layers.into_iter().enumerate() {
             if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {

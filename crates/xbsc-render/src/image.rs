@@ -17,6 +17,20 @@ pub struct Image {
     pixels: Vec<u8>,
 }
 
+/// A buffer of `len` copies of `value`, allocated fallibly: when the memory is not there, an
+/// error naming `what` rather than an abort of the whole program.
+pub fn try_filled<T: Clone>(len: usize, value: T, what: &str) -> Result<Vec<T>, RenderError> {
+    let mut buffer = Vec::new();
+    buffer.try_reserve_exact(len).map_err(|_| {
+        RenderError::Size(format!(
+            "out of memory: cannot allocate {what} ({len} x {} bytes)",
+            std::mem::size_of::<T>()
+        ))
+    })?;
+    buffer.resize(len, value);
+    Ok(buffer)
+}
+
 /// Checks that `width × height` is a size a render may allocate: both sides in
 /// `1..=MAX_SIDE`, at most [`MAX_PIXELS`] pixels. Call it before allocating anything.
 pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
@@ -143,7 +157,7 @@ impl Image {
         let size = reader
             .output_buffer_size()
             .ok_or_else(|| RenderError::Png("the PNG is too large to decode".to_string()))?;
-        let mut buffer = vec![0; size];
+        let mut buffer = try_filled(size, 0u8, "the decoded PNG")?;
         let info = reader
             .next_frame(&mut buffer)
             .map_err(|e| RenderError::Png(e.to_string()))?;
@@ -151,7 +165,11 @@ impl Image {
         let count = width as usize * height as usize;
         let data = &buffer[..info.buffer_size()];
         let pixels: Vec<u8> = match info.color_type {
-            png::ColorType::Rgba => data.to_vec(),
+            png::ColorType::Rgba => {
+                let mut pixels = try_filled(data.len(), 0u8, "the image")?;
+                pixels.copy_from_slice(data);
+                pixels
+            }
             png::ColorType::Rgb => data
                 .chunks_exact(3)
                 .flat_map(|p| [p[0], p[1], p[2], 255])
@@ -261,6 +279,15 @@ pub fn compare(a: &Image, b: &Image) -> Result<Difference, RenderError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_allocation_too_large_for_memory_is_an_error_not_an_abort() {
+        let error = try_filled(usize::MAX / 4, 0u8, "a huge buffer").unwrap_err();
+        assert!(error
+            .to_string()
+            .contains("out of memory: cannot allocate a huge buffer"));
+        assert_eq!(try_filled(3, 7u32, "a small one").unwrap(), [7, 7, 7]);
+    }
 
     #[test]
     fn size_limits_are_checked() {

@@ -17,9 +17,18 @@ pub type Rgba8 = [u8; 4];
 impl Painter {
     /// A painter filled with `background`; the viewport's size has been checked.
     pub fn new(viewport: &Viewport, background: Rgba8) -> Result<Painter, RenderError> {
-        let mut pixmap = Pixmap::new(viewport.width, viewport.height).ok_or_else(|| {
+        let size =
+            tiny_skia::IntSize::from_wh(viewport.width, viewport.height).ok_or_else(|| {
+                RenderError::Size(format!(
+                    "cannot paint {}x{} pixels",
+                    viewport.width, viewport.height
+                ))
+            })?;
+        let bytes = viewport.width as usize * viewport.height as usize * 4;
+        let canvas = crate::image::try_filled(bytes, 0u8, "the canvas pixels")?;
+        let mut pixmap = Pixmap::from_vec(canvas, size).ok_or_else(|| {
             RenderError::Size(format!(
-                "cannot allocate {}x{} pixels",
+                "cannot paint {}x{} pixels",
                 viewport.width, viewport.height
             ))
         })?;

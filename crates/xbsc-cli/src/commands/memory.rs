@@ -2,9 +2,9 @@
 //! `--max-memory` (by default half the physical memory), so that a run too large for the machine
 //! is refused with the figure instead of being killed, or aborting, half-way.
 //!
-//! The bytes a pixel costs were measured (peak resident size from `/usr/bin/time -v` of
-//! `xbsc render` at several sizes, fitted as a constant plus bytes times pixels); see
-//! `docs/FORMAT.md`, "Limits".
+//! The bytes a pixel costs were measured: the peak resident size (`/usr/bin/time -v`) of
+//! `xbsc render --width W` at W = 1024, 2048 and 4096 grows by 21 bytes a pixel in flat mode and
+//! 129 in diffuse mode, over a few MB; the constants round up. See `docs/FORMAT.md`, "Limits".
 
 use super::CliError;
 
