@@ -168,6 +168,21 @@ fn dash_writes_to_stdout() {
     let output = xbsc(&["export", "scene.json", "-o", "-"], &dir);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(stdout(&output).starts_with("<?xml") || stdout(&output).starts_with("<svg"));
+    let output = xbsc(
+        &[
+            "render",
+            "scene.json",
+            "-o",
+            "d.png",
+            "--constraints",
+            "c.png",
+        ],
+        &dir,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let output = xbsc(&["diffuse", "c.png", "-o", "-"], &dir);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(output.stdout.starts_with(PNG_SIGNATURE));
     assert_refused(
         &dir,
         &["render", "scene.json", "-o", "-", "--stats"],
