@@ -6,7 +6,7 @@
 CARGO ?= cargo
 SHELL := /bin/bash
 
-.PHONY: run test rust-checks rust-test web-test bench examples wasm cli
+.PHONY: run test rust-checks rust-test web-test py-test bench examples wasm cli
 
 cli:
 	$(CARGO) build --release -p xbsc-cli
@@ -36,7 +36,24 @@ web-test:
 	cd web && npm run typecheck && npm test
 	bash scripts/e2e.sh
 
-test: rust-checks rust-test web-test
+# The Python package (docs/PYTHON.md): a virtual environment under target/ with the pinned
+# build and test tools, the package built into it (incrementally, in release like the CLI it is
+# compared with), then pytest. A warm rerun rebuilds nothing that did not change.
+PYTHON ?= python3
+PY_VENV := target/py-venv
+PY_REQUIREMENTS := crates/xbsc-py/requirements-dev.txt
+
+$(PY_VENV)/.installed: $(PY_REQUIREMENTS)
+	$(PYTHON) -m venv $(PY_VENV)
+	$(PY_VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r $(PY_REQUIREMENTS)
+	touch $@
+
+py-test: $(PY_VENV)/.installed
+	$(CARGO) build --release --locked -p xbsc-cli
+	VIRTUAL_ENV=$(abspath $(PY_VENV)) $(PY_VENV)/bin/maturin develop --release --locked --quiet
+	XBSC_CLI=$(abspath target/release/xbsc) $(PY_VENV)/bin/python -m pytest tests/python -q
+
+test: rust-checks rust-test web-test py-test
 
 bench:
 	XBSC_BENCH_BASELINE=1 $(CARGO) bench --workspace

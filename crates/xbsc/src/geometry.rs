@@ -10,6 +10,7 @@ use std::sync::OnceLock;
 
 use kurbo::Point;
 
+use crate::envelope::Side;
 use crate::mesh::Mesh;
 use crate::outline::Outline;
 use crate::region::Region;
@@ -46,6 +47,33 @@ impl Default for GeometryOptions {
     }
 }
 
+/// How many samples [`StrokeGeometry::samples`] gives when the caller names no count (the
+/// default of `xbsc geometry --samples`).
+pub const DEFAULT_SAMPLES: usize = 11;
+/// The most samples a stroke may be asked for, which keeps a geometry listing to a few hundred
+/// megabytes.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// A point of the skeleton and the two envelope points at the same parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GeometrySample {
+    pub t: f64,
+    pub skeleton: Point,
+    /// Side 1's envelope point (on the left, walking the stroke on screen).
+    pub left: Point,
+    /// Side 2's envelope point.
+    pub right: Point,
+}
+
+/// The `i`-th of `count` parameters spread evenly over `[start, end]`, the last exactly `end`.
+pub fn sample_parameter(start: f64, end: f64, i: usize, count: usize) -> f64 {
+    if i + 1 == count {
+        end
+    } else {
+        start + (end - start) * (i as f64 / (count - 1) as f64)
+    }
+}
+
 /// The skeleton, outline, mesh and painted region of one stroke.
 #[derive(Clone, Debug)]
 pub struct StrokeGeometry {
@@ -76,6 +104,31 @@ impl StrokeGeometry {
             mesh,
             region: OnceLock::new(),
         }
+    }
+
+    /// `count` samples (at least 2) spaced evenly in the parameter over the whole knot domain,
+    /// both ends included, envelopes in the stroke's outline mode: what `xbsc geometry` lists.
+    pub fn samples(&self, count: usize) -> impl ExactSizeIterator<Item = GeometrySample> + '_ {
+        let skeleton = &self.skeleton;
+        let mode = skeleton.outline_mode();
+        let (start, end) = skeleton.domain();
+        (0..count).map(move |i| {
+            let t = sample_parameter(start, end, i, count);
+            GeometrySample {
+                t,
+                skeleton: skeleton.point(t),
+                left: skeleton.envelope_point(t, Side::One, mode),
+                right: skeleton.envelope_point(t, Side::Two, mode),
+            }
+        })
+    }
+
+    /// The mesh's triangles as their corner positions, in the mesh's order.
+    pub fn mesh_triangles(&self) -> impl ExactSizeIterator<Item = [Point; 3]> + '_ {
+        self.mesh
+            .triangles
+            .iter()
+            .map(|triangle| triangle.map(|index| self.mesh.position(index)))
     }
 
     /// The paper's triangle-sum area (see the module docs), in square pixels.
@@ -135,4 +188,18 @@ pub fn mesh_area(stroke: &Stroke, tolerance: f64) -> f64 {
     let skeleton = Skeleton::new(stroke);
     let tessellation = Tessellation::new(&skeleton, tolerance, skeleton.outline_mode());
     Mesh::new(&tessellation).area()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_parameters_cover_the_domain_evenly_with_both_ends_exact() {
+        let ts: Vec<f64> = (0..5).map(|i| sample_parameter(0.0, 1.0, i, 5)).collect();
+        assert_eq!(ts, [0.0, 0.25, 0.5, 0.75, 1.0]);
+        // Rounding never moves the last sample off the end.
+        assert_eq!(sample_parameter(0.1, 0.7, 2, 3), 0.7);
+        assert_eq!(sample_parameter(0.1, 0.7, 0, 3), 0.1);
+    }
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use xbsc::deform::{
     AnnealOptions, AreaKind, AreaMeasure, Axis, DeformOptions, DeformPlan, ExactOptions, Method,
-    SceneConstraints, Selection, Squash, StrokeReport,
+    SceneConstraints, Selection, Squash, StatValue, StrokeReport,
 };
 use xbsc::Side;
 
@@ -119,12 +119,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .map_err(deform_error)?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
         let tolerance = xbsc::deform::ExactOptions::DEFAULT.relative_tolerance;
-        if report.anneal.is_none() && report.relative_error > tolerance {
-            // Not an error (the stroke is as close as the measured area allows), but never silent.
-            eprintln!(
-                "xbsc deform: warning: stroke \"{}\": the area was restored only to a relative error of {:.1e} (the exact method aims at {tolerance:.0e}): the measured area jumps across the target, where the outline's sampling or an envelope's fallback changes",
-                report.stroke, report.relative_error
-            );
+        if let Some(warning) = report.shortfall(tolerance) {
+            eprintln!("xbsc deform: warning: {warning}");
         }
         if args.stats {
             println!("{}", stats_line(&report, ms));
@@ -162,18 +158,17 @@ pub fn deform_error(error: xbsc::deform::DeformError) -> CliError {
 }
 
 fn stats_line(report: &StrokeReport, ms: f64) -> String {
-    let mut line = serde_json::json!({
-        "stroke": report.stroke,
-        "area_before": report.area_before,
-        "area_after": report.area_after,
-        "relative_error": report.relative_error,
-        "iterations": report.iterations,
-        "ms": ms,
-    });
-    if let Some(anneal) = &report.anneal {
-        line["accepted"] = anneal.accepted.into();
+    let mut line = serde_json::Map::new();
+    for (name, value) in report.stats() {
+        let value = match value {
+            StatValue::Text(text) => text.into(),
+            StatValue::Number(number) => number.into(),
+            StatValue::Count(count) => count.into(),
+        };
+        line.insert(name.to_owned(), value);
     }
-    line.to_string()
+    line.insert("ms".to_owned(), ms.into());
+    serde_json::Value::Object(line).to_string()
 }
 
 impl SolveArgs {

@@ -16,18 +16,16 @@ use super::validate::read_scene;
 use super::CliError;
 use std::io::Write;
 use std::path::PathBuf;
+use xbsc::geometry::{DEFAULT_SAMPLES, MAX_SAMPLES};
 use xbsc::tessellation::MIN_TOLERANCE;
-use xbsc::{GeometryOptions, Side, Stroke, StrokeGeometry};
-
-/// The most samples a stroke may be asked for, to keep the output to a few hundred megabytes.
-const MAX_SAMPLES: usize = 1_000_000;
+use xbsc::{GeometryOptions, Stroke, StrokeGeometry};
 
 #[derive(clap::Args)]
 pub struct Args {
     /// The scene file (JSON, format version 1).
     pub scene: PathBuf,
     /// How many samples per stroke, spaced evenly in the parameter, first and last included.
-    #[arg(long, default_value_t = 11, value_name = "N")]
+    #[arg(long, default_value_t = DEFAULT_SAMPLES, value_name = "N")]
     pub samples: usize,
     /// The largest distance, in canvas pixels, between the outline polyline and the exact curve.
     #[arg(long, default_value_t = GeometryOptions::DEFAULT.tolerance, value_name = "PX")]
@@ -69,18 +67,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map_err(|e| CliError::new(format!("xbsc geometry: cannot write the output: {e}")))
 }
 
-/// The `i`-th of `count` parameters spread evenly over `[start, end]`, the last exactly `end`.
-fn sample_parameter(start: f64, end: f64, i: usize, count: usize) -> f64 {
-    if i + 1 == count {
-        end
-    } else {
-        start + (end - start) * (i as f64 / (count - 1) as f64)
-    }
-}
-
 fn write_stroke(stroke: &Stroke, geometry: &StrokeGeometry, samples: usize, out: &mut String) {
     let skeleton = &geometry.skeleton;
-    let mode = stroke.outline_mode;
     out.push_str("{\"id\":");
     push_string(&stroke.id, out);
     out.push_str(&format!(",\"degree\":{},\"knots\":[", skeleton.degree()));
@@ -88,17 +76,15 @@ fn write_stroke(stroke: &Stroke, geometry: &StrokeGeometry, samples: usize, out:
         push_number(knot, out)
     });
     out.push_str("],\"samples\":[");
-    let (start, end) = skeleton.domain();
-    push_list(0..samples, out, |i, out| {
-        let t = sample_parameter(start, end, i, samples);
+    push_list(geometry.samples(samples), out, |sample, out| {
         out.push_str("{\"t\":");
-        push_number(t, out);
+        push_number(sample.t, out);
         out.push_str(",\"skeleton\":");
-        push_point(skeleton.point(t), out);
+        push_point(sample.skeleton, out);
         out.push_str(",\"left\":");
-        push_point(skeleton.envelope_point(t, Side::One, mode), out);
+        push_point(sample.left, out);
         out.push_str(",\"right\":");
-        push_point(skeleton.envelope_point(t, Side::Two, mode), out);
+        push_point(sample.right, out);
         out.push('}');
     });
     out.push_str("],\"outline\":[");
@@ -143,18 +129,4 @@ fn push_number(value: f64, out: &mut String) {
 
 fn push_string(value: &str, out: &mut String) {
     out.push_str(&serde_json::to_string(value).unwrap_or_else(|_| "\"\"".to_owned()));
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sample_parameters_cover_the_domain_evenly_with_both_ends_exact() {
-        let ts: Vec<f64> = (0..5).map(|i| sample_parameter(0.0, 1.0, i, 5)).collect();
-        assert_eq!(ts, [0.0, 0.25, 0.5, 0.75, 1.0]);
-        // Rounding never moves the last sample off the end.
-        assert_eq!(sample_parameter(0.1, 0.7, 2, 3), 0.7);
-        assert_eq!(sample_parameter(0.1, 0.7, 0, 3), 0.1);
-    }
 }

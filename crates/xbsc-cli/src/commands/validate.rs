@@ -43,12 +43,6 @@ fn plural<'a>(count: usize, one: &'a str, many: &'a str) -> &'a str {
 /// file, and lists every problem in it one a line, each as `FILE: path: message`.
 pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
     let text = files::read_text(path)?;
-    Scene::from_json_str(&text).map_err(|errors| {
-        let lines: Vec<String> = errors
-            .errors()
-            .iter()
-            .map(|error| format!("{}: {error}", path.display()))
-            .collect();
-        CliError::new(lines.join("\n"))
-    })
+    Scene::from_json_str(&text)
+        .map_err(|errors| CliError::new(errors.in_file(&path.display().to_string())))
 }

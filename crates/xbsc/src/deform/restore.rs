@@ -66,6 +66,46 @@ pub struct StrokeReport {
     pub anneal: Option<AnnealOutcome>,
 }
 
+/// One value of a [`StrokeReport::stats`] field.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StatValue {
+    Text(String),
+    Number(f64),
+    Count(usize),
+}
+
+impl StrokeReport {
+    /// The report as the named fields of `xbsc deform --stats` (and of the Python package's
+    /// deformation statistics), less the time, which only the caller can measure: `stroke`,
+    /// `area_before`, `area_after`, `relative_error`, `iterations`, and `accepted` (moves
+    /// accepted) for annealing.
+    pub fn stats(&self) -> Vec<(&'static str, StatValue)> {
+        let mut fields = vec![
+            ("stroke", StatValue::Text(self.stroke.clone())),
+            ("area_before", StatValue::Number(self.area_before)),
+            ("area_after", StatValue::Number(self.area_after)),
+            ("relative_error", StatValue::Number(self.relative_error)),
+            ("iterations", StatValue::Count(self.iterations)),
+        ];
+        if let Some(anneal) = &self.anneal {
+            fields.push(("accepted", StatValue::Count(anneal.accepted)));
+        }
+        fields
+    }
+
+    /// For the exact method, what to warn of when the area was restored only to a relative
+    /// error above `tolerance`: not an error (the stroke is as close as the measured area
+    /// allows), but never silent. `None` otherwise, and for annealing.
+    pub fn shortfall(&self, tolerance: f64) -> Option<String> {
+        (self.anneal.is_none() && self.relative_error > tolerance).then(|| {
+            format!(
+                "stroke \"{}\": the area was restored only to a relative error of {:.1e} (the exact method aims at {tolerance:.0e}): the measured area jumps across the target, where the outline's sampling or an envelope's fallback changes",
+                self.stroke, self.relative_error
+            )
+        })
+    }
+}
+
 /// Changes the radii of `stroke` that `constraints` leave free until its area (by
 /// `options.area`) is `target` px². On error the stroke is left exactly as it was.
 pub fn restore_area(

@@ -66,6 +66,13 @@ impl SceneErrors {
         self.0.len()
     }
 
+    /// Every error a line, each as `FILE: path: message`: how a scene file's errors are reported
+    /// (`xbsc validate`, the Python package's `Scene.load`). No trailing newline.
+    pub fn in_file(&self, file: &str) -> String {
+        let lines: Vec<String> = self.0.iter().map(|e| format!("{file}: {e}")).collect();
+        lines.join("\n")
+    }
+
     /// Always false: a `SceneErrors` holds at least one error. Present for clippy's sake.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
