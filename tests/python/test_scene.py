@@ -198,3 +198,13 @@ def test_validate_reads_text_and_reports_json_errors():
     [(path, message)] = xbsc.validate("{")
     assert path == "" and "not valid JSON" in message
     assert xbsc.validate(BAR) == []
+
+
+def test_a_scene_that_cannot_be_written_is_named_as_the_cli_names_it(scratch):
+    vase = next(p for p in EXAMPLES if p.name == "vase.json")
+    target = scratch / "no-such-folder" / "out.json"
+    with pytest.raises(FileNotFoundError) as caught:
+        xbsc.Scene.load(vase).save(target)
+    expected = run_cli("deform", vase, "-o", target, "--all", "--squash", "0.5", check=False).stderr
+    assert str(caught.value) == expected.rstrip("\n")
+    assert "cannot write" in str(caught.value) and not target.parent.exists()

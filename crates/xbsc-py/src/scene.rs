@@ -448,10 +448,11 @@ pub fn read_text(path: &Path) -> PyResult<String> {
 }
 
 /// Writes `bytes` to `path` so that no reader ever sees a half-written file: a temporary file
-/// in the same folder, flushed, then renamed over `path`; removed again on failure.
+/// in the same folder, flushed, then renamed over `path`; removed again on failure. The same
+/// steps and messages as the command-line program's writer (`xbsc-cli`'s `files.rs`).
 fn write_atomically(path: &Path, bytes: &[u8]) -> PyResult<()> {
     let shown = path.display().to_string();
-    let fail = |e: std::io::Error| io_error("write", &shown, &e);
+    let fail = |what: &str, e: std::io::Error| io_error("write", &format!("{shown}: {what}"), &e);
     let file_name = path
         .file_name()
         .ok_or_else(|| PyValueError::new_err(format!("cannot write {shown}: not a file name")))?;
@@ -464,15 +465,16 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> PyResult<()> {
     temporary_name.push(format!(".{}.tmp", std::process::id()));
     let temporary = directory.join(temporary_name);
     let result = (|| {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
+        let mut file = std::fs::File::create(&temporary)
+            .map_err(|e| fail("cannot create a temporary file", e))?;
+        file.write_all(bytes).map_err(|e| fail("writing", e))?;
+        file.sync_all().map_err(|e| fail("flushing", e))?;
+        std::fs::rename(&temporary, path).map_err(|e| fail("renaming the temporary file", e))
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&temporary);
     }
-    result.map_err(fail)
+    result
 }
 
 #[pymethods]
