@@ -5,11 +5,15 @@ should take about half the time.
     make py-test            # builds the package into target/py-venv once
     target/py-venv/bin/python scripts/python-threads.py [--rounds N] [--mode diffuse]
 
-Prints the best of N rounds of each and the speed-up. Not part of `make test`: a timing is a
-measurement, not a pass/fail check.
+Prints the best of N rounds of each, the speed-up, and the cores the process got (CPU time
+over wall time: on a machine busy with other work the threads get no second core, and the
+speed-up cannot show). Then, as a check that does not depend on free cores, how many Python
+loop iterations the main thread ran while another thread rendered: with the GIL held there
+would be none. Not part of `make test`: a timing is a measurement, not a pass/fail check.
 """
 
 import argparse
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -34,20 +38,44 @@ def main() -> None:
 
     render(scenes[0])  # warm up
     best_sequential = best_threads = float("inf")
+    cores_sequential = cores_threads = 0.0
     for _ in range(args.rounds):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         sequential = [render(s) for s in work]
-        best_sequential = min(best_sequential, time.perf_counter() - start)
-        start = time.perf_counter()
+        wall = time.perf_counter() - start
+        if wall < best_sequential:
+            best_sequential, cores_sequential = wall, (time.process_time() - cpu) / wall
+        start, cpu = time.perf_counter(), time.process_time()
         with ThreadPoolExecutor(max_workers=2) as pool:
             threaded = list(pool.map(render, work))
-        best_threads = min(best_threads, time.perf_counter() - start)
+        wall = time.perf_counter() - start
+        if wall < best_threads:
+            best_threads, cores_threads = wall, (time.process_time() - cpu) / wall
         assert all((a == b).all() for a, b in zip(sequential, threaded))
     print(
         f"{len(work)} {args.mode} renders {args.width} px wide, best of {args.rounds}: "
-        f"in sequence {best_sequential * 1e3:.0f} ms, in 2 threads {best_threads * 1e3:.0f} ms, "
+        f"in sequence {best_sequential * 1e3:.0f} ms ({cores_sequential:.2f} cores busy), "
+        f"in 2 threads {best_threads * 1e3:.0f} ms ({cores_threads:.2f} cores busy), "
         f"speed-up {best_sequential / best_threads:.2f}x"
     )
+
+    state = {"started": False, "done": False}
+
+    def background():
+        state["started"] = True
+        for scene in scenes:
+            render(scene)
+        state["done"] = True
+
+    thread = threading.Thread(target=background)
+    thread.start()
+    iterations = 0
+    while not state["started"]:
+        pass
+    while not state["done"]:
+        iterations += 1
+    thread.join()
+    print(f"the main thread ran {iterations} Python loop iterations while another thread rendered")
 
 
 if __name__ == "__main__":
