@@ -171,3 +171,66 @@ pub fn squash_stroke(
     let report = restore_area(&mut deformed, target, constraints, options)?;
     Ok((deformed, report))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report(relative_error: f64, anneal: Option<AnnealOutcome>) -> StrokeReport {
+        StrokeReport {
+            stroke: "vase".into(),
+            area_before: 100.0,
+            area_after: 100.0 * (1.0 + relative_error),
+            relative_error,
+            iterations: 7,
+            anneal,
+        }
+    }
+
+    #[test]
+    fn stats_name_every_field_and_accepted_moves_only_for_annealing() {
+        let exact = report(1e-12, None);
+        let names: Vec<&str> = exact.stats().iter().map(|(name, _)| *name).collect();
+        assert_eq!(
+            names,
+            [
+                "stroke",
+                "area_before",
+                "area_after",
+                "relative_error",
+                "iterations"
+            ]
+        );
+        assert_eq!(exact.stats()[4].1, StatValue::Count(7));
+        let annealed = report(
+            1e-3,
+            Some(AnnealOutcome {
+                area: 100.1,
+                trace: vec![],
+                accepted: 3,
+                best_iteration: None,
+            }),
+        );
+        assert_eq!(
+            annealed.stats().last(),
+            Some(&("accepted", StatValue::Count(3)))
+        );
+    }
+
+    #[test]
+    fn only_an_exact_solve_outside_its_tolerance_warns() {
+        assert_eq!(report(1e-10, None).shortfall(1e-9), None);
+        let warning = report(2e-6, None).shortfall(1e-9).unwrap();
+        assert!(
+            warning.starts_with("stroke \"vase\": the area was restored only to a relative error of 2.0e-6 (the exact method aims at 1e-9)"),
+            "{warning}"
+        );
+        let annealed = AnnealOutcome {
+            area: 0.0,
+            trace: vec![],
+            accepted: 0,
+            best_iteration: None,
+        };
+        assert_eq!(report(0.5, Some(annealed)).shortfall(1e-9), None);
+    }
+}

@@ -102,3 +102,21 @@ impl<'a> IntoIterator for &'a SceneErrors {
         self.0.iter()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_in_a_file_are_one_a_line_each_with_the_file_name() {
+        let errors = SceneErrors::from_vec(vec![
+            SceneError::new("strokes[0].degree", "too high"),
+            SceneError::new("", "not valid JSON"),
+        ])
+        .unwrap();
+        assert_eq!(
+            errors.in_file("a.json"),
+            "a.json: strokes[0].degree: too high\na.json: not valid JSON"
+        );
+    }
+}
