@@ -177,3 +177,18 @@ def test_hostile_input_raises_a_python_error_never_a_panic(call):
     with pytest.raises((xbsc.XbscError, TypeError, ValueError, OverflowError, OSError)) as caught:
         call()
     assert type(caught.value).__name__ != "PanicException"
+
+
+def test_diffusion_curve_errors_carry_the_cli_text(scratch):
+    bad = scratch / "bad.xml"
+    bad.write_text('<curves image_width="10" image_height="10" nb_curves="1">\n<curve/>\n</curves>')
+    expected = cli_error("render", bad, "-o", scratch / "never.png")
+    with pytest.raises(xbsc.RenderError) as caught:
+        xbsc.render_diffusion_curves(bad)
+    assert expected == f"xbsc render: {bad}: {caught.value}"
+    with pytest.raises(FileNotFoundError):
+        xbsc.render_diffusion_curves(scratch / "missing.xml")
+    with pytest.raises(TypeError):
+        xbsc.render_diffusion_curves(3)
+    with pytest.raises(ValueError, match="give width or scale, not both"):
+        xbsc.render_diffusion_curves(bad, width=3, scale=2.0)

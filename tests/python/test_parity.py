@@ -122,3 +122,19 @@ def test_diffuse_solves_the_cli_problem(scratch):
     assert np.array_equal(written[~fixed, :3], free_rgb[~fixed])
     assert np.array_equal(written[fixed], constraints[fixed])
     np.testing.assert_array_equal(solution[fixed], constraints[fixed][:, :3] / np.float32(255))
+
+
+ORZAN = sorted((EXAMPLES[0].parent.parent / "crates/xbsc-render/tests/data/orzan").glob("*.xml"))
+
+
+@pytest.mark.parametrize("path", ORZAN, ids=[p.name for p in ORZAN])
+def test_diffusion_curve_files_render_as_the_cli_renders_them(path, scratch):
+    out = scratch / "cli.png"
+    run_cli("render", path, "-o", out, "--width", "180")
+    expected = read_png(out)
+    assert np.array_equal(xbsc.render_diffusion_curves(path, width=180), expected)
+    assert np.array_equal(xbsc.render_diffusion_curves(path.read_text(), width=180), expected)
+
+
+def test_there_are_diffusion_curve_files_to_compare():
+    assert len(ORZAN) == 3

@@ -24,6 +24,7 @@ fn _xbsc(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(scene::validate, module)?)?;
     module.add_function(wrap_pyfunction!(geometry::geometry, module)?)?;
     module.add_function(wrap_pyfunction!(render::render, module)?)?;
+    module.add_function(wrap_pyfunction!(render::render_diffusion_curves, module)?)?;
     module.add_function(wrap_pyfunction!(diffuse::diffuse, module)?)?;
     module.add_function(wrap_pyfunction!(deform::deform, module)?)?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -6,7 +6,17 @@ once the core has the freehand fitter and the animation; they are not here yet.
 """
 
 from ._errors import DeformError, DiffuseError, RenderError, SceneError, XbscError
-from ._xbsc import Scene, Stroke, __version__, deform, diffuse, geometry, render, validate
+from ._xbsc import (
+    Scene,
+    Stroke,
+    __version__,
+    deform,
+    diffuse,
+    geometry,
+    render,
+    render_diffusion_curves,
+    validate,
+)
 
 __all__ = [
     "Scene",
@@ -14,6 +24,7 @@ __all__ = [
     "validate",
     "geometry",
     "render",
+    "render_diffusion_curves",
     "diffuse",
     "deform",
     "XbscError",

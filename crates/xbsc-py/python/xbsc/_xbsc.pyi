@@ -111,6 +111,14 @@ def render(
 ) -> npt.NDArray[np.uint8]:
     """(H, W, 4) RGBA pixels, those of `xbsc render`'s PNG. Releases the GIL."""
 
+def render_diffusion_curves(
+    xml_or_path: Union[str, "os.PathLike[str]"],
+    width: Optional[int] = None,
+    scale: Optional[float] = None,
+) -> npt.NDArray[np.uint8]:
+    """A diffusion-curve XML file (Orzan et al. 2008), diffused: (H, W, 4) uint8, the pixels
+    of `xbsc render FILE.xml`. A str starting with "<" is XML text. Releases the GIL."""
+
 def diffuse(
     constraints: npt.ArrayLike,
     mask: Optional[npt.ArrayLike] = None,
