@@ -145,18 +145,8 @@ pub fn read_scene_json(path: &Path, subcommand: &str) -> Result<xbsc::Scene, Cli
 
 /// A scene from JSON text; errors as [`read_scene_json`] gives them.
 pub fn parse_scene(path: &Path, text: &str) -> Result<xbsc::Scene, CliError> {
-    xbsc::Scene::from_json_str(text).map_err(|errors| {
-        let lines: Vec<String> = errors
-            .errors()
-            .iter()
-            .map(|error| format!("{}: {error}", path.display()))
-            .collect();
-        let mut message = lines.join("\n");
-        if let Some(more) = errors.more_line() {
-            message.push_str(&format!("\n{}: {more}", path.display()));
-        }
-        CliError::new(message)
-    })
+    xbsc::Scene::from_json_str(text)
+        .map_err(|errors| CliError::new(errors.in_file(&path.display().to_string())))
 }
 
 #[cfg(test)]

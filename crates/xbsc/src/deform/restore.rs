@@ -66,6 +66,46 @@ pub struct StrokeReport {
     pub anneal: Option<AnnealOutcome>,
 }
 
+/// One value of a [`StrokeReport::stats`] field.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StatValue {
+    Text(String),
+    Number(f64),
+    Count(usize),
+}
+
+impl StrokeReport {
+    /// The report as the named fields of `xbsc deform --stats` (and of the Python package's
+    /// deformation statistics), less the time, which only the caller can measure: `stroke`,
+    /// `area_before`, `area_after`, `relative_error`, `iterations`, and `accepted` (moves
+    /// accepted) for annealing.
+    pub fn stats(&self) -> Vec<(&'static str, StatValue)> {
+        let mut fields = vec![
+            ("stroke", StatValue::Text(self.stroke.clone())),
+            ("area_before", StatValue::Number(self.area_before)),
+            ("area_after", StatValue::Number(self.area_after)),
+            ("relative_error", StatValue::Number(self.relative_error)),
+            ("iterations", StatValue::Count(self.iterations)),
+        ];
+        if let Some(anneal) = &self.anneal {
+            fields.push(("accepted", StatValue::Count(anneal.accepted)));
+        }
+        fields
+    }
+
+    /// For the exact method, what to warn of when the area was restored only to a relative
+    /// error above `tolerance`: not an error (the stroke is as close as the measured area
+    /// allows), but never silent. `None` otherwise, and for annealing.
+    pub fn shortfall(&self, tolerance: f64) -> Option<String> {
+        (self.anneal.is_none() && self.relative_error > tolerance).then(|| {
+            format!(
+                "stroke \"{}\": the area was restored only to a relative error of {:.1e} (the exact method aims at {tolerance:.0e}): the measured area jumps across the target, where the outline's sampling or an envelope's fallback changes",
+                self.stroke, self.relative_error
+            )
+        })
+    }
+}
+
 /// Changes the radii of `stroke` that `constraints` leave free until its area (by
 /// `options.area`) is `target` px². On error the stroke is left exactly as it was.
 pub fn restore_area(
@@ -130,4 +170,67 @@ pub fn squash_stroke(
     )?;
     let report = restore_area(&mut deformed, target, constraints, options)?;
     Ok((deformed, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report(relative_error: f64, anneal: Option<AnnealOutcome>) -> StrokeReport {
+        StrokeReport {
+            stroke: "vase".into(),
+            area_before: 100.0,
+            area_after: 100.0 * (1.0 + relative_error),
+            relative_error,
+            iterations: 7,
+            anneal,
+        }
+    }
+
+    #[test]
+    fn stats_name_every_field_and_accepted_moves_only_for_annealing() {
+        let exact = report(1e-12, None);
+        let names: Vec<&str> = exact.stats().iter().map(|(name, _)| *name).collect();
+        assert_eq!(
+            names,
+            [
+                "stroke",
+                "area_before",
+                "area_after",
+                "relative_error",
+                "iterations"
+            ]
+        );
+        assert_eq!(exact.stats()[4].1, StatValue::Count(7));
+        let annealed = report(
+            1e-3,
+            Some(AnnealOutcome {
+                area: 100.1,
+                trace: vec![],
+                accepted: 3,
+                best_iteration: None,
+            }),
+        );
+        assert_eq!(
+            annealed.stats().last(),
+            Some(&("accepted", StatValue::Count(3)))
+        );
+    }
+
+    #[test]
+    fn only_an_exact_solve_outside_its_tolerance_warns() {
+        assert_eq!(report(1e-10, None).shortfall(1e-9), None);
+        let warning = report(2e-6, None).shortfall(1e-9).unwrap();
+        assert!(
+            warning.starts_with("stroke \"vase\": the area was restored only to a relative error of 2.0e-6 (the exact method aims at 1e-9)"),
+            "{warning}"
+        );
+        let annealed = AnnealOutcome {
+            area: 0.0,
+            trace: vec![],
+            accepted: 0,
+            best_iteration: None,
+        };
+        assert_eq!(report(0.5, Some(annealed)).shortfall(1e-9), None);
+    }
 }

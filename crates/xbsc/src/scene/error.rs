@@ -106,6 +106,15 @@ impl SceneErrors {
         }
     }
 
+    /// Every error a line, each as `FILE: path: message`, then `FILE: and K more errors` when
+    /// some were not listed: how a scene file's errors are reported (`xbsc validate`, the
+    /// Python package's `Scene.load`). No trailing newline.
+    pub fn in_file(&self, file: &str) -> String {
+        let mut lines: Vec<String> = self.errors.iter().map(|e| format!("{file}: {e}")).collect();
+        lines.extend(self.more_line().map(|more| format!("{file}: {more}")));
+        lines.join("\n")
+    }
+
     /// Always false: a `SceneErrors` holds at least one error. Present for clippy's sake.
     pub fn is_empty(&self) -> bool {
         self.errors.is_empty()
@@ -166,5 +175,21 @@ mod tests {
         assert_eq!(text.lines().count(), MAX_REPORTED_ERRORS + 1);
         assert!(text.ends_with("\nand 7 more errors"), "{text}");
         assert!(SceneErrors::from_vec(Vec::new()).is_none());
+        assert!(errors
+            .in_file("a.json")
+            .ends_with("\na.json: and 7 more errors"));
+    }
+
+    #[test]
+    fn errors_in_a_file_are_one_a_line_each_with_the_file_name() {
+        let errors = SceneErrors::from_vec(vec![
+            SceneError::new("strokes[0].degree", "too high"),
+            SceneError::new("", "not valid JSON"),
+        ])
+        .unwrap();
+        assert_eq!(
+            errors.in_file("a.json"),
+            "a.json: strokes[0].degree: too high\na.json: not valid JSON"
+        );
     }
 }
