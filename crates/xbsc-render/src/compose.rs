@@ -83,14 +83,73 @@ pub fn unit_to_u8(value: f32) -> u8 {
     (value * 255.0).round().clamp(0.0, 255.0) as u8
 }
 
+/// A stroke's anti-aliased coverage, kept only over the pixel rectangle its path can touch, so
+/// that the per-stroke cost of a render follows the stroke's size, not the canvas's.
+#[derive(Clone, Debug)]
+pub struct Coverage {
+    mask: Mask,
+    /// The rectangle's top-left pixel in the output.
+    x0: usize,
+    y0: usize,
+}
+
+impl Coverage {
+    /// The smallest pixel rectangle `(x0, y0, x1, y1)` of the output, end-exclusive, holding
+    /// every non-zero coverage value, or `None` when nothing is covered.
+    pub fn bounds(&self) -> Option<(usize, usize, usize, usize)> {
+        let (x0, y0, x1, y1) = mask_bounds(&self.mask)?;
+        Some((x0 + self.x0, y0 + self.y0, x1 + self.x0, y1 + self.y0))
+    }
+
+    /// The coverage (0–255) of output pixel `(x, y)`; zero outside the rectangle.
+    pub fn get(&self, x: usize, y: usize) -> u8 {
+        let (width, height) = (self.mask.width() as usize, self.mask.height() as usize);
+        match (x.checked_sub(self.x0), y.checked_sub(self.y0)) {
+            (Some(mx), Some(my)) if mx < width && my < height => self.mask.data()[my * width + mx],
+            _ => 0,
+        }
+    }
+
+    /// Every covered pixel as `(output index, coverage)`, row by row, for an output
+    /// `output_width` pixels wide.
+    pub fn covered(&self, output_width: usize) -> impl Iterator<Item = (usize, u8)> + '_ {
+        let width = self.mask.width() as usize;
+        self.mask
+            .data()
+            .chunks_exact(width)
+            .enumerate()
+            .flat_map(move |(my, row)| {
+                let start = (my + self.y0) * output_width + self.x0;
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, &c)| c != 0)
+                    .map(move |(mx, &c)| (start + mx, c))
+            })
+    }
+}
+
 /// The anti-aliased coverage of closed polygons (canvas coordinates) under the nonzero rule,
 /// in output pixels. Polygons with fewer than three finite points are skipped; `None` when
-/// nothing is left to fill.
-pub fn coverage_mask(contours: &[Vec<[f64; 2]>], viewport: &Viewport) -> Option<Mask> {
+/// nothing is left to fill or the polygons lie outside the output.
+pub fn coverage_mask(contours: &[Vec<[f64; 2]>], viewport: &Viewport) -> Option<Coverage> {
     let path = contours_path(contours, viewport.scale)?;
-    let mut mask = Mask::new(viewport.width, viewport.height)?;
-    mask.fill_path(&path, FillRule::Winding, true, Transform::identity());
-    Some(mask)
+    // The path's pixels, one more on each side for the anti-aliased edge, clipped to the output.
+    let bounds = path.bounds();
+    let clip = |low: f32, high: f32, size: u32| -> Option<(u32, u32)> {
+        let first = (low.floor() - 1.0).max(0.0);
+        let last = (high.ceil() + 1.0).min(size as f32);
+        (first < last).then_some((first as u32, last as u32))
+    };
+    let (x0, x1) = clip(bounds.left(), bounds.right(), viewport.width)?;
+    let (y0, y1) = clip(bounds.top(), bounds.bottom(), viewport.height)?;
+    let mut mask = Mask::new(x1 - x0, y1 - y0)?;
+    let shift = Transform::from_translate(-(x0 as f32), -(y0 as f32));
+    mask.fill_path(&path, FillRule::Winding, true, shift);
+    Some(Coverage {
+        mask,
+        x0: x0 as usize,
+        y0: y0 as usize,
+    })
 }
 
 /// The closed polygons as one tiny-skia path in output pixels (`scale × canvas`).
@@ -116,7 +175,7 @@ pub fn contours_path(contours: &[Vec<[f64; 2]>], scale: f64) -> Option<tiny_skia
 
 /// The smallest pixel rectangle `(x0, y0, x1, y1)`, end-exclusive, holding every non-zero
 /// coverage value, or `None` for an empty mask. Lets per-pixel work skip the rest.
-pub fn mask_bounds(mask: &Mask) -> Option<(usize, usize, usize, usize)> {
+fn mask_bounds(mask: &Mask) -> Option<(usize, usize, usize, usize)> {
     let (width, height) = (mask.width() as usize, mask.height() as usize);
     let data = mask.data();
     let mut bounds: Option<(usize, usize, usize, usize)> = None;
@@ -149,29 +208,66 @@ mod tests {
     #[test]
     fn square_coverage_is_its_area() {
         let square = vec![[1.0, 1.0], [5.0, 1.0], [5.0, 5.0], [1.0, 5.0]];
-        let mask = coverage_mask(&[square], &viewport(20, 20, 2.0)).unwrap();
-        let total: f64 = mask.data().iter().map(|&c| f64::from(c) / 255.0).sum();
+        let coverage = coverage_mask(&[square], &viewport(20, 20, 2.0)).unwrap();
+        let total: f64 = coverage
+            .covered(20)
+            .map(|(_, c)| f64::from(c) / 255.0)
+            .sum();
         assert!(
             (total - 64.0).abs() < 0.5,
             "covered {total} px², expected 8×8"
         );
-        assert_eq!(mask_bounds(&mask), Some((2, 2, 10, 10)));
+        assert_eq!(coverage.bounds(), Some((2, 2, 10, 10)));
+        assert_eq!(coverage.get(5, 5), 255);
+        assert_eq!(coverage.get(0, 0), 0);
+        assert_eq!(coverage.get(19, 19), 0);
     }
 
     #[test]
     fn nonzero_rule_fills_overlaps_once() {
         let a = vec![[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [0.0, 6.0]];
         let b = vec![[3.0, 3.0], [9.0, 3.0], [9.0, 9.0], [3.0, 9.0]];
-        let mask = coverage_mask(&[a, b], &viewport(10, 10, 1.0)).unwrap();
-        assert!(mask.data().iter().all(|&c| c == 0 || c == 255));
-        let total = mask.data().iter().filter(|&&c| c == 255).count();
-        assert_eq!(total, 36 + 36 - 9);
+        let coverage = coverage_mask(&[a, b], &viewport(10, 10, 1.0)).unwrap();
+        assert!(coverage.covered(10).all(|(_, c)| c == 255));
+        assert_eq!(coverage.covered(10).count(), 36 + 36 - 9);
     }
 
     #[test]
     fn degenerate_contours_fill_nothing() {
         assert!(coverage_mask(&[vec![[0.0, 0.0], [1.0, 1.0]]], &viewport(4, 4, 1.0)).is_none());
         assert!(coverage_mask(&[], &viewport(4, 4, 1.0)).is_none());
+        let outside = vec![[10.0, 10.0], [12.0, 10.0], [12.0, 12.0]];
+        assert!(coverage_mask(&[outside], &viewport(4, 4, 1.0)).is_none());
+    }
+
+    /// The bounded mask gives each output pixel the coverage a whole-output mask gives it, for
+    /// a shape that crosses the output's edges.
+    #[test]
+    fn bounded_coverage_equals_a_whole_output_fill() {
+        let triangle = vec![[-3.3, 2.7], [13.9, 5.2], [6.1, 11.8]];
+        let view = viewport(12, 9, 1.0);
+        let coverage = coverage_mask(std::slice::from_ref(&triangle), &view).unwrap();
+        let mut whole = Mask::new(12, 9).unwrap();
+        let path = contours_path(&[triangle], 1.0).unwrap();
+        whole.fill_path(&path, FillRule::Winding, true, Transform::identity());
+        for y in 0..9 {
+            for x in 0..12 {
+                assert_eq!(
+                    coverage.get(x, y),
+                    whole.data()[y * 12 + x],
+                    "pixel ({x}, {y})"
+                );
+            }
+        }
+        let covered: Vec<(usize, u8)> = coverage.covered(12).collect();
+        let expected: Vec<(usize, u8)> = whole
+            .data()
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c != 0)
+            .map(|(i, &c)| (i, c))
+            .collect();
+        assert_eq!(covered, expected);
     }
 
     #[test]

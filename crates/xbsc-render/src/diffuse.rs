@@ -27,7 +27,7 @@
 //! (geometry and constraints), [`DiffusionSession::solve`] (the solver, from the previous
 //! solution), [`DiffusionProblem::compose`] (the picture).
 
-use crate::compose::{coverage_mask, Composition};
+use crate::compose::{coverage_mask, Composition, Coverage};
 use crate::layers::{geometry_options, region_polygons, stroke_layers};
 use crate::{Image, RenderError, RenderOptions, Viewport};
 use xbsc::{DiffusionExtent, Scene};
@@ -76,8 +76,8 @@ impl EdgeCoverage {
 
     /// Records stroke number `stroke`, laid over the ones before, `mask` its coverage per
     /// pixel (0..=255).
-    fn add_stroke(&mut self, stroke: u32, mask: &[u8]) {
-        for (index, &c) in mask.iter().enumerate() {
+    fn add_stroke(&mut self, stroke: u32, coverage: &Coverage) {
+        for (index, c) in coverage.covered(self.width) {
             if c >= 128 {
                 self.owner[index] = stroke;
             }
@@ -196,14 +196,12 @@ impl DiffusionProblem {
             .then(|| EdgeCoverage::new(width, viewport.height as usize));
         let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
         for (number, (_, geometry)) in layers.into_iter().enumerate() {
-            if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {
+            if let Some(stroke_coverage) = coverage_mask(&region_polygons(&geometry), &viewport) {
                 if let Some(edges) = &mut edges {
-                    edges.add_stroke(number as u32, mask.data());
+                    edges.add_stroke(number as u32, &stroke_coverage);
                 }
-                for (index, (total, &c)) in coverage.iter_mut().zip(mask.data()).enumerate() {
-                    if c == 0 {
-                        continue;
-                    }
+                for (index, c) in stroke_coverage.covered(width) {
+                    let total = &mut coverage[index];
                     // Painting order: this stroke covers the curves drawn before it, so their
                     // pixels whose centre it covers (coverage at least one half) are freed.
                     if c >= 128 {

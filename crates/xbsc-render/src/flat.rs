@@ -11,7 +11,7 @@
 //!    colorMode)`: along the stroke by the B-spline basis, across it from side 1 to side 2;
 //! 4. that colour is laid over the picture with source-over, its alpha times the coverage.
 
-use crate::compose::{coverage_mask, mask_bounds, Composition};
+use crate::compose::{coverage_mask, Composition};
 use crate::layers::{geometry_options, region_polygons, stroke_layers};
 use crate::raster::AttributeBuffer;
 use crate::{Image, RenderError, RenderOptions, Viewport};
@@ -31,10 +31,10 @@ pub fn render_flat(
     let scale = viewport.scale;
     let width = viewport.width as usize;
     for (stroke, geometry) in stroke_layers(scene, &geometry_options(viewport, options.tolerance)) {
-        let Some(mask) = coverage_mask(&region_polygons(&geometry), viewport) else {
+        let Some(coverage) = coverage_mask(&region_polygons(&geometry), viewport) else {
             continue;
         };
-        let Some((x0, y0, x1, y1)) = mask_bounds(&mask) else {
+        let Some((x0, y0, x1, y1)) = coverage.bounds() else {
             continue;
         };
         attributes.clear();
@@ -46,11 +46,10 @@ pub fn render_flat(
                 corners.map(|v| [v.t, v.across]),
             );
         }
-        let coverage = mask.data();
         for y in y0..y1 {
             for x in x0..x1 {
                 let index = y * width + x;
-                let cover = coverage[index];
+                let cover = coverage.get(x, y);
                 if cover == 0 {
                     continue;
                 }

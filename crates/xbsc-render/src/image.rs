@@ -114,6 +114,10 @@ impl Image {
             let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
             encoder.set_color(png::ColorType::Rgba);
             encoder.set_depth(png::BitDepth::Eight);
+            // fdeflate's PNG-tuned compressor. The default level spent more time encoding a busy
+            // 700² picture than rendering it (466 ms against 11 ms, for files 6 % smaller on a
+            // scene of 1,000 strokes, 37 % smaller on the apple).
+            encoder.set_compression(png::Compression::Fast);
             let mut writer = encoder
                 .write_header()
                 .map_err(|e| RenderError::Png(e.to_string()))?;

@@ -13,6 +13,9 @@ pub struct AttributeBuffer {
     height: usize,
     values: Vec<[f32; 2]>,
     set: Vec<bool>,
+    /// The rows and columns triangles have reached since the last clear, `(x0, y0, x1, y1)`
+    /// end-exclusive: clearing only them keeps a small stroke's cost independent of the canvas.
+    dirty: Option<(usize, usize, usize, usize)>,
 }
 
 impl AttributeBuffer {
@@ -24,12 +27,17 @@ impl AttributeBuffer {
             height: height as usize,
             values: vec![[0.0; 2]; count],
             set: vec![false; count],
+            dirty: None,
         }
     }
 
     /// Forgets every attribute, keeping the allocation.
     pub fn clear(&mut self) {
-        self.set.fill(false);
+        if let Some((x0, y0, x1, y1)) = self.dirty.take() {
+            for row in self.set[y0 * self.width..y1 * self.width].chunks_exact_mut(self.width) {
+                row[x0..x1].fill(false);
+            }
+        }
     }
 
     /// The attributes of pixel `(x, y)`, if a triangle reached it.
@@ -86,21 +94,35 @@ impl AttributeBuffer {
         let Some((y0, y1)) = pixel_span(min_y, max_y, self.height) else {
             return;
         };
-        // A small tolerance, relative to the triangle's size, keeps shared edges watertight.
+        self.dirty = Some(match self.dirty {
+            None => (x0, y0, x1 + 1, y1 + 1),
+            Some((dx0, dy0, dx1, dy1)) => {
+                (dx0.min(x0), dy0.min(y0), dx1.max(x1 + 1), dy1.max(y1 + 1))
+            }
+        });
+        // A small tolerance, relative to the triangle's size, keeps shared edges watertight. With
+        // the edge values signed by the orientation, a centre is inside when all three are at
+        // least `-1e-9 |area|`; its barycentric weights are the edge values over the area.
         let epsilon = -1e-9 * area.abs();
+        let orientation = area.signum();
+        let inverse_area = 1.0 / area;
         for y in y0..=y1 {
             let py = y as f64 + 0.5;
-            for x in x0..=x1 {
+            // Only the columns near where this row's centre line crosses the triangle: each
+            // pixel is still decided by the same edge tests, so shared edges stay watertight.
+            let Some((row_x0, row_x1)) = row_span([a, b, c], py, x0, x1) else {
+                continue;
+            };
+            for x in row_x0..=row_x1 {
                 let p = [x as f64 + 0.5, py];
-                let wa = edge(b, c, p) / area;
-                let wb = edge(c, a, p) / area;
-                let wc = edge(a, b, p) / area;
-                if wa * area.abs() < epsilon
-                    || wb * area.abs() < epsilon
-                    || wc * area.abs() < epsilon
+                let (ea, eb, ec) = (edge(b, c, p), edge(c, a, p), edge(a, b, p));
+                if ea * orientation < epsilon
+                    || eb * orientation < epsilon
+                    || ec * orientation < epsilon
                 {
                     continue;
                 }
+                let (wa, wb, wc) = (ea * inverse_area, eb * inverse_area, ec * inverse_area);
                 let i = y * self.width + x;
                 self.values[i] = [
                     (wa * attributes[0][0] + wb * attributes[1][0] + wc * attributes[2][0]) as f32,
@@ -110,6 +132,37 @@ impl AttributeBuffer {
             }
         }
     }
+}
+
+/// The columns `x0..=x1` (within `first..=last`) whose centres may lie in the triangle on the
+/// horizontal line `y = py`: the line's intersection with the triangle, from the crossings of
+/// its three edges, widened by one pixel on each side against rounding; `None` when the line
+/// misses the triangle.
+fn row_span(corners: [[f64; 2]; 3], py: f64, first: usize, last: usize) -> Option<(usize, usize)> {
+    let mut low = f64::INFINITY;
+    let mut high = f64::NEG_INFINITY;
+    for (i, p) in corners.iter().enumerate() {
+        let q = corners[(i + 1) % 3];
+        let (y_min, y_max) = (p[1].min(q[1]), p[1].max(q[1]));
+        if py < y_min || py > y_max {
+            continue;
+        }
+        if p[1] == q[1] {
+            low = low.min(p[0].min(q[0]));
+            high = high.max(p[0].max(q[0]));
+        } else {
+            let x = p[0] + (py - p[1]) * (q[0] - p[0]) / (q[1] - p[1]);
+            low = low.min(x);
+            high = high.max(x);
+        }
+    }
+    if low > high {
+        return None;
+    }
+    // Centres `x + 0.5` in `[low, high]`, one more column each side.
+    let x0 = ((low - 0.5).ceil() - 1.0).max(first as f64);
+    let x1 = ((high - 0.5).floor() + 1.0).min(last as f64);
+    (x0 <= x1).then_some((x0 as usize, x1 as usize))
 }
 
 /// Twice the signed area of triangle `(a, b, p)`: positive when `p` is on the left of `a → b`
@@ -188,6 +241,19 @@ mod tests {
         );
         buffer.draw_triangle([[f64::NAN, 0.0], [4.0, 0.0], [0.0, 4.0]], [[0.0; 2]; 3]);
         assert!(buffer.set.iter().all(|&s| !s));
+    }
+
+    #[test]
+    fn clear_forgets_every_pixel_drawn_since_the_last_clear() {
+        let mut buffer = AttributeBuffer::new(12, 12);
+        buffer.draw_triangle([[1.0, 1.0], [5.0, 1.0], [1.0, 5.0]], [[0.0; 2]; 3]);
+        buffer.draw_triangle([[7.0, 6.0], [11.0, 11.0], [6.0, 11.0]], [[1.0; 2]; 3]);
+        assert!(buffer.get(1, 1).is_some() && buffer.get(8, 9).is_some());
+        buffer.clear();
+        assert!((0..12).all(|y| (0..12).all(|x| buffer.get(x, y).is_none())));
+        buffer.draw_triangle([[0.0, 0.0], [12.0, 0.0], [0.0, 12.0]], [[2.0; 2]; 3]);
+        buffer.clear();
+        assert!((0..12).all(|y| (0..12).all(|x| buffer.get(x, y).is_none())));
     }
 
     #[test]

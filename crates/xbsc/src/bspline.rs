@@ -237,6 +237,22 @@ impl<const D: usize> PowerForm<D> {
         }
     }
 
+    /// `f(t)` alone, `t` clamped into `[0, 1]`: Horner's rule on the span's coefficients.
+    #[inline]
+    pub fn value(&self, t: f64) -> [f64; D] {
+        let t = clamp_parameter(t);
+        let span = self.starts.partition_point(|&a| a <= t).saturating_sub(1);
+        let c = &self.coefficients[span];
+        let u = t - self.starts[span];
+        let mut value = c[self.degree];
+        for k in (0..self.degree).rev() {
+            for j in 0..D {
+                value[j] = value[j] * u + c[k][j];
+            }
+        }
+        value
+    }
+
     /// `(f(t), f'(t), f''(t))`, `t` clamped into `[0, 1]`.
     #[inline]
     pub fn eval(&self, t: f64) -> [[f64; D]; 3] {

@@ -62,6 +62,9 @@ pub struct Skeleton {
     basis: ClampedBasis,
     /// `[x, y, r1, r2]` in power form, for fast evaluation of positions and radii.
     shape: PowerForm<4>,
+    /// The inner colours (side 1's in `[0..4]`, side 2's in `[4..8]`) and the radii (`[8..10]`)
+    /// in power form: the flat render evaluates them at every pixel, with one span lookup.
+    color_shape: PowerForm<10>,
     positions: Vec<[f64; 2]>,
     radii: Vec<[f64; 2]>,
     /// Side 1's colour in `[0..4]`, side 2's in `[4..8]`.
@@ -129,9 +132,14 @@ impl Skeleton {
         let shape = PowerForm::new(&basis, |i| {
             [positions[i][0], positions[i][1], radii[i][0], radii[i][1]]
         });
+        let color_shape = PowerForm::new(&basis, |i| {
+            let (c, r) = (colors[i], radii[i]);
+            [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], r[0], r[1]]
+        });
         Skeleton {
             basis,
             shape,
+            color_shape,
             positions,
             radii,
             colors,
@@ -235,7 +243,7 @@ impl Skeleton {
         let t = clamp_parameter(t);
         let basis = self.basis.eval(t, 0);
         let shape = self.shape(t);
-        let color = self.inner_from(&basis);
+        let color = self.inner_colors(t);
         SkeletonSample {
             t,
             point: shape.point,
@@ -250,19 +258,19 @@ impl Skeleton {
 
     /// The skeleton point `c(t)`.
     pub fn point(&self, t: f64) -> Point {
-        let [[x, y, _, _], _, _] = self.shape.eval(t);
+        let [x, y, _, _] = self.shape.value(t);
         Point::new(x, y)
     }
 
     /// `[r_1(t), r_2(t)]`.
     pub fn radius(&self, t: f64) -> [f64; 2] {
-        let [[_, _, r1, r2], _, _] = self.shape.eval(t);
+        let [_, _, r1, r2] = self.shape.value(t);
         [r1.max(0.0), r2.max(0.0)]
     }
 
     /// The inner colours of both sides at `t`.
     pub fn inner_colors(&self, t: f64) -> [Rgba; 2] {
-        self.inner_from(&self.basis.eval(t, 0))
+        inner_colors_of(&self.color_shape.value(t))
     }
 
     /// The outer colour of `side` (0 or 1) at `t`.
@@ -307,8 +315,8 @@ impl Skeleton {
     ///
     /// `t` is clamped into the domain and `across` into `[−1, 1]`; NaN reads as 0.
     pub fn color_at(&self, t: f64, across: f64, mode: ColorMode) -> Rgba {
-        let basis = self.basis.eval(t, 0);
-        let [c1, c2] = self.inner_from(&basis);
+        let values = self.color_shape.value(t);
+        let [c1, c2] = inner_colors_of(&values);
         let across = if across.is_nan() {
             0.0
         } else {
@@ -316,7 +324,7 @@ impl Skeleton {
         };
         match mode {
             ColorMode::Linear => {
-                let f = linear_fraction(self.radius_from(&basis), across);
+                let f = linear_fraction([values[8].max(0.0), values[9].max(0.0)], across);
                 mix(c1, c2, f)
             }
             ColorMode::Radial => {
@@ -391,17 +399,6 @@ impl Skeleton {
         }
     }
 
-    fn radius_from(&self, basis: &BasisValues) -> [f64; 2] {
-        basis
-            .blend(0, self.degree(), |i| self.radii[i])
-            .map(|v| v.max(0.0))
-    }
-
-    fn inner_from(&self, basis: &BasisValues) -> [Rgba; 2] {
-        let c = basis.blend(0, self.degree(), |i| self.colors[i]);
-        [[c[0], c[1], c[2], c[3]], [c[4], c[5], c[6], c[7]]].map(|c| c.map(|v| v.clamp(0.0, 1.0)))
-    }
-
     fn outer_from(&self, basis: &BasisValues, side: usize) -> Option<Rgba> {
         let mut sum = [0.0; 4];
         let mut weight = 0.0;
@@ -415,6 +412,12 @@ impl Skeleton {
         }
         blend_set_weights(sum, weight)
     }
+}
+
+/// The two inner colours from [`Skeleton`]'s `color_shape` values, clamped into `0..=1`.
+fn inner_colors_of(values: &[f64; 10]) -> [Rgba; 2] {
+    let side = |k: usize| std::array::from_fn(|j| values[4 * k + j].clamp(0.0, 1.0));
+    [side(0), side(1)]
 }
 
 /// Side 1's unit normal for a unit tangent: `N1 = (T.y, −T.x)`.
