@@ -12,7 +12,7 @@ use std::process::ExitCode;
 #[command(
     name = "xbsc",
     version,
-    about = "eXpressive B-Spline Curves: validate, inspect, render, deform and export vector strokes"
+    about = "eXpressive B-Spline Curves: validate, inspect, render, deform, export and draw vector strokes"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -35,6 +35,8 @@ enum Command {
     Deform(commands::deform::Args),
     /// Write the PNG frames of a squash-and-stretch cycle with the area held on every frame.
     Animate(commands::animate::Args),
+    /// Fit pen, touch or mouse samples into one stroke: pressure and tilt to the two radii.
+    Fit(commands::fit::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Command::Export(args) => commands::export::run(args),
         Command::Deform(args) => commands::deform::run(args),
         Command::Animate(args) => commands::animate::run(args),
+        Command::Fit(args) => commands::fit::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

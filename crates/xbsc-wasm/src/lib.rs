@@ -13,10 +13,12 @@ use wasm_bindgen::prelude::*;
 use xbsc::{End, GeometryOptions, OutlinePart, Scene, Side, StrokeGeometry};
 
 mod deform;
+mod fit;
 mod geometry;
 mod render;
 
 pub use deform::deform;
+pub use fit::{fit_stroke, preview_stroke};
 pub use geometry::{scene_geometry, stroke_at, SceneGeometry};
 pub use render::{export_png, export_svg, render, DiffusionSession};
 
@@ -135,5 +137,37 @@ mod tests {
         assert_eq!(out["scene"]["strokes"][0]["points"][1]["r"][0], 15.0);
         // The scene in the answer is a valid scene file.
         assert!(normalize_scene(&out["scene"].to_string()).is_ok());
+    }
+
+    #[test]
+    fn the_pen_tools_fit_gives_a_stroke_that_joins_a_scene() {
+        let nan = f64::NAN;
+        let samples: Vec<f64> = (0..50)
+            .flat_map(|i| {
+                let x = 100.0 + 6.0 * f64::from(i);
+                [x, 200.0 + 0.1 * x, 0.6, 0.0, -30.0, 8.0 * f64::from(i)]
+            })
+            .chain([400.0, 241.0, nan, nan, nan, nan])
+            .collect();
+        let request = r##"{"tolerance":1,"degree":3,"width":[2,20],"gamma":1,"pressure":"pen",
+            "taper":null,"colors":["#ff0000","#0000ff"],"id":"ink"}"##;
+        let out: serde_json::Value =
+            serde_json::from_str(&fit::fit_stroke_json(&samples, request).unwrap()).unwrap();
+        assert_eq!(out["stroke"]["id"], "ink");
+        assert_eq!(out["stats"]["samples"], 51);
+        assert!(out["stats"]["maxErrorPx"].as_f64().unwrap() <= 1.0);
+        let mut scene: serde_json::Value = serde_json::from_str(STRAIGHT).unwrap();
+        scene["strokes"]
+            .as_array_mut()
+            .unwrap()
+            .push(out["stroke"].clone());
+        assert!(normalize_scene(&scene.to_string()).is_ok());
+        let preview: serde_json::Value =
+            serde_json::from_str(&fit::preview_stroke_json(&samples, request).unwrap()).unwrap();
+        assert_eq!(preview["degree"], 1);
+        let error = fit::fit_stroke_json(&samples[..5], request).unwrap_err();
+        assert!(error.contains("expected 6 numbers a sample"), "{error}");
+        let error = fit::fit_stroke_json(&[nan; 6], request).unwrap_err();
+        assert!(error.starts_with("samples[0].x: "), "{error}");
     }
 }

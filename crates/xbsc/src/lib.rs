@@ -23,6 +23,8 @@
 //!
 //! [`StrokeGeometry`] holds all of it; [`painted_area`] and [`mesh_area`] are the fast calls for
 //! the deformation loop, and [`Skeleton::closest_point`] ([`closest`]) binds markings.
+//!
+//! Freehand input: [`fit::fit_stroke`] fits pen, touch or mouse samples into a stroke.
 
 pub mod bspline;
 pub mod cap;
@@ -30,6 +32,7 @@ pub mod closest;
 pub mod deform;
 pub mod envelope;
 mod error;
+pub mod fit;
 pub mod geometry;
 pub mod mesh;
 pub mod outline;
@@ -53,6 +56,7 @@ pub use cap::{CapCurve, End};
 pub use closest::{closest_point, ClosestPoint, Feature, FeatureSamples};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use error::GeometryError;
+pub use fit::{fit_stroke, Fit, FitError, FitOptions, FitStats, PressureMode, Sample};
 pub use geometry::{mesh_area, painted_area, GeometryOptions, StrokeGeometry};
 pub use mesh::{Mesh, MeshVertex};
 pub use outline::{Outline, OutlinePart, OutlineVertex};

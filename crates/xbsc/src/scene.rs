@@ -7,9 +7,9 @@
 //! built in code can be checked the same way with [`Scene::validate`].
 
 mod error;
-mod json;
-mod read;
-mod validate;
+pub(crate) mod json;
+pub(crate) mod read;
+pub(crate) mod validate;
 mod write;
 
 pub use error::{SceneError, SceneErrors};
@@ -194,6 +194,13 @@ pub struct Stroke {
     pub points: Vec<ControlPoint>,
     /// The id of the stroke this one is a marking inside of.
     pub parent: Option<String>,
+}
+
+impl Stroke {
+    /// The stroke as JSON, exactly as [`Scene::to_json_string`] writes it inside `strokes`.
+    pub fn to_json_string(&self) -> String {
+        write::write_stroke(self)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

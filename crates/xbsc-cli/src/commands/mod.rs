@@ -6,6 +6,7 @@ pub mod diffuse;
 pub mod error;
 pub mod export;
 pub mod files;
+pub mod fit;
 pub mod geometry;
 pub mod render;
 pub mod validate;

@@ -41,7 +41,7 @@ pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
 
 /// Whether `path` is `prefix` or lies under it (`a.b[1]` lies under `a.b` and under `a`, not
 /// under `a.bc`); everything lies under the empty path.
-fn is_within(path: &str, prefix: &str) -> bool {
+pub(crate) fn is_within(path: &str, prefix: &str) -> bool {
     prefix.is_empty()
         || path == prefix
         || (path.starts_with(prefix)
@@ -49,7 +49,7 @@ fn is_within(path: &str, prefix: &str) -> bool {
 }
 
 /// `path.name`, or `path["odd name"]` for a name that is not an identifier.
-fn field_path(path: &str, name: &str) -> String {
+pub(crate) fn field_path(path: &str, name: &str) -> String {
     let is_identifier = !name.is_empty()
         && name
             .chars()
@@ -65,18 +65,18 @@ fn field_path(path: &str, name: &str) -> String {
     }
 }
 
-fn index_path(path: &str, index: usize) -> String {
+pub(crate) fn index_path(path: &str, index: usize) -> String {
     format!("{path}[{index}]")
 }
 
 /// The fields of one JSON object, looked up by name (the first occurrence; later ones have been
 /// reported as duplicates).
-struct Object<'a> {
+pub(crate) struct Object<'a> {
     fields: &'a [(String, Json)],
 }
 
 impl<'a> Object<'a> {
-    fn get(&self, name: &str) -> Option<&'a Json> {
+    pub(crate) fn get(&self, name: &str) -> Option<&'a Json> {
         self.fields
             .iter()
             .find(|(key, _)| key == name)
@@ -102,22 +102,22 @@ const POINT_FIELDS: &[&str] = &["x", "y", "r", "color", "outer"];
 const CAP_SHAPES: &[&str] = &["round", "flat", "point", "custom"];
 
 #[derive(Default)]
-struct Reader {
-    errors: Vec<SceneError>,
+pub(crate) struct Reader {
+    pub(crate) errors: Vec<SceneError>,
     /// Paths whose value was wrong and replaced by a placeholder in the model.
-    replaced: Vec<String>,
+    pub(crate) replaced: Vec<String>,
     /// Paths whose own check depends on a replaced value elsewhere (a stroke's point count on
     /// its degree), so that the validator's verdict on them means nothing.
     unchecked: Vec<String>,
 }
 
 impl Reader {
-    fn fail(&mut self, path: &str, message: impl Into<String>) {
+    pub(crate) fn fail(&mut self, path: &str, message: impl Into<String>) {
         self.errors.push(SceneError::new(path, message));
         self.replaced.push(path.to_owned());
     }
 
-    fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
+    pub(crate) fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
         let found = match found {
             Json::Null => "null".to_owned(),
             Json::Array(_) | Json::Object(_) => found.kind().to_owned(),
@@ -127,7 +127,7 @@ impl Reader {
     }
 
     /// Checks that `value` is an object whose fields are all in `known`, each given once.
-    fn object<'a>(
+    pub(crate) fn object<'a>(
         &mut self,
         value: &'a Json,
         path: &str,
@@ -159,7 +159,12 @@ impl Reader {
         Some(Object { fields })
     }
 
-    fn required<'a>(&mut self, object: &Object<'a>, path: &str, name: &str) -> Option<&'a Json> {
+    pub(crate) fn required<'a>(
+        &mut self,
+        object: &Object<'a>,
+        path: &str,
+        name: &str,
+    ) -> Option<&'a Json> {
         let value = object.get(name);
         if value.is_none() {
             self.fail(
@@ -171,7 +176,7 @@ impl Reader {
     }
 
     /// A number, or 0 as a placeholder.
-    fn number(&mut self, value: &Json, path: &str) -> f64 {
+    pub(crate) fn number(&mut self, value: &Json, path: &str) -> f64 {
         match value {
             Json::Number(n) => *n,
             _ => {

@@ -28,7 +28,7 @@ pub(super) fn stroke_index(path: &str) -> Option<usize> {
 
 /// A number for a message: plain when of moderate size, in exponent form otherwise, so that
 /// `1e300` does not print as three hundred digits.
-fn show(value: f64) -> String {
+pub(crate) fn show(value: f64) -> String {
     let magnitude = value.abs();
     if value.is_finite() && magnitude != 0.0 && !(1e-4..1e7).contains(&magnitude) {
         format!("{value:e}")
@@ -48,7 +48,7 @@ fn check_canvas(canvas: &Canvas, errors: &mut Vec<SceneError>) {
     }
 }
 
-fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneError>) {
+pub(crate) fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneError>) {
     if stroke.id.is_empty() {
         errors.push(SceneError::new(
             format!("{path}.id"),

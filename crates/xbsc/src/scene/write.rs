@@ -21,6 +21,13 @@ pub(super) fn write_scene(scene: &Scene) -> String {
     text
 }
 
+/// One stroke as the scene writer writes it inside `strokes`, on its own.
+pub(super) fn write_stroke(value: &Stroke) -> String {
+    let mut text = String::new();
+    write_pretty(&stroke(value), &mut text);
+    text
+}
+
 fn field(name: &str, value: Json) -> (String, Json) {
     (name.to_owned(), value)
 }
