@@ -346,7 +346,7 @@ test("lock mode: a locked radius and a fixed point stay through a squash", async
   const p2 = before[2];
   const ring = await screenOf(page, p2.x, p2.y - p2.r[1]); // side 2's circle, at its top
   await page.mouse.click(ring.x, ring.y);
-  assert.deepEqual(await page.evaluate(() => [[...window.xbsc.editor.fixedPoints], [...window.xbsc.editor.lockedRadii]]), [["s1:0"], ["s1:2:1"]]);
+  assert.deepEqual(await page.evaluate(() => [[...window.xbsc.editor.fixedPoints], [...window.xbsc.editor.lockedRadii]]), [[{ stroke: "s1", index: 0 }], [{ stroke: "s1", index: 2, side: 1 }]]);
   await waitFrames(page);
   await shot(ctx, "13-lock-mode");
   await page.getByLabel("Deformation method").selectOption("exact");
@@ -358,8 +358,8 @@ test("lock mode: a locked radius and a fixed point stay through a squash", async
   await page.keyboard.press("Control+z");
   await page.getByLabel("Lock mode").uncheck();
   await page.evaluate(() => {
-    for (const k of [...window.xbsc.editor.fixedPoints]) window.xbsc.editor.toggleFixedPoint(...k.split(":").map((v, i) => (i ? Number(v) : v)));
-    for (const k of [...window.xbsc.editor.lockedRadii]) window.xbsc.editor.toggleLockedRadius(...k.split(":").map((v, i) => (i ? Number(v) : v)));
+    for (const k of [...window.xbsc.editor.fixedPoints]) window.xbsc.editor.toggleFixedPoint(k);
+    for (const k of [...window.xbsc.editor.lockedRadii]) window.xbsc.editor.toggleLockedRadius(k);
   });
 });
 

@@ -233,13 +233,13 @@ describe("stroke settings, selection and deletion", () => {
 describe("lock mode", () => {
   it("clicking a circle locks its radius, clicking a point fixes it; clicking again frees", () => {
     const t = drawFig8(new TestEditor());
-    t.tool.lockMode = true;
+    t.editor.setLockMode(true);
     t.click(110, 300); // side-1 circle of point 0 (r = 10)
     t.click(250, 150); // point 1
-    expect([...t.editor.lockedRadii]).toEqual(["s1:0:0"]);
-    expect([...t.editor.fixedPoints]).toEqual(["s1:1"]);
+    expect(t.editor.lockedRadii).toEqual([{ stroke: "s1", index: 0, side: 0 }]);
+    expect(t.editor.fixedPoints).toEqual([{ stroke: "s1", index: 1 }]);
     t.click(110, 300);
-    expect(t.editor.lockedRadii.size).toBe(0);
+    expect(t.editor.lockedRadii).toHaveLength(0);
     // In lock mode nothing moves and no window opens.
     const scene = t.editor.scene;
     t.drag([250, 150], [300, 300]).click(20, 20);

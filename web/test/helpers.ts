@@ -4,24 +4,33 @@
  * Screen and canvas coincide (zoom 1, no pan) unless a test changes the camera.
  */
 import { expect } from "vitest";
-import { Editor, type PointAttributes } from "../src/editor/editor";
-import { DrawTool } from "../src/editor/tools/draw";
+import { Editor, type EditorCore, type PointAttributes } from "../src/editor/editor";
+import { ToolBox } from "../src/editor/toolbox";
+import { TOOLS } from "../src/editor/tools";
 import type { PointerInput } from "../src/editor/tools/tool";
-import type { Core } from "../src/core/types";
 import type { SceneDoc } from "../src/doc/scene";
 
 export class TestEditor {
   readonly editor: Editor;
-  readonly tool: DrawTool;
+  /** Every registered tool; input goes to the active one (Points unless a test picks another). */
+  readonly tool: ToolBox;
 
-  constructor(core: Pick<Core, "strokeAt"> | null = null, scene?: SceneDoc) {
-    this.editor = new Editor(core, scene);
-    this.tool = new DrawTool(this.editor);
+  /** A stand-in core may give only the calls a test uses; the others find nothing. */
+  constructor(core: Partial<EditorCore> | null = null, scene?: SceneDoc) {
+    const full: EditorCore | null = core && { strokeAt: () => null, strokeBounds: () => [], ...core };
+    this.editor = new Editor(full, scene);
+    this.tool = new ToolBox(this.editor, TOOLS);
+  }
+
+  /** Pick a tool by its id, as its toolbar button or shortcut does. */
+  use(id: string): this {
+    expect(this.tool.use(id)).toBe(true);
+    return this;
   }
 
   private input(sx: number, sy: number, opts: Partial<PointerInput> = {}): PointerInput {
     const p = this.editor.toCanvas(sx, sy);
-    return { sx, sy, x: p.x, y: p.y, button: 0, shift: false, space: false, ...opts };
+    return { sx, sy, x: p.x, y: p.y, button: 0, shift: false, alt: false, mod: false, space: false, ...opts };
   }
 
   pointerDown(x: number, y: number, opts: Partial<PointerInput> = {}): this {
@@ -43,12 +52,12 @@ export class TestEditor {
     return this.pointerDown(x, y, opts).pointerUp(x, y, opts);
   }
 
-  drag(from: [number, number], to: [number, number], steps = 4): this {
-    this.pointerDown(from[0], from[1]);
+  drag(from: [number, number], to: [number, number], steps = 4, opts: Partial<PointerInput> = {}): this {
+    this.pointerDown(from[0], from[1], opts);
     for (let i = 1; i <= steps; i++) {
-      this.pointerMove(from[0] + ((to[0] - from[0]) * i) / steps, from[1] + ((to[1] - from[1]) * i) / steps);
+      this.pointerMove(from[0] + ((to[0] - from[0]) * i) / steps, from[1] + ((to[1] - from[1]) * i) / steps, opts);
     }
-    return this.pointerUp(to[0], to[1]);
+    return this.pointerUp(to[0], to[1], opts);
   }
 
   doubleClick(x: number, y: number): this {

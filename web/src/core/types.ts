@@ -17,6 +17,14 @@ export interface StrokeGeometry {
   meshArea: number;
 }
 
+export interface StrokeBounds {
+  id: string;
+  minX: number;
+  minY: number;
+  maxX: number;
+  maxY: number;
+}
+
 export interface DeformRequest {
   strokeIds: string[];
   /** Scale along the axis: < 1 squashes, > 1 stretches. */
@@ -70,6 +78,8 @@ export interface Core {
   geometry(scene: SceneDoc): StrokeGeometry[];
   /** The innermost stroke whose painted region holds (x, y), or null. */
   strokeAt(scene: SceneDoc, x: number, y: number): string | null;
+  /** The bounding box of each stroke's painted region (outline and caps), canvas pixels. */
+  strokeBounds(scene: SceneDoc): StrokeBounds[];
   deform(scene: SceneDoc, request: DeformRequest): DeformResult;
   /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;

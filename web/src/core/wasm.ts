@@ -8,7 +8,7 @@
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import type { SceneDoc } from "../doc/scene";
-import type { Core, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
+import type { Core, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -61,6 +61,21 @@ export const wasmCore: Core = {
 
   strokeAt(scene: SceneDoc, x: number, y: number): string | null {
     return call(() => raw.strokeAt(json(scene), x, y, OUTLINE_TOLERANCE_PX)) ?? null;
+  },
+
+  strokeBounds(scene: SceneDoc): StrokeBounds[] {
+    return wasmCore.geometry(scene).map((g) => {
+      const b = { id: g.id, minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+      for (const line of [...g.envelopes, ...g.caps]) {
+        for (let i = 0; i + 1 < line.length; i += 2) {
+          b.minX = Math.min(b.minX, line[i]!);
+          b.maxX = Math.max(b.maxX, line[i]!);
+          b.minY = Math.min(b.minY, line[i + 1]!);
+          b.maxY = Math.max(b.maxY, line[i + 1]!);
+        }
+      }
+      return b;
+    });
   },
 
   deform(scene: SceneDoc, request: DeformRequest): DeformResult {

@@ -2,6 +2,7 @@
  * The drawing kept in the browser's localStorage, so that a reload or a crash loses nothing:
  * the scene, the ungrouped points and the attributes of the last confirmed point.
  */
+import { messageOf } from "../util/errors";
 import type { Drawing, Editor, PointAttributes, ViewMode } from "./editor";
 import type { SceneDoc } from "../doc/scene";
 
@@ -59,7 +60,7 @@ export function load(
         : { r: [20, 20], color: ["#e53935", "#1e88e5"], outer: [null, null] };
     return { saved: { version: 1, drawing: { scene, pending }, lastAttributes, view } };
   } catch (e) {
-    return { error: `the autosaved drawing could not be read: ${e instanceof Error ? e.message : String(e)}` };
+    return { error: `the autosaved drawing could not be read: ${messageOf(e)}` };
   }
 }
 
@@ -71,4 +72,23 @@ function isPoint(p: unknown): p is Drawing["pending"][number] {
   if (!p || typeof p !== "object") return false;
   const q = p as Record<string, unknown>;
   return typeof q.x === "number" && Number.isFinite(q.x) && typeof q.y === "number" && Number.isFinite(q.y) && isPair(q.r, "number") && isPair(q.color, "string");
+}
+
+/**
+ * Save after every change of the drawing (once per burst of changes, in a microtask) and when
+ * the page goes away; a refusal of the store shows on the status line.
+ */
+export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "addEventListener">): void {
+  let queued = false;
+  let savedRevision = -1;
+  editor.subscribe(() => {
+    if (queued || editor.revision === savedRevision) return;
+    queued = true;
+    queueMicrotask(() => {
+      queued = false;
+      savedRevision = editor.revision;
+      if (!save(store, editor)) editor.say("Autosave failed: this browser's storage is full or off", true);
+    });
+  });
+  page.addEventListener("pagehide", () => save(store, editor));
 }

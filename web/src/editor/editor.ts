@@ -17,7 +17,9 @@ import {
   minimumPoints,
 } from "../doc/scene";
 import { History } from "../doc/history";
+import { copyStrokes, insertCopies, moveStrokeTo, reorderStrokes, translateStrokes, type Reorder } from "../doc/edit";
 import type { Core } from "../core/types";
+import { messageOf } from "../util/errors";
 
 /** What undo/redo steps through. */
 export interface Drawing {
@@ -60,11 +62,37 @@ export interface Camera {
   y: number;
 }
 
+/** A radius of a stroke's control point, as kept by a deformation lock. */
+export interface RadiusRef {
+  stroke: string;
+  index: number;
+  side: 0 | 1;
+}
+
+/** A control point of a stroke (a fixed point of a deformation). */
+export interface StrokePointRef {
+  stroke: string;
+  index: number;
+}
+
+/** An axis-aligned box in canvas pixels. */
+export interface Rect {
+  minX: number;
+  minY: number;
+  maxX: number;
+  maxY: number;
+}
+
+/** What the editor itself asks of the core: which stroke is where. */
+export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds">;
+
 export type GroupResult = { ok: true; id: string; parent: string | null } | { ok: false; message: string };
 
 /** Largest radius the editor will set by dragging (the format's bound is the core's). */
 export const MAX_DRAG_RADIUS = 1000;
 export const MIN_ZOOM = 0.05;
+/** How far a duplicate lands from its original, canvas pixels down and right. */
+export const DUPLICATE_OFFSET = 10;
 export const MAX_ZOOM = 40;
 
 export const DEFAULT_ATTRIBUTES: PointAttributes = {
@@ -81,21 +109,27 @@ export class Editor {
   private placements = 0;
 
   selection: ReadonlySet<string> = new Set();
+  /** The rubber band being drawn by the Select tool, or null. */
+  brush: Rect | null = null;
+  /** The active tool's id (see tools/index.ts). */
+  tool = "points";
+  /** Lock mode: a click on a circle locks that radius, on a point fixes it. */
+  lockMode = false;
   placement: Placement | null = null;
   lastAttributes: PointAttributes = DEFAULT_ATTRIBUTES;
   view: ViewMode = "construction";
   camera: Camera = { zoom: 1, x: 0, y: 0 };
-  /** Radii kept during deformation, as `stroke:index:side`. */
-  lockedRadii: ReadonlySet<string> = new Set();
-  /** Control points kept in place during deformation, as `stroke:index`. */
-  fixedPoints: ReadonlySet<string> = new Set();
+  /** Radii kept during deformation. */
+  lockedRadii: readonly RadiusRef[] = [];
+  /** Control points kept in place during deformation. */
+  fixedPoints: readonly StrokePointRef[] = [];
   /** The last message for the status line (an error or a hint), or null. */
   message: { text: string; error: boolean } | null = null;
   /** Counts every change of the drawing; views cache on it. */
   revision = 0;
 
   constructor(
-    readonly core: Pick<Core, "strokeAt"> | null = null,
+    readonly core: EditorCore | null = null,
     scene: SceneDoc = emptyScene(),
   ) {
     this.history = new History<Drawing>({ scene, pending: [] });
@@ -337,6 +371,58 @@ export class Editor {
     return true;
   }
 
+  // ---- whole strokes ----
+
+  /** The selected strokes that a move takes along. */
+  selectionMovable(): string[] {
+    return this.scene.strokes.filter((s) => this.selection.has(s.id)).map((s) => s.id);
+  }
+
+  /** Move the selection (and its markings) by (dx, dy); inside a gesture, part of it. */
+  translateSelection(dx: number, dy: number): void {
+    this.apply({ scene: translateStrokes(this.scene, this.selectionMovable(), dx, dy), pending: this.drawing.pending });
+  }
+
+  /** Arrow keys: move the selection by (dx, dy), one undo step per press. */
+  nudge(dx: number, dy: number): boolean {
+    if (this.selection.size === 0) return false;
+    this.translateSelection(dx, dy);
+    return true;
+  }
+
+  /** Ctrl/Cmd+D: copies of the selection (with its markings) 10 px down and right, selected. */
+  duplicate(): boolean {
+    if (this.selection.size === 0) {
+      this.say("Select strokes to duplicate", true);
+      return false;
+    }
+    this.insertStrokes(copyStrokes(this.scene, this.selectionMovable()), DUPLICATE_OFFSET, DUPLICATE_OFFSET);
+    return true;
+  }
+
+  /** Add `strokes` on top under fresh ids, moved by (dx, dy), and select them; one undo step. */
+  insertStrokes(strokes: readonly StrokeDoc[], dx = 0, dy = 0): string[] {
+    if (strokes.length === 0) return [];
+    const { scene, ids } = insertCopies(this.scene, strokes, dx, dy);
+    this.apply({ scene, pending: this.drawing.pending });
+    this.selection = new Set(ids);
+    this.say(`${ids.length} stroke${ids.length === 1 ? "" : "s"} added: ${ids.join(", ")}`);
+    return ids;
+  }
+
+  /** Ctrl/Cmd+] and [ (Shift: to the front, to the back). */
+  reorder(how: Reorder): boolean {
+    const next = reorderStrokes(this.scene, this.selection, how);
+    if (next === this.scene) return false;
+    this.apply({ scene: next, pending: this.drawing.pending });
+    return true;
+  }
+
+  /** The stroke list's drag: stroke `id` to place `index` in the drawing order. */
+  moveStrokeTo(id: string, index: number): void {
+    this.apply({ scene: moveStrokeTo(this.scene, id, index), pending: this.drawing.pending });
+  }
+
   /** Replace the whole scene (deformation result, opened file): one undo step. */
   replaceScene(scene: SceneDoc): void {
     this.apply({ scene, pending: this.drawing.pending });
@@ -348,8 +434,8 @@ export class Editor {
     this.history.cancel();
     this.history.commit({ scene, pending });
     this.selection = new Set();
-    this.lockedRadii = new Set();
-    this.fixedPoints = new Set();
+    this.lockedRadii = [];
+    this.fixedPoints = [];
     this.changed();
   }
 
@@ -381,8 +467,8 @@ export class Editor {
         return rest;
       });
     this.history.commit({ scene: { ...scene, strokes }, pending });
-    this.lockedRadii = new Set([...this.lockedRadii].filter((k) => !gone.has(k.split(":")[0] ?? "")));
-    this.fixedPoints = new Set([...this.fixedPoints].filter((k) => !gone.has(k.split(":")[0] ?? "")));
+    this.lockedRadii = this.lockedRadii.filter((k) => !gone.has(k.stroke));
+    this.fixedPoints = this.fixedPoints.filter((k) => !gone.has(k.stroke));
     this.selection = new Set();
     this.changed();
     return true;
@@ -422,14 +508,74 @@ export class Editor {
     this.emit();
   }
 
-  toggleLockedRadius(stroke: string, index: number, side: 0 | 1): void {
-    this.lockedRadii = toggled(this.lockedRadii, `${stroke}:${index}:${side}`);
+  /** Select every stroke (Ctrl/Cmd+A). */
+  selectAll(): void {
+    this.select(this.scene.strokes.map((s) => s.id));
+  }
+
+  /** Show the rubber band and select what it holds; `null` takes the band away. */
+  setBrush(band: Rect | null, ids: Iterable<string> = this.selection): void {
+    this.brush = band;
+    this.select(ids);
+  }
+
+  setTool(id: string): void {
+    this.tool = id;
     this.emit();
   }
 
-  toggleFixedPoint(stroke: string, index: number): void {
-    this.fixedPoints = toggled(this.fixedPoints, `${stroke}:${index}`);
+  setLockMode(on: boolean): void {
+    this.lockMode = on;
     this.emit();
+  }
+
+  isLocked(stroke: string, index: number, side: 0 | 1): boolean {
+    return this.lockedRadii.some((k) => k.stroke === stroke && k.index === index && k.side === side);
+  }
+
+  isFixed(stroke: string, index: number): boolean {
+    return this.fixedPoints.some((k) => k.stroke === stroke && k.index === index);
+  }
+
+  toggleLockedRadius(ref: RadiusRef): void {
+    const { stroke, index, side } = ref;
+    this.lockedRadii = this.isLocked(stroke, index, side)
+      ? this.lockedRadii.filter((k) => !(k.stroke === stroke && k.index === index && k.side === side))
+      : [...this.lockedRadii, { stroke, index, side }];
+    this.emit();
+  }
+
+  toggleFixedPoint(ref: StrokePointRef): void {
+    const { stroke, index } = ref;
+    this.fixedPoints = this.isFixed(stroke, index)
+      ? this.fixedPoints.filter((k) => !(k.stroke === stroke && k.index === index))
+      : [...this.fixedPoints, { stroke, index }];
+    this.emit();
+  }
+
+  // ---- asking the core where strokes are ----
+
+  /** The innermost stroke whose painted body holds (x, y), or null. */
+  strokeAt(x: number, y: number): string | null {
+    if (!this.core || this.scene.strokes.length === 0) return null;
+    try {
+      return this.core.strokeAt(this.scene, x, y);
+    } catch (e) {
+      this.say(messageOf(e), true);
+      return null;
+    }
+  }
+
+  /** The painted bounding box of each stroke the core can draw. */
+  strokeBounds(): Map<string, Rect> {
+    const out = new Map<string, Rect>();
+    if (!this.core) return out;
+    try {
+      for (const b of this.core.strokeBounds(this.scene)) out.set(b.id, b);
+    } catch (e) {
+      this.say(messageOf(e), true);
+    }
+    return out;
   }
 
   setView(view: ViewMode): void {
@@ -512,13 +658,6 @@ export class Editor {
   private emit(): void {
     for (const listener of this.listeners) listener();
   }
-}
-
-function toggled(set: ReadonlySet<string>, key: string): Set<string> {
-  const next = new Set(set);
-  if (next.has(key)) next.delete(key);
-  else next.add(key);
-  return next;
 }
 
 export function clampRadius(r: number): number {

@@ -1,7 +1,7 @@
 /**
  * What is under the pointer: a control point's centre, or one of its two radius circles.
  * These are the editor's own handles (a disk of the point's radius about its position), not the
- * stroke's geometry, which only the core computes.
+ * stroke's geometry, which only the core computes (`Core.strokeAt` for a stroke's body).
  */
 import type { Editor, PointRef } from "./editor";
 import type { PointDoc } from "../doc/scene";
@@ -13,15 +13,27 @@ export const POINT_HANDLE_PX = 7;
 export const RING_HANDLE_PX = 5;
 
 /**
- * The handle nearest (x, y) in canvas pixels, within the tolerances scaled by the zoom. Points
- * drawn later lie on top, and a centre wins over a ring.
+ * Whose handles the stage draws: the ungrouped points, the selected strokes, and in the
+ * construction view every stroke. Hidden handles catch no clicks.
  */
-export function hitTest(editor: Editor, x: number, y: number): Hit | null {
+export function handlesShown(editor: Editor, strokeId: string): boolean {
+  return editor.view === "construction" || editor.selection.has(strokeId);
+}
+
+/**
+ * The handle nearest (x, y) in canvas pixels, within the tolerances scaled by the zoom. Points
+ * drawn later lie on top, and a centre wins over a ring. Only handles on screen count, and of
+ * those only the strokes `include` accepts (all by default).
+ */
+export function hitTest(editor: Editor, x: number, y: number, include: (strokeId: string) => boolean = () => true): Hit | null {
   const zoom = editor.camera.zoom;
   const pointTol = POINT_HANDLE_PX / zoom;
   const ringTol = RING_HANDLE_PX / zoom;
   const candidates: Array<{ ref: PointRef; p: PointDoc }> = [];
-  for (const s of editor.scene.strokes) s.points.forEach((p, index) => candidates.push({ ref: { stroke: s.id, index }, p }));
+  for (const s of editor.scene.strokes) {
+    if (!handlesShown(editor, s.id) || !include(s.id)) continue;
+    s.points.forEach((p, index) => candidates.push({ ref: { stroke: s.id, index }, p }));
+  }
   editor.pending.forEach((p, index) => candidates.push({ ref: { stroke: null, index }, p }));
 
   let best: Hit | null = null;

@@ -3,23 +3,38 @@
  * pinch zoom about the cursor; Space held pans; the shortcuts of the help dialog.
  */
 import type { Editor } from "../editor/editor";
-import type { PointerInput, Tool } from "../editor/tools/tool";
-import { hitTest } from "../editor/hit";
+import type { PointerInput } from "../editor/tools/tool";
+import type { ToolBox } from "../editor/toolbox";
+import type { SceneDoc } from "../doc/scene";
+import { pasteText, takeSelection } from "../editor/clipboard";
 
 export interface Shortcuts {
   save(): void;
   open(): void;
   fit(): void;
+  /** The core's scene validation, for pasted text. */
+  validate(json: string): SceneDoc;
 }
 
-export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Tool, shortcuts: Shortcuts, coords: HTMLElement): void {
+/** Arrow keys nudge by this many canvas pixels, with Shift by the larger step. */
+export const NUDGE_PX = 1;
+export const NUDGE_SHIFT_PX = 10;
+
+const ARROWS: Record<string, [number, number] | undefined> = {
+  ArrowLeft: [-1, 0],
+  ArrowRight: [1, 0],
+  ArrowUp: [0, -1],
+  ArrowDown: [0, 1],
+};
+
+export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: ToolBox, shortcuts: Shortcuts, coords: HTMLElement): void {
   let space = false;
   const toInput = (e: PointerEvent | MouseEvent): PointerInput => {
     const rect = canvas.getBoundingClientRect();
     const sx = e.clientX - rect.left;
     const sy = e.clientY - rect.top;
     const p = editor.toCanvas(sx, sy);
-    return { sx, sy, x: p.x, y: p.y, button: e.button, shift: e.shiftKey || e.ctrlKey || e.metaKey, space };
+    return { sx, sy, x: p.x, y: p.y, button: e.button, shift: e.shiftKey, alt: e.altKey, mod: e.ctrlKey || e.metaKey, space };
   };
 
   // Touch pinch: with two pointers down the gesture zooms and pans, and the tool lets go.
@@ -66,11 +81,8 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     const input = toInput(e);
     coords.textContent = `${input.x.toFixed(1)}, ${input.y.toFixed(1)} · ${Math.round(editor.camera.zoom * 100)}%`;
     tool.move(input);
-    if (!space && tool.state === "idle") {
-      // Say what a press would grab: a point moves, a circle sets a radius.
-      const hit = hitTest(editor, input.x, input.y);
-      canvas.style.cursor = hit?.kind === "point" ? "move" : hit ? "ew-resize" : "";
-    }
+    // Say what a press would grab: a point moves, a circle sets a radius.
+    if (!space && tool.state === "idle") canvas.style.cursor = tool.cursor(input.x, input.y);
   });
   const release = (e: PointerEvent) => {
     touches.delete(e.pointerId);
@@ -155,11 +167,56 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
       else editor.select([]);
       return;
     }
-    if (!mod && !e.shiftKey && !e.altKey) {
+    if (mod && !e.altKey) {
+      const key = e.key.toLowerCase();
+      if (key === "a") {
+        e.preventDefault(); // not the page's text
+        editor.selectAll();
+      } else if (key === "d") {
+        e.preventDefault();
+        editor.duplicate();
+      } else if (e.code === "BracketRight") {
+        e.preventDefault();
+        editor.reorder(e.shiftKey ? "front" : "forward");
+      } else if (e.code === "BracketLeft") {
+        e.preventDefault();
+        editor.reorder(e.shiftKey ? "back" : "backward");
+      }
+      return;
+    }
+    const arrow = ARROWS[e.key];
+    if (arrow && !e.altKey) {
+      e.preventDefault();
+      const step = e.shiftKey ? NUDGE_SHIFT_PX : NUDGE_PX;
+      editor.nudge(arrow[0] * step, arrow[1] * step);
+      return;
+    }
+    if (!e.shiftKey && !e.altKey) {
       if (e.key === "1") editor.setView("construction");
       if (e.key === "2") editor.setView("flat");
       if (e.key === "3") editor.setView("diffused");
+      const spec = tool.byShortcut(e.key);
+      if (spec) tool.use(spec.id);
     }
+  });
+  // Copy, cut and paste: the system clipboard's own events, so no permission is asked.
+  const typingIn = (target: EventTarget | null) => {
+    const el = target as HTMLElement | null;
+    return !!el && (el.tagName === "INPUT" || el.tagName === "TEXTAREA" || el.isContentEditable);
+  };
+  for (const kind of ["copy", "cut"] as const) {
+    document.addEventListener(kind, (e) => {
+      if (typingIn(e.target) || !e.clipboardData) return;
+      const text = takeSelection(editor, kind === "cut");
+      if (text === null) return;
+      e.clipboardData.setData("text/plain", text);
+      e.preventDefault();
+    });
+  }
+  document.addEventListener("paste", (e) => {
+    if (typingIn(e.target) || !e.clipboardData) return;
+    e.preventDefault();
+    pasteText(editor, e.clipboardData.getData("text/plain"), shortcuts.validate);
   });
   window.addEventListener("keyup", (e) => {
     if (e.code === "Space") {

@@ -6,8 +6,8 @@ import type { Editor } from "../editor/editor";
 import { capOfShape, strokeCaps, type CapShape, type ColorMode, type OutlineMode, DEFAULT_DEGREE, minimumPoints } from "../doc/scene";
 import type { Core, DeformRequest } from "../core/types";
 import type { Stage } from "../view/stage";
-import type { DrawTool } from "../editor/tools/draw";
 import { byId } from "./dom";
+import { messageOf } from "../util/errors";
 
 const areaText = (a: number) => (Number.isFinite(a) ? a.toFixed(1) : "—");
 
@@ -32,7 +32,6 @@ export class Panel {
     private readonly editor: Editor,
     private readonly core: Core,
     private readonly stage: Stage,
-    tool: DrawTool,
   ) {
     const selected = () => this.single();
     this.capStart.addEventListener("change", () => {
@@ -71,8 +70,8 @@ export class Panel {
     byId("group").addEventListener("click", () => editor.group());
     byId("delete").addEventListener("click", () => editor.deleteSelection());
     byId<HTMLInputElement>("lock-mode").addEventListener("change", (e) => {
-      tool.lockMode = (e.target as HTMLInputElement).checked;
-      editor.say(tool.lockMode ? "Lock mode: click a circle to lock that radius, a point to fix it" : "Lock mode off");
+      editor.setLockMode((e.target as HTMLInputElement).checked);
+      editor.say(editor.lockMode ? "Lock mode: click a circle to lock that radius, a point to fix it" : "Lock mode off");
     });
 
     this.factor.addEventListener("pointerdown", () => this.beginDeform());
@@ -105,7 +104,6 @@ export class Panel {
       return Number.isFinite(v) ? v : fallback;
     };
     const ids = [...this.editor.selection];
-    const picked = (key: string) => ids.includes(key.split(":")[0] ?? "");
     return {
       strokeIds: ids,
       factor,
@@ -113,14 +111,8 @@ export class Panel {
       method: byId<HTMLSelectElement>("deform-method").value === "annealing" ? "annealing" : "exact",
       iterations: Math.round(num("deform-iterations", 200)),
       rate: num("deform-rate", 0.02),
-      lockedRadii: [...this.editor.lockedRadii].filter(picked).map((k) => {
-        const [s, i, side] = k.split(":");
-        return [s ?? "", Number(i), side === "1" ? 1 : 0] as [string, number, 0 | 1];
-      }),
-      fixedPoints: [...this.editor.fixedPoints].filter(picked).map((k) => {
-        const [s, i] = k.split(":");
-        return [s ?? "", Number(i)] as [string, number];
-      }),
+      lockedRadii: this.editor.lockedRadii.filter((k) => this.editor.selection.has(k.stroke)).map((k) => [k.stroke, k.index, k.side]),
+      fixedPoints: this.editor.fixedPoints.filter((k) => this.editor.selection.has(k.stroke)).map((k) => [k.stroke, k.index]),
       seed: this.seed,
     };
   }
@@ -140,7 +132,7 @@ export class Panel {
       byId<HTMLOutputElement>("area-before").value = areaText(before);
       byId<HTMLOutputElement>("area-after").value = areaText(after);
     } catch (e) {
-      this.editor.say(e instanceof Error ? e.message : String(e), true);
+      this.editor.say(messageOf(e), true);
     }
   }
 

@@ -4,6 +4,7 @@
  */
 import type { SceneDoc, StrokeDoc } from "../doc/scene";
 import type { Core, StrokeGeometry } from "../core/types";
+import { messageOf } from "../util/errors";
 
 export class GeometryCache {
   private readonly byStroke = new WeakMap<StrokeDoc, StrokeGeometry | Error>();
@@ -23,7 +24,7 @@ export class GeometryCache {
     } catch (e) {
       // The core named the stroke as the only one of its scene: give its place in this one.
       const index = scene.strokes.indexOf(stroke);
-      const message = (e instanceof Error ? e.message : String(e)).replace(/^strokes\[0\]/gm, `strokes[${index}]`);
+      const message = messageOf(e).replace(/^strokes\[0\]/gm, `strokes[${index}]`);
       result = new Error(message);
     }
     this.byStroke.set(stroke, result);

@@ -8,6 +8,8 @@ import type { Editor, PointAttributes } from "../editor/editor";
 import type { PointDoc, SceneDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
+import { messageOf } from "../util/errors";
+import { handlesShown } from "../editor/hit";
 
 export const ENVELOPE_COLORS = ["#00e676", "#b040ff"] as const;
 export const SKELETON_COLOR = "#ffffff";
@@ -178,7 +180,7 @@ export class Stage {
       this.pictureKey = "";
       return !this.diffusionConverged;
     } catch (e) {
-      this.onError(e instanceof Error ? e.message : String(e));
+      this.onError(messageOf(e));
       this.releaseDiffusion();
       return false;
     }
@@ -213,7 +215,7 @@ export class Stage {
       this.pictureKey = key;
       return true;
     } catch (e) {
-      this.onError(e instanceof Error ? e.message : String(e));
+      this.onError(messageOf(e));
       return false;
     }
   }
@@ -256,13 +258,19 @@ export class Stage {
     }
     for (const stroke of scene.strokes) {
       const selected = editor.selection.has(stroke.id);
-      if (view === "construction" || selected) {
-        stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
-      }
+      if (handlesShown(editor, stroke.id)) stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
     }
     this.drawPending(editor.pending, px);
     const placement = editor.placement;
     if (placement && !placement.editing) this.drawPreview(placement.x, placement.y, placement.attrs, px);
+    if (editor.brush) {
+      const b = editor.brush;
+      ctx.fillStyle = "rgba(100, 170, 255, 0.12)";
+      ctx.fillRect(b.minX, b.minY, b.maxX - b.minX, b.maxY - b.minY);
+      ctx.strokeStyle = "rgba(100, 170, 255, 0.9)";
+      ctx.lineWidth = px;
+      ctx.strokeRect(b.minX, b.minY, b.maxX - b.minX, b.maxY - b.minY);
+    }
 
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.strokeStyle = "rgba(255,255,255,0.25)";
@@ -320,7 +328,7 @@ export class Stage {
     const ctx = this.ctx;
     const editor = this.editor;
     for (const side of [0, 1] as const) {
-      const locked = stroke !== null && editor.lockedRadii.has(`${stroke}:${index}:${side}`);
+      const locked = stroke !== null && editor.isLocked(stroke, index, side);
       ctx.beginPath();
       ctx.arc(p.x, p.y, Math.max(p.r[side], 0), 0, Math.PI * 2);
       ctx.setLineDash(locked ? [6 * px, 4 * px] : []);
@@ -332,7 +340,7 @@ export class Stage {
       ctx.stroke();
     }
     ctx.setLineDash([]);
-    const fixed = stroke !== null && editor.fixedPoints.has(`${stroke}:${index}`);
+    const fixed = stroke !== null && editor.isFixed(stroke, index);
     const size = (selected ? 5 : 4) * px;
     ctx.beginPath();
     if (fixed) ctx.rect(p.x - size, p.y - size, 2 * size, 2 * size);

@@ -1,3 +1,10 @@
+/**
+ * Tools are small state machines (the tldraw way): one file per tool under this folder, each
+ * registered by one line in `index.ts`. The toolbox forwards canvas input to the active tool;
+ * tests drive a tool headlessly through the same calls.
+ */
+import type { Editor } from "../editor";
+
 /** Pointer input as tools see it: screen position (for panning) and canvas position. */
 export interface PointerInput {
   sx: number;
@@ -7,6 +14,10 @@ export interface PointerInput {
   /** 0 primary, 1 middle, 2 secondary. */
   button: number;
   shift: boolean;
+  /** Alt (Option on a Mac). */
+  alt: boolean;
+  /** Ctrl, or Cmd on a Mac. */
+  mod: boolean;
   /** Space held: the pointer pans. */
   space: boolean;
 }
@@ -21,4 +32,26 @@ export interface Tool {
   contextMenu(e: PointerInput): void;
   /** Escape or lost pointer: drop whatever is in progress. */
   cancel(): void;
+  /** The mouse cursor over (x, y) while idle. */
+  cursor?(x: number, y: number): string;
+}
+
+/** What the registry knows of a tool: its button, its shortcut and how to make one. */
+export interface ToolSpec {
+  /** Stable id, e.g. "select". */
+  readonly id: string;
+  /** The toolbar button's accessible name, e.g. "Select". */
+  readonly label: string;
+  /** The key that picks the tool, lower case, e.g. "v". */
+  readonly shortcut: string;
+  /** One line for the button's tooltip and the help. */
+  readonly hint: string;
+  create(editor: Editor): Tool;
+}
+
+/** Movement in screen pixels below which a press is a click. */
+export const CLICK_SLOP_PX = 3;
+
+export function movedBeyondSlop(e: PointerInput, sx: number, sy: number): boolean {
+  return Math.hypot(e.sx - sx, e.sy - sy) >= CLICK_SLOP_PX;
 }

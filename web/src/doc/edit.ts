@@ -1,0 +1,115 @@
+/**
+ * Whole-stroke edits of a scene, as pure functions from a scene to a new one (records that do
+ * not change keep their object, so cached geometry stays valid). Markings (strokes with a
+ * `parent`) go with their parent: moved, copied and duplicated with it.
+ */
+import type { SceneDoc, StrokeDoc } from "./scene";
+
+/** `ids` and every marking inside them, at any depth. */
+export function withMarkings(scene: SceneDoc, ids: Iterable<string>): Set<string> {
+  const out = new Set(ids);
+  let grew = true;
+  while (grew) {
+    grew = false;
+    for (const s of scene.strokes) {
+      if (s.parent !== undefined && out.has(s.parent) && !out.has(s.id)) {
+        out.add(s.id);
+        grew = true;
+      }
+    }
+  }
+  return out;
+}
+
+/** Move the strokes `ids` and their markings by (dx, dy). */
+export function translateStrokes(scene: SceneDoc, ids: Iterable<string>, dx: number, dy: number): SceneDoc {
+  if (!Number.isFinite(dx) || !Number.isFinite(dy) || (dx === 0 && dy === 0)) return scene;
+  const moving = withMarkings(scene, ids);
+  if (moving.size === 0) return scene;
+  return {
+    ...scene,
+    strokes: scene.strokes.map((s) => (moving.has(s.id) ? { ...s, points: s.points.map((p) => ({ ...p, x: p.x + dx, y: p.y + dy })) } : s)),
+  };
+}
+
+export type Reorder = "forward" | "backward" | "front" | "back";
+
+/**
+ * Raise or lower the strokes `ids` in the drawing order (later strokes paint on top), keeping
+ * their order among themselves: one step past the next unselected stroke, or to the very end.
+ */
+export function reorderStrokes(scene: SceneDoc, ids: ReadonlySet<string>, how: Reorder): SceneDoc {
+  const picked = scene.strokes.filter((s) => ids.has(s.id));
+  const others = scene.strokes.filter((s) => !ids.has(s.id));
+  if (picked.length === 0 || others.length === 0) return scene;
+  let strokes: StrokeDoc[];
+  if (how === "front") strokes = [...others, ...picked];
+  else if (how === "back") strokes = [...picked, ...others];
+  else {
+    strokes = [...scene.strokes];
+    // Walk against the direction of travel so that a block of selected strokes moves together.
+    const order = how === "forward" ? [...strokes.keys()].reverse() : [...strokes.keys()];
+    const step = how === "forward" ? 1 : -1;
+    for (const i of order) {
+      const s = strokes[i]!;
+      const j = i + step;
+      const neighbour = strokes[j];
+      if (!ids.has(s.id) || !neighbour || ids.has(neighbour.id)) continue;
+      strokes[i] = neighbour;
+      strokes[j] = s;
+    }
+  }
+  return strokes.every((s, i) => s === scene.strokes[i]) ? scene : { ...scene, strokes };
+}
+
+/** Move stroke `id` to position `to` of the list (the stroke list's drag). */
+export function moveStrokeTo(scene: SceneDoc, id: string, to: number): SceneDoc {
+  const from = scene.strokes.findIndex((s) => s.id === id);
+  if (from < 0 || !Number.isInteger(to)) return scene;
+  const target = Math.max(0, Math.min(scene.strokes.length - 1, to));
+  if (target === from) return scene;
+  const strokes = [...scene.strokes];
+  const [s] = strokes.splice(from, 1);
+  strokes.splice(target, 0, s!);
+  return { ...scene, strokes };
+}
+
+/** The strokes `ids` and their markings, in drawing order, as deep copies. */
+export function copyStrokes(scene: SceneDoc, ids: Iterable<string>): StrokeDoc[] {
+  const picked = withMarkings(scene, ids);
+  return scene.strokes.filter((s) => picked.has(s.id)).map((s) => JSON.parse(JSON.stringify(s)) as StrokeDoc);
+}
+
+/**
+ * Add copies of `strokes` on top of the scene, moved by (dx, dy), each under a fresh id (its
+ * own if the scene does not use it yet, else `<id>-2`, `<id>-3`, ...). A marking keeps its
+ * parent when the parent comes along (under the parent's new id); otherwise it has none, as
+ * the stroke it named may not be the one in this scene.
+ */
+export function insertCopies(scene: SceneDoc, strokes: readonly StrokeDoc[], dx: number, dy: number): { scene: SceneDoc; ids: string[] } {
+  const used = new Set(scene.strokes.map((s) => s.id));
+  const renamed = new Map<string, string>();
+  for (const s of strokes) {
+    const id = uniqueId(s.id, used);
+    used.add(id);
+    renamed.set(s.id, id);
+  }
+  const added = strokes.map((s) => {
+    const { parent, ...rest } = s;
+    const copy: StrokeDoc = { ...rest, id: renamed.get(s.id)!, points: s.points.map((p) => ({ ...p, x: p.x + dx, y: p.y + dy })) };
+    const newParent = parent === undefined ? undefined : renamed.get(parent);
+    if (newParent !== undefined) copy.parent = newParent;
+    return copy;
+  });
+  return { scene: { ...scene, strokes: [...scene.strokes, ...added] }, ids: added.map((s) => s.id) };
+}
+
+/** `id` if unused, else the first of `<id>-2`, `<id>-3`, ... that is. */
+export function uniqueId(id: string, used: ReadonlySet<string>): string {
+  if (!used.has(id)) return id;
+  const base = id.replace(/-\d+$/, "");
+  for (let n = 2; ; n++) {
+    const candidate = `${base}-${n}`;
+    if (!used.has(candidate)) return candidate;
+  }
+}

@@ -1,0 +1,96 @@
+/**
+ * What every drawing tool shares: panning (Space+drag, middle button), and the handles of
+ * control points, where a drag moves the point or sets a radius and, in lock mode, a click
+ * locks a radius or fixes a point. A tool embeds these states in its own machine:
+ *
+ *   pointingHandle → draggingPoint | draggingRadius → (up) idle
+ *   panning → (up) idle
+ */
+import type { Editor, PointRef } from "../editor";
+import type { Hit } from "../hit";
+import { movedBeyondSlop, type PointerInput } from "./tool";
+
+export type HandleState =
+  | { name: "pointingHandle"; sx: number; sy: number; hit: Hit; additive: boolean }
+  | { name: "draggingPoint"; ref: PointRef; dx: number; dy: number }
+  | { name: "draggingRadius"; ref: PointRef; side: 0 | 1 }
+  | { name: "panning"; sx: number; sy: number };
+
+export function isPan(e: PointerInput): boolean {
+  return e.button === 1 || (e.button === 0 && e.space);
+}
+
+/** Shift-click and Ctrl/Cmd-click add to (or take from) the selection. */
+export function additive(e: PointerInput): boolean {
+  return e.shift || e.mod;
+}
+
+/** The state after a move in one of the shared states. */
+export function moveHandle(editor: Editor, s: HandleState, e: PointerInput): HandleState | "idle" {
+  switch (s.name) {
+    case "panning": {
+      const { zoom, x, y } = editor.camera;
+      editor.setCamera({ zoom, x: x + e.sx - s.sx, y: y + e.sy - s.sy });
+      return { name: "panning", sx: e.sx, sy: e.sy };
+    }
+    case "pointingHandle": {
+      if (editor.lockMode || !movedBeyondSlop(e, s.sx, s.sy)) return s;
+      const point = editor.point(s.hit.ref);
+      if (!point) return "idle";
+      editor.beginGesture();
+      if (s.hit.ref.stroke !== null && !editor.selection.has(s.hit.ref.stroke)) editor.select([s.hit.ref.stroke], s.additive);
+      const next: HandleState =
+        s.hit.kind === "point"
+          ? (() => {
+              const start = editor.toCanvas(s.sx, s.sy);
+              return { name: "draggingPoint", ref: s.hit.ref, dx: point.x - start.x, dy: point.y - start.y } as const;
+            })()
+          : { name: "draggingRadius", ref: s.hit.ref, side: s.hit.side };
+      return moveHandle(editor, next, e);
+    }
+    case "draggingPoint":
+      editor.movePoint(s.ref, e.x + s.dx, e.y + s.dy);
+      return s;
+    case "draggingRadius": {
+      const point = editor.point(s.ref);
+      if (point) editor.setRadius(s.ref, s.side, Math.hypot(e.x - point.x, e.y - point.y));
+      return s;
+    }
+  }
+}
+
+/** Finish a shared state on release. */
+export function upHandle(editor: Editor, s: HandleState): void {
+  switch (s.name) {
+    case "pointingHandle":
+      clickHandle(editor, s.hit, s.additive);
+      return;
+    case "draggingPoint":
+    case "draggingRadius":
+      editor.endGesture();
+      return;
+    case "panning":
+      return;
+  }
+}
+
+export function cancelHandle(editor: Editor, s: HandleState): void {
+  if (s.name === "draggingPoint" || s.name === "draggingRadius") editor.cancelGesture();
+}
+
+/** A click on a handle: in lock mode it toggles the lock, otherwise it selects the stroke. */
+function clickHandle(editor: Editor, hit: Hit, additiveClick: boolean): void {
+  const stroke = hit.ref.stroke;
+  if (stroke === null) return;
+  if (editor.lockMode) {
+    if (hit.kind === "radius") editor.toggleLockedRadius({ stroke, index: hit.ref.index, side: hit.side });
+    else editor.toggleFixedPoint({ stroke, index: hit.ref.index });
+    return;
+  }
+  editor.select([stroke], additiveClick);
+}
+
+/** The cursor over a handle: a point moves, a circle sets a radius. */
+export function handleCursor(hit: Hit | null): string {
+  return hit?.kind === "point" ? "move" : hit ? "ew-resize" : "";
+}

@@ -1,0 +1,162 @@
+/**
+ * The Select tool (V): a click on a stroke's painted body selects it (the core says which body
+ * is under the pointer), Shift/Ctrl/Cmd-click adds or removes it, a drag on a stroke moves the
+ * selection (one undo step; markings move with their parent), a drag on empty canvas draws a
+ * rubber band that selects the strokes lying wholly inside it. The handles of selected strokes
+ * work as in the Points tool: drag a point or a circle, double-click a point for its window.
+ *
+ * States: idle → pointingStroke → (move) translating → (up) idle
+ *         idle → pointingCanvas → (move) brushing → (up) idle
+ *         idle → pointingHandle → draggingPoint | draggingRadius → idle   (handles.ts)
+ *         idle → panning → idle
+ */
+import type { Editor, Rect } from "../editor";
+import { hitTest } from "../hit";
+import { additive, cancelHandle, handleCursor, isPan, moveHandle, upHandle, type HandleState } from "./handles";
+import { movedBeyondSlop, type PointerInput, type Tool, type ToolSpec } from "./tool";
+
+type State =
+  | { name: "idle" }
+  | { name: "pointingStroke"; sx: number; sy: number; x: number; y: number; id: string; additive: boolean }
+  | { name: "translating"; x: number; y: number }
+  | { name: "pointingCanvas"; sx: number; sy: number; x: number; y: number; additive: boolean }
+  | { name: "brushing"; x: number; y: number; additive: boolean; before: ReadonlySet<string>; bounds: ReadonlyMap<string, Rect> }
+  | HandleState;
+
+export class SelectTool implements Tool {
+  private current: State = { name: "idle" };
+
+  constructor(private readonly editor: Editor) {}
+
+  get state(): string {
+    return this.current.name;
+  }
+
+  private handleAt(x: number, y: number) {
+    return hitTest(this.editor, x, y, (id) => this.editor.selection.has(id));
+  }
+
+  down(e: PointerInput): void {
+    const editor = this.editor;
+    if (isPan(e)) {
+      this.current = { name: "panning", sx: e.sx, sy: e.sy };
+      return;
+    }
+    if (e.button !== 0) return;
+    if (editor.placement) editor.confirmPlacement();
+    const hit = this.handleAt(e.x, e.y);
+    if (hit) {
+      this.current = { name: "pointingHandle", sx: e.sx, sy: e.sy, hit, additive: additive(e) };
+      return;
+    }
+    const id = editor.strokeAt(e.x, e.y);
+    this.current =
+      id !== null
+        ? { name: "pointingStroke", sx: e.sx, sy: e.sy, x: e.x, y: e.y, id, additive: additive(e) }
+        : { name: "pointingCanvas", sx: e.sx, sy: e.sy, x: e.x, y: e.y, additive: additive(e) };
+  }
+
+  move(e: PointerInput): void {
+    const editor = this.editor;
+    const s = this.current;
+    switch (s.name) {
+      case "idle":
+        return;
+      case "pointingStroke": {
+        if (!movedBeyondSlop(e, s.sx, s.sy)) return;
+        // Dragging an unselected stroke moves it alone (or with the selection, Shift held).
+        if (!editor.selection.has(s.id)) editor.select([s.id], s.additive);
+        if (editor.selectionMovable().length === 0) {
+          this.current = { name: "idle" };
+          return;
+        }
+        editor.beginGesture();
+        this.current = { name: "translating", x: s.x, y: s.y };
+        this.move(e);
+        return;
+      }
+      case "translating":
+        editor.translateSelection(e.x - s.x, e.y - s.y);
+        this.current = { name: "translating", x: e.x, y: e.y };
+        return;
+      case "pointingCanvas": {
+        if (!movedBeyondSlop(e, s.sx, s.sy)) return;
+        this.current = { name: "brushing", x: s.x, y: s.y, additive: s.additive, before: editor.selection, bounds: editor.strokeBounds() };
+        this.move(e);
+        return;
+      }
+      case "brushing": {
+        const band: Rect = { minX: Math.min(s.x, e.x), minY: Math.min(s.y, e.y), maxX: Math.max(s.x, e.x), maxY: Math.max(s.y, e.y) };
+        const inside = [...s.bounds].filter(([, b]) => contains(band, b)).map(([id]) => id);
+        editor.setBrush(band, s.additive ? [...s.before, ...inside] : inside);
+        return;
+      }
+      default: {
+        const next = moveHandle(editor, s, e);
+        this.current = next === "idle" ? { name: "idle" } : next;
+      }
+    }
+  }
+
+  up(_e: PointerInput): void {
+    const editor = this.editor;
+    const s = this.current;
+    this.current = { name: "idle" };
+    switch (s.name) {
+      case "idle":
+        return;
+      case "pointingStroke":
+        editor.select([s.id], s.additive);
+        return;
+      case "translating":
+        editor.endGesture();
+        return;
+      case "pointingCanvas":
+        if (!s.additive) editor.select([]);
+        return;
+      case "brushing":
+        editor.setBrush(null);
+        return;
+      default:
+        upHandle(editor, s);
+    }
+  }
+
+  doubleClick(e: PointerInput): void {
+    const hit = this.handleAt(e.x, e.y);
+    if (hit?.kind === "point" && !this.editor.lockMode) this.editor.openPointWindow(hit.ref);
+  }
+
+  contextMenu(_e: PointerInput): void {
+    this.cancel();
+  }
+
+  cancel(): void {
+    const editor = this.editor;
+    const s = this.current;
+    this.current = { name: "idle" };
+    if (s.name === "translating") editor.cancelGesture();
+    else if (s.name === "brushing") {
+      editor.setBrush(null);
+      editor.select(s.before);
+    } else if (s.name === "pointingHandle" || s.name === "draggingPoint" || s.name === "draggingRadius" || s.name === "panning") {
+      cancelHandle(editor, s);
+    }
+  }
+
+  cursor(x: number, y: number): string {
+    return handleCursor(this.handleAt(x, y));
+  }
+}
+
+function contains(outer: Rect, inner: Rect): boolean {
+  return inner.minX >= outer.minX && inner.maxX <= outer.maxX && inner.minY >= outer.minY && inner.maxY <= outer.maxY;
+}
+
+export const selectTool: ToolSpec = {
+  id: "select",
+  label: "Select",
+  shortcut: "v",
+  hint: "click a stroke to select it, drag to move, drag on empty canvas for a band",
+  create: (editor) => new SelectTool(editor),
+};
