@@ -209,3 +209,63 @@ describe("deformation and pictures", () => {
     expect(Array.from(core.png(straight(10), "flat").slice(0, 4))).toEqual([137, 80, 78, 71]);
   });
 });
+
+describe("whole-stroke and point editing through the core", () => {
+  const vase = () => core.normalizeScene(readFileSync(examplesDir + "vase.json", "utf8"));
+
+  it("the Select tool picks the vase's body and bands through the core's painted bounds", () => {
+    const t = new TestEditor(core, vase()).use("select");
+    const v = t.editor.stroke("vase")!;
+    const mid = v.points[Math.floor(v.points.length / 2)]!;
+    const bounds = core.strokeBounds(t.editor.scene);
+    expect(bounds.map((b) => b.id)).toEqual(t.editor.scene.strokes.map((s) => s.id));
+    for (const b of bounds) expect(b.minX < b.maxX && b.minY < b.maxY).toBe(true);
+    const box = bounds.find((b) => b.id === "vase")!;
+    t.drag([box.minX - 5, box.minY - 5], [box.maxX + 5, box.maxY + 5]);
+    expect([...t.editor.selection].sort()).toEqual(t.editor.scene.strokes.map((s) => s.id).sort());
+    t.click(5, 5);
+    expect(t.editor.selection.size).toBe(0);
+    const at = core.strokeAt(t.editor.scene, mid.x, mid.y);
+    t.click(mid.x, mid.y);
+    expect([...t.editor.selection]).toEqual([at]);
+  });
+
+  it("moving the vase moves its markings with it; dragging one of its points makes them follow by the core's binding", () => {
+    const t = new TestEditor(core, vase()).use("select");
+    const before = t.editor.scene;
+    t.editor.select(["vase"]);
+    t.editor.nudge(10, -10);
+    for (const s of t.editor.scene.strokes) {
+      const old = before.strokes.find((o) => o.id === s.id)!;
+      s.points.forEach((p, i) => {
+        expect(p.x - old.points[i]!.x).toBeCloseTo(10, 9);
+        expect(p.y - old.points[i]!.y).toBeCloseTo(-10, 9);
+      });
+    }
+    // Widen the vase at every point by dragging radii: its markings move outward, and back.
+    const start = t.editor.scene;
+    t.editor.beginGesture();
+    start.strokes[0]!.points.forEach((p, i) => t.editor.setRadius({ stroke: "vase", index: i }, 0, p.r[0] * 1.5));
+    const wide = t.editor.scene;
+    const moved = wide.strokes.filter((s) => s.parent === "vase").some((s) => s !== start.strokes.find((o) => o.id === s.id));
+    expect(moved).toBe(true);
+    start.strokes[0]!.points.forEach((p, i) => t.editor.setRadius({ stroke: "vase", index: i }, 0, p.r[0]));
+    t.editor.endGesture();
+    // Back where it started: the markings' own records come back exactly.
+    expect(t.editor.scene.strokes.slice(1)).toEqual(start.strokes.slice(1));
+  });
+
+  it("Alt-click inserts a control point into the skeleton, the stroke nearly unchanged", () => {
+    const t = new TestEditor(core, straight(15)).use("select");
+    t.click(250, 200, { alt: true });
+    const bar = t.editor.stroke("bar")!;
+    expect(bar.points).toHaveLength(5);
+    expect(t.editor.selectedPoints).toHaveLength(1);
+    const index = t.editor.selectedPoints[0]!.index;
+    expect(bar.points[index]!.y).toBeCloseTo(200, 9);
+    expect(bar.points[0]).toEqual({ x: 100, y: 200, r: [15, 15], color: ["#ff0000", "#0000ff"] });
+    // Far from any skeleton: nothing.
+    t.click(250, 300, { alt: true });
+    expect(t.editor.stroke("bar")!.points).toHaveLength(5);
+  });
+});

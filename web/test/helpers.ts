@@ -17,7 +17,7 @@ export class TestEditor {
 
   /** A stand-in core may give only the calls a test uses; the others find nothing. */
   constructor(core: Partial<EditorCore> | null = null, scene?: SceneDoc) {
-    const full: EditorCore | null = core && { strokeAt: () => null, strokeBounds: () => [], ...core };
+    const full: EditorCore | null = core && { strokeAt: () => null, strokeBounds: () => [], followParents: (_before, after) => after, insertPoint: () => null, ...core };
     this.editor = new Editor(full, scene);
     this.tool = new ToolBox(this.editor, TOOLS);
   }

@@ -21,7 +21,7 @@ function boxOf(s: StrokeDoc): StrokeBounds {
     maxY: Math.max(...s.points.map((p) => p.y + r(p))),
   };
 }
-const boxCore: EditorCore = {
+const boxCore: Pick<EditorCore, "strokeAt" | "strokeBounds"> = {
   strokeBounds: (scene: SceneDoc) => scene.strokes.map(boxOf),
   strokeAt: (scene: SceneDoc, x: number, y: number) => {
     for (const s of [...scene.strokes].reverse()) {
@@ -82,7 +82,7 @@ describe("the Select tool", () => {
     expect(ids(t)).toEqual(["b"]);
     t.click(100, 103, { shift: true });
     expect(ids(t)).toEqual(["a", "b"]);
-    t.click(100, 300, { shift: true });
+    t.click(130, 296, { shift: true }); // b's body, off its handles
     expect(ids(t)).toEqual(["a"]);
     t.click(600, 600);
     expect(ids(t)).toEqual([]);
@@ -253,5 +253,201 @@ describe("whole-stroke commands", () => {
     expect(order()).toBe("mba");
     t.editor.undo();
     expect(order()).toBe("bam");
+  });
+});
+
+describe("the stroke list: rename, hide, lock", () => {
+  it("rename keeps ids unique, and markings' parent, selection and locks follow", () => {
+    const t = new TestEditor(boxCore, scene());
+    t.editor.select(["a"]);
+    t.editor.toggleLockedRadius({ stroke: "a", index: 1, side: 0 });
+    expect(t.editor.renameStroke("a", "b")).toBe(false);
+    expect(t.editor.message).toEqual({ text: "Not renamed: another stroke is already called b", error: true });
+    expect(t.editor.renameStroke("a", "  ")).toBe(false);
+    expect(t.editor.renameStroke("a", "body:1")).toBe(true);
+    expect(t.editor.scene.strokes.map((s) => [s.id, s.parent ?? null])).toEqual([
+      ["body:1", null],
+      ["m", "body:1"],
+      ["b", null],
+    ]);
+    expect(ids(t)).toEqual(["body:1"]);
+    // An id with ':' keeps its locks (they are records, not "id:index:side" strings).
+    expect(t.editor.lockedRadii).toEqual([{ stroke: "body:1", index: 1, side: 0 }]);
+    expect(t.editor.isLocked("body:1", 1, 0)).toBe(true);
+    t.editor.undo();
+    expect(t.editor.scene.strokes[1]?.parent).toBe("a");
+  });
+
+  it("a hidden stroke is not drawn and not hit; a locked one is drawn but not hit, banded or moved", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.setHidden("a", true);
+    expect(t.editor.visibleScene.strokes.map((s) => [s.id, s.parent ?? null])).toEqual([
+      ["m", null],
+      ["b", null],
+    ]);
+    t.click(100, 100);
+    expect(ids(t)).toEqual([]);
+    t.editor.setHidden("a", false);
+    expect(t.editor.visibleScene).toBe(t.editor.scene);
+    t.editor.setLocked("b", true);
+    t.click(100, 300);
+    expect(ids(t)).toEqual([]);
+    t.drag([50, 250], [400, 350]);
+    expect(ids(t)).toEqual([]);
+    t.editor.select(["b"]);
+    expect(t.editor.nudge(5, 0)).toBe(true);
+    expect(xs(t, "b")).toEqual([100, 120, 140, 160]);
+  });
+});
+
+describe("markings follow every edit of their parent", () => {
+  it("a drag of the parent's point asks the core to re-place the untouched markings, from the gesture's start", () => {
+    const calls: Array<{ before: SceneDoc; ids: readonly string[] }> = [];
+    const core = {
+      ...boxCore,
+      followParents: (before: SceneDoc, after: SceneDoc, ids: readonly string[]) => {
+        calls.push({ before, ids });
+        // A stand-in rule: the marking moves by the parent's first point's displacement.
+        const p0 = before.strokes.find((s) => s.id === "a")!.points[0]!;
+        const q0 = after.strokes.find((s) => s.id === "a")!.points[0]!;
+        return {
+          ...after,
+          strokes: after.strokes.map((s) =>
+            ids.includes(s.id) ? { ...s, points: before.strokes.find((b) => b.id === s.id)!.points.map((p) => ({ ...p, x: p.x + q0.x - p0.x, y: p.y + q0.y - p0.y })) } : s,
+          ),
+        };
+      },
+    };
+    const t = new TestEditor(core, scene()).use("select");
+    const start = t.editor.scene;
+    t.editor.select(["a"]);
+    t.drag([100, 100], [100, 150], 5);
+    expect(calls.length).toBe(5);
+    expect(calls.every((c) => c.before === start && c.ids.join() === "m")).toBe(true);
+    expect(t.editor.stroke("m")!.points.map((p) => p.y)).toEqual([150, 150, 150, 150]);
+    // Dragging the marking itself moves it alone; the core is not asked.
+    t.drag([130, 104], [130, 114]);
+    expect(calls.length).toBe(5);
+    expect(t.editor.stroke("m")!.points[0]!.y).toBe(160);
+    t.editor.undo();
+    t.editor.undo();
+    expect(t.editor.stroke("m")!.points[0]!.y).toBe(100);
+  });
+});
+
+describe("transform handles on the selection box", () => {
+  it("a corner scales the selection about the opposite corner, radii with it, one undo step", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["b"]);
+    expect(t.editor.selectionBounds()).toEqual({ minX: 95, minY: 295, maxX: 165, maxY: 305 });
+    // The se handle sits 8 px out from the corner (165, 305); the scale is the pointer's
+    // progress along the line from the fixed corner (95, 295).
+    t.drag([173, 313], [173 + 78, 313 + 18], 3).expectState("idle");
+    const b = t.editor.stroke("b")!;
+    expect(b.points.map((p) => p.x)).toEqual([105, 145, 185, 225]);
+    expect(b.points.map((p) => p.r)).toEqual(Array(4).fill([10, 10]));
+    expect(b.points.every((p) => Math.abs(p.y - 305) < 1e-9)).toBe(true);
+    t.editor.undo();
+    expect(xs(t, "b")).toEqual([100, 120, 140, 160]);
+  });
+
+  it("the knob above the box rotates about its centre; markings turn with their parent", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["a"]);
+    const box = t.editor.selectionBounds()!;
+    const cx = (box.minX + box.maxX) / 2;
+    const cy = (box.minY + box.maxY) / 2;
+    t.drag([cx, box.minY - 24], [cx + 50, cy], 4);
+    const a = t.editor.stroke("a")!;
+    const m = t.editor.stroke("m")!;
+    // A quarter turn clockwise on screen: (x, y) → (cx − (y − cy), cy + (x − cx)).
+    expect(a.points[0]!.x).toBeCloseTo(cx, 9);
+    expect(a.points[0]!.y).toBeCloseTo(cy + (100 - cx), 9);
+    expect(m.points[0]!.y).toBeCloseTo(cy + (110 - cx), 9);
+    expect(a.points[0]!.r).toEqual([5, 5]);
+  });
+
+  it("a scale that would push a radius past the bound is refused with a message", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["b"]);
+    t.drag([173, 313], [173 + 78 * 300, 313 + 18 * 300], 1);
+    expect(t.editor.message?.error).toBe(true);
+    expect(xs(t, "b")).toEqual([100, 120, 140, 160]);
+  });
+});
+
+describe("point editing", () => {
+  it("a click on a point of a selected stroke picks it; Delete removes the picked points, one undo step", () => {
+    const t = new TestEditor(boxCore, { ...scene(), strokes: [{ ...stroke("b", 100, 300), points: [...stroke("b", 100, 300).points, { x: 180, y: 300, r: [5, 5], color: ["#000000", "#ffffff"] }] }] }).use("select");
+    t.editor.select(["b"]);
+    t.editor.toggleFixedPoint({ stroke: "b", index: 4 });
+    t.click(120, 300);
+    expect(t.editor.selectedPoints).toEqual([{ stroke: "b", index: 1 }]);
+    expect(t.editor.deleteSelection()).toBe(true);
+    expect(xs(t, "b")).toEqual([100, 140, 160, 180]);
+    // The fixed point kept its place in the shorter list.
+    expect(t.editor.fixedPoints).toEqual([{ stroke: "b", index: 3 }]);
+    expect(t.editor.message?.text).toBe("Deleted 1 control point");
+    t.editor.undo();
+    expect(xs(t, "b")).toEqual([100, 120, 140, 160, 180]);
+  });
+
+  it("Delete refuses to leave fewer points than the degree needs, and says how many", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["b"]);
+    t.click(120, 300);
+    t.click(140, 300, { shift: true });
+    expect(t.editor.selectedPoints).toHaveLength(2);
+    expect(t.editor.deleteSelection()).toBe(false);
+    expect(t.editor.message).toEqual({
+      text: "Stroke b is of degree 3 and needs at least 4 control points: deleting 2 of its 4 would leave 2. Lower its degree or delete the stroke.",
+      error: true,
+    });
+    expect(t.editor.stroke("b")!.points).toHaveLength(4);
+    // With the stroke selected and no point picked, Delete removes the stroke.
+    t.editor.select(["b"]);
+    expect(t.editor.selectedPoints).toHaveLength(2);
+    t.click(600, 600);
+    t.editor.select(["b"]);
+    expect(t.editor.selectedPoints).toHaveLength(0);
+    t.editor.deleteSelection();
+    expect(t.editor.stroke("b")).toBeUndefined();
+  });
+
+  it("Alt-click asks the core to insert a point into the nearest skeleton; locks after it shift", () => {
+    const asked: Array<[number, number, number, readonly string[]]> = [];
+    const core = {
+      ...boxCore,
+      insertPoint: (s: SceneDoc, ids: readonly string[], x: number, y: number, max: number) => {
+        asked.push([x, y, max, ids]);
+        const b = s.strokes.find((k) => k.id === "b")!;
+        const points = [...b.points];
+        points.splice(2, 0, { x, y, r: [5, 5], color: ["#000000", "#ffffff"] });
+        return { id: "b", index: 2, t: 0.5, scene: { ...s, strokes: s.strokes.map((k) => (k.id === "b" ? { ...b, points } : k)) } };
+      },
+    };
+    const t = new TestEditor(core, scene()).use("select");
+    t.editor.setLocked("a", true);
+    t.editor.toggleFixedPoint({ stroke: "b", index: 3 });
+    t.editor.setCamera({ zoom: 2, x: 0, y: 0 });
+    t.click(260, 600, { alt: true }); // canvas (130, 300)
+    expect(asked).toEqual([[130, 300, 3, ["m", "b"]]]);
+    expect(xs(t, "b")).toEqual([100, 120, 130, 140, 160]);
+    expect(t.editor.selectedPoints).toEqual([{ stroke: "b", index: 2 }]);
+    expect(t.editor.fixedPoints).toEqual([{ stroke: "b", index: 4 }]);
+    t.editor.undo();
+    expect(xs(t, "b")).toEqual([100, 120, 140, 160]);
+  });
+
+  it("Shift-drag of a point keeps it on a horizontal, vertical or 45° line", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["b"]);
+    t.drag([120, 300], [160, 308], 2, { shift: true });
+    expect(t.editor.stroke("b")!.points[1]).toMatchObject({ x: 160, y: 300 });
+    t.editor.undo();
+    t.drag([120, 300], [150, 333], 2, { shift: true });
+    const p = t.editor.stroke("b")!.points[1]!;
+    expect(p.x - 120).toBeCloseTo(p.y - 300, 9);
+    expect(p.x).toBeCloseTo(120 + 31.5, 9);
   });
 });

@@ -99,3 +99,24 @@ pub fn deform(scene_json: &str, request_json: &str) -> Result<String, JsError> {
         serde_json::Value::Array(areas)
     ))
 }
+
+/// Markings follow an edit of their parents (a drag of a parent's point or radius, a change
+/// in its point window): each marking named in `ids_json` (a JSON array of stroke ids) is
+/// bound to its parent in `before_json` and placed on its parent in `after_json`, as a
+/// deformation places it (`xbsc::deform::follow_parents`). Returns the scene of `after_json`
+/// with those markings moved.
+#[wasm_bindgen(js_name = followParents)]
+pub fn follow_parents(
+    before_json: &str,
+    after_json: &str,
+    ids_json: &str,
+) -> Result<String, JsError> {
+    let before = parse(before_json)?;
+    let after = parse(after_json)?;
+    let ids: Vec<String> =
+        serde_json::from_str(ids_json).map_err(|e| JsError::new(&format!("marking ids: {e}")))?;
+    let names: Vec<&str> = ids.iter().map(String::as_str).collect();
+    let followed = xbsc::deform::follow_parents(&before, &after, &names)
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(followed.to_json_string())
+}

@@ -13,10 +13,12 @@ use wasm_bindgen::prelude::*;
 use xbsc::{End, GeometryOptions, OutlinePart, Scene, Side, StrokeGeometry};
 
 mod deform;
+mod edit;
 mod geometry;
 mod render;
 
-pub use deform::deform;
+pub use deform::{deform, follow_parents};
+pub use edit::insert_point;
 pub use geometry::{scene_geometry, stroke_at, SceneGeometry};
 pub use render::{export_png, export_svg, render, DiffusionSession};
 

@@ -25,6 +25,15 @@ export interface StrokeBounds {
   maxY: number;
 }
 
+export interface InsertedPoint {
+  /** The stroke that got the point, and the point's index in it. */
+  id: string;
+  index: number;
+  /** The skeleton parameter where it went in. */
+  t: number;
+  scene: SceneDoc;
+}
+
 export interface DeformRequest {
   strokeIds: string[];
   /** Scale along the axis: < 1 squashes, > 1 stretches. */
@@ -81,6 +90,18 @@ export interface Core {
   /** The bounding box of each stroke's painted region (outline and caps), canvas pixels. */
   strokeBounds(scene: SceneDoc): StrokeBounds[];
   deform(scene: SceneDoc, request: DeformRequest): DeformResult;
+  /**
+   * The markings `ids` of `after`, bound to their parents as in `before` and placed on them as
+   * in `after` (the core's marking binding, as a deformation uses it); the rest of `after` as
+   * it is. A marking whose parent did not change gets its record in `before` back.
+   */
+  followParents(before: SceneDoc, after: SceneDoc, ids: readonly string[]): SceneDoc;
+  /**
+   * Insert a control point into the stroke among `ids` whose skeleton passes nearest (x, y),
+   * within `maxDistance` px, changing the stroke as little as possible (the core's
+   * least-squares rule, `xbsc::insert_point`); null when no skeleton is that near.
+   */
+  insertPoint(scene: SceneDoc, ids: readonly string[], x: number, y: number, maxDistance: number): InsertedPoint | null;
   /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;
   /** A live diffused view at `scale` output pixels per canvas pixel; free it when done. */

@@ -8,7 +8,7 @@
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import type { SceneDoc } from "../doc/scene";
-import type { Core, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
+import type { Core, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -80,6 +80,15 @@ export const wasmCore: Core = {
 
   deform(scene: SceneDoc, request: DeformRequest): DeformResult {
     return JSON.parse(call(() => raw.deform(json(scene), JSON.stringify(request)))) as DeformResult;
+  },
+
+  followParents(before: SceneDoc, after: SceneDoc, ids: readonly string[]): SceneDoc {
+    return JSON.parse(call(() => raw.followParents(json(before), json(after), JSON.stringify(ids)))) as SceneDoc;
+  },
+
+  insertPoint(scene: SceneDoc, ids: readonly string[], x: number, y: number, maxDistance: number): InsertedPoint | null {
+    const out = call(() => raw.insertPoint(json(scene), JSON.stringify(ids), x, y, maxDistance));
+    return out === undefined ? null : (JSON.parse(out) as InsertedPoint);
   },
 
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture {

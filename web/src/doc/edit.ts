@@ -113,3 +113,81 @@ export function uniqueId(id: string, used: ReadonlySet<string>): string {
     if (!used.has(candidate)) return candidate;
   }
 }
+
+/**
+ * The scene with only the strokes `keep` accepts; a kept marking whose parent is left out
+ * loses its `parent`, so the result is still a valid scene.
+ */
+export function subScene(scene: SceneDoc, keep: (id: string) => boolean): SceneDoc {
+  const kept = scene.strokes.filter((s) => keep(s.id));
+  if (kept.length === scene.strokes.length) return scene;
+  const ids = new Set(kept.map((s) => s.id));
+  const strokes = kept.map((s) => {
+    if (s.parent === undefined || ids.has(s.parent)) return s;
+    const { parent: _gone, ...rest } = s;
+    return rest;
+  });
+  return { ...scene, strokes };
+}
+
+/**
+ * Stroke `from` renamed `to`, with every marking's `parent` following. The caller checks
+ * that `to` is free (`renameProblem`).
+ */
+export function renameStroke(scene: SceneDoc, from: string, to: string): SceneDoc {
+  return {
+    ...scene,
+    strokes: scene.strokes.map((s) => {
+      if (s.id !== from && s.parent !== from) return s;
+      const next = { ...s };
+      if (s.id === from) next.id = to;
+      if (s.parent === from) next.parent = to;
+      return next;
+    }),
+  };
+}
+
+/** Why `to` cannot be the new id of stroke `from`, or null when it can. */
+export function renameProblem(scene: SceneDoc, from: string, to: string): string | null {
+  if (!scene.strokes.some((s) => s.id === from)) return `there is no stroke ${from}`;
+  if (to.trim() === "") return "a stroke's id cannot be empty";
+  if (to !== from && scene.strokes.some((s) => s.id === to)) return `another stroke is already called ${to}`;
+  return null;
+}
+
+/**
+ * A similarity transform of the canvas: rotation by `angle` (radians, clockwise on the y-down
+ * screen) and uniform scale by `scale` > 0 about the point (cx, cy), then no further shift.
+ */
+export interface Similarity {
+  cx: number;
+  cy: number;
+  scale: number;
+  angle: number;
+}
+
+/**
+ * The strokes `ids` and their markings transformed by `t`: every control point mapped, every
+ * radius multiplied by the scale (a similarity keeps a stroke's shape, so its outline is the
+ * transformed outline). Null when a radius would exceed `maxRadius` or the scale is not a
+ * positive finite number.
+ */
+export function transformStrokes(scene: SceneDoc, ids: Iterable<string>, t: Similarity, maxRadius: number): SceneDoc | null {
+  if (!(Number.isFinite(t.scale) && t.scale > 0 && Number.isFinite(t.angle))) return null;
+  const moving = withMarkings(scene, ids);
+  const cos = Math.cos(t.angle) * t.scale;
+  const sin = Math.sin(t.angle) * t.scale;
+  let ok = true;
+  const strokes = scene.strokes.map((s) => {
+    if (!moving.has(s.id)) return s;
+    const points = s.points.map((p) => {
+      const dx = p.x - t.cx;
+      const dy = p.y - t.cy;
+      const r: [number, number] = [p.r[0] * t.scale, p.r[1] * t.scale];
+      if (!(r[0] <= maxRadius && r[1] <= maxRadius)) ok = false;
+      return { ...p, x: t.cx + cos * dx - sin * dy, y: t.cy + sin * dx + cos * dy, r };
+    });
+    return { ...s, points };
+  });
+  return ok ? { ...scene, strokes } : null;
+}

@@ -27,6 +27,11 @@ export class History<T> {
     return this.future.length > 0 && this.gestureStart === null;
   }
 
+  /** The state before the gesture in progress, or null outside one. */
+  get gestureBase(): T | null {
+    return this.gestureStart;
+  }
+
   get inGesture(): boolean {
     return this.gestureStart !== null;
   }

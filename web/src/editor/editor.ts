@@ -17,7 +17,19 @@ import {
   minimumPoints,
 } from "../doc/scene";
 import { History } from "../doc/history";
-import { copyStrokes, insertCopies, moveStrokeTo, reorderStrokes, translateStrokes, type Reorder } from "../doc/edit";
+import {
+  copyStrokes,
+  insertCopies,
+  moveStrokeTo,
+  renameProblem,
+  renameStroke,
+  reorderStrokes,
+  subScene,
+  transformStrokes,
+  translateStrokes,
+  type Reorder,
+  type Similarity,
+} from "../doc/edit";
 import type { Core } from "../core/types";
 import { messageOf } from "../util/errors";
 
@@ -84,7 +96,7 @@ export interface Rect {
 }
 
 /** What the editor itself asks of the core: which stroke is where. */
-export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds">;
+export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds" | "followParents" | "insertPoint">;
 
 export type GroupResult = { ok: true; id: string; parent: string | null } | { ok: false; message: string };
 
@@ -109,6 +121,8 @@ export class Editor {
   private placements = 0;
 
   selection: ReadonlySet<string> = new Set();
+  /** Control points picked for Delete (of selected strokes), in the order picked. */
+  selectedPoints: readonly StrokePointRef[] = [];
   /** The rubber band being drawn by the Select tool, or null. */
   brush: Rect | null = null;
   /** The active tool's id (see tools/index.ts). */
@@ -119,6 +133,13 @@ export class Editor {
   lastAttributes: PointAttributes = DEFAULT_ATTRIBUTES;
   view: ViewMode = "construction";
   camera: Camera = { zoom: 1, x: 0, y: 0 };
+  /** Strokes not drawn (and not hit); kept in the file. Session state, like the selection. */
+  hidden: ReadonlySet<string> = new Set();
+  /** Strokes that canvas clicks, bands and moves leave alone. */
+  locked: ReadonlySet<string> = new Set();
+  private boundsMemo: { scene: SceneDoc; selection: ReadonlySet<string>; out: Rect | null } | null = null;
+  private visibleMemo: { scene: SceneDoc; hidden: ReadonlySet<string>; out: SceneDoc } | null = null;
+  private hitMemo: { scene: SceneDoc; hidden: ReadonlySet<string>; locked: ReadonlySet<string>; out: SceneDoc } | null = null;
   /** Radii kept during deformation. */
   lockedRadii: readonly RadiusRef[] = [];
   /** Control points kept in place during deformation. */
@@ -159,6 +180,29 @@ export class Editor {
 
   get inGesture(): boolean {
     return this.history.inGesture;
+  }
+
+  /** The scene without its hidden strokes: what the views draw. */
+  get visibleScene(): SceneDoc {
+    const m = this.visibleMemo;
+    if (m && m.scene === this.scene && m.hidden === this.hidden) return m.out;
+    const out = subScene(this.scene, (id) => !this.hidden.has(id));
+    this.visibleMemo = { scene: this.scene, hidden: this.hidden, out };
+    return out;
+  }
+
+  /** The scene without hidden and locked strokes: what canvas clicks and bands can reach. */
+  get reachableScene(): SceneDoc {
+    const m = this.hitMemo;
+    if (m && m.scene === this.scene && m.hidden === this.hidden && m.locked === this.locked) return m.out;
+    const out = subScene(this.scene, (id) => !this.hidden.has(id) && !this.locked.has(id));
+    this.hitMemo = { scene: this.scene, hidden: this.hidden, locked: this.locked, out };
+    return out;
+  }
+
+  /** Whether the canvas may grab stroke `id` (neither hidden nor locked). */
+  reachable(id: string): boolean {
+    return !this.hidden.has(id) && !this.locked.has(id);
   }
 
   stroke(id: string): StrokeDoc | undefined {
@@ -206,7 +250,8 @@ export class Editor {
     this.placement = { ...placement, attrs };
     if (placement.editing) {
       const ref = placement.editing;
-      this.history.replace(this.withPoint(this.drawing, ref, (p) => withAttributes(p, attrs)));
+      const next = this.withMarkingsFollowing(this.withPoint(this.drawing, ref, (p) => withAttributes(p, attrs)));
+      if (next) this.history.replace(next);
       this.changed();
     } else {
       this.emit();
@@ -375,12 +420,84 @@ export class Editor {
 
   /** The selected strokes that a move takes along. */
   selectionMovable(): string[] {
-    return this.scene.strokes.filter((s) => this.selection.has(s.id)).map((s) => s.id);
+    return this.scene.strokes.filter((s) => this.selection.has(s.id) && this.reachable(s.id)).map((s) => s.id);
+  }
+
+  /**
+   * Give stroke `from` the id `to` (unique, not empty); markings' `parent`, the selection,
+   * locks and the list's flags follow. One undo step; false (with the reason) when refused.
+   */
+  renameStroke(from: string, to: string): boolean {
+    const problem = renameProblem(this.scene, from, to);
+    if (problem) {
+      this.say(`Not renamed: ${problem}`, true);
+      return false;
+    }
+    if (to === from) return true;
+    const swap = (id: string) => (id === from ? to : id);
+    this.apply({ scene: renameStroke(this.scene, from, to), pending: this.drawing.pending });
+    this.selection = new Set([...this.selection].map(swap));
+    this.hidden = new Set([...this.hidden].map(swap));
+    this.locked = new Set([...this.locked].map(swap));
+    this.lockedRadii = this.lockedRadii.map((k) => ({ ...k, stroke: swap(k.stroke) }));
+    this.fixedPoints = this.fixedPoints.map((k) => ({ ...k, stroke: swap(k.stroke) }));
+    this.say(`Stroke ${from} is now ${to}`);
+    this.emit();
+    return true;
+  }
+
+  /** Hide or show stroke `id` (the list's eye). A hidden stroke leaves the selection. */
+  setHidden(id: string, hidden: boolean): void {
+    this.hidden = flagged(this.hidden, id, hidden);
+    if (hidden) this.selection = new Set([...this.selection].filter((s) => s !== id));
+    this.changed();
+  }
+
+  /** Lock or unlock stroke `id` against canvas edits (the list's lock). */
+  setLocked(id: string, locked: boolean): void {
+    this.locked = flagged(this.locked, id, locked);
+    this.emit();
   }
 
   /** Move the selection (and its markings) by (dx, dy); inside a gesture, part of it. */
   translateSelection(dx: number, dy: number): void {
     this.apply({ scene: translateStrokes(this.scene, this.selectionMovable(), dx, dy), pending: this.drawing.pending });
+  }
+
+  /** The bounding box of the selection's painted regions (the core's), or null. */
+  selectionBounds(): Rect | null {
+    const m = this.boundsMemo;
+    if (m && m.scene === this.scene && m.selection === this.selection) return m.out;
+    let out: Rect | null = null;
+    const ids = new Set(this.selectionMovable());
+    const scene = subScene(this.scene, (id) => ids.has(id));
+    if (this.core && scene.strokes.length > 0) {
+      try {
+        for (const b of this.core.strokeBounds(scene)) {
+          out = out
+            ? { minX: Math.min(out.minX, b.minX), minY: Math.min(out.minY, b.minY), maxX: Math.max(out.maxX, b.maxX), maxY: Math.max(out.maxY, b.maxY) }
+            : { minX: b.minX, minY: b.minY, maxX: b.maxX, maxY: b.maxY };
+        }
+      } catch (e) {
+        this.say(messageOf(e), true);
+      }
+    }
+    this.boundsMemo = { scene: this.scene, selection: this.selection, out };
+    return out;
+  }
+
+  /**
+   * Inside a gesture: the selection as it was at the gesture's start (`base`) transformed by
+   * `t`, radii scaled with it. A scale that would push a radius past the format's bound is
+   * refused with a message, the last good state staying.
+   */
+  transformSelection(base: SceneDoc, t: Similarity): void {
+    const next = transformStrokes(base, this.selectionMovable(), t, MAX_DRAG_RADIUS);
+    if (!next) {
+      this.say(`A radius would exceed ${MAX_DRAG_RADIUS} px at this scale`, true);
+      return;
+    }
+    this.apply({ scene: next, pending: this.drawing.pending });
   }
 
   /** Arrow keys: move the selection by (dx, dy), one undo step per press. */
@@ -436,6 +553,8 @@ export class Editor {
     this.selection = new Set();
     this.lockedRadii = [];
     this.fixedPoints = [];
+    this.hidden = new Set();
+    this.locked = new Set();
     this.changed();
   }
 
@@ -443,6 +562,8 @@ export class Editor {
   restore(drawing: Drawing): void {
     this.history.reset(drawing);
     this.selection = new Set();
+    this.hidden = new Set();
+    this.locked = new Set();
     this.changed();
   }
 
@@ -452,9 +573,11 @@ export class Editor {
    */
   deleteSelection(): boolean {
     const { scene, pending } = this.drawing;
+    if (this.selectedPoints.length > 0) return this.deletePoints(this.selectedPoints);
     if (this.selection.size === 0) {
       if (pending.length === 0) return false;
       this.history.commit({ scene, pending: pending.slice(0, -1) });
+      this.say(`Ungrouped point removed; ${pending.length - 1} left`);
       this.changed();
       return true;
     }
@@ -470,7 +593,96 @@ export class Editor {
     this.lockedRadii = this.lockedRadii.filter((k) => !gone.has(k.stroke));
     this.fixedPoints = this.fixedPoints.filter((k) => !gone.has(k.stroke));
     this.selection = new Set();
+    this.selectedPoints = [];
+    this.say(`Deleted ${[...gone].join(", ")}`);
     this.changed();
+    return true;
+  }
+
+  /** Pick control point `ref` for Delete (its stroke gets selected); `additive` toggles it. */
+  selectPoint(ref: StrokePointRef, additive = false): void {
+    const has = this.selectedPoints.some((p) => p.stroke === ref.stroke && p.index === ref.index);
+    const others = this.selectedPoints.filter((p) => !(p.stroke === ref.stroke && p.index === ref.index));
+    const points = additive ? (has ? others : [...this.selectedPoints, ref]) : [ref];
+    const strokes = new Set(additive ? this.selection : []);
+    strokes.add(ref.stroke);
+    this.selection = strokes;
+    this.selectedPoints = points;
+    this.emit();
+  }
+
+  isPointSelected(stroke: string, index: number): boolean {
+    return this.selectedPoints.some((p) => p.stroke === stroke && p.index === index);
+  }
+
+  /**
+   * Remove control points from their strokes, one undo step. Refused, with how many the
+   * degree needs, when a stroke would keep fewer than that.
+   */
+  deletePoints(refs: readonly StrokePointRef[]): boolean {
+    const byStroke = new Map<string, Set<number>>();
+    for (const r of refs) byStroke.set(r.stroke, (byStroke.get(r.stroke) ?? new Set()).add(r.index));
+    let scene = this.scene;
+    for (const [id, indices] of byStroke) {
+      const stroke = scene.strokes.find((s) => s.id === id);
+      if (!stroke) continue;
+      const left = stroke.points.length - indices.size;
+      const needed = minimumPoints(stroke.degree);
+      if (left < needed) {
+        this.say(
+          `Stroke ${id} is of degree ${stroke.degree} and needs at least ${needed} control points: deleting ${indices.size} of its ${stroke.points.length} would leave ${left}. Lower its degree or delete the stroke.`,
+          true,
+        );
+        return false;
+      }
+      scene = { ...scene, strokes: scene.strokes.map((s) => (s === stroke ? { ...s, points: s.points.filter((_, i) => !indices.has(i)) } : s)) };
+    }
+    const remap = (stroke: string, index: number): number | null => {
+      const gone = byStroke.get(stroke);
+      if (!gone) return index;
+      if (gone.has(index)) return null;
+      return index - [...gone].filter((i) => i < index).length;
+    };
+    this.apply({ scene, pending: this.drawing.pending });
+    this.lockedRadii = this.lockedRadii.flatMap((k) => {
+      const index = remap(k.stroke, k.index);
+      return index === null ? [] : [{ ...k, index }];
+    });
+    this.fixedPoints = this.fixedPoints.flatMap((k) => {
+      const index = remap(k.stroke, k.index);
+      return index === null ? [] : [{ ...k, index }];
+    });
+    this.selectedPoints = [];
+    this.say(`Deleted ${refs.length} control point${refs.length === 1 ? "" : "s"}`);
+    return true;
+  }
+
+  /**
+   * Alt-click: insert a control point into the nearest skeleton (of a stroke the canvas can
+   * reach) within `tolerance` canvas px, so the stroke changes as little as possible (the
+   * core's rule). One undo step; the new point is selected. False when no skeleton is near.
+   */
+  insertPointAt(x: number, y: number, tolerance: number): boolean {
+    if (!this.core) return false;
+    const ids = this.scene.strokes.filter((s) => this.reachable(s.id)).map((s) => s.id);
+    if (ids.length === 0) return false;
+    let inserted;
+    try {
+      inserted = this.core.insertPoint(this.scene, ids, x, y, tolerance);
+    } catch (e) {
+      this.say(`No point inserted: ${messageOf(e)}`, true);
+      return false;
+    }
+    if (!inserted) return false;
+    const { id, index } = inserted;
+    const stroke = inserted.scene.strokes.find((s) => s.id === id);
+    if (!stroke) return false;
+    this.apply(this.withStroke(this.drawing, id, () => stroke));
+    const shift = (k: { stroke: string; index: number }) => (k.stroke === id && k.index >= index ? k.index + 1 : k.index);
+    this.lockedRadii = this.lockedRadii.map((k) => ({ ...k, index: shift(k) }));
+    this.fixedPoints = this.fixedPoints.map((k) => ({ ...k, index: shift(k) }));
+    this.selectPoint({ stroke: id, index });
+    this.say(`Control point ${index} inserted into ${id} (${stroke.points.length} points now)`);
     return true;
   }
 
@@ -493,6 +705,7 @@ export class Editor {
   private afterTimeTravel(): void {
     const ids = new Set(this.scene.strokes.map((s) => s.id));
     this.selection = new Set([...this.selection].filter((id) => ids.has(id)));
+    this.selectedPoints = this.selectedPoints.filter((p) => (this.stroke(p.stroke)?.points.length ?? 0) > p.index);
     this.changed();
   }
 
@@ -505,6 +718,7 @@ export class Editor {
       else if (this.stroke(id)) next.add(id);
     }
     this.selection = next;
+    this.selectedPoints = this.selectedPoints.filter((p) => next.has(p.stroke));
     this.emit();
   }
 
@@ -557,9 +771,10 @@ export class Editor {
 
   /** The innermost stroke whose painted body holds (x, y), or null. */
   strokeAt(x: number, y: number): string | null {
-    if (!this.core || this.scene.strokes.length === 0) return null;
+    const scene = this.reachableScene;
+    if (!this.core || scene.strokes.length === 0) return null;
     try {
-      return this.core.strokeAt(this.scene, x, y);
+      return this.core.strokeAt(scene, x, y);
     } catch (e) {
       this.say(messageOf(e), true);
       return null;
@@ -571,7 +786,8 @@ export class Editor {
     const out = new Map<string, Rect>();
     if (!this.core) return out;
     try {
-      for (const b of this.core.strokeBounds(this.scene)) out.set(b.id, b);
+      const scene = this.reachableScene;
+      if (scene.strokes.length > 0) for (const b of this.core.strokeBounds(scene)) out.set(b.id, b);
     } catch (e) {
       this.say(messageOf(e), true);
     }
@@ -618,10 +834,49 @@ export class Editor {
 
   // ---- plumbing ----
 
-  private apply(next: Drawing): void {
-    if (next === this.drawing) return;
+  private apply(proposed: Drawing): void {
+    if (proposed === this.drawing) return;
+    const next = this.withMarkingsFollowing(proposed);
+    if (next === null) return;
     this.history.commit(next);
     this.changed();
+  }
+
+  /**
+   * Markings follow every edit of their parent: a marking this edit left as it was, whose
+   * parent (or a parent's parent) changed since the gesture began, is placed afresh on the
+   * parent by the core's binding, from where both were before the gesture. Null (with the
+   * core's message) when the core refuses, e.g. a marking would leave the format's range.
+   */
+  private withMarkingsFollowing(next: Drawing): Drawing | null {
+    if (!this.core) return next;
+    const present = new Map(this.scene.strokes.map((s) => [s.id, s]));
+    const base = (this.history.gestureBase ?? this.drawing).scene;
+    const baseRecords = new Map(base.strokes.map((s) => [s.id, s]));
+    const changed = new Set(next.scene.strokes.filter((s) => baseRecords.get(s.id) !== s).map((s) => s.id));
+    const untouched = next.scene.strokes.filter((s) => s.parent !== undefined && present.get(s.id) === s && baseRecords.has(s.id));
+    const byId = new Map(next.scene.strokes.map((s) => [s.id, s]));
+    const ancestorChanged = (s: StrokeDoc): boolean => {
+      const seen = new Set<string>();
+      for (let p = s.parent; p !== undefined && !seen.has(p); p = byId.get(p)?.parent) {
+        if (changed.has(p)) return true;
+        seen.add(p);
+      }
+      return false;
+    };
+    const follow = untouched.filter(ancestorChanged).map((s) => s.id);
+    if (follow.length === 0) return next;
+    let followed: SceneDoc;
+    try {
+      followed = this.core.followParents(base, next.scene, follow);
+    } catch (e) {
+      this.say(`The markings cannot follow this edit: ${messageOf(e)}`, true);
+      return null;
+    }
+    // Only the followed markings are new records; the rest keep theirs (and their geometry).
+    const moved = new Map(followed.strokes.filter((s) => follow.includes(s.id)).map((s) => [s.id, s]));
+    const strokes = next.scene.strokes.map((s) => moved.get(s.id) ?? s);
+    return { scene: { ...next.scene, strokes }, pending: next.pending };
   }
 
   private withStroke(drawing: Drawing, id: string, f: (s: StrokeDoc) => StrokeDoc): Drawing {
@@ -658,6 +913,14 @@ export class Editor {
   private emit(): void {
     for (const listener of this.listeners) listener();
   }
+}
+
+function flagged(set: ReadonlySet<string>, id: string, on: boolean): ReadonlySet<string> {
+  if (set.has(id) === on) return set;
+  const next = new Set(set);
+  if (on) next.add(id);
+  else next.delete(id);
+  return next;
 }
 
 export function clampRadius(r: number): number {

@@ -17,6 +17,7 @@ export const RING_HANDLE_PX = 5;
  * construction view every stroke. Hidden handles catch no clicks.
  */
 export function handlesShown(editor: Editor, strokeId: string): boolean {
+  if (editor.hidden.has(strokeId)) return false;
   return editor.view === "construction" || editor.selection.has(strokeId);
 }
 
@@ -31,7 +32,7 @@ export function hitTest(editor: Editor, x: number, y: number, include: (strokeId
   const ringTol = RING_HANDLE_PX / zoom;
   const candidates: Array<{ ref: PointRef; p: PointDoc }> = [];
   for (const s of editor.scene.strokes) {
-    if (!handlesShown(editor, s.id) || !include(s.id)) continue;
+    if (!handlesShown(editor, s.id) || editor.locked.has(s.id) || !include(s.id)) continue;
     s.points.forEach((p, index) => candidates.push({ ref: { stroke: s.id, index }, p }));
   }
   editor.pending.forEach((p, index) => candidates.push({ ref: { stroke: null, index }, p }));

@@ -24,6 +24,7 @@ export class Panel {
   private readonly factorValue = byId<HTMLOutputElement>("deform-factor-value");
   private listedScene: unknown = null;
   private listedSelection: unknown = null;
+  private listedFlags = "";
   /** The scene when the slider was grabbed: each slider value deforms it afresh. */
   private deformBase: Editor["scene"] | null = null;
   private seed = 1;
@@ -82,6 +83,80 @@ export class Panel {
     this.factor.addEventListener("change", () => this.endDeform());
     editor.subscribe(() => this.sync());
     this.sync();
+  }
+
+  /** Hidden and locked, as one value that changes when either does. */
+  private flags(): string {
+    return JSON.stringify([[...this.editor.hidden], [...this.editor.locked]]);
+  }
+
+  /**
+   * One row of the stroke list: a checkbox (select, adds), the id as a text field (rename),
+   * hide and lock toggles; rows can be dragged to change the drawing order.
+   */
+  private listItem(id: string, parent: string | undefined, points: number, index: number): HTMLLIElement {
+    const editor = this.editor;
+    const li = document.createElement("li");
+    li.className = editor.selection.has(id) ? "selected" : "";
+    li.draggable = true;
+    li.dataset.stroke = id;
+    li.setAttribute("aria-label", `Stroke ${id}`);
+    const box = document.createElement("input");
+    box.type = "checkbox";
+    box.checked = editor.selection.has(id);
+    box.setAttribute("aria-label", `Select stroke ${id}`);
+    // A checkbox list: each click adds or removes that stroke.
+    box.addEventListener("change", () => editor.select([id], true));
+    const name = document.createElement("input");
+    name.type = "text";
+    name.value = id;
+    name.className = "stroke-name";
+    name.setAttribute("aria-label", `Name of stroke ${id}`);
+    name.addEventListener("change", () => {
+      if (!editor.renameStroke(id, name.value)) name.value = id;
+    });
+    name.addEventListener("keydown", (e) => {
+      if (e.key === "Escape") {
+        name.value = id;
+        name.blur();
+      } else if (e.key === "Enter") name.blur();
+    });
+    const info = document.createElement("span");
+    info.className = "hint";
+    info.textContent = `${parent ? `in ${parent} · ` : ""}${points} pts`;
+    const toggle = (on: boolean, label: string, text: string, act: () => void) => {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.className = "small";
+      b.textContent = text;
+      b.setAttribute("aria-label", label);
+      b.setAttribute("aria-pressed", String(on));
+      b.addEventListener("click", act);
+      return b;
+    };
+    const hidden = editor.hidden.has(id);
+    const locked = editor.locked.has(id);
+    li.append(
+      box,
+      name,
+      info,
+      toggle(hidden, `Hide stroke ${id}`, hidden ? "shown: no" : "hide", () => editor.setHidden(id, !hidden)),
+      toggle(locked, `Lock stroke ${id}`, locked ? "locked" : "lock", () => editor.setLocked(id, !locked)),
+    );
+    li.addEventListener("dragstart", (e) => {
+      e.dataTransfer?.setData("application/x-xbsc-stroke", id);
+      if (e.dataTransfer) e.dataTransfer.effectAllowed = "move";
+    });
+    li.addEventListener("dragover", (e) => {
+      if (e.dataTransfer?.types.includes("application/x-xbsc-stroke")) e.preventDefault();
+    });
+    li.addEventListener("drop", (e) => {
+      const dragged = e.dataTransfer?.getData("application/x-xbsc-stroke");
+      if (!dragged) return;
+      e.preventDefault();
+      editor.moveStrokeTo(dragged, index);
+    });
+    return li;
   }
 
   private single() {
@@ -152,25 +227,11 @@ export class Panel {
       byId<HTMLOutputElement>("area-before").value = "—";
       byId<HTMLOutputElement>("area-after").value = "—";
     }
-    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection) {
+    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection || this.listedFlags !== this.flags()) {
       this.listedScene = editor.scene;
       this.listedSelection = editor.selection;
-      this.list.replaceChildren(
-        ...editor.scene.strokes.map((s) => {
-          const li = document.createElement("li");
-          li.className = editor.selection.has(s.id) ? "selected" : "";
-          const label = document.createElement("label");
-          const box = document.createElement("input");
-          box.type = "checkbox";
-          box.checked = editor.selection.has(s.id);
-          box.setAttribute("aria-label", `Select stroke ${s.id}`);
-          // A checkbox list: each click adds or removes that stroke.
-          box.addEventListener("change", () => editor.select([s.id], true));
-          label.append(box, ` ${s.id}`, s.parent ? ` (marking of ${s.parent})` : "", ` · ${s.points.length} pts`);
-          li.append(label);
-          return li;
-        }),
-      );
+      this.listedFlags = this.flags();
+      this.list.replaceChildren(...editor.scene.strokes.map((s, index) => this.listItem(s.id, s.parent, s.points.length, index)));
     }
     const n = editor.pending.length;
     const need = minimumPoints(DEFAULT_DEGREE) - n;

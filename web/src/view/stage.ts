@@ -10,6 +10,7 @@ import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
 import { messageOf } from "../util/errors";
 import { handlesShown } from "../editor/hit";
+import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
 
 export const ENVELOPE_COLORS = ["#00e676", "#b040ff"] as const;
 export const SKELETON_COLOR = "#ffffff";
@@ -91,7 +92,7 @@ export class Stage {
   get diffusionSettled(): boolean {
     return (
       this.editor.view !== "diffused" ||
-      (this.diffusionConverged && this.diffusionScene === this.editor.scene && this.diffusion?.scale === 1)
+      (this.diffusionConverged && this.diffusionScene === this.editor.visibleScene && this.diffusion?.scale === 1)
     );
   }
 
@@ -101,13 +102,13 @@ export class Stage {
     // preview scale: once it ends, or the pointer rests, the full-resolution picture follows.
     const editing = this.editor.inGesture && performance.now() - this.lastChange < SETTLE_MS;
     if (!editing) return 1;
-    const { width, height } = this.editor.scene.canvas;
+    const { width, height } = this.editor.visibleScene.canvas;
     return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
   }
 
   /** Whether the diffused picture on screen was solved for the current scene (maybe not converged). */
   get diffusionCurrent(): boolean {
-    return this.editor.view === "diffused" && this.pictureMode === "diffused" && this.diffusionScene === this.editor.scene;
+    return this.editor.view === "diffused" && this.pictureMode === "diffused" && this.diffusionScene === this.editor.visibleScene;
   }
 
   invalidate(): void {
@@ -146,7 +147,7 @@ export class Stage {
 
   /** Advance the warm-started solver; true while it has more to do. */
   private stepDiffusion(): boolean {
-    const scene = this.editor.scene;
+    const scene = this.editor.visibleScene;
     const scale = this.pictureScale();
     try {
       const { width, height } = scene.canvas;
@@ -209,7 +210,7 @@ export class Stage {
     const key = `flat ${editor.revision} ${scale}`;
     if (this.pictureKey === key) return true;
     try {
-      const picture = this.core.render(editor.scene, "flat", scale);
+      const picture = this.core.render(editor.visibleScene, "flat", scale);
       this.putPicture(picture.pixels, picture.width, picture.height);
       this.pictureMode = "flat";
       this.pictureKey = key;
@@ -223,7 +224,7 @@ export class Stage {
   draw(): void {
     const { ctx, editor } = this;
     const dpr = window.devicePixelRatio || 1;
-    const scene = editor.scene;
+    const scene = editor.visibleScene;
     const { zoom, x, y } = editor.camera;
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.fillStyle = WORKSPACE_COLOR;
@@ -263,6 +264,29 @@ export class Stage {
     this.drawPending(editor.pending, px);
     const placement = editor.placement;
     if (placement && !placement.editing) this.drawPreview(placement.x, placement.y, placement.attrs, px);
+    const box = editor.tool === "select" && editor.selection.size > 0 ? editor.selectionBounds() : null;
+    if (box) {
+      ctx.setLineDash([4 * px, 3 * px]);
+      ctx.strokeStyle = "rgba(100, 170, 255, 0.9)";
+      ctx.lineWidth = px;
+      ctx.strokeRect(box.minX, box.minY, box.maxX - box.minX, box.maxY - box.minY);
+      ctx.setLineDash([]);
+      const handles = handlePositions(box, zoom);
+      ctx.beginPath();
+      ctx.moveTo((box.minX + box.maxX) / 2, box.minY);
+      ctx.lineTo(handles.rotate.x, handles.rotate.y);
+      ctx.stroke();
+      for (const [name, p] of Object.entries(handles)) {
+        const size = CORNER_HANDLE_PX * px;
+        ctx.beginPath();
+        if (name === "rotate") ctx.arc(p.x, p.y, size, 0, Math.PI * 2);
+        else ctx.rect(p.x - size, p.y - size, 2 * size, 2 * size);
+        ctx.fillStyle = "#ffffff";
+        ctx.fill();
+        ctx.strokeStyle = "#2f6fd0";
+        ctx.stroke();
+      }
+    }
     if (editor.brush) {
       const b = editor.brush;
       ctx.fillStyle = "rgba(100, 170, 255, 0.12)";
@@ -345,7 +369,8 @@ export class Stage {
     ctx.beginPath();
     if (fixed) ctx.rect(p.x - size, p.y - size, 2 * size, 2 * size);
     else ctx.arc(p.x, p.y, size, 0, Math.PI * 2);
-    ctx.fillStyle = selected ? "#ffd600" : "#ffffff";
+    const picked = stroke !== null && editor.isPointSelected(stroke, index);
+    ctx.fillStyle = picked ? "#ff6d00" : selected ? "#ffd600" : "#ffffff";
     ctx.fill();
     ctx.strokeStyle = "#000000";
     ctx.lineWidth = px;

@@ -28,7 +28,7 @@ use super::squash::check_moved_point;
 use super::DeformError;
 use crate::closest::{Feature, FeatureSamples};
 use crate::envelope::{CrossSection, Side};
-use crate::scene::{Stroke, MAX_RADIUS};
+use crate::scene::{Scene, Stroke, MAX_RADIUS};
 use crate::skeleton::Skeleton;
 
 /// The length unit of a binding's frame.
@@ -151,6 +151,63 @@ impl MarkingBinding {
         marking.points = points;
         Ok(())
     }
+}
+
+/// Makes markings follow an edit of their parents (the editor's drags of a parent's points or
+/// radii): each marking of `after` named in `follow` is bound to its parent as the parent is in
+/// `before` and placed by that binding on the parent as it is in `after`. Parents go first, so
+/// a marking inside a marking follows its moved parent. A marking whose parent is the same in
+/// both scenes gets its record from `before` back; one whose parent or own record is missing
+/// from either scene is left as it is, as are the strokes not named.
+///
+/// Fails, with nothing changed, when a marking would leave the format's range.
+pub fn follow_parents(
+    before: &Scene,
+    after: &Scene,
+    follow: &[&str],
+) -> Result<Scene, DeformError> {
+    let mut out = after.clone();
+    let index_of = |id: &str| out.strokes.iter().position(|s| s.id == id);
+    // Depth below the top in `after`; a chain longer than the scene (only in a model that
+    // fails validation) stops counting.
+    let depth = |mut index: usize| {
+        let mut depth = 0;
+        while let Some(parent) = after.strokes[index].parent.as_deref().and_then(index_of) {
+            depth += 1;
+            index = parent;
+            if depth > after.strokes.len() {
+                break;
+            }
+        }
+        depth
+    };
+    let mut order: Vec<(usize, usize)> = (0..after.strokes.len())
+        .filter(|&i| follow.contains(&after.strokes[i].id.as_str()))
+        .map(|i| (depth(i), i))
+        .collect();
+    order.sort_unstable();
+    for (_, index) in order {
+        let id = out.strokes[index].id.clone();
+        let Some(parent_id) = out.strokes[index].parent.clone() else {
+            continue;
+        };
+        let (Some(old), Some(old_parent), Some(new_parent)) = (
+            before.stroke(&id),
+            before.stroke(&parent_id),
+            out.stroke(&parent_id).cloned(),
+        ) else {
+            continue;
+        };
+        if *old_parent == new_parent {
+            out.strokes[index] = old.clone();
+            continue;
+        }
+        let binding = MarkingBinding::bind(old, old_parent);
+        let mut moved = old.clone();
+        binding.apply(old, &new_parent, &mut moved)?;
+        out.strokes[index] = moved;
+    }
+    Ok(out)
 }
 
 /// The frame's axes at a cross-section: `a` toward side `side`'s envelope, `b = a` turned +90°.
@@ -307,6 +364,61 @@ mod tests {
         );
         assert!((moved.points[1].r[0] - 6.0).abs() < 1e-6);
         assert!((moved.points[0].x - 150.0).abs() < 1e-6);
+    }
+
+    fn scene(strokes: Vec<Stroke>) -> Scene {
+        Scene {
+            canvas: crate::scene::Canvas {
+                width: 400.0,
+                height: 400.0,
+                background: crate::scene::Color::WHITE,
+                diffusion: Default::default(),
+            },
+            strokes,
+        }
+    }
+
+    #[test]
+    fn follow_parents_moves_a_marking_with_its_parents_point_and_back() {
+        let marking = stroke(
+            "m",
+            &[(140.0, -10.0, [2.0; 2]), (160.0, 5.0, [2.0; 2])],
+            Some("body"),
+        );
+        let nested = stroke(
+            "n",
+            &[(145.0, -10.0, [0.5; 2]), (150.0, -9.0, [0.5; 2])],
+            Some("m"),
+        );
+        let before = scene(vec![straight_parent([20.0, 20.0]), marking, nested]);
+        // Every control point of the parent down by 30 px: the markings come along exactly.
+        let mut after = before.clone();
+        for p in after.strokes[0].points.iter_mut() {
+            p.y += 30.0;
+        }
+        let moved = follow_parents(&before, &after, &["m", "n"]).unwrap();
+        for (a, b) in before.strokes.iter().zip(&moved.strokes).skip(1) {
+            for (p, q) in a.points.iter().zip(&b.points) {
+                assert!(
+                    (q.y - p.y - 30.0).abs() < 1e-6 && (q.x - p.x).abs() < 1e-6,
+                    "{p:?} {q:?}"
+                );
+                assert!((q.r[0] - p.r[0]).abs() < 1e-9);
+            }
+        }
+        // Not named: left alone. Parent back where it was: the marking's own record back.
+        let alone = follow_parents(&before, &after, &[]).unwrap();
+        assert_eq!(alone, after);
+        let back = follow_parents(&before, &before, &["m", "n"]).unwrap();
+        assert_eq!(back, before);
+        // A wider parent widens the marking, as a squash does.
+        let mut wider = before.clone();
+        for p in wider.strokes[0].points.iter_mut() {
+            p.r = [40.0, 40.0];
+        }
+        let widened = follow_parents(&before, &wider, &["m"]).unwrap();
+        assert!((widened.strokes[1].points[0].y + 20.0).abs() < 1e-6);
+        assert!((widened.strokes[1].points[0].r[0] - 4.0).abs() < 1e-6);
     }
 
     #[test]

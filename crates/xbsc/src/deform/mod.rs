@@ -48,7 +48,7 @@ pub use constraints::{RadiusRef, SceneConstraints, StrokeConstraints};
 pub use error::{DeformError, Unreachable};
 pub use exact::{restore_area_exact_with, ExactOptions, ExactOutcome};
 pub use group::{deform_scene, DeformPlan, Deformed, Selection};
-pub use markings::{FrameUnit, MarkingBinding, PointBinding};
+pub use markings::{follow_parents, FrameUnit, MarkingBinding, PointBinding};
 pub use restore::{restore_area, squash_stroke, DeformOptions, Method, StrokeReport};
 pub use squash::{control_point_centre, scale_along_axis, scale_control_points, Axis, Squash};
 

@@ -12,7 +12,7 @@ import { movedBeyondSlop, type PointerInput } from "./tool";
 
 export type HandleState =
   | { name: "pointingHandle"; sx: number; sy: number; hit: Hit; additive: boolean }
-  | { name: "draggingPoint"; ref: PointRef; dx: number; dy: number }
+  | { name: "draggingPoint"; ref: PointRef; dx: number; dy: number; from: { x: number; y: number } }
   | { name: "draggingRadius"; ref: PointRef; side: 0 | 1 }
   | { name: "panning"; sx: number; sy: number };
 
@@ -43,14 +43,17 @@ export function moveHandle(editor: Editor, s: HandleState, e: PointerInput): Han
         s.hit.kind === "point"
           ? (() => {
               const start = editor.toCanvas(s.sx, s.sy);
-              return { name: "draggingPoint", ref: s.hit.ref, dx: point.x - start.x, dy: point.y - start.y } as const;
+              return { name: "draggingPoint", ref: s.hit.ref, dx: point.x - start.x, dy: point.y - start.y, from: { x: point.x, y: point.y } } as const;
             })()
           : { name: "draggingRadius", ref: s.hit.ref, side: s.hit.side };
       return moveHandle(editor, next, e);
     }
-    case "draggingPoint":
-      editor.movePoint(s.ref, e.x + s.dx, e.y + s.dy);
+    case "draggingPoint": {
+      const to = { x: e.x + s.dx, y: e.y + s.dy };
+      const p = e.shift ? constrain(s.from, to) : to;
+      editor.movePoint(s.ref, p.x, p.y);
       return s;
+    }
     case "draggingRadius": {
       const point = editor.point(s.ref);
       if (point) editor.setRadius(s.ref, s.side, Math.hypot(e.x - point.x, e.y - point.y));
@@ -59,11 +62,37 @@ export function moveHandle(editor: Editor, s: HandleState, e: PointerInput): Han
   }
 }
 
-/** Finish a shared state on release. */
-export function upHandle(editor: Editor, s: HandleState): void {
+/**
+ * Shift-drag: the move from `from` to `to` snapped to the nearest of horizontal, vertical and
+ * the two diagonals (the projection onto that direction).
+ */
+export function constrain(from: { x: number; y: number }, to: { x: number; y: number }): { x: number; y: number } {
+  const dx = to.x - from.x;
+  const dy = to.y - from.y;
+  const step = Math.PI / 4;
+  const angle = Math.round(Math.atan2(dy, dx) / step) * step;
+  const ux = Math.round(Math.cos(angle) * 1e12) / 1e12;
+  const uy = Math.round(Math.sin(angle) * 1e12) / 1e12;
+  const along = (dx * ux + dy * uy) / (ux * ux + uy * uy);
+  return { x: from.x + along * ux, y: from.y + along * uy };
+}
+
+/** Alt-click on a skeleton: insert a control point there (true when one went in). */
+export function insertOnSkeleton(editor: Editor, e: PointerInput): boolean {
+  return e.alt && e.button === 0 && !editor.lockMode && editor.insertPointAt(e.x, e.y, SKELETON_HIT_PX / editor.camera.zoom);
+}
+
+/** How near a skeleton, in screen pixels, an Alt-click inserts a point. */
+export const SKELETON_HIT_PX = 6;
+
+/**
+ * Finish a shared state on release. `pickPoints`: a click on a point picks that point (for
+ * Delete) rather than only selecting its stroke.
+ */
+export function upHandle(editor: Editor, s: HandleState, pickPoints = false): void {
   switch (s.name) {
     case "pointingHandle":
-      clickHandle(editor, s.hit, s.additive);
+      clickHandle(editor, s.hit, s.additive, pickPoints);
       return;
     case "draggingPoint":
     case "draggingRadius":
@@ -79,7 +108,7 @@ export function cancelHandle(editor: Editor, s: HandleState): void {
 }
 
 /** A click on a handle: in lock mode it toggles the lock, otherwise it selects the stroke. */
-function clickHandle(editor: Editor, hit: Hit, additiveClick: boolean): void {
+function clickHandle(editor: Editor, hit: Hit, additiveClick: boolean, pickPoints: boolean): void {
   const stroke = hit.ref.stroke;
   if (stroke === null) return;
   if (editor.lockMode) {
@@ -87,7 +116,8 @@ function clickHandle(editor: Editor, hit: Hit, additiveClick: boolean): void {
     else editor.toggleFixedPoint({ stroke, index: hit.ref.index });
     return;
   }
-  editor.select([stroke], additiveClick);
+  if (pickPoints && hit.kind === "point") editor.selectPoint({ stroke, index: hit.ref.index }, additiveClick);
+  else editor.select([stroke], additiveClick);
 }
 
 /** The cursor over a handle: a point moves, a circle sets a radius. */

@@ -2,7 +2,8 @@
  * The Points tool (N): click empty canvas to place a control point (the point window opens),
  * right-click to group the ungrouped points into a stroke, drag a point to move it, drag one of
  * its circles to change that side's radius, double-click a point to reopen its window, click a
- * point to select its stroke (Shift adds), Space+drag or middle-drag to pan.
+ * point to select its stroke (Shift adds), Alt-click a skeleton to insert a control point
+ * there, Shift-drag a point to move it along a multiple of 45°, Space+drag or middle-drag to pan.
  *
  * In lock mode (deformation constraints) a click on a circle locks or unlocks that radius and a
  * click on a point fixes or frees it.
@@ -13,7 +14,7 @@
  */
 import type { Editor } from "../editor";
 import { hitTest } from "../hit";
-import { additive, cancelHandle, handleCursor, isPan, moveHandle, upHandle, type HandleState } from "./handles";
+import { additive, cancelHandle, handleCursor, insertOnSkeleton, isPan, moveHandle, upHandle, type HandleState } from "./handles";
 import { movedBeyondSlop, type PointerInput, type Tool, type ToolSpec } from "./tool";
 
 type State = { name: "idle" } | { name: "pointingCanvas"; sx: number; sy: number; x: number; y: number } | HandleState;
@@ -41,6 +42,7 @@ export class PointsTool implements Tool {
       return;
     }
     if (editor.placement) editor.confirmPlacement();
+    if (insertOnSkeleton(editor, e)) return;
     const hit = hitTest(editor, e.x, e.y);
     this.current = hit
       ? { name: "pointingHandle", sx: e.sx, sy: e.sy, hit, additive: additive(e) }

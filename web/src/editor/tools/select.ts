@@ -3,22 +3,36 @@
  * is under the pointer), Shift/Ctrl/Cmd-click adds or removes it, a drag on a stroke moves the
  * selection (one undo step; markings move with their parent), a drag on empty canvas draws a
  * rubber band that selects the strokes lying wholly inside it. The handles of selected strokes
- * work as in the Points tool: drag a point or a circle, double-click a point for its window.
+ * work as in the Points tool: drag a point or a circle (Shift: along a multiple of 45°),
+ * double-click a point for its window; a click on a point picks it for Delete (Shift adds).
+ * Alt-click on a skeleton inserts a control point there.
+ * The selection's bounding box has handles: a corner scales the selection about the opposite
+ * corner (radii with it), the knob above rotates it about the centre (Shift: 15° steps).
  *
  * States: idle → pointingStroke → (move) translating → (up) idle
+ *         idle → scaling | rotating → (up) idle
  *         idle → pointingCanvas → (move) brushing → (up) idle
  *         idle → pointingHandle → draggingPoint | draggingRadius → idle   (handles.ts)
  *         idle → panning → idle
  */
 import type { Editor, Rect } from "../editor";
+import type { SceneDoc } from "../../doc/scene";
+import { oppositeCorner, transformHandleAt } from "../transformHandles";
+
+type Pt = { x: number; y: number };
+
+/** Shift while rotating snaps the angle to steps of this many degrees. */
+const ROTATE_SNAP_DEG = 15;
 import { hitTest } from "../hit";
-import { additive, cancelHandle, handleCursor, isPan, moveHandle, upHandle, type HandleState } from "./handles";
+import { additive, cancelHandle, handleCursor, insertOnSkeleton, isPan, moveHandle, upHandle, type HandleState } from "./handles";
 import { movedBeyondSlop, type PointerInput, type Tool, type ToolSpec } from "./tool";
 
 type State =
   | { name: "idle" }
   | { name: "pointingStroke"; sx: number; sy: number; x: number; y: number; id: string; additive: boolean }
   | { name: "translating"; x: number; y: number }
+  | { name: "scaling"; base: SceneDoc; anchor: Pt; start: Pt }
+  | { name: "rotating"; base: SceneDoc; centre: Pt; startAngle: number }
   | { name: "pointingCanvas"; sx: number; sy: number; x: number; y: number; additive: boolean }
   | { name: "brushing"; x: number; y: number; additive: boolean; before: ReadonlySet<string>; bounds: ReadonlyMap<string, Rect> }
   | HandleState;
@@ -44,9 +58,24 @@ export class SelectTool implements Tool {
     }
     if (e.button !== 0) return;
     if (editor.placement) editor.confirmPlacement();
+    if (insertOnSkeleton(editor, e)) return;
+    // Point handles first, then the box's handles, then a stroke's body, then the canvas.
     const hit = this.handleAt(e.x, e.y);
     if (hit) {
       this.current = { name: "pointingHandle", sx: e.sx, sy: e.sy, hit, additive: additive(e) };
+      return;
+    }
+    const box = editor.selection.size > 0 ? editor.selectionBounds() : null;
+    const handle = box && !editor.lockMode ? transformHandleAt(box, editor.camera.zoom, e.x, e.y) : null;
+    if (box && handle) {
+      editor.beginGesture();
+      const base = editor.scene;
+      if (handle === "rotate") {
+        const centre = { x: (box.minX + box.maxX) / 2, y: (box.minY + box.maxY) / 2 };
+        this.current = { name: "rotating", base, centre, startAngle: Math.atan2(e.y - centre.y, e.x - centre.x) };
+      } else {
+        this.current = { name: "scaling", base, anchor: oppositeCorner(box, handle), start: { x: e.x, y: e.y } };
+      }
       return;
     }
     const id = editor.strokeAt(e.x, e.y);
@@ -79,6 +108,23 @@ export class SelectTool implements Tool {
         editor.translateSelection(e.x - s.x, e.y - s.y);
         this.current = { name: "translating", x: e.x, y: e.y };
         return;
+      case "scaling": {
+        // The pointer's progress along the diagonal from the fixed corner.
+        const ux = s.start.x - s.anchor.x;
+        const uy = s.start.y - s.anchor.y;
+        const scale = ((e.x - s.anchor.x) * ux + (e.y - s.anchor.y) * uy) / (ux * ux + uy * uy);
+        editor.transformSelection(s.base, { cx: s.anchor.x, cy: s.anchor.y, scale: Math.max(MIN_SCALE, scale), angle: 0 });
+        return;
+      }
+      case "rotating": {
+        let angle = Math.atan2(e.y - s.centre.y, e.x - s.centre.x) - s.startAngle;
+        if (e.shift) {
+          const step = (ROTATE_SNAP_DEG * Math.PI) / 180;
+          angle = Math.round(angle / step) * step;
+        }
+        editor.transformSelection(s.base, { cx: s.centre.x, cy: s.centre.y, scale: 1, angle });
+        return;
+      }
       case "pointingCanvas": {
         if (!movedBeyondSlop(e, s.sx, s.sy)) return;
         this.current = { name: "brushing", x: s.x, y: s.y, additive: s.additive, before: editor.selection, bounds: editor.strokeBounds() };
@@ -109,6 +155,8 @@ export class SelectTool implements Tool {
         editor.select([s.id], s.additive);
         return;
       case "translating":
+      case "scaling":
+      case "rotating":
         editor.endGesture();
         return;
       case "pointingCanvas":
@@ -118,7 +166,7 @@ export class SelectTool implements Tool {
         editor.setBrush(null);
         return;
       default:
-        upHandle(editor, s);
+        upHandle(editor, s, true);
     }
   }
 
@@ -135,7 +183,7 @@ export class SelectTool implements Tool {
     const editor = this.editor;
     const s = this.current;
     this.current = { name: "idle" };
-    if (s.name === "translating") editor.cancelGesture();
+    if (s.name === "translating" || s.name === "scaling" || s.name === "rotating") editor.cancelGesture();
     else if (s.name === "brushing") {
       editor.setBrush(null);
       editor.select(s.before);
@@ -145,9 +193,19 @@ export class SelectTool implements Tool {
   }
 
   cursor(x: number, y: number): string {
-    return handleCursor(this.handleAt(x, y));
+    const editor = this.editor;
+    const hit = this.handleAt(x, y);
+    if (hit) return handleCursor(hit);
+    const box = editor.selection.size > 0 ? editor.selectionBounds() : null;
+    const handle = box ? transformHandleAt(box, editor.camera.zoom, x, y) : null;
+    if (handle === "rotate") return "grab";
+    if (handle) return handle === "nw" || handle === "se" ? "nwse-resize" : "nesw-resize";
+    return "";
   }
 }
+
+/** The smallest scale a corner drag gives (the selection never flips or vanishes). */
+const MIN_SCALE = 0.01;
 
 function contains(outer: Rect, inner: Rect): boolean {
   return inner.minX >= outer.minX && inner.maxX <= outer.maxX && inner.minY >= outer.minY && inner.maxY <= outer.maxY;
