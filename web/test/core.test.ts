@@ -10,6 +10,7 @@ import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import type { SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
+import { SquashSession } from "../src/editor/squash";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -267,5 +268,59 @@ describe("whole-stroke and point editing through the core", () => {
     // Far from any skeleton: nothing.
     t.click(250, 300, { alt: true });
     expect(t.editor.stroke("bar")!.points).toHaveLength(5);
+  });
+});
+
+describe("squash & stretch from the rest shape", () => {
+  const settings = { axisDegrees: 90, method: "exact" as const, iterations: 200, rate: 0.02 };
+  const vase = () => core.normalizeScene(readFileSync(examplesDir + "vase.json", "utf8"));
+  const maxDifference = (a: SceneDoc, b: SceneDoc) => {
+    let worst = 0;
+    a.strokes.forEach((s, i) =>
+      s.points.forEach((p, j) => {
+        const q = b.strokes[i]!.points[j]!;
+        worst = Math.max(worst, Math.abs(p.x - q.x), Math.abs(p.y - q.y), Math.abs(p.r[0] - q.r[0]), Math.abs(p.r[1] - q.r[1]));
+      }),
+    );
+    return worst;
+  };
+
+  it("0.6 then 1.67 gives what 1.67 gives; back to 1.00 gives the rest exactly, markings included", () => {
+    const t = new TestEditor(core, vase());
+    const rest = t.editor.scene;
+    t.editor.select(["vase"]);
+    const squash = new SquashSession(t.editor, core);
+    expect(squash.setFactor(0.6, settings)).toBe(true);
+    const squashed = t.editor.scene;
+    expect(maxDifference(squashed, rest)).toBeGreaterThan(1);
+    squash.setFactor(1.67, settings);
+    const twoSteps = t.editor.scene;
+    const direct = new TestEditor(core, vase());
+    direct.editor.select(["vase"]);
+    new SquashSession(direct.editor, core).setFactor(1.67, settings);
+    expect(maxDifference(twoSteps, direct.editor.scene)).toBeLessThan(1e-9);
+    // The markings came along in both.
+    expect(maxDifference({ ...twoSteps, strokes: twoSteps.strokes.slice(1) }, { ...rest, strokes: rest.strokes.slice(1) })).toBeGreaterThan(1);
+    squash.setFactor(1, settings);
+    expect(maxDifference(t.editor.scene, rest)).toBeLessThan(1e-9);
+    expect(t.editor.scene).toEqual(rest);
+  });
+
+  it("Apply makes the result the new rest shape; Reset goes back to it; another edit starts afresh", () => {
+    const t = new TestEditor(core, vase());
+    t.editor.select(["vase"]);
+    const squash = new SquashSession(t.editor, core);
+    squash.setFactor(0.8, settings);
+    const applied = t.editor.scene;
+    squash.apply();
+    expect(squash.factor).toBe(1);
+    squash.setFactor(1.25, settings);
+    squash.reset();
+    expect(t.editor.scene).toEqual(applied);
+    // An outside edit (a nudge) is the new rest shape.
+    t.editor.nudge(5, 0);
+    const moved = t.editor.scene;
+    expect(squash.rest).toBe(moved);
+    expect(squash.factor).toBe(1);
   });
 });

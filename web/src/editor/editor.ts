@@ -743,6 +743,14 @@ export class Editor {
     this.emit();
   }
 
+  /** "Clear locks": no radius locked, no point fixed. */
+  clearLocks(): void {
+    const n = this.lockedRadii.length + this.fixedPoints.length;
+    this.lockedRadii = [];
+    this.fixedPoints = [];
+    this.say(n ? `Cleared ${n} lock${n === 1 ? "" : "s"}` : "No locks to clear");
+  }
+
   isLocked(stroke: string, index: number, side: 0 | 1): boolean {
     return this.lockedRadii.some((k) => k.stroke === stroke && k.index === index && k.side === side);
   }

@@ -4,7 +4,8 @@
  */
 import type { Editor } from "../editor/editor";
 import { capOfShape, strokeCaps, type CapShape, type ColorMode, type OutlineMode, DEFAULT_DEGREE, minimumPoints } from "../doc/scene";
-import type { Core, DeformRequest } from "../core/types";
+import type { Core } from "../core/types";
+import { SquashSession, type DeformSettings } from "../editor/squash";
 import type { Stage } from "../view/stage";
 import { byId } from "./dom";
 import { messageOf } from "../util/errors";
@@ -25,9 +26,10 @@ export class Panel {
   private listedScene: unknown = null;
   private listedSelection: unknown = null;
   private listedFlags = "";
-  /** The scene when the slider was grabbed: each slider value deforms it afresh. */
-  private deformBase: Editor["scene"] | null = null;
-  private seed = 1;
+  /** Squash & stretch from the rest shape. */
+  readonly squash: SquashSession;
+  /** A slider drag (one undo step) is in progress. */
+  private dragging = false;
 
   constructor(
     private readonly editor: Editor,
@@ -75,6 +77,16 @@ export class Panel {
       editor.say(editor.lockMode ? "Lock mode: click a circle to lock that radius, a point to fix it" : "Lock mode off");
     });
 
+    this.squash = new SquashSession(editor, core);
+    byId("deform-apply").addEventListener("click", () => {
+      this.squash.apply();
+      this.showFactor();
+    });
+    byId("deform-reset").addEventListener("click", () => {
+      this.squash.reset();
+      this.showFactor();
+    });
+    byId("clear-locks").addEventListener("click", () => editor.clearLocks());
     this.factor.addEventListener("pointerdown", () => this.beginDeform());
     this.factor.addEventListener("keydown", (e) => {
       if (/^(Arrow|Page|Home|End)/.test(e.key)) this.beginDeform();
@@ -166,66 +178,55 @@ export class Panel {
   }
 
   private beginDeform(): void {
-    if (this.deformBase || this.editor.selection.size === 0) return;
-    this.deformBase = this.editor.scene;
-    this.seed++;
+    if (this.dragging || this.editor.selection.size === 0) return;
+    this.dragging = true;
+    // Bring the rest shape up to date before the gesture starts.
+    void this.squash.rest;
     this.editor.beginGesture();
   }
 
-  /** The core's deformation request for the selection, the panel's settings and `factor`. */
-  request(factor: number): DeformRequest {
+  /** The panel's deformation settings besides the factor. */
+  settings(): DeformSettings {
     const num = (id: string, fallback: number) => {
       const v = byId<HTMLInputElement>(id).valueAsNumber;
       return Number.isFinite(v) ? v : fallback;
     };
-    const ids = [...this.editor.selection];
     return {
-      strokeIds: ids,
-      factor,
       axisDegrees: Number(byId<HTMLSelectElement>("deform-axis").value),
       method: byId<HTMLSelectElement>("deform-method").value === "annealing" ? "annealing" : "exact",
       iterations: Math.round(num("deform-iterations", 200)),
       rate: num("deform-rate", 0.02),
-      lockedRadii: this.editor.lockedRadii.filter((k) => this.editor.selection.has(k.stroke)).map((k) => [k.stroke, k.index, k.side]),
-      fixedPoints: this.editor.fixedPoints.filter((k) => this.editor.selection.has(k.stroke)).map((k) => [k.stroke, k.index]),
-      seed: this.seed,
     };
   }
 
-  /** Deform the scene as it was when the slider was grabbed by the slider's factor. */
+  /** The rest shape deformed by the slider's factor. */
   private deform(): void {
     const factor = this.factor.valueAsNumber;
-    this.factorValue.value = factor.toFixed(2);
     this.beginDeform();
-    const base = this.deformBase;
-    if (!base) return;
-    try {
-      const result = this.core.deform(base, this.request(factor));
-      this.editor.replaceScene(result.scene);
-      const before = result.areas.reduce((a, r) => a + r.before, 0);
-      const after = result.areas.reduce((a, r) => a + r.after, 0);
-      byId<HTMLOutputElement>("area-before").value = areaText(before);
-      byId<HTMLOutputElement>("area-after").value = areaText(after);
-    } catch (e) {
-      this.editor.say(messageOf(e), true);
-    }
+    this.squash.setFactor(factor, this.settings());
+    this.showFactor();
   }
 
   private endDeform(): void {
-    if (!this.deformBase) return;
-    this.deformBase = null;
+    if (!this.dragging) return;
+    this.dragging = false;
     this.editor.endGesture();
-    // The next grab starts from the deformed shape.
-    this.factor.value = "1";
-    this.factorValue.value = "1.00";
+  }
+
+  private showFactor(): void {
+    const f = this.squash.factor;
+    if (document.activeElement !== this.factor || !this.dragging) this.factor.value = String(f);
+    this.factorValue.value = f.toFixed(2);
+    byId<HTMLOutputElement>("area-before").value = areaText(this.squash.areas.before);
+    byId<HTMLOutputElement>("area-after").value = areaText(this.squash.areas.after);
   }
 
   private sync(): void {
     const editor = this.editor;
-    if (this.listedSelection !== editor.selection && !this.deformBase) {
-      // The areas shown belong to the last deformation of the previous selection.
-      byId<HTMLOutputElement>("area-before").value = "—";
-      byId<HTMLOutputElement>("area-after").value = "—";
+    // A new selection or an outside edit starts from a new rest shape, the slider at 1.00.
+    if (!this.dragging && editor.selection.size > 0) {
+      void this.squash.rest;
+      this.showFactor();
     }
     if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection || this.listedFlags !== this.flags()) {
       this.listedScene = editor.scene;
