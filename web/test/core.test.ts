@@ -10,6 +10,7 @@ import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import type { SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
+import { SquashSession } from "../src/editor/squash";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -207,5 +208,119 @@ describe("deformation and pictures", () => {
   it("SVG and PNG export", () => {
     expect(core.svg(straight(10))).toMatch(/<svg[\s>]/);
     expect(Array.from(core.png(straight(10), "flat").slice(0, 4))).toEqual([137, 80, 78, 71]);
+  });
+});
+
+describe("whole-stroke and point editing through the core", () => {
+  const vase = () => core.normalizeScene(readFileSync(examplesDir + "vase.json", "utf8"));
+
+  it("the Select tool picks the vase's body and bands through the core's painted bounds", () => {
+    const t = new TestEditor(core, vase()).use("select");
+    const v = t.editor.stroke("vase")!;
+    const mid = v.points[Math.floor(v.points.length / 2)]!;
+    const bounds = core.strokeBounds(t.editor.scene);
+    expect(bounds.map((b) => b.id)).toEqual(t.editor.scene.strokes.map((s) => s.id));
+    for (const b of bounds) expect(b.minX < b.maxX && b.minY < b.maxY).toBe(true);
+    const box = bounds.find((b) => b.id === "vase")!;
+    t.drag([box.minX - 5, box.minY - 5], [box.maxX + 5, box.maxY + 5]);
+    expect([...t.editor.selection].sort()).toEqual(t.editor.scene.strokes.map((s) => s.id).sort());
+    t.click(5, 5);
+    expect(t.editor.selection.size).toBe(0);
+    const at = core.strokeAt(t.editor.scene, mid.x, mid.y);
+    t.click(mid.x, mid.y);
+    expect([...t.editor.selection]).toEqual([at]);
+  });
+
+  it("moving the vase moves its markings with it; dragging one of its points makes them follow by the core's binding", () => {
+    const t = new TestEditor(core, vase()).use("select");
+    const before = t.editor.scene;
+    t.editor.select(["vase"]);
+    t.editor.nudge(10, -10);
+    for (const s of t.editor.scene.strokes) {
+      const old = before.strokes.find((o) => o.id === s.id)!;
+      s.points.forEach((p, i) => {
+        expect(p.x - old.points[i]!.x).toBeCloseTo(10, 9);
+        expect(p.y - old.points[i]!.y).toBeCloseTo(-10, 9);
+      });
+    }
+    // Widen the vase at every point by dragging radii: its markings move outward, and back.
+    const start = t.editor.scene;
+    t.editor.beginGesture();
+    start.strokes[0]!.points.forEach((p, i) => t.editor.setRadius({ stroke: "vase", index: i }, 0, p.r[0] * 1.5));
+    const wide = t.editor.scene;
+    const moved = wide.strokes.filter((s) => s.parent === "vase").some((s) => s !== start.strokes.find((o) => o.id === s.id));
+    expect(moved).toBe(true);
+    start.strokes[0]!.points.forEach((p, i) => t.editor.setRadius({ stroke: "vase", index: i }, 0, p.r[0]));
+    t.editor.endGesture();
+    // Back where it started: the markings' own records come back exactly.
+    expect(t.editor.scene.strokes.slice(1)).toEqual(start.strokes.slice(1));
+  });
+
+  it("Alt-click inserts a control point into the skeleton, the stroke nearly unchanged", () => {
+    const t = new TestEditor(core, straight(15)).use("select");
+    t.click(250, 200, { alt: true });
+    const bar = t.editor.stroke("bar")!;
+    expect(bar.points).toHaveLength(5);
+    expect(t.editor.selectedPoints).toHaveLength(1);
+    const index = t.editor.selectedPoints[0]!.index;
+    expect(bar.points[index]!.y).toBeCloseTo(200, 9);
+    expect(bar.points[0]).toEqual({ x: 100, y: 200, r: [15, 15], color: ["#ff0000", "#0000ff"] });
+    // Far from any skeleton: nothing.
+    t.click(250, 300, { alt: true });
+    expect(t.editor.stroke("bar")!.points).toHaveLength(5);
+  });
+});
+
+describe("squash & stretch from the rest shape", () => {
+  const settings = { axisDegrees: 90, method: "exact" as const, iterations: 200, rate: 0.02 };
+  const vase = () => core.normalizeScene(readFileSync(examplesDir + "vase.json", "utf8"));
+  const maxDifference = (a: SceneDoc, b: SceneDoc) => {
+    let worst = 0;
+    a.strokes.forEach((s, i) =>
+      s.points.forEach((p, j) => {
+        const q = b.strokes[i]!.points[j]!;
+        worst = Math.max(worst, Math.abs(p.x - q.x), Math.abs(p.y - q.y), Math.abs(p.r[0] - q.r[0]), Math.abs(p.r[1] - q.r[1]));
+      }),
+    );
+    return worst;
+  };
+
+  it("0.6 then 1.67 gives what 1.67 gives; back to 1.00 gives the rest exactly, markings included", () => {
+    const t = new TestEditor(core, vase());
+    const rest = t.editor.scene;
+    t.editor.select(["vase"]);
+    const squash = new SquashSession(t.editor, core);
+    expect(squash.setFactor(0.6, settings)).toBe(true);
+    const squashed = t.editor.scene;
+    expect(maxDifference(squashed, rest)).toBeGreaterThan(1);
+    squash.setFactor(1.67, settings);
+    const twoSteps = t.editor.scene;
+    const direct = new TestEditor(core, vase());
+    direct.editor.select(["vase"]);
+    new SquashSession(direct.editor, core).setFactor(1.67, settings);
+    expect(maxDifference(twoSteps, direct.editor.scene)).toBeLessThan(1e-9);
+    // The markings came along in both.
+    expect(maxDifference({ ...twoSteps, strokes: twoSteps.strokes.slice(1) }, { ...rest, strokes: rest.strokes.slice(1) })).toBeGreaterThan(1);
+    squash.setFactor(1, settings);
+    expect(maxDifference(t.editor.scene, rest)).toBeLessThan(1e-9);
+    expect(t.editor.scene).toEqual(rest);
+  });
+
+  it("Apply makes the result the new rest shape; Reset goes back to it; another edit starts afresh", () => {
+    const t = new TestEditor(core, vase());
+    t.editor.select(["vase"]);
+    const squash = new SquashSession(t.editor, core);
+    squash.setFactor(0.8, settings);
+    const applied = t.editor.scene;
+    squash.apply();
+    expect(squash.factor).toBe(1);
+    squash.setFactor(1.25, settings);
+    squash.reset();
+    expect(t.editor.scene).toEqual(applied);
+    // An outside edit (a nudge) is the new rest shape.
+    t.editor.nudge(5, 0);
+    const moved = t.editor.scene;
+    expect(squash.rest).toBe(moved);
+    expect(squash.factor).toBe(1);
   });
 });

@@ -4,10 +4,11 @@
  */
 import type { Editor } from "../editor/editor";
 import { capOfShape, strokeCaps, type CapShape, type ColorMode, type OutlineMode, DEFAULT_DEGREE, minimumPoints } from "../doc/scene";
-import type { Core, DeformRequest } from "../core/types";
+import type { Core } from "../core/types";
+import { SquashSession, type DeformSettings } from "../editor/squash";
 import type { Stage } from "../view/stage";
-import type { DrawTool } from "../editor/tools/draw";
 import { byId } from "./dom";
+import { messageOf } from "../util/errors";
 
 const areaText = (a: number) => (Number.isFinite(a) ? a.toFixed(1) : "—");
 
@@ -24,15 +25,16 @@ export class Panel {
   private readonly factorValue = byId<HTMLOutputElement>("deform-factor-value");
   private listedScene: unknown = null;
   private listedSelection: unknown = null;
-  /** The scene when the slider was grabbed: each slider value deforms it afresh. */
-  private deformBase: Editor["scene"] | null = null;
-  private seed = 1;
+  private listedFlags = "";
+  /** Squash & stretch from the rest shape. */
+  readonly squash: SquashSession;
+  /** A slider drag (one undo step) is in progress. */
+  private dragging = false;
 
   constructor(
     private readonly editor: Editor,
     private readonly core: Core,
     private readonly stage: Stage,
-    tool: DrawTool,
   ) {
     const selected = () => this.single();
     this.capStart.addEventListener("change", () => {
@@ -71,10 +73,20 @@ export class Panel {
     byId("group").addEventListener("click", () => editor.group());
     byId("delete").addEventListener("click", () => editor.deleteSelection());
     byId<HTMLInputElement>("lock-mode").addEventListener("change", (e) => {
-      tool.lockMode = (e.target as HTMLInputElement).checked;
-      editor.say(tool.lockMode ? "Lock mode: click a circle to lock that radius, a point to fix it" : "Lock mode off");
+      editor.setLockMode((e.target as HTMLInputElement).checked);
+      editor.say(editor.lockMode ? "Lock mode: click a circle to lock that radius, a point to fix it" : "Lock mode off");
     });
 
+    this.squash = new SquashSession(editor, core);
+    byId("deform-apply").addEventListener("click", () => {
+      this.squash.apply();
+      this.showFactor();
+    });
+    byId("deform-reset").addEventListener("click", () => {
+      this.squash.reset();
+      this.showFactor();
+    });
+    byId("clear-locks").addEventListener("click", () => editor.clearLocks());
     this.factor.addEventListener("pointerdown", () => this.beginDeform());
     this.factor.addEventListener("keydown", (e) => {
       if (/^(Arrow|Page|Home|End)/.test(e.key)) this.beginDeform();
@@ -85,6 +97,80 @@ export class Panel {
     this.sync();
   }
 
+  /** Hidden and locked, as one value that changes when either does. */
+  private flags(): string {
+    return JSON.stringify([[...this.editor.hidden], [...this.editor.locked]]);
+  }
+
+  /**
+   * One row of the stroke list: a checkbox (select, adds), the id as a text field (rename),
+   * hide and lock toggles; rows can be dragged to change the drawing order.
+   */
+  private listItem(id: string, parent: string | undefined, points: number, index: number): HTMLLIElement {
+    const editor = this.editor;
+    const li = document.createElement("li");
+    li.className = editor.selection.has(id) ? "selected" : "";
+    li.draggable = true;
+    li.dataset.stroke = id;
+    li.setAttribute("aria-label", `Stroke ${id}`);
+    const box = document.createElement("input");
+    box.type = "checkbox";
+    box.checked = editor.selection.has(id);
+    box.setAttribute("aria-label", `Select stroke ${id}`);
+    // A checkbox list: each click adds or removes that stroke.
+    box.addEventListener("change", () => editor.select([id], true));
+    const name = document.createElement("input");
+    name.type = "text";
+    name.value = id;
+    name.className = "stroke-name";
+    name.setAttribute("aria-label", `Name of stroke ${id}`);
+    name.addEventListener("change", () => {
+      if (!editor.renameStroke(id, name.value)) name.value = id;
+    });
+    name.addEventListener("keydown", (e) => {
+      if (e.key === "Escape") {
+        name.value = id;
+        name.blur();
+      } else if (e.key === "Enter") name.blur();
+    });
+    const info = document.createElement("span");
+    info.className = "hint";
+    info.textContent = `${parent ? `in ${parent} · ` : ""}${points} pts`;
+    const toggle = (on: boolean, label: string, text: string, act: () => void) => {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.className = "small";
+      b.textContent = text;
+      b.setAttribute("aria-label", label);
+      b.setAttribute("aria-pressed", String(on));
+      b.addEventListener("click", act);
+      return b;
+    };
+    const hidden = editor.hidden.has(id);
+    const locked = editor.locked.has(id);
+    li.append(
+      box,
+      name,
+      info,
+      toggle(hidden, `Hide stroke ${id}`, hidden ? "shown: no" : "hide", () => editor.setHidden(id, !hidden)),
+      toggle(locked, `Lock stroke ${id}`, locked ? "locked" : "lock", () => editor.setLocked(id, !locked)),
+    );
+    li.addEventListener("dragstart", (e) => {
+      e.dataTransfer?.setData("application/x-xbsc-stroke", id);
+      if (e.dataTransfer) e.dataTransfer.effectAllowed = "move";
+    });
+    li.addEventListener("dragover", (e) => {
+      if (e.dataTransfer?.types.includes("application/x-xbsc-stroke")) e.preventDefault();
+    });
+    li.addEventListener("drop", (e) => {
+      const dragged = e.dataTransfer?.getData("application/x-xbsc-stroke");
+      if (!dragged) return;
+      e.preventDefault();
+      editor.moveStrokeTo(dragged, index);
+    });
+    return li;
+  }
+
   private single() {
     if (this.editor.selection.size !== 1) return undefined;
     const [id] = this.editor.selection;
@@ -92,93 +178,61 @@ export class Panel {
   }
 
   private beginDeform(): void {
-    if (this.deformBase || this.editor.selection.size === 0) return;
-    this.deformBase = this.editor.scene;
-    this.seed++;
+    if (this.dragging || this.editor.selection.size === 0) return;
+    this.dragging = true;
+    // Bring the rest shape up to date before the gesture starts.
+    void this.squash.rest;
     this.editor.beginGesture();
   }
 
-  /** The core's deformation request for the selection, the panel's settings and `factor`. */
-  request(factor: number): DeformRequest {
+  /** The panel's deformation settings besides the factor. */
+  settings(): DeformSettings {
     const num = (id: string, fallback: number) => {
       const v = byId<HTMLInputElement>(id).valueAsNumber;
       return Number.isFinite(v) ? v : fallback;
     };
-    const ids = [...this.editor.selection];
-    const picked = (key: string) => ids.includes(key.split(":")[0] ?? "");
     return {
-      strokeIds: ids,
-      factor,
       axisDegrees: Number(byId<HTMLSelectElement>("deform-axis").value),
       method: byId<HTMLSelectElement>("deform-method").value === "annealing" ? "annealing" : "exact",
       iterations: Math.round(num("deform-iterations", 200)),
       rate: num("deform-rate", 0.02),
-      lockedRadii: [...this.editor.lockedRadii].filter(picked).map((k) => {
-        const [s, i, side] = k.split(":");
-        return [s ?? "", Number(i), side === "1" ? 1 : 0] as [string, number, 0 | 1];
-      }),
-      fixedPoints: [...this.editor.fixedPoints].filter(picked).map((k) => {
-        const [s, i] = k.split(":");
-        return [s ?? "", Number(i)] as [string, number];
-      }),
-      seed: this.seed,
     };
   }
 
-  /** Deform the scene as it was when the slider was grabbed by the slider's factor. */
+  /** The rest shape deformed by the slider's factor. */
   private deform(): void {
     const factor = this.factor.valueAsNumber;
-    this.factorValue.value = factor.toFixed(2);
     this.beginDeform();
-    const base = this.deformBase;
-    if (!base) return;
-    try {
-      const result = this.core.deform(base, this.request(factor));
-      this.editor.replaceScene(result.scene);
-      const before = result.areas.reduce((a, r) => a + r.before, 0);
-      const after = result.areas.reduce((a, r) => a + r.after, 0);
-      byId<HTMLOutputElement>("area-before").value = areaText(before);
-      byId<HTMLOutputElement>("area-after").value = areaText(after);
-    } catch (e) {
-      this.editor.say(e instanceof Error ? e.message : String(e), true);
-    }
+    this.squash.setFactor(factor, this.settings());
+    this.showFactor();
   }
 
   private endDeform(): void {
-    if (!this.deformBase) return;
-    this.deformBase = null;
+    if (!this.dragging) return;
+    this.dragging = false;
     this.editor.endGesture();
-    // The next grab starts from the deformed shape.
-    this.factor.value = "1";
-    this.factorValue.value = "1.00";
+  }
+
+  private showFactor(): void {
+    const f = this.squash.factor;
+    if (document.activeElement !== this.factor || !this.dragging) this.factor.value = String(f);
+    this.factorValue.value = f.toFixed(2);
+    byId<HTMLOutputElement>("area-before").value = areaText(this.squash.areas.before);
+    byId<HTMLOutputElement>("area-after").value = areaText(this.squash.areas.after);
   }
 
   private sync(): void {
     const editor = this.editor;
-    if (this.listedSelection !== editor.selection && !this.deformBase) {
-      // The areas shown belong to the last deformation of the previous selection.
-      byId<HTMLOutputElement>("area-before").value = "—";
-      byId<HTMLOutputElement>("area-after").value = "—";
+    // A new selection or an outside edit starts from a new rest shape, the slider at 1.00.
+    if (!this.dragging && editor.selection.size > 0) {
+      void this.squash.rest;
+      this.showFactor();
     }
-    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection) {
+    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection || this.listedFlags !== this.flags()) {
       this.listedScene = editor.scene;
       this.listedSelection = editor.selection;
-      this.list.replaceChildren(
-        ...editor.scene.strokes.map((s) => {
-          const li = document.createElement("li");
-          li.className = editor.selection.has(s.id) ? "selected" : "";
-          const label = document.createElement("label");
-          const box = document.createElement("input");
-          box.type = "checkbox";
-          box.checked = editor.selection.has(s.id);
-          box.setAttribute("aria-label", `Select stroke ${s.id}`);
-          // A checkbox list: each click adds or removes that stroke.
-          box.addEventListener("change", () => editor.select([s.id], true));
-          label.append(box, ` ${s.id}`, s.parent ? ` (marking of ${s.parent})` : "", ` · ${s.points.length} pts`);
-          li.append(label);
-          return li;
-        }),
-      );
+      this.listedFlags = this.flags();
+      this.list.replaceChildren(...editor.scene.strokes.map((s, index) => this.listItem(s.id, s.parent, s.points.length, index)));
     }
     const n = editor.pending.length;
     const need = minimumPoints(DEFAULT_DEGREE) - n;
