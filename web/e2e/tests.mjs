@@ -465,6 +465,71 @@ test("select with a click, Delete removes the stroke, undo brings it back; help 
   await help.waitFor({ state: "hidden" });
 });
 
+test("draw with the Pen tool: pen events with pressure and tilt make a stroke; undo, redo, reload", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("New drawing").click();
+  assert.equal((await scene(page)).strokes.length, 0);
+  await page.getByRole("button", { name: "Pen", exact: true }).click();
+  assert.equal(await page.evaluate(() => window.xbsc.editor.tool), "pen");
+  assert.equal(await page.getByRole("button", { name: "Pen", exact: true }).getAttribute("aria-pressed"), "true");
+  // page.mouse cannot send pressure: pointer events of a pen, moves carrying coalesced samples.
+  const origin = await screenOf(page, 0, 0);
+  const drawn = await page.evaluate((origin) => {
+    const canvas = document.getElementById("stage");
+    const zoom = window.xbsc.editor.camera.zoom;
+    const n = 120;
+    const at = (i) => {
+      const f = i / (n - 1);
+      const x = 120 + 460 * f;
+      const y = 200 + 70 * Math.sin(2 * Math.PI * f);
+      return {
+        clientX: origin.x + x * zoom,
+        clientY: origin.y + y * zoom,
+        pressure: 0.15 + 0.85 * Math.sin(Math.PI * f),
+        tiltX: 0,
+        tiltY: -35,
+      };
+    };
+    const event = (type, i, extra = {}) =>
+      new PointerEvent(type, { pointerId: 9, pointerType: "pen", isPrimary: true, bubbles: true, cancelable: true, button: type === "pointermove" ? -1 : 0, buttons: type === "pointerup" ? 0 : 1, ...at(i), ...extra });
+    canvas.dispatchEvent(event("pointerdown", 0));
+    for (let i = 3; i < n; i += 3) {
+      const coalescedEvents = [i - 2, i - 1, i].map((k) => event("pointermove", k));
+      canvas.dispatchEvent(event("pointermove", i, { coalescedEvents }));
+    }
+    canvas.dispatchEvent(event("pointerup", n - 1, { pressure: 0 }));
+    return window.xbsc.editor.scene;
+  }, origin);
+  assert.equal(drawn.strokes.length, 1, "one stroke drawn");
+  const stroke = drawn.strokes[0];
+  assert.equal(stroke.degree, 3);
+  assert.ok(stroke.points.length >= 4 && stroke.points.length < 40, `${stroke.points.length} control points`);
+  const middle = stroke.points[Math.floor(stroke.points.length / 2)];
+  assert.ok(middle.r[0] > middle.r[1], "the pen leaning up widens side 1 (the upper side)");
+  assert.deepEqual(await page.evaluate(() => [...window.xbsc.editor.selection]), [stroke.id]);
+  assert.match(await status(page), /drawn/);
+  await waitFrames(page);
+  await shot(ctx, "19-pen-stroke");
+  await page.getByLabel("Flat colours view").check();
+  await waitFrames(page);
+  await shot(ctx, "20-pen-stroke-flat");
+  await page.getByLabel("Construction view").check();
+
+  await page.keyboard.press("Control+z");
+  assert.equal((await scene(page)).strokes.length, 0, "one undo removes the whole stroke");
+  await page.keyboard.press("Control+Shift+z");
+  assert.equal((await scene(page)).strokes.length, 1, "redo brings it back");
+
+  const canonical = (s) => page.evaluate((s) => window.xbsc.core.normalizeScene(JSON.stringify(s)), s);
+  const before = await scene(page);
+  await page.reload();
+  await page.waitForSelector("body[data-ready=true]");
+  assert.deepEqual(await canonical(await scene(page)), await canonical(before), "the pen stroke survives a reload");
+  await page.keyboard.press("n");
+  assert.equal(await page.evaluate(() => window.xbsc.editor.tool), "points");
+  assert.deepEqual(ctx.errors, []);
+});
+
 test("measure frame times while dragging a control point of the eye example", async (ctx) => {
   const { page } = ctx;
   const names = await page.getByLabel("Example gallery").locator("option").allTextContents();

@@ -15,6 +15,7 @@ import { attachInput } from "./ui/input";
 import { startExample } from "./ui/examples";
 import { mountChrome } from "./ui/chrome";
 import { mountToolButtons } from "./ui/toolbar";
+import { mountPenSettings } from "./ui/penSettings";
 import { Files } from "./ui/files";
 import { Background } from "./ui/background";
 import { byId } from "./ui/dom";
@@ -37,6 +38,7 @@ async function main(): Promise<void> {
   stage.onError = (m) => editor.say(m, true);
   new PointWindow(editor);
   new Panel(editor, core, stage);
+  mountPenSettings(editor);
   const fit = () => editor.zoomToFit(canvas.clientWidth, canvas.clientHeight);
   const background = new Background(editor, stage, localStorage, {
     opacity: byId<HTMLInputElement>("background-opacity"),

@@ -17,7 +17,19 @@ export class TestEditor {
 
   /** A stand-in core may give only the calls a test uses; the others find nothing. */
   constructor(core: Partial<EditorCore> | null = null, scene?: SceneDoc) {
-    const full: EditorCore | null = core && { strokeAt: () => null, strokeBounds: () => [], followParents: (_before, after) => after, insertPoint: () => null, ...core };
+    const full: EditorCore | null = core && {
+      strokeAt: () => null,
+      strokeBounds: () => [],
+      followParents: (_before, after) => after,
+      insertPoint: () => null,
+      fitStroke: () => {
+        throw new Error("this stand-in core does not fit strokes");
+      },
+      previewStroke: () => {
+        throw new Error("this stand-in core does not preview strokes");
+      },
+      ...core,
+    };
     this.editor = new Editor(full, scene);
     this.tool = new ToolBox(this.editor, TOOLS);
   }

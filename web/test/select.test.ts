@@ -56,10 +56,11 @@ const ids = (t: TestEditor) => [...t.editor.selection].sort();
 const xs = (t: TestEditor, id: string) => t.editor.stroke(id)!.points.map((p) => p.x);
 
 describe("the toolbox", () => {
-  it("registers Select (V) and Points (N), each with a button name", () => {
+  it("registers Select (V), Points (N) and Pen (P), each with a button name", () => {
     expect(TOOLS.map((s) => [s.id, s.label, s.shortcut])).toEqual([
       ["select", "Select", "v"],
       ["points", "Points", "n"],
+      ["pen", "Pen", "p"],
     ]);
     const t = new TestEditor();
     expect(t.tool.byShortcut("V")?.id).toBe("select");

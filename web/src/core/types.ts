@@ -3,7 +3,7 @@
  * (`src/core/wasm.ts`); tests of the pure state layer may pass a small stand-in for the one or
  * two calls they exercise. The editor computes no geometry of its own.
  */
-import type { SceneDoc } from "../doc/scene";
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
 
 /** Polylines as flat `[x0, y0, x1, y1, ...]` arrays, canvas pixels. */
 export interface StrokeGeometry {
@@ -81,6 +81,44 @@ export interface DiffusionView {
   free(): void;
 }
 
+/** Numbers a pen sample takes in the flat `Float64Array` of `fitStroke`: x, y, pressure, tiltX, tiltY, time (NaN where not given). */
+export const SAMPLE_STRIDE = 6;
+
+/** How the Pen tool's samples become a stroke (`xbsc::fit`; docs/FORMAT.md, "Samples files"). */
+export interface FitRequest {
+  /** Largest distance from a sample to the skeleton (and of a radius from its target), px. */
+  tolerance: number;
+  degree: number;
+  /** [MIN, MAX]: the full width r1 + r2 at pressure 0 and 1, px. */
+  width: [number, number];
+  /** G in MIN + (MAX − MIN) · pressure^G. */
+  gamma: number;
+  /** The pen's pressure, simulated from speed (a mouse), or a constant width. */
+  pressure: "pen" | "speed" | "none";
+  /** Taper length at each end, px; null for the mode's default (0 for pen, 20 otherwise). */
+  taper: number | null;
+  /** Inner colours of side 1 and side 2. */
+  colors: [string, string];
+  /** The new stroke's id. */
+  id: string;
+}
+
+export interface FitStats {
+  samples: number;
+  controlPoints: number;
+  maxErrorPx: number;
+  rmsErrorPx: number;
+  maxRadiusErrorPx: number;
+  toleranceMet: boolean;
+  /** The samples were a tap: the stroke is a dot. */
+  dot: boolean;
+}
+
+export interface FitResult {
+  stroke: StrokeDoc;
+  stats: FitStats;
+}
+
 export interface Core {
   /** Parse and validate a scene file; throws an Error with the core's field-named message. */
   normalizeScene(json: string): SceneDoc;
@@ -102,6 +140,10 @@ export interface Core {
    * least-squares rule, `xbsc::insert_point`); null when no skeleton is that near.
    */
   insertPoint(scene: SceneDoc, ids: readonly string[], x: number, y: number, maxDistance: number): InsertedPoint | null;
+  /** Fit pen samples (SAMPLE_STRIDE numbers each) into one stroke: the pen-up fit. */
+  fitStroke(samples: Float64Array, request: FitRequest): FitResult;
+  /** The cheap stroke to draw while the pen moves (a polyline stroke through the samples). */
+  previewStroke(samples: Float64Array, request: FitRequest): StrokeDoc;
   /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;
   /** A live diffused view at `scale` output pixels per canvas pixel; free it when done. */

@@ -7,8 +7,8 @@
  * session until its owner calls `free()`.
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
-import type { SceneDoc } from "../doc/scene";
-import type { Core, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
+import type { Core, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -89,6 +89,14 @@ export const wasmCore: Core = {
   insertPoint(scene: SceneDoc, ids: readonly string[], x: number, y: number, maxDistance: number): InsertedPoint | null {
     const out = call(() => raw.insertPoint(json(scene), JSON.stringify(ids), x, y, maxDistance));
     return out === undefined ? null : (JSON.parse(out) as InsertedPoint);
+  },
+
+  fitStroke(samples: Float64Array, request: FitRequest): FitResult {
+    return JSON.parse(call(() => raw.fitStroke(samples, JSON.stringify(request)))) as FitResult;
+  },
+
+  previewStroke(samples: Float64Array, request: FitRequest): StrokeDoc {
+    return JSON.parse(call(() => raw.previewStroke(samples, JSON.stringify(request)))) as StrokeDoc;
   },
 
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture {

@@ -32,6 +32,7 @@ import {
 } from "../doc/edit";
 import type { Core } from "../core/types";
 import { messageOf } from "../util/errors";
+import { DEFAULT_PEN_SETTINGS, checkPenSettings, type PenSettings } from "./freehand";
 
 /** What undo/redo steps through. */
 export interface Drawing {
@@ -96,7 +97,7 @@ export interface Rect {
 }
 
 /** What the editor itself asks of the core: which stroke is where. */
-export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds" | "followParents" | "insertPoint">;
+export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds" | "followParents" | "insertPoint" | "fitStroke" | "previewStroke">;
 
 export type GroupResult = { ok: true; id: string; parent: string | null } | { ok: false; message: string };
 
@@ -131,6 +132,8 @@ export class Editor {
   lockMode = false;
   placement: Placement | null = null;
   lastAttributes: PointAttributes = DEFAULT_ATTRIBUTES;
+  /** The Pen tool's settings (the side panel's Pen section). */
+  pen: PenSettings = DEFAULT_PEN_SETTINGS;
   view: ViewMode = "construction";
   camera: Camera = { zoom: 1, x: 0, y: 0 };
   /** Strokes not drawn (and not hit); kept in the file. Session state, like the selection. */
@@ -736,6 +739,19 @@ export class Editor {
   setTool(id: string): void {
     this.tool = id;
     this.emit();
+  }
+
+  /** Change the Pen tool's settings; a value the fit could not use is refused with a message. */
+  setPenSettings(patch: Partial<PenSettings>): boolean {
+    const next: PenSettings = { ...this.pen, ...patch };
+    const problem = checkPenSettings(next);
+    if (problem) {
+      this.say(problem, true);
+      return false;
+    }
+    this.pen = next;
+    this.emit();
+    return true;
   }
 
   setLockMode(on: boolean): void {

@@ -68,4 +68,7 @@ export class ToolBox implements Tool {
   cursor(x: number, y: number): string {
     return this.active.cursor?.(x, y) ?? "";
   }
+  rejectsTouch(time: number): boolean {
+    return this.active.rejectsTouch?.(time) ?? false;
+  }
 }

@@ -3,7 +3,7 @@
  * pinch zoom about the cursor; Space held pans; the shortcuts of the help dialog.
  */
 import type { Editor } from "../editor/editor";
-import type { PointerInput } from "../editor/tools/tool";
+import type { PenSample, PointerInput } from "../editor/tools/tool";
 import type { ToolBox } from "../editor/toolbox";
 import type { SceneDoc } from "../doc/scene";
 import { pasteText, takeSelection } from "../editor/clipboard";
@@ -34,8 +34,28 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     const sx = e.clientX - rect.left;
     const sy = e.clientY - rect.top;
     const p = editor.toCanvas(sx, sy);
-    return { sx, sy, x: p.x, y: p.y, button: e.button, shift: e.shiftKey, alt: e.altKey, mod: e.ctrlKey || e.metaKey, space };
+    const input: PointerInput = { sx, sy, x: p.x, y: p.y, button: e.button, shift: e.shiftKey, alt: e.altKey, mod: e.ctrlKey || e.metaKey, space };
+    if (e instanceof PointerEvent) {
+      input.pointerId = e.pointerId;
+      input.pointerType = e.pointerType;
+      input.pressure = e.pressure;
+      input.tiltX = e.tiltX;
+      input.tiltY = e.tiltY;
+      input.time = e.timeStamp;
+    }
+    return input;
   };
+  // Every sample of a fast stroke: the browser coalesces moves into one event a frame.
+  const coalesced = (e: PointerEvent): PenSample[] => {
+    const list = typeof e.getCoalescedEvents === "function" ? e.getCoalescedEvents() : [];
+    const rect = canvas.getBoundingClientRect();
+    return list.map((c) => {
+      const p = editor.toCanvas(c.clientX - rect.left, c.clientY - rect.top);
+      return { x: p.x, y: p.y, pressure: c.pressure, tiltX: c.tiltX, tiltY: c.tiltY, time: c.timeStamp };
+    });
+  };
+  // Palm rejection: while a pen is in use, the active tool may ignore touches altogether.
+  const rejected = (e: PointerEvent) => e.pointerType === "touch" && tool.rejectsTouch(e.timeStamp);
 
   // Touch pinch: with two pointers down the gesture zooms and pans, and the tool lets go.
   const touches = new Map<number, { x: number; y: number }>();
@@ -53,7 +73,12 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
   canvas.addEventListener("pointerdown", (e) => {
     canvas.focus();
     if (e.button === 2) return; // the context menu event groups
-    canvas.setPointerCapture(e.pointerId);
+    if (rejected(e)) return;
+    try {
+      canvas.setPointerCapture(e.pointerId);
+    } catch {
+      // A pointer that is no longer active (or a synthetic one) cannot be captured; draw anyway.
+    }
     if (e.pointerType === "touch") {
       touches.set(e.pointerId, local(e));
       if (touches.size === 2) {
@@ -67,6 +92,7 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     e.preventDefault();
   });
   canvas.addEventListener("pointermove", (e) => {
+    if (rejected(e) && !touches.has(e.pointerId)) return;
     if (touches.has(e.pointerId)) touches.set(e.pointerId, local(e));
     if (pinch) {
       const next = pinchState();
@@ -79,6 +105,7 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
       return;
     }
     const input = toInput(e);
+    input.coalesced = coalesced(e);
     coords.textContent = `${input.x.toFixed(1)}, ${input.y.toFixed(1)} · ${Math.round(editor.camera.zoom * 100)}%`;
     tool.move(input);
     // Say what a press would grab: a point moves, a circle sets a radius.
@@ -93,10 +120,12 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     return false;
   };
   canvas.addEventListener("pointerup", (e) => {
+    if (rejected(e) && !touches.has(e.pointerId)) return;
     if (release(e) || e.button === 2) return;
     tool.up(toInput(e));
   });
   canvas.addEventListener("pointercancel", (e) => {
+    if (rejected(e) && !touches.has(e.pointerId)) return;
     release(e);
     tool.cancel();
   });

@@ -24,8 +24,9 @@
 //! as a degree-1 stroke through the samples thinned to a spacing, `O(samples)` and no solve.
 //! The final fit happens on pen-up.
 //!
-//! Cost (criterion, `benches/fit.rs`, the project's 2-core machine): see the README's benchmark
-//! table; 10,000 samples fit in a few milliseconds, most of it evaluating the basis.
+//! Cost (criterion, `benches/fit.rs`, on the project's shared 2-core machine): 200 samples
+//! 1.9 ms, 1,000 samples 6.6 ms, 10,000 samples 20 ms (the count searched for on 1,000 of them,
+//! then one fit of all); the preview of 1,000 samples 0.56 ms.
 
 mod banded;
 mod samples;

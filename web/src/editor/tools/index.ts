@@ -5,8 +5,10 @@
 import type { ToolSpec } from "./tool";
 import { selectTool } from "./select";
 import { pointsTool } from "./points";
+import { penTool } from "./pen";
 
 export const TOOLS: readonly ToolSpec[] = [
   selectTool,
   pointsTool,
+  penTool,
 ];

@@ -20,6 +20,26 @@ export interface PointerInput {
   mod: boolean;
   /** Space held: the pointer pans. */
   space: boolean;
+  /** The pointer's id and kind ("mouse", "pen", "touch"); absent means a mouse. */
+  pointerId?: number;
+  pointerType?: string;
+  /** Pen data as a `PointerEvent` gives it: pressure 0..1, tilt in degrees, time in ms. */
+  pressure?: number;
+  tiltX?: number;
+  tiltY?: number;
+  time?: number;
+  /** The samples the browser coalesced into this move (`getCoalescedEvents()`), oldest first. */
+  coalesced?: readonly PenSample[];
+}
+
+/** One pointer sample in canvas coordinates, for freehand drawing. */
+export interface PenSample {
+  x: number;
+  y: number;
+  pressure?: number;
+  tiltX?: number;
+  tiltY?: number;
+  time?: number;
 }
 
 /** A tool is a small state machine; `state` names where it is, for the UI and tests. */
@@ -34,6 +54,8 @@ export interface Tool {
   cancel(): void;
   /** The mouse cursor over (x, y) while idle. */
   cursor?(x: number, y: number): string;
+  /** Palm rejection: whether a touch at `time` (ms) is to be ignored, since a pen is in use. */
+  rejectsTouch?(time: number): boolean;
 }
 
 /** What the registry knows of a tool: its button, its shortcut and how to make one. */
