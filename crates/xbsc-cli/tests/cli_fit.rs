@@ -166,8 +166,13 @@ fn a_tap_is_a_dot_and_mouse_samples_taper() {
     assert!(first.r[0] <= 1.0 && last.r[0] <= 1.0, "{:?}", stroke.points);
 }
 
+/// Runs `xbsc fit` on `samples` with `extra` options, expecting exit 1 and no output file; its
+/// message, the samples path shown as SAMPLES.
 fn refused(samples: &Value, extra: &[&str]) -> String {
-    let scratch = Scratch::new("refused");
+    // A folder per call: the tests run in parallel.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let scratch = Scratch::new(&format!("refused-{call}"));
     let path = scratch.write("samples.json", samples);
     let out = scratch.path("out.json");
     let mut args = vec!["fit", path.as_str(), "-o", out.as_str()];
