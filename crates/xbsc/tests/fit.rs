@@ -396,6 +396,24 @@ fn bad_samples_are_errors_that_name_the_sample() {
 }
 
 #[test]
+fn a_fit_beyond_the_coordinate_range_is_an_error_not_a_bad_stroke() {
+    // Samples on the format's edge; the curve through them overshoots it.
+    let samples = [
+        Sample::new(999_999.5, -999_999.9),
+        Sample::new(1_000_000.0, -1_000_000.0),
+        Sample::new(999_990.0, -999_995.0),
+    ];
+    let error = fit_stroke(&samples, &options()).unwrap_err();
+    assert!(matches!(error, FitError::InvalidStroke(_)), "{error:?}");
+    assert!(
+        error
+            .to_string()
+            .contains("stroke.points[1].x: coordinate must be"),
+        "{error}"
+    );
+}
+
+#[test]
 fn mouse_strokes_taper_and_thin_with_speed() {
     // A mouse stroke, no pressure: slow, then fast.
     let mut samples = Vec::new();

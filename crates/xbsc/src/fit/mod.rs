@@ -250,7 +250,12 @@ impl fmt::Display for FitError {
             FitError::Samples(errors) => write!(f, "{errors}"),
             FitError::Option { option, message } => write!(f, "{option}: {message}"),
             FitError::InvalidStroke(errors) => {
-                write!(f, "the fitted stroke is not a valid scene stroke: {errors}")
+                let list: Vec<String> = errors.errors().iter().map(|e| e.to_string()).collect();
+                write!(
+                    f,
+                    "the fitted stroke is not a valid scene stroke (samples at the edge of the coordinate range?): {}",
+                    list.join("; ")
+                )
             }
             FitError::Singular => {
                 f.write_str("internal error: the least-squares system of the fit is singular")
