@@ -24,9 +24,10 @@
 //! as a degree-1 stroke through the samples thinned to a spacing, `O(samples)` and no solve.
 //! The final fit happens on pen-up.
 //!
-//! Cost (criterion, `benches/fit.rs`, on the project's shared 2-core machine): 200 samples
-//! 1.9 ms, 1,000 samples 6.6 ms, 10,000 samples 20 ms (the count searched for on 1,000 of them,
-//! then one fit of all); the preview of 1,000 samples 0.56 ms.
+//! Cost (criterion, `benches/fit.rs`, on the project's 2-core machine under a load average of 8
+//! to 18): 200 samples 1.9 to 2.1 ms, 1,000 samples 6.6 to 11 ms, 10,000 samples 20 to 39 ms
+//! (the count searched for on 1,000 of them, then fitted to all); the preview of 1,000 samples
+//! 0.6 to 1.4 ms. Most of it is evaluating the basis and projecting the samples.
 
 mod banded;
 mod samples;
