@@ -3,7 +3,7 @@
  * (`src/core/wasm.ts`); tests of the pure state layer may pass a small stand-in for the one or
  * two calls they exercise. The editor computes no geometry of its own.
  */
-import type { SceneDoc } from "../doc/scene";
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
 
 /** Polylines as flat `[x0, y0, x1, y1, ...]` arrays, canvas pixels. */
 export interface StrokeGeometry {
@@ -15,6 +15,23 @@ export interface StrokeGeometry {
   caps: [Float64Array, Float64Array];
   /** Area of the stroke's triangle mesh, caps included (the paper's area), px². */
   meshArea: number;
+}
+
+export interface StrokeBounds {
+  id: string;
+  minX: number;
+  minY: number;
+  maxX: number;
+  maxY: number;
+}
+
+export interface InsertedPoint {
+  /** The stroke that got the point, and the point's index in it. */
+  id: string;
+  index: number;
+  /** The skeleton parameter where it went in. */
+  t: number;
+  scene: SceneDoc;
 }
 
 export interface DeformRequest {
@@ -64,13 +81,69 @@ export interface DiffusionView {
   free(): void;
 }
 
+/** Numbers a pen sample takes in the flat `Float64Array` of `fitStroke`: x, y, pressure, tiltX, tiltY, time (NaN where not given). */
+export const SAMPLE_STRIDE = 6;
+
+/** How the Pen tool's samples become a stroke (`xbsc::fit`; docs/FORMAT.md, "Samples files"). */
+export interface FitRequest {
+  /** Largest distance from a sample to the skeleton (and of a radius from its target), px. */
+  tolerance: number;
+  degree: number;
+  /** [MIN, MAX]: the full width r1 + r2 at pressure 0 and 1, px. */
+  width: [number, number];
+  /** G in MIN + (MAX − MIN) · pressure^G. */
+  gamma: number;
+  /** The pen's pressure, simulated from speed (a mouse), or a constant width. */
+  pressure: "pen" | "speed" | "none";
+  /** Taper length at each end, px; null for the mode's default (0 for pen, 20 otherwise). */
+  taper: number | null;
+  /** Inner colours of side 1 and side 2. */
+  colors: [string, string];
+  /** The new stroke's id. */
+  id: string;
+}
+
+export interface FitStats {
+  samples: number;
+  controlPoints: number;
+  maxErrorPx: number;
+  rmsErrorPx: number;
+  maxRadiusErrorPx: number;
+  toleranceMet: boolean;
+  /** The samples were a tap: the stroke is a dot. */
+  dot: boolean;
+}
+
+export interface FitResult {
+  stroke: StrokeDoc;
+  stats: FitStats;
+}
+
 export interface Core {
   /** Parse and validate a scene file; throws an Error with the core's field-named message. */
   normalizeScene(json: string): SceneDoc;
   geometry(scene: SceneDoc): StrokeGeometry[];
   /** The innermost stroke whose painted region holds (x, y), or null. */
   strokeAt(scene: SceneDoc, x: number, y: number): string | null;
+  /** The bounding box of each stroke's painted region (outline and caps), canvas pixels. */
+  strokeBounds(scene: SceneDoc): StrokeBounds[];
   deform(scene: SceneDoc, request: DeformRequest): DeformResult;
+  /**
+   * The markings `ids` of `after`, bound to their parents as in `before` and placed on them as
+   * in `after` (the core's marking binding, as a deformation uses it); the rest of `after` as
+   * it is. A marking whose parent did not change gets its record in `before` back.
+   */
+  followParents(before: SceneDoc, after: SceneDoc, ids: readonly string[]): SceneDoc;
+  /**
+   * Insert a control point into the stroke among `ids` whose skeleton passes nearest (x, y),
+   * within `maxDistance` px, changing the stroke as little as possible (the core's
+   * least-squares rule, `xbsc::insert_point`); null when no skeleton is that near.
+   */
+  insertPoint(scene: SceneDoc, ids: readonly string[], x: number, y: number, maxDistance: number): InsertedPoint | null;
+  /** Fit pen samples (SAMPLE_STRIDE numbers each) into one stroke: the pen-up fit. */
+  fitStroke(samples: Float64Array, request: FitRequest): FitResult;
+  /** The cheap stroke to draw while the pen moves (a polyline stroke through the samples). */
+  previewStroke(samples: Float64Array, request: FitRequest): StrokeDoc;
   /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;
   /** A live diffused view at `scale` output pixels per canvas pixel; free it when done. */

@@ -7,8 +7,8 @@
  * session until its owner calls `free()`.
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
-import type { SceneDoc } from "../doc/scene";
-import type { Core, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
+import type { Core, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -63,8 +63,40 @@ export const wasmCore: Core = {
     return call(() => raw.strokeAt(json(scene), x, y, OUTLINE_TOLERANCE_PX)) ?? null;
   },
 
+  strokeBounds(scene: SceneDoc): StrokeBounds[] {
+    return wasmCore.geometry(scene).map((g) => {
+      const b = { id: g.id, minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+      for (const line of [...g.envelopes, ...g.caps]) {
+        for (let i = 0; i + 1 < line.length; i += 2) {
+          b.minX = Math.min(b.minX, line[i]!);
+          b.maxX = Math.max(b.maxX, line[i]!);
+          b.minY = Math.min(b.minY, line[i + 1]!);
+          b.maxY = Math.max(b.maxY, line[i + 1]!);
+        }
+      }
+      return b;
+    });
+  },
+
   deform(scene: SceneDoc, request: DeformRequest): DeformResult {
     return JSON.parse(call(() => raw.deform(json(scene), JSON.stringify(request)))) as DeformResult;
+  },
+
+  followParents(before: SceneDoc, after: SceneDoc, ids: readonly string[]): SceneDoc {
+    return JSON.parse(call(() => raw.followParents(json(before), json(after), JSON.stringify(ids)))) as SceneDoc;
+  },
+
+  insertPoint(scene: SceneDoc, ids: readonly string[], x: number, y: number, maxDistance: number): InsertedPoint | null {
+    const out = call(() => raw.insertPoint(json(scene), JSON.stringify(ids), x, y, maxDistance));
+    return out === undefined ? null : (JSON.parse(out) as InsertedPoint);
+  },
+
+  fitStroke(samples: Float64Array, request: FitRequest): FitResult {
+    return JSON.parse(call(() => raw.fitStroke(samples, JSON.stringify(request)))) as FitResult;
+  },
+
+  previewStroke(samples: Float64Array, request: FitRequest): StrokeDoc {
+    return JSON.parse(call(() => raw.previewStroke(samples, JSON.stringify(request)))) as StrokeDoc;
   },
 
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture {

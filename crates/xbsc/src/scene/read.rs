@@ -31,15 +31,11 @@ pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
         json::parse(text).map_err(|message| SceneErrors::single(SceneError::new("", message)))?;
     let mut reader = Reader::default();
     let scene = reader.scene(&tree);
-    let mut errors = reader.errors;
-    // Linear in the number of errors: each validator error looks up its own path's prefixes.
+    let mut errors = std::mem::take(&mut reader.errors);
     errors.extend(
         validate_scene(&scene)
             .into_iter()
-            .filter(|error| {
-                !path_prefixes(&error.path).any(|prefix| reader.replaced.contains(prefix))
-            })
-            .filter(|error| !reader.unchecked.contains(&error.path)),
+            .filter(|error| reader.keeps(error)),
     );
     // Group by stroke, keeping each group's order: the reader's errors, then the validator's.
     errors.sort_by_key(|error| stroke_index(&error.path));
@@ -74,7 +70,7 @@ fn path_prefixes(path: &str) -> impl Iterator<Item = &str> {
 
 /// `path.name`, or `path["odd name"]` for a name that is not an identifier (cut to a bounded
 /// length, see [`echo`]).
-fn field_path(path: &str, name: &str) -> String {
+pub(crate) fn field_path(path: &str, name: &str) -> String {
     let is_identifier = !name.is_empty()
         && name
             .chars()
@@ -90,18 +86,18 @@ fn field_path(path: &str, name: &str) -> String {
     }
 }
 
-fn index_path(path: &str, index: usize) -> String {
+pub(crate) fn index_path(path: &str, index: usize) -> String {
     format!("{path}[{index}]")
 }
 
 /// The fields of one JSON object, looked up by name (the first occurrence; later ones have been
 /// reported as duplicates).
-struct Object<'a> {
+pub(crate) struct Object<'a> {
     fields: &'a [(String, Json)],
 }
 
 impl<'a> Object<'a> {
-    fn get(&self, name: &str) -> Option<&'a Json> {
+    pub(crate) fn get(&self, name: &str) -> Option<&'a Json> {
         self.fields
             .iter()
             .find(|(key, _)| key == name)
@@ -127,22 +123,30 @@ const POINT_FIELDS: &[&str] = &["x", "y", "r", "color", "outer"];
 const CAP_SHAPES: &[&str] = &["round", "flat", "point", "custom"];
 
 #[derive(Default)]
-struct Reader {
-    errors: Vec<SceneError>,
+pub(crate) struct Reader {
+    pub(crate) errors: Vec<SceneError>,
     /// Paths whose value was wrong and replaced by a placeholder in the model.
-    replaced: HashSet<String>,
+    pub(crate) replaced: HashSet<String>,
     /// Paths whose own check depends on a replaced value elsewhere (a stroke's point count on
     /// its degree), so that the validator's verdict on them means nothing.
     unchecked: HashSet<String>,
 }
 
 impl Reader {
-    fn fail(&mut self, path: &str, message: impl Into<String>) {
+    /// Whether a validator's `error` still means something: it is not about a value the reader
+    /// replaced by a placeholder (or anything under one), nor a check that depends on one.
+    /// Linear in the number of errors: each looks up its own path's prefixes.
+    pub(crate) fn keeps(&self, error: &SceneError) -> bool {
+        !path_prefixes(&error.path).any(|prefix| self.replaced.contains(prefix))
+            && !self.unchecked.contains(&error.path)
+    }
+
+    pub(crate) fn fail(&mut self, path: &str, message: impl Into<String>) {
         self.errors.push(SceneError::new(path, message));
         self.replaced.insert(path.to_owned());
     }
 
-    fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
+    pub(crate) fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
         let found = match found {
             Json::Null => "null".to_owned(),
             Json::Array(_) | Json::Object(_) => found.kind().to_owned(),
@@ -152,7 +156,7 @@ impl Reader {
     }
 
     /// Checks that `value` is an object whose fields are all in `known`, each given once.
-    fn object<'a>(
+    pub(crate) fn object<'a>(
         &mut self,
         value: &'a Json,
         path: &str,
@@ -191,7 +195,12 @@ impl Reader {
         Some(Object { fields })
     }
 
-    fn required<'a>(&mut self, object: &Object<'a>, path: &str, name: &str) -> Option<&'a Json> {
+    pub(crate) fn required<'a>(
+        &mut self,
+        object: &Object<'a>,
+        path: &str,
+        name: &str,
+    ) -> Option<&'a Json> {
         let value = object.get(name);
         if value.is_none() {
             self.fail(
@@ -203,7 +212,7 @@ impl Reader {
     }
 
     /// A number, or 0 as a placeholder.
-    fn number(&mut self, value: &Json, path: &str) -> f64 {
+    pub(crate) fn number(&mut self, value: &Json, path: &str) -> f64 {
         match value {
             Json::Number(n) => *n,
             _ => {
