@@ -75,7 +75,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     outputs.check_stdout_free(args.stats, "--stats")?;
     let (text, format) = files::read_text(&args.samples, "fit", SAMPLES_JSON)?;
     if !matches!(format, files::Format::Json | files::Format::Unknown) {
-        return Err(files::wrong_format(&args.samples, "fit", SAMPLES_JSON, format));
+        return Err(files::wrong_format(
+            &args.samples,
+            "fit",
+            SAMPLES_JSON,
+            format,
+        ));
     }
     let samples = read_samples(&text)
         .map_err(|errors| CliError::new(errors.in_file(&args.samples.display().to_string())))?;
@@ -227,9 +232,9 @@ fn new_scene(stroke: xbsc::Stroke) -> Result<Scene, CliError> {
     let limit = xbsc::scene::MAX_CANVAS_SIZE;
     let size = |edge: f64| (edge + CANVAS_MARGIN).ceil().clamp(1.0, limit);
     if right + CANVAS_MARGIN > limit || bottom + CANVAS_MARGIN > limit {
-        eprintln!(
+        output::print_error_line(&format!(
             "xbsc fit: warning: the stroke reaches ({right:.0}, {bottom:.0}), beyond the largest canvas ({limit} x {limit}); the canvas stops there (give --scene for another canvas)"
-        );
+        ));
     }
     Ok(Scene {
         canvas: Canvas {
