@@ -37,8 +37,11 @@ web-test:
 	bash scripts/e2e.sh
 
 # The Python package (docs/PYTHON.md): a virtual environment under target/ with the pinned
-# build and test tools, the package built into it (incrementally, in release like the CLI it is
-# compared with), then pytest. A warm rerun rebuilds nothing that did not change.
+# build and test tools, the package built into it, then pytest against the CLI. Both are built
+# in the test profile, the one `cargo test` already built the CLI and its dependencies in (the
+# same numbers as release: no float operation depends on the optimisation level), so `make test`
+# compiles no second, release copy of the world. A warm rerun rebuilds nothing that did not
+# change.
 PYTHON ?= python3
 PY_VENV := target/py-venv
 PY_REQUIREMENTS := crates/xbsc-py/requirements-dev.txt
@@ -49,9 +52,9 @@ $(PY_VENV)/.installed: $(PY_REQUIREMENTS)
 	touch $@
 
 py-test: $(PY_VENV)/.installed
-	$(CARGO) build --release --locked -p xbsc-cli
-	VIRTUAL_ENV=$(abspath $(PY_VENV)) $(PY_VENV)/bin/maturin develop --release --locked --quiet
-	XBSC_CLI=$(abspath target/release/xbsc) $(PY_VENV)/bin/python -m pytest tests/python -q
+	$(CARGO) build --profile test --locked -p xbsc-cli
+	VIRTUAL_ENV=$(abspath $(PY_VENV)) $(PY_VENV)/bin/maturin develop --locked --quiet
+	XBSC_CLI=$(abspath target/debug/xbsc) $(PY_VENV)/bin/python -m pytest tests/python -q
 
 test: rust-checks rust-test web-test py-test
 

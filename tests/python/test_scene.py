@@ -205,6 +205,37 @@ def test_a_scene_that_cannot_be_written_is_named_as_the_cli_names_it(scratch):
     target = scratch / "no-such-folder" / "out.json"
     with pytest.raises(FileNotFoundError) as caught:
         xbsc.Scene.load(vase).save(target)
-    expected = run_cli("deform", vase, "-o", target, "--all", "--squash", "0.5", check=False).stderr
-    assert str(caught.value) == expected.rstrip("\n")
-    assert "cannot write" in str(caught.value) and not target.parent.exists()
+    # The CLI says the same of its -o option: the folder is named, nothing is created.
+    cli = run_cli("deform", vase, "-o", target, "--all", "--squash", "0.5", check=False).stderr
+    folder = f"the folder {target.parent} does not exist"
+    assert folder in cli
+    assert str(caught.value) == f"cannot write {target}: {folder}"
+    assert not target.parent.exists()
+
+
+def test_saving_through_a_link_replaces_its_file_and_keeps_the_link(scratch):
+    vase = next(p for p in EXAMPLES if p.name == "vase.json")
+    target = scratch / "target.json"
+    target.write_text("old")
+    link = scratch / "link.json"
+    link.symlink_to(target)
+    xbsc.Scene.load(vase).save(link)
+    assert link.is_symlink()
+    assert xbsc.validate(target.read_text()) == []
+    assert sorted(p.name for p in scratch.iterdir()) == ["link.json", "target.json"]
+
+
+def test_saving_to_a_fifo_streams_into_it(scratch):
+    import os
+    import threading
+
+    vase = next(p for p in EXAMPLES if p.name == "vase.json")
+    fifo = scratch / "pipe"
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_text()))
+    reader.start()
+    xbsc.Scene.load(vase).save(fifo)
+    reader.join(timeout=30)
+    assert fifo.exists() and not fifo.is_file()
+    assert xbsc.validate(received[0]) == []

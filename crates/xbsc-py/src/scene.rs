@@ -447,34 +447,57 @@ pub fn read_text(path: &Path) -> PyResult<String> {
     std::fs::read_to_string(path).map_err(|e| io_error("read", &path.display().to_string(), &e))
 }
 
-/// Writes `bytes` to `path` so that no reader ever sees a half-written file: a temporary file
-/// in the same folder, flushed, then renamed over `path`; removed again on failure. The same
-/// steps and messages as the command-line program's writer (`xbsc-cli`'s `files.rs`).
+/// Writes `bytes` to `path` as the command-line program writes its outputs (`xbsc-cli`'s
+/// `output.rs`): a symbolic link is followed (the file it points to is replaced, the link
+/// stays); a FIFO, character device or socket is written directly; anything else is replaced
+/// atomically through a temporary file with a random name, created exclusively in the same
+/// folder (`tempfile`), flushed, then renamed over the target, so that no reader ever sees half
+/// a file and no planted link is followed.
 fn write_atomically(path: &Path, bytes: &[u8]) -> PyResult<()> {
+    use std::os::unix::fs::FileTypeExt;
     let shown = path.display().to_string();
     let fail = |what: &str, e: std::io::Error| io_error("write", &format!("{shown}: {what}"), &e);
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| PyValueError::new_err(format!("cannot write {shown}: not a file name")))?;
-    let directory = match path.parent() {
+    let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+    let target = if is_link {
+        std::fs::canonicalize(path).map_err(|e| fail("cannot resolve the link", e))?
+    } else {
+        path.to_path_buf()
+    };
+    if let Ok(metadata) = std::fs::metadata(&target) {
+        let kind = metadata.file_type();
+        if kind.is_dir() {
+            return Err(PyValueError::new_err(format!(
+                "cannot write {shown}: it is a directory; save takes a file name"
+            )));
+        }
+        if kind.is_fifo() || kind.is_char_device() || kind.is_socket() {
+            let mut stream = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&target)
+                .map_err(|e| fail("cannot open", e))?;
+            return stream.write_all(bytes).map_err(|e| fail("writing", e));
+        }
+    }
+    let directory = match target.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(file_name);
-    temporary_name.push(format!(".{}.tmp", std::process::id()));
-    let temporary = directory.join(temporary_name);
-    let result = (|| {
-        let mut file = std::fs::File::create(&temporary)
-            .map_err(|e| fail("cannot create a temporary file", e))?;
-        file.write_all(bytes).map_err(|e| fail("writing", e))?;
-        file.sync_all().map_err(|e| fail("flushing", e))?;
-        std::fs::rename(&temporary, path).map_err(|e| fail("renaming the temporary file", e))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
+    if !directory.is_dir() {
+        return Err(pyo3::exceptions::PyFileNotFoundError::new_err(format!(
+            "cannot write {shown}: the folder {} does not exist",
+            directory.display()
+        )));
     }
-    result
+    let mut file = tempfile::NamedTempFile::new_in(&directory)
+        .map_err(|e| fail("cannot create a temporary file", e))?;
+    file.write_all(bytes).map_err(|e| fail("writing", e))?;
+    file.as_file()
+        .sync_all()
+        .map_err(|e| fail("flushing", e))?;
+    // On failure the temporary file is removed when `PersistError` drops it.
+    file.persist(&target)
+        .map(drop)
+        .map_err(|e| fail("renaming the temporary file", e.error))
 }
 
 #[pymethods]
