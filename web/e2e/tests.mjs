@@ -529,3 +529,179 @@ test("measure frame times while dragging a control point of the eye example", as
   await page.getByLabel("Construction view").check();
   await page.keyboard.press("Control+z");
 });
+
+const pressed = (page, name) => page.getByRole("button", { name, exact: true }).getAttribute("aria-pressed");
+const selection = (page) => page.evaluate(() => [...window.xbsc.editor.selection].sort());
+
+test("the tool buttons show the active tool; V and N pick Select and Points", async (ctx) => {
+  const { page } = ctx;
+  await page.locator("#stage").focus();
+  await page.keyboard.press("v");
+  assert.equal(await pressed(page, "Select"), "true");
+  assert.equal(await pressed(page, "Points"), "false");
+  await page.keyboard.press("n");
+  assert.equal(await pressed(page, "Points"), "true");
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  assert.equal(await pressed(page, "Select"), "true");
+});
+
+/** A canvas point inside the vase's body, off its markings and its handles. */
+const vaseBody = (page) =>
+  page.evaluate(() => {
+    const { editor, core } = window.xbsc;
+    const s = editor.scene;
+    const v = s.strokes.find((x) => x.id === "vase");
+    for (const p of v.points)
+      for (const f of [0.55, -0.55, 0.75, -0.75]) {
+        const q = { x: p.x + f * Math.min(p.r[0], p.r[1]), y: p.y };
+        if (core.strokeAt(s, q.x, q.y) === "vase") return q;
+      }
+    return null;
+  });
+
+test("Select: drag the vase's body to move it; its markings move with it, in the saved file too", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Example gallery").selectOption("vase");
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  const before = await scene(page);
+  const body = await vaseBody(page);
+  assert.ok(body, "a point inside the vase's body");
+  const at = await screenOf(page, body.x, body.y);
+  await page.mouse.click(at.x, at.y);
+  assert.deepEqual(await selection(page), ["vase"]);
+  await page.mouse.move(at.x, at.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 6; i++) await page.mouse.move(at.x + 10 * i, at.y + 5 * i);
+  await page.mouse.up();
+  const zoom = await page.evaluate(() => window.xbsc.editor.camera.zoom);
+  const check = (s) => {
+    for (const stroke of s.strokes) {
+      const old = before.strokes.find((o) => o.id === stroke.id);
+      stroke.points.forEach((p, i) => {
+        assert.ok(Math.abs(p.x - old.points[i].x - 60 / zoom) < 1e-6, `${stroke.id}[${i}].x`);
+        assert.ok(Math.abs(p.y - old.points[i].y - 30 / zoom) < 1e-6, `${stroke.id}[${i}].y`);
+      });
+    }
+  };
+  check(await scene(page));
+  await waitFrames(page);
+  await shot(ctx, "20-vase-moved-with-its-markings");
+  const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
+  const saved = JSON.parse(await readFile(await download.path(), "utf8"));
+  assert.equal(saved.strokes.length, before.strokes.length);
+  check(saved);
+  assert.ok(saved.strokes.filter((s) => s.parent === "vase").length >= 3, "the markings keep their parent");
+  await page.keyboard.press("Control+z");
+  assert.deepEqual((await scene(page)).strokes[0].points, before.strokes[0].points, "one undo step");
+});
+
+test("Ctrl+A selects every stroke, not the page's text; Escape clears; a rubber band selects", async (ctx) => {
+  const { page } = ctx;
+  const n = (await scene(page)).strokes.length;
+  await page.locator("#stage").focus();
+  await page.keyboard.press("Control+a");
+  assert.equal((await selection(page)).length, n);
+  assert.equal(await page.evaluate(() => window.getSelection()?.toString() ?? ""), "");
+  await page.keyboard.press("Escape");
+  assert.deepEqual(await selection(page), []);
+  const a = await screenOf(page, 2, 2);
+  const canvas = await page.evaluate(() => window.xbsc.editor.scene.canvas);
+  const b = await screenOf(page, canvas.width - 2, canvas.height - 2);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  await page.mouse.move((a.x + b.x) / 2, (a.y + b.y) / 2);
+  await page.mouse.move(b.x, b.y);
+  await waitFrames(page);
+  await shot(ctx, "21-rubber-band");
+  await page.mouse.up();
+  assert.equal((await selection(page)).length, n);
+  await waitFrames(page);
+  await shot(ctx, "22-all-selected-with-transform-handles");
+  await page.keyboard.press("Escape");
+});
+
+test("arrows nudge, Ctrl+D duplicates, Ctrl+C / Ctrl+V copy and paste with fresh ids, Ctrl+] raises", async (ctx) => {
+  const { page } = ctx;
+  const body = await vaseBody(page);
+  const at = await screenOf(page, body.x, body.y);
+  await page.mouse.click(at.x, at.y);
+  const x0 = (await scene(page)).strokes[0].points[0].x;
+  const y0 = (await scene(page)).strokes[0].points[0].y;
+  await page.keyboard.press("ArrowRight");
+  await page.keyboard.press("Shift+ArrowDown");
+  let p = (await scene(page)).strokes[0].points[0];
+  assert.ok(Math.abs(p.x - x0 - 1) < 1e-9 && Math.abs(p.y - y0 - 10) < 1e-9, "1 px right, 10 px down");
+  await page.keyboard.press("Control+z");
+  await page.keyboard.press("Control+z");
+  const n = (await scene(page)).strokes.length;
+  await page.keyboard.press("Control+d");
+  let s = await scene(page);
+  assert.equal(s.strokes.length, 2 * n, "the vase and its markings duplicated");
+  const copy = s.strokes.slice(n);
+  assert.ok(copy.every((c) => !s.strokes.slice(0, n).some((o) => o.id === c.id)), "fresh ids");
+  assert.ok(copy.slice(1).every((c) => c.parent === copy[0].id), "the copies' markings are in the copy");
+  await page.keyboard.press("Control+z");
+  await page.mouse.click(at.x, at.y);
+  await page.keyboard.press("Control+c");
+  await page.keyboard.press("Control+v");
+  s = await scene(page);
+  assert.equal(s.strokes.length, 2 * n, "pasted through the clipboard");
+  assert.match(await status(page), /strokes added/);
+  await page.keyboard.press("Control+z");
+  // Order: a marking to the back and up again.
+  await page.evaluate(() => window.xbsc.editor.select(["wave"]));
+  await page.keyboard.press("Control+Shift+BracketLeft");
+  assert.equal((await scene(page)).strokes[0].id, "wave");
+  await page.keyboard.press("Control+BracketRight");
+  assert.equal((await scene(page)).strokes[1].id, "wave");
+  await page.keyboard.press("Control+z");
+  await page.keyboard.press("Control+z");
+});
+
+test("Alt-click on the skeleton inserts a control point; Delete removes it again", async (ctx) => {
+  const { page } = ctx;
+  await page.evaluate(() => window.xbsc.editor.select(["vase"]));
+  const v = (await scene(page)).strokes[0];
+  const mid = { x: (v.points[4].x + v.points[5].x) / 2, y: (v.points[4].y + v.points[5].y) / 2 };
+  const at = await screenOf(page, mid.x, mid.y);
+  await page.keyboard.down("Alt");
+  await page.mouse.click(at.x, at.y);
+  await page.keyboard.up("Alt");
+  assert.equal((await scene(page)).strokes[0].points.length, v.points.length + 1, await status(page));
+  await waitFrames(page);
+  await shot(ctx, "23-point-inserted");
+  await page.keyboard.press("Delete");
+  assert.equal((await scene(page)).strokes[0].points.length, v.points.length);
+  assert.match(await status(page), /Deleted 1 control point/);
+});
+
+test("squash & stretch from the rest shape: 0.6, 1.67, back to 1.00 is the rest exactly; classic along x", async (ctx) => {
+  const { page } = ctx;
+  await page.evaluate(() => window.xbsc.editor.select(["vase"]));
+  const rest = await scene(page);
+  await page.getByLabel("Deformation axis").selectOption("0");
+  await page.getByLabel("Deformation method").selectOption("exact");
+  await page.getByLabel("Squash mode").selectOption("classic");
+  const slider = page.getByLabel("Squash or stretch factor");
+  await slider.fill("0.6");
+  const squashed = await scene(page);
+  const height = (s) => {
+    const ys = s.strokes[0].points.map((p) => p.y);
+    return Math.max(...ys) - Math.min(...ys);
+  };
+  assert.ok(height(squashed) > 1.5 * height(rest), "the vase squashed along x grows taller");
+  await waitFrames(page);
+  await shot(ctx, "24-vase-classic-squash-x-0.6");
+  await slider.fill("1.67");
+  await slider.fill("1");
+  assert.deepEqual(await scene(page), rest, "back to the rest shape, markings included");
+  assert.equal(await page.locator("#deform-factor-value").textContent(), "1.00");
+  await page.getByLabel("Squash mode").selectOption("skeleton");
+  await slider.fill("0.6");
+  assert.ok(Math.abs(height(await scene(page)) - height(rest)) < 1e-9, "the skeleton-only squash along x leaves the vase's height");
+  await page.getByLabel("Reset squash").click();
+  assert.deepEqual(await scene(page), rest);
+  await page.getByLabel("Squash mode").selectOption("classic");
+  await page.getByLabel("Deformation axis").selectOption("90");
+});

@@ -69,6 +69,8 @@ async function main(): Promise<void> {
     else editor.say("Click to place control points; right-click to make them a stroke. ? lists the shortcuts.");
   }
   fit();
+  // A new window size fits the canvas into it again.
+  new ResizeObserver(() => fit()).observe(canvas);
   autosave.keep(localStorage, editor, window);
   background.restore();
 

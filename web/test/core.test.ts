@@ -8,7 +8,7 @@ import { fileURLToPath } from "node:url";
 import { beforeAll, describe, expect, it } from "vitest";
 import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
-import type { SceneDoc } from "../src/doc/scene";
+import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
 
@@ -322,5 +322,40 @@ describe("squash & stretch from the rest shape", () => {
     const moved = t.editor.scene;
     expect(squash.rest).toBe(moved);
     expect(squash.factor).toBe(1);
+  });
+});
+
+describe("the squash modes through the facade", () => {
+  it("classic (the default) makes the vase squashed along x narrower and taller; skeleton leaves its skeleton", () => {
+    const scene = core.normalizeScene(readFileSync(examplesDir + "vase.json", "utf8"));
+    const request = { strokeIds: ["vase"], factor: 0.6, axisDegrees: 0, method: "exact" as const, iterations: 1, rate: 0.02, lockedRadii: [], fixedPoints: [], seed: 1 };
+    const height = (s: SceneDoc) => {
+      const ys = s.strokes[0]!.points.map((p) => p.y);
+      return Math.max(...ys) - Math.min(...ys);
+    };
+    const classic = core.deform(scene, request);
+    expect(height(classic.scene) / height(scene)).toBeCloseTo(1 / 0.6, 9);
+    expect(Math.abs(classic.areas[0]!.after - classic.areas[0]!.before) / classic.areas[0]!.before).toBeLessThan(1e-9);
+    const skeleton = core.deform(scene, { ...request, mode: "skeleton" });
+    expect(height(skeleton.scene)).toBe(height(scene));
+    expect(() => core.deform(scene, { ...request, mode: "sideways" as "classic" })).toThrow(/deformation request/);
+  });
+});
+
+describe("the format's rules come from the core", () => {
+  it("degree range, points per degree, defaults and the pointed cap's length (1, as the format says)", () => {
+    const rules = core.formatRules();
+    expect(rules).toMatchObject({ minDegree: 1, maxDegree: 5, defaultDegree: 3, pointCapLength: 1, defaultColorMode: "linear", defaultOutlineMode: "exact" });
+    expect(rules.minimumPoints[3]).toBe(4);
+    expect(capOfShape("point")).toEqual({ shape: "point", length: 1 });
+    expect(minimumPoints(6)).toBe(Number.POSITIVE_INFINITY);
+  });
+
+  it("a typed radius that is empty, negative or past the format's bound is an error, never clamped", () => {
+    expect(parseRadius(" 12.5 ")).toEqual({ ok: true, value: 12.5 });
+    expect(parseRadius("")).toMatchObject({ ok: false, message: "is empty: enter a radius from 0 to 100000 px" });
+    expect(parseRadius("-3")).toMatchObject({ ok: false });
+    expect(parseRadius("1e9")).toEqual({ ok: false, message: "1e9 is above the format's largest radius, 100000 px" });
+    expect(parseRadius("2000")).toEqual({ ok: true, value: 2000 });
   });
 });

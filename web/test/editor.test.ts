@@ -269,3 +269,23 @@ describe("camera", () => {
     expect(y).toBeCloseTo(24, 9);
   });
 });
+
+describe("small traps", () => {
+  it("a right-click while a new point's window is open groups that point too, rather than losing it", () => {
+    const t = new TestEditor();
+    FIG8_POINTS.slice(0, 3).forEach(([x, y]) => t.place(x, y));
+    t.click(550, 200);
+    expect(t.editor.placement).not.toBeNull();
+    t.rightClick();
+    expect(t.editor.scene.strokes[0]?.points).toHaveLength(4);
+    expect(t.editor.pending).toHaveLength(0);
+  });
+
+  it("the status line says what Delete did", () => {
+    const t = new TestEditor();
+    t.place(10, 10).place(20, 20);
+    t.editor.select([]);
+    t.editor.deleteSelection();
+    expect(t.editor.message?.text).toBe("Ungrouped point removed; 1 left");
+  });
+});

@@ -7,7 +7,9 @@
 //! vase stands on the same ground line.
 
 use std::process::ExitCode;
-use xbsc::deform::{DeformOptions, DeformPlan, Point, SceneConstraints, Selection, Squash};
+use xbsc::deform::{
+    DeformOptions, DeformPlan, Point, SceneConstraints, Selection, Squash, SquashMode,
+};
 use xbsc::Scene;
 use xbsc_render::{OutputSize, RenderMode, RenderOptions};
 
@@ -48,7 +50,10 @@ fn run(input: &str, output: &str) -> Result<(), String> {
     for &factor in &FACTORS {
         let deformed = plan
             .apply(
-                &Squash::new(factor).with_pivot(pivot),
+                // The paper's figure: the skeleton-only squash.
+                &Squash::new(factor)
+                    .with_pivot(pivot)
+                    .with_mode(SquashMode::Skeleton),
                 &DeformOptions::default(),
             )
             .map_err(|e| e.to_string())?;

@@ -342,3 +342,49 @@ fn exact_deform_of_a_stationary_end_converges_and_warns_only_on_a_miss() {
     assert!(error <= 1e-9, "relative error {error}");
     assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
 }
+
+#[test]
+fn mode_classic_is_the_default_and_skeleton_is_the_papers_deformation() {
+    let scratch = Scratch::new("modes");
+    let run_with = |name: &str, extra: &[&str]| {
+        let out = scratch.path(name);
+        let mut args = vec![
+            "deform", VASE, "-o", &out, "--all", "--squash", "0.6", "--axis", "x",
+        ];
+        args.extend_from_slice(extra);
+        let run = xbsc(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+        scene(&out)
+    };
+    let height = |s: &xbsc::Scene| {
+        let ys: Vec<f64> = s
+            .stroke("vase")
+            .unwrap()
+            .points
+            .iter()
+            .map(|p| p.y)
+            .collect();
+        ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - ys.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
+    let before = scene(VASE);
+    let default = run_with("default.json", &[]);
+    let classic = run_with("classic.json", &["--mode", "classic"]);
+    let skeleton = run_with("skeleton.json", &["--mode", "skeleton"]);
+    assert_eq!(default, classic);
+    assert!((height(&classic) / height(&before) - 1.0 / 0.6).abs() < 1e-9);
+    assert_eq!(height(&skeleton), height(&before));
+    let bad = xbsc(&[
+        "deform",
+        VASE,
+        "-o",
+        &scratch.path("bad.json"),
+        "--all",
+        "--squash",
+        "0.6",
+        "--mode",
+        "wobbly",
+    ]);
+    assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
+    assert!(stderr(&bad).contains("--mode"), "{}", stderr(&bad));
+}

@@ -5,7 +5,7 @@ use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 use xbsc::deform::{
     deform_scene, AnnealOptions, AreaKind, AreaMeasure, Axis, DeformOptions, Method,
-    SceneConstraints, Selection, Squash,
+    SceneConstraints, Selection, Squash, SquashMode,
 };
 
 use crate::{parse, side};
@@ -25,6 +25,9 @@ struct DeformRequest {
     seed: u64,
     #[serde(default)]
     area: AreaName,
+    /// "classic" (the default) or "skeleton".
+    #[serde(default)]
+    mode: ModeName,
     /// `[stroke id, point index, side]`, side 0 (side 1) or 1 (side 2).
     #[serde(default)]
     locked_radii: Vec<(String, usize, u32)>,
@@ -38,6 +41,14 @@ struct DeformRequest {
 enum MethodName {
     Exact,
     Annealing,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+enum ModeName {
+    #[default]
+    Classic,
+    Skeleton,
 }
 
 #[derive(Deserialize, Default)]
@@ -79,7 +90,12 @@ pub fn deform(scene_json: &str, request_json: &str) -> Result<String, JsError> {
         AreaName::Painted => AreaKind::Painted,
         AreaName::Mesh => AreaKind::Mesh,
     });
-    let squash = Squash::new(request.factor).with_axis(Axis::Degrees(request.axis_degrees));
+    let squash = Squash::new(request.factor)
+        .with_axis(Axis::Degrees(request.axis_degrees))
+        .with_mode(match request.mode {
+            ModeName::Classic => SquashMode::Classic,
+            ModeName::Skeleton => SquashMode::Skeleton,
+        });
     let deformed = deform_scene(
         &scene,
         &Selection::Strokes(request.stroke_ids),

@@ -30,6 +30,42 @@ pub fn normalize_scene(json: &str) -> Result<String, JsError> {
     Ok(parse(json)?.to_json_string())
 }
 
+/// The format's rules the editor needs, from the core's own constants (`docs/FORMAT.md`), so
+/// that the editor does not restate them: degree range and default, the fewest control points
+/// per degree (`minimumPoints[d]` for degree `d`), coordinate, radius and cap-length bounds,
+/// the default caps, colour and outline modes, and a pointed cap's default length.
+#[wasm_bindgen(js_name = formatRules)]
+pub fn format_rules() -> String {
+    use xbsc::scene::{
+        minimum_points, DEFAULT_DEGREE, MAX_CANVAS_SIZE, MAX_CAP_LENGTH, MAX_COORDINATE,
+        MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
+    };
+    let caps = xbsc::Caps::default();
+    let color_mode = match xbsc::ColorMode::default() {
+        xbsc::ColorMode::Linear => "linear",
+        xbsc::ColorMode::Radial => "radial",
+    };
+    let outline_mode = match xbsc::OutlineMode::default() {
+        xbsc::OutlineMode::Exact => "exact",
+        xbsc::OutlineMode::Offset => "offset",
+    };
+    serde_json::json!({
+        "minDegree": MIN_DEGREE,
+        "maxDegree": MAX_DEGREE,
+        "defaultDegree": DEFAULT_DEGREE,
+        "minimumPoints": (0..=MAX_DEGREE).map(minimum_points).collect::<Vec<_>>(),
+        "maxCoordinate": MAX_COORDINATE,
+        "maxRadius": MAX_RADIUS,
+        "maxCanvasSize": MAX_CANVAS_SIZE,
+        "maxCapLength": MAX_CAP_LENGTH,
+        "pointCapLength": xbsc::Cap::DEFAULT_POINT_LENGTH,
+        "defaultCaps": { "start": caps.start.shape_name(), "end": caps.end.shape_name() },
+        "defaultColorMode": color_mode,
+        "defaultOutlineMode": outline_mode,
+    })
+    .to_string()
+}
+
 pub(crate) fn parse(json: &str) -> Result<Scene, JsError> {
     Scene::from_json_str(json).map_err(|errors| JsError::new(&errors.to_string()))
 }
@@ -120,6 +156,32 @@ mod tests {
             Some("bar")
         );
         assert_eq!(stroke_at(STRAIGHT, 300.0, 230.0, 0.25).ok().unwrap(), None);
+    }
+
+    #[test]
+    fn format_rules_are_the_cores_constants() {
+        let rules: serde_json::Value = serde_json::from_str(&format_rules()).unwrap();
+        assert_eq!(rules["pointCapLength"], 1.0);
+        assert_eq!(rules["minimumPoints"][3], 4);
+        assert_eq!(rules["defaultCaps"]["start"], "round");
+    }
+
+    #[test]
+    fn insert_point_adds_one_point_on_the_skeleton_or_nothing_far_from_it() {
+        let out = edit::insert_point(STRAIGHT, r#"["bar"]"#, 300.0, 201.0, 3.0)
+            .ok()
+            .unwrap()
+            .unwrap();
+        let out: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(out["id"], "bar");
+        let points = out["scene"]["strokes"][0]["points"].as_array().unwrap();
+        assert_eq!(points.len(), 5);
+        let index = out["index"].as_u64().unwrap() as usize;
+        assert!((points[index]["y"].as_f64().unwrap() - 200.0).abs() < 1e-9);
+        let far = edit::insert_point(STRAIGHT, r#"["bar"]"#, 300.0, 260.0, 3.0);
+        assert!(far.ok().unwrap().is_none());
+        let unlisted = edit::insert_point(STRAIGHT, "[]", 300.0, 200.0, 3.0);
+        assert!(unlisted.ok().unwrap().is_none());
     }
 
     #[test]

@@ -96,6 +96,14 @@ impl ClampedBasis {
         self.knots.len() - self.degree - 1
     }
 
+    /// The Greville abscissa of control point `i`, `(t_{i+1} + … + t_{i+p}) / p`: the parameter
+    /// the point pulls on most. `i` past the last point is read as the last.
+    pub fn greville(&self, i: usize) -> f64 {
+        let p = self.degree;
+        let i = i.min(self.count() - 1);
+        self.knots[i + 1..=i + p].iter().sum::<f64>() / p as f64
+    }
+
     /// The parameter domain `[t_p, t_{m−p}] = [0, 1]`.
     pub fn domain(&self) -> (f64, f64) {
         (0.0, 1.0)

@@ -96,8 +96,8 @@ pub fn insert_point(stroke: &Stroke, t: f64) -> (Stroke, usize) {
 
     let inserted = (1..count - 1)
         .min_by(|&a, &b| {
-            let da = (greville(&basis, a) - t).abs();
-            let db = (greville(&basis, b) - t).abs();
+            let da = (basis.greville(a) - t).abs();
+            let db = (basis.greville(b) - t).abs();
             da.total_cmp(&db)
         })
         .unwrap_or(1);
@@ -124,12 +124,6 @@ pub fn insert_point(stroke: &Stroke, t: f64) -> (Stroke, usize) {
         },
         inserted,
     )
-}
-
-/// The Greville abscissa of control point `i`: the mean of its `p` interior knots.
-fn greville(basis: &ClampedBasis, i: usize) -> f64 {
-    let p = basis.degree();
-    basis.knots()[i + 1..=i + p].iter().sum::<f64>() / p as f64
 }
 
 fn channels(p: &ControlPoint) -> [f64; CHANNELS] {
@@ -265,7 +259,7 @@ mod tests {
         let basis = ClampedBasis::new(5, 3);
         let points: Vec<(f64, f64, f64)> = (0..5)
             .map(|i| {
-                let g = greville(&basis, i);
+                let g = basis.greville(i);
                 (100.0 + 300.0 * g, 200.0, 10.0 + 20.0 * g)
             })
             .collect();
@@ -282,7 +276,7 @@ mod tests {
         }
         // The inserted point lies where t = 0.4 is.
         let p = &new.points[index];
-        assert!((p.x - 100.0 - 300.0 * greville(&ClampedBasis::new(6, 3), index)).abs() < 1e-9);
+        assert!((p.x - 100.0 - 300.0 * ClampedBasis::new(6, 3).greville(index)).abs() < 1e-9);
     }
 
     #[test]

@@ -24,6 +24,11 @@ pub const MIN_DEGREE: usize = 1;
 pub const MAX_DEGREE: usize = 5;
 /// The degree of a stroke that does not give one (the paper's default, cubic).
 pub const DEFAULT_DEGREE: usize = 3;
+/// The fewest control points a stroke of `degree` may have: a clamped B-spline of degree `p`
+/// needs `p + 1`.
+pub const fn minimum_points(degree: usize) -> usize {
+    degree + 1
+}
 /// The largest `|x|` and `|y|` of a control point, in canvas pixels.
 pub const MAX_COORDINATE: f64 = 1e6;
 /// The largest radius, in canvas pixels.

@@ -5,7 +5,7 @@
 use kurbo::Point;
 use xbsc::deform::{
     deform_scene, AnnealOptions, AreaKind, AreaMeasure, Axis, DeformError, DeformOptions,
-    DeformPlan, Method, SceneConstraints, Selection, Squash, Unreachable,
+    DeformPlan, Method, SceneConstraints, Selection, Squash, SquashMode, Unreachable,
 };
 use xbsc::{GeometryOptions, Scene, Side, Stroke, StrokeGeometry};
 
@@ -579,4 +579,137 @@ fn squashing_one_stroke_alone_matches_the_scene_deformation() {
     .unwrap();
     assert_eq!(&alone, deformed.scene.stroke("vase").unwrap());
     assert_eq!(report, deformed.reports[0]);
+}
+
+/// Every example scene with a stroke that is not a marking.
+fn examples() -> Vec<(String, Scene)> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let mut out: Vec<(String, Scene)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let path = e.ok()?.path();
+            (path.extension()? == "json").then_some(path)
+        })
+        .map(|path| {
+            let text = std::fs::read_to_string(&path).unwrap();
+            (
+                path.file_name().unwrap().to_string_lossy().into_owned(),
+                Scene::from_json_str(&text).unwrap(),
+            )
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+#[test]
+fn the_classic_squash_keeps_every_examples_area_to_1e_9_along_x_y_and_45_degrees() {
+    let mut checked = 0;
+    for (name, scene) in examples() {
+        for axis in [Axis::X, Axis::Y, Axis::Degrees(45.0)] {
+            for factor in [0.6, 1.5] {
+                let squash = Squash::new(factor).with_axis(axis);
+                assert_eq!(squash.mode, SquashMode::Classic, "the default mode");
+                let out = deform_scene(
+                    &scene,
+                    &Selection::All,
+                    &SceneConstraints::default(),
+                    &squash,
+                    &DeformOptions::default(),
+                )
+                .unwrap_or_else(|e| panic!("{name} {axis:?} {factor}: {e}"));
+                for report in &out.reports {
+                    assert!(
+                        report.relative_error <= 1e-9,
+                        "{name} {axis:?} ×{factor} stroke {}: relative area error {:e}",
+                        report.stroke,
+                        report.relative_error
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 20, "{checked} strokes checked");
+}
+
+/// The vase's body: its skeleton is a vertical line.
+fn vase_body(scene: &Scene) -> &Stroke {
+    scene.stroke("vase").unwrap()
+}
+
+fn height_and_mean_radius(stroke: &Stroke) -> (f64, f64) {
+    let ys = stroke.points.iter().map(|p| p.y);
+    let height = ys.clone().fold(f64::NEG_INFINITY, f64::max) - ys.fold(f64::INFINITY, f64::min);
+    let radius =
+        stroke.points.iter().map(|p| p.r[0] + p.r[1]).sum::<f64>() / stroke.points.len() as f64;
+    (height, radius)
+}
+
+#[test]
+fn the_classic_squash_of_the_vase_along_x_makes_it_narrower_and_taller_the_skeleton_mode_does_nothing(
+) {
+    let (_, scene) = examples()
+        .into_iter()
+        .find(|(n, _)| n == "vase.json")
+        .unwrap();
+    let deform = |mode| {
+        deform_scene(
+            &scene,
+            &Selection::All,
+            &SceneConstraints::default(),
+            &Squash::new(0.6).with_axis(Axis::X).with_mode(mode),
+            &DeformOptions::default(),
+        )
+        .unwrap()
+        .scene
+    };
+    let (h0, r0) = height_and_mean_radius(vase_body(&scene));
+    let classic = deform(SquashMode::Classic);
+    let (h1, r1) = height_and_mean_radius(vase_body(&classic));
+    assert!((h1 / h0 - 1.0 / 0.6).abs() < 1e-9, "height ×{}", h1 / h0);
+    assert!(r1 < 0.8 * r0, "mean radius {r0} → {r1}");
+    // The paper's skeleton-only squash cannot move a vertical skeleton along x.
+    let skeleton = deform(SquashMode::Skeleton);
+    let (h2, r2) = height_and_mean_radius(vase_body(&skeleton));
+    assert_eq!(h2, h0);
+    assert!((r2 - r0).abs() < 1e-6 * r0, "{r0} → {r2}");
+}
+
+#[test]
+fn the_skeleton_mode_is_unchanged_from_before_the_classic_mode() {
+    // tests/data/vase-skeleton-*.json: `xbsc deform examples/vase.json --all --squash 0.6
+    // --axis A` written by the CLI before the classic mode existed.
+    let (_, scene) = examples()
+        .into_iter()
+        .find(|(n, _)| n == "vase.json")
+        .unwrap();
+    for (axis, name, text) in [
+        (Axis::X, "x", include_str!("data/vase-skeleton-x.json")),
+        (Axis::Y, "y", include_str!("data/vase-skeleton-y.json")),
+        (
+            Axis::Degrees(45.0),
+            "45",
+            include_str!("data/vase-skeleton-45.json"),
+        ),
+    ] {
+        let before = Scene::from_json_str(text).unwrap();
+        let now = deform_scene(
+            &scene,
+            &Selection::All,
+            &SceneConstraints::default(),
+            &Squash::new(0.6)
+                .with_axis(axis)
+                .with_mode(SquashMode::Skeleton),
+            &DeformOptions::default(),
+        )
+        .unwrap()
+        .scene;
+        // The file holds the numbers as JSON writes them: compare through the same writer.
+        assert_eq!(
+            Scene::from_json_str(&now.to_json_string()).unwrap(),
+            before,
+            "axis {name}"
+        );
+    }
 }

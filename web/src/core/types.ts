@@ -3,7 +3,7 @@
  * (`src/core/wasm.ts`); tests of the pure state layer may pass a small stand-in for the one or
  * two calls they exercise. The editor computes no geometry of its own.
  */
-import type { SceneDoc } from "../doc/scene";
+import type { FormatRules, SceneDoc } from "../doc/scene";
 
 /** Polylines as flat `[x0, y0, x1, y1, ...]` arrays, canvas pixels. */
 export interface StrokeGeometry {
@@ -41,6 +41,8 @@ export interface DeformRequest {
   /** Axis in degrees from +x toward +y (0 horizontal, 90 vertical; clockwise on screen). */
   axisDegrees: number;
   method: "exact" | "annealing";
+  /** What the squash does to the shape first (the core's `SquashMode`; classic by default). */
+  mode?: "classic" | "skeleton";
   /** Annealing: how many iterations. */
   iterations: number;
   /** Annealing: the largest change of a radius per iteration, as a fraction of the mean free radius. */
@@ -82,6 +84,8 @@ export interface DiffusionView {
 }
 
 export interface Core {
+  /** The format's rules (degree range, fewest points per degree, bounds, defaults). */
+  formatRules(): FormatRules;
   /** Parse and validate a scene file; throws an Error with the core's field-named message. */
   normalizeScene(json: string): SceneDoc;
   geometry(scene: SceneDoc): StrokeGeometry[];

@@ -7,7 +7,7 @@
  * session until its owner calls `free()`.
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
-import type { SceneDoc } from "../doc/scene";
+import { setFormatRules, type FormatRules, type SceneDoc } from "../doc/scene";
 import type { Core, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
@@ -17,6 +17,8 @@ export const OUTLINE_TOLERANCE_PX = 0.25;
 export async function loadCore(source?: BufferSource): Promise<Core> {
   if (source) raw.initSync({ module: source });
   else await init();
+  // The document layer reads the format's rules from here, never restating them.
+  setFormatRules(wasmCore.formatRules());
   return wasmCore;
 }
 
@@ -36,6 +38,10 @@ function call<T>(f: () => T): T {
 const json = (scene: SceneDoc): string => JSON.stringify(scene);
 
 export const wasmCore: Core = {
+  formatRules(): FormatRules {
+    return JSON.parse(raw.formatRules()) as FormatRules;
+  },
+
   normalizeScene(text: string): SceneDoc {
     return JSON.parse(call(() => raw.normalizeScene(text))) as SceneDoc;
   },

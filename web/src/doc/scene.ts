@@ -59,12 +59,48 @@ export interface SceneDoc {
   strokes: StrokeDoc[];
 }
 
-/** The B-spline degree a new stroke gets (the paper's default p = 3). */
-export const DEFAULT_DEGREE = 3;
+/**
+ * The format's rules, as the core states them (`formatRules` of the wasm facade, from the
+ * constants of crates/xbsc/src/scene.rs); set once at start-up, never restated here.
+ */
+export interface FormatRules {
+  minDegree: number;
+  maxDegree: number;
+  defaultDegree: number;
+  /** `minimumPoints[d]`: the fewest control points of a stroke of degree d. */
+  minimumPoints: number[];
+  maxCoordinate: number;
+  maxRadius: number;
+  maxCanvasSize: number;
+  maxCapLength: number;
+  /** A pointed cap's `length` when the file gives none. */
+  pointCapLength: number;
+  defaultCaps: { start: "round" | "flat"; end: "round" | "flat" };
+  defaultColorMode: ColorMode;
+  defaultOutlineMode: OutlineMode;
+}
 
-/** A new stroke of degree p needs at least p + 1 control points. */
+let rules: FormatRules | null = null;
+
+export function setFormatRules(next: FormatRules): void {
+  rules = next;
+}
+
+/** The format's rules; the core must have been loaded (`setFormatRules`). */
+export function formatRules(): FormatRules {
+  if (!rules) throw new Error("the format's rules are read from the core at start-up, and the core is not loaded yet");
+  return rules;
+}
+
+/** The fewest control points a stroke of `degree` may have (Infinity outside the range). */
 export function minimumPoints(degree: number): number {
-  return degree + 1;
+  return formatRules().minimumPoints[degree] ?? Number.POSITIVE_INFINITY;
+}
+
+/** The caps of a stroke that gives none. */
+export function defaultCaps(): { start: CapDoc; end: CapDoc } {
+  const { start, end } = formatRules().defaultCaps;
+  return { start: { shape: start }, end: { shape: end } };
 }
 
 export function emptyScene(width = 700, height = 700): SceneDoc {
@@ -80,7 +116,7 @@ export function capOfShape(shape: CapShape, previous?: CapDoc): CapDoc {
     case "flat":
       return { shape: "flat" };
     case "point":
-      return { shape: "point", length: 1.5 };
+      return { shape: "point", length: formatRules().pointCapLength };
     case "custom":
       // A bulge, in the end's local frame (docs/FORMAT.md): u along the outward tangent in mean
       // end radii, v toward side 1 in that side's end radius.
@@ -96,7 +132,7 @@ export function capOfShape(shape: CapShape, previous?: CapDoc): CapDoc {
 }
 
 export function strokeCaps(stroke: StrokeDoc): { start: CapDoc; end: CapDoc } {
-  return stroke.caps ?? { start: { shape: "round" }, end: { shape: "round" } };
+  return stroke.caps ?? defaultCaps();
 }
 
 /** The first id of the form `s<n>` that the scene does not use yet. */
@@ -111,4 +147,19 @@ export function freshStrokeId(scene: SceneDoc): string {
 /** Deep copy through JSON: documents are plain data. */
 export function cloneScene(scene: SceneDoc): SceneDoc {
   return JSON.parse(JSON.stringify(scene)) as SceneDoc;
+}
+
+/**
+ * A radius typed into a field: the number, or why it is none (empty, not a number, negative,
+ * above the format's largest radius). Nothing is clamped or kept silently.
+ */
+export function parseRadius(text: string): { ok: true; value: number } | { ok: false; message: string } {
+  const t = text.trim();
+  const max = formatRules().maxRadius;
+  if (t === "") return { ok: false, message: `is empty: enter a radius from 0 to ${max} px` };
+  const v = Number(t);
+  if (!Number.isFinite(v)) return { ok: false, message: `"${t}" is not a number: enter a radius from 0 to ${max} px` };
+  if (v < 0) return { ok: false, message: `${t} is negative: a radius is from 0 to ${max} px` };
+  if (v > max) return { ok: false, message: `${t} is above the format's largest radius, ${max} px` };
+  return { ok: true, value: v };
 }

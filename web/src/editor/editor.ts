@@ -11,10 +11,11 @@ import {
   type PointDoc,
   type SceneDoc,
   type StrokeDoc,
-  DEFAULT_DEGREE,
   emptyScene,
   freshStrokeId,
   minimumPoints,
+  formatRules,
+  defaultCaps,
 } from "../doc/scene";
 import { History } from "../doc/history";
 import {
@@ -271,7 +272,7 @@ export class Editor {
     const point = withAttributes({ x: placement.x, y: placement.y, r: [0, 0], color: ["#000000", "#000000"] }, placement.attrs);
     const drawing = this.drawing;
     this.history.commit({ scene: drawing.scene, pending: [...drawing.pending, point] });
-    const needed = minimumPoints(DEFAULT_DEGREE) - this.pending.length;
+    const needed = minimumPoints(formatRules().defaultDegree) - this.pending.length;
     this.say(
       needed > 0
         ? `${this.pending.length} point${this.pending.length === 1 ? "" : "s"} placed; ${needed} more for a stroke`
@@ -305,14 +306,17 @@ export class Editor {
    * the innermost such stroke (its `parent`), and follows it when it deforms.
    */
   group(): GroupResult {
+    // A point whose window is still open is part of what the right-click groups, not lost.
+    if (this.placement && !this.placement.editing) this.confirmPlacement();
     this.closeWindowEdit();
     const { scene, pending } = this.drawing;
-    const needed = minimumPoints(DEFAULT_DEGREE) - pending.length;
+    const degree = formatRules().defaultDegree;
+    const needed = minimumPoints(degree) - pending.length;
     if (needed > 0) {
       const message =
         pending.length === 0
-          ? `No points to group: click to place at least ${minimumPoints(DEFAULT_DEGREE)} control points first`
-          : `A stroke of degree ${DEFAULT_DEGREE} needs ${minimumPoints(DEFAULT_DEGREE)} points: place ${needed} more`;
+          ? `No points to group: click to place at least ${minimumPoints(degree)} control points first`
+          : `A stroke of degree ${degree} needs ${minimumPoints(degree)} points: place ${needed} more`;
       this.say(message, true);
       return { ok: false, message };
     }
@@ -320,10 +324,10 @@ export class Editor {
     const id = freshStrokeId(scene);
     const stroke: StrokeDoc = {
       id,
-      degree: DEFAULT_DEGREE,
-      colorMode: "linear",
-      outlineMode: "exact",
-      caps: { start: { shape: "round" }, end: { shape: "round" } },
+      degree,
+      colorMode: formatRules().defaultColorMode,
+      outlineMode: formatRules().defaultOutlineMode,
+      caps: defaultCaps(),
       points: pending.map(copyPoint),
     };
     if (parent !== null) stroke.parent = parent;
@@ -392,8 +396,9 @@ export class Editor {
     const stroke = this.stroke(id);
     if (!stroke) return false;
     if (patch.degree !== undefined) {
-      if (!Number.isInteger(patch.degree) || patch.degree < 1 || patch.degree > 5) {
-        this.say(`Degree must be a whole number from 1 to 5, not ${patch.degree}`, true);
+      const { minDegree, maxDegree } = formatRules();
+      if (!Number.isInteger(patch.degree) || patch.degree < minDegree || patch.degree > maxDegree) {
+        this.say(`Degree must be a whole number from ${minDegree} to ${maxDegree}, not ${patch.degree}`, true);
         return false;
       }
       if (stroke.points.length < minimumPoints(patch.degree)) {
@@ -404,12 +409,12 @@ export class Editor {
         return false;
       }
     }
-    const caps = stroke.caps ?? { start: { shape: "round" }, end: { shape: "round" } };
+    const caps = stroke.caps ?? defaultCaps();
     const next: StrokeDoc = {
       ...stroke,
       degree: patch.degree ?? stroke.degree,
-      colorMode: patch.colorMode ?? stroke.colorMode ?? "linear",
-      outlineMode: patch.outlineMode ?? stroke.outlineMode ?? "exact",
+      colorMode: patch.colorMode ?? stroke.colorMode ?? formatRules().defaultColorMode,
+      outlineMode: patch.outlineMode ?? stroke.outlineMode ?? formatRules().defaultOutlineMode,
       caps: { start: patch.start ?? caps.start, end: patch.end ?? caps.end },
     };
     this.apply(this.withStroke(this.drawing, id, () => next));
@@ -706,6 +711,8 @@ export class Editor {
     const ids = new Set(this.scene.strokes.map((s) => s.id));
     this.selection = new Set([...this.selection].filter((id) => ids.has(id)));
     this.selectedPoints = this.selectedPoints.filter((p) => (this.stroke(p.stroke)?.points.length ?? 0) > p.index);
+    // What the status line said belonged to the step just left.
+    this.message = null;
     this.changed();
   }
 
@@ -935,8 +942,11 @@ export function clampRadius(r: number): number {
   return Math.min(MAX_DRAG_RADIUS, Math.max(0, r));
 }
 
+/** The point window's radii (checked by its fields) kept within the format's range. */
 function sanitizeRadii(r: Pair<number>): Pair<number> {
-  return [Number.isFinite(r[0]) ? clampRadius(r[0]) : 0, Number.isFinite(r[1]) ? clampRadius(r[1]) : 0];
+  const max = formatRules().maxRadius;
+  const one = (v: number) => (Number.isFinite(v) ? Math.min(max, Math.max(0, v)) : 0);
+  return [one(r[0]), one(r[1])];
 }
 
 export function attributesOf(p: PointDoc): PointAttributes {

@@ -3,7 +3,7 @@
  * stroke's caps, degree, colour mode and outline mode, and squash & stretch of the selection.
  */
 import type { Editor } from "../editor/editor";
-import { capOfShape, strokeCaps, type CapShape, type ColorMode, type OutlineMode, DEFAULT_DEGREE, minimumPoints } from "../doc/scene";
+import { capOfShape, strokeCaps, type CapShape, type ColorMode, type OutlineMode, formatRules, minimumPoints } from "../doc/scene";
 import type { Core } from "../core/types";
 import { SquashSession, type DeformSettings } from "../editor/squash";
 import type { Stage } from "../view/stage";
@@ -194,6 +194,7 @@ export class Panel {
     return {
       axisDegrees: Number(byId<HTMLSelectElement>("deform-axis").value),
       method: byId<HTMLSelectElement>("deform-method").value === "annealing" ? "annealing" : "exact",
+      mode: byId<HTMLSelectElement>("deform-mode").value === "skeleton" ? "skeleton" : "classic",
       iterations: Math.round(num("deform-iterations", 200)),
       rate: num("deform-rate", 0.02),
     };
@@ -235,7 +236,7 @@ export class Panel {
       this.list.replaceChildren(...editor.scene.strokes.map((s, index) => this.listItem(s.id, s.parent, s.points.length, index)));
     }
     const n = editor.pending.length;
-    const need = minimumPoints(DEFAULT_DEGREE) - n;
+    const need = minimumPoints(formatRules().defaultDegree) - n;
     byId("pending-info").textContent =
       n === 0 ? "Click the canvas to place control points." : need > 0 ? `${n} ungrouped point(s): ${need} more for a stroke.` : `${n} ungrouped points: right-click to make a stroke.`;
 

@@ -4,7 +4,7 @@
  * OK / Cancel. Every change goes to the editor at once, so the circles on the canvas follow.
  */
 import type { Editor, PointAttributes } from "../editor/editor";
-import type { Pair } from "../doc/scene";
+import { parseRadius, type Pair } from "../doc/scene";
 import { byId } from "./dom";
 
 /** A colour input holds `#rrggbb`; the format's alpha, if any, is kept aside. */
@@ -37,6 +37,8 @@ export class PointWindow {
     });
     this.form.addEventListener("submit", (e) => {
       e.preventDefault();
+      // OK with a field that holds no radius says so and keeps the window open.
+      if (this.radius(0) === null || this.radius(1) === null) return;
       editor.confirmPlacement();
     });
     byId("pw-cancel").addEventListener("click", () => editor.cancelPlacement());
@@ -46,19 +48,32 @@ export class PointWindow {
         e.stopPropagation();
         editor.cancelPlacement();
       }
+      if (e.key === "Enter" && (e.target as HTMLInputElement | null)?.type === "color") {
+        // Enter confirms the window, as in the radius fields, instead of opening the picker.
+        e.preventDefault();
+        this.form.requestSubmit();
+      }
       e.stopPropagation(); // typing in the window is not a shortcut
     });
     this.form.addEventListener("pointerdown", (e) => e.stopPropagation());
     editor.subscribe(() => this.sync());
   }
 
+  /** The radius in field `i`, or null (the field marked, the reason on the status line). */
+  private radius(i: 0 | 1): number | null {
+    const input = this.r[i];
+    const parsed = parseRadius(input.value);
+    input.setAttribute("aria-invalid", String(!parsed.ok));
+    if (parsed.ok) return parsed.value;
+    this.editor.say(`Side ${i + 1} radius ${parsed.message}`, true);
+    return null;
+  }
+
   private send(): void {
     const placement = this.editor.placement;
     if (!placement) return;
-    const radius = (i: 0 | 1) => {
-      const v = this.r[i].valueAsNumber;
-      return Number.isFinite(v) ? v : placement.attrs.r[i];
-    };
+    // A field that holds no valid radius changes nothing until it does.
+    const radius = (i: 0 | 1) => this.radius(i) ?? placement.attrs.r[i];
     const attrs: PointAttributes = {
       r: [radius(0), radius(1)],
       color: [this.c[0].value, this.c[1].value],
@@ -93,6 +108,7 @@ export class PointWindow {
   private fill(attrs: PointAttributes): void {
     for (const side of [0, 1] as const) {
       this.r[side].value = String(Math.round(attrs.r[side] * 100) / 100);
+      this.r[side].setAttribute("aria-invalid", "false");
       this.c[side].value = rgbOf(attrs.color[side]);
       const outer = attrs.outer[side];
       this.oOn[side].checked = outer !== null;

@@ -1,7 +1,7 @@
 //! `xbsc animate`: the PNG frames of a squash-and-stretch cycle (paper Fig. 14), each stroke's
 //! area held on every frame.
 
-use super::deform::{deform_error, SolveArgs};
+use super::deform::{deform_error, ModeArg, SolveArgs};
 use super::{files, validate::read_scene, CliError};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -24,6 +24,9 @@ pub struct Args {
     /// outline, flat or diffuse.
     #[arg(long, default_value = "flat")]
     pub mode: String,
+    /// What the squash does to the shape before the area is restored (`xbsc deform --mode`).
+    #[arg(long = "squash-mode", value_enum, default_value_t = ModeArg::Classic)]
+    pub squash_mode: ModeArg,
     /// The frame width in pixels (default: the canvas width); the height keeps the aspect.
     #[arg(long)]
     pub width: Option<u32>,
@@ -71,7 +74,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .check()
         .map_err(|e| CliError::new(format!("xbsc animate: {e}")))?;
     let scene = read_scene(&args.scene)?;
-    let (plan, squash, options) = args.solve.prepare(&scene, args.squash_to)?;
+    let (plan, squash, options) = args
+        .solve
+        .prepare(&scene, args.squash_to, args.squash_mode)?;
     std::fs::create_dir_all(&args.output)
         .map_err(|e| CliError::new(format!("cannot create {}: {e}", args.output.display())))?;
     // The diffuse mode warm-starts each frame's solve from the previous frame's picture.

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use xbsc::deform::{
     AnnealOptions, AreaKind, AreaMeasure, Axis, DeformOptions, DeformPlan, ExactOptions, Method,
-    SceneConstraints, Selection, Squash, StrokeReport,
+    SceneConstraints, Selection, Squash, SquashMode, StrokeReport,
 };
 use xbsc::Side;
 
@@ -15,6 +15,16 @@ pub enum MethodArg {
     Exact,
     /// The paper's simulated annealing (--iterations, --rate, --seed).
     Anneal,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModeArg {
+    /// Squash by F along the axis and stretch by 1/F across it, radii transformed with the
+    /// shape, then the area restored: what an animator expects on every axis.
+    Classic,
+    /// The paper's: only the skeleton's control points scale along the axis, then the area is
+    /// restored (a skeleton perpendicular to the axis does not move).
+    Skeleton,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -87,6 +97,9 @@ pub struct Args {
     /// Where to write the deformed scene (a normal scene file, written atomically).
     #[arg(short, long, value_name = "OUT.json")]
     pub output: PathBuf,
+    /// What the squash does to the shape before the area is restored.
+    #[arg(long, value_enum, default_value_t = ModeArg::Classic)]
+    pub mode: ModeArg,
     /// Squash by this factor along the axis, 0 < F <= 1.
     #[arg(
         long,
@@ -110,7 +123,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let factor = squash_factor(args.squash, args.stretch)?;
     let scene = read_scene(&args.scene)?;
-    let (plan, squash, options) = args.solve.prepare(&scene, factor)?;
+    let (plan, squash, options) = args.solve.prepare(&scene, factor, args.mode)?;
     let mut deformed = plan.scene().clone();
     for k in 0..plan.solved_ids().len() {
         let start = Instant::now();
@@ -182,6 +195,7 @@ impl SolveArgs {
         &self,
         scene: &xbsc::Scene,
         factor: f64,
+        mode: ModeArg,
     ) -> Result<(DeformPlan, Squash, DeformOptions), CliError> {
         let method = match self.method {
             MethodArg::Exact => {
@@ -216,7 +230,13 @@ impl SolveArgs {
             area: AreaMeasure::new(kind).with_tolerance(self.tolerance),
         };
         options.check().map_err(deform_error)?;
-        let mut squash = Squash::new(factor).with_axis(parse_axis(&self.axis)?);
+        let mode = match mode {
+            ModeArg::Classic => SquashMode::Classic,
+            ModeArg::Skeleton => SquashMode::Skeleton,
+        };
+        let mut squash = Squash::new(factor)
+            .with_axis(parse_axis(&self.axis)?)
+            .with_mode(mode);
         if let Some(pivot) = &self.pivot {
             let [x, y] = parse_numbers::<2>(pivot, "--pivot", "X,Y")?;
             squash = squash.with_pivot(kurbo_point(x, y));

@@ -6,7 +6,7 @@ use kurbo::Point;
 use super::constraints::SceneConstraints;
 use super::markings::MarkingBinding;
 use super::restore::{restore_area, DeformOptions, StrokeReport};
-use super::squash::{control_point_centre, scale_control_points, Squash};
+use super::squash::{control_point_centre, squash_shape, Squash};
 use super::DeformError;
 use crate::scene::Scene;
 
@@ -195,13 +195,7 @@ impl DeformPlan {
         let target = options.area.measure(original);
         let mut stroke = original.clone();
         let pivot = squash.pivot.unwrap_or(self.pivot);
-        scale_control_points(
-            &mut stroke,
-            pivot,
-            direction,
-            squash.factor,
-            &constraints.fixed_mask(original),
-        )?;
+        squash_shape(&mut stroke, pivot, direction, squash, &constraints)?;
         let report = restore_area(&mut stroke, target, &constraints, options)?;
         if let Some(slot) = scene.strokes.get_mut(index) {
             *slot = stroke;

@@ -50,7 +50,10 @@ pub use exact::{restore_area_exact_with, ExactOptions, ExactOutcome};
 pub use group::{deform_scene, DeformPlan, Deformed, Selection};
 pub use markings::{follow_parents, FrameUnit, MarkingBinding, PointBinding};
 pub use restore::{restore_area, squash_stroke, DeformOptions, Method, StrokeReport};
-pub use squash::{control_point_centre, scale_along_axis, scale_control_points, Axis, Squash};
+pub use squash::{
+    control_point_centre, scale_along_axis, scale_control_points, squash_shape, Axis, Squash,
+    SquashMode,
+};
 
 /// The point type of pivots (kurbo's), re-exported so callers need not depend on kurbo.
 pub use kurbo::Point;

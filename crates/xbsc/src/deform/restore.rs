@@ -4,7 +4,7 @@ use super::anneal::{restore_area_anneal_with, AnnealOptions, AnnealOutcome};
 use super::area::AreaMeasure;
 use super::constraints::StrokeConstraints;
 use super::exact::{restore_area_exact_with, ExactOptions};
-use super::squash::{control_point_centre, scale_control_points, Squash};
+use super::squash::{control_point_centre, squash_shape, Squash};
 use super::DeformError;
 use crate::scene::Stroke;
 
@@ -103,9 +103,9 @@ pub fn restore_area(
     })
 }
 
-/// Squashes or stretches one stroke on its own: its control points (but the fixed ones) scale
-/// along the axis about the pivot (by default the centre of its control points' bounding box),
-/// then its area is restored. Markings are a scene matter: see [`super::deform_scene`].
+/// Squashes or stretches one stroke on its own: its shape is squashed as the mode says
+/// ([`super::SquashMode`]; fixed points stay) about the pivot (by default the centre of its
+/// control points' bounding box), then its area is restored. Markings are a scene matter: see [`super::deform_scene`].
 pub fn squash_stroke(
     stroke: &Stroke,
     squash: &Squash,
@@ -121,13 +121,7 @@ pub fn squash_stroke(
     };
     let target = options.area.measure(stroke);
     let mut deformed = stroke.clone();
-    scale_control_points(
-        &mut deformed,
-        pivot,
-        direction,
-        squash.factor,
-        &constraints.fixed_mask(stroke),
-    )?;
+    squash_shape(&mut deformed, pivot, direction, squash, constraints)?;
     let report = restore_area(&mut deformed, target, constraints, options)?;
     Ok((deformed, report))
 }

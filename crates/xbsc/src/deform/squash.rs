@@ -1,9 +1,32 @@
-//! The skeleton part of squash and stretch: scaling control points along one axis about a pivot.
+//! The shape part of squash and stretch, before the area is restored: in the classic mode the
+//! stroke is squashed by `F` along the axis and stretched by `1/F` across it, radii with it; in
+//! the paper's skeleton mode only the control points scale along the axis.
 
 use kurbo::{Point, Vec2};
 
+use super::constraints::StrokeConstraints;
 use super::DeformError;
-use crate::scene::{Stroke, MAX_COORDINATE};
+use crate::scene::{Stroke, MAX_COORDINATE, MAX_RADIUS};
+use crate::skeleton::Skeleton;
+
+/// What a squash does to a stroke before its area is restored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SquashMode {
+    /// The animator's squash (the default): the area-preserving map `A` that scales by `F`
+    /// along the axis `u` and by `1/F` across it (`v`) moves the control points about the
+    /// pivot, and each free radius becomes `r / |A t|`, `t` the skeleton's unit tangent at the
+    /// point's Greville abscissa: a band of half-width `r` along `t` keeps its area under `A`
+    /// (`det A = 1`) when its length grows by `|A t|` and its width shrinks by the same factor.
+    /// The area is then restored exactly as in the skeleton mode, correcting what the thin-band
+    /// rule leaves (caps, curvature). So a vertical stroke squashed along x grows narrower and
+    /// taller, and one squashed along y wider and shorter.
+    #[default]
+    Classic,
+    /// The paper's deformation: only the control points scale along the axis; the area restore
+    /// alone widens or narrows the stroke. A stroke whose skeleton is perpendicular to the axis
+    /// (the vase along x) does not move at all.
+    Skeleton,
+}
 
 /// The direction along which a squash or stretch scales.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,6 +78,7 @@ pub struct Squash {
     /// The point that stays put; `None`: the centre of the bounding box of the deformed strokes'
     /// control points.
     pub pivot: Option<Point>,
+    pub mode: SquashMode,
 }
 
 impl Squash {
@@ -64,7 +88,13 @@ impl Squash {
             factor,
             axis: Axis::Y,
             pivot: None,
+            mode: SquashMode::Classic,
         }
+    }
+
+    pub fn with_mode(mut self, mode: SquashMode) -> Squash {
+        self.mode = mode;
+        self
     }
 
     pub fn with_axis(mut self, axis: Axis) -> Squash {
@@ -153,6 +183,62 @@ pub fn scale_control_points(
         }
     }
     Ok(())
+}
+
+/// The shape step of a squash of `stroke` by `squash` (its mode, factor) along the unit
+/// vector `direction` about `pivot`, before the area is restored: see [`SquashMode`]. Fixed
+/// points stay; in the classic mode locked radii stay too. Fails, leaving the stroke as it was,
+/// when a point or a radius would leave the format's range.
+pub fn squash_shape(
+    stroke: &mut Stroke,
+    pivot: Point,
+    direction: Vec2,
+    squash: &Squash,
+    constraints: &StrokeConstraints,
+) -> Result<(), DeformError> {
+    let fixed = constraints.fixed_mask(stroke);
+    let factor = squash.factor;
+    match squash.mode {
+        SquashMode::Skeleton => scale_control_points(stroke, pivot, direction, factor, &fixed),
+        SquashMode::Classic => {
+            let across = Vec2::new(-direction.y, direction.x);
+            let map = |d: Vec2| {
+                direction * (factor * d.dot(direction)) + across * (d.dot(across) / factor)
+            };
+            let skeleton = Skeleton::new(stroke);
+            let free = constraints.free_radii(stroke);
+            let mut points = stroke.points.clone();
+            for (index, point) in points.iter_mut().enumerate() {
+                let stretch = map(skeleton.tangent(skeleton.basis().greville(index))).hypot();
+                for side in 0..2 {
+                    let is_free = free
+                        .iter()
+                        .any(|r| r.point == index && r.side.index() == side);
+                    if !is_free {
+                        continue;
+                    }
+                    let r = point.r[side] / stretch;
+                    if !(r.is_finite() && r <= MAX_RADIUS) {
+                        return Err(DeformError::InvalidParameter {
+                            name: "radius after the classic squash",
+                            value: r,
+                            expected: "at most the format's maximum radius",
+                        });
+                    }
+                    point.r[side] = r;
+                }
+                if fixed.get(index).copied().unwrap_or(false) {
+                    continue;
+                }
+                let p = pivot + map(Point::new(point.x, point.y) - pivot);
+                check_moved_point(&stroke.id, index, p)?;
+                point.x = p.x;
+                point.y = p.y;
+            }
+            stroke.points = points;
+            Ok(())
+        }
+    }
 }
 
 /// Checks that control point `index` of stroke `stroke`, moved to `p`, keeps both coordinates

@@ -2,8 +2,9 @@
 //! parents. Run by the reader on every file, and by [`Scene::validate`] on models built in code.
 
 use super::{
-    Canvas, Cap, ControlPoint, Scene, SceneError, Stroke, MAX_CANVAS_SIZE, MAX_CAP_COORDINATE,
-    MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
+    minimum_points, Canvas, Cap, ControlPoint, Scene, SceneError, Stroke, MAX_CANVAS_SIZE,
+    MAX_CAP_COORDINATE, MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE, MAX_RADIUS,
+    MIN_DEGREE,
 };
 use std::collections::HashMap;
 
@@ -66,13 +67,13 @@ fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneError>) {
         ));
     }
     // A clamped B-spline of degree p needs p + 1 control points; meaningless for a bad degree.
-    if degree_ok && stroke.points.len() < stroke.degree + 1 {
+    if degree_ok && stroke.points.len() < minimum_points(stroke.degree) {
         errors.push(SceneError::new(
             format!("{path}.points"),
             format!(
                 "a stroke of degree {} needs at least {} control points, got {}",
                 stroke.degree,
-                stroke.degree + 1,
+                minimum_points(stroke.degree),
                 stroke.points.len()
             ),
         ));
