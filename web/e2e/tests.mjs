@@ -73,6 +73,7 @@ test("the editor starts with the wasm core and the eye example", async (ctx) => 
 test("draw a stroke: four clicks through the point window and a right-click", async (ctx) => {
   const { page } = ctx;
   await page.getByLabel("New drawing").click();
+  await page.getByLabel("Canvas OK").click();
   assert.equal((await scene(page)).strokes.length, 0);
   for (const [x, y, r0, r1] of POINTS) {
     const at = await screenOf(page, x, y);
@@ -228,6 +229,7 @@ test("save, reload: the drawing is still there (autosave), and the saved file re
   await page.waitForFunction(() => window.xbsc.stage.background?.name === "eye.png", null, { timeout: 5000 });
 
   await page.getByLabel("New drawing").click();
+  await page.getByLabel("Canvas OK").click();
   assert.equal((await scene(page)).strokes.length, 0);
   await page.getByLabel("Scene file", { exact: true }).setInputFiles({ name: "mine.json", mimeType: "application/json", buffer: Buffer.from(text) });
   await page.waitForFunction(() => window.xbsc.editor.scene.strokes.length === 1);
@@ -704,4 +706,48 @@ test("squash & stretch from the rest shape: 0.6, 1.67, back to 1.00 is the rest 
   assert.deepEqual(await scene(page), rest);
   await page.getByLabel("Squash mode").selectOption("classic");
   await page.getByLabel("Deformation axis").selectOption("90");
+});
+
+test("Canvas…: size, background and diffusion mode, checked by the core; New asks for the canvas and resets the point values", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Canvas settings").click();
+  const dialog = page.getByRole("dialog", { name: "Canvas" });
+  await dialog.waitFor({ state: "visible" });
+  await page.getByLabel("Canvas width").fill("99999");
+  await page.getByLabel("Canvas OK").click();
+  assert.match(await page.locator("#canvas-error").textContent(), /canvas\.width/);
+  assert.ok(await dialog.isVisible(), "a refused size keeps the dialog open");
+  await page.getByLabel("Canvas width").fill("800");
+  await page.getByLabel("Canvas height").fill("500");
+  await page.getByLabel("Background colour").fill("#203040");
+  await page.getByLabel("Diffusion mode").selectOption("canvas");
+  await shot(ctx, "25-canvas-dialog");
+  await page.getByLabel("Canvas OK").click();
+  assert.deepEqual((await scene(page)).canvas, { width: 800, height: 500, background: "#203040", diffusion: "canvas" });
+  await page.keyboard.press("Control+z");
+  // New: the dialog starts from the last canvas; the point window from the defaults again.
+  await page.evaluate(() => (window.xbsc.editor.lastAttributes = { r: [250, 250], color: ["#000000", "#000000"], outer: [null, null] }));
+  await page.getByLabel("New drawing").click();
+  assert.equal(await page.getByLabel("Canvas width").inputValue(), String((await scene(page)).canvas.width));
+  await page.getByLabel("Canvas height").fill("400");
+  await page.getByLabel("Canvas OK").click();
+  const s = await scene(page);
+  assert.equal(s.strokes.length, 0);
+  assert.equal(s.canvas.height, 400);
+  assert.deepEqual(await page.evaluate(() => window.xbsc.editor.lastAttributes.r), [20, 20]);
+  await page.keyboard.press("Control+z");
+});
+
+test("Open accepts the SVG that Export wrote, through the core's SVG reader", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Example gallery").selectOption("vase");
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
+  const before = await scene(page);
+  const [svg] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Export SVG").click()]);
+  const text = await readFile(await svg.path(), "utf8");
+  await page.getByLabel("Example gallery").selectOption("eye");
+  await page.getByLabel("Scene file", { exact: true }).setInputFiles({ name: "vase.svg", mimeType: "image/svg+xml", buffer: Buffer.from(text) });
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
+  assert.deepEqual(await scene(page), before);
+  assert.match(await status(page), /Opened vase\.svg/);
 });

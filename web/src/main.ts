@@ -16,6 +16,7 @@ import { startExample } from "./ui/examples";
 import { mountChrome } from "./ui/chrome";
 import { mountToolButtons } from "./ui/toolbar";
 import { Files } from "./ui/files";
+import { CanvasDialog } from "./ui/canvasDialog";
 import { Background } from "./ui/background";
 import { byId } from "./ui/dom";
 import { messageOf } from "./util/errors";
@@ -44,7 +45,7 @@ async function main(): Promise<void> {
     file: byId<HTMLInputElement>("background-file"),
     clear: byId("background-clear"),
   });
-  const files = new Files(editor, core, fit, (file) => void background.load(file));
+  const files = new Files(editor, core, fit, (file) => void background.load(file), new CanvasDialog((t) => core.normalizeScene(t)));
 
   // ---- start: the autosave, else the eye example ----
   const restored = autosave.load(localStorage, (text) => core.normalizeScene(text));

@@ -359,3 +359,11 @@ describe("the format's rules come from the core", () => {
     expect(parseRadius("2000")).toEqual({ ok: true, value: 2000 });
   });
 });
+
+describe("exported SVG opens again", () => {
+  it("the scene an exported SVG carries is the scene exported; an SVG without one is refused by name", () => {
+    const scene = core.normalizeScene(readFileSync(examplesDir + "vase.json", "utf8"));
+    expect(core.sceneFromSvg(core.svg(scene))).toEqual(scene);
+    expect(() => core.sceneFromSvg('<svg xmlns="http://www.w3.org/2000/svg"/>')).toThrow();
+  });
+});

@@ -289,3 +289,21 @@ describe("small traps", () => {
     expect(t.editor.message?.text).toBe("Ungrouped point removed; 1 left");
   });
 });
+
+describe("the canvas", () => {
+  it("setCanvas is one undo step; newDrawing empties the scene and resets the point values", () => {
+    const t = new TestEditor();
+    t.place(10, 10, { r: [250, 250] });
+    t.editor.setCanvas({ width: 800, height: 500, background: "#203040", diffusion: "canvas" });
+    expect(t.editor.scene.canvas).toEqual({ width: 800, height: 500, background: "#203040", diffusion: "canvas" });
+    t.editor.undo();
+    expect(t.editor.scene.canvas.width).toBe(700);
+    t.editor.newDrawing({ width: 300, height: 200, background: "#ffffff" });
+    expect(t.editor.scene.strokes).toHaveLength(0);
+    expect(t.editor.pending).toHaveLength(0);
+    expect(t.editor.scene.canvas).toEqual({ width: 300, height: 200, background: "#ffffff" });
+    expect(t.editor.lastAttributes).toEqual(DEFAULT_ATTRIBUTES);
+    t.editor.undo();
+    expect(t.editor.pending).toHaveLength(1);
+  });
+});

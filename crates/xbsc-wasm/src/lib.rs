@@ -20,7 +20,7 @@ mod render;
 pub use deform::{deform, follow_parents};
 pub use edit::insert_point;
 pub use geometry::{scene_geometry, stroke_at, SceneGeometry};
-pub use render::{export_png, export_svg, render, DiffusionSession};
+pub use render::{export_png, export_svg, render, scene_from_svg, DiffusionSession};
 
 /// Parse and validate a scene file; return it as the core writes it (canonical JSON).
 ///

@@ -150,3 +150,12 @@ impl DiffusionSession {
         .ok()
     }
 }
+
+/// The scene an SVG written by Export (`xbsc export`) carries in its metadata, validated like a
+/// scene file and returned as the core writes it: the same code `xbsc render` reads SVG with.
+#[wasm_bindgen(js_name = sceneFromSvg)]
+pub fn scene_from_svg(svg: &str) -> Result<String, JsError> {
+    Ok(xbsc_render::scene_from_svg(svg)
+        .map_err(render_error)?
+        .to_json_string())
+}

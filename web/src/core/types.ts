@@ -111,5 +111,7 @@ export interface Core {
   /** A live diffused view at `scale` output pixels per canvas pixel; free it when done. */
   diffusion(scene: SceneDoc, scale: number): DiffusionView;
   svg(scene: SceneDoc): string;
+  /** The scene an exported SVG carries (the core's SVG reader, as `xbsc render` uses it). */
+  sceneFromSvg(svg: string): SceneDoc;
   png(scene: SceneDoc, mode: RenderMode): Uint8Array;
 }

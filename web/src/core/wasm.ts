@@ -132,6 +132,10 @@ export const wasmCore: Core = {
     };
   },
 
+  sceneFromSvg(svg: string): SceneDoc {
+    return JSON.parse(call(() => raw.sceneFromSvg(svg))) as SceneDoc;
+  },
+
   svg(scene: SceneDoc): string {
     return call(() => raw.exportSvg(json(scene)));
   },

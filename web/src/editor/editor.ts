@@ -4,6 +4,7 @@
  * the UI reads this state and calls these methods; tests drive it the same way.
  */
 import {
+  type CanvasDoc,
   type CapDoc,
   type ColorMode,
   type OutlineMode,
@@ -545,6 +546,12 @@ export class Editor {
     this.apply({ scene: moveStrokeTo(this.scene, id, index), pending: this.drawing.pending });
   }
 
+  /** The canvas's size, background and diffusion mode (checked by the caller): one undo step. */
+  setCanvas(canvas: CanvasDoc): void {
+    this.apply({ scene: { ...this.scene, canvas: { ...canvas } }, pending: this.drawing.pending });
+    this.say(`Canvas ${canvas.width} × ${canvas.height}`);
+  }
+
   /** Replace the whole scene (deformation result, opened file): one undo step. */
   replaceScene(scene: SceneDoc): void {
     this.apply({ scene, pending: this.drawing.pending });
@@ -561,6 +568,12 @@ export class Editor {
     this.hidden = new Set();
     this.locked = new Set();
     this.changed();
+  }
+
+  /** A new, empty drawing on `canvas`; the point window starts from the default values again. */
+  newDrawing(canvas: CanvasDoc): void {
+    this.loadScene({ ...emptyScene(canvas.width, canvas.height), canvas: { ...canvas } });
+    this.lastAttributes = copyAttributes(DEFAULT_ATTRIBUTES);
   }
 
   /** Start afresh from a saved drawing, with nothing to undo (used on start-up). */

@@ -5,7 +5,7 @@
  */
 import type { Core } from "../core/types";
 import type { Editor } from "../editor/editor";
-import { emptyScene } from "../doc/scene";
+import type { CanvasDialog } from "./canvasDialog";
 import { examples } from "./examples";
 import { byId, download } from "./dom";
 import { messageOf } from "../util/errors";
@@ -20,6 +20,7 @@ export class Files {
     private readonly fit: () => void,
     /** Where a dropped file that is not a scene goes: the tracing image. */
     private readonly dropImage: (file: File) => void,
+    private readonly canvasDialog: CanvasDialog,
   ) {}
 
   /** Wire the toolbar's file buttons, the gallery and dropping onto `dropZone`. */
@@ -32,7 +33,8 @@ export class Files {
     });
     byId("open").addEventListener("click", () => this.open());
     byId("save").addEventListener("click", () => this.save());
-    byId("new").addEventListener("click", () => this.newDrawing());
+    byId("new").addEventListener("click", () => this.askCanvas("new"));
+    byId("canvas-settings").addEventListener("click", () => this.askCanvas("edit"));
     const gallery = byId<HTMLSelectElement>("examples");
     for (const ex of examples) gallery.append(new Option(ex.name, ex.name));
     gallery.addEventListener("change", () => {
@@ -52,7 +54,7 @@ export class Files {
       dropHint.hidden = true;
       const file = e.dataTransfer?.files[0];
       if (!file) return;
-      if (file.name.endsWith(".json")) void file.text().then((t) => this.openText(file.name, t));
+      if (/\.(json|svg)$/i.test(file.name)) void file.text().then((t) => this.openText(file.name, t));
       else this.dropImage(file);
     });
   }
@@ -61,12 +63,16 @@ export class Files {
     byId<HTMLInputElement>("open-file").click();
   }
 
-  /** Open a scene file's text; on refusal the drawing is unchanged and the core's lines show. */
+  /**
+   * Open a scene file's text, or an SVG that Export wrote (the scene it carries); on refusal the
+   * drawing is unchanged and the core's lines show.
+   */
   openText(name: string, text: string): boolean {
     try {
-      const scene = this.core.normalizeScene(text);
+      const svg = /\.svg$/i.test(name) || text.trimStart().startsWith("<");
+      const scene = svg ? this.core.sceneFromSvg(text) : this.core.normalizeScene(text);
       this.editor.loadScene(scene);
-      this.fileName = name.endsWith(".json") ? name : `${name}.json`;
+      this.fileName = `${name.replace(/\.(json|svg)$/i, "")}.json`;
       this.fit();
       this.editor.say(`Opened ${name}`);
       return true;
@@ -91,13 +97,21 @@ export class Files {
     }
   }
 
-  newDrawing(): void {
-    const { width, height, background } = this.editor.scene.canvas;
-    const scene = emptyScene(width, height);
-    if (background) scene.canvas.background = background;
-    this.editor.loadScene(scene);
-    this.fileName = "drawing.json";
-    this.editor.say("New drawing (Ctrl+Z brings the last one back)");
+  /** New asks for the canvas (the last one's settings to start from); Canvas… changes it. */
+  askCanvas(purpose: "new" | "edit"): void {
+    void this.canvasDialog
+      .ask(this.editor.scene.canvas, purpose === "new" ? "New drawing: canvas" : "Canvas")
+      .then((canvas) => {
+        if (!canvas) return;
+        if (purpose === "edit") {
+          this.editor.setCanvas(canvas);
+          return;
+        }
+        this.editor.newDrawing(canvas);
+        this.fileName = "drawing.json";
+        this.fit();
+        this.editor.say("New drawing (Ctrl+Z brings the last one back)");
+      });
   }
 
   private base(): string {

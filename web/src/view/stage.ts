@@ -250,8 +250,9 @@ export class Stage {
       ctx.fillRect(0, 0, width, height);
     }
     ctx.restore();
-    // The tracing image is a guide for construction; the flat and diffused views show the picture.
-    if (this.background && view === "construction") this.drawBackground(this.background, width, height);
+    // The tracing image shows in every view, at its opacity: under the construction lines, over
+    // the flat or diffused picture (so that one can trace the picture against it).
+    if (this.background) this.drawBackground(this.background, width, height);
 
     for (const stroke of scene.strokes) {
       const selected = editor.selection.has(stroke.id);
