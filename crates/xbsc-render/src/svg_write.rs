@@ -25,6 +25,7 @@ use crate::layers::{geometry_options, stroke_layers};
 use crate::svg_read::{escape_xml, escape_xml_text, SCENE_ELEMENT, SCENE_NAMESPACE};
 use crate::{Image, RenderError, RenderOptions, Viewport};
 use base64::Engine;
+use kurbo::simplify::{simplify_bezpath, SimplifyOptions};
 use std::fmt::Write;
 use xbsc::{DiffusionExtent, Rgba, Scene, StrokeGeometry};
 
@@ -47,7 +48,13 @@ pub fn export_svg_with_image(
     options.check()?;
     let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
     let (width, height) = (scene.canvas.width, scene.canvas.height);
-    let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
+    let geometry = geometry_options(&viewport, options.tolerance);
+    let layers = stroke_layers(scene, &geometry);
+    // Each region once, as curves within the flattening tolerance of its polygons.
+    let paths: Vec<String> = layers
+        .iter()
+        .map(|(_, g)| path_data(&region_curves(g, geometry.tolerance)))
+        .collect();
 
     let mut svg = String::new();
     // `write!` to a String cannot fail.
@@ -67,12 +74,8 @@ pub fn export_svg_with_image(
         write_gradient(&mut svg, index, geometry, stroke.color_mode);
     }
     let _ = writeln!(svg, r#"<clipPath id="strokes">"#);
-    for (_, geometry) in &layers {
-        let _ = writeln!(
-            svg,
-            r#"<path d="{}" clip-rule="nonzero"/>"#,
-            geometry.region_svg_path()
-        );
+    for path in &paths {
+        let _ = writeln!(svg, r#"<path d="{path}" clip-rule="nonzero"/>"#);
     }
     let _ = writeln!(svg, "</clipPath>");
     let _ = writeln!(svg, "</defs>");
@@ -84,12 +87,11 @@ pub fn export_svg_with_image(
         opacity_attribute("fill-opacity", f64::from(scene.canvas.background.a) / 255.0)
     );
     let _ = writeln!(svg, r#"<g id="flat">"#);
-    for (index, (stroke, geometry)) in layers.iter().enumerate() {
+    for (index, ((stroke, _), path)) in layers.iter().zip(&paths).enumerate() {
         let _ = writeln!(
             svg,
-            r#"<path data-stroke-id="{}" d="{}" fill="url(#flat-{index})" fill-rule="nonzero"/>"#,
+            r#"<path data-stroke-id="{}" d="{path}" fill="url(#flat-{index})" fill-rule="nonzero"/>"#,
             escape_xml(&stroke.id),
-            geometry.region_svg_path()
         );
     }
     let _ = writeln!(svg, "</g>");
@@ -104,6 +106,80 @@ pub fn export_svg_with_image(
     );
     let _ = writeln!(svg, "</svg>");
     Ok(svg)
+}
+
+/// The smallest turn of a region's polygon that the SVG keeps as a corner (a flat cap's, a
+/// point cap's tip); smaller turns are the flattening of a smooth curve (at 0.1 px, a 20 px
+/// radius turns about 11° a segment).
+const CORNER_DEGREES: f64 = 25.0;
+
+/// The painted region of `geometry` as cubic Béziers: kurbo's `simplify_bezpath` fits curves
+/// to the region's polygons within `accuracy` px, keeping the area, instead of the polygons'
+/// hundreds of segments; corners as [`CORNER_DEGREES`] says. A contour the fit cannot shorten
+/// (it subdivides some polygons into more pieces than they have) stays a polygon.
+fn region_curves(geometry: &StrokeGeometry, accuracy: f64) -> kurbo::BezPath {
+    let options = SimplifyOptions::default().angle_thresh(CORNER_DEGREES.to_radians().tan());
+    let mut out = kurbo::BezPath::new();
+    let polygon = geometry.region_path();
+    // One closed subpath per contour: fit each on its own.
+    let mut contour = kurbo::BezPath::new();
+    let flush = |contour: &mut kurbo::BezPath, out: &mut kurbo::BezPath| {
+        if contour.elements().is_empty() {
+            return;
+        }
+        let fitted = simplify_bezpath(contour.iter(), accuracy, &options);
+        let best = if fitted.segments().count() < contour.segments().count() {
+            fitted
+        } else {
+            std::mem::take(contour)
+        };
+        out.extend(best.iter());
+        contour.truncate(0);
+    };
+    for element in polygon.iter() {
+        if matches!(element, kurbo::PathEl::MoveTo(_)) {
+            flush(&mut contour, &mut out);
+        }
+        contour.push(element);
+    }
+    flush(&mut contour, &mut out);
+    out
+}
+
+/// SVG path data with coordinates to 1/1000 px (far below the flattening tolerance), so that a
+/// coordinate takes a few characters rather than seventeen digits.
+fn path_data(path: &kurbo::BezPath) -> String {
+    let mut d = String::new();
+    let put = |d: &mut String, command: char, points: &[kurbo::Point]| {
+        d.push(command);
+        for (i, p) in points.iter().enumerate() {
+            if i > 0 {
+                d.push(' ');
+            }
+            let _ = write!(d, "{},{}", trim(p.x), trim(p.y));
+        }
+    };
+    for element in path.iter() {
+        match element {
+            kurbo::PathEl::MoveTo(p) => put(&mut d, 'M', &[p]),
+            kurbo::PathEl::LineTo(p) => put(&mut d, 'L', &[p]),
+            kurbo::PathEl::QuadTo(a, p) => put(&mut d, 'Q', &[a, p]),
+            kurbo::PathEl::CurveTo(a, b, p) => put(&mut d, 'C', &[a, b, p]),
+            kurbo::PathEl::ClosePath => d.push('Z'),
+        }
+    }
+    d
+}
+
+/// `value` to three decimals without trailing zeros (`-0` as `0`).
+fn trim(value: f64) -> String {
+    let text = format!("{value:.3}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" || text.is_empty() {
+        "0".to_owned()
+    } else {
+        text.to_owned()
+    }
 }
 
 /// The `linearGradient` `flat-{index}` along the chord of the stroke's skeleton.
@@ -183,5 +259,39 @@ mod tests {
             opacity_attribute("stop-opacity", 0.5),
             r#" stop-opacity="0.5000""#
         );
+    }
+
+    #[test]
+    fn path_data_is_short_and_reads_back() {
+        assert_eq!(trim(100.0), "100");
+        assert_eq!(trim(-0.0001), "0");
+        assert_eq!(trim(12.3456), "12.346");
+        let mut path = kurbo::BezPath::new();
+        path.move_to((1.0, 2.5));
+        path.curve_to((3.0, 4.0), (5.1234, 6.0), (7.0, -8.0));
+        path.close_path();
+        let d = path_data(&path);
+        assert_eq!(d, "M1,2.5C3,4 5.123,6 7,-8Z");
+        assert_eq!(kurbo::BezPath::from_svg(&d).unwrap().elements().len(), 3);
+    }
+
+    #[test]
+    fn regions_are_written_as_a_few_curves_that_keep_the_area() {
+        let scene = Scene::from_json_str(include_str!("../../../examples/apple.json")).unwrap();
+        let options = xbsc::GeometryOptions::DEFAULT;
+        let mut total = (0, 0);
+        for stroke in &scene.strokes {
+            let g = StrokeGeometry::new(stroke, &options);
+            let polygon = g.region_path();
+            let curves = region_curves(&g, options.tolerance);
+            let area = |p: &kurbo::BezPath| kurbo::Shape::area(p).abs();
+            let (a, b) = (area(&polygon), area(&curves));
+            assert!((a - b).abs() <= 1e-3 * a, "{}: {a} vs {b}", stroke.id);
+            let (n, m) = (curves.segments().count(), polygon.segments().count());
+            assert!(n <= m, "{}: {n} curves for {m} segments", stroke.id);
+            total = (total.0 + n, total.1 + m);
+        }
+        // Over the apple, at least 30 % fewer pieces than the polygons have segments.
+        assert!(10 * total.0 <= 7 * total.1, "{total:?}");
     }
 }

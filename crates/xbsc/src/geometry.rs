@@ -104,8 +104,8 @@ impl StrokeGeometry {
         self.outline.to_svg()
     }
 
-    /// The painted region as SVG path data, one closed subpath per contour.
-    pub fn region_svg_path(&self) -> String {
+    /// The painted region as a path of polygons, one closed subpath per contour.
+    pub fn region_path(&self) -> kurbo::BezPath {
         let mut path = kurbo::BezPath::new();
         for contour in &self.region().contours {
             let mut points = contour.iter();
@@ -115,7 +115,12 @@ impl StrokeGeometry {
                 path.close_path();
             }
         }
-        path.to_svg()
+        path
+    }
+
+    /// The painted region as SVG path data, one closed subpath per contour.
+    pub fn region_svg_path(&self) -> String {
+        self.region_path().to_svg()
     }
 }
 
