@@ -751,3 +751,27 @@ test("Open accepts the SVG that Export wrote, through the core's SVG reader", as
   assert.deepEqual(await scene(page), before);
   assert.match(await status(page), /Opened vase\.svg/);
 });
+
+test("the point window's alpha gives #rrggbbaa; the recent colours row offers confirmed colours", async (ctx) => {
+  const { page } = ctx;
+  await page.getByRole("button", { name: "Points", exact: true }).click();
+  const at = await screenOf(page, 40, 40);
+  await page.mouse.click(at.x, at.y);
+  const win = page.getByRole("dialog", { name: "Control point" });
+  await win.waitFor({ state: "visible" });
+  await page.getByLabel("Side 1 alpha").fill("0.5");
+  await page.getByLabel("Side 1 radius").fill("");
+  await win.getByRole("button", { name: "OK", exact: true }).click();
+  assert.match(await status(page), /Side 1 radius is empty/);
+  assert.ok(await win.isVisible(), "an empty radius keeps the window open");
+  await page.getByLabel("Side 1 radius").fill("12");
+  await shot(ctx, "26-point-window-alpha-recent");
+  await win.getByRole("button", { name: "OK", exact: true }).click();
+  const pending = await page.evaluate(() => window.xbsc.editor.pending.at(-1));
+  assert.match(pending.color[0], /^#[0-9a-f]{6}80$/);
+  await page.mouse.click(at.x + 30, at.y);
+  await win.waitFor({ state: "visible" });
+  assert.ok((await page.getByRole("group", { name: "Recent colours" }).getByRole("button").count()) >= 2);
+  await win.getByRole("button", { name: "Cancel", exact: true }).click();
+  await page.keyboard.press("Backspace");
+});

@@ -1,6 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { DEFAULT_ATTRIBUTES } from "../src/editor/editor";
+import { alphaOf, withAlpha } from "../src/doc/scene";
 import type { SceneDoc } from "../src/doc/scene";
 
 function drawFig8(t: TestEditor): TestEditor {
@@ -305,5 +306,25 @@ describe("the canvas", () => {
     expect(t.editor.lastAttributes).toEqual(DEFAULT_ATTRIBUTES);
     t.editor.undo();
     expect(t.editor.pending).toHaveLength(1);
+  });
+});
+
+describe("colours with alpha and recent colours", () => {
+  it("alpha makes #rrggbbaa (opaque stays #rrggbb) and reads back", () => {
+    expect(withAlpha("#FF0080", 1)).toBe("#ff0080");
+    expect(withAlpha("#ff0080", 0.5)).toBe("#ff008080");
+    expect(withAlpha("#ff0080", 0)).toBe("#ff008000");
+    expect(alphaOf("#ff008080")).toBeCloseTo(128 / 255, 12);
+    expect(alphaOf("#ff0080")).toBe(1);
+  });
+
+  it("confirmed points' colours are the recent colours, latest first, each once", () => {
+    const t = new TestEditor();
+    t.place(10, 10, { color: ["#111111", "#222222"] });
+    t.place(20, 20, { color: ["#333333", "#111111"] });
+    expect(t.editor.recentColors).toEqual(["#333333", "#111111", "#222222"]);
+    t.click(30, 30);
+    t.editor.cancelPlacement();
+    expect(t.editor.recentColors).toHaveLength(3);
   });
 });

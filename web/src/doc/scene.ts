@@ -163,3 +163,16 @@ export function parseRadius(text: string): { ok: true; value: number } | { ok: f
   if (v > max) return { ok: false, message: `${t} is above the format's largest radius, ${max} px` };
   return { ok: true, value: v };
 }
+
+/** `#rrggbb` and an alpha in [0, 1] as the format's colour: `#rrggbb` when opaque, else `#rrggbbaa`. */
+export function withAlpha(rgb: Hex, alpha: number): Hex {
+  const base = /^#[0-9a-fA-F]{6}/.test(rgb) ? rgb.slice(0, 7).toLowerCase() : "#000000";
+  const a = Math.round(Math.min(1, Math.max(0, Number.isFinite(alpha) ? alpha : 1)) * 255);
+  return a === 255 ? base : `${base}${a.toString(16).padStart(2, "0")}`;
+}
+
+/** The alpha of a format colour, in [0, 1] (1 for `#rrggbb`). */
+export function alphaOf(hex: Hex): number {
+  const m = /^#[0-9a-fA-F]{6}([0-9a-fA-F]{2})$/.exec(hex);
+  return m ? parseInt(m[1]!, 16) / 255 : 1;
+}

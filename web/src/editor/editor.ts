@@ -105,6 +105,8 @@ export type GroupResult = { ok: true; id: string; parent: string | null } | { ok
 /** Largest radius the editor will set by dragging (the format's bound is the core's). */
 export const MAX_DRAG_RADIUS = 1000;
 export const MIN_ZOOM = 0.05;
+/** How many recent colours the point window offers. */
+export const RECENT_COLORS = 10;
 /** How far a duplicate lands from its original, canvas pixels down and right. */
 export const DUPLICATE_OFFSET = 10;
 export const MAX_ZOOM = 40;
@@ -133,6 +135,8 @@ export class Editor {
   lockMode = false;
   placement: Placement | null = null;
   lastAttributes: PointAttributes = DEFAULT_ATTRIBUTES;
+  /** Colours of confirmed points, the latest first, each once (the point window's row). */
+  recentColors: readonly string[] = [];
   view: ViewMode = "construction";
   camera: Camera = { zoom: 1, x: 0, y: 0 };
   /** Strokes not drawn (and not hit); kept in the file. Session state, like the selection. */
@@ -265,6 +269,7 @@ export class Editor {
     if (!placement) return;
     this.placement = null;
     this.lastAttributes = copyAttributes(placement.attrs);
+    this.rememberColors(placement.attrs.color);
     if (placement.editing) {
       this.history.end();
       this.changed();
@@ -280,6 +285,12 @@ export class Editor {
         : `${this.pending.length} points placed; right-click to make them a stroke`,
     );
     this.changed();
+  }
+
+  /** Put `colors` first in the recent colours, each once, at most `RECENT_COLORS` kept. */
+  private rememberColors(colors: readonly string[]): void {
+    const next = [...new Set([...colors.map((c) => c.toLowerCase()), ...this.recentColors])];
+    this.recentColors = next.slice(0, RECENT_COLORS);
   }
 
   cancelPlacement(): void {

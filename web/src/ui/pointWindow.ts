@@ -4,7 +4,7 @@
  * OK / Cancel. Every change goes to the editor at once, so the circles on the canvas follow.
  */
 import type { Editor, PointAttributes } from "../editor/editor";
-import { parseRadius, type Pair } from "../doc/scene";
+import { alphaOf, parseRadius, withAlpha, type Pair } from "../doc/scene";
 import { byId } from "./dom";
 
 /** A colour input holds `#rrggbb`; the format's alpha, if any, is kept aside. */
@@ -16,6 +16,8 @@ export class PointWindow {
   private readonly form = byId<HTMLFormElement>("point-window");
   private readonly r = [byId<HTMLInputElement>("pw-r0"), byId<HTMLInputElement>("pw-r1")] as const;
   private readonly c = [byId<HTMLInputElement>("pw-c0"), byId<HTMLInputElement>("pw-c1")] as const;
+  private readonly a = [byId<HTMLInputElement>("pw-a0"), byId<HTMLInputElement>("pw-a1")] as const;
+  private readonly recent = byId("pw-recent");
   private readonly o = [byId<HTMLInputElement>("pw-o0"), byId<HTMLInputElement>("pw-o1")] as const;
   private readonly oOn = [byId<HTMLInputElement>("pw-o0-on"), byId<HTMLInputElement>("pw-o1-on")] as const;
   private readonly outerRow = byId("pw-outer-row");
@@ -24,7 +26,7 @@ export class PointWindow {
 
   constructor(private readonly editor: Editor) {
     const send = () => this.send();
-    for (const input of [...this.r, ...this.c, ...this.o, ...this.oOn]) input.addEventListener("input", send);
+    for (const input of [...this.r, ...this.c, ...this.a, ...this.o, ...this.oOn]) input.addEventListener("input", send);
     this.o.forEach((input, side) =>
       input.addEventListener("input", () => {
         this.oOn[side as 0 | 1].checked = true;
@@ -76,7 +78,7 @@ export class PointWindow {
     const radius = (i: 0 | 1) => this.radius(i) ?? placement.attrs.r[i];
     const attrs: PointAttributes = {
       r: [radius(0), radius(1)],
-      color: [this.c[0].value, this.c[1].value],
+      color: [withAlpha(this.c[0].value, this.a[0].valueAsNumber), withAlpha(this.c[1].value, this.a[1].valueAsNumber)],
       outer: [this.oOn[0].checked ? this.o[0].value : null, this.oOn[1].checked ? this.o[1].value : null] as Pair<string | null>,
     };
     this.editor.updatePlacement(attrs);
@@ -97,6 +99,7 @@ export class PointWindow {
     if (this.shownSerial === placement.serial) return; // open already: the user is editing it
     this.shownSerial = placement.serial;
     this.fill(placement.attrs);
+    this.showRecent();
     this.outerRow.hidden = placement.attrs.outer[0] === null && placement.attrs.outer[1] === null;
     this.outerButton.setAttribute("aria-expanded", String(!this.outerRow.hidden));
     this.form.hidden = false;
@@ -105,11 +108,34 @@ export class PointWindow {
     this.r[0].select();
   }
 
+  /** The recently confirmed colours as swatches: a click gives side 1 that colour, Shift+click side 2. */
+  private showRecent(): void {
+    this.recent.replaceChildren(
+      ...this.editor.recentColors.map((hex) => {
+        const b = document.createElement("button");
+        b.type = "button";
+        b.className = "swatch";
+        b.style.background = rgbOf(hex);
+        b.style.opacity = String(Math.max(0.25, alphaOf(hex)));
+        b.setAttribute("aria-label", `Recent colour ${hex}`);
+        b.title = `${hex}: side 1 (Shift: side 2)`;
+        b.addEventListener("click", (e) => {
+          const side = e.shiftKey ? 1 : 0;
+          this.c[side].value = rgbOf(hex);
+          this.a[side].value = String(alphaOf(hex));
+          this.send();
+        });
+        return b;
+      }),
+    );
+  }
+
   private fill(attrs: PointAttributes): void {
     for (const side of [0, 1] as const) {
       this.r[side].value = String(Math.round(attrs.r[side] * 100) / 100);
       this.r[side].setAttribute("aria-invalid", "false");
       this.c[side].value = rgbOf(attrs.color[side]);
+      this.a[side].value = String(alphaOf(attrs.color[side]));
       const outer = attrs.outer[side];
       this.oOn[side].checked = outer !== null;
       this.o[side].value = outer === null ? "#000000" : rgbOf(outer);
