@@ -17,6 +17,7 @@ import { mountChrome } from "./ui/chrome";
 import { mountToolButtons } from "./ui/toolbar";
 import { mountPenSettings } from "./ui/penSettings";
 import { Files } from "./ui/files";
+import { CanvasDialog } from "./ui/canvasDialog";
 import { Background } from "./ui/background";
 import { byId } from "./ui/dom";
 import { messageOf } from "./util/errors";
@@ -46,7 +47,7 @@ async function main(): Promise<void> {
     file: byId<HTMLInputElement>("background-file"),
     clear: byId("background-clear"),
   });
-  const files = new Files(editor, core, fit, (file) => void background.load(file));
+  const files = new Files(editor, core, fit, (file) => void background.load(file), new CanvasDialog((t) => core.normalizeScene(t)));
 
   // ---- start: the autosave, else the eye example ----
   const restored = autosave.load(localStorage, (text) => core.normalizeScene(text));
@@ -71,6 +72,8 @@ async function main(): Promise<void> {
     else editor.say("Click to place control points; right-click to make them a stroke. ? lists the shortcuts.");
   }
   fit();
+  // A new window size fits the canvas into it again.
+  new ResizeObserver(() => fit()).observe(canvas);
   autosave.keep(localStorage, editor, window);
   background.restore();
 

@@ -1,6 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { DEFAULT_ATTRIBUTES } from "../src/editor/editor";
+import { alphaOf, withAlpha } from "../src/doc/scene";
 import type { SceneDoc } from "../src/doc/scene";
 
 function drawFig8(t: TestEditor): TestEditor {
@@ -267,5 +268,63 @@ describe("camera", () => {
     expect(zoom).toBeCloseTo(1, 12); // 700 px into 748 - 48
     expect(x).toBeCloseTo(150, 9);
     expect(y).toBeCloseTo(24, 9);
+  });
+});
+
+describe("small traps", () => {
+  it("a right-click while a new point's window is open groups that point too, rather than losing it", () => {
+    const t = new TestEditor();
+    FIG8_POINTS.slice(0, 3).forEach(([x, y]) => t.place(x, y));
+    t.click(550, 200);
+    expect(t.editor.placement).not.toBeNull();
+    t.rightClick();
+    expect(t.editor.scene.strokes[0]?.points).toHaveLength(4);
+    expect(t.editor.pending).toHaveLength(0);
+  });
+
+  it("the status line says what Delete did", () => {
+    const t = new TestEditor();
+    t.place(10, 10).place(20, 20);
+    t.editor.select([]);
+    t.editor.deleteSelection();
+    expect(t.editor.message?.text).toBe("Ungrouped point removed; 1 left");
+  });
+});
+
+describe("the canvas", () => {
+  it("setCanvas is one undo step; newDrawing empties the scene and resets the point values", () => {
+    const t = new TestEditor();
+    t.place(10, 10, { r: [250, 250] });
+    t.editor.setCanvas({ width: 800, height: 500, background: "#203040", diffusion: "canvas" });
+    expect(t.editor.scene.canvas).toEqual({ width: 800, height: 500, background: "#203040", diffusion: "canvas" });
+    t.editor.undo();
+    expect(t.editor.scene.canvas.width).toBe(700);
+    t.editor.newDrawing({ width: 300, height: 200, background: "#ffffff" });
+    expect(t.editor.scene.strokes).toHaveLength(0);
+    expect(t.editor.pending).toHaveLength(0);
+    expect(t.editor.scene.canvas).toEqual({ width: 300, height: 200, background: "#ffffff" });
+    expect(t.editor.lastAttributes).toEqual(DEFAULT_ATTRIBUTES);
+    t.editor.undo();
+    expect(t.editor.pending).toHaveLength(1);
+  });
+});
+
+describe("colours with alpha and recent colours", () => {
+  it("alpha makes #rrggbbaa (opaque stays #rrggbb) and reads back", () => {
+    expect(withAlpha("#FF0080", 1)).toBe("#ff0080");
+    expect(withAlpha("#ff0080", 0.5)).toBe("#ff008080");
+    expect(withAlpha("#ff0080", 0)).toBe("#ff008000");
+    expect(alphaOf("#ff008080")).toBeCloseTo(128 / 255, 12);
+    expect(alphaOf("#ff0080")).toBe(1);
+  });
+
+  it("confirmed points' colours are the recent colours, latest first, each once", () => {
+    const t = new TestEditor();
+    t.place(10, 10, { color: ["#111111", "#222222"] });
+    t.place(20, 20, { color: ["#333333", "#111111"] });
+    expect(t.editor.recentColors).toEqual(["#333333", "#111111", "#222222"]);
+    t.click(30, 30);
+    t.editor.cancelPlacement();
+    expect(t.editor.recentColors).toHaveLength(3);
   });
 });

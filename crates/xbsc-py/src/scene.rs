@@ -491,9 +491,7 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> PyResult<()> {
     let mut file = tempfile::NamedTempFile::new_in(&directory)
         .map_err(|e| fail("cannot create a temporary file", e))?;
     file.write_all(bytes).map_err(|e| fail("writing", e))?;
-    file.as_file()
-        .sync_all()
-        .map_err(|e| fail("flushing", e))?;
+    file.as_file().sync_all().map_err(|e| fail("flushing", e))?;
     // On failure the temporary file is removed when `PersistError` drops it.
     file.persist(&target)
         .map(drop)

@@ -1,7 +1,7 @@
 //! `xbsc animate`: the PNG frames of a squash-and-stretch cycle (paper Fig. 14), each stroke's
 //! area held on every frame.
 
-use super::deform::{deform_error, SolveArgs};
+use super::deform::{deform_error, ModeArg, SolveArgs};
 use super::memory::MemoryArgs;
 use super::render::check_memory;
 use super::{files, output, CliError};
@@ -29,6 +29,9 @@ pub struct Args {
     /// outline, flat or diffuse.
     #[arg(long, default_value = "flat")]
     pub mode: String,
+    /// What the squash does to the shape before the area is restored (`xbsc deform --mode`).
+    #[arg(long = "squash-mode", value_enum, default_value_t = ModeArg::Classic)]
+    pub squash_mode: ModeArg,
     /// The frame width in pixels (default: the canvas width); the height keeps the aspect.
     #[arg(long)]
     pub width: Option<u32>,
@@ -88,7 +91,9 @@ fn animate(args: Args) -> Result<(), CliError> {
     let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, render_options.size)
         .map_err(|e| CliError::new(format!("{}: {e}", args.scene.display())))?;
     check_memory(&args.memory, &viewport, mode)?;
-    let (plan, squash, options) = args.solve.prepare(&scene, args.squash_to, "animate")?;
+    let (plan, squash, options) =
+        args.solve
+            .prepare(&scene, args.squash_to, args.squash_mode, "animate")?;
     let deform = |factor: f64| {
         plan.apply(&squash_with(&squash, factor), &options)
             .map_err(|e| deform_error("animate", e))

@@ -4,9 +4,9 @@
 use super::error::echo;
 use super::read::too_many;
 use super::{
-    Canvas, Cap, ControlPoint, Scene, SceneError, Stroke, MAX_CANVAS_SIZE, MAX_CAP_COORDINATE,
-    MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE, MAX_POINTS_PER_STROKE, MAX_RADIUS,
-    MAX_STROKES, MIN_DEGREE,
+    minimum_points, Canvas, Cap, ControlPoint, Scene, SceneError, Stroke, MAX_CANVAS_SIZE,
+    MAX_CAP_COORDINATE, MAX_CAP_LENGTH, MAX_CAP_POINTS, MAX_COORDINATE, MAX_DEGREE,
+    MAX_POINTS_PER_STROKE, MAX_RADIUS, MAX_STROKES, MIN_DEGREE,
 };
 use std::collections::HashMap;
 
@@ -75,13 +75,13 @@ pub(crate) fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneEr
         ));
     }
     // A clamped B-spline of degree p needs p + 1 control points; meaningless for a bad degree.
-    if degree_ok && stroke.points.len() < stroke.degree + 1 {
+    if degree_ok && stroke.points.len() < minimum_points(stroke.degree) {
         errors.push(SceneError::new(
             format!("{path}.points"),
             format!(
                 "a stroke of degree {} needs at least {} control points, got {}",
                 stroke.degree,
-                stroke.degree + 1,
+                minimum_points(stroke.degree),
                 stroke.points.len()
             ),
         ));
