@@ -49,6 +49,11 @@ pub fn deform_error(py: Python<'_>, message: String) -> PyErr {
     raise(py, "DeformError", (message,))
 }
 
+/// `xbsc.FitError` with this message.
+pub fn fit_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "FitError", (message,))
+}
+
 /// The `OSError` subclass Python would raise for `error` (`FileNotFoundError`, ...), with the
 /// command-line program's text: `cannot read FILE: REASON`.
 pub fn io_error(verb: &str, path: &str, error: &std::io::Error) -> PyErr {

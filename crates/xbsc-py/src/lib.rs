@@ -10,6 +10,7 @@ mod arrays;
 mod deform;
 mod diffuse;
 mod errors;
+mod fit;
 mod geometry;
 mod render;
 mod scene;
@@ -27,6 +28,7 @@ fn _xbsc(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(render::render_diffusion_curves, module)?)?;
     module.add_function(wrap_pyfunction!(diffuse::diffuse, module)?)?;
     module.add_function(wrap_pyfunction!(deform::deform, module)?)?;
+    module.add_function(wrap_pyfunction!(fit::fit, module)?)?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -4,7 +4,7 @@
  * as the flat array the core reads. The fitting itself is the core's.
  */
 import { SAMPLE_STRIDE, type FitRequest } from "../core/types";
-import { DEFAULT_DEGREE, type Pair } from "../doc/scene";
+import { formatRules, type Pair } from "../doc/scene";
 import type { PenSample } from "./tools/tool";
 
 /** Where the width comes from: "auto" is the pen's pressure for a pen, speed for a mouse or a finger. */
@@ -45,7 +45,7 @@ export function fitRequest(s: PenSettings, pointerType: string, colors: Pair<str
   const pressure = s.pressure === "auto" ? (pointerType === "pen" ? "pen" : "speed") : s.pressure;
   return {
     tolerance: s.tolerance,
-    degree: DEFAULT_DEGREE,
+    degree: formatRules().defaultDegree,
     width: [s.width[0], s.width[1]],
     gamma: 1,
     pressure,

@@ -1,17 +1,18 @@
 """eXpressive B-Spline Curves (XBSC) in Python: scenes, geometry, renders, diffusion and
 deformation on the project's Rust core, with numpy arrays in and out.
 
-A short tour is in docs/PYTHON.md. ``fit`` (pen samples to a stroke) and ``animate`` will join
-once the core has the freehand fitter and the animation; they are not here yet.
+A short tour is in docs/PYTHON.md. ``fit`` turns pen samples into a stroke; ``animate`` will
+join once the core has keyframed animation.
 """
 
-from ._errors import DeformError, DiffuseError, RenderError, SceneError, XbscError
+from ._errors import DeformError, DiffuseError, FitError, RenderError, SceneError, XbscError
 from ._xbsc import (
     Scene,
     Stroke,
     __version__,
     deform,
     diffuse,
+    fit,
     geometry,
     render,
     render_diffusion_curves,
@@ -27,10 +28,12 @@ __all__ = [
     "render_diffusion_curves",
     "diffuse",
     "deform",
+    "fit",
     "XbscError",
     "SceneError",
     "RenderError",
     "DiffuseError",
     "DeformError",
+    "FitError",
     "__version__",
 ]

@@ -43,3 +43,9 @@ class DeformError(XbscError):
     """A deformation that cannot be made (an unknown stroke, every radius locked, a
     constraint out of range), with the text of ``xbsc deform``'s error after its
     ``xbsc deform:`` prefix."""
+
+
+class FitError(XbscError):
+    """Samples that could be read but not fitted into a valid stroke (samples at the very edge
+    of the coordinate range, an internal failure of the least-squares solve), with the
+    fitter's message. Bad samples raise ``SceneError``, bad options ``ValueError``."""

@@ -145,3 +145,19 @@ def deform(
 ) -> Tuple[Scene, List[Dict[str, Any]]]:
     """Squash or stretch with each stroke's area kept; returns (new_scene, stats), stats with
     the keys of `xbsc deform --stats`. Releases the GIL."""
+
+def fit(
+    samples: npt.ArrayLike,
+    tolerance: Optional[float] = None,
+    degree: Optional[int] = None,
+    width: Optional[Tuple[float, float]] = None,
+    gamma: Optional[float] = None,
+    pressure: Optional[str] = None,
+    taper: Optional[float] = None,
+    color: Union[None, str, Tuple[str, str]] = None,
+    id: Optional[str] = None,
+) -> Stroke:
+    """Fits an (N, 2..6) array of x, y, pressure, tiltX, tiltY, time (NaN: not given) into one
+    stroke, as `xbsc fit` does; pressure is "pen", "speed" or "none" (None: "pen" when every
+    sample has a pressure, else "speed"). Releases the GIL."""
+    ...
