@@ -470,6 +470,7 @@ test("select with a click, Delete removes the stroke, undo brings it back; help 
 test("draw with the Pen tool: pen events with pressure and tilt make a stroke; undo, redo, reload", async (ctx) => {
   const { page } = ctx;
   await page.getByLabel("New drawing").click();
+  await page.getByLabel("Canvas OK").click();
   assert.equal((await scene(page)).strokes.length, 0);
   await page.getByRole("button", { name: "Pen", exact: true }).click();
   assert.equal(await page.evaluate(() => window.xbsc.editor.tool), "pen");
