@@ -242,6 +242,20 @@ impl<const D: usize> PowerForm<D> {
     pub fn eval(&self, t: f64) -> [[f64; D]; 3] {
         let t = clamp_parameter(t);
         let span = self.starts.partition_point(|&a| a <= t).saturating_sub(1);
+        self.eval_in(span, t)
+    }
+
+    /// As [`PowerForm::eval`], but at a breakpoint from the span on its left (the one-sided
+    /// limit `t → t₀⁻`); the same as `eval` everywhere else.
+    #[inline]
+    pub fn eval_left(&self, t: f64) -> [[f64; D]; 3] {
+        let t = clamp_parameter(t);
+        let span = self.starts.partition_point(|&a| a < t).saturating_sub(1);
+        self.eval_in(span, t)
+    }
+
+    #[inline]
+    fn eval_in(&self, span: usize, t: f64) -> [[f64; D]; 3] {
         let c = &self.coefficients[span];
         let u = t - self.starts[span];
         let mut value = c[self.degree];

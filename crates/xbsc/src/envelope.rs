@@ -111,13 +111,91 @@ impl Skeleton {
         shape: &ShapeSample,
         mode: OutlineMode,
     ) -> CrossSection {
-        let tangent = self.tangent_from(t, shape.d1, shape.d2);
+        if let Some(radius) = self.dot_radius() {
+            return self.dot_section(t, radius);
+        }
+        if let Some(interval) = self.stationary_interval(t) {
+            return self.joint_section(t, shape, interval, mode);
+        }
+        self.sided_section(t, shape, mode, Skeleton::limit_side(t))
+    }
+
+    /// The cross-section of a dot (see [`Skeleton::dot_radius`]): the same at every `t`, both
+    /// radii `R`, the envelope points straight across the tangent, so that two round caps make
+    /// the circle.
+    fn dot_section(&self, t: f64, radius: f64) -> CrossSection {
+        let point = self.point(0.0);
+        let tangent = self.tangent(0.0);
+        let normal = side_one_normal(tangent);
+        let direction = [normal, -normal];
+        CrossSection {
+            t,
+            point,
+            tangent,
+            normal,
+            radius: [radius; 2],
+            direction,
+            envelope: direction.map(|d| point + d * radius),
+        }
+    }
+
+    /// The cross-section at `t` inside `[a, b]`, an interval where the skeleton stands still
+    /// (a run of coincident control points). Its disks are concentric, so no envelope exists;
+    /// the cross-section turns instead from the one-sided limit at `a` (from the left) to the
+    /// one at `b` (from the right), both the frame and each side's direction by the fraction
+    /// `s = (t − a)/(b − a)` of their angles, at the blended radius: a round joint, so the
+    /// outline runs on with no gap and no spike. At an end of the stroke the other side's
+    /// limit is held.
+    fn joint_section(
+        &self,
+        t: f64,
+        shape: &ShapeSample,
+        (a, b): (f64, f64),
+        mode: OutlineMode,
+    ) -> CrossSection {
+        let incoming = (a > 0.0).then(|| self.sided_section(a, &self.shape_left(a), mode, -1.0));
+        let outgoing = (b < 1.0).then(|| self.sided_section(b, &self.shape(b), mode, 1.0));
+        let (from, to) = match (incoming, outgoing) {
+            (Some(from), Some(to)) => (from, to),
+            (Some(only), None) | (None, Some(only)) => (only, only),
+            // A dot, handled before.
+            (None, None) => return self.dot_section(t, shape.radius[0].max(shape.radius[1])),
+        };
+        let s = if b > a {
+            ((t - a) / (b - a)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        turn_between(&from, &to, s, t, shape.point, shape.radius)
+    }
+
+    /// The cross-section at `t` from the side `t → t₀⁻`: the end of the knot span on the left
+    /// of a breakpoint. The same as [`Skeleton::cross_section`] except at a corner (a
+    /// breakpoint where the tangent jumps, as at every bend of a degree-1 stroke).
+    pub(crate) fn cross_section_left(&self, t: f64, mode: OutlineMode) -> CrossSection {
+        let t = crate::bspline::clamp_parameter(t);
+        if self.dot_radius().is_some() || self.stationary_interval(t).is_some() {
+            return self.cross_section(t, mode);
+        }
+        self.sided_section(t, &self.shape_left(t), mode, -1.0)
+    }
+
+    /// The plain cross-section, with the limits at a point where `c' = 0` taken from the side
+    /// `sign` (`+1`: `t → t₀⁺`, `−1`: `t → t₀⁻`), `shape` evaluated on that side.
+    fn sided_section(
+        &self,
+        t: f64,
+        shape: &ShapeSample,
+        mode: OutlineMode,
+        sign: f64,
+    ) -> CrossSection {
+        let tangent = self.tangent_from_side(t, shape.d1, shape.d2, sign);
         let normal = side_one_normal(tangent);
         let zero = self.zero_derivative();
         let direction = Side::BOTH.map(|side| {
             let q = match mode {
                 OutlineMode::Offset => 0.0,
-                OutlineMode::Exact => radius_slope(shape, side.index(), zero, t),
+                OutlineMode::Exact => radius_slope(shape, side.index(), zero, sign),
             };
             let across = (1.0 - q * q).sqrt();
             tangent * -q + normal * (side.normal_sign() * across)
@@ -135,9 +213,67 @@ impl Skeleton {
     }
 }
 
+/// The cross-section the fraction `s` of the way from `from` to `to`, turning about `point`:
+/// the frame by `s` of the angle from `from`'s tangent to `to`'s, and each side's direction
+/// by `s` of the way between its angles in the two frames (in the frame `(T, N1)` side 1's
+/// angle is in `(0, π)` and side 2's in `(−π, 0)`, so neither wraps), at `radius`. The one
+/// rule of the round joints: a stationary interval ([`Skeleton::stationary_interval`]) and a
+/// corner of the tessellation.
+pub(crate) fn turn_between(
+    from: &CrossSection,
+    to: &CrossSection,
+    s: f64,
+    t: f64,
+    point: Point,
+    radius: [f64; 2],
+) -> CrossSection {
+    let turn = frame_turn(from, to);
+    let (sin, cos) = (s * turn).sin_cos();
+    let v = from.tangent;
+    let tangent = Vec2::new(v.x * cos - v.y * sin, v.x * sin + v.y * cos);
+    let normal = side_one_normal(tangent);
+    let direction = [0, 1].map(|k| {
+        let (start, end) = (frame_angle(from, k), frame_angle(to, k));
+        let angle = start + s * (end - start);
+        tangent * angle.cos() + normal * angle.sin()
+    });
+    CrossSection {
+        t,
+        point,
+        tangent,
+        normal,
+        radius,
+        direction,
+        envelope: [0, 1].map(|k| point + direction[k] * radius[k]),
+    }
+}
+
+/// The largest angle, in radians, between `from`'s and `to`'s directions of either side
+/// measured as [`turn_between`] turns them.
+pub(crate) fn joint_angle(from: &CrossSection, to: &CrossSection) -> f64 {
+    let turn = frame_turn(from, to);
+    (0..2)
+        .map(|k| (turn + frame_angle(to, k) - frame_angle(from, k)).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The angle of side `k`'s direction in the frame `(T, N1)`: the direction is
+/// `T cos α + N1 sin α`.
+fn frame_angle(section: &CrossSection, k: usize) -> f64 {
+    let d = section.direction[k];
+    d.dot(section.normal).atan2(d.dot(section.tangent))
+}
+
+/// The signed angle from `from`'s tangent to `to`'s, in `(−π, π]`.
+fn frame_turn(from: &CrossSection, to: &CrossSection) -> f64 {
+    from.tangent
+        .cross(to.tangent)
+        .atan2(from.tangent.dot(to.tangent))
+}
+
 /// `q = r_k'/|c'|` clamped to `±MAX_RADIUS_SLOPE`; where `|c'| <= zero`, its one-sided limit
 /// (see the module docs).
-fn radius_slope(shape: &ShapeSample, k: usize, zero: f64, t: f64) -> f64 {
+fn radius_slope(shape: &ShapeSample, k: usize, zero: f64, sign: f64) -> f64 {
     let clamp = |q: f64| {
         if q.is_nan() {
             0.0
@@ -153,7 +289,7 @@ fn radius_slope(shape: &ShapeSample, k: usize, zero: f64, t: f64) -> f64 {
     if radius_d1.abs() > zero {
         return MAX_RADIUS_SLOPE.copysign(radius_d1);
     }
-    let radius_d2 = Skeleton::limit_side(t) * shape.radius_d2[k];
+    let radius_d2 = sign * shape.radius_d2[k];
     let curvature_length = shape.d2.hypot();
     if curvature_length > zero {
         clamp(radius_d2 / curvature_length)

@@ -13,7 +13,7 @@ use kurbo::{Point, Vec2};
 use crate::bspline::{clamp_parameter, BasisValues, ClampedBasis, PowerForm};
 use crate::error::GeometryError;
 use crate::scene::{
-    Caps, Color, ColorMode, OutlineMode, Stroke, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
+    Cap, Caps, Color, ColorMode, OutlineMode, Stroke, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
 };
 
 /// A colour as four straight-alpha channels in `0..=1`: `[r, g, b, a]`.
@@ -73,6 +73,12 @@ pub struct Skeleton {
     /// The diagonal of the bounding box of control points and radii: the length scale for the
     /// "is this derivative zero" tests.
     extent: f64,
+    /// The parameter intervals on which the skeleton stands still (every control point of the
+    /// knot spans in them coincides), merged, increasing: see [`Skeleton::stationary_interval`].
+    stationary: Vec<(f64, f64)>,
+    /// `Some(R)` when the whole skeleton is one point: the stroke is the dot of radius `R`
+    /// (see [`Skeleton::dot_radius`]).
+    dot: Option<f64>,
 }
 
 impl Skeleton {
@@ -129,6 +135,8 @@ impl Skeleton {
         let shape = PowerForm::new(&basis, |i| {
             [positions[i][0], positions[i][1], radii[i][0], radii[i][1]]
         });
+        let stationary = stationary_intervals(&basis, &positions, zero_length(extent));
+        let dot = (stationary == [(0.0, 1.0)]).then(|| largest_radius(&basis, &shape));
         Skeleton {
             basis,
             shape,
@@ -140,6 +148,8 @@ impl Skeleton {
             color_mode: stroke.color_mode,
             outline_mode: stroke.outline_mode,
             extent,
+            stationary,
+            dot,
         }
     }
 
@@ -217,6 +227,17 @@ impl Skeleton {
         &self.caps
     }
 
+    /// The cap the geometry uses at `end`: the stroke's, or round for a dot (see
+    /// [`Skeleton::dot_radius`]).
+    pub fn cap(&self, end: crate::cap::End) -> &Cap {
+        static ROUND: Cap = Cap::Round;
+        match (self.dot, end) {
+            (Some(_), _) => &ROUND,
+            (None, crate::cap::End::Start) => &self.caps.start,
+            (None, crate::cap::End::End) => &self.caps.end,
+        }
+    }
+
     pub fn color_mode(&self) -> ColorMode {
         self.color_mode
     }
@@ -228,6 +249,24 @@ impl Skeleton {
     /// The diagonal of the bounding box of the control points grown by their radii, in pixels.
     pub fn extent(&self) -> f64 {
         self.extent
+    }
+
+    /// `Some(R)` when the skeleton has zero length (all control points coincide): the stroke is
+    /// then a **dot**, the disk of radius `R` about that point, `R` the largest radius either
+    /// side reaches, `max_t max(r_1(t), r_2(t))` (the union of the stroke's disks, which are
+    /// all concentric). Its outline is that circle and its caps are round whatever the stroke
+    /// says, in every mode and for the areas alike: a pen's tap.
+    pub fn dot_radius(&self) -> Option<f64> {
+        self.dot
+    }
+
+    /// The interval `[a, b]` containing `t` on which the skeleton stands still (a run of
+    /// coincident control points covering whole knot spans), if any.
+    pub fn stationary_interval(&self, t: f64) -> Option<(f64, f64)> {
+        self.stationary
+            .iter()
+            .copied()
+            .find(|&(a, b)| a <= t && t <= b)
     }
 
     /// Position, derivatives, radii and colours at `t` (clamped into the domain).
@@ -329,23 +368,19 @@ impl Skeleton {
 
     /// Positions and radii at `t` with their derivatives, from the power form.
     pub(crate) fn shape(&self, t: f64) -> ShapeSample {
-        let [[x, y, r1, r2], [dx, dy, dr1, dr2], [ddx, ddy, ddr1, ddr2]] = self.shape.eval(t);
-        ShapeSample {
-            point: Point::new(x, y),
-            d1: Vec2::new(dx, dy),
-            d2: Vec2::new(ddx, ddy),
-            // Non-negative weights keep the radii >= 0; the max guards against rounding.
-            radius: [r1.max(0.0), r2.max(0.0)],
-            radius_d1: [dr1, dr2],
-            radius_d2: [ddr1, ddr2],
-        }
+        shape_sample(self.shape.eval(t))
+    }
+
+    /// [`Skeleton::shape`] at a breakpoint from the knot span on its left (`t → t₀⁻`).
+    pub(crate) fn shape_left(&self, t: f64) -> ShapeSample {
+        shape_sample(self.shape.eval_left(t))
     }
 
     /// Derivative lengths at or below this count as zero: `1e-10 (1 + extent)`. Where the
     /// control points repeat, `c'` is exactly zero in real arithmetic but rounding noise in
     /// floating point, so the degenerate cases must be decided against a threshold.
     pub(crate) fn zero_derivative(&self) -> f64 {
-        1e-10 * (1.0 + self.extent)
+        zero_length(self.extent)
     }
 
     /// The side a degenerate point's limits are taken from: `+1` for `t → t₀⁺` inside the
@@ -360,12 +395,17 @@ impl Skeleton {
 
     /// The tangent of [`Skeleton::tangent`] from derivatives already evaluated at `t`.
     pub(crate) fn tangent_from(&self, t: f64, d1: Vec2, d2: Vec2) -> Vec2 {
+        self.tangent_from_side(t, d1, d2, Skeleton::limit_side(t))
+    }
+
+    /// The tangent as the limit from the side `sign` (`+1`: `t → t₀⁺`, `−1`: `t → t₀⁻`), with
+    /// `d1`, `d2` evaluated on that side.
+    pub(crate) fn tangent_from_side(&self, t: f64, d1: Vec2, d2: Vec2, sign: f64) -> Vec2 {
         let zero = self.zero_derivative();
         let speed = d1.hypot();
         if speed > zero {
             return d1 / speed;
         }
-        let sign = Skeleton::limit_side(t);
         let curvature_length = d2.hypot();
         if curvature_length > zero {
             return d2 * (sign / curvature_length);
@@ -415,6 +455,82 @@ impl Skeleton {
         }
         blend_set_weights(sum, weight)
     }
+}
+
+fn shape_sample(
+    [[x, y, r1, r2], [dx, dy, dr1, dr2], [ddx, ddy, ddr1, ddr2]]: [[f64; 4]; 3],
+) -> ShapeSample {
+    ShapeSample {
+        point: Point::new(x, y),
+        d1: Vec2::new(dx, dy),
+        d2: Vec2::new(ddx, ddy),
+        // Non-negative weights keep the radii >= 0; the max guards against rounding.
+        radius: [r1.max(0.0), r2.max(0.0)],
+        radius_d1: [dr1, dr2],
+        radius_d2: [ddr1, ddr2],
+    }
+}
+
+/// The length below which a derivative or a distance counts as zero, for a stroke of this
+/// extent: `1e-10 (1 + extent)`.
+fn zero_length(extent: f64) -> f64 {
+    1e-10 * (1.0 + extent)
+}
+
+/// The merged parameter intervals of the knot spans whose `degree + 1` control points all lie
+/// within `zero` of each other: there the skeleton is one point.
+fn stationary_intervals(
+    basis: &ClampedBasis,
+    positions: &[[f64; 2]],
+    zero: f64,
+) -> Vec<(f64, f64)> {
+    let p = basis.degree();
+    let breaks: Vec<f64> = basis.breakpoints().collect();
+    let mut intervals: Vec<(f64, f64)> = Vec::new();
+    for (j, pair) in breaks.windows(2).enumerate() {
+        // Span j is shaped by control points j..=j + p.
+        let points = &positions[j..=j + p];
+        let [x0, y0] = points[0];
+        if points.iter().all(|&[x, y]| (x - x0).hypot(y - y0) <= zero) {
+            match intervals.last_mut() {
+                Some(last) if last.1 == pair[0] => last.1 = pair[1],
+                _ => intervals.push((pair[0], pair[1])),
+            }
+        }
+    }
+    intervals
+}
+
+/// `max_t max(r_1(t), r_2(t))` over `[0, 1]`: the largest sample of each span, then where the
+/// radius's derivative changes sign from positive to negative, its root by bisection.
+fn largest_radius(basis: &ClampedBasis, shape: &PowerForm<4>) -> f64 {
+    const SAMPLES: usize = 16;
+    let breaks: Vec<f64> = basis.breakpoints().collect();
+    let radius = |t: f64, k: usize| shape.eval(t)[0][2 + k].max(0.0);
+    let slope = |t: f64, k: usize| shape.eval(t)[1][2 + k];
+    let mut largest = 0.0f64;
+    for pair in breaks.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        for k in 0..2 {
+            let at = |i: usize| a + (b - a) * i as f64 / SAMPLES as f64;
+            for i in 0..SAMPLES {
+                let (mut lo, mut hi) = (at(i), at(i + 1));
+                largest = largest.max(radius(lo, k)).max(radius(hi, k));
+                if slope(lo, k) > 0.0 && slope(hi, k) < 0.0 {
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if slope(mid, k) > 0.0 {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    largest = largest.max(radius(0.5 * (lo + hi), k));
+                }
+            }
+        }
+    }
+    largest
 }
 
 /// Side 1's unit normal for a unit tangent: `N1 = (T.y, −T.x)`.

@@ -14,7 +14,7 @@
 use kurbo::Point;
 
 use crate::cap::{CapCurve, End};
-use crate::envelope::CrossSection;
+use crate::envelope::{joint_angle, turn_between, CrossSection};
 use crate::scene::OutlineMode;
 use crate::skeleton::Skeleton;
 
@@ -59,7 +59,9 @@ pub struct CapSamples {
 /// The samples of one stroke: the stations along the skeleton and both caps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tessellation {
-    /// Increasing in `t`, from 0 to 1, at least two.
+    /// Non-decreasing in `t`, from 0 to 1, at least two. At a corner (a breakpoint where the
+    /// tangent jumps: the bends of a degree-1 stroke, a cusp) several stations share its `t`:
+    /// a round joint, the envelopes turning about the skeleton point.
     pub stations: Vec<Station>,
     /// `[start cap, end cap]`.
     pub caps: [CapSamples; 2],
@@ -70,34 +72,56 @@ impl Tessellation {
     pub fn new(skeleton: &Skeleton, tolerance: f64, mode: OutlineMode) -> Tessellation {
         let tolerance = sanitize_tolerance(tolerance);
         let per_span = if skeleton.degree() == 1 { 1 } else { 4 };
-        let breaks = subdivided_breakpoints(skeleton.basis().breakpoints(), per_span);
+        let knots: Vec<f64> = skeleton.basis().breakpoints().collect();
         let section = |t: f64| skeleton.cross_section(t, mode);
-        let mut stations = Vec::with_capacity(breaks.len() * 2);
-        let mut first = None;
-        let mut last = None;
-        flatten(
-            &breaks,
-            tolerance,
-            section,
-            |t, points| {
-                stations.push(Station {
-                    t,
-                    point: points.point,
-                    envelope: points.envelope,
-                });
-            },
-            |s| [s.point, s.envelope[0], s.envelope[1]],
-            &mut first,
-            &mut last,
-        );
+        let mut stations: Vec<Station> = Vec::with_capacity(knots.len() * 8);
+        let mut first: Option<CrossSection> = None;
+        let mut last: Option<CrossSection> = None;
+        // Span by span, each span's end evaluated from its own side, so that a corner (a
+        // breakpoint where the tangent jumps) is seen as two cross-sections, joined below.
+        for pair in knots.windows(2) {
+            let (start, end) = (pair[0], pair[1]);
+            let breaks = subdivided_breakpoints([start, end].into_iter(), per_span);
+            let eval = |t: f64| {
+                if t == end {
+                    skeleton.cross_section_left(t, mode)
+                } else {
+                    section(t)
+                }
+            };
+            let mut span: Vec<Station> = Vec::with_capacity(breaks.len() * 2);
+            let (mut span_first, mut span_last) = (None, None);
+            let room = MAX_SAMPLES.saturating_sub(stations.len()).max(breaks.len());
+            flatten(
+                &breaks,
+                tolerance,
+                room,
+                eval,
+                |_, points: CrossSection| span.push(Station::from(&points)),
+                |s| [s.point, s.envelope[0], s.envelope[1]],
+                &mut span_first,
+                &mut span_last,
+            );
+            if let (Some(before), Some(after)) = (&last, &span_first) {
+                // The joint at the breakpoint: nothing where the two sides agree, a round
+                // joint turning from one to the other where they do not.
+                let gap = (0..2)
+                    .map(|k| (after.envelope[k] - before.envelope[k]).hypot())
+                    .fold(0.0, f64::max);
+                if gap > 1e-3 * tolerance {
+                    stations.extend(joint(before, after, tolerance));
+                } else {
+                    span.remove(0);
+                }
+            }
+            stations.append(&mut span);
+            first = first.or(span_first);
+            last = span_last.or(last);
+        }
         let first = first.unwrap_or_else(|| section(0.0));
         let last = last.unwrap_or_else(|| section(1.0));
-        let caps = [
-            (End::Start, &skeleton.caps().start, &first),
-            (End::End, &skeleton.caps().end, &last),
-        ]
-        .map(|(end, cap, section)| {
-            let curve = CapCurve::from_section(section, end, cap);
+        let caps = [(End::Start, &first), (End::End, &last)].map(|(end, section)| {
+            let curve = CapCurve::from_section(section, end, skeleton.cap(end));
             let points = flatten_cap(&curve, tolerance);
             CapSamples { curve, points }
         });
@@ -115,6 +139,26 @@ pub fn sanitize_tolerance(tolerance: f64) -> f64 {
     }
 }
 
+/// The stations strictly between `from` and `to` (two cross-sections at one breakpoint) of the
+/// round joint that turns from one to the other ([`turn_between`]), the step angle keeping the
+/// chord deviation of the larger radius within `tolerance`.
+fn joint(from: &CrossSection, to: &CrossSection, tolerance: f64) -> Vec<Station> {
+    let radius = from.radius.into_iter().chain(to.radius).fold(0.0, f64::max);
+    let step = if radius > tolerance {
+        2.0 * (1.0 - tolerance / radius).acos()
+    } else {
+        std::f64::consts::PI
+    };
+    let steps = ((joint_angle(from, to) / step).ceil() as usize).clamp(1, 1024);
+    (1..steps)
+        .map(|i| {
+            let s = i as f64 / steps as f64;
+            let radius = [0, 1].map(|k| from.radius[k] + s * (to.radius[k] - from.radius[k]));
+            Station::from(&turn_between(from, to, s, to.t, to.point, radius))
+        })
+        .collect()
+}
+
 fn subdivided_breakpoints(breakpoints: impl Iterator<Item = f64>, per_span: usize) -> Vec<f64> {
     let knots: Vec<f64> = breakpoints.collect();
     let mut out = Vec::with_capacity(knots.len() * per_span);
@@ -123,7 +167,7 @@ fn subdivided_breakpoints(breakpoints: impl Iterator<Item = f64>, per_span: usiz
             out.push(pair[0] + (pair[1] - pair[0]) * k as f64 / per_span as f64);
         }
     }
-    out.push(1.0);
+    out.extend(knots.last());
     out
 }
 
@@ -139,6 +183,7 @@ fn flatten_cap(curve: &CapCurve, tolerance: f64) -> Vec<(f64, Point)> {
     flatten(
         &breaks,
         tolerance,
+        MAX_SAMPLES,
         |s| curve.eval(s),
         |s, p| points.push((s, p)),
         |p| [*p],
@@ -151,9 +196,11 @@ fn flatten_cap(curve: &CapCurve, tolerance: f64) -> Vec<(f64, Point)> {
 /// Adaptive flattening over `breaks`: calls `emit` with every accepted sample in increasing
 /// parameter order, the first break included. `curves` lists the points whose chord deviation
 /// is tested. `first` and `last` receive the values at the first and last break.
+#[allow(clippy::too_many_arguments)]
 fn flatten<V: Clone, const K: usize>(
     breaks: &[f64],
     tolerance: f64,
+    max_samples: usize,
     eval: impl Fn(f64) -> V,
     mut emit: impl FnMut(f64, V),
     curves: impl Fn(&V) -> [Point; K],
@@ -178,7 +225,7 @@ fn flatten<V: Clone, const K: usize>(
         let deviation = (0..K)
             .map(|k| segment_distance(pm[k], pa[k], pb[k]))
             .fold(0.0, f64::max);
-        let room = emitted + stack.len() < MAX_SAMPLES;
+        let room = emitted + stack.len() < max_samples;
         if deviation > tolerance && depth < MAX_DEPTH && room && m > a && m < b {
             stack.push((b, value_b, depth + 1));
             stack.push((m, value_m, depth + 1));
