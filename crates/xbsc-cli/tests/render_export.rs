@@ -83,7 +83,7 @@ fn stats_and_constraints() {
         &dir,
     );
     assert!(output.status.success(), "{}", stderr(&output));
-    let line = String::from_utf8(output.stdout).unwrap();
+    let line = String::from_utf8(output.stdout.clone()).unwrap();
     let stats: serde_json::Value = serde_json::from_str(line.trim()).unwrap();
     assert_eq!(stats["width"], 60);
     assert_eq!(stats["height"], 40);
@@ -91,7 +91,38 @@ fn stats_and_constraints() {
     assert!(stats["fixed_pixels"].as_u64().unwrap() > 0);
     assert!(stats["solver_ms"].as_f64().unwrap() >= 0.0);
     assert!(stats["iterations"].as_u64().unwrap() > 0);
+    assert_eq!(stats["converged"], true);
+    assert!(stats["residual"].as_f64().unwrap() < 1e-4);
+    assert!(!stderr(&output).contains("warning"), "{}", stderr(&output));
     assert_eq!(png_size(&dir.join("c.png")), (60, 40));
+}
+
+#[test]
+fn an_unconverged_solve_is_a_warning_and_in_the_stats() {
+    let dir = workspace("unconverged");
+    let args = [
+        "render",
+        "scene.json",
+        "-o",
+        "d.png",
+        "--stats",
+        "--width",
+        "600",
+    ];
+    let output = xbsc(&[&args[..], &["--max-iterations", "1"]].concat(), &dir);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let stats: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&output.stdout).trim()).unwrap();
+    assert_eq!(stats["converged"], false, "{stats}");
+    assert_eq!(stats["iterations"], 1);
+    let message = stderr(&output);
+    assert!(
+        message.contains("warning: the diffusion solver stopped after 1 iterations"),
+        "{message}"
+    );
+    let output = xbsc(&[&args[..], &["--max-iterations", "0"]].concat(), &dir);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("--max-iterations must be at least 1"));
 }
 
 #[test]

@@ -21,7 +21,9 @@ pub enum Method {
 pub struct SolveOptions {
     /// Stop when, for every channel `c`, `||b_c - A u_c||_2 <= tolerance * max_k ||b_k||_2`,
     /// where `A` is the 5-point operator on the free pixels and `b` the right-hand side made of
-    /// the fixed neighbours' values. Relative, unitless; default `3e-5`, which keeps every free
+    /// the fixed neighbours' values, or when that residual is down to what rounding the
+    /// solution to `f32` leaves, `2^-24 (8 ||u_c||_2 + ||b_c||_2)`, should that be larger (on
+    /// large grids with few fixed pixels). Relative, unitless; default `3e-5`, which keeps every free
     /// pixel within 5.3e-4 of the exact discrete solution on the three diffusion-curve test
     /// scenes at 700 x 700, from a zero start and from the previous solution after an edit
     /// (3.7 times under 0.5/255).
@@ -85,7 +87,8 @@ pub struct SolveStats {
     /// The final relative residual `max_c ||b_c - A u_c|| / max_c ||b_c||`, recomputed from the
     /// solution (0 when nothing was free).
     pub residual: f64,
-    /// Whether the residual reached the tolerance.
+    /// Whether the residual reached the tolerance, or the `f32` rounding floor where that is
+    /// larger (see [`SolveOptions::tolerance`]; `residual` is then above the tolerance).
     pub converged: bool,
     /// Multigrid levels (1 for BiCGSTAB).
     pub levels: usize,
@@ -270,10 +273,11 @@ impl<const N: usize> Vectors<N> {
                 // A nonsingular system with a zero right-hand side: u = 0 exactly.
                 self.u.fill(0.0);
             } else {
-                let threshold = f64::from(options.tolerance) * b_norm;
+                let target = f64::from(options.tolerance) * b_norm;
                 // The recurrences update the residual rather than recompute it, and in f32 the
                 // two drift apart: when a method stops, check the true residual and restart
-                // from it if it is still too large.
+                // from it if it is still too large. "Too large" is above the tolerance and
+                // above what rounding the solution to f32 leaves (see `rounding_floor`).
                 let mut iterations = 0;
                 // r = b - A u; from a zero start, b itself.
                 let mut residual_norms = if warm_start.is_none() {
@@ -284,26 +288,33 @@ impl<const N: usize> Vectors<N> {
                 };
                 // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and
                 // for the change a warm start leaves alike.
-                let unconverged = residual_norms.iter().any(|&norm| norm > threshold);
+                let unconverged = residual_norms.iter().any(|&norm| norm > target);
                 if options.method == Method::Multigrid && unconverged {
                     hierarchy.add_coarse_solution::<N>(&self.r, &mut self.u);
                     residual_norms = hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r);
                 }
-                let residual = loop {
-                    let residual = residual_norms.into_iter().fold(0.0f64, f64::max);
-                    if residual <= threshold || iterations >= options.max_iterations {
-                        break residual / b_norm;
+                let b_norms = norms::<N>(span, &self.b);
+                let (residual, converged) = loop {
+                    let floor = rounding_floor::<N>(span, &self.u, &b_norms);
+                    let thresholds = floor.map(|f| f.max(target));
+                    let converged = residual_norms
+                        .iter()
+                        .zip(&thresholds)
+                        .all(|(norm, threshold)| norm <= threshold);
+                    if converged || iterations >= options.max_iterations {
+                        let residual = residual_norms.into_iter().fold(0.0f64, f64::max);
+                        break (residual / b_norm, converged);
                     }
                     let left = options.max_iterations - iterations;
                     iterations += match options.method {
-                        Method::Multigrid => self.conjugate_gradients(hierarchy, threshold, left),
-                        Method::BiCgStab => self.bicgstab(hierarchy, threshold, left),
+                        Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
+                        Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left),
                     };
                     residual_norms = hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r);
                 };
                 stats.iterations = iterations;
                 stats.residual = residual;
-                stats.converged = residual <= f64::from(options.tolerance);
+                stats.converged = converged;
             }
         }
 
@@ -366,7 +377,7 @@ impl<const N: usize> Vectors<N> {
     fn conjugate_gradients(
         &mut self,
         hierarchy: &mut Hierarchy,
-        threshold: f64,
+        thresholds: &[f64; N],
         max_iterations: usize,
     ) -> usize {
         let Vectors {
@@ -379,7 +390,8 @@ impl<const N: usize> Vectors<N> {
             let alpha: [f32; N] = std::array::from_fn(|k| ratio(rz[k], pq[k]));
             // u += alpha p, r -= alpha A p, and the cycle's first half on the new r.
             let r_norm_squared = hierarchy.update_and_smooth::<N>(alpha, p, u, r, z);
-            if converged(&r_norm_squared.map(f64::sqrt), threshold) || iteration == max_iterations {
+            if converged(&r_norm_squared.map(f64::sqrt), thresholds) || iteration == max_iterations
+            {
                 return iteration;
             }
             let rz_new = hierarchy.finish_cycle::<N>(r, z);
@@ -391,7 +403,12 @@ impl<const N: usize> Vectors<N> {
 
     /// Unpreconditioned BiCGSTAB from `u` with `r = b - A u` not yet small enough, one
     /// independent recurrence per channel; returns the iteration count (at least 1).
-    fn bicgstab(&mut self, hierarchy: &Hierarchy, threshold: f64, max_iterations: usize) -> usize {
+    fn bicgstab(
+        &mut self,
+        hierarchy: &Hierarchy,
+        thresholds: &[f64; N],
+        max_iterations: usize,
+    ) -> usize {
         let Vectors {
             u, r, z: r_hat, p, ..
         } = self;
@@ -428,7 +445,7 @@ impl<const N: usize> Vectors<N> {
                     *si = ri - alpha[k] * vi;
                 }
             }
-            if converged(&norms::<N>(span, &s), threshold) {
+            if converged(&norms::<N>(span, &s), thresholds) {
                 for ((k, u_row), p_row) in rows::<N>(u, span).zip(p.chunks_exact(span)) {
                     for (ui, pi) in u_row.iter_mut().zip(p_row) {
                         *ui += alpha[k] * pi;
@@ -457,7 +474,7 @@ impl<const N: usize> Vectors<N> {
                     *ri = si - omega[k] * ti;
                 }
             }
-            if converged(&norms::<N>(span, r), threshold) {
+            if converged(&norms::<N>(span, r), thresholds) {
                 return iteration;
             }
         }
@@ -561,8 +578,30 @@ fn ratio(numerator: f64, denominator: f64) -> f32 {
     }
 }
 
-fn converged<const L: usize>(norms: &[f64; L], threshold: f64) -> bool {
-    norms.iter().all(|&n| n <= threshold)
+fn converged<const L: usize>(norms: &[f64; L], thresholds: &[f64; L]) -> bool {
+    norms.iter().zip(thresholds).all(|(n, t)| n <= t)
+}
+
+/// The unit roundoff of `f32`, `2^-24`.
+const F32_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
+
+/// Per channel, the residual norm that storing the solution in `f32` leaves by itself:
+/// `2^-24 (8 ||u||_2 + ||b||_2)`, `2^-24` the unit roundoff. The residual of `fl(u)` is about
+/// `|| |A| |u| ||` times the roundoff (Higham, "Accuracy and Stability of Numerical
+/// Algorithms", 2nd ed., §7.1 and §12.1, the normwise backward error of a computed solution),
+/// and `|| |A| |u| ||_2 <= (max d_p + ||W||_2) ||u||_2 <= 8 ||u||_2` for the 5-point operator
+/// (diagonal at most 4, a neighbour weight matrix whose row and column sums are at most 4).
+///
+/// The iteration cannot go below it, whatever it does. A tolerance relative to `||b||` alone
+/// asks for less than it on a large grid with few constraints (`||b||` counts only the pixels
+/// beside fixed ones, `||u||` grows with the square root of the pixel count): one short curve
+/// on a 6000 x 6000 canvas needs a residual of 7e-4, and the floor is 1e-3 there, so the
+/// conjugate gradients restarted from the true residual to the iteration limit. A residual at
+/// the floor is a solution as accurate as `f32` holds (a pixel is off by a few roundoffs, far
+/// below the 8-bit output's step).
+fn rounding_floor<const N: usize>(span: usize, u: &[f32], b_norms: &[f64; N]) -> [f64; N] {
+    let u_norms = norms::<N>(span, u);
+    std::array::from_fn(|k| F32_ROUNDOFF * (8.0 * u_norms[k] + b_norms[k]))
 }
 
 /// Per-channel Euclidean norms of a vector with rows of `span` slots.

@@ -34,6 +34,10 @@ pub struct Args {
     /// format `xbsc diffuse` reads.
     #[arg(long, value_name = "C.png")]
     pub constraints: Option<PathBuf>,
+    /// The most iterations the diffusion solver may take; a solve that stops there unconverged
+    /// is reported on stderr (and in `--stats`).
+    #[arg(long, value_name = "N", default_value_t = xbsc_diffuse::SolveOptions::DEFAULT.max_iterations)]
+    pub max_iterations: usize,
 }
 
 /// What a render produced, with what `--stats` and `--constraints` report.
@@ -43,6 +47,8 @@ struct Output {
     fixed_pixels: Option<usize>,
     solver_ms: Option<f64>,
     iterations: Option<usize>,
+    /// What the solver reached, for the warning and `--stats`.
+    solve: Option<xbsc_diffuse::SolveStats>,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -57,7 +63,16 @@ fn render_file(args: Args) -> Result<(), CliError> {
     if args.constraints.is_some() && mode != RenderMode::Diffuse {
         return Err(CliError::new("--constraints needs --mode diffuse"));
     }
-    let options = RenderOptions::DEFAULT.with_size(output_size(args.scale, args.width));
+    if args.max_iterations == 0 {
+        return Err(CliError::new("--max-iterations must be at least 1"));
+    }
+    let options = RenderOptions::DEFAULT
+        .with_size(output_size(args.scale, args.width))
+        .with_solve(
+            RenderOptions::DEFAULT
+                .solve
+                .with_max_iterations(args.max_iterations),
+        );
     let fail = |e: RenderError| CliError::new(format!("{}: {e}", args.scene.display()));
     let output = if has_extension(&args.scene, "xml") {
         if mode != RenderMode::Diffuse {
@@ -80,6 +95,12 @@ fn render_file(args: Args) -> Result<(), CliError> {
     if let (Some(path), Some(constraints)) = (&args.constraints, &output.constraints) {
         write_atomically(path, &constraints.encode_png().map_err(fail)?)?;
     }
+    if let Some(stats) = output.solve.filter(|stats| !stats.converged) {
+        eprintln!(
+            "xbsc render: warning: the diffusion solver stopped after {} iterations at relative residual {:.2e}, above the tolerance {:.1e}: the colours may be off",
+            stats.iterations, stats.residual, options.solve.tolerance
+        );
+    }
     if args.stats {
         let stats = serde_json::json!({
             "width": output.image.width(),
@@ -88,6 +109,8 @@ fn render_file(args: Args) -> Result<(), CliError> {
             "fixed_pixels": output.fixed_pixels,
             "solver_ms": output.solver_ms,
             "iterations": output.iterations,
+            "residual": output.solve.map(|s| s.residual),
+            "converged": output.solve.map(|s| s.converged),
         });
         println!("{stats}");
     }
@@ -116,6 +139,7 @@ fn render(
             fixed_pixels: None,
             solver_ms: None,
             iterations: None,
+            solve: None,
         });
     }
     // The stages separately, to time the solve alone.
@@ -128,7 +152,8 @@ fn render(
         constraints: Some(problem.constraint_image()?),
         fixed_pixels: Some(problem.constraints().fixed_count()),
         solver_ms: Some(solver_ms),
-        iterations: Some(solution.map_or(0, |s| s.stats.iterations)),
+        iterations: Some(solution.as_ref().map_or(0, |s| s.stats.iterations)),
+        solve: solution.map(|s| s.stats),
     })
 }
 
@@ -160,6 +185,7 @@ fn render_diffusion_curves(
         fixed_pixels: Some(stats.fixed_pixels),
         solver_ms: Some(solver_ms),
         iterations: Some(stats.iterations),
+        solve: Some(stats),
     })
 }
 
