@@ -33,9 +33,16 @@ use crate::{Image, RenderError, RenderOptions, Viewport};
 use xbsc::{DiffusionExtent, Scene};
 use xbsc_diffuse::{Constraints, Solution, SolveStats, Solver};
 
+/// How much larger than the picture the solved domain may be, in pixels: the domain grows to
+/// cover the strokes' outlines where they leave the picture, up to this many times the
+/// picture's pixels (and the solver's [`xbsc_diffuse::MAX_PIXELS`]).
+pub const MAX_DOMAIN_GROWTH: f64 = 16.0;
+
 /// A scene's diffusion problem at one output size: the constraints and what to cut out.
 pub struct DiffusionProblem {
     viewport: Viewport,
+    /// The solved domain: the picture, grown to cover the outlines (see [`Domain`]).
+    domain: Domain,
     constraints: Constraints,
     /// The union of the strokes' coverage, 0..=1 per pixel.
     coverage: Vec<f32>,
@@ -63,6 +70,71 @@ struct EdgeCoverage {
 }
 
 const NO_STROKE: u32 = u32::MAX;
+
+/// The grid the diffusion is solved on: the picture's pixels with `left`, `top` (and more on
+/// the right and bottom) added, so that the outlines of strokes reaching beyond the picture
+/// still constrain the colours inside it. A stroke larger than the canvas has its envelopes
+/// outside; solved on the picture alone, nothing would be fixed and the picture would be
+/// blank.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Domain {
+    left: u32,
+    top: u32,
+    width: u32,
+    height: u32,
+}
+
+impl Domain {
+    /// The picture's pixels grown to the bounding box of `outlines` (output pixels) with a
+    /// margin, as far as [`MAX_DOMAIN_GROWTH`] allows: beyond it every side's growth is cut in
+    /// the same proportion.
+    fn covering(viewport: &Viewport, outlines: &[Vec<(f64, f64)>]) -> Domain {
+        let (w, h) = (f64::from(viewport.width), f64::from(viewport.height));
+        let margin = 2.0 * xbsc_diffuse::BAND_HALF_WIDTH + 2.0;
+        let (mut min_x, mut min_y, mut max_x, mut max_y) = (0.0f64, 0.0f64, w, h);
+        for &(x, y) in outlines.iter().flatten() {
+            if x.is_finite() && y.is_finite() {
+                min_x = min_x.min(x - margin);
+                min_y = min_y.min(y - margin);
+                max_x = max_x.max(x + margin);
+                max_y = max_y.max(y + margin);
+            }
+        }
+        let grow = [-min_x, max_x - w, -min_y, max_y - h].map(|g| g.max(0.0).ceil());
+        let budget = (MAX_DOMAIN_GROWTH * w * h).min(xbsc_diffuse::MAX_PIXELS as f64);
+        let pixels = |f: f64| (w + f * (grow[0] + grow[1])) * (h + f * (grow[2] + grow[3]));
+        // The largest share f of the growth within the budget (pixels(f) increases with f).
+        let share = if pixels(1.0) <= budget {
+            1.0
+        } else {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..50 {
+                let mid = 0.5 * (lo + hi);
+                if pixels(mid) <= budget {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        };
+        let [left, right, top, bottom] = grow.map(|g| (g * share).floor() as u32);
+        Domain {
+            left,
+            top,
+            width: viewport.width + left + right,
+            height: viewport.height + top + bottom,
+        }
+    }
+
+    /// The domain pixel of picture pixel `index` (row by row in a picture `width` wide).
+    fn pixel(&self, index: usize, width: usize) -> (u32, u32) {
+        (
+            (index % width) as u32 + self.left,
+            (index / width) as u32 + self.top,
+        )
+    }
+}
 
 impl EdgeCoverage {
     fn new(width: usize, height: usize) -> EdgeCoverage {
@@ -186,8 +258,6 @@ impl DiffusionProblem {
         options.check()?;
         let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
         let channels = if has_translucent_color(scene) { 4 } else { 3 };
-        let mut constraints = Constraints::new(viewport.width, viewport.height, channels)
-            .map_err(|e| RenderError::Diffusion(e.to_string()))?;
         let pixel_count = viewport.width as usize * viewport.height as usize;
         let mut coverage = vec![0.0f32; pixel_count];
         let scale = viewport.scale;
@@ -195,7 +265,21 @@ impl DiffusionProblem {
         let mut edges = (scene.canvas.diffusion == DiffusionExtent::Canvas)
             .then(|| EdgeCoverage::new(width, viewport.height as usize));
         let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
-        for (number, (_, geometry)) in layers.into_iter().enumerate() {
+        let outlines: Vec<Vec<(f64, f64)>> = layers
+            .iter()
+            .map(|(_, geometry)| {
+                let vertices = &geometry.outline.vertices;
+                vertices
+                    .iter()
+                    .map(|v| (v.position.x * scale, v.position.y * scale))
+                    .collect()
+            })
+            .collect();
+        let domain = Domain::covering(&viewport, &outlines);
+        let mut constraints = Constraints::new(domain.width, domain.height, channels)
+            .map_err(|e| RenderError::Diffusion(e.to_string()))?;
+        let offset = (f64::from(domain.left), f64::from(domain.top));
+        for (number, ((_, geometry), outline)) in layers.into_iter().zip(&outlines).enumerate() {
             if let Some(mask) = coverage_mask(&region_polygons(&geometry), &viewport) {
                 if let Some(edges) = &mut edges {
                     edges.add_stroke(number as u32, mask.data());
@@ -207,7 +291,8 @@ impl DiffusionProblem {
                     // Painting order: this stroke covers the curves drawn before it, so their
                     // pixels whose centre it covers (coverage at least one half) are freed.
                     if c >= 128 {
-                        constraints.set_free((index % width) as u32, (index / width) as u32);
+                        let (x, y) = domain.pixel(index, width);
+                        constraints.set_free(x, y);
                     }
                     // The union of independent coverages: 1 − Π(1 − c).
                     let c = f32::from(c) / 255.0;
@@ -215,9 +300,9 @@ impl DiffusionProblem {
                 }
             }
             let vertices = &geometry.outline.vertices;
-            let points: Vec<(f64, f64)> = vertices
+            let points: Vec<(f64, f64)> = outline
                 .iter()
-                .map(|v| (v.position.x * scale, v.position.y * scale))
+                .map(|&(x, y)| (x + offset.0, y + offset.1))
                 .collect();
             let right: Vec<Option<[f32; 4]>> = vertices
                 .iter()
@@ -231,6 +316,7 @@ impl DiffusionProblem {
         }
         Ok(DiffusionProblem {
             viewport,
+            domain,
             constraints,
             coverage,
             background: scene.canvas.background,
@@ -247,11 +333,12 @@ impl DiffusionProblem {
         &self.constraints
     }
 
-    /// The constraint image (see [`DiffusionReport::constraints`]).
+    /// The constraint image (see [`DiffusionReport::constraints`]): the whole solved domain,
+    /// larger than the picture where strokes reach beyond it.
     pub fn constraint_image(&self) -> Result<Image, RenderError> {
         Image::from_rgba(
-            self.viewport.width,
-            self.viewport.height,
+            self.domain.width,
+            self.domain.height,
             self.constraints.to_rgba8(),
         )
     }
@@ -265,16 +352,37 @@ impl DiffusionProblem {
         };
         let pixel_count = self.coverage.len();
         let channels = solution.channels;
-        if solution.values.len() != pixel_count * channels {
+        let domain = self.domain;
+        if (solution.width, solution.height) != (domain.width, domain.height)
+            || solution.values.len() != domain.width as usize * domain.height as usize * channels
+        {
             return Err(RenderError::Size(format!(
                 "a {}x{} solution with {channels} channels does not fit this {}x{} problem",
-                solution.width, solution.height, self.viewport.width, self.viewport.height
+                solution.width, solution.height, domain.width, domain.height
             )));
         }
+        // The picture's part of the domain.
+        let width = self.viewport.width as usize;
+        let cropped;
+        let values = if (domain.width, domain.height) == (self.viewport.width, self.viewport.height)
+        {
+            &solution.values[..]
+        } else {
+            let row = width * channels;
+            cropped = (0..self.viewport.height as usize)
+                .flat_map(|y| {
+                    let start = ((y + domain.top as usize) * domain.width as usize
+                        + domain.left as usize)
+                        * channels;
+                    solution.values[start..start + row].iter().copied()
+                })
+                .collect::<Vec<f32>>();
+            &cropped[..]
+        };
         for index in 0..pixel_count {
             let rgba = match &self.edges {
-                Some(edges) => edges.blend(&solution.values, channels, index),
-                None => pixel_rgba(&solution.values, channels, index),
+                Some(edges) => edges.blend(values, channels, index),
+                None => pixel_rgba(values, channels, index),
             };
             let rgba = rgba.map(|v| v.clamp(0.0, 1.0));
             let cover = match self.extent {
