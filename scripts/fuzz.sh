@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The fuzzing campaign (`make fuzz`): every cargo-fuzz target in fuzz/ for FUZZ_SECONDS seconds
+# (default 600), one after the other, on nightly Rust. New inputs go to fuzz/work/TARGET (not
+# committed); fuzz/corpus/TARGET is the committed, minimised seed corpus. A crash stops the
+# campaign, with its input in fuzz/artifacts/TARGET/. Each target's libFuzzer statistics
+# (executions, executions per second) are in fuzz/logs/TARGET.log.
+set -euo pipefail
+cd "$(dirname "$0")/../fuzz"
+seconds="${FUZZ_SECONDS:-600}"
+targets="${FUZZ_TARGETS:-scene_reader geometry deform orzan_reader svg_reader constraint_png}"
+if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+    echo "make fuzz needs nightly Rust and cargo-fuzz: rustup toolchain install nightly; cargo install cargo-fuzz --locked" >&2
+    exit 1
+fi
+cargo +nightly fuzz build -O
+mkdir -p logs
+for target in $targets; do
+    mkdir -p "work/$target" "corpus/$target"
+    echo "== $target: $seconds s" >&2
+    started=$(date +%s)
+    cargo +nightly fuzz run -O "$target" "work/$target" "corpus/$target" -- \
+        -max_total_time="$seconds" -print_final_stats=1 -max_len=8192 2>&1 |
+        tee "logs/$target.log" | grep -E "^(#[0-9]+ *DONE|stat::|==[0-9]+==|SUMMARY)" || true
+    status=${PIPESTATUS[0]}
+    echo "== $target: $(( $(date +%s) - started )) s of real time, exit $status" | tee -a "logs/$target.log" >&2
+    if [ "$status" -ne 0 ]; then
+        exit "$status"
+    fi
+done
