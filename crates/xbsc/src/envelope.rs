@@ -36,6 +36,12 @@
 //! crosses zero at a stationary end (any `r_k' ≠ 0` gives `±0.99`): that is the exact
 //! envelope's own behaviour (a disk family with `|r'| > |c'|` has none), not a sampling effect.
 //!
+//! Where the skeleton stands still over whole knot spans (a run of `degree + 1` coincident
+//! control points, [`Skeleton::stationary_interval`]) its disks are concentric and no envelope
+//! exists at all: the cross-section there is a round joint, turning from the one-sided limit
+//! before the run to the one after it (`turn_between`). A skeleton that stands still
+//! everywhere is a dot ([`Skeleton::dot_radius`]): the disk of its largest radius.
+//!
 //! [`OutlineMode::Offset`] is the plain normal offset `c ± r_k N1` (`q_k = 0`).
 
 use kurbo::{Point, Vec2};
