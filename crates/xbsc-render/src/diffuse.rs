@@ -85,19 +85,33 @@ struct Domain {
 }
 
 impl Domain {
-    /// The picture's pixels grown to the bounding box of `outlines` (output pixels) with a
-    /// margin, as far as [`MAX_DOMAIN_GROWTH`] allows: beyond it every side's growth is cut in
-    /// the same proportion.
+    /// The picture's pixels grown to the bounding box of those `outlines` (output pixels) whose
+    /// own bounding box meets the picture, with a margin, as far as [`MAX_DOMAIN_GROWTH`]
+    /// allows: beyond it every side's growth is cut in the same proportion. A stroke wholly
+    /// outside the picture grows nothing (as before, it is clipped away), so one parked off
+    /// the canvas does not slow every solve down.
     fn covering(viewport: &Viewport, outlines: &[Vec<(f64, f64)>]) -> Domain {
         let (w, h) = (f64::from(viewport.width), f64::from(viewport.height));
         let margin = 2.0 * xbsc_diffuse::BAND_HALF_WIDTH + 2.0;
         let (mut min_x, mut min_y, mut max_x, mut max_y) = (0.0f64, 0.0f64, w, h);
-        for &(x, y) in outlines.iter().flatten() {
-            if x.is_finite() && y.is_finite() {
-                min_x = min_x.min(x - margin);
-                min_y = min_y.min(y - margin);
-                max_x = max_x.max(x + margin);
-                max_y = max_y.max(y + margin);
+        for outline in outlines {
+            let finite = outline
+                .iter()
+                .filter(|(x, y)| x.is_finite() && y.is_finite());
+            let (lo_x, lo_y, hi_x, hi_y) = finite.fold(
+                (
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ),
+                |(a, b, c, d), &(x, y)| (a.min(x), b.min(y), c.max(x), d.max(y)),
+            );
+            if lo_x <= w && hi_x >= 0.0 && lo_y <= h && hi_y >= 0.0 {
+                min_x = min_x.min(lo_x - margin);
+                min_y = min_y.min(lo_y - margin);
+                max_x = max_x.max(hi_x + margin);
+                max_y = max_y.max(hi_y + margin);
             }
         }
         let grow = [-min_x, max_x - w, -min_y, max_y - h].map(|g| g.max(0.0).ceil());

@@ -62,6 +62,23 @@ fn a_stroke_larger_than_the_canvas_blends_its_two_sides_as_flat_mode_does() {
 }
 
 #[test]
+fn a_stroke_wholly_outside_the_canvas_grows_nothing() {
+    let mut scene = scene(5.0, ["#d02020", "#2020d0"]);
+    for point in &mut scene.strokes[0].points {
+        point.x += 500.0;
+    }
+    let report = render(&scene, RenderMode::Diffuse, &RenderOptions::DEFAULT)
+        .unwrap()
+        .diffusion
+        .unwrap();
+    assert_eq!(report.fixed_pixels, 0);
+    assert_eq!(
+        (report.constraints.width(), report.constraints.height()),
+        (100, 80)
+    );
+}
+
+#[test]
 fn a_stroke_inside_the_canvas_solves_on_the_canvas_alone() {
     let scene = scene(5.0, ["#d02020", "#2020d0"]);
     let report = render(&scene, RenderMode::Diffuse, &RenderOptions::DEFAULT)
