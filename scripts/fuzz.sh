@@ -18,10 +18,13 @@ for target in $targets; do
     mkdir -p "work/$target" "corpus/$target"
     echo "== $target: $seconds s" >&2
     started=$(date +%s)
+    set +e
     cargo +nightly fuzz run -O "$target" "work/$target" "corpus/$target" -- \
-        -max_total_time="$seconds" -print_final_stats=1 -max_len=8192 2>&1 |
-        tee "logs/$target.log" | grep -E "^(#[0-9]+ *DONE|stat::|==[0-9]+==|SUMMARY)" || true
-    status=${PIPESTATUS[0]}
+        -max_total_time="$seconds" -print_final_stats=1 -max_len=8192 > "logs/$target.log" 2>&1
+    status=$?
+    set -e
+    grep -E "^(#[0-9]+ *DONE|stat::(number_of_executed_units|average_exec_per_sec)|SUMMARY)" \
+        "logs/$target.log" >&2 || true
     echo "== $target: $(( $(date +%s) - started )) s of real time, exit $status" | tee -a "logs/$target.log" >&2
     if [ "$status" -ne 0 ]; then
         exit "$status"
