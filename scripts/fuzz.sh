@@ -18,9 +18,15 @@ for target in $targets; do
     mkdir -p "work/$target" "corpus/$target"
     echo "== $target: $seconds s" >&2
     started=$(date +%s)
+    # The structured targets are slow (tens of runs a second): libFuzzer's slow growth of the
+    # input length would keep them on tiny scenes, so they start at their full length.
+    case "$target" in
+        geometry | deform) lengths=(-len_control=0 -max_len=512) ;;
+        *) lengths=(-max_len=8192) ;;
+    esac
     set +e
     cargo +nightly fuzz run -O "$target" "work/$target" "corpus/$target" -- \
-        -max_total_time="$seconds" -print_final_stats=1 -max_len=8192 > "logs/$target.log" 2>&1
+        -max_total_time="$seconds" -print_final_stats=1 "${lengths[@]}" > "logs/$target.log" 2>&1
     status=$?
     set -e
     grep -E "^(#[0-9]+ *DONE|stat::(number_of_executed_units|average_exec_per_sec)|SUMMARY)" \
