@@ -34,9 +34,16 @@ use crate::{Image, RenderError, RenderOptions, Viewport};
 use xbsc::{DiffusionExtent, Scene};
 use xbsc_diffuse::{Constraints, Solution, SolveStats, Solver};
 
+/// How much larger than the picture the solved domain may be, in pixels: the domain grows to
+/// cover the strokes' outlines where they leave the picture, up to this many times the
+/// picture's pixels (and the solver's [`xbsc_diffuse::MAX_PIXELS`]).
+pub const MAX_DOMAIN_GROWTH: f64 = 16.0;
+
 /// A scene's diffusion problem at one output size: the constraints and what to cut out.
 pub struct DiffusionProblem {
     viewport: Viewport,
+    /// The solved domain: the picture, grown to cover the outlines (see [`Domain`]).
+    domain: Domain,
     constraints: Constraints,
     /// The union of the strokes' coverage, 0..=1 per pixel.
     coverage: Vec<f32>,
@@ -65,6 +72,85 @@ struct EdgeCoverage {
 
 const NO_STROKE: u32 = u32::MAX;
 
+/// The grid the diffusion is solved on: the picture's pixels with `left`, `top` (and more on
+/// the right and bottom) added, so that the outlines of strokes reaching beyond the picture
+/// still constrain the colours inside it. A stroke larger than the canvas has its envelopes
+/// outside; solved on the picture alone, nothing would be fixed and the picture would be
+/// blank.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Domain {
+    left: u32,
+    top: u32,
+    width: u32,
+    height: u32,
+}
+
+impl Domain {
+    /// The picture's pixels grown to the bounding box of those `outlines` (output pixels) whose
+    /// own bounding box meets the picture, with a margin, as far as [`MAX_DOMAIN_GROWTH`]
+    /// allows: beyond it every side's growth is cut in the same proportion. A stroke wholly
+    /// outside the picture grows nothing (as before, it is clipped away), so one parked off
+    /// the canvas does not slow every solve down.
+    fn covering(viewport: &Viewport, outlines: &[Vec<(f64, f64)>]) -> Domain {
+        let (w, h) = (f64::from(viewport.width), f64::from(viewport.height));
+        let margin = 2.0 * xbsc_diffuse::BAND_HALF_WIDTH + 2.0;
+        let (mut min_x, mut min_y, mut max_x, mut max_y) = (0.0f64, 0.0f64, w, h);
+        for outline in outlines {
+            let finite = outline
+                .iter()
+                .filter(|(x, y)| x.is_finite() && y.is_finite());
+            let (lo_x, lo_y, hi_x, hi_y) = finite.fold(
+                (
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ),
+                |(a, b, c, d), &(x, y)| (a.min(x), b.min(y), c.max(x), d.max(y)),
+            );
+            if lo_x <= w && hi_x >= 0.0 && lo_y <= h && hi_y >= 0.0 {
+                min_x = min_x.min(lo_x - margin);
+                min_y = min_y.min(lo_y - margin);
+                max_x = max_x.max(hi_x + margin);
+                max_y = max_y.max(hi_y + margin);
+            }
+        }
+        let grow = [-min_x, max_x - w, -min_y, max_y - h].map(|g| g.max(0.0).ceil());
+        let budget = (MAX_DOMAIN_GROWTH * w * h).min(xbsc_diffuse::MAX_PIXELS as f64);
+        let pixels = |f: f64| (w + f * (grow[0] + grow[1])) * (h + f * (grow[2] + grow[3]));
+        // The largest share f of the growth within the budget (pixels(f) increases with f).
+        let share = if pixels(1.0) <= budget {
+            1.0
+        } else {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..50 {
+                let mid = 0.5 * (lo + hi);
+                if pixels(mid) <= budget {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        };
+        let [left, right, top, bottom] = grow.map(|g| (g * share).floor() as u32);
+        Domain {
+            left,
+            top,
+            width: viewport.width + left + right,
+            height: viewport.height + top + bottom,
+        }
+    }
+
+    /// The domain pixel of picture pixel `index` (row by row in a picture `width` wide).
+    fn pixel(&self, index: usize, width: usize) -> (u32, u32) {
+        (
+            (index % width) as u32 + self.left,
+            (index / width) as u32 + self.top,
+        )
+    }
+}
+
 impl EdgeCoverage {
     fn new(width: usize, height: usize) -> Result<EdgeCoverage, RenderError> {
         let count = width * height;
@@ -76,7 +162,7 @@ impl EdgeCoverage {
         })
     }
 
-    /// Records stroke number `stroke`, laid over the ones before, `mask` its coverage per
+    /// Records stroke number `stroke`, laid over the ones before, `coverage` its coverage per
     /// pixel (0..=255).
     fn add_stroke(&mut self, stroke: u32, coverage: &Coverage) {
         for (index, c) in coverage.covered(self.width) {
@@ -188,8 +274,6 @@ impl DiffusionProblem {
         options.check()?;
         let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
         let channels = if has_translucent_color(scene) { 4 } else { 3 };
-        let mut constraints = Constraints::new(viewport.width, viewport.height, channels)
-            .map_err(|e| RenderError::Diffusion(e.to_string()))?;
         let pixel_count = viewport.width as usize * viewport.height as usize;
         let mut coverage = try_filled(pixel_count, 0.0f32, "the coverage raster")?;
         let scale = viewport.scale;
@@ -198,7 +282,21 @@ impl DiffusionProblem {
             .then(|| EdgeCoverage::new(width, viewport.height as usize))
             .transpose()?;
         let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
-        for (number, (_, geometry)) in layers.into_iter().enumerate() {
+        let outlines: Vec<Vec<(f64, f64)>> = layers
+            .iter()
+            .map(|(_, geometry)| {
+                let vertices = &geometry.outline.vertices;
+                vertices
+                    .iter()
+                    .map(|v| (v.position.x * scale, v.position.y * scale))
+                    .collect()
+            })
+            .collect();
+        let domain = Domain::covering(&viewport, &outlines);
+        let mut constraints = Constraints::new(domain.width, domain.height, channels)
+            .map_err(|e| RenderError::Diffusion(e.to_string()))?;
+        let offset = (f64::from(domain.left), f64::from(domain.top));
+        for (number, ((_, geometry), outline)) in layers.into_iter().zip(&outlines).enumerate() {
             if let Some(stroke_coverage) = coverage_mask(&region_polygons(&geometry), &viewport) {
                 if let Some(edges) = &mut edges {
                     edges.add_stroke(number as u32, &stroke_coverage);
@@ -208,7 +306,8 @@ impl DiffusionProblem {
                     // Painting order: this stroke covers the curves drawn before it, so their
                     // pixels whose centre it covers (coverage at least one half) are freed.
                     if c >= 128 {
-                        constraints.set_free((index % width) as u32, (index / width) as u32);
+                        let (x, y) = domain.pixel(index, width);
+                        constraints.set_free(x, y);
                     }
                     // The union of independent coverages: 1 − Π(1 − c).
                     let c = f32::from(c) / 255.0;
@@ -216,9 +315,9 @@ impl DiffusionProblem {
                 }
             }
             let vertices = &geometry.outline.vertices;
-            let points: Vec<(f64, f64)> = vertices
+            let points: Vec<(f64, f64)> = outline
                 .iter()
-                .map(|v| (v.position.x * scale, v.position.y * scale))
+                .map(|&(x, y)| (x + offset.0, y + offset.1))
                 .collect();
             let right: Vec<Option<[f32; 4]>> = vertices
                 .iter()
@@ -232,6 +331,7 @@ impl DiffusionProblem {
         }
         Ok(DiffusionProblem {
             viewport,
+            domain,
             constraints,
             coverage,
             background: scene.canvas.background,
@@ -248,11 +348,12 @@ impl DiffusionProblem {
         &self.constraints
     }
 
-    /// The constraint image (see [`DiffusionReport::constraints`]).
+    /// The constraint image (see [`DiffusionReport::constraints`]): the whole solved domain,
+    /// larger than the picture where strokes reach beyond it.
     pub fn constraint_image(&self) -> Result<Image, RenderError> {
         Image::from_rgba(
-            self.viewport.width,
-            self.viewport.height,
+            self.domain.width,
+            self.domain.height,
             self.constraints.to_rgba8(),
         )
     }
@@ -266,16 +367,37 @@ impl DiffusionProblem {
         };
         let pixel_count = self.coverage.len();
         let channels = solution.channels;
-        if solution.values.len() != pixel_count * channels {
+        let domain = self.domain;
+        if (solution.width, solution.height) != (domain.width, domain.height)
+            || solution.values.len() != domain.width as usize * domain.height as usize * channels
+        {
             return Err(RenderError::Size(format!(
                 "a {}x{} solution with {channels} channels does not fit this {}x{} problem",
-                solution.width, solution.height, self.viewport.width, self.viewport.height
+                solution.width, solution.height, domain.width, domain.height
             )));
         }
+        // The picture's part of the domain.
+        let width = self.viewport.width as usize;
+        let cropped;
+        let values = if (domain.width, domain.height) == (self.viewport.width, self.viewport.height)
+        {
+            &solution.values[..]
+        } else {
+            let row = width * channels;
+            cropped = (0..self.viewport.height as usize)
+                .flat_map(|y| {
+                    let start = ((y + domain.top as usize) * domain.width as usize
+                        + domain.left as usize)
+                        * channels;
+                    solution.values[start..start + row].iter().copied()
+                })
+                .collect::<Vec<f32>>();
+            &cropped[..]
+        };
         for index in 0..pixel_count {
             let rgba = match &self.edges {
-                Some(edges) => edges.blend(&solution.values, channels, index),
-                None => pixel_rgba(&solution.values, channels, index),
+                Some(edges) => edges.blend(values, channels, index),
+                None => pixel_rgba(values, channels, index),
             };
             let rgba = rgba.map(|v| v.clamp(0.0, 1.0));
             let cover = match self.extent {

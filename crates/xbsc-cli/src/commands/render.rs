@@ -38,6 +38,10 @@ pub struct Args {
     pub constraints: Option<PathBuf>,
     #[command(flatten)]
     pub memory: MemoryArgs,
+    /// The most iterations the diffusion solver may take; a solve that stops there unconverged
+    /// is reported on stderr (and in `--stats`).
+    #[arg(long, value_name = "N", default_value_t = xbsc_diffuse::SolveOptions::DEFAULT.max_iterations)]
+    pub max_iterations: usize,
 }
 
 /// What a render produced, with what `--stats` and `--constraints` report.
@@ -47,6 +51,8 @@ struct Output {
     fixed_pixels: Option<usize>,
     solver_ms: Option<f64>,
     iterations: Option<usize>,
+    /// What the solver reached, for the warning and `--stats`.
+    solve: Option<xbsc_diffuse::SolveStats>,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -67,7 +73,16 @@ fn render_file(args: Args) -> Result<(), CliError> {
     }
     let outputs = Outputs::check(&[&args.scene], &targets)?;
     outputs.check_stdout_free(args.stats, "--stats")?;
-    let options = RenderOptions::DEFAULT.with_size(output_size(args.scale, args.width));
+    if args.max_iterations == 0 {
+        return Err(CliError::new("--max-iterations must be at least 1"));
+    }
+    let options = RenderOptions::DEFAULT
+        .with_size(output_size(args.scale, args.width))
+        .with_solve(
+            RenderOptions::DEFAULT
+                .solve
+                .with_max_iterations(args.max_iterations),
+        );
     let fail = |e: RenderError| CliError::new(format!("{}: {e}", args.scene.display()));
     let (text, format) = files::read_text(&args.scene, "render", READS)?;
     let output = if is_diffusion_curves(&args.scene, format) {
@@ -98,6 +113,12 @@ fn render_file(args: Args) -> Result<(), CliError> {
         _ => None,
     };
     outputs.write_all(&[Some(&image), constraints.as_deref()])?;
+    if let Some(stats) = output.solve.filter(|stats| !stats.converged) {
+        output::print_error_line(&format!(
+            "xbsc render: warning: the diffusion solver stopped after {} iterations at relative residual {:.2e}, above the tolerance {:.1e}: the colours may be off",
+            stats.iterations, stats.residual, options.solve.tolerance
+        ));
+    }
     if args.stats {
         let stats = serde_json::json!({
             "width": output.image.width(),
@@ -106,6 +127,8 @@ fn render_file(args: Args) -> Result<(), CliError> {
             "fixed_pixels": output.fixed_pixels,
             "solver_ms": output.solver_ms,
             "iterations": output.iterations,
+            "residual": output.solve.map(|s| s.residual),
+            "converged": output.solve.map(|s| s.converged),
         });
         output::print_line(&stats.to_string())?;
     }
@@ -134,6 +157,7 @@ fn render(
             fixed_pixels: None,
             solver_ms: None,
             iterations: None,
+            solve: None,
         });
     }
     // The stages separately, to time the solve alone.
@@ -146,7 +170,8 @@ fn render(
         constraints: Some(problem.constraint_image()?),
         fixed_pixels: Some(problem.constraints().fixed_count()),
         solver_ms: Some(solver_ms),
-        iterations: Some(solution.map_or(0, |s| s.stats.iterations)),
+        iterations: Some(solution.as_ref().map_or(0, |s| s.stats.iterations)),
+        solve: solution.map(|s| s.stats),
     })
 }
 
@@ -198,6 +223,7 @@ fn render_diffusion_curves(
         fixed_pixels: Some(stats.fixed_pixels),
         solver_ms: Some(solver_ms),
         iterations: Some(stats.iterations),
+        solve: Some(stats),
     })
 }
 
