@@ -11,24 +11,10 @@ use std::os::unix::fs::{FileTypeExt, MetadataExt};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-const SCENE: &str = r##"{
-  "format": "xbsc", "version": 1,
-  "canvas": { "width": 60, "height": 40, "background": "#ffffff" },
-  "strokes": [ {
-    "id": "s", "degree": 1,
-    "points": [
-      { "x": 10, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] },
-      { "x": 50, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] }
-    ]
-  } ]
-}"##;
-
 const PNG_SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
 
 fn workspace(name: &str) -> PathBuf {
-    let directory = common::fresh_directory("outputs", name);
-    fs::write(directory.join("scene.json"), SCENE).unwrap();
-    directory
+    common::line_scene_folder("outputs", name)
 }
 
 /// The PNG a plain render to a regular file gives, to compare other destinations with.
@@ -249,7 +235,10 @@ fn an_output_that_is_an_input_is_refused_before_any_work() {
     ] {
         assert_refused(&dir, args, "is the input file");
     }
-    assert_eq!(fs::read_to_string(dir.join("scene.json")).unwrap(), SCENE);
+    assert_eq!(
+        fs::read_to_string(dir.join("scene.json")).unwrap(),
+        common::LINE_SCENE
+    );
     assert!(!dir.join("x.png").exists());
     let png = dir.join("c.png");
     fs::write(&png, b"not really").unwrap();

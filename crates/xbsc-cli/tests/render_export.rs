@@ -6,23 +6,8 @@ mod common;
 use common::{stderr, xbsc_in as xbsc};
 use std::path::{Path, PathBuf};
 
-const SCENE: &str = r##"{
-  "format": "xbsc", "version": 1,
-  "canvas": { "width": 60, "height": 40, "background": "#ffffff" },
-  "strokes": [ {
-    "id": "s", "degree": 1,
-    "points": [
-      { "x": 10, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] },
-      { "x": 50, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] }
-    ]
-  } ]
-}"##;
-
-/// A fresh directory for one test, holding the scene as `scene.json`.
 fn workspace(name: &str) -> PathBuf {
-    let directory = common::fresh_directory("render", name);
-    std::fs::write(directory.join("scene.json"), SCENE).unwrap();
-    directory
+    common::line_scene_folder("render", name)
 }
 
 fn png_size(path: &Path) -> (u32, u32) {

@@ -39,3 +39,23 @@ pub fn fresh_directory(suite: &str, name: &str) -> PathBuf {
     std::fs::create_dir_all(&directory).unwrap();
     directory
 }
+
+/// A small valid scene: one straight two-point stroke, red on side 1 and blue on side 2.
+pub const LINE_SCENE: &str = r##"{
+  "format": "xbsc", "version": 1,
+  "canvas": { "width": 60, "height": 40, "background": "#ffffff" },
+  "strokes": [ {
+    "id": "s", "degree": 1,
+    "points": [
+      { "x": 10, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] },
+      { "x": 50, "y": 20, "r": [6, 6], "color": ["#ff0000", "#0000ff"] }
+    ]
+  } ]
+}"##;
+
+/// A fresh folder for one test of `suite`, holding [`LINE_SCENE`] as `scene.json`.
+pub fn line_scene_folder(suite: &str, name: &str) -> PathBuf {
+    let directory = fresh_directory(suite, name);
+    std::fs::write(directory.join("scene.json"), LINE_SCENE).unwrap();
+    directory
+}
