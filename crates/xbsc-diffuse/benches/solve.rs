@@ -8,7 +8,7 @@
 use criterion::{criterion_group, Criterion};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use xbsc_diffuse::{Constraints, Method, SolveOptions, Solver};
+use xbsc_diffuse::{Constraints, Method, Resolver, SolveOptions, Solver};
 
 fn constraint_image(name: &str) -> Constraints {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -76,9 +76,9 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     group.bench_function("multigrid cold, the edited scene", |b| {
         b.iter(|| black_box(solver.solve(&edit, &options, None).unwrap()))
     });
-    // Solver::resolve: only the regions the edit touches are solved again. Each sample is the
+    // Resolver::resolve: only the regions the edit touches are solved again. Each sample is the
     // edit and its undo, two re-solves of the same regions.
-    let mut resolver = Solver::new(width, height, 3).unwrap();
+    let mut resolver = Resolver::new(width, height, 3).unwrap();
     resolver.resolve(&constraints, &options).unwrap();
     let resolved = resolver.resolve(&edit, &options).unwrap().stats;
     eprintln!(

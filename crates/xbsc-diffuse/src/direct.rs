@@ -12,7 +12,7 @@
 use crate::constraints::Constraints;
 use crate::dense::cholesky_in_place;
 use crate::grid::try_filled;
-use crate::solve::{validate, Solution, SolveOptions, SolveStats};
+use crate::problem::{validate, Solution, SolveOptions, SolveStats};
 use crate::DiffuseError;
 
 /// Rectangles with at most this many pixels are eliminated whole.

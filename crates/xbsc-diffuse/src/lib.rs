@@ -7,7 +7,7 @@
 //! (the 5-point stencil, zero flux through the image border), per colour channel, by conjugate
 //! gradients preconditioned with a multigrid W-cycle whose coarse levels keep the thin fixed
 //! curves (Galerkin coarsening, see [`Solver`]). A [`Solver`] keeps its buffers for repeated
-//! solves and takes a warm start; after an edit, [`Solver::resolve`] solves again only the
+//! solves and takes a warm start; after an edit, a [`Resolver`] solves again only the
 //! free regions the edit touches. [`solve_direct`] solves the same system exactly (sparse
 //! Cholesky), the reference of the tests; [`Method::BiCgStab`] is the XBSC paper's method, a
 //! baseline for the benchmarks.
@@ -19,7 +19,9 @@ mod dense;
 mod direct;
 mod error;
 mod grid;
+mod layout;
 mod multigrid;
+mod problem;
 mod resolve;
 mod simd;
 mod solve;
@@ -28,4 +30,6 @@ pub use constraints::{Constraints, BAND_HALF_WIDTH};
 pub use direct::solve_direct;
 pub use error::DiffuseError;
 pub use grid::{Grid, MAX_PIXELS};
-pub use solve::{solve, Method, Solution, SolveOptions, SolveStats, Solver};
+pub use problem::{Method, Solution, SolveOptions, SolveStats};
+pub use resolve::Resolver;
+pub use solve::{solve, Solver};

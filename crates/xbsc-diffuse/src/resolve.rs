@@ -1,4 +1,4 @@
-//! Solving again after an edit ([`Solver::resolve`]): only the free regions the edit touches.
+//! Solving again after an edit ([`Resolver::resolve`]): only the free regions the edit touches.
 //!
 //! The free pixels fall into regions, the 4-connected sets of free pixels, and each region's
 //! solution depends on nothing but the fixed pixels around it: the discrete Laplace equation
@@ -13,17 +13,25 @@
 //! regions span most of the grid, `resolve` solves the whole grid, warm-started.
 
 use crate::constraints::Constraints;
-use crate::grid::try_filled;
-use crate::solve::{validate, Solution, SolveOptions, SolveStats, Solver};
+use crate::grid::{try_filled, Grid};
+use crate::problem::{validate, Solution, SolveOptions, SolveStats};
+use crate::solve::Solver;
 use crate::DiffuseError;
 
 /// Above this share of the grid's pixels, the touched regions' bounding box is not worth a
 /// problem of its own: the whole grid is solved, warm-started.
 const MAX_REGION_SHARE: f64 = 0.5;
 
-/// What [`Solver::resolve`] keeps of the problem it solved last.
+/// A [`Solver`] and the problem it solved last, for solving again after an edit, as an editor
+/// does while the user drags: [`Resolver::resolve`].
+pub struct Resolver {
+    solver: Solver,
+    last: Option<LastSolve>,
+}
+
+/// What [`Resolver::resolve`] keeps of the problem it solved last.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct LastSolve {
+struct LastSolve {
     fixed: Vec<bool>,
     /// The fixed values, as [`Constraints::values`] holds them.
     values: Vec<f32>,
@@ -40,16 +48,27 @@ struct Touched {
     bounds: Option<(usize, usize, usize, usize)>,
 }
 
-impl Solver {
-    /// Solves `constraints` after an edit of the problem this solver solved last by
-    /// `resolve`: only the free regions that the edit touches are solved again (see the module
+impl Resolver {
+    /// A resolver for `width` x `height` grids with 3 or 4 channels (see [`Solver::new`]).
+    pub fn new(width: u32, height: u32, channels: usize) -> Result<Self, DiffuseError> {
+        Ok(Resolver {
+            solver: Solver::new(width, height, channels)?,
+            last: None,
+        })
+    }
+
+    pub fn grid(&self) -> Grid {
+        self.solver.grid()
+    }
+
+    /// Solves `constraints` after an edit of the problem this resolver solved last: only the free regions that the edit touches are solved again (see the module
     /// documentation), starting from the previous solution; the result is what
     /// [`Solver::solve`] would give, to the same tolerance. Without such a previous solution,
     /// or when it had not converged, this is `solve` warm-started from it, or cold.
     ///
     /// The stats' iterations, residual and levels are those of the problem solved: the
     /// touched regions' box, or the whole grid. Keeps a copy of the constraints and the
-    /// solution (about 25 bytes a pixel for RGB) for the next call; [`Solver::forget`] drops
+    /// solution (about 25 bytes a pixel for RGB) for the next call; [`Resolver::forget`] drops
     /// them.
     pub fn resolve(
         &mut self,
@@ -70,7 +89,7 @@ impl Solver {
                     .as_ref()
                     .map(|last| last.solution.as_slice())
                     .filter(|solution| solution.len() == constraints.values().len());
-                self.solve(constraints, options, warm)?
+                self.solver.solve(constraints, options, warm)?
             }
         };
         // Into the last buffers when they fit: fresh ones of this size cost page faults.
@@ -83,7 +102,7 @@ impl Solver {
         Ok(solution)
     }
 
-    /// Forgets the previous solution that [`Solver::resolve`] starts from.
+    /// Forgets the previous solution that [`Resolver::resolve`] starts from.
     pub fn forget(&mut self) {
         self.last = None;
     }
@@ -106,7 +125,9 @@ impl Solver {
         if let Some((x0, y0, x1, y1)) = touched.bounds {
             let area = (x1 + 1 - x0) * (y1 + 1 - y0);
             if area as f64 > MAX_REGION_SHARE * pixel_count as f64 {
-                return self.solve(constraints, options, Some(&last.solution));
+                return self
+                    .solver
+                    .solve(constraints, options, Some(&last.solution));
             }
         }
 

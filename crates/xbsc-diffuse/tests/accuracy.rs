@@ -1,7 +1,7 @@
 //! The iterative solver against exact answers: closed forms, a dense solve written here, and the
 //! crate's direct (nested-dissection Cholesky) solve.
 
-use xbsc_diffuse::{solve, solve_direct, Constraints, Method, SolveOptions, Solver};
+use xbsc_diffuse::{solve, solve_direct, Constraints, Method, Resolver, SolveOptions, Solver};
 
 /// 0.5/255: the required agreement with the exact discrete solution.
 const HALF_LEVEL: f32 = 0.5 / 255.0;
@@ -396,7 +396,7 @@ fn resolving_after_an_edit_matches_the_direct_solve_and_keeps_the_regions_it_doe
     let mut first = Constraints::new(160, 100, 3).unwrap();
     ring(&mut first, (45.0, 50.0), 30.0);
     ring(&mut first, (115.0, 50.0), 30.0);
-    let mut solver = Solver::new(160, 100, 3).unwrap();
+    let mut solver = Resolver::new(160, 100, 3).unwrap();
     let before = solver.resolve(&first, &SolveOptions::DEFAULT).unwrap();
     assert!(before.stats.converged);
 
@@ -446,7 +446,7 @@ fn resolving_after_an_unconverged_solve_solves_the_whole_grid() {
     let mut first = Constraints::new(160, 100, 3).unwrap();
     ring(&mut first, (45.0, 50.0), 30.0);
     ring(&mut first, (115.0, 50.0), 30.0);
-    let mut solver = Solver::new(160, 100, 3).unwrap();
+    let mut solver = Resolver::new(160, 100, 3).unwrap();
     // One BiCGSTAB iteration from zero: far from the solution.
     let rough = SolveOptions::DEFAULT
         .with_method(Method::BiCgStab)

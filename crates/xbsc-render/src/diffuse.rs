@@ -24,15 +24,15 @@
 //! the outline's anti-aliased coverage ([`EdgeCoverage`]), as a filled path's edge is.
 //!
 //! The stages are public so that a caller can time or cache them: [`DiffusionProblem::new`]
-//! (geometry and constraints), [`DiffusionSession::solve`] (the solver, from the previous
-//! solution), [`DiffusionProblem::compose`] (the picture).
+//! (geometry and constraints), [`DiffusionProblem::solve`] or [`DiffusionSession::solve`] (the
+//! solver, once or from the previous solution), [`DiffusionProblem::compose`] (the picture).
 
 use crate::compose::{coverage_mask, Composition, Coverage};
 use crate::image::try_filled;
 use crate::layers::{geometry_options, region_polygons, stroke_layers};
 use crate::{Image, RenderError, RenderOptions, Viewport};
 use xbsc::{DiffusionExtent, Scene};
-use xbsc_diffuse::{Constraints, Solution, SolveStats, Solver};
+use xbsc_diffuse::{Constraints, Resolver, Solution, SolveStats};
 
 /// How much larger than the picture the solved domain may be, in pixels: the domain grows to
 /// cover the strokes' outlines where they leave the picture, up to this many times the
@@ -293,8 +293,7 @@ impl DiffusionProblem {
             })
             .collect();
         let domain = Domain::covering(&viewport, &outlines);
-        let mut constraints = Constraints::new(domain.width, domain.height, channels)
-            .map_err(|e| RenderError::Diffusion(e.to_string()))?;
+        let mut constraints = Constraints::new(domain.width, domain.height, channels)?;
         let offset = (f64::from(domain.left), f64::from(domain.top));
         for (number, ((_, geometry), outline)) in layers.into_iter().zip(&outlines).enumerate() {
             if let Some(stroke_coverage) = coverage_mask(&region_polygons(&geometry), &viewport) {
@@ -338,6 +337,30 @@ impl DiffusionProblem {
             extent: scene.canvas.diffusion,
             edges,
         })
+    }
+
+    /// Solves this problem once, from a cold start (see [`render_once`]); `None` when no pixel
+    /// is fixed (nothing to diffuse).
+    pub fn solve(&self, options: &RenderOptions) -> Result<Option<Solution>, RenderError> {
+        if self.constraints.fixed_count() == 0 {
+            return Ok(None);
+        }
+        Ok(Some(xbsc_diffuse::solve(
+            &self.constraints,
+            &options.solve,
+            None,
+        )?))
+    }
+
+    /// The picture and the report of a solve of this problem.
+    fn finish(&self, solution: Option<Solution>) -> Result<(Image, DiffusionReport), RenderError> {
+        let image = self.compose(solution.as_ref())?;
+        let report = DiffusionReport {
+            constraints: self.constraint_image()?,
+            fixed_pixels: self.constraints.fixed_count(),
+            stats: solution.map(|s| s.stats),
+        };
+        Ok((image, report))
     }
 
     pub fn viewport(&self) -> &Viewport {
@@ -422,43 +445,23 @@ fn has_translucent_color(scene: &Scene) -> bool {
     })
 }
 
-/// Keeps the solver, its buffers and its last solution between renders, so that an editor
-/// re-rendering after each edit solves again only the regions the edit touches
-/// ([`Solver::resolve`]).
+/// Keeps a [`Resolver`] (the solver, its buffers and its last solution) between renders, so
+/// that an editor re-rendering after each edit solves again only the regions the edit touches.
+/// A render from the command line, solved once, is [`render_once`].
+#[derive(Default)]
 pub struct DiffusionSession {
-    solver: Option<Solver>,
-    /// Whether solves go through [`Solver::resolve`] (which keeps a copy of each problem and
-    /// solution for the next) or start cold.
-    incremental: bool,
-}
-
-impl Default for DiffusionSession {
-    fn default() -> DiffusionSession {
-        DiffusionSession::new()
-    }
+    resolver: Option<Resolver>,
 }
 
 impl DiffusionSession {
     pub fn new() -> DiffusionSession {
-        DiffusionSession {
-            solver: None,
-            incremental: true,
-        }
-    }
-
-    /// A session for one solve (a render from the command line): nothing is kept for a next
-    /// one, which saves the copies.
-    pub fn single() -> DiffusionSession {
-        DiffusionSession {
-            solver: None,
-            incremental: false,
-        }
+        DiffusionSession::default()
     }
 
     /// Forgets the previous solution (the next solve starts cold).
     pub fn reset(&mut self) {
-        if let Some(solver) = &mut self.solver {
-            solver.forget();
+        if let Some(resolver) = &mut self.resolver {
+            resolver.forget();
         }
     }
 
@@ -474,32 +477,15 @@ impl DiffusionSession {
             self.reset();
             return Ok(None);
         }
-        let grid = (
-            constraints.width(),
-            constraints.height(),
-            constraints.channels(),
-        );
-        let fits = |solver: &Solver| {
-            let g = solver.grid();
-            (g.width(), g.height(), g.channels()) == grid
+        let grid = constraints.grid();
+        let resolver = match &mut self.resolver {
+            Some(resolver) if resolver.grid() == grid => resolver,
+            slot => slot.insert(Resolver::new(grid.width(), grid.height(), grid.channels())?),
         };
-        let solver = match &mut self.solver {
-            Some(solver) if fits(solver) => solver,
-            slot => slot.insert(
-                Solver::new(grid.0, grid.1, grid.2)
-                    .map_err(|e| RenderError::Diffusion(e.to_string()))?,
-            ),
-        };
-        let solution = if self.incremental {
-            solver.resolve(constraints, &options.solve)
-        } else {
-            solver.solve(constraints, &options.solve, None)
-        }
-        .map_err(|e| RenderError::Diffusion(e.to_string()))?;
-        Ok(Some(solution))
+        Ok(Some(resolver.resolve(constraints, &options.solve)?))
     }
 
-    /// The whole diffuse render: problem, warm-started solve, picture.
+    /// The whole diffuse render: problem, solve from the previous solution, picture.
     pub fn render(
         &mut self,
         scene: &Scene,
@@ -507,12 +493,17 @@ impl DiffusionSession {
     ) -> Result<(Image, DiffusionReport), RenderError> {
         let problem = DiffusionProblem::new(scene, options)?;
         let solution = self.solve(&problem, options)?;
-        let image = problem.compose(solution.as_ref())?;
-        let report = DiffusionReport {
-            constraints: problem.constraint_image()?,
-            fixed_pixels: problem.constraints.fixed_count(),
-            stats: solution.map(|s| s.stats),
-        };
-        Ok((image, report))
+        problem.finish(solution)
     }
+}
+
+/// The whole diffuse render, solved once from a cold start: nothing is kept for a next solve,
+/// which saves the copies a [`DiffusionSession`] keeps.
+pub fn render_once(
+    scene: &Scene,
+    options: &RenderOptions,
+) -> Result<(Image, DiffusionReport), RenderError> {
+    let problem = DiffusionProblem::new(scene, options)?;
+    let solution = problem.solve(options)?;
+    problem.finish(solution)
 }

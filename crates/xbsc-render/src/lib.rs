@@ -18,7 +18,7 @@ pub mod raster;
 pub mod svg_read;
 pub mod svg_write;
 
-pub use diffuse::{DiffusionProblem, DiffusionReport, DiffusionSession};
+pub use diffuse::{render_once, DiffusionProblem, DiffusionReport, DiffusionSession};
 pub use error::RenderError;
 pub use image::Image;
 pub use options::{OutputSize, RenderMode, RenderOptions, Viewport};
@@ -52,7 +52,7 @@ pub fn render(
             diffusion: None,
         }),
         RenderMode::Diffuse => {
-            let (image, report) = DiffusionSession::single().render(scene, options)?;
+            let (image, report) = diffuse::render_once(scene, options)?;
             Ok(Rendered {
                 image,
                 diffusion: Some(report),

@@ -89,12 +89,6 @@ impl fmt::Display for OrzanError {
 
 impl std::error::Error for OrzanError {}
 
-impl From<OrzanError> for RenderError {
-    fn from(error: OrzanError) -> Self {
-        RenderError::Xml(error.to_string())
-    }
-}
-
 impl From<DiffuseError> for OrzanError {
     fn from(error: DiffuseError) -> Self {
         OrzanError {
@@ -302,8 +296,7 @@ impl DiffusionCurves {
         options: &SolveOptions,
     ) -> Result<(Image, SolveStats), RenderError> {
         let constraints = self.constraints(width)?;
-        let solution = xbsc_diffuse::solve(&constraints, options, None)
-            .map_err(|error| RenderError::Xml(format!("diffusing the curves: {error}")))?;
+        let solution = xbsc_diffuse::solve(&constraints, options, None)?;
         let mut pixels = Vec::with_capacity(solution.values.len() / 3 * 4);
         for rgb in solution.values.chunks_exact(3) {
             pixels.extend(

@@ -46,11 +46,7 @@ pub fn scene_json_from_svg(svg: &str) -> Result<String, RenderError> {
 /// Reads back the scene embedded by the exporter, validated like a scene file.
 pub fn scene_from_svg(svg: &str) -> Result<xbsc::Scene, RenderError> {
     let json = scene_json_from_svg(svg)?;
-    xbsc::Scene::from_json_str(&json).map_err(|errors| {
-        RenderError::Scene(format!(
-            "the scene in the SVG's metadata is not valid:\n{errors}"
-        ))
-    })
+    Ok(xbsc::Scene::from_json_str(&json)?)
 }
 
 /// Escapes text for an XML text node: `& < >`, and carriage returns, which XML parsers would

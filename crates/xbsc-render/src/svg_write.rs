@@ -20,7 +20,7 @@
 //!
 //! Coordinates are canvas pixels (`viewBox="0 0 width height"`).
 
-use crate::diffuse::DiffusionSession;
+use crate::diffuse::render_once;
 use crate::layers::{geometry_options, stroke_layers};
 use crate::svg_read::{escape_xml, escape_xml_text, SCENE_ELEMENT, SCENE_NAMESPACE};
 use crate::{Image, RenderError, RenderOptions, Viewport};
@@ -34,7 +34,7 @@ const GRADIENT_STOPS: usize = 17;
 
 /// The SVG of `scene`, its diffused image rendered at `options.size`.
 pub fn export_svg(scene: &Scene, options: &RenderOptions) -> Result<String, RenderError> {
-    let (diffused, _) = DiffusionSession::single().render(scene, options)?;
+    let (diffused, _) = render_once(scene, options)?;
     export_svg_with_image(scene, options, &diffused)
 }
 

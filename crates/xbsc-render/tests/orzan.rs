@@ -2,7 +2,7 @@
 //! and diffused at 700 pixels across, against a direct solve of the same system.
 
 use std::path::PathBuf;
-use xbsc_diffuse::{solve, solve_direct, SolveOptions, Solver};
+use xbsc_diffuse::{solve, solve_direct, Resolver, SolveOptions};
 use xbsc_render::orzan::{self, DiffusionCurves};
 
 const SCENES: [(&str, usize); 3] = [("lady_bug", 71), ("zephyr", 87), ("poivron", 38)];
@@ -83,13 +83,13 @@ fn worst_against(values: &[f32], reference: &[f32]) -> f32 {
 }
 
 /// What the editor does while a user drags: a short stroke drawn, then a solve from the
-/// previous solution, both warm-started over the whole grid and by `Solver::resolve` (the
+/// previous solution, both warm-started over the whole grid and by `Resolver::resolve` (the
 /// touched regions only). Both stay within 0.5/255 of the direct solve.
 #[test]
 fn a_solve_after_an_edit_matches_a_direct_solve() {
     for (name, _) in SCENES {
         let constraints = scene(name).constraints(700).unwrap();
-        let mut solver = Solver::new(700, 700, 3).unwrap();
+        let mut solver = Resolver::new(700, 700, 3).unwrap();
         let previous = solver
             .resolve(&constraints, &SolveOptions::DEFAULT)
             .unwrap();

@@ -1,5 +1,5 @@
 //! Pictures for the editor: the flat view, the live diffused view (a warm-started session
-//! advanced a few multigrid cycles per animation frame), and PNG and SVG export.
+//! advanced a few solver iterations per animation frame), and PNG and SVG export.
 
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::Clamped;
@@ -91,9 +91,10 @@ impl DiffusionSession {
         Ok(())
     }
 
-    /// Run at most `cycles` multigrid V-cycles (at least one) and compose the picture; true
-    /// once the solver has reached its tolerance for the current scene.
-    pub fn step(&mut self, cycles: u32) -> Result<bool, JsError> {
+    /// Run at most `max_iterations` iterations of the solver (at least one; each a
+    /// conjugate-gradient step preconditioned by one multigrid W-cycle) and compose the
+    /// picture; true once the solver has reached its tolerance for the current scene.
+    pub fn step(&mut self, max_iterations: u32) -> Result<bool, JsError> {
         if self.converged && self.image.is_some() {
             return Ok(true);
         }
@@ -105,8 +106,11 @@ impl DiffusionSession {
         let Some(problem) = self.problem.as_ref() else {
             return Err(JsError::new("the diffusion problem could not be built"));
         };
-        let step_options =
-            options.with_solve(options.solve.with_max_iterations(cycles.max(1) as usize));
+        let step_options = options.with_solve(
+            options
+                .solve
+                .with_max_iterations(max_iterations.max(1) as usize),
+        );
         let solution = self
             .session
             .solve(problem, &step_options)

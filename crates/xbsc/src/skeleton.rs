@@ -11,10 +11,7 @@
 use kurbo::{Point, Vec2};
 
 use crate::bspline::{clamp_parameter, BasisValues, ClampedBasis, PowerForm};
-use crate::error::GeometryError;
-use crate::scene::{
-    Cap, Caps, Color, ColorMode, OutlineMode, Stroke, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
-};
+use crate::scene::{Cap, Caps, Color, ColorMode, OutlineMode, Stroke, MAX_RADIUS};
 
 /// A colour as four straight-alpha channels in `0..=1`: `[r, g, b, a]`.
 pub type Rgba = [f64; 4];
@@ -90,8 +87,8 @@ impl Skeleton {
     /// Never panics. A stroke that would fail validation still gives a skeleton, of the stroke
     /// made valid in the least surprising way: the degree clamped into `1..=min(5, n − 1)`,
     /// non-finite coordinates read as 0, radii clamped into `0..=MAX_RADIUS` (NaN as 0), and no
-    /// points at all as one point at the origin with zero radii. Use [`Skeleton::try_new`] to be
-    /// told instead.
+    /// points at all as one point at the origin with zero radii. Scene validation
+    /// (`scene/validate.rs`) is where such a stroke is refused, with its field path.
     pub fn new(stroke: &Stroke) -> Skeleton {
         let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
         let radius = |r: f64| {
@@ -159,52 +156,6 @@ impl Skeleton {
             stationary,
             dot,
         }
-    }
-
-    /// The skeleton of `stroke`, or what makes it unusable: the geometry-relevant part of scene
-    /// validation (degree, point count, finite coordinates, radii, cap parameters).
-    pub fn try_new(stroke: &Stroke) -> Result<Skeleton, GeometryError> {
-        if stroke.points.is_empty() {
-            return Err(GeometryError::NoPoints);
-        }
-        if !(MIN_DEGREE..=MAX_DEGREE).contains(&stroke.degree) {
-            return Err(GeometryError::DegreeOutOfRange {
-                degree: stroke.degree,
-            });
-        }
-        if stroke.points.len() < stroke.degree + 1 {
-            return Err(GeometryError::TooFewPoints {
-                degree: stroke.degree,
-                count: stroke.points.len(),
-            });
-        }
-        for (index, point) in stroke.points.iter().enumerate() {
-            if !point.x.is_finite() || !point.y.is_finite() {
-                return Err(GeometryError::NonFiniteCoordinate { point: index });
-            }
-            for (side, &radius) in point.r.iter().enumerate() {
-                if !(0.0..=MAX_RADIUS).contains(&radius) {
-                    return Err(GeometryError::RadiusOutOfRange {
-                        point: index,
-                        side,
-                        radius,
-                    });
-                }
-            }
-        }
-        for (end, cap) in [("start", &stroke.caps.start), ("end", &stroke.caps.end)] {
-            let finite = match cap {
-                crate::scene::Cap::Point { length } => length.is_finite(),
-                crate::scene::Cap::Custom { points } => {
-                    points.iter().flatten().all(|v| v.is_finite())
-                }
-                _ => true,
-            };
-            if !finite {
-                return Err(GeometryError::NonFiniteCap { end });
-            }
-        }
-        Ok(Skeleton::new(stroke))
     }
 
     /// The knot vector (clamped uniform on `[0, 1]`).
@@ -794,42 +745,24 @@ mod tests {
     }
 
     #[test]
-    fn invalid_strokes_are_named_or_sanitised() {
+    fn invalid_strokes_are_sanitised() {
         let mut s = wavy(3);
         s.degree = 9;
-        assert_eq!(
-            Skeleton::try_new(&s),
-            Err(GeometryError::DegreeOutOfRange { degree: 9 })
-        );
         assert_eq!(Skeleton::new(&s).degree(), 5);
         s.degree = 3;
-        s.points[2].r[1] = -1.0;
-        assert_eq!(
-            Skeleton::try_new(&s),
-            Err(GeometryError::RadiusOutOfRange {
-                point: 2,
-                side: 1,
-                radius: -1.0
-            })
-        );
-        s.points[2].r[1] = 1.0;
+        // Negative radii are read as 0 (unclamped, the curve of -1s would be -1 throughout).
+        let radii: Vec<f64> = s.points.iter().map(|p| p.r[1]).collect();
+        for point in &mut s.points {
+            point.r[1] = -1.0;
+        }
+        assert_eq!(Skeleton::new(&s).eval(0.5).radius[1], 0.0);
+        for (point, r) in s.points.iter_mut().zip(radii) {
+            point.r[1] = r;
+        }
         s.points[2].x = f64::NAN;
-        assert_eq!(
-            Skeleton::try_new(&s),
-            Err(GeometryError::NonFiniteCoordinate { point: 2 })
-        );
         let sample = Skeleton::new(&s).eval(0.5);
         assert!(sample.point.x.is_finite());
-        s.points.truncate(2);
-        assert_eq!(
-            Skeleton::try_new(&s),
-            Err(GeometryError::TooFewPoints {
-                degree: 3,
-                count: 2
-            })
-        );
         s.points.clear();
-        assert_eq!(Skeleton::try_new(&s), Err(GeometryError::NoPoints));
         assert_eq!(Skeleton::new(&s).eval(0.5).point, Point::ORIGIN);
     }
 }

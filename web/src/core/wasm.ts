@@ -114,8 +114,9 @@ export const wasmCore: Core = {
 
   diffusion(scene: SceneDoc, scale: number): DiffusionView {
     const session = call(() => new raw.DiffusionSession(json(scene), scale));
-    // V-cycles per call, adapted so that one call takes about the frame budget.
-    let cycles = 1;
+    // Solver iterations per call (conjugate-gradient steps, each one multigrid W-cycle),
+    // adapted so that one call takes about the frame budget.
+    let maxIterations = 1;
     return {
       width: session.width(),
       height: session.height(),
@@ -125,10 +126,12 @@ export const wasmCore: Core = {
       },
       step(budgetMs: number): boolean {
         const start = performance.now();
-        const converged = call(() => session.step(cycles));
+        const converged = call(() => session.step(maxIterations));
         const spent = performance.now() - start;
-        if (spent < budgetMs / 2 && cycles < 64) cycles *= 2;
-        else if (spent > budgetMs && cycles > 1) cycles = Math.max(1, Math.floor(cycles / 2));
+        if (spent < budgetMs / 2 && maxIterations < 64) maxIterations *= 2;
+        else if (spent > budgetMs && maxIterations > 1) {
+          maxIterations = Math.max(1, Math.floor(maxIterations / 2));
+        }
         return converged;
       },
       pixels(): Uint8ClampedArray {

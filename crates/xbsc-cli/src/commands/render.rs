@@ -8,8 +8,7 @@ use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use xbsc_render::{
-    orzan, DiffusionProblem, DiffusionSession, Image, OutputSize, RenderError, RenderMode,
-    RenderOptions, Viewport,
+    orzan, DiffusionProblem, Image, OutputSize, RenderError, RenderMode, RenderOptions, Viewport,
 };
 
 #[derive(clap::Args)]
@@ -163,7 +162,7 @@ fn render(
     // The stages separately, to time the solve alone.
     let problem = DiffusionProblem::new(scene, options)?;
     let started = Instant::now();
-    let solution = DiffusionSession::single().solve(&problem, options)?;
+    let solution = problem.solve(options)?;
     let solver_ms = started.elapsed().as_secs_f64() * 1000.0;
     Ok(Output {
         image: problem.compose(solution.as_ref())?,

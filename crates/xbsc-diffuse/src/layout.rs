@@ -1,0 +1,195 @@
+//! Where the cells of a multigrid level sit in memory, and the per-channel dot products over
+//! vectors in that layout: what the conjugate gradients in [`crate::solve`] and the multigrid
+//! levels share.
+
+use crate::simd::wide;
+
+/// The widest SIMD register in `f32` lanes (AVX2).
+pub(crate) const LANE_GROUP: usize = 8;
+
+/// Where the cells of one level sit in memory (see the module documentation).
+///
+/// A *plane* holds one number per cell (a coefficient): colour row `(yp, colour)` starts at
+/// slot `(2 yp + colour) span`, `yp` the padded row (`y + 1`). A vector of `channels` channels
+/// puts the channels of each colour row one after the other: channel `k` of colour row
+/// `(yp, colour)` starts at `((2 yp + colour) channels + k) span`. Slot 0 and the slots after a
+/// colour row's cells are padding.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Layout {
+    pub width: usize,
+    pub height: usize,
+    /// Slots per colour row: `ceil(width / 2)` cells and padding, a slot before them and at
+    /// least one after (see [`Layout::lanes`]).
+    pub span: usize,
+}
+
+impl Layout {
+    pub(crate) fn new(width: usize, height: usize) -> Layout {
+        Layout {
+            width,
+            height,
+            span: width.div_ceil(2).next_multiple_of(LANE_GROUP) + 2,
+        }
+    }
+
+    /// The slots from slot 1 on that the kernels run over in every colour row: all the cells
+    /// and the padding after them, a multiple of [`LANE_GROUP`] so that the vectorised loops
+    /// have no scalar remainder. Every kernel leaves the padding at 0 (its diagonal is 0).
+    #[inline(always)]
+    pub(crate) fn lanes(&self) -> usize {
+        self.span - 2
+    }
+
+    /// Slots of one plane.
+    pub(crate) fn plane_len(&self) -> usize {
+        2 * (self.height + 2) * self.span
+    }
+
+    /// Slots of a vector of `channels` channels.
+    pub(crate) fn len(&self, channels: usize) -> usize {
+        channels * self.plane_len()
+    }
+
+    /// Cell `j` of colour row `(yp, colour)` is at `x = 2 j + shift`: red cells (colour 0) have
+    /// `x + y` even.
+    #[inline(always)]
+    pub(crate) fn shift(yp: usize, colour: usize) -> usize {
+        (yp + 1 + colour) & 1
+    }
+
+    /// The number of cells of colour row `(yp, colour)`.
+    #[inline(always)]
+    pub(crate) fn count(&self, yp: usize, colour: usize) -> usize {
+        (self.width + 1 - Self::shift(yp, colour)) / 2
+    }
+
+    /// The first slot of colour row `(yp, colour)` of a plane.
+    #[inline(always)]
+    pub(crate) fn plane_row(&self, yp: usize, colour: usize) -> usize {
+        (2 * yp + colour) * self.span
+    }
+
+    /// The first slot of channel `k` of colour row `(yp, colour)` of a vector.
+    #[inline(always)]
+    pub(crate) fn row(&self, channels: usize, yp: usize, colour: usize, k: usize) -> usize {
+        ((2 * yp + colour) * channels + k) * self.span
+    }
+
+    /// The slot of channel `k` of cell `(x, y)` (unpadded) in a vector.
+    #[inline]
+    pub(crate) fn index(&self, channels: usize, x: usize, y: usize, k: usize) -> usize {
+        self.row(channels, y + 1, (x + y) & 1, k) + 1 + x / 2
+    }
+
+    /// Copies `values` (`N` interleaved per cell, row by row) into the cells of the vector
+    /// `x`; the padding is left as it is.
+    pub(crate) fn scatter<const N: usize>(&self, values: &[f32], x: &mut [f32]) {
+        for yp in 1..=self.height {
+            let source = &values[(yp - 1) * self.width * N..yp * self.width * N];
+            for colour in 0..2 {
+                let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
+                for k in 0..N {
+                    let start = self.row(N, yp, colour, k) + 1;
+                    // `skip`, not a slice: a row one cell wide has no cell at shift 1.
+                    let cells = source.iter().skip(shift * N + k).step_by(2 * N);
+                    for (slot, &value) in x[start..start + n].iter_mut().zip(cells) {
+                        *slot = value;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Row `y` (unpadded) of the vector `x` into `values` (`N` interleaved per cell): the
+    /// inverse of [`Layout::scatter`], a row at a time.
+    pub(crate) fn gather_row<const N: usize>(&self, x: &[f32], y: usize, values: &mut [f32]) {
+        let yp = y + 1;
+        for colour in 0..2 {
+            let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
+            for k in 0..N {
+                let start = self.row(N, yp, colour, k) + 1;
+                let cells = values.iter_mut().skip(shift * N + k).step_by(2 * N);
+                for (value, &slot) in cells.zip(&x[start..start + n]) {
+                    *value = slot;
+                }
+            }
+        }
+    }
+
+    /// The first slot of grid row `yp` (both colours, all channels) of a vector; the row holds
+    /// `2 channels span` slots.
+    #[inline(always)]
+    pub(crate) fn grid_row(&self, channels: usize, yp: usize) -> usize {
+        2 * yp * channels * self.span
+    }
+}
+
+/// `sum_j a_j b_j` in `f32` with eight partial sums, so that it vectorises; for one row.
+#[inline(always)]
+pub(crate) fn row_dot(a: &[f32], b: &[f32]) -> f32 {
+    let mut partial = [0.0f32; 8];
+    let (a_groups, b_groups) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f32 = a_groups
+        .remainder()
+        .iter()
+        .zip(b_groups.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in a_groups.zip(b_groups) {
+        for lane in 0..8 {
+            partial[lane] += x[lane] * y[lane];
+        }
+    }
+    tail + partial.iter().sum::<f32>()
+}
+
+/// Per-channel `a . b` of two vectors of `N` channels with rows of `span` slots, accumulated in
+/// `f64` over the `f32` sums of the rows.
+pub(crate) fn channel_dots<const N: usize>(span: usize, a: &[f32], b: &[f32]) -> [f64; N] {
+    wide(
+        #[inline(always)]
+        || channel_dots_rows::<N>(span, a, b),
+    )
+}
+
+#[inline(always)]
+fn channel_dots_rows<const N: usize>(span: usize, a: &[f32], b: &[f32]) -> [f64; N] {
+    let mut total = [0.0f64; N];
+    for (m, (a_row, b_row)) in a.chunks_exact(span).zip(b.chunks_exact(span)).enumerate() {
+        total[m % N] += f64::from(row_dot(a_row, b_row));
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_layout_gives_every_cell_its_own_slot_and_leaves_padding_between() {
+        for (width, height) in [(1, 1), (2, 3), (7, 4), (8, 5)] {
+            let layout = Layout::new(width, height);
+            let mut seen = vec![false; layout.len(3)];
+            for y in 0..height {
+                for x in 0..width {
+                    let (yp, colour) = (y + 1, (x + y) & 1);
+                    let j = x / 2;
+                    assert_eq!(2 * j + Layout::shift(yp, colour), x);
+                    assert!(j < layout.count(yp, colour));
+                    for k in 0..3 {
+                        let slot = layout.index(3, x, y, k);
+                        assert!(!seen[slot], "({x}, {y}) channel {k} shares a slot");
+                        seen[slot] = true;
+                        // Never the first or the last slot of a colour row.
+                        let column = slot % layout.span;
+                        assert!(column >= 1 && column + 1 < layout.span);
+                    }
+                }
+            }
+            let cells: usize = (1..=height)
+                .map(|yp| layout.count(yp, 0) + layout.count(yp, 1))
+                .sum();
+            assert_eq!(cells, width * height);
+        }
+    }
+}

@@ -1,0 +1,367 @@
+//! The row kernels: relaxation and the operator's product or residual on one colour row,
+//! the loops the compiler vectorises.
+
+use super::operator::Operator;
+use crate::layout::{row_dot, Layout};
+use crate::simd::wide;
+
+/// The weights towards the four neighbours in one colour row's kernel: all 1 at the pixels
+/// (every vector being 0 where a neighbour is not an unknown), stored at the coarse levels.
+pub(super) trait Couplings: Copy {
+    /// These couplings for the `n` cells from slot 1 on.
+    fn cells(self, n: usize) -> Self;
+    /// `w_east right + w_west left + w_south below + w_north above` at cell `j`.
+    fn sum(&self, j: usize, left: f32, right: f32, above: f32, below: f32) -> f32;
+}
+
+#[derive(Clone, Copy)]
+pub(super) struct UnitWeights;
+
+impl Couplings for UnitWeights {
+    #[inline(always)]
+    fn cells(self, _n: usize) -> Self {
+        self
+    }
+
+    #[inline(always)]
+    fn sum(&self, _j: usize, left: f32, right: f32, above: f32, below: f32) -> f32 {
+        (left + right) + (above + below)
+    }
+}
+
+/// One colour row of the four weight planes: east, west, south, north.
+#[derive(Clone, Copy)]
+pub(super) struct StoredWeights<'a>([&'a [f32]; 4]);
+
+impl Couplings for StoredWeights<'_> {
+    #[inline(always)]
+    fn cells(self, n: usize) -> Self {
+        StoredWeights(self.0.map(|plane| &plane[1..1 + n]))
+    }
+
+    #[inline(always)]
+    fn sum(&self, j: usize, left: f32, right: f32, above: f32, below: f32) -> f32 {
+        let [east, west, south, north] = self.0;
+        (east[j] * right + west[j] * left) + (south[j] * below + north[j] * above)
+    }
+}
+
+/// The other colour's rows around a colour row, for one channel: the row above, the same grid
+/// row and the row below.
+#[derive(Clone, Copy)]
+pub(super) struct Around<'a> {
+    above: &'a [f32],
+    same: &'a [f32],
+    below: &'a [f32],
+}
+
+impl<'a> Around<'a> {
+    /// The neighbours of the `n` cells from slot 1 on of a colour row with `shift`: left,
+    /// right, above, below.
+    #[inline(always)]
+    pub(super) fn cells(self, n: usize, shift: usize) -> [&'a [f32]; 4] {
+        [
+            &self.same[shift..shift + n],
+            &self.same[shift + 1..shift + 1 + n],
+            &self.above[1..1 + n],
+            &self.below[1..1 + n],
+        ]
+    }
+}
+
+/// `x_j = (b_j + sum of weighted neighbours) / d_j` on the `n` cells of a colour row, by the
+/// stored inverse, which is 0 where `d_j = 0` (not an unknown). `neighbours` are those of the
+/// cells, from [`Around::cells`].
+#[inline(always)]
+pub(super) fn relax_cells<W: Couplings>(
+    n: usize,
+    target: &mut [f32],
+    b: &[f32],
+    neighbours: [&[f32]; 4],
+    inverse: &[f32],
+    weights: W,
+) {
+    let target = &mut target[1..1 + n];
+    let b = &b[1..1 + n];
+    let inverse = &inverse[1..1 + n];
+    let [left, right, above, below] = neighbours;
+    let weights = weights.cells(n);
+    for j in 0..n {
+        let around = weights.sum(j, left[j], right[j], above[j], below[j]);
+        target[j] = inverse[j] * (b[j] + around);
+    }
+}
+
+/// `out_j = b_j - (A x)_j` ([`RESIDUAL`]), `(A x)_j` ([`PRODUCT`], `b` ignored) or
+/// `-(A x)_j` ([`NEGATED_PRODUCT`], `b` ignored) on the `n` cells of a colour row.
+/// `neighbours` are those of the cells, from [`Around::cells`].
+#[inline(always)]
+pub(super) fn residual_cells<W: Couplings, const MODE: u8>(
+    n: usize,
+    out: &mut [f32],
+    b: &[f32],
+    x: &[f32],
+    neighbours: [&[f32]; 4],
+    diagonal: &[f32],
+    weights: W,
+) {
+    let out = &mut out[1..1 + n];
+    let b = &b[1..1 + n];
+    let x = &x[1..1 + n];
+    let diagonal = &diagonal[1..1 + n];
+    let [left, right, above, below] = neighbours;
+    let weights = weights.cells(n);
+    for j in 0..n {
+        let around = weights.sum(j, left[j], right[j], above[j], below[j]);
+        let around = if diagonal[j] > 0.0 { around } else { 0.0 };
+        let ax = diagonal[j] * x[j] - around;
+        out[j] = match MODE {
+            RESIDUAL => b[j] - ax,
+            PRODUCT => ax,
+            _ => -ax,
+        };
+    }
+}
+
+/// What [`residual_cells`] computes.
+pub(super) const RESIDUAL: u8 = 0;
+pub(super) const PRODUCT: u8 = 1;
+pub(super) const NEGATED_PRODUCT: u8 = 2;
+
+/// Colour row `target` (`span` slots) of `x`, mutable, and three other rows of it, starting at
+/// the slots `others`.
+#[inline(always)]
+pub(super) fn split_rows(
+    x: &mut [f32],
+    target: usize,
+    span: usize,
+    others: [usize; 3],
+) -> (&mut [f32], [&[f32]; 3]) {
+    let (before, rest) = x.split_at_mut(target);
+    let (row, after) = rest.split_at_mut(span);
+    let (before, after) = (&*before, &*after);
+    let pick = |start: usize| -> &[f32] {
+        if start < target {
+            &before[start..start + span]
+        } else {
+            &after[start - target - span..start - target]
+        }
+    };
+    (row, others.map(pick))
+}
+
+impl Operator {
+    /// The diagonal of colour row `(yp, colour)`.
+    #[inline(always)]
+    pub(super) fn diagonal_row(&self, yp: usize, colour: usize) -> &[f32] {
+        let start = self.layout.plane_row(yp, colour);
+        &self.diagonal[start..start + self.layout.span]
+    }
+
+    /// The inverse diagonal of colour row `(yp, colour)`.
+    #[inline(always)]
+    pub(super) fn inverse_row(&self, yp: usize, colour: usize) -> &[f32] {
+        let start = self.layout.plane_row(yp, colour);
+        &self.inverse[start..start + self.layout.span]
+    }
+
+    /// The stored weights of colour row `(yp, colour)`, `None` at the pixels.
+    #[inline(always)]
+    pub(super) fn stored_weights(&self, yp: usize, colour: usize) -> Option<StoredWeights<'_>> {
+        if self.weights.is_empty() {
+            return None;
+        }
+        let start = self.layout.plane_row(yp, colour);
+        let (span, plane) = (self.layout.span, self.layout.plane_len());
+        Some(StoredWeights(std::array::from_fn(|w| {
+            &self.weights[w * plane + start..w * plane + start + span]
+        })))
+    }
+
+    /// The slots where the other colour's rows around colour row `(yp, colour)` of channel `k`
+    /// start.
+    #[inline(always)]
+    pub(super) fn around_rows(
+        &self,
+        channels: usize,
+        yp: usize,
+        colour: usize,
+        k: usize,
+    ) -> [usize; 3] {
+        let other = 1 - colour;
+        let layout = &self.layout;
+        [
+            layout.row(channels, yp - 1, other, k),
+            layout.row(channels, yp, other, k),
+            layout.row(channels, yp + 1, other, k),
+        ]
+    }
+
+    /// Gauss-Seidel on the cells of colour `colour` of padded row `yp`, all channels:
+    /// `x_p = (b_p + sum_q w_pq x_q) / d_p`.
+    #[inline(always)]
+    pub(super) fn relax_row<const N: usize>(
+        &self,
+        x: &mut [f32],
+        b: &[f32],
+        yp: usize,
+        colour: usize,
+    ) {
+        let layout = &self.layout;
+        let (n, shift, span) = (layout.lanes(), Layout::shift(yp, colour), layout.span);
+        let inverse = self.inverse_row(yp, colour);
+        let weights = self.stored_weights(yp, colour);
+        for k in 0..N {
+            let start = layout.row(N, yp, colour, k);
+            let (target, [above, same, below]) =
+                split_rows(x, start, span, self.around_rows(N, yp, colour, k));
+            let neighbours = Around { above, same, below }.cells(n, shift);
+            let b = &b[start..start + span];
+            match weights {
+                None => relax_cells(n, target, b, neighbours, inverse, UnitWeights),
+                Some(weights) => relax_cells(n, target, b, neighbours, inverse, weights),
+            }
+        }
+    }
+
+    /// The red half-sweep of padded row `yp` from `x = 0`: `x = b / d` at the red cells (the
+    /// black cells are all overwritten by the black half-sweep that follows).
+    #[inline(always)]
+    pub(super) fn relax_row_from_zero<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize) {
+        let n = self.layout.lanes();
+        let inverse = &self.inverse_row(yp, 0)[1..1 + n];
+        for k in 0..N {
+            let start = self.layout.row(N, yp, 0, k) + 1;
+            let (target, b) = (&mut x[start..start + n], &b[start..start + n]);
+            for j in 0..n {
+                target[j] = inverse[j] * b[j];
+            }
+        }
+    }
+
+    /// Channel `k` of colour row `(yp, colour)` of `b - A x` (`MODE`) or of `A x`, into
+    /// `out` (`span` slots; the cells from slot 1 on are written, nothing else).
+    #[inline(always)]
+    pub(super) fn residual_row<const N: usize, const MODE: u8>(
+        &self,
+        x: &[f32],
+        b: &[f32],
+        yp: usize,
+        colour: usize,
+        k: usize,
+        out: &mut [f32],
+    ) {
+        let layout = &self.layout;
+        let (n, shift, span) = (layout.lanes(), Layout::shift(yp, colour), layout.span);
+        let diagonal = self.diagonal_row(yp, colour);
+        let [above, same, below] = self
+            .around_rows(N, yp, colour, k)
+            .map(|start| &x[start..start + span]);
+        let neighbours = Around { above, same, below }.cells(n, shift);
+        let start = layout.row(N, yp, colour, k);
+        let (x_row, b_row) = (&x[start..start + span], &b[start..start + span]);
+        match self.stored_weights(yp, colour) {
+            None => {
+                let weights = UnitWeights;
+                residual_cells::<_, MODE>(n, out, b_row, x_row, neighbours, diagonal, weights)
+            }
+            Some(weights) => {
+                residual_cells::<_, MODE>(n, out, b_row, x_row, neighbours, diagonal, weights)
+            }
+        }
+    }
+
+    /// `(A x)` at cell `(cx, cy)`, channel `k`, from the stencil: the reference of the tests.
+    #[cfg(test)]
+    pub(super) fn apply_at<const N: usize>(
+        &self,
+        x: &[f32],
+        cx: usize,
+        cy: usize,
+        k: usize,
+    ) -> f32 {
+        let layout = &self.layout;
+        let value = |x_at: usize, y_at: usize| x[layout.index(N, x_at, y_at, k)];
+        let centre = self.half_stencil(cx, cy);
+        let mut sum = centre.diagonal * value(cx, cy);
+        if cx + 1 < layout.width {
+            sum -= centre.east * value(cx + 1, cy);
+        }
+        if cy + 1 < layout.height {
+            sum -= centre.south * value(cx, cy + 1);
+        }
+        if cx > 0 {
+            sum -= self.half_stencil(cx - 1, cy).east * value(cx - 1, cy);
+        }
+        if cy > 0 {
+            sum -= self.half_stencil(cx, cy - 1).south * value(cx, cy - 1);
+        }
+        sum
+    }
+
+    /// `out = A x`.
+    pub(crate) fn apply<const N: usize>(&self, x: &[f32], out: &mut [f32]) {
+        wide(
+            #[inline(always)]
+            || self.apply_rows::<N, PRODUCT>(x, out),
+        )
+    }
+
+    /// `out = -A x`.
+    pub(crate) fn apply_negated<const N: usize>(&self, x: &[f32], out: &mut [f32]) {
+        wide(
+            #[inline(always)]
+            || self.apply_rows::<N, NEGATED_PRODUCT>(x, out),
+        )
+    }
+
+    #[inline(always)]
+    pub(super) fn apply_rows<const N: usize, const MODE: u8>(&self, x: &[f32], out: &mut [f32]) {
+        let span = self.layout.span;
+        for yp in 1..=self.layout.height {
+            for colour in 0..2 {
+                for k in 0..N {
+                    let start = self.layout.row(N, yp, colour, k);
+                    self.residual_row::<N, MODE>(
+                        x,
+                        x,
+                        yp,
+                        colour,
+                        k,
+                        &mut out[start..start + span],
+                    );
+                }
+            }
+        }
+    }
+
+    /// `r = b - A x`; returns the per-channel `||r||_2`.
+    pub(crate) fn residual<const N: usize>(&self, x: &[f32], b: &[f32], r: &mut [f32]) -> [f64; N] {
+        wide(
+            #[inline(always)]
+            || self.residual_rows::<N>(x, b, r),
+        )
+    }
+
+    #[inline(always)]
+    pub(super) fn residual_rows<const N: usize>(
+        &self,
+        x: &[f32],
+        b: &[f32],
+        r: &mut [f32],
+    ) -> [f64; N] {
+        let span = self.layout.span;
+        let mut squares = [0.0f64; N];
+        for yp in 1..=self.layout.height {
+            for colour in 0..2 {
+                for (k, square) in squares.iter_mut().enumerate() {
+                    let start = self.layout.row(N, yp, colour, k);
+                    let row = &mut r[start..start + span];
+                    self.residual_row::<N, RESIDUAL>(x, b, yp, colour, k, row);
+                    *square += f64::from(row_dot(row, row));
+                }
+            }
+        }
+        squares.map(f64::sqrt)
+    }
+}

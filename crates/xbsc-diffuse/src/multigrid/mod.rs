@@ -1,0 +1,416 @@
+//! The multigrid hierarchy: Galerkin coarsening of the 5-point operator on the free pixels,
+//! red-black Gauss-Seidel smoothing and a symmetric cycle, used as the preconditioner of the
+//! conjugate gradients in [`crate::Solver`].
+//!
+//! Every level holds the same kind of operator, a 5-point stencil with variable weights on a
+//! grid of cells:
+//!
+//! `(A x)_p = d_p x_p - sum_{q 4-neighbour of p} w_pq x_q`
+//!
+//! At the finest level the cells are the pixels, `w_pq = 1` between two free pixels (0 when
+//! either is fixed or outside the grid) and `d_p` is the number of neighbours `p` has inside the
+//! grid: the standard 5-point Laplacian with zero flux through the border, fixed neighbours
+//! moved to the right-hand side (Dirichlet elimination). Fixed pixels are not unknowns: `d_p = 0`.
+//!
+//! A coarse cell aggregates a 2 x 2 block of cells; it is an unknown when at least one child is.
+//! With `P` the piecewise-constant interpolation restricted to the free children, the coarse
+//! operator is exactly `A_c = P^T A P`: `w_IJ` sums the weights of the fine edges between the
+//! blocks I and J, and `d_I` sums the children's `d` minus twice the weights inside the block.
+//! So a coarse operator is again a 5-point stencil, and it keeps every Dirichlet coupling as
+//! the excess of `d_I` over its weights, however thin the fixed curves are: no curve is lost
+//! when coarsening. `A_c` is symmetric positive definite whenever `A` is (P has full column
+//! rank).
+//!
+//! The cycle: red-black Gauss-Seidel sweeps (red then black; two at the pixels, one on the
+//! coarse levels), the residual restricted by `P^T`, the coarse correction, interpolated by `P`
+//! and scaled by [`COARSE_CORRECTION_SCALE`], then as many sweeps in the reverse order (black
+//! then red), so the cycle is a symmetric operator. Piecewise-constant interpolation
+//! under-corrects smooth errors; the scale compensates (Braess, "Towards algebraic multigrid
+//! for elliptic problems of second order", Computing 55, 1995). Every level solves its coarse
+//! problem with two cycles of the level below (a W-cycle).
+//!
+//! A solve starts with nested iteration ([`Hierarchy::add_coarse_solution`]): full multigrid
+//! on the residual's problem, from an exact solve on the coarsest level up to the first
+//! coarse level, interpolated to the pixels.
+//!
+//! After a red-black sweep the residual is 0 at the black cells (relaxed last, from their final
+//! red neighbours), so the restriction computes it at the red cells only.
+//!
+//! These choices were measured on the ladybug scene at 700 x 700 and 2048 x 2048: as they
+//! are, 2 iterations of the conjugate gradients at both sizes; one sweep at the pixels, one
+//! cycle on the first coarse level instead of two, or two nested cycles instead of three each
+//! leave 3 iterations and take longer in all; more sweeps, or two on the coarse levels, save
+//! no iteration.
+//!
+//! ## Memory layout
+//!
+//! Red-black Gauss-Seidel updates every other cell of a row, so a row of interleaved cells
+//! would be read and written at a stride of two, which defeats SIMD. Instead every level keeps
+//! its red and its black cells apart ([`Layout`]): each grid row is two *colour rows*, the red
+//! cells then the black ones, each channel in a row of its own, with one padding slot at each
+//! end and a padding grid row above and below (padding is 0). The cell `j` of a colour row sits
+//! at `x = 2j + shift`; its neighbours of the other colour are the slots `j` of the rows above
+//! and below and the slots `j - 1 + shift` and `j + shift` of its own row, so every kernel is a
+//! plain loop over contiguous slices, which the compiler turns into full-width SIMD whatever
+//! the channel count. The same layout makes the transfers simple: the block of coarse cell
+//! `(cx, cy)` is slot `cx` of the four colour rows of grid rows `2 cy` and `2 cy + 1`.
+//!
+//! Every vector is 0 at the cells that are not unknowns (fixed pixels, coarse cells with no
+//! free child, padding, the unused end slot of a short colour row), which lets the finest level
+//! store no weights at all: between pixels the weight is 1, and the neighbours' sum is the
+//! plain sum of the four neighbours, masked at the fixed pixels. The coarse levels store their
+//! four weights per cell.
+//!
+//! The finest level's smoothing, residual and restriction run as one pass over the rows (a row
+//! is relaxed red, the row above it black, and so on for the second sweep, the row above those
+//! gets its residual), and its interpolation and post-smoothing as another; the conjugate
+//! gradients' update of the solution and the residual rides along the first pass
+//! ([`Hierarchy::update_and_smooth`]). Each pass runs through [`crate::simd::wide`], compiled
+//! for AVX2 where the processor has it.
+
+mod coarsest;
+mod galerkin;
+mod kernels;
+mod operator;
+mod passes;
+#[cfg(test)]
+mod tests;
+mod transfer;
+
+use crate::grid::try_refill;
+use crate::layout::channel_dots;
+use crate::DiffuseError;
+use coarsest::{CoarsestFactor, CoarsestSolve};
+use galerkin::coarsen;
+pub(crate) use operator::Operator;
+use passes::{Restriction, Sweeps, Update};
+use transfer::restrict_all;
+
+/// The factor on the coarse-grid correction (see the module documentation). Below 2, so the
+/// cycle stays a positive definite preconditioner; 1.6 gave the fewest iterations.
+const COARSE_CORRECTION_SCALE: f32 = 1.6;
+
+/// How many cycles each level spends on the problem of the level below: 2 is a W-cycle (see
+/// the module documentation).
+const COARSE_VISITS: usize = 2;
+
+/// Cycles on the first coarse level in the full multigrid of
+/// [`Hierarchy::add_coarse_solution`] (one on each coarser level).
+const NESTED_CYCLES: usize = 3;
+
+/// Red-black sweeps before and after the coarse correction at the pixels.
+const FINE_SWEEPS: usize = 2;
+
+/// Red-black sweeps before and after the coarse correction on the coarse levels.
+const COARSE_SWEEPS: usize = 1;
+
+/// Coarsening stops at a level with at most this many cells, which is solved directly.
+const COARSEST_CELLS: usize = 64;
+
+/// A coarse level: its operator and vectors.
+#[derive(Default)]
+pub(crate) struct Level {
+    pub(crate) op: Operator,
+    x: Vec<f32>,
+    b: Vec<f32>,
+    /// `N + 1` rows of `span` slots, for the transfers and the products.
+    scratch: Vec<f32>,
+}
+
+/// The finest level (the pixels) and the coarse levels, and the factor of the coarsest one.
+#[derive(Default)]
+pub(crate) struct Hierarchy {
+    pub(crate) fine: Operator,
+    levels: Vec<Level>,
+    coarsest: CoarsestFactor,
+    /// `N + 1` rows of the finest level's `span` slots, for the transfers and the products.
+    fine_scratch: Vec<f32>,
+}
+
+impl Hierarchy {
+    /// The number of levels, the finest included.
+    pub(crate) fn depth(&self) -> usize {
+        1 + self.levels.len()
+    }
+
+    /// Builds all levels for a `width` x `height` grid of `channels` channels whose pixel
+    /// `(x, y)` is fixed where `fixed[y * width + x]`, the others being the unknowns. Reuses
+    /// the buffers it has.
+    pub(crate) fn build(
+        &mut self,
+        width: usize,
+        height: usize,
+        channels: usize,
+        fixed: &[bool],
+    ) -> Result<(), DiffuseError> {
+        let mut sizes = Vec::new();
+        let (mut w, mut h) = (width, height);
+        while w * h > COARSEST_CELLS && !(w == 1 && h == 1) {
+            (w, h) = (w.div_ceil(2), h.div_ceil(2));
+            sizes.push((w, h));
+        }
+        self.levels.truncate(sizes.len());
+        while self.levels.len() < sizes.len() {
+            self.levels.push(Level::default());
+        }
+        for (level, &(w, h)) in self.levels.iter_mut().zip(&sizes) {
+            level.op.resize(w, h, true)?;
+            let len = level.op.layout.len(channels);
+            if level.x.len() != len {
+                try_refill(&mut level.x, len, 0.0)?;
+                try_refill(&mut level.b, len, 0.0)?;
+            }
+            try_refill(
+                &mut level.scratch,
+                (channels + 1) * level.op.layout.span,
+                0.0,
+            )?;
+        }
+
+        let fine = &mut self.fine;
+        fine.resize(width, height, false)?;
+        try_refill(
+            &mut self.fine_scratch,
+            (channels + 1) * fine.layout.span,
+            0.0,
+        )?;
+        // Row by row, each part in a loop of its own that vectorises: a free pixel's diagonal
+        // counts its neighbours inside the grid; a weight is 1 between two free pixels.
+        let free = |is_fixed: &bool| if *is_fixed { 0.0 } else { 1.0 };
+        let stencils = &mut fine.row_stencils;
+        for y in 0..height {
+            let cells = y * width..(y + 1) * width;
+            let row = &fixed[cells.clone()];
+            let vertical = f32::from(u8::from(y > 0) + u8::from(y + 1 < height));
+            let diagonals = &mut stencils.diagonal[cells.clone()];
+            for (d, is_fixed) in diagonals.iter_mut().zip(row) {
+                *d = free(is_fixed) * (vertical + 2.0);
+            }
+            // The ends have one horizontal neighbour fewer (a single column none).
+            diagonals[0] -= free(&row[0]);
+            diagonals[width - 1] -= free(&row[width - 1]);
+            let easts = &mut stencils.east[cells.clone()];
+            for (e, pair) in easts.iter_mut().zip(row.windows(2)) {
+                *e = free(&pair[0]) * free(&pair[1]);
+            }
+            easts[width - 1] = 0.0;
+            let souths = &mut stencils.south[cells];
+            if y + 1 < height {
+                let below = &fixed[(y + 1) * width..(y + 2) * width];
+                for ((s, is_fixed), below) in souths.iter_mut().zip(row).zip(below) {
+                    *s = free(is_fixed) * free(below);
+                }
+            } else {
+                souths.fill(0.0);
+            }
+        }
+        fine.fill_planes();
+
+        if let Some(first) = self.levels.first_mut() {
+            coarsen(&self.fine, &mut first.op);
+        }
+        for depth in 1..self.levels.len() {
+            let (finer, coarser) = self.levels.split_at_mut(depth);
+            coarsen(&finer[depth - 1].op, &mut coarser[0].op);
+        }
+        match self.levels.last() {
+            Some(level) => self.coarsest.build(&level.op),
+            None => self.coarsest.build(&self.fine),
+        }
+    }
+
+    /// `z = B r` on the pixels, `B` the symmetric positive definite cycle from a zero start;
+    /// returns the per-channel `r . z`.
+    pub(crate) fn precondition<const N: usize>(
+        &mut self,
+        r: &mut [f32],
+        z: &mut [f32],
+    ) -> [f64; N] {
+        self.start_cycle::<N>(r, z, None);
+        self.finish_cycle::<N>(r, z)
+    }
+
+    /// The conjugate gradients' update `u += alpha p`, `r -= alpha A p`, and the first half of
+    /// the cycle `z = B r` on the new `r`, in one pass; returns the per-channel `r . r` after
+    /// the update. If `r` is not yet small enough, [`Hierarchy::finish_cycle`] completes `z`.
+    pub(crate) fn update_and_smooth<const N: usize>(
+        &mut self,
+        alpha: [f32; N],
+        p: &[f32],
+        u: &mut [f32],
+        r: &mut [f32],
+        z: &mut [f32],
+    ) -> [f64; N] {
+        self.start_cycle::<N>(r, z, Some(Update { alpha, p, u }))
+    }
+
+    /// The fine level's smoothing and restriction (after `update`, if any).
+    fn start_cycle<const N: usize>(
+        &mut self,
+        r: &mut [f32],
+        z: &mut [f32],
+        update: Option<Update<N>>,
+    ) -> [f64; N] {
+        let fine = &self.fine;
+        let scratch = &mut self.fine_scratch;
+        match self.levels.first_mut() {
+            Some(next) => {
+                let sweeps = Sweeps {
+                    count: FINE_SWEEPS,
+                    zero_start: true,
+                };
+                let coarse = Restriction {
+                    layout: &next.op.layout,
+                    b: &mut next.b,
+                };
+                fine.smooth_and_restrict::<N>(r, z, sweeps, scratch, coarse, update)
+            }
+            None => {
+                // No coarse level: the cycle is the exact solve, all in `finish_cycle`.
+                let mut squares = [0.0; N];
+                if let Some(mut update) = update {
+                    let span = fine.layout.span;
+                    for yp in 1..=fine.layout.height {
+                        fine.update_row::<N>(
+                            yp,
+                            &mut update,
+                            r,
+                            &mut scratch[..span],
+                            &mut squares,
+                        );
+                    }
+                }
+                squares
+            }
+        }
+    }
+
+    /// The rest of the cycle after [`Hierarchy::start_cycle`]: the coarse correction and the
+    /// post-smoothing; returns the per-channel `r . z`.
+    pub(crate) fn finish_cycle<const N: usize>(&mut self, r: &[f32], z: &mut [f32]) -> [f64; N] {
+        let mut coarsest = CoarsestSolve {
+            cells: &self.coarsest.cells,
+            factor: &self.coarsest.factor,
+            rhs: &mut self.coarsest.rhs,
+        };
+        let fine = &self.fine;
+        let Some((next, rest)) = self.levels.split_first_mut() else {
+            coarsest.solve::<N>(fine, r, z);
+            return channel_dots::<N>(fine.layout.span, r, z);
+        };
+        let scratch = &mut self.fine_scratch;
+        visit_coarser::<N>(next, rest, &mut coarsest);
+        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, scratch, &next.op.layout, &next.x)
+    }
+
+    /// Nested iteration, the start of a solve: `u += P x_1` at the unknowns, `x_1` an
+    /// approximate solution of `A_1 x_1 = P^T r` on the first coarse level, the Galerkin problem
+    /// of the residual `r = b - A u` (nothing when there is no coarse level). `x_1` comes from
+    /// full multigrid: the right-hand side restricted to every level, the coarsest solved
+    /// exactly, then level by level upwards the solution interpolated and improved by cycles
+    /// ([`NESTED_CYCLES`] on the first coarse level, one below).
+    ///
+    /// `P x_1` is close to the energy projection of the error onto the piecewise-constant
+    /// functions, so what is left is mostly the jumps between blocks, which the first smoothing
+    /// removes.
+    pub(crate) fn add_coarse_solution<const N: usize>(&mut self, r: &[f32], u: &mut [f32]) {
+        let fine = &self.fine;
+        let Some(first) = self.levels.first_mut() else {
+            return;
+        };
+        let first_layout = first.op.layout;
+        restrict_all::<N>(
+            &fine.layout,
+            r,
+            &first_layout,
+            &mut first.b,
+            &mut self.fine_scratch,
+        );
+        // The right-hand side on every coarser level.
+        for depth in 1..self.levels.len() {
+            let (finer, coarser) = self.levels.split_at_mut(depth);
+            let (finer, coarser) = (&mut finer[depth - 1], &mut coarser[0]);
+            let layout = coarser.op.layout;
+            restrict_all::<N>(
+                &finer.op.layout,
+                &finer.b,
+                &layout,
+                &mut coarser.b,
+                &mut finer.scratch,
+            );
+        }
+        let mut coarsest = CoarsestSolve {
+            cells: &self.coarsest.cells,
+            factor: &self.coarsest.factor,
+            rhs: &mut self.coarsest.rhs,
+        };
+        // Full multigrid: the coarsest level exactly, then up, level by level: interpolate, cycle.
+        let last = self.levels.len() - 1;
+        {
+            let level = &mut self.levels[last];
+            coarsest.solve::<N>(&level.op, &level.b, &mut level.x);
+        }
+        for index in (0..last).rev() {
+            let (upper, lower) = self.levels.split_at_mut(index + 1);
+            let (level, below) = (&mut upper[index], &lower[0]);
+            level.x.fill(0.0);
+            for yp in 1..=level.op.layout.height {
+                level.op.add_correction::<N>(
+                    &mut level.x,
+                    yp,
+                    1.0,
+                    &mut level.scratch,
+                    &below.op.layout,
+                    &below.x,
+                );
+            }
+            let cycles = if index == 0 { NESTED_CYCLES } else { 1 };
+            for _ in 0..cycles {
+                cycle::<N>(level, lower, &mut coarsest, false);
+            }
+        }
+        let first = &self.levels[0];
+        for yp in 1..=fine.layout.height {
+            fine.add_correction::<N>(u, yp, 1.0, &mut self.fine_scratch, &first_layout, &first.x);
+        }
+    }
+}
+
+/// Solves for `level.x` from `level.b` (already restricted): [`COARSE_VISITS`] cycles from
+/// zero, or exactly when `level` is the coarsest.
+fn visit_coarser<const N: usize>(
+    level: &mut Level,
+    coarser: &mut [Level],
+    coarsest: &mut CoarsestSolve,
+) {
+    if coarser.is_empty() {
+        coarsest.solve::<N>(&level.op, &level.b, &mut level.x);
+        return;
+    }
+    for visit in 0..COARSE_VISITS {
+        cycle::<N>(level, coarser, coarsest, visit == 0);
+    }
+}
+
+/// One cycle on a coarse level: smoothing and restriction, the coarser level's correction,
+/// interpolation and smoothing. Improves `level.x` (taken as 0 with `zero_start`).
+fn cycle<const N: usize>(
+    level: &mut Level,
+    coarser: &mut [Level],
+    coarsest: &mut CoarsestSolve,
+    zero_start: bool,
+) {
+    let (next, rest) = coarser.split_first_mut().expect("a coarser level");
+    let Level { op, x, b, scratch } = level;
+    let sweeps = Sweeps {
+        count: COARSE_SWEEPS,
+        zero_start,
+    };
+    let coarse = Restriction {
+        layout: &next.op.layout,
+        b: &mut next.b,
+    };
+    op.smooth_and_restrict::<N>(b, x, sweeps, scratch, coarse, None);
+    visit_coarser::<N>(next, rest, coarsest);
+    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, &next.op.layout, &next.x);
+}

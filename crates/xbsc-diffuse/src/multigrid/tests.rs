@@ -1,0 +1,225 @@
+use super::*;
+
+/// A deterministic generator in `[0, 1)` (a 64-bit LCG), so the tests need no dependency.
+struct Lcg(u64);
+
+impl Lcg {
+    fn unit(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// A hierarchy for a `width` x `height` grid of `N` channels with about a third of the
+/// pixels fixed, the first always.
+fn hierarchy<const N: usize>(width: usize, height: usize, seed: u64) -> Hierarchy {
+    let mut rng = Lcg(seed);
+    let mut fixed: Vec<bool> = (0..width * height).map(|_| rng.unit() < 0.3).collect();
+    // At least one, so that the problem is nonsingular even on a tiny grid.
+    fixed[0] = true;
+    let mut hierarchy = Hierarchy::default();
+    hierarchy.build(width, height, N, &fixed).unwrap();
+    hierarchy
+}
+
+/// Random values at the unknowns of `op`, 0 elsewhere (the solver's invariant).
+fn random_vector<const N: usize>(op: &Operator, rng: &mut Lcg) -> Vec<f32> {
+    let layout = op.layout;
+    let mut x = vec![0.0; layout.len(N)];
+    for y in 0..layout.height {
+        for column in 0..layout.width {
+            if op.is_unknown(column, y) {
+                for k in 0..N {
+                    x[layout.index(N, column, y, k)] = rng.unit() - 0.5;
+                }
+            }
+        }
+    }
+    x
+}
+
+fn assert_close(a: f32, b: f32, what: &str) {
+    assert!((a - b).abs() < 1e-5, "{what}: {a} against {b}");
+}
+
+#[test]
+fn the_row_kernels_apply_the_exact_stencils() {
+    for (width, height) in [(13, 9), (12, 10), (1, 7), (6, 1)] {
+        let hierarchy = hierarchy::<3>(width, height, 1);
+        let mut rng = Lcg(2);
+        let mut operators = vec![&hierarchy.fine];
+        operators.extend(hierarchy.levels.iter().map(|level| &level.op));
+        for op in operators {
+            let layout = op.layout;
+            let x = random_vector::<3>(op, &mut rng);
+            let mut out = vec![0.0; layout.len(3)];
+            op.apply::<3>(&x, &mut out);
+            for y in 0..layout.height {
+                for column in 0..layout.width {
+                    for k in 0..3 {
+                        assert_close(
+                            out[layout.index(3, column, y, k)],
+                            op.apply_at::<3>(&x, column, y, k),
+                            &format!("{width}x{height}, cell ({column}, {y}) channel {k}"),
+                        );
+                    }
+                }
+            }
+            // A x stays 0 off the cells (padding and unused slots).
+            let mut on_cells = vec![false; out.len()];
+            for y in 0..layout.height {
+                for column in 0..layout.width {
+                    for k in 0..3 {
+                        on_cells[layout.index(3, column, y, k)] = true;
+                    }
+                }
+            }
+            for (slot, (&value, &cell)) in out.iter().zip(&on_cells).enumerate() {
+                assert!(
+                    cell || value == 0.0,
+                    "slot {slot} off the cells holds {value}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_coarse_operator_is_the_galerkin_product() {
+    // A_c x_c = P^T A P x_c, P the piecewise-constant interpolation onto the unknowns.
+    let hierarchy = hierarchy::<4>(11, 14, 3);
+    let mut rng = Lcg(4);
+    let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0].op);
+    let (fl, cl) = (fine.layout, coarse.layout);
+    let xc = random_vector::<4>(coarse, &mut rng);
+    let mut x = vec![0.0; fl.len(4)];
+    for y in 0..fl.height {
+        for column in 0..fl.width {
+            if fine.is_unknown(column, y) {
+                for k in 0..4 {
+                    x[fl.index(4, column, y, k)] = xc[cl.index(4, column / 2, y / 2, k)];
+                }
+            }
+        }
+    }
+    let mut ax = vec![0.0; fl.len(4)];
+    fine.apply::<4>(&x, &mut ax);
+    let mut restricted = vec![0.0f32; cl.len(4)];
+    for y in 0..fl.height {
+        for column in 0..fl.width {
+            for k in 0..4 {
+                restricted[cl.index(4, column / 2, y / 2, k)] += ax[fl.index(4, column, y, k)];
+            }
+        }
+    }
+    let mut axc = vec![0.0; cl.len(4)];
+    coarse.apply::<4>(&xc, &mut axc);
+    for y in 0..cl.height {
+        for column in 0..cl.width {
+            for k in 0..4 {
+                let q = cl.index(4, column, y, k);
+                assert_close(axc[q], restricted[q], &format!("cell ({column}, {y})"));
+            }
+        }
+    }
+}
+
+#[test]
+fn the_nested_iteration_leaves_a_residual_orthogonal_to_the_coarse_space() {
+    // 12 x 10 pixels coarsen once, to 6 x 5 cells, solved exactly: then P^T (b - A u) = 0
+    // after u = P A_1^-1 P^T b (Galerkin orthogonality).
+    let mut hierarchy = hierarchy::<3>(12, 10, 7);
+    assert_eq!(hierarchy.depth(), 2);
+    let mut rng = Lcg(8);
+    let b = random_vector::<3>(&hierarchy.fine, &mut rng);
+    let mut u = vec![0.0; hierarchy.fine.layout.len(3)];
+    hierarchy.add_coarse_solution::<3>(&b, &mut u);
+    let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0].op);
+    let (fl, cl) = (fine.layout, coarse.layout);
+    let mut r = vec![0.0; fl.len(3)];
+    fine.residual::<3>(&u, &b, &mut r);
+    let mut restricted = vec![0.0f32; cl.len(3)];
+    let mut restricted_b = vec![0.0f32; cl.len(3)];
+    for y in 0..fl.height {
+        for column in 0..fl.width {
+            for k in 0..3 {
+                let (p, q) = (fl.index(3, column, y, k), cl.index(3, column / 2, y / 2, k));
+                restricted[q] += r[p];
+                restricted_b[q] += b[p];
+            }
+        }
+    }
+    let size = |v: &[f32]| v.iter().fold(0.0f32, |m, &x| m.max(x.abs()));
+    assert!(size(&restricted_b) > 0.1);
+    assert!(size(&restricted) < 1e-5, "{}", size(&restricted));
+    assert!(u.iter().any(|&v| v != 0.0));
+    // The correction leaves the fixed pixels at 0.
+    for y in 0..fl.height {
+        for column in 0..fl.width {
+            if !fine.is_unknown(column, y) {
+                assert_eq!(u[fl.index(3, column, y, 0)], 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_red_black_sweep_leaves_no_residual_at_the_black_cells() {
+    // What lets the restriction compute the residual at the red cells only.
+    let hierarchy = hierarchy::<3>(12, 10, 5);
+    let mut rng = Lcg(6);
+    let fine = &hierarchy.fine;
+    let layout = fine.layout;
+    let b = random_vector::<3>(fine, &mut rng);
+    let mut x = vec![0.0; layout.len(3)];
+    for yp in 1..=layout.height {
+        fine.relax_row_from_zero::<3>(&mut x, &b, yp);
+    }
+    for yp in 1..=layout.height {
+        fine.relax_row::<3>(&mut x, &b, yp, 1);
+    }
+    let mut r = vec![0.0; layout.len(3)];
+    fine.residual::<3>(&x, &b, &mut r);
+    let mut red_residual = 0.0f32;
+    for y in 0..layout.height {
+        for column in 0..layout.width {
+            let value = r[layout.index(3, column, y, 0)].abs();
+            if (column + y) & 1 == 1 {
+                assert!(value < 1e-5, "black ({column}, {y}): {value}");
+            } else {
+                red_residual = red_residual.max(value);
+            }
+        }
+    }
+    assert!(red_residual > 1e-3, "the red residual is {red_residual}");
+}
+
+#[test]
+fn a_preconditioner_cycle_is_symmetric() {
+    // (B b1) . b2 == b1 . (B b2): what the conjugate gradients need of it.
+    let mut hierarchy = hierarchy::<3>(37, 29, 9);
+    assert!(hierarchy.depth() >= 3);
+    let mut rng = Lcg(10);
+    let mut b1 = random_vector::<3>(&hierarchy.fine, &mut rng);
+    let mut b2 = random_vector::<3>(&hierarchy.fine, &mut rng);
+    let len = hierarchy.fine.layout.len(3);
+    let (mut z1, mut z2) = (vec![0.0; len], vec![0.0; len]);
+    hierarchy.precondition::<3>(&mut b1, &mut z1);
+    hierarchy.precondition::<3>(&mut b2, &mut z2);
+    let span = hierarchy.fine.layout.span;
+    let (a, b) = (
+        channel_dots::<3>(span, &z1, &b2),
+        channel_dots::<3>(span, &b1, &z2),
+    );
+    for k in 0..3 {
+        assert!(
+            (a[k] - b[k]).abs() < 1e-4 * a[k].abs().max(1.0),
+            "channel {k}: {} against {}",
+            a[k],
+            b[k]
+        );
+    }
+}
