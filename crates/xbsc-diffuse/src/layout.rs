@@ -81,37 +81,54 @@ impl Layout {
         self.row(channels, y + 1, (x + y) & 1, k) + 1 + x / 2
     }
 
-    /// Copies `values` (`N` interleaved per cell, row by row) into the cells of the vector
-    /// `x`; the padding is left as it is.
-    pub(crate) fn scatter<const N: usize>(&self, values: &[f32], x: &mut [f32]) {
+    /// Copies channel `channel` of `values` (`channels` interleaved per cell, row by row) into
+    /// the cells of the one-channel vector `x`; the padding is left as it is.
+    pub(crate) fn scatter_channel(
+        &self,
+        values: &[f32],
+        channels: usize,
+        channel: usize,
+        x: &mut [f32],
+    ) {
+        let row_len = self.width * channels;
         for yp in 1..=self.height {
-            let source = &values[(yp - 1) * self.width * N..yp * self.width * N];
+            let source = &values[(yp - 1) * row_len..yp * row_len];
             for colour in 0..2 {
                 let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
-                for k in 0..N {
-                    let start = self.row(N, yp, colour, k) + 1;
-                    // `skip`, not a slice: a row one cell wide has no cell at shift 1.
-                    let cells = source.iter().skip(shift * N + k).step_by(2 * N);
-                    for (slot, &value) in x[start..start + n].iter_mut().zip(cells) {
-                        *slot = value;
-                    }
+                let start = self.row(1, yp, colour, 0) + 1;
+                // `skip`, not a slice: a row one cell wide has no cell at shift 1.
+                let cells = source
+                    .iter()
+                    .skip(shift * channels + channel)
+                    .step_by(2 * channels);
+                for (slot, &value) in x[start..start + n].iter_mut().zip(cells) {
+                    *slot = value;
                 }
             }
         }
     }
 
-    /// Row `y` (unpadded) of the vector `x` into `values` (`N` interleaved per cell): the
-    /// inverse of [`Layout::scatter`], a row at a time.
-    pub(crate) fn gather_row<const N: usize>(&self, x: &[f32], y: usize, values: &mut [f32]) {
+    /// Row `y` (unpadded) of the one-channel vector `x` into channel `channel` of `values`
+    /// (`channels` interleaved per cell): the inverse of [`Layout::scatter_channel`], a row at
+    /// a time.
+    pub(crate) fn gather_channel_row(
+        &self,
+        x: &[f32],
+        y: usize,
+        channels: usize,
+        channel: usize,
+        values: &mut [f32],
+    ) {
         let yp = y + 1;
         for colour in 0..2 {
             let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
-            for k in 0..N {
-                let start = self.row(N, yp, colour, k) + 1;
-                let cells = values.iter_mut().skip(shift * N + k).step_by(2 * N);
-                for (value, &slot) in cells.zip(&x[start..start + n]) {
-                    *value = slot;
-                }
+            let start = self.row(1, yp, colour, 0) + 1;
+            let cells = values
+                .iter_mut()
+                .skip(shift * channels + channel)
+                .step_by(2 * channels);
+            for (value, &slot) in cells.zip(&x[start..start + n]) {
+                *value = slot;
             }
         }
     }

@@ -1,27 +1,34 @@
 //! Solving the diffusion problem: multigrid-preconditioned conjugate gradients on the free
 //! pixels, and BiCGSTAB (the method of the XBSC paper) as a baseline.
+//!
+//! The channels are independent problems with one operator: the hierarchy is built once, and
+//! each channel is solved on its own, with vectors of one channel (a third of the memory of
+//! all channels at once, and the smaller working set runs faster), each to its own
+//! convergence. What a channel computes depends on nothing but its own data, so the result is
+//! the same to the bit however many channels run at the same time.
 
 use crate::constraints::Constraints;
 use crate::grid::{try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
-use crate::multigrid::Hierarchy;
+use crate::multigrid::{Hierarchy, Workspace};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::DiffuseError;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count: about 100 bytes per pixel for RGB, 125 for RGBA.
+/// pixel count (see [`Solver::bytes_per_pixel`]).
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
-    rgb: Vectors<3>,
-    rgba: Vectors<4>,
+    /// The vectors of the channels being solved, one set for each channel solved at the same
+    /// time.
+    spaces: Vec<ChannelSpace>,
 }
 
-/// The iteration vectors on the pixels, `N` channels, in the finest level's layout (see
-/// [`crate::multigrid::Layout`]).
+/// One channel's iteration vectors on the pixels, in the finest level's layout (see
+/// [`crate::layout::Layout`]), and the coarse levels' vectors.
 #[derive(Default)]
-struct Vectors<const N: usize> {
+struct ChannelSpace {
     u: Vec<f32>,
     b: Vec<f32>,
     r: Vec<f32>,
@@ -29,6 +36,16 @@ struct Vectors<const N: usize> {
     p: Vec<f32>,
     /// One row, for the products of [`Hierarchy::update_direction`].
     row: Vec<f32>,
+    cycle: Workspace,
+}
+
+/// What the solve of one channel did.
+#[derive(Clone, Copy, Debug, Default)]
+struct ChannelOutcome {
+    iterations: usize,
+    /// `||b - A u||_2`, recomputed from the solution.
+    residual: f64,
+    converged: bool,
 }
 
 /// `solve` with a fresh [`Solver`]; see [`Solver::solve`].
@@ -52,8 +69,7 @@ impl Solver {
         Ok(Solver {
             grid: Grid::new(width, height, channels)?,
             hierarchy: Hierarchy::default(),
-            rgb: Vectors::default(),
-            rgba: Vectors::default(),
+            spaces: Vec::new(),
         })
     }
 
@@ -61,8 +77,7 @@ impl Solver {
         self.grid
     }
 
-    /// Solves the Laplace equation on the free pixels of `constraints`, channel by channel (all
-    /// channels in one pass over memory).
+    /// Solves the Laplace equation on the free pixels of `constraints`, channel by channel.
     ///
     /// The discrete problem: for every free pixel `p`, `sum_{q ~ p} (u_p - u_q) = 0` over its
     /// 4-neighbours `q` inside the grid (zero flux through the border), fixed pixels holding
@@ -70,11 +85,10 @@ impl Solver {
     /// solution) is the initial guess at the free pixels; without it the iteration starts from 0.
     /// Either way [`Method::Multigrid`] first adds the solution of the first coarse level's
     /// problem for the initial residual (nested iteration), then iterates. With the default
-    /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048; with a
-    /// short stroke drawn on it, 3 from 0 and 2 from the previous solution. A warm start saves
-    /// no more, since the change an edit makes needs about as large a reduction (relative to
-    /// the whole right-hand side) as the nested start leaves from 0; [`crate::Resolver::resolve`] saves
-    /// more, by solving only the regions the edit touches.
+    /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048. A warm
+    /// start saves little, since the change an edit makes needs about as large a reduction
+    /// (relative to the whole right-hand side) as the nested start leaves from 0;
+    /// [`crate::Resolver::resolve`] saves more, by solving only the regions the edit touches.
     ///
     /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
     /// region of free pixels then touches a fixed pixel (its neighbours outside it are all fixed,
@@ -82,7 +96,8 @@ impl Solver {
     /// problem, so that is an error, [`DiffuseError::NoFixedPixels`].
     ///
     /// Errors: the constraints were made for another grid, no pixel is fixed, a fixed or
-    /// warm-start value is not finite, a warm start of the wrong length, options out of range.
+    /// warm-start value is not finite, a warm start of the wrong length, options out of range,
+    /// and [`DiffuseError::OutOfMemory`] when a buffer cannot be allocated.
     pub fn solve(
         &mut self,
         constraints: &Constraints,
@@ -91,62 +106,93 @@ impl Solver {
     ) -> Result<Solution, DiffuseError> {
         let grid = self.grid;
         validate(grid, constraints, options, warm_start)?;
+        let channels = grid.channels();
         self.hierarchy.build(
             grid.width() as usize,
             grid.height() as usize,
-            grid.channels(),
             constraints.fixed_mask(),
         )?;
-        let mut stats = SolveStats {
-            iterations: 0,
-            residual: 0.0,
-            converged: true,
-            levels: self.hierarchy.depth(),
-            fixed_pixels: constraints.fixed_count(),
-            free_pixels: grid.pixel_count() - constraints.fixed_count(),
+        let free_pixels = grid.pixel_count() - constraints.fixed_count();
+        let b_norm = rhs_norms(constraints).into_iter().fold(0.0f64, f64::max);
+        let problem = ChannelProblem {
+            hierarchy: &self.hierarchy,
+            constraints,
+            options,
+            warm_start,
+            target: f64::from(options.tolerance) * b_norm,
+            free_pixels,
         };
-        let values = match grid.channels() {
-            3 => self.rgb.solve(
-                &mut self.hierarchy,
-                constraints,
-                options,
-                warm_start,
-                &mut stats,
-            )?,
-            _ => self.rgba.solve(
-                &mut self.hierarchy,
-                constraints,
-                options,
-                warm_start,
-                &mut stats,
-            )?,
-        };
-        if options.method == Method::BiCgStab {
-            stats.levels = 1;
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(grid.value_count())
+            .map_err(|_| DiffuseError::OutOfMemory {
+                bytes: grid.value_count() * std::mem::size_of::<f32>(),
+            })?;
+        values.resize(grid.value_count(), 0.0);
+        if self.spaces.is_empty() {
+            self.spaces.push(ChannelSpace::default());
         }
+        let mut outcomes = [ChannelOutcome::default(); 4];
+        for (channel, outcome) in outcomes.iter_mut().enumerate().take(channels) {
+            let space = &mut self.spaces[0];
+            *outcome = space.solve(&problem, channel)?;
+            space.gather(&self.hierarchy, channel, channels, &mut values);
+        }
+        // The fixed pixels hold exactly their values (`u` is 0 there).
+        for ((out, fixed_value), &is_fixed) in values
+            .chunks_exact_mut(channels)
+            .zip(constraints.values().chunks_exact(channels))
+            .zip(constraints.fixed_mask())
+        {
+            if is_fixed {
+                out.copy_from_slice(fixed_value);
+            }
+        }
+        let outcomes = &outcomes[..channels];
+        let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
+        let stats = SolveStats {
+            iterations: outcomes.iter().map(|o| o.iterations).max().unwrap_or(0),
+            residual: if b_norm > 0.0 { residual / b_norm } else { 0.0 },
+            converged: outcomes.iter().all(|o| o.converged),
+            levels: match options.method {
+                Method::Multigrid => self.hierarchy.depth(),
+                Method::BiCgStab => 1,
+            },
+            fixed_pixels: constraints.fixed_count(),
+            free_pixels,
+        };
         Ok(Solution {
             width: grid.width(),
             height: grid.height(),
-            channels: grid.channels(),
+            channels,
             values,
             stats,
         })
     }
 }
 
-impl<const N: usize> Vectors<N> {
-    /// Solves with `hierarchy` built for `constraints`; fills in `stats` and returns the values.
+/// What every channel's solve shares.
+struct ChannelProblem<'a> {
+    hierarchy: &'a Hierarchy,
+    constraints: &'a Constraints,
+    options: &'a SolveOptions,
+    warm_start: Option<&'a [f32]>,
+    /// The residual norm every channel must reach: the tolerance times the largest channel's
+    /// `||b||` (or the rounding floor, should that be larger).
+    target: f64,
+    free_pixels: usize,
+}
+
+impl ChannelSpace {
+    /// Solves channel `channel` of `problem` into `u`.
     fn solve(
         &mut self,
-        hierarchy: &mut Hierarchy,
-        constraints: &Constraints,
-        options: &SolveOptions,
-        warm_start: Option<&[f32]>,
-        stats: &mut SolveStats,
-    ) -> Result<Vec<f32>, DiffuseError> {
+        problem: &ChannelProblem,
+        channel: usize,
+    ) -> Result<ChannelOutcome, DiffuseError> {
+        let hierarchy = problem.hierarchy;
         let layout = hierarchy.fine.layout;
-        let span = layout.span;
-        let cells = layout.len(N);
+        let (span, cells) = (layout.span, layout.len(1));
         for buffer in [
             &mut self.u,
             &mut self.b,
@@ -160,201 +206,185 @@ impl<const N: usize> Vectors<N> {
                 try_refill(buffer, cells, 0.0)?;
             }
         }
-        try_refill(&mut self.row, span, 0.0)?;
-        self.load(hierarchy, constraints, warm_start);
-
-        let b_norm = norms::<N>(span, &self.b).into_iter().fold(0.0f64, f64::max);
-        if stats.free_pixels > 0 {
-            if b_norm == 0.0 {
-                // A nonsingular system with a zero right-hand side: u = 0 exactly.
-                self.u.fill(0.0);
-            } else {
-                let target = f64::from(options.tolerance) * b_norm;
-                // The recurrences update the residual rather than recompute it, and in f32 the
-                // two drift apart: when a method stops, check the true residual and restart
-                // from it if it is still too large. "Too large" is above the tolerance and
-                // above what rounding the solution to f32 leaves (see `rounding_floor`).
-                let mut iterations = 0;
-                // r = b - A u; from a zero start, b itself.
-                let mut residual_norms = if warm_start.is_none() {
-                    self.r.copy_from_slice(&self.b);
-                    norms::<N>(span, &self.b)
-                } else {
-                    hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r)
-                };
-                // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and
-                // for the change a warm start leaves alike.
-                let unconverged = residual_norms.iter().any(|&norm| norm > target);
-                if options.method == Method::Multigrid && unconverged {
-                    hierarchy.add_coarse_solution::<N>(&self.r, &mut self.u);
-                    residual_norms = hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r);
-                }
-                let b_norms = norms::<N>(span, &self.b);
-                let (residual, converged) = loop {
-                    let floor = rounding_floor::<N>(span, &self.u, &b_norms);
-                    let thresholds = floor.map(|f| f.max(target));
-                    let converged = residual_norms
-                        .iter()
-                        .zip(&thresholds)
-                        .all(|(norm, threshold)| norm <= threshold);
-                    if converged || iterations >= options.max_iterations {
-                        let residual = residual_norms.into_iter().fold(0.0f64, f64::max);
-                        break (residual / b_norm, converged);
-                    }
-                    let left = options.max_iterations - iterations;
-                    iterations += match options.method {
-                        Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
-                        Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left),
-                    };
-                    residual_norms = hierarchy.fine.residual::<N>(&self.u, &self.b, &mut self.r);
-                };
-                stats.iterations = iterations;
-                stats.residual = residual;
-                stats.converged = converged;
-            }
+        if self.row.len() != span {
+            try_refill(&mut self.row, span, 0.0)?;
         }
+        self.cycle.fit(hierarchy, 1)?;
+        self.load(problem, channel);
 
-        let grid = constraints.grid();
-        let width = grid.width() as usize;
-        let mut values = Vec::new();
-        values
-            .try_reserve_exact(grid.value_count())
-            .map_err(|_| DiffuseError::OutOfMemory {
-                bytes: grid.value_count() * std::mem::size_of::<f32>(),
-            })?;
-        // Row by row through a scratch row, so the fresh memory is written once, in order.
-        let mut row = try_filled(width * N, 0.0f32)?;
-        let fixed_values = constraints.values().chunks_exact(width * N);
-        let fixed_rows = constraints.fixed_mask().chunks_exact(width);
-        for (y, (fixed_row_values, fixed_row)) in fixed_values.zip(fixed_rows).enumerate() {
-            layout.gather_row::<N>(&self.u, y, &mut row);
-            for ((out, fixed_value), &is_fixed) in row
-                .chunks_exact_mut(N)
-                .zip(fixed_row_values.chunks_exact(N))
-                .zip(fixed_row)
-            {
-                if is_fixed {
-                    out.copy_from_slice(fixed_value);
-                }
-            }
-            values.extend_from_slice(&row);
+        let mut outcome = ChannelOutcome {
+            converged: true,
+            ..ChannelOutcome::default()
+        };
+        let b_norms = norms(span, &self.b);
+        if problem.free_pixels == 0 || b_norms[0] == 0.0 {
+            // Nothing free, or a nonsingular system with a zero right-hand side: u = 0 exactly.
+            self.u.fill(0.0);
+            return Ok(outcome);
         }
-        Ok(values)
+        let options = problem.options;
+        let target = problem.target;
+        // The recurrences update the residual rather than recompute it, and in f32 the two
+        // drift apart: when a method stops, check the true residual and restart from it if it
+        // is still too large. "Too large" is above the target and above what rounding the
+        // solution to f32 leaves (see `rounding_floor`).
+        let mut iterations = 0;
+        // r = b - A u; from a zero start, b itself.
+        let mut residual_norms = if problem.warm_start.is_none() {
+            self.r.copy_from_slice(&self.b);
+            b_norms
+        } else {
+            hierarchy.fine.residual::<1>(&self.u, &self.b, &mut self.r)
+        };
+        // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and for
+        // the change a warm start leaves alike.
+        if options.method == Method::Multigrid && residual_norms[0] > target {
+            hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, &mut self.u);
+            residual_norms = hierarchy.fine.residual::<1>(&self.u, &self.b, &mut self.r);
+        }
+        loop {
+            let floor = rounding_floor(span, &self.u, &b_norms);
+            let thresholds = floor.map(|f| f.max(target));
+            let converged = converged(&residual_norms, &thresholds);
+            if converged || iterations >= options.max_iterations {
+                outcome.iterations = iterations;
+                outcome.residual = residual_norms[0];
+                outcome.converged = converged;
+                return Ok(outcome);
+            }
+            let left = options.max_iterations - iterations;
+            iterations += match options.method {
+                Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
+                Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left)?,
+            };
+            residual_norms = hierarchy.fine.residual::<1>(&self.u, &self.b, &mut self.r);
+        }
     }
 
     /// Fills `b` (the sum of the fixed neighbours' values at each unknown, 0 elsewhere) and the
-    /// initial `u` (the warm start or 0 at the unknowns, 0 elsewhere).
-    fn load(
-        &mut self,
-        hierarchy: &Hierarchy,
-        constraints: &Constraints,
-        warm_start: Option<&[f32]>,
-    ) {
-        let fine = &hierarchy.fine;
+    /// initial `u` (the warm start or 0 at the unknowns, 0 elsewhere) for `channel`.
+    fn load(&mut self, problem: &ChannelProblem, channel: usize) {
+        let fine = &problem.hierarchy.fine;
         let layout = fine.layout;
+        let channels = problem.constraints.channels();
         // f, the fixed values, in r until the iteration starts; `Constraints` keeps 0 at the
         // free pixels, so f is 0 at the unknowns. Since the diagonal is 0 where f is not and
         // the pixels' weights are all 1, (A f)_p at an unknown p is minus the sum of its fixed
         // neighbours' values: b = -A f.
         let f = &mut self.r;
-        layout.scatter::<N>(constraints.values(), f);
-        fine.apply_negated::<N>(f, &mut self.b);
-        match warm_start {
+        layout.scatter_channel(problem.constraints.values(), channels, channel, f);
+        fine.apply_negated::<1>(f, &mut self.b);
+        match problem.warm_start {
             Some(warm) => {
-                layout.scatter::<N>(warm, &mut self.u);
-                fine.keep_unknowns::<N>(&mut self.u);
+                layout.scatter_channel(warm, channels, channel, &mut self.u);
+                fine.keep_unknowns::<1>(&mut self.u);
             }
             None => self.u.fill(0.0),
         }
     }
 
-    /// Preconditioned conjugate gradients from `u` with `r = b - A u` not yet small enough, one
-    /// independent recurrence per lane; returns the iteration count (at least 1).
+    /// Channel `channel` of `values` (`channels` interleaved per pixel) from `u`.
+    fn gather(&self, hierarchy: &Hierarchy, channel: usize, channels: usize, values: &mut [f32]) {
+        let layout = hierarchy.fine.layout;
+        let row_len = layout.width * channels;
+        for (y, row) in values.chunks_exact_mut(row_len).enumerate() {
+            layout.gather_channel_row(&self.u, y, channels, channel, row);
+        }
+    }
+
+    /// Preconditioned conjugate gradients from `u` with `r = b - A u` not yet small enough;
+    /// returns the iteration count (at least 1).
     fn conjugate_gradients(
         &mut self,
-        hierarchy: &mut Hierarchy,
-        thresholds: &[f64; N],
+        hierarchy: &Hierarchy,
+        thresholds: &[f64; 1],
         max_iterations: usize,
     ) -> usize {
-        let Vectors {
-            u, r, z, p, row, ..
+        let ChannelSpace {
+            u,
+            r,
+            z,
+            p,
+            row,
+            cycle,
+            ..
         } = self;
-        let mut rz = hierarchy.precondition::<N>(r, z);
+        let mut rz = hierarchy.precondition::<1>(cycle, r, z);
         let mut beta = None;
         for iteration in 1..=max_iterations {
-            let pq = hierarchy.fine.update_direction::<N>(z, beta, p, row);
-            let alpha: [f32; N] = std::array::from_fn(|k| ratio(rz[k], pq[k]));
+            let pq = hierarchy.fine.update_direction::<1>(z, beta, p, row);
+            let alpha = [ratio(rz[0], pq[0])];
             // u += alpha p, r -= alpha A p, and the cycle's first half on the new r.
-            let r_norm_squared = hierarchy.update_and_smooth::<N>(alpha, p, u, r, z);
+            let r_norm_squared = hierarchy.update_and_smooth::<1>(cycle, alpha, p, u, r, z);
             if converged(&r_norm_squared.map(f64::sqrt), thresholds) || iteration == max_iterations
             {
                 return iteration;
             }
-            let rz_new = hierarchy.finish_cycle::<N>(r, z);
-            beta = Some(std::array::from_fn(|k| ratio(rz_new[k], rz[k])));
+            let rz_new = hierarchy.finish_cycle::<1>(cycle, r, z);
+            beta = Some([ratio(rz_new[0], rz[0])]);
             rz = rz_new;
         }
         max_iterations
     }
 
-    /// Unpreconditioned BiCGSTAB from `u` with `r = b - A u` not yet small enough, one
-    /// independent recurrence per channel; returns the iteration count (at least 1).
+    /// Unpreconditioned BiCGSTAB from `u` with `r = b - A u` not yet small enough; returns
+    /// the iteration count (at least 1).
     fn bicgstab(
         &mut self,
         hierarchy: &Hierarchy,
-        thresholds: &[f64; N],
+        thresholds: &[f64; 1],
         max_iterations: usize,
-    ) -> usize {
-        let Vectors {
+    ) -> Result<usize, DiffuseError> {
+        let ChannelSpace {
             u, r, z: r_hat, p, ..
         } = self;
         let op = &hierarchy.fine;
         let span = op.layout.span;
-        let mut v = vec![0.0f32; r.len()];
-        let mut s = vec![0.0f32; r.len()];
-        let mut t = vec![0.0f32; r.len()];
+        let mut v = try_filled(r.len(), 0.0f32)?;
+        let mut s = try_filled(r.len(), 0.0f32)?;
+        let mut t = try_filled(r.len(), 0.0f32)?;
         r_hat.copy_from_slice(r);
         p.fill(0.0);
-        let mut rho = [1.0f64; N];
-        let (mut alpha, mut omega) = ([1.0f32; N], [1.0f32; N]);
+        let mut rho = [1.0f64; 1];
+        let (mut alpha, mut omega) = ([1.0f32; 1], [1.0f32; 1]);
         // Rows of `span` slots, each of one channel.
         for iteration in 1..=max_iterations {
-            let rho_new = channel_dots::<N>(span, r_hat, r);
-            let beta: [f32; N] = std::array::from_fn(|k| {
+            let rho_new = channel_dots::<1>(span, r_hat, r);
+            let beta: [f32; 1] = std::array::from_fn(|k| {
                 ratio(rho_new[k], rho[k]) * ratio(f64::from(alpha[k]), f64::from(omega[k]))
             });
             rho = rho_new;
             for ((k, p_row), (r_row, v_row)) in
-                rows::<N>(p, span).zip(r.chunks_exact(span).zip(v.chunks_exact(span)))
+                rows::<1>(p, span).zip(r.chunks_exact(span).zip(v.chunks_exact(span)))
             {
                 for ((pi, ri), vi) in p_row.iter_mut().zip(r_row).zip(v_row) {
                     *pi = ri + beta[k] * (*pi - omega[k] * vi);
                 }
             }
-            op.apply::<N>(p, &mut v);
-            let r_hat_v = channel_dots::<N>(span, r_hat, &v);
+            op.apply::<1>(p, &mut v);
+            let r_hat_v = channel_dots::<1>(span, r_hat, &v);
             alpha = std::array::from_fn(|k| ratio(rho[k], r_hat_v[k]));
             for ((k, s_row), (r_row, v_row)) in
-                rows::<N>(&mut s, span).zip(r.chunks_exact(span).zip(v.chunks_exact(span)))
+                rows::<1>(&mut s, span).zip(r.chunks_exact(span).zip(v.chunks_exact(span)))
             {
                 for ((si, ri), vi) in s_row.iter_mut().zip(r_row).zip(v_row) {
                     *si = ri - alpha[k] * vi;
                 }
             }
-            if converged(&norms::<N>(span, &s), thresholds) {
-                for ((k, u_row), p_row) in rows::<N>(u, span).zip(p.chunks_exact(span)) {
+            if converged(&norms(span, &s), thresholds) {
+                for ((k, u_row), p_row) in rows::<1>(u, span).zip(p.chunks_exact(span)) {
                     for (ui, pi) in u_row.iter_mut().zip(p_row) {
                         *ui += alpha[k] * pi;
                     }
                 }
-                return iteration;
+                return Ok(iteration);
             }
-            op.apply::<N>(&s, &mut t);
-            let ts = channel_dots::<N>(span, &t, &s);
-            let tt = channel_dots::<N>(span, &t, &t);
+            op.apply::<1>(&s, &mut t);
+            let ts = channel_dots::<1>(span, &t, &s);
+            let tt = channel_dots::<1>(span, &t, &t);
             omega = std::array::from_fn(|k| ratio(ts[k], tt[k]));
             for (((k, u_row), r_row), ((p_row, s_row), t_row)) in
-                rows::<N>(u, span).zip(r.chunks_exact_mut(span)).zip(
+                rows::<1>(u, span).zip(r.chunks_exact_mut(span)).zip(
                     p.chunks_exact(span)
                         .zip(s.chunks_exact(span))
                         .zip(t.chunks_exact(span)),
@@ -370,11 +400,11 @@ impl<const N: usize> Vectors<N> {
                     *ri = si - omega[k] * ti;
                 }
             }
-            if converged(&norms::<N>(span, r), thresholds) {
-                return iteration;
+            if converged(&norms(span, r), thresholds) {
+                return Ok(iteration);
             }
         }
-        max_iterations
+        Ok(max_iterations)
     }
 }
 
@@ -417,12 +447,53 @@ const F32_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
 /// conjugate gradients restarted from the true residual to the iteration limit. A residual at
 /// the floor is a solution as accurate as `f32` holds (a pixel is off by a few roundoffs, far
 /// below the 8-bit output's step).
-fn rounding_floor<const N: usize>(span: usize, u: &[f32], b_norms: &[f64; N]) -> [f64; N] {
-    let u_norms = norms::<N>(span, u);
+fn rounding_floor(span: usize, u: &[f32], b_norms: &[f64; 1]) -> [f64; 1] {
+    let u_norms = norms(span, u);
     std::array::from_fn(|k| F32_ROUNDOFF * (8.0 * u_norms[k] + b_norms[k]))
 }
 
-/// Per-channel Euclidean norms of a vector with rows of `span` slots.
-fn norms<const N: usize>(span: usize, a: &[f32]) -> [f64; N] {
-    channel_dots::<N>(span, a, a).map(f64::sqrt)
+/// The Euclidean norm of a one-channel vector with rows of `span` slots.
+fn norms(span: usize, a: &[f32]) -> [f64; 1] {
+    channel_dots::<1>(span, a, a).map(f64::sqrt)
+}
+
+/// Per channel, `||b||_2` of the right-hand side `b` (the sum of the fixed neighbours' values
+/// at each free pixel), from the constraints; in `f64`.
+fn rhs_norms(constraints: &Constraints) -> Vec<f64> {
+    let grid = constraints.grid();
+    let (width, height, channels) = (
+        grid.width() as usize,
+        grid.height() as usize,
+        grid.channels(),
+    );
+    let (fixed, values) = (constraints.fixed_mask(), constraints.values());
+    let mut squares = vec![0.0f64; channels];
+    let mut sum = vec![0.0f64; channels];
+    for y in 0..height {
+        for x in 0..width {
+            let index = y * width + x;
+            if fixed[index] {
+                continue;
+            }
+            sum.fill(0.0);
+            let neighbours = [
+                (x > 0).then(|| index - 1),
+                (x + 1 < width).then(|| index + 1),
+                (y > 0).then(|| index - width),
+                (y + 1 < height).then(|| index + width),
+            ];
+            for q in neighbours.into_iter().flatten().filter(|&q| fixed[q]) {
+                for (s, &v) in sum
+                    .iter_mut()
+                    .zip(&values[q * channels..(q + 1) * channels])
+                {
+                    *s += f64::from(v);
+                }
+            }
+            for (square, s) in squares.iter_mut().zip(&sum) {
+                *square += s * s;
+            }
+        }
+    }
+    squares.into_iter().map(f64::sqrt).collect()
 }

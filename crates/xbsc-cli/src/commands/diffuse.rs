@@ -45,9 +45,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         memory::DIFFUSE_BYTES_PER_PIXEL,
     )?;
     let image = read_constraint_image(&args.input, &bytes)?;
+    drop(bytes);
     let (width, height) = (image.width(), image.height());
     let constraints = Constraints::from_rgba8(width, height, image.pixels())
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
+    // The constraints hold all the image says (a fixed pixel's bytes come back from its value
+    // exactly: (b / 255) * 255 rounds to b): the image's memory is not kept through the solve.
+    drop(image);
     if constraints.fixed_count() == 0 {
         return Err(CliError::new(format!(
             "{}: no fixed pixel: nothing to diffuse (fixed pixels are those with alpha 255)",
@@ -59,26 +63,23 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let solution = solve(&constraints, &options, None)
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
+    drop(constraints);
 
     let mut pixels = Vec::new();
     pixels
-        .try_reserve_exact(image.pixels().len())
+        .try_reserve_exact(solution.values.len() / 3 * 4)
         .map_err(|_| {
             CliError::new(format!(
                 "out of memory: cannot allocate the {width}x{height} output image"
             ))
         })?;
-    pixels.extend_from_slice(image.pixels());
-    for (pixel, rgb) in pixels
-        .chunks_exact_mut(4)
-        .zip(solution.values.chunks_exact(3))
-    {
-        if pixel[3] != 255 {
-            for (byte, &value) in pixel.iter_mut().zip(rgb) {
-                *byte = (value.clamp(0.0, 1.0) * 255.0).round() as u8;
-            }
-            pixel[3] = 255;
-        }
+    // Every pixel from the solution, which holds the fixed pixels' values exactly.
+    for rgb in solution.values.chunks_exact(3) {
+        pixels.extend(
+            rgb.iter()
+                .map(|&value| (value.clamp(0.0, 1.0) * 255.0).round() as u8),
+        );
+        pixels.push(255);
     }
     let png = Image::from_rgba(width, height, pixels)
         .and_then(|image| image.encode_png())

@@ -12,7 +12,6 @@ pub(super) struct CoarsestFactor {
     pub(super) cells: Vec<(usize, usize)>,
     /// Lower Cholesky factor of the coarsest operator on those unknowns.
     pub(super) factor: Vec<f64>,
-    pub(super) rhs: Vec<[f64; 4]>,
 }
 
 impl CoarsestFactor {
@@ -50,7 +49,6 @@ impl CoarsestFactor {
                 "the coarsest multigrid operator is not positive definite",
             ));
         }
-        try_refill(&mut self.rhs, n, [0.0; 4])?;
         Ok(())
     }
 }

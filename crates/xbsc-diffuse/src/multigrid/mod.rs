@@ -107,24 +107,65 @@ const COARSE_SWEEPS: usize = 1;
 /// Coarsening stops at a level with at most this many cells, which is solved directly.
 const COARSEST_CELLS: usize = 64;
 
-/// A coarse level: its operator and vectors.
+/// A coarse level's vectors, in a [`Workspace`].
 #[derive(Default)]
-pub(crate) struct Level {
-    pub(crate) op: Operator,
+struct LevelVectors {
     x: Vec<f32>,
     b: Vec<f32>,
     /// `N + 1` rows of `span` slots, for the transfers and the products.
     scratch: Vec<f32>,
 }
 
-/// The finest level (the pixels) and the coarse levels, and the factor of the coarsest one.
+/// The finest level (the pixels) and the coarse levels' operators, and the factor of the
+/// coarsest one: what every channel's solve shares, read only. The vectors a cycle works on
+/// are in a [`Workspace`], one for each solve that runs at the same time.
 #[derive(Default)]
 pub(crate) struct Hierarchy {
     pub(crate) fine: Operator,
-    levels: Vec<Level>,
+    levels: Vec<Operator>,
     coarsest: CoarsestFactor,
+}
+
+/// The vectors of the coarse levels and the scratch rows that a cycle of a [`Hierarchy`]
+/// works on, for `N` channels.
+#[derive(Default)]
+pub(crate) struct Workspace {
+    levels: Vec<LevelVectors>,
     /// `N + 1` rows of the finest level's `span` slots, for the transfers and the products.
     fine_scratch: Vec<f32>,
+    /// The coarsest level's right-hand side and solution.
+    rhs: Vec<[f64; 4]>,
+}
+
+impl Workspace {
+    /// Sizes the vectors for `hierarchy` and `channels` channels, reusing those it has. Every
+    /// kernel writes all the cells it reads before it reads them, and leaves the padding at 0.
+    pub(crate) fn fit(
+        &mut self,
+        hierarchy: &Hierarchy,
+        channels: usize,
+    ) -> Result<(), DiffuseError> {
+        self.levels.truncate(hierarchy.levels.len());
+        while self.levels.len() < hierarchy.levels.len() {
+            self.levels.push(LevelVectors::default());
+        }
+        for (vectors, op) in self.levels.iter_mut().zip(&hierarchy.levels) {
+            let len = op.layout.len(channels);
+            if vectors.x.len() != len {
+                try_refill(&mut vectors.x, len, 0.0)?;
+                try_refill(&mut vectors.b, len, 0.0)?;
+            }
+            let scratch = (channels + 1) * op.layout.span;
+            if vectors.scratch.len() != scratch {
+                try_refill(&mut vectors.scratch, scratch, 0.0)?;
+            }
+        }
+        let scratch = (channels + 1) * hierarchy.fine.layout.span;
+        if self.fine_scratch.len() != scratch {
+            try_refill(&mut self.fine_scratch, scratch, 0.0)?;
+        }
+        try_refill(&mut self.rhs, hierarchy.coarsest.cells.len(), [0.0; 4])
+    }
 }
 
 impl Hierarchy {
@@ -133,14 +174,12 @@ impl Hierarchy {
         1 + self.levels.len()
     }
 
-    /// Builds all levels for a `width` x `height` grid of `channels` channels whose pixel
-    /// `(x, y)` is fixed where `fixed[y * width + x]`, the others being the unknowns. Reuses
-    /// the buffers it has.
+    /// Builds all levels for a `width` x `height` grid whose pixel `(x, y)` is fixed where
+    /// `fixed[y * width + x]`, the others being the unknowns. Reuses the buffers it has.
     pub(crate) fn build(
         &mut self,
         width: usize,
         height: usize,
-        channels: usize,
         fixed: &[bool],
     ) -> Result<(), DiffuseError> {
         let mut sizes = Vec::new();
@@ -151,70 +190,19 @@ impl Hierarchy {
         }
         self.levels.truncate(sizes.len());
         while self.levels.len() < sizes.len() {
-            self.levels.push(Level::default());
+            self.levels.push(Operator::default());
         }
-        for (level, &(w, h)) in self.levels.iter_mut().zip(&sizes) {
-            level.op.resize(w, h, true)?;
-            let len = level.op.layout.len(channels);
-            if level.x.len() != len {
-                try_refill(&mut level.x, len, 0.0)?;
-                try_refill(&mut level.b, len, 0.0)?;
-            }
-            try_refill(
-                &mut level.scratch,
-                (channels + 1) * level.op.layout.span,
-                0.0,
-            )?;
+        for (op, &(w, h)) in self.levels.iter_mut().zip(&sizes) {
+            op.resize(w, h, true)?;
         }
-
-        let fine = &mut self.fine;
-        fine.resize(width, height, false)?;
-        try_refill(
-            &mut self.fine_scratch,
-            (channels + 1) * fine.layout.span,
-            0.0,
-        )?;
-        // Row by row, each part in a loop of its own that vectorises: a free pixel's diagonal
-        // counts its neighbours inside the grid; a weight is 1 between two free pixels.
-        let free = |is_fixed: &bool| if *is_fixed { 0.0 } else { 1.0 };
-        let stencils = &mut fine.row_stencils;
-        for y in 0..height {
-            let cells = y * width..(y + 1) * width;
-            let row = &fixed[cells.clone()];
-            let vertical = f32::from(u8::from(y > 0) + u8::from(y + 1 < height));
-            let diagonals = &mut stencils.diagonal[cells.clone()];
-            for (d, is_fixed) in diagonals.iter_mut().zip(row) {
-                *d = free(is_fixed) * (vertical + 2.0);
-            }
-            // The ends have one horizontal neighbour fewer (a single column none).
-            diagonals[0] -= free(&row[0]);
-            diagonals[width - 1] -= free(&row[width - 1]);
-            let easts = &mut stencils.east[cells.clone()];
-            for (e, pair) in easts.iter_mut().zip(row.windows(2)) {
-                *e = free(&pair[0]) * free(&pair[1]);
-            }
-            easts[width - 1] = 0.0;
-            let souths = &mut stencils.south[cells];
-            if y + 1 < height {
-                let below = &fixed[(y + 1) * width..(y + 2) * width];
-                for ((s, is_fixed), below) in souths.iter_mut().zip(row).zip(below) {
-                    *s = free(is_fixed) * free(below);
-                }
-            } else {
-                souths.fill(0.0);
-            }
-        }
-        fine.fill_planes();
-
-        if let Some(first) = self.levels.first_mut() {
-            coarsen(&self.fine, &mut first.op);
-        }
+        self.fine.resize(width, height, false)?;
+        self.fine.set_pixels(fixed, self.levels.first_mut())?;
         for depth in 1..self.levels.len() {
             let (finer, coarser) = self.levels.split_at_mut(depth);
-            coarsen(&finer[depth - 1].op, &mut coarser[0].op);
+            coarsen(&finer[depth - 1], &mut coarser[0]);
         }
         match self.levels.last() {
-            Some(level) => self.coarsest.build(&level.op),
+            Some(op) => self.coarsest.build(op),
             None => self.coarsest.build(&self.fine),
         }
     }
@@ -222,50 +210,53 @@ impl Hierarchy {
     /// `z = B r` on the pixels, `B` the symmetric positive definite cycle from a zero start;
     /// returns the per-channel `r . z`.
     pub(crate) fn precondition<const N: usize>(
-        &mut self,
+        &self,
+        workspace: &mut Workspace,
         r: &mut [f32],
         z: &mut [f32],
     ) -> [f64; N] {
-        self.start_cycle::<N>(r, z, None);
-        self.finish_cycle::<N>(r, z)
+        self.start_cycle::<N>(workspace, r, z, None);
+        self.finish_cycle::<N>(workspace, r, z)
     }
 
     /// The conjugate gradients' update `u += alpha p`, `r -= alpha A p`, and the first half of
     /// the cycle `z = B r` on the new `r`, in one pass; returns the per-channel `r . r` after
     /// the update. If `r` is not yet small enough, [`Hierarchy::finish_cycle`] completes `z`.
     pub(crate) fn update_and_smooth<const N: usize>(
-        &mut self,
+        &self,
+        workspace: &mut Workspace,
         alpha: [f32; N],
         p: &[f32],
         u: &mut [f32],
         r: &mut [f32],
         z: &mut [f32],
     ) -> [f64; N] {
-        self.start_cycle::<N>(r, z, Some(Update { alpha, p, u }))
+        self.start_cycle::<N>(workspace, r, z, Some(Update { alpha, p, u }))
     }
 
     /// The fine level's smoothing and restriction (after `update`, if any).
     fn start_cycle<const N: usize>(
-        &mut self,
+        &self,
+        workspace: &mut Workspace,
         r: &mut [f32],
         z: &mut [f32],
         update: Option<Update<N>>,
     ) -> [f64; N] {
         let fine = &self.fine;
-        let scratch = &mut self.fine_scratch;
-        match self.levels.first_mut() {
-            Some(next) => {
+        let scratch = &mut workspace.fine_scratch;
+        match (self.levels.first(), workspace.levels.first_mut()) {
+            (Some(next), Some(next_vectors)) => {
                 let sweeps = Sweeps {
                     count: FINE_SWEEPS,
                     zero_start: true,
                 };
                 let coarse = Restriction {
-                    layout: &next.op.layout,
-                    b: &mut next.b,
+                    layout: &next.layout,
+                    b: &mut next_vectors.b,
                 };
                 fine.smooth_and_restrict::<N>(r, z, sweeps, scratch, coarse, update)
             }
-            None => {
+            _ => {
                 // No coarse level: the cycle is the exact solve, all in `finish_cycle`.
                 let mut squares = [0.0; N];
                 if let Some(mut update) = update {
@@ -287,20 +278,30 @@ impl Hierarchy {
 
     /// The rest of the cycle after [`Hierarchy::start_cycle`]: the coarse correction and the
     /// post-smoothing; returns the per-channel `r . z`.
-    pub(crate) fn finish_cycle<const N: usize>(&mut self, r: &[f32], z: &mut [f32]) -> [f64; N] {
+    pub(crate) fn finish_cycle<const N: usize>(
+        &self,
+        workspace: &mut Workspace,
+        r: &[f32],
+        z: &mut [f32],
+    ) -> [f64; N] {
+        let fine = &self.fine;
+        let Workspace {
+            levels,
+            fine_scratch,
+            rhs,
+        } = workspace;
         let mut coarsest = CoarsestSolve {
             cells: &self.coarsest.cells,
             factor: &self.coarsest.factor,
-            rhs: &mut self.coarsest.rhs,
+            rhs,
         };
-        let fine = &self.fine;
-        let Some((next, rest)) = self.levels.split_first_mut() else {
+        if self.levels.is_empty() {
             coarsest.solve::<N>(fine, r, z);
             return channel_dots::<N>(fine.layout.span, r, z);
-        };
-        let scratch = &mut self.fine_scratch;
-        visit_coarser::<N>(next, rest, &mut coarsest);
-        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, scratch, &next.op.layout, &next.x)
+        }
+        visit_coarser::<N>(&self.levels, levels, &mut coarsest);
+        let (next, next_x) = (&self.levels[0].layout, &levels[0].x);
+        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, fine_scratch, next, next_x)
     }
 
     /// Nested iteration, the start of a solve: `u += P x_1` at the unknowns, `x_1` an
@@ -313,28 +314,36 @@ impl Hierarchy {
     /// `P x_1` is close to the energy projection of the error onto the piecewise-constant
     /// functions, so what is left is mostly the jumps between blocks, which the first smoothing
     /// removes.
-    pub(crate) fn add_coarse_solution<const N: usize>(&mut self, r: &[f32], u: &mut [f32]) {
+    pub(crate) fn add_coarse_solution<const N: usize>(
+        &self,
+        workspace: &mut Workspace,
+        r: &[f32],
+        u: &mut [f32],
+    ) {
         let fine = &self.fine;
-        let Some(first) = self.levels.first_mut() else {
+        let Workspace {
+            levels: vectors,
+            fine_scratch,
+            rhs,
+        } = workspace;
+        let Some(first) = self.levels.first() else {
             return;
         };
-        let first_layout = first.op.layout;
         restrict_all::<N>(
             &fine.layout,
             r,
-            &first_layout,
-            &mut first.b,
-            &mut self.fine_scratch,
+            &first.layout,
+            &mut vectors[0].b,
+            fine_scratch,
         );
         // The right-hand side on every coarser level.
         for depth in 1..self.levels.len() {
-            let (finer, coarser) = self.levels.split_at_mut(depth);
+            let (finer, coarser) = vectors.split_at_mut(depth);
             let (finer, coarser) = (&mut finer[depth - 1], &mut coarser[0]);
-            let layout = coarser.op.layout;
             restrict_all::<N>(
-                &finer.op.layout,
+                &self.levels[depth - 1].layout,
                 &finer.b,
-                &layout,
+                &self.levels[depth].layout,
                 &mut coarser.b,
                 &mut finer.scratch,
             );
@@ -342,75 +351,84 @@ impl Hierarchy {
         let mut coarsest = CoarsestSolve {
             cells: &self.coarsest.cells,
             factor: &self.coarsest.factor,
-            rhs: &mut self.coarsest.rhs,
+            rhs,
         };
         // Full multigrid: the coarsest level exactly, then up, level by level: interpolate, cycle.
         let last = self.levels.len() - 1;
         {
-            let level = &mut self.levels[last];
-            coarsest.solve::<N>(&level.op, &level.b, &mut level.x);
+            let level = &mut vectors[last];
+            coarsest.solve::<N>(&self.levels[last], &level.b, &mut level.x);
         }
         for index in (0..last).rev() {
-            let (upper, lower) = self.levels.split_at_mut(index + 1);
+            let (upper, lower) = vectors.split_at_mut(index + 1);
             let (level, below) = (&mut upper[index], &lower[0]);
+            let (op, below_op) = (&self.levels[index], &self.levels[index + 1]);
             level.x.fill(0.0);
-            for yp in 1..=level.op.layout.height {
-                level.op.add_correction::<N>(
+            for yp in 1..=op.layout.height {
+                op.add_correction::<N>(
                     &mut level.x,
                     yp,
                     1.0,
                     &mut level.scratch,
-                    &below.op.layout,
+                    &below_op.layout,
                     &below.x,
                 );
             }
             let cycles = if index == 0 { NESTED_CYCLES } else { 1 };
             for _ in 0..cycles {
-                cycle::<N>(level, lower, &mut coarsest, false);
+                cycle::<N>(
+                    &self.levels[index..],
+                    &mut vectors[index..],
+                    &mut coarsest,
+                    false,
+                );
             }
         }
-        let first = &self.levels[0];
         for yp in 1..=fine.layout.height {
-            fine.add_correction::<N>(u, yp, 1.0, &mut self.fine_scratch, &first_layout, &first.x);
+            fine.add_correction::<N>(u, yp, 1.0, fine_scratch, &first.layout, &vectors[0].x);
         }
     }
 }
 
-/// Solves for `level.x` from `level.b` (already restricted): [`COARSE_VISITS`] cycles from
-/// zero, or exactly when `level` is the coarsest.
+/// Solves for `vectors[0].x` from `vectors[0].b` (already restricted) on the level `ops[0]`:
+/// [`COARSE_VISITS`] cycles from zero, or exactly when it is the coarsest. `ops` and `vectors`
+/// are that level and the coarser ones.
 fn visit_coarser<const N: usize>(
-    level: &mut Level,
-    coarser: &mut [Level],
+    ops: &[Operator],
+    vectors: &mut [LevelVectors],
     coarsest: &mut CoarsestSolve,
 ) {
-    if coarser.is_empty() {
-        coarsest.solve::<N>(&level.op, &level.b, &mut level.x);
+    if ops.len() == 1 {
+        let level = &mut vectors[0];
+        coarsest.solve::<N>(&ops[0], &level.b, &mut level.x);
         return;
     }
     for visit in 0..COARSE_VISITS {
-        cycle::<N>(level, coarser, coarsest, visit == 0);
+        cycle::<N>(ops, vectors, coarsest, visit == 0);
     }
 }
 
-/// One cycle on a coarse level: smoothing and restriction, the coarser level's correction,
-/// interpolation and smoothing. Improves `level.x` (taken as 0 with `zero_start`).
+/// One cycle on the coarse level `ops[0]`: smoothing and restriction, the coarser level's
+/// correction, interpolation and smoothing. Improves `vectors[0].x` (taken as 0 with
+/// `zero_start`).
 fn cycle<const N: usize>(
-    level: &mut Level,
-    coarser: &mut [Level],
+    ops: &[Operator],
+    vectors: &mut [LevelVectors],
     coarsest: &mut CoarsestSolve,
     zero_start: bool,
 ) {
-    let (next, rest) = coarser.split_first_mut().expect("a coarser level");
-    let Level { op, x, b, scratch } = level;
+    let (op, next) = (&ops[0], &ops[1]);
+    let (level, coarser) = vectors.split_first_mut().expect("a level");
+    let LevelVectors { x, b, scratch } = level;
     let sweeps = Sweeps {
         count: COARSE_SWEEPS,
         zero_start,
     };
     let coarse = Restriction {
-        layout: &next.op.layout,
-        b: &mut next.b,
+        layout: &next.layout,
+        b: &mut coarser[0].b,
     };
     op.smooth_and_restrict::<N>(b, x, sweeps, scratch, coarse, None);
-    visit_coarser::<N>(next, rest, coarsest);
-    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, &next.op.layout, &next.x);
+    visit_coarser::<N>(&ops[1..], coarser, coarsest);
+    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, &next.layout, &coarser[0].x);
 }

@@ -1,5 +1,6 @@
 //! The 5-point operator of one level: its stencils, row by row and in the layout's planes.
 
+use super::galerkin::coarsen_row;
 use crate::grid::try_refill;
 use crate::layout::Layout;
 use crate::DiffuseError;
@@ -15,7 +16,9 @@ pub(crate) struct Operator {
     /// The east, west, south and north weight planes, one after the other; empty at the
     /// pixels, whose weights are all 1.
     pub(super) weights: Vec<f32>,
-    /// Every cell's stencil towards east and south, row by row: what coarsening reads.
+    /// Every cell's stencil towards east and south, row by row: what coarsening reads. Empty
+    /// at the pixels, whose rows are made from the fixed pixels as they are needed
+    /// ([`Operator::set_pixels`]).
     pub(super) row_stencils: RowStencils,
 }
 
@@ -43,6 +46,49 @@ impl RowStencils {
             &self.east[cells.clone()],
             &self.south[cells],
         ]
+    }
+
+    /// Row `y` of a grid `width` cells wide, mutable.
+    pub(super) fn row_mut(&mut self, y: usize, width: usize) -> [&mut [f32]; 3] {
+        let cells = y * width..(y + 1) * width;
+        [
+            &mut self.diagonal[cells.clone()],
+            &mut self.east[cells.clone()],
+            &mut self.south[cells],
+        ]
+    }
+}
+
+/// Row `y` of the pixels' stencils into `out` (diagonal, east, south), from `fixed`
+/// (`fixed[y * width + x]` for a fixed pixel, the others unknowns) of a `width` x `height`
+/// grid. Each part in a loop of its own that vectorises: a free pixel's diagonal counts its
+/// neighbours inside the grid; a weight is 1 between two free pixels.
+pub(super) fn pixel_row(
+    fixed: &[bool],
+    (width, height): (usize, usize),
+    y: usize,
+    [diagonals, easts, souths]: [&mut [f32]; 3],
+) {
+    let free = |is_fixed: &bool| if *is_fixed { 0.0 } else { 1.0 };
+    let row = &fixed[y * width..(y + 1) * width];
+    let vertical = f32::from(u8::from(y > 0) + u8::from(y + 1 < height));
+    for (d, is_fixed) in diagonals.iter_mut().zip(row) {
+        *d = free(is_fixed) * (vertical + 2.0);
+    }
+    // The ends have one horizontal neighbour fewer (a single column none).
+    diagonals[0] -= free(&row[0]);
+    diagonals[width - 1] -= free(&row[width - 1]);
+    for (e, pair) in easts.iter_mut().zip(row.windows(2)) {
+        *e = free(&pair[0]) * free(&pair[1]);
+    }
+    easts[width - 1] = 0.0;
+    if y + 1 < height {
+        let below = &fixed[(y + 1) * width..(y + 2) * width];
+        for ((s, is_fixed), below) in souths.iter_mut().zip(row).zip(below) {
+            *s = free(is_fixed) * free(below);
+        }
+    } else {
+        souths.fill(0.0);
     }
 }
 
@@ -74,7 +120,11 @@ impl Operator {
             return Ok(());
         }
         self.layout = layout;
-        self.row_stencils.resize(width * height)?;
+        if weighted {
+            self.row_stencils.resize(width * height)?;
+        } else {
+            self.row_stencils = RowStencils::default();
+        }
         let cells = self.layout.plane_len();
         try_refill(&mut self.diagonal, cells, 0.0)?;
         try_refill(&mut self.inverse, cells, 0.0)?;
@@ -86,66 +136,79 @@ impl Operator {
         }
     }
 
-    /// Fills the planes from [`Operator::row_stencils`]: `d`, `1 / d` and, at a coarse level,
-    /// the four weights (west and north being the east and south weights of the neighbours).
+    /// Fills the planes from [`Operator::row_stencils`] (see [`Operator::fill_plane_row`]).
     pub(super) fn fill_planes(&mut self) {
+        let width = self.layout.width;
+        let stencils = std::mem::take(&mut self.row_stencils);
+        for y in 0..self.layout.height {
+            let above = (y > 0).then(|| stencils.row(y - 1, width)[2]);
+            self.fill_plane_row(y, stencils.row(y, width), above);
+        }
+        self.row_stencils = stencils;
+    }
+
+    /// Fills row `y` of the planes from the row's stencils `[diagonal, east, south]`: `d`,
+    /// `1 / d` and, at a coarse level, the four weights (west and north being the east and
+    /// south weights of the neighbours; `above` is the south row of row `y - 1`).
+    pub(super) fn fill_plane_row(
+        &mut self,
+        y: usize,
+        [diagonals, easts, souths]: [&[f32]; 3],
+        above: Option<&[f32]>,
+    ) {
         let layout = self.layout;
-        let (width, plane) = (layout.width, layout.plane_len());
-        for yp in 1..=layout.height {
-            let y = yp - 1;
-            let [diagonals, easts, souths] = self.row_stencils.row(y, width);
-            for colour in 0..2 {
-                let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
-                let start = layout.plane_row(yp, colour) + 1;
-                let cells = |row| every_other(row, shift);
-                let slots = start..start + n;
-                for ((d, inverse), diagonal) in self.diagonal[slots.clone()]
-                    .iter_mut()
-                    .zip(&mut self.inverse[slots.clone()])
-                    .zip(cells(diagonals))
-                {
-                    *d = diagonal;
-                    *inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
+        let plane = layout.plane_len();
+        let yp = y + 1;
+        for colour in 0..2 {
+            let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
+            let start = layout.plane_row(yp, colour) + 1;
+            let cells = |row| every_other(row, shift);
+            let slots = start..start + n;
+            for ((d, inverse), diagonal) in self.diagonal[slots.clone()]
+                .iter_mut()
+                .zip(&mut self.inverse[slots.clone()])
+                .zip(cells(diagonals))
+            {
+                *d = diagonal;
+                *inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
+            }
+            if self.weights.is_empty() {
+                continue;
+            }
+            let [east, west, south, north] = [0, 1, 2, 3].map(|w| w * plane + start);
+            for (weight, value) in self.weights[east..east + n].iter_mut().zip(cells(easts)) {
+                *weight = value;
+            }
+            for (weight, value) in self.weights[south..south + n].iter_mut().zip(cells(souths)) {
+                *weight = value;
+            }
+            // West: the east weight of the cell to the left (none left of x = 0).
+            let wests = &mut self.weights[west..west + n];
+            if shift == 1 {
+                for (weight, value) in wests.iter_mut().zip(easts.iter().step_by(2)) {
+                    *weight = *value;
                 }
-                if self.weights.is_empty() {
-                    continue;
+            } else if let Some((first, rest)) = wests.split_first_mut() {
+                *first = 0.0;
+                for (weight, value) in rest.iter_mut().zip(easts[1..].iter().step_by(2)) {
+                    *weight = *value;
                 }
-                let [east, west, south, north] = [0, 1, 2, 3].map(|w| w * plane + start);
-                for (weight, value) in self.weights[east..east + n].iter_mut().zip(cells(easts)) {
-                    *weight = value;
-                }
-                for (weight, value) in self.weights[south..south + n].iter_mut().zip(cells(souths))
-                {
-                    *weight = value;
-                }
-                // West: the east weight of the cell to the left (none left of x = 0).
-                let wests = &mut self.weights[west..west + n];
-                if shift == 1 {
-                    for (weight, value) in wests.iter_mut().zip(easts.iter().step_by(2)) {
-                        *weight = *value;
-                    }
-                } else if let Some((first, rest)) = wests.split_first_mut() {
-                    *first = 0.0;
-                    for (weight, value) in rest.iter_mut().zip(easts[1..].iter().step_by(2)) {
-                        *weight = *value;
-                    }
-                }
-                // North: the south weight of the cell above (none above y = 0).
-                let norths = &mut self.weights[north..north + n];
-                if y > 0 {
-                    let [_, _, above] = self.row_stencils.row(y - 1, width);
+            }
+            // North: the south weight of the cell above (none above y = 0).
+            let norths = &mut self.weights[north..north + n];
+            match above {
+                Some(above) => {
                     for (weight, value) in norths.iter_mut().zip(cells(above)) {
                         *weight = value;
                     }
-                } else {
-                    norths.fill(0.0);
                 }
+                None => norths.fill(0.0),
             }
         }
     }
 
     pub(super) fn is_unknown(&self, x: usize, y: usize) -> bool {
-        self.row_stencils.diagonal[y * self.layout.width + x] > 0.0
+        self.diagonal[self.layout.index(1, x, y, 0)] > 0.0
     }
 
     /// The stencil of cell `(x, y)` towards `(x + 1, y)` and `(x, y + 1)`; 0 outside the grid.
@@ -153,6 +216,20 @@ impl Operator {
         let layout = &self.layout;
         if x >= layout.width || y >= layout.height {
             return HalfStencil::default();
+        }
+        if self.weights.is_empty() {
+            // The pixels: weight 1 between two unknowns.
+            let both = |x1: usize, y1: usize| {
+                let inside = x1 < layout.width && y1 < layout.height;
+                f32::from(u8::from(
+                    inside && self.is_unknown(x, y) && self.is_unknown(x1, y1),
+                ))
+            };
+            return HalfStencil {
+                diagonal: self.diagonal[layout.index(1, x, y, 0)],
+                east: both(x + 1, y),
+                south: both(x, y + 1),
+            };
         }
         let i = y * layout.width + x;
         let stencils = &self.row_stencils;
@@ -176,5 +253,38 @@ impl Operator {
                 }
             }
         }
+    }
+
+    /// The pixels' planes from `fixed` (`fixed[y * width + x]` for a fixed pixel, the others
+    /// unknowns), and the first coarse level's operator from them, when there is one: two
+    /// rows of the pixels' stencils at a time, so that they are never all stored.
+    pub(super) fn set_pixels(
+        &mut self,
+        fixed: &[bool],
+        coarse: Option<&mut Operator>,
+    ) -> Result<(), DiffuseError> {
+        let (width, height) = (self.layout.width, self.layout.height);
+        let mut rows = RowStencils::default();
+        rows.resize(2 * width)?;
+        let mut coarse = coarse;
+        for y0 in (0..height).step_by(2) {
+            for (j, y) in (y0..height.min(y0 + 2)).enumerate() {
+                pixel_row(fixed, (width, height), y, rows.row_mut(j, width));
+                self.fill_plane_row(y, rows.row(j, width), None);
+            }
+            if y0 + 1 >= height {
+                // A missing row of children (odd height) has the zero stencil.
+                for part in rows.row_mut(1, width) {
+                    part.fill(0.0);
+                }
+            }
+            if let Some(coarse) = coarse.as_mut() {
+                coarsen_row(rows.row(0, width), rows.row(1, width), coarse, y0 / 2);
+            }
+        }
+        if let Some(coarse) = coarse {
+            coarse.fill_planes();
+        }
+        Ok(())
     }
 }

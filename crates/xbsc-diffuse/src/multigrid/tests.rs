@@ -21,7 +21,7 @@ fn hierarchy<const N: usize>(width: usize, height: usize, seed: u64) -> Hierarch
     // At least one, so that the problem is nonsingular even on a tiny grid.
     fixed[0] = true;
     let mut hierarchy = Hierarchy::default();
-    hierarchy.build(width, height, N, &fixed).unwrap();
+    hierarchy.build(width, height, &fixed).unwrap();
     hierarchy
 }
 
@@ -51,7 +51,7 @@ fn the_row_kernels_apply_the_exact_stencils() {
         let hierarchy = hierarchy::<3>(width, height, 1);
         let mut rng = Lcg(2);
         let mut operators = vec![&hierarchy.fine];
-        operators.extend(hierarchy.levels.iter().map(|level| &level.op));
+        operators.extend(hierarchy.levels.iter());
         for op in operators {
             let layout = op.layout;
             let x = random_vector::<3>(op, &mut rng);
@@ -92,7 +92,7 @@ fn the_coarse_operator_is_the_galerkin_product() {
     // A_c x_c = P^T A P x_c, P the piecewise-constant interpolation onto the unknowns.
     let hierarchy = hierarchy::<4>(11, 14, 3);
     let mut rng = Lcg(4);
-    let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0].op);
+    let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0]);
     let (fl, cl) = (fine.layout, coarse.layout);
     let xc = random_vector::<4>(coarse, &mut rng);
     let mut x = vec![0.0; fl.len(4)];
@@ -131,13 +131,15 @@ fn the_coarse_operator_is_the_galerkin_product() {
 fn the_nested_iteration_leaves_a_residual_orthogonal_to_the_coarse_space() {
     // 12 x 10 pixels coarsen once, to 6 x 5 cells, solved exactly: then P^T (b - A u) = 0
     // after u = P A_1^-1 P^T b (Galerkin orthogonality).
-    let mut hierarchy = hierarchy::<3>(12, 10, 7);
+    let hierarchy = hierarchy::<3>(12, 10, 7);
     assert_eq!(hierarchy.depth(), 2);
     let mut rng = Lcg(8);
     let b = random_vector::<3>(&hierarchy.fine, &mut rng);
     let mut u = vec![0.0; hierarchy.fine.layout.len(3)];
-    hierarchy.add_coarse_solution::<3>(&b, &mut u);
-    let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0].op);
+    let mut workspace = Workspace::default();
+    workspace.fit(&hierarchy, 3).unwrap();
+    hierarchy.add_coarse_solution::<3>(&mut workspace, &b, &mut u);
+    let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0]);
     let (fl, cl) = (fine.layout, coarse.layout);
     let mut r = vec![0.0; fl.len(3)];
     fine.residual::<3>(&u, &b, &mut r);
@@ -200,15 +202,17 @@ fn a_red_black_sweep_leaves_no_residual_at_the_black_cells() {
 #[test]
 fn a_preconditioner_cycle_is_symmetric() {
     // (B b1) . b2 == b1 . (B b2): what the conjugate gradients need of it.
-    let mut hierarchy = hierarchy::<3>(37, 29, 9);
+    let hierarchy = hierarchy::<3>(37, 29, 9);
     assert!(hierarchy.depth() >= 3);
     let mut rng = Lcg(10);
     let mut b1 = random_vector::<3>(&hierarchy.fine, &mut rng);
     let mut b2 = random_vector::<3>(&hierarchy.fine, &mut rng);
     let len = hierarchy.fine.layout.len(3);
     let (mut z1, mut z2) = (vec![0.0; len], vec![0.0; len]);
-    hierarchy.precondition::<3>(&mut b1, &mut z1);
-    hierarchy.precondition::<3>(&mut b2, &mut z2);
+    let mut workspace = Workspace::default();
+    workspace.fit(&hierarchy, 3).unwrap();
+    hierarchy.precondition::<3>(&mut workspace, &mut b1, &mut z1);
+    hierarchy.precondition::<3>(&mut workspace, &mut b2, &mut z2);
     let span = hierarchy.fine.layout.span;
     let (a, b) = (
         channel_dots::<3>(span, &z1, &b2),
