@@ -131,3 +131,28 @@ fn files_that_are_not_8_bit_rgba_pngs_are_exit_1_saying_what_they_are() {
     assert!(stderr(&output).contains("missing.png"));
     assert!(!directory.join("out.png").exists());
 }
+
+#[test]
+fn any_thread_count_gives_the_same_file_and_zero_threads_is_refused() {
+    let directory = workspace("threads");
+    let (png, _) = constraint_png();
+    std::fs::write(directory.join("in.png"), png).unwrap();
+    let mut files = Vec::new();
+    for threads in ["1", "2", "3"] {
+        let out = format!("out-{threads}.png");
+        let output = xbsc(
+            &["diffuse", "in.png", "-o", &out, "--threads", threads],
+            &directory,
+        );
+        assert!(output.status.success(), "{}", stderr(&output));
+        files.push(std::fs::read(directory.join(&out)).unwrap());
+    }
+    assert!(files.windows(2).all(|pair| pair[0] == pair[1]));
+    let output = xbsc(
+        &["diffuse", "in.png", "-o", "zero.png", "--threads", "0"],
+        &directory,
+    );
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("--threads"), "{}", stderr(&output));
+    assert!(!directory.join("zero.png").exists());
+}

@@ -5,7 +5,9 @@
 //! each channel is solved on its own, with vectors of one channel (a third of the memory of
 //! all channels at once, and the smaller working set runs faster), each to its own
 //! convergence. What a channel computes depends on nothing but its own data, so the result is
-//! the same to the bit however many channels run at the same time.
+//! the same to the bit however many channels run at the same time: on native builds, as many
+//! as rayon's pool has threads (`RAYON_NUM_THREADS`, or a pool the caller installs), each
+//! with vectors of its own; in WebAssembly one.
 
 use crate::constraints::Constraints;
 use crate::grid::{try_filled, try_refill, Grid};
@@ -129,14 +131,28 @@ impl Solver {
                 bytes: grid.value_count() * std::mem::size_of::<f32>(),
             })?;
         values.resize(grid.value_count(), 0.0);
-        if self.spaces.is_empty() {
+        // As many channels at a time as there are threads, each with its own vectors.
+        let at_once = threads().clamp(1, channels);
+        while self.spaces.len() < at_once {
             self.spaces.push(ChannelSpace::default());
         }
+        self.spaces.truncate(at_once);
         let mut outcomes = [ChannelOutcome::default(); 4];
-        for (channel, outcome) in outcomes.iter_mut().enumerate().take(channels) {
-            let space = &mut self.spaces[0];
-            *outcome = space.solve(&problem, channel)?;
-            space.gather(&self.hierarchy, channel, channels, &mut values);
+        for first in (0..channels).step_by(at_once) {
+            let round = first..channels.min(first + at_once);
+            let spaces = &mut self.spaces[..round.len()];
+            let solved = for_each_space(spaces, first, |space, channel| {
+                space.solve(&problem, channel)
+            });
+            for (outcome, result) in outcomes[round.clone()].iter_mut().zip(solved) {
+                *outcome = result?;
+            }
+            gather_channels(
+                &self.hierarchy,
+                &self.spaces[..round.len()],
+                round,
+                &mut values,
+            );
         }
         // The fixed pixels hold exactly their values (`u` is 0 there).
         for ((out, fixed_value), &is_fixed) in values
@@ -169,6 +185,80 @@ impl Solver {
             stats,
         })
     }
+}
+
+/// The threads a solve may use: rayon's pool (`RAYON_NUM_THREADS`, or the pool a caller
+/// installs), one in WebAssembly.
+fn threads() -> usize {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        rayon::current_num_threads()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        1
+    }
+}
+
+/// `solve(space, first + i)` for the `i`-th of `spaces`, each on a thread of its own where
+/// there are threads; the results in order.
+fn for_each_space<F>(
+    spaces: &mut [ChannelSpace],
+    first: usize,
+    solve: F,
+) -> Vec<Result<ChannelOutcome, DiffuseError>>
+where
+    F: Fn(&mut ChannelSpace, usize) -> Result<ChannelOutcome, DiffuseError> + Sync,
+{
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        if spaces.len() > 1 {
+            return spaces
+                .par_iter_mut()
+                .enumerate()
+                .map(|(i, space)| solve(space, first + i))
+                .collect();
+        }
+    }
+    spaces
+        .iter_mut()
+        .enumerate()
+        .map(|(i, space)| solve(space, first + i))
+        .collect()
+}
+
+/// The channels `channels` of `values` (`grid.channels()` interleaved per pixel) from the `u`
+/// of `spaces`, one space per channel; by rows, on several threads where there are.
+fn gather_channels(
+    hierarchy: &Hierarchy,
+    spaces: &[ChannelSpace],
+    channels: std::ops::Range<usize>,
+    values: &mut [f32],
+) {
+    let layout = hierarchy.fine.layout;
+    let stride = values.len() / (layout.width * layout.height);
+    let gather_row = |(y, row): (usize, &mut [f32])| {
+        for (space, channel) in spaces.iter().zip(channels.clone()) {
+            layout.gather_channel_row(&space.u, y, stride, channel, row);
+        }
+    };
+    let row_len = layout.width * stride;
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        if threads() > 1 {
+            values
+                .par_chunks_exact_mut(row_len)
+                .enumerate()
+                .for_each(gather_row);
+            return;
+        }
+    }
+    values
+        .chunks_exact_mut(row_len)
+        .enumerate()
+        .for_each(gather_row);
 }
 
 /// What every channel's solve shares.
@@ -280,15 +370,6 @@ impl ChannelSpace {
                 fine.keep_unknowns::<1>(&mut self.u);
             }
             None => self.u.fill(0.0),
-        }
-    }
-
-    /// Channel `channel` of `values` (`channels` interleaved per pixel) from `u`.
-    fn gather(&self, hierarchy: &Hierarchy, channel: usize, channels: usize, values: &mut [f32]) {
-        let layout = hierarchy.fine.layout;
-        let row_len = layout.width * channels;
-        for (y, row) in values.chunks_exact_mut(row_len).enumerate() {
-            layout.gather_channel_row(&self.u, y, channels, channel, row);
         }
     }
 

@@ -6,6 +6,7 @@
 use super::files;
 use super::memory::{self, MemoryArgs};
 use super::output::{self, Outputs};
+use super::threads::ThreadArgs;
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -28,6 +29,8 @@ pub struct Args {
     tolerance: f32,
     #[command(flatten)]
     memory: MemoryArgs,
+    #[command(flatten)]
+    threads: ThreadArgs,
 }
 
 /// The largest constraint PNG read: more than an uncompressed RGBA image of the largest
@@ -35,6 +38,11 @@ pub struct Args {
 pub const MAX_PNG_BYTES: usize = 320 << 20;
 
 pub fn run(args: Args) -> Result<(), CliError> {
+    let threads = args.threads.clone();
+    threads.run(|| diffuse_file(args))
+}
+
+fn diffuse_file(args: Args) -> Result<(), CliError> {
     let outputs = Outputs::check(&[&args.input], &[("-o", &args.output)])?;
     outputs.check_stdout_free(args.stats, "--stats")?;
     let bytes = files::read_bytes(&args.input, MAX_PNG_BYTES)?;

@@ -11,6 +11,7 @@ pub mod geometry;
 pub mod memory;
 pub mod output;
 pub mod render;
+pub mod threads;
 pub mod validate;
 
 pub use error::CliError;

@@ -4,6 +4,7 @@
 use super::files::{self, Format};
 use super::memory::{self, MemoryArgs};
 use super::output::{self, Outputs};
+use super::threads::ThreadArgs;
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -37,6 +38,8 @@ pub struct Args {
     pub constraints: Option<PathBuf>,
     #[command(flatten)]
     pub memory: MemoryArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// The most iterations the diffusion solver may take; a solve that stops there unconverged
     /// is reported on stderr (and in `--stats`).
     #[arg(long, value_name = "N", default_value_t = xbsc_diffuse::SolveOptions::DEFAULT.max_iterations)]
@@ -55,7 +58,10 @@ struct Output {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    render_file(args).map_err(|e| e.prefixed("xbsc render: "))
+    let threads = args.threads.clone();
+    threads
+        .run(|| render_file(args))
+        .map_err(|e| e.prefixed("xbsc render: "))
 }
 
 fn render_file(args: Args) -> Result<(), CliError> {

@@ -1,0 +1,102 @@
+//! The solve on several threads gives the result of one thread to the bit: each channel is
+//! solved by itself, whichever thread runs it. Native builds only (WebAssembly has one thread).
+#![cfg(not(target_arch = "wasm32"))]
+
+use xbsc_diffuse::{solve, Constraints, Resolver, Solution, SolveOptions};
+
+/// The ladybug diffusion-curve scene's constraint image at 700 x 700 (the benchmark's).
+fn lady_bug() -> Constraints {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/data/lady_bug-700.png");
+    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    Constraints::from_rgba8(info.width, info.height, &pixels[..info.buffer_size()]).unwrap()
+}
+
+/// Four channels: two rings of different colours and alphas, and a few fixed pixels.
+fn rgba_rings() -> Constraints {
+    let mut constraints = Constraints::new(301, 203, 4).unwrap();
+    for (centre, colour) in [
+        ((90.0, 100.0), [0.9, 0.2, 0.1, 0.5]),
+        ((210.0, 90.0), [0.1, 0.4, 0.9, 1.0]),
+    ] {
+        let points: Vec<(f64, f64)> = (0..40)
+            .map(|k| {
+                let angle = f64::from(k) / 40.0 * std::f64::consts::TAU;
+                (centre.0 + 60.0 * angle.cos(), centre.1 + 50.0 * angle.sin())
+            })
+            .collect();
+        let inner = vec![Some(colour); 40];
+        let outer = vec![Some([0.2, 0.8, 0.3, 0.25]); 40];
+        constraints.draw_polyline(&points, &outer, &inner, true);
+    }
+    constraints.set_fixed(5, 7, &[1.0, 1.0, 0.0, 0.75]);
+    constraints
+}
+
+fn on_threads<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(work)
+}
+
+fn assert_bit_identical(one: &Solution, many: &Solution, what: &str) {
+    assert_eq!(one.stats, many.stats, "{what}: the stats differ");
+    assert_eq!(one.values.len(), many.values.len());
+    let differing = one
+        .values
+        .iter()
+        .zip(&many.values)
+        .filter(|(a, b)| a.to_bits() != b.to_bits())
+        .count();
+    assert_eq!(differing, 0, "{what}: {differing} values differ");
+}
+
+#[test]
+fn two_and_three_threads_give_the_one_thread_result_to_the_bit() {
+    let options = SolveOptions::DEFAULT;
+    for (name, constraints) in [("lady_bug RGB", lady_bug()), ("rings RGBA", rgba_rings())] {
+        let one = on_threads(1, || solve(&constraints, &options, None).unwrap());
+        assert!(one.stats.converged && one.stats.iterations > 0, "{name}");
+        for threads in [2, 3] {
+            let many = on_threads(threads, || solve(&constraints, &options, None).unwrap());
+            assert_bit_identical(&one, &many, &format!("{name}, {threads} threads"));
+        }
+        // Warm-started from a rough solution, too.
+        let rough = options.with_max_iterations(1);
+        let start = on_threads(1, || solve(&constraints, &rough, None).unwrap());
+        let one = on_threads(1, || {
+            solve(&constraints, &options, Some(&start.values)).unwrap()
+        });
+        let two = on_threads(2, || {
+            solve(&constraints, &options, Some(&start.values)).unwrap()
+        });
+        assert_bit_identical(&one, &two, &format!("{name}, warm-started"));
+    }
+}
+
+#[test]
+fn a_resolve_on_two_threads_gives_the_one_thread_result() {
+    let first = lady_bug();
+    let mut edited = first.clone();
+    edited.draw_polyline(
+        &[(420.0, 300.0), (450.0, 310.0), (480.0, 296.0)],
+        &[Some([0.9, 0.1, 0.1, 1.0]); 3],
+        &[Some([0.1, 0.1, 0.9, 1.0]); 3],
+        false,
+    );
+    let run = |threads| {
+        on_threads(threads, || {
+            let mut resolver = Resolver::new(700, 700, 3).unwrap();
+            resolver.resolve(&first, &SolveOptions::DEFAULT).unwrap();
+            resolver.resolve(&edited, &SolveOptions::DEFAULT).unwrap()
+        })
+    };
+    assert_bit_identical(&run(1), &run(2), "resolve after an edit");
+}
