@@ -217,7 +217,7 @@ fn bad_input_is_refused_with_a_clear_message() {
         assert_fails(
             &dir,
             &[command, "scene.json", "-o", output, "--max-memory", "1M"],
-            "needs about 64 MiB (136 bytes a pixel), more than the 1 MiB allowed by --max-memory; give --max-memory 65M",
+            "more than the 1 MiB allowed by --max-memory; give --max-memory 65M",
         );
     }
     assert_fails(
@@ -268,4 +268,32 @@ fn renders_diffusion_curve_files() {
     );
     std::fs::write(dir.join("bad.xml"), "<curve_set>").unwrap();
     assert_fails(&dir, &["render", "bad.xml", "-o", "x.png"], "bad.xml");
+}
+
+#[test]
+fn the_memory_estimate_counts_the_domain_grown_beyond_the_canvas() {
+    // fig03 with every radius 1000: the envelopes lie outside the 700 x 400 canvas, and the
+    // solve covers a domain up to 16 times the picture. 200 MiB is enough for the picture's
+    // own solve (about 90 MiB) but not for that domain's.
+    let dir = workspace("grown-domain");
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fig03-four-points.json");
+    let mut scene: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    for point in scene["strokes"][0]["points"].as_array_mut().unwrap() {
+        point["r"] = serde_json::json!([1000, 1000]);
+    }
+    std::fs::write(dir.join("big.json"), scene.to_string()).unwrap();
+    let args = ["render", "big.json", "-o", "big.png", "--threads", "1"];
+    let mut limited = args.to_vec();
+    limited.extend(["--max-memory", "200M"]);
+    assert_fails(&dir, &limited, "diffuse render, solved on a");
+    assert_fails(
+        &dir,
+        &limited,
+        "pixel domain solved), more than the 200 MiB allowed",
+    );
+    assert!(!dir.join("big.png").exists());
+    let output = xbsc(&args, &dir);
+    assert!(output.status.success(), "{}", stderr(&output));
 }

@@ -39,6 +39,15 @@ use xbsc_diffuse::{Constraints, Resolver, Solution, SolveStats};
 /// picture's pixels (and the solver's [`xbsc_diffuse::MAX_PIXELS`]).
 pub const MAX_DOMAIN_GROWTH: f64 = 16.0;
 
+/// The size of the domain a diffuse render solves, for [`DiffusionProblem::new_within`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DomainSize {
+    pub width: u32,
+    pub height: u32,
+    /// 3 (RGB) or 4 (RGBA, when some colour is translucent).
+    pub channels: usize,
+}
+
 /// A scene's diffusion problem at one output size: the constraints and what to cut out.
 pub struct DiffusionProblem {
     viewport: Viewport,
@@ -271,6 +280,19 @@ impl DiffusionProblem {
     /// Builds every stroke's geometry and draws its outline into the constraints. RGBA (four
     /// channels) when some colour is not opaque, RGB otherwise.
     pub fn new(scene: &Scene, options: &RenderOptions) -> Result<DiffusionProblem, RenderError> {
+        DiffusionProblem::new_within(scene, options, |_| Ok(()))
+    }
+
+    /// [`DiffusionProblem::new`], with `admit` asked before the constraints and the solver are
+    /// allocated whether a domain of this size may be solved (the domain is known only once
+    /// the geometry is: it grows beyond the picture to cover the outlines, up to
+    /// [`MAX_DOMAIN_GROWTH`] times its pixels). Its refusal, a message that names the size
+    /// and the limit, is the error ([`RenderError::Memory`]).
+    pub fn new_within(
+        scene: &Scene,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+    ) -> Result<DiffusionProblem, RenderError> {
         options.check()?;
         let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
         let channels = if has_translucent_color(scene) { 4 } else { 3 };
@@ -293,6 +315,12 @@ impl DiffusionProblem {
             })
             .collect();
         let domain = Domain::covering(&viewport, &outlines);
+        admit(DomainSize {
+            width: domain.width,
+            height: domain.height,
+            channels,
+        })
+        .map_err(RenderError::Memory)?;
         let mut constraints = Constraints::new(domain.width, domain.height, channels)?;
         let offset = (f64::from(domain.left), f64::from(domain.top));
         for (number, ((_, geometry), outline)) in layers.into_iter().zip(&outlines).enumerate() {

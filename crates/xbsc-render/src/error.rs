@@ -23,6 +23,9 @@ pub enum RenderError {
     Diffusion(DiffuseError),
     /// The option values are out of range (the message names the option).
     Options(String),
+    /// The caller's memory allowance refused the solve (the message gives the estimate and
+    /// the limit; see [`crate::DiffusionProblem::new_within`]).
+    Memory(String),
 }
 
 impl fmt::Display for RenderError {
@@ -37,6 +40,7 @@ impl fmt::Display for RenderError {
             }
             RenderError::Diffusion(error) => write!(f, "diffusion: {error}"),
             RenderError::Options(message) => write!(f, "render options: {message}"),
+            RenderError::Memory(message) => f.write_str(message),
         }
     }
 }
@@ -48,7 +52,7 @@ impl std::error::Error for RenderError {
             RenderError::Scene(errors) => Some(errors),
             RenderError::Diffusion(error) => Some(error),
             RenderError::Size(_) | RenderError::Png(_) | RenderError::Svg(_) => None,
-            RenderError::Options(_) => None,
+            RenderError::Options(_) | RenderError::Memory(_) => None,
         }
     }
 }

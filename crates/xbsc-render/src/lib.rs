@@ -18,7 +18,7 @@ pub mod raster;
 pub mod svg_read;
 pub mod svg_write;
 
-pub use diffuse::{render_once, DiffusionProblem, DiffusionReport, DiffusionSession};
+pub use diffuse::{render_once, DiffusionProblem, DiffusionReport, DiffusionSession, DomainSize};
 pub use error::RenderError;
 pub use image::Image;
 pub use options::{OutputSize, RenderMode, RenderOptions, Viewport};

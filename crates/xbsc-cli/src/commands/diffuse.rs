@@ -4,7 +4,7 @@
 //! is opaque.
 
 use super::files;
-use super::memory::{self, MemoryArgs};
+use super::memory::MemoryArgs;
 use super::output::{self, Outputs};
 use super::threads::ThreadArgs;
 use super::CliError;
@@ -47,10 +47,13 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
     outputs.check_stdout_free(args.stats, "--stats")?;
     let bytes = files::read_bytes(&args.input, MAX_PNG_BYTES)?;
     let (width, height) = png_size(&bytes);
-    args.memory.check(
+    let pixels = u64::from(width) * u64::from(height);
+    args.memory.check_diffuse(
         &format!("diffusing a {width}x{height} image"),
-        u64::from(width) * u64::from(height),
-        memory::DIFFUSE_BYTES_PER_PIXEL,
+        pixels,
+        pixels,
+        3,
+        args.threads.count(),
     )?;
     let image = read_constraint_image(&args.input, &bytes)?;
     drop(bytes);

@@ -3,17 +3,39 @@
 //! is refused with the figure instead of being killed, or aborting, half-way.
 //!
 //! The bytes a pixel costs were measured: the peak resident size (`/usr/bin/time -v`) of
-//! `xbsc render --width W` at W = 1024, 2048 and 4096 grows by 21 bytes a pixel in flat mode and
-//! 129 in diffuse mode, over a few MB; the constants round up. See `docs/FORMAT.md`, "Limits".
+//! `xbsc render --width W` at W = 1024, 2048 and 4096 grows by 21 bytes a pixel in flat mode;
+//! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 72 bytes a
+//! pixel on one thread, and 23 more for each further thread; of `xbsc render` in diffuse mode
+//! by 13 bytes a picture pixel more than that. The constants round up. See
+//! `docs/FORMAT.md`, "Limits".
 
 use super::CliError;
 
 /// Bytes a pixel of the output costs a flat or outline render at its peak (the pixmap, the
 /// coverage and the PNG encoder's copy).
 pub const FLAT_BYTES_PER_PIXEL: u64 = 22;
-/// Bytes a pixel costs a diffuse render at its peak (the solver's grids at every level, the
-/// constraint rasters, the composed image and the PNG encoder's copy).
-pub const DIFFUSE_BYTES_PER_PIXEL: u64 = 136;
+/// Bytes a pixel of the picture costs a diffuse render besides the solve (the coverage and
+/// edge rasters, the composed image and the PNG encoder's copy).
+pub const DIFFUSE_PICTURE_BYTES_PER_PIXEL: u64 = 16;
+/// Bytes a pixel of the solved domain costs, on one thread, whatever the channels: the
+/// multigrid hierarchy (20), one channel's vectors (23), the fixed-pixel flags and claims (5),
+/// rounded up; [`SOLVE_BYTES_PER_CHANNEL`] more per channel.
+pub const SOLVE_BYTES_PER_PIXEL: u64 = 50;
+/// Bytes a pixel of the solved domain costs per colour channel: its value in the constraints
+/// and in the solution.
+pub const SOLVE_BYTES_PER_CHANNEL: u64 = 8;
+/// Bytes a pixel of the solved domain costs for each thread beyond the first (each solves a
+/// channel of its own, with vectors of its own).
+pub const SOLVE_BYTES_PER_THREAD: u64 = 24;
+
+/// Bytes a pixel of the solved domain costs a solve of `channels` channels on `threads`
+/// threads (no more threads work than there are channels).
+pub fn solve_bytes_per_pixel(channels: usize, threads: usize) -> u64 {
+    let working = threads.clamp(1, channels.max(1)) as u64;
+    SOLVE_BYTES_PER_PIXEL
+        + SOLVE_BYTES_PER_CHANNEL * channels as u64
+        + SOLVE_BYTES_PER_THREAD * (working - 1)
+}
 /// What a run needs besides its pixels: the program, the scene, the geometry.
 pub const BASE_BYTES: u64 = 64 << 20;
 /// The allowance when the physical memory cannot be read (not Linux).
@@ -32,21 +54,55 @@ impl MemoryArgs {
     /// Refuses a run of `pixels` output pixels at `bytes_per_pixel` (`what` says what it is,
     /// such as "a 8192x8192 diffuse render") when it exceeds the allowance.
     pub fn check(&self, what: &str, pixels: u64, bytes_per_pixel: u64) -> Result<(), CliError> {
+        self.check_bytes(
+            what,
+            estimate(pixels, bytes_per_pixel),
+            &format!("{bytes_per_pixel} bytes a pixel"),
+        )
+    }
+
+    /// Refuses a run estimated at `needed` bytes (`how` says how the figure was made) when it
+    /// exceeds the allowance.
+    pub fn check_bytes(&self, what: &str, needed: u64, how: &str) -> Result<(), CliError> {
         let (limit, source) = match &self.max_memory {
             Some(text) => (parse_size(text)?, "--max-memory"),
             None => default_limit(),
         };
-        let needed = estimate(pixels, bytes_per_pixel);
         if needed <= limit {
             return Ok(());
         }
         Err(CliError::new(format!(
-            "{what} needs about {} ({bytes_per_pixel} bytes a pixel), more than the {} allowed by {source}; \
+            "{what} needs about {} ({how}), more than the {} allowed by {source}; \
              give --max-memory {} to allow it, or render smaller",
             show_bytes(needed),
             show_bytes(limit),
             round_up_size(needed)
         )))
+    }
+
+    /// Refuses a diffuse render of `picture` pixels whose solve covers a domain of `domain`
+    /// pixels (the picture grown to cover the strokes) of `channels` channels on `threads`
+    /// threads, when it exceeds the allowance.
+    pub fn check_diffuse(
+        &self,
+        what: &str,
+        picture: u64,
+        domain: u64,
+        channels: usize,
+        threads: usize,
+    ) -> Result<(), CliError> {
+        let solve = solve_bytes_per_pixel(channels, threads);
+        let needed = estimate(picture, DIFFUSE_PICTURE_BYTES_PER_PIXEL)
+            .saturating_add(domain.saturating_mul(solve));
+        let how = if domain == picture {
+            format!("{} bytes a pixel", DIFFUSE_PICTURE_BYTES_PER_PIXEL + solve)
+        } else {
+            format!(
+                "{DIFFUSE_PICTURE_BYTES_PER_PIXEL} bytes a picture pixel, {solve} a pixel of the \
+                 {domain}-pixel domain solved"
+            )
+        };
+        self.check_bytes(what, needed, &how)
     }
 }
 
@@ -165,22 +221,47 @@ mod tests {
             max_memory: Some("1G".to_owned()),
         };
         let pixels = 8192 * 8192;
+        // 16 + 50 + 3 * 8 = 90 bytes a pixel on one thread: 5.6 GiB with the 64 MiB base.
         let error = args
-            .check(
-                "a 8192x8192 diffuse render",
-                pixels,
-                DIFFUSE_BYTES_PER_PIXEL,
-            )
+            .check_diffuse("a 8192x8192 diffuse render", pixels, pixels, 3, 1)
             .unwrap_err()
             .to_string();
-        assert!(error.contains("needs about 8.6 GiB"), "{error}");
+        assert!(
+            error.contains("needs about 5.7 GiB (90 bytes a pixel)"),
+            "{error}"
+        );
         assert!(
             error.contains("the 1.0 GiB allowed by --max-memory"),
             "{error}"
         );
-        assert!(error.contains("--max-memory 9G"), "{error}");
+        assert!(error.contains("--max-memory 6G"), "{error}");
         assert!(args
-            .check("a small render", 100 * 100, DIFFUSE_BYTES_PER_PIXEL)
+            .check_diffuse("a small render", 100 * 100, 100 * 100, 4, 4)
             .is_ok());
+    }
+
+    #[test]
+    fn the_estimate_counts_the_grown_domain_and_the_threads() {
+        assert_eq!(solve_bytes_per_pixel(3, 1), 74);
+        // A thread per channel at most.
+        assert_eq!(solve_bytes_per_pixel(3, 2), 98);
+        assert_eq!(solve_bytes_per_pixel(3, 16), 122);
+        assert_eq!(solve_bytes_per_pixel(4, 16), 154);
+        let args = MemoryArgs {
+            max_memory: Some("1G".to_owned()),
+        };
+        // 1000 x 1000 pictures: fine alone, refused once the domain is 16 times larger.
+        let picture = 1000 * 1000;
+        assert!(args
+            .check_diffuse("a render", picture, picture, 3, 1)
+            .is_ok());
+        let error = args
+            .check_diffuse("a render", picture, 16 * picture, 3, 1)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("74 a pixel of the 16000000-pixel domain solved"),
+            "{error}"
+        );
     }
 }

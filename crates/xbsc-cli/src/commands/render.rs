@@ -109,7 +109,7 @@ fn render_file(args: Args) -> Result<(), CliError> {
         let viewport =
             Viewport::new(scene.canvas.width, scene.canvas.height, options.size).map_err(fail)?;
         check_memory(&args.memory, &viewport, mode)?;
-        render(&scene, mode, &options).map_err(fail)?
+        render(&scene, mode, &options, &args.memory).map_err(fail)?
     };
 
     let image = output.image.encode_png().map_err(fail)?;
@@ -153,6 +153,7 @@ fn render(
     scene: &xbsc::Scene,
     mode: RenderMode,
     options: &RenderOptions,
+    memory: &MemoryArgs,
 ) -> Result<Output, RenderError> {
     if mode != RenderMode::Diffuse {
         let image = xbsc_render::render_rgba(scene, mode, options)?;
@@ -165,8 +166,21 @@ fn render(
             solve: None,
         });
     }
-    // The stages separately, to time the solve alone.
-    let problem = DiffusionProblem::new(scene, options)?;
+    // The stages separately, to time the solve alone. The domain solved is known once the
+    // geometry is, before the solver's memory is taken.
+    let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
+    let picture = u64::from(viewport.width) * u64::from(viewport.height);
+    let problem = DiffusionProblem::new_within(scene, options, |domain| {
+        let what = format!(
+            "a {}x{} diffuse render, solved on a {}x{} domain",
+            viewport.width, viewport.height, domain.width, domain.height
+        );
+        let pixels = u64::from(domain.width) * u64::from(domain.height);
+        let threads = rayon::current_num_threads();
+        memory
+            .check_diffuse(&what, picture, pixels, domain.channels, threads)
+            .map_err(|e| e.to_string())
+    })?;
     let started = Instant::now();
     let solution = problem.solve(options)?;
     let solver_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -180,26 +194,28 @@ fn render(
     })
 }
 
-/// Refuses a render of `viewport` in `mode` that would need more memory than allowed.
+/// Refuses a render of `viewport` in `mode` that would need more memory than allowed. A diffuse
+/// render is counted as if its solve covered the picture alone, in RGB: what it needs at the
+/// least, checked before anything is read further; [`render`] checks the domain solved once
+/// the geometry gives it.
 pub fn check_memory(
     memory: &MemoryArgs,
     viewport: &Viewport,
     mode: RenderMode,
 ) -> Result<(), CliError> {
-    let bytes_per_pixel = match mode {
-        RenderMode::Diffuse => memory::DIFFUSE_BYTES_PER_PIXEL,
-        _ => memory::FLAT_BYTES_PER_PIXEL,
-    };
-    memory.check(
-        &format!(
-            "a {}x{} {} render",
-            viewport.width,
-            viewport.height,
-            mode.name()
-        ),
-        u64::from(viewport.width) * u64::from(viewport.height),
-        bytes_per_pixel,
-    )
+    let what = format!(
+        "a {}x{} {} render",
+        viewport.width,
+        viewport.height,
+        mode.name()
+    );
+    let pixels = u64::from(viewport.width) * u64::from(viewport.height);
+    match mode {
+        RenderMode::Diffuse => {
+            memory.check_diffuse(&what, pixels, pixels, 3, rayon::current_num_threads())
+        }
+        _ => memory.check(&what, pixels, memory::FLAT_BYTES_PER_PIXEL),
+    }
 }
 
 /// A diffusion-curve XML file (Orzan et al.), diffused with the same solver.

@@ -17,6 +17,12 @@ pub struct ThreadArgs {
 }
 
 impl ThreadArgs {
+    /// The threads a run will use.
+    pub fn count(&self) -> usize {
+        self.threads
+            .map_or_else(rayon::current_num_threads, usize::from)
+    }
+
     /// Runs `work` with the thread count asked for.
     pub fn run<T: Send>(
         &self,
