@@ -113,9 +113,11 @@ impl fmt::Display for DiffuseError {
             DiffuseError::Options(message) => write!(f, "solve options: {message}"),
             DiffuseError::Internal(message) => write!(f, "internal error: {message}"),
             DiffuseError::OutOfMemory { bytes } => {
+                let gib = *bytes as f64 / f64::from(1u32 << 30);
                 write!(
                     f,
-                    "could not allocate {bytes} bytes for the diffusion buffers"
+                    "out of memory: could not allocate {gib:.2} GiB ({bytes} bytes) for the \
+                     diffusion solver's grids"
                 )
             }
         }

@@ -2,9 +2,10 @@ use crate::DiffuseError;
 
 /// The largest number of pixels a grid may have: 8192 x 8192 = 2^26.
 ///
-/// The solver keeps about 90 bytes per pixel for RGB and 115 for RGBA (the conjugate-gradient
-/// vectors, one flag byte, the coarse levels), the constraints and the solution another 35, so
-/// the largest grid needs 8 to 10 GB.
+/// A one-shot solve on one thread keeps about 72 bytes a pixel for RGB at its peak (the
+/// multigrid hierarchy, one channel's vectors, the constraints and the solution; see
+/// [`crate::Solver`]), so the largest grid needs about 5 GB; each further thread solving a
+/// channel of its own adds 23 bytes a pixel.
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// The size of a diffusion problem: `width` x `height` pixels, `channels` interleaved `f32`
@@ -87,4 +88,28 @@ pub(crate) fn try_refill<T: Clone>(
         })?;
     vector.resize(len, value);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_allocation_that_cannot_be_made_is_an_error_naming_its_size() {
+        // More than the address space holds: refused without an attempt, never an abort.
+        let len = usize::MAX / 8;
+        let error = try_filled(len, 0.0f32).unwrap_err();
+        assert_eq!(error, DiffuseError::OutOfMemory { bytes: len * 4 });
+        let message = error.to_string();
+        assert!(
+            message.contains(&format!("({} bytes)", len * 4)),
+            "{message}"
+        );
+        assert!(message.starts_with("out of memory"), "{message}");
+        // The vector given back is still usable.
+        let mut vector = vec![1.0f32; 3];
+        assert!(try_refill(&mut vector, len, 0.0).is_err());
+        try_refill(&mut vector, 2, 5.0).unwrap();
+        assert_eq!(vector, [5.0, 5.0]);
+    }
 }

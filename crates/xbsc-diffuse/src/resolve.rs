@@ -94,9 +94,9 @@ impl Resolver {
         };
         // Into the last buffers when they fit: fresh ones of this size cost page faults.
         let mut kept = last.unwrap_or_default();
-        refill(&mut kept.fixed, constraints.fixed_mask());
-        refill(&mut kept.values, constraints.values());
-        refill(&mut kept.solution, &solution.values);
+        refill(&mut kept.fixed, constraints.fixed_mask())?;
+        refill(&mut kept.values, constraints.values())?;
+        refill(&mut kept.solution, &solution.values)?;
         kept.stats = Some(solution.stats);
         self.last = Some(kept);
         Ok(solution)
@@ -131,7 +131,8 @@ impl Resolver {
             }
         }
 
-        let mut values = last.solution.clone();
+        let mut values = Vec::new();
+        refill(&mut values, &last.solution)?;
         let fixed = constraints.fixed_mask();
         let fixed_values = constraints.values();
         for &index in &changed {
@@ -196,12 +197,19 @@ impl Resolver {
 }
 
 /// `target = source`, in place when the lengths agree.
-fn refill<T: Copy>(target: &mut Vec<T>, source: &[T]) {
-    if target.len() == source.len() {
-        target.copy_from_slice(source);
+fn refill<T: Copy>(target: &mut Vec<T>, source: &[T]) -> Result<(), DiffuseError> {
+    if target.len() != source.len() {
+        *target = Vec::new();
+        target
+            .try_reserve_exact(source.len())
+            .map_err(|_| DiffuseError::OutOfMemory {
+                bytes: std::mem::size_of_val(source),
+            })?;
+        target.extend_from_slice(source);
     } else {
-        *target = source.to_vec();
+        target.copy_from_slice(source);
     }
+    Ok(())
 }
 
 /// The pixels whose constraint changed: fixed or freed, or fixed at another value.

@@ -18,7 +18,8 @@ use crate::DiffuseError;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count (see [`Solver::bytes_per_pixel`]).
+/// pixel count: about 44 bytes a pixel on one thread (the hierarchy and one channel's
+/// vectors), 23 more for each further thread (see [`crate::MAX_PIXELS`]).
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
