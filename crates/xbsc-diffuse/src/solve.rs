@@ -540,8 +540,9 @@ fn norms(span: usize, a: &[f32]) -> [f64; 1] {
 }
 
 /// Per channel, `||b||_2` of the right-hand side `b` (the sum of the fixed neighbours' values
-/// at each free pixel), from the constraints; in `f64`.
-fn rhs_norms(constraints: &Constraints) -> Vec<f64> {
+/// at each free pixel), from the constraints; in `f64`. Row by row, a pixel visited only when
+/// it is free and has a fixed neighbour (a pass over the flags that vectorises finds them).
+fn rhs_norms(constraints: &Constraints) -> [f64; 4] {
     let grid = constraints.grid();
     let (width, height, channels) = (
         grid.width() as usize,
@@ -549,15 +550,22 @@ fn rhs_norms(constraints: &Constraints) -> Vec<f64> {
         grid.channels(),
     );
     let (fixed, values) = (constraints.fixed_mask(), constraints.values());
-    let mut squares = vec![0.0f64; channels];
-    let mut sum = vec![0.0f64; channels];
+    let mut squares = [0.0f64; 4];
+    let mut beside = vec![false; width];
     for y in 0..height {
-        for x in 0..width {
+        let row = &fixed[y * width..(y + 1) * width];
+        let above = (y > 0).then(|| &fixed[(y - 1) * width..y * width]);
+        let below = (y + 1 < height).then(|| &fixed[(y + 1) * width..(y + 2) * width]);
+        // beside[x]: free, with a fixed neighbour.
+        for (x, flag) in beside.iter_mut().enumerate() {
+            let left = x > 0 && row[x - 1];
+            let right = x + 1 < width && row[x + 1];
+            let vertical = above.is_some_and(|a| a[x]) || below.is_some_and(|b| b[x]);
+            *flag = !row[x] && (left || right || vertical);
+        }
+        for x in beside.iter().enumerate().filter(|(_, &f)| f).map(|(x, _)| x) {
             let index = y * width + x;
-            if fixed[index] {
-                continue;
-            }
-            sum.fill(0.0);
+            let mut sum = [0.0f64; 4];
             let neighbours = [
                 (x > 0).then(|| index - 1),
                 (x + 1 < width).then(|| index + 1),
@@ -565,17 +573,14 @@ fn rhs_norms(constraints: &Constraints) -> Vec<f64> {
                 (y + 1 < height).then(|| index + width),
             ];
             for q in neighbours.into_iter().flatten().filter(|&q| fixed[q]) {
-                for (s, &v) in sum
-                    .iter_mut()
-                    .zip(&values[q * channels..(q + 1) * channels])
-                {
+                for (s, &v) in sum.iter_mut().zip(&values[q * channels..(q + 1) * channels]) {
                     *s += f64::from(v);
                 }
             }
-            for (square, s) in squares.iter_mut().zip(&sum) {
+            for (square, s) in squares.iter_mut().zip(sum) {
                 *square += s * s;
             }
         }
     }
-    squares.into_iter().map(f64::sqrt).collect()
+    squares.map(f64::sqrt)
 }
