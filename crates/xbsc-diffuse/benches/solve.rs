@@ -1,12 +1,14 @@
-//! Solve times, one thread: the ladybug diffusion-curve scene (its constraint image, made by the
-//! XML reader in `xbsc-render` and checked there to be current) at 700 x 700 and 2048 x 2048,
-//! RGB, cold, and after a small edit cold and warm-started; and, once, BiCGSTAB, the XBSC
-//! paper's method, at the same tolerance, with the ratio of the two.
+//! Solve times: the ladybug diffusion-curve scene (its constraint image, made by the XML reader
+//! in `xbsc-render` and checked there to be current) at 700 x 700 and 2048 x 2048, RGB, on one
+//! thread, cold, and after a small edit cold and warm-started; one-shot solves (a fresh solver,
+//! as `xbsc diffuse` runs) of the ladybug and the zephyr scenes on one and on two threads; and,
+//! once, BiCGSTAB, the XBSC paper's method, at the same tolerance, with the ratio of the two.
 //!
 //! `cargo bench -p xbsc-diffuse --bench solve -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, Criterion};
 use std::hint::black_box;
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 use xbsc_diffuse::{Constraints, Method, Resolver, SolveOptions, Solver};
 
@@ -53,11 +55,12 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     let (width, height) = (constraints.width(), constraints.height());
     let options = SolveOptions::DEFAULT;
     let mut solver = Solver::new(width, height, 3).unwrap();
-    let previous = solver.solve(&constraints, &options, None).unwrap();
+    let previous = one_thread(|| solver.solve(&constraints, &options, None)).unwrap();
     let edit = edited(&constraints);
-    let edit_cold_stats = solver.solve(&edit, &options, None).unwrap().stats;
-    let warm_stats = solver
-        .solve(&edit, &options, Some(&previous.values))
+    let edit_cold_stats = one_thread(|| solver.solve(&edit, &options, None))
+        .unwrap()
+        .stats;
+    let warm_stats = one_thread(|| solver.solve(&edit, &options, Some(&previous.values)))
         .unwrap()
         .stats;
     eprintln!(
@@ -68,40 +71,71 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     let mut group = c.benchmark_group(label);
     group.sample_size(10);
     group.bench_function("multigrid cold (reused solver)", |b| {
-        b.iter(|| black_box(solver.solve(&constraints, &options, None).unwrap()))
+        b.iter(|| black_box(one_thread(|| solver.solve(&constraints, &options, None)).unwrap()))
     });
     group.bench_function("multigrid cold (fresh solver)", |b| {
-        b.iter(|| black_box(xbsc_diffuse::solve(&constraints, &options, None).unwrap()))
+        b.iter(|| {
+            black_box(one_thread(|| xbsc_diffuse::solve(&constraints, &options, None)).unwrap())
+        })
     });
     group.bench_function("multigrid cold, the edited scene", |b| {
-        b.iter(|| black_box(solver.solve(&edit, &options, None).unwrap()))
+        b.iter(|| black_box(one_thread(|| solver.solve(&edit, &options, None)).unwrap()))
     });
     // Resolver::resolve: only the regions the edit touches are solved again. Each sample is the
     // edit and its undo, two re-solves of the same regions.
     let mut resolver = Resolver::new(width, height, 3).unwrap();
-    resolver.resolve(&constraints, &options).unwrap();
-    let resolved = resolver.resolve(&edit, &options).unwrap().stats;
+    one_thread(|| resolver.resolve(&constraints, &options)).unwrap();
+    let resolved = one_thread(|| resolver.resolve(&edit, &options))
+        .unwrap()
+        .stats;
     eprintln!(
         "{label}: resolve after the edit, {} iterations ({} free pixels in all)",
         resolved.iterations, resolved.free_pixels
     );
-    resolver.resolve(&constraints, &options).unwrap();
+    one_thread(|| resolver.resolve(&constraints, &options)).unwrap();
     group.bench_function("multigrid resolve after a small edit, then its undo", |b| {
         b.iter(|| {
-            black_box(resolver.resolve(&edit, &options).unwrap());
-            black_box(resolver.resolve(&constraints, &options).unwrap())
+            black_box(one_thread(|| resolver.resolve(&edit, &options)).unwrap());
+            black_box(one_thread(|| resolver.resolve(&constraints, &options)).unwrap())
         })
     });
     group.bench_function("multigrid warm after a small edit", |b| {
         b.iter(|| {
-            black_box(
-                solver
-                    .solve(&edit, &options, Some(&previous.values))
-                    .unwrap(),
-            )
+            black_box(one_thread(|| {
+                solver.solve(&edit, &options, Some(&previous.values))
+            }))
+            .unwrap()
         })
     });
     group.finish();
+}
+
+/// One-shot solves, a fresh solver each time (what `xbsc diffuse` and `xbsc render` do), on
+/// one thread and on two (the colour channels side by side).
+fn one_shot(c: &mut Criterion) {
+    for (file, label) in [
+        ("lady_bug-700.png", "one-shot lady_bug 700x700 RGB"),
+        ("zephyr-700.png", "one-shot zephyr 700x700 RGB"),
+        ("lady_bug-2048.png", "one-shot lady_bug 2048x2048 RGB"),
+    ] {
+        let constraints = constraint_image(file);
+        let options = SolveOptions::DEFAULT;
+        let mut group = c.benchmark_group(label);
+        group.sample_size(10);
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            group.bench_function(format!("{threads} thread(s)"), |b| {
+                b.iter(|| {
+                    pool.install(|| black_box(xbsc_diffuse::solve(&constraints, &options, None)))
+                        .unwrap()
+                })
+            });
+        }
+        group.finish();
+    }
 }
 
 fn solve_700(c: &mut Criterion) {
@@ -110,6 +144,18 @@ fn solve_700(c: &mut Criterion) {
 
 fn solve_2048(c: &mut Criterion) {
     bench_size(c, "lady_bug-2048.png", "lady_bug 2048x2048 RGB");
+}
+
+/// `work` on one thread: the reused solver's figures are (the benchmark of the first wave).
+fn one_thread<T: Send>(work: impl FnOnce() -> T + Send) -> T {
+    static POOL: OnceLock<rayon::ThreadPool> = OnceLock::new();
+    POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+    })
+    .install(work)
 }
 
 /// BiCGSTAB takes seconds per solve, too long for criterion's samples: timed a few times here,
@@ -122,7 +168,7 @@ fn baseline() {
         (0..runs)
             .map(|_| {
                 let start = Instant::now();
-                let solution = solver.solve(&constraints, options, None).unwrap();
+                let solution = one_thread(|| solver.solve(&constraints, options, None)).unwrap();
                 (start.elapsed(), solution.stats)
             })
             .min_by_key(|(time, _)| *time)
@@ -146,14 +192,14 @@ fn baseline() {
     );
 }
 
-criterion_group!(benches, solve_700, solve_2048);
+criterion_group!(benches, one_shot, solve_700, solve_2048);
 
 fn main() {
     let filter_mentions_baseline = std::env::args().any(|a| a == "baseline");
     // `make bench` sets XBSC_BENCH_BASELINE so that the ratio to BiCGSTAB comes from the same
     // run as the criterion figures; the filter `baseline` runs the comparison alone.
     if filter_mentions_baseline || std::env::var_os("XBSC_BENCH_BASELINE").is_some() {
-        baseline();
+        one_thread(baseline);
         if filter_mentions_baseline {
             return;
         }

@@ -563,7 +563,12 @@ fn rhs_norms(constraints: &Constraints) -> [f64; 4] {
             let vertical = above.is_some_and(|a| a[x]) || below.is_some_and(|b| b[x]);
             *flag = !row[x] && (left || right || vertical);
         }
-        for x in beside.iter().enumerate().filter(|(_, &f)| f).map(|(x, _)| x) {
+        for x in beside
+            .iter()
+            .enumerate()
+            .filter(|(_, &f)| f)
+            .map(|(x, _)| x)
+        {
             let index = y * width + x;
             let mut sum = [0.0f64; 4];
             let neighbours = [
@@ -573,7 +578,10 @@ fn rhs_norms(constraints: &Constraints) -> [f64; 4] {
                 (y + 1 < height).then(|| index + width),
             ];
             for q in neighbours.into_iter().flatten().filter(|&q| fixed[q]) {
-                for (s, &v) in sum.iter_mut().zip(&values[q * channels..(q + 1) * channels]) {
+                for (s, &v) in sum
+                    .iter_mut()
+                    .zip(&values[q * channels..(q + 1) * channels])
+                {
                     *s += f64::from(v);
                 }
             }

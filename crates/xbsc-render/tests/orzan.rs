@@ -136,8 +136,7 @@ fn a_solve_after_an_edit_matches_a_direct_solve() {
 /// rasteriser make now.
 #[test]
 fn the_benchmark_constraint_images_are_current() {
-    for width in [700, 2048] {
-        let name = "lady_bug";
+    for (name, width) in [("lady_bug", 700), ("lady_bug", 2048), ("zephyr", 700)] {
         let constraints = scene(name).constraints(width).unwrap();
         let image = xbsc_render::Image::from_rgba(width, width, constraints.to_rgba8()).unwrap();
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
