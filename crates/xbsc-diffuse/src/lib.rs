@@ -12,7 +12,9 @@
 //! Cholesky), the reference of the tests; [`Method::BiCgStab`] is the XBSC paper's method, a
 //! baseline for the benchmarks.
 //!
-//! The crate is generic: it knows nothing of strokes or files. No I/O, no clocks, no threads.
+//! The crate is generic: it knows nothing of strokes or files. No I/O, no clocks. On native
+//! builds the colour channels are solved side by side on rayon's pool (the result is the same
+//! to the bit for any thread count); the WebAssembly build has one thread.
 
 mod constraints;
 mod dense;

@@ -125,13 +125,7 @@ impl Solver {
             target: f64::from(options.tolerance) * b_norm,
             free_pixels,
         };
-        let mut values = Vec::new();
-        values
-            .try_reserve_exact(grid.value_count())
-            .map_err(|_| DiffuseError::OutOfMemory {
-                bytes: grid.value_count() * std::mem::size_of::<f32>(),
-            })?;
-        values.resize(grid.value_count(), 0.0);
+        let mut values = try_filled(grid.value_count(), 0.0f32)?;
         // As many channels at a time as there are threads, each with its own vectors.
         let at_once = threads().clamp(1, channels);
         while self.spaces.len() < at_once {
