@@ -2,10 +2,10 @@ use crate::DiffuseError;
 
 /// The largest number of pixels a grid may have: 8192 x 8192 = 2^26.
 ///
-/// A one-shot solve on one thread keeps about 72 bytes a pixel for RGB at its peak (the
+/// A one-shot solve on one thread keeps about 68 bytes a pixel for RGB at its peak (the
 /// multigrid hierarchy, one channel's vectors, the constraints and the solution; see
-/// [`crate::Solver`]), so the largest grid needs about 5 GB; each further thread solving a
-/// channel of its own adds 23 bytes a pixel.
+/// [`crate::Solver`]), so the largest grid needs about 4.6 GB; each further thread solving a
+/// channel of its own adds 19 bytes a pixel.
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// The size of a diffusion problem: `width` x `height` pixels, `channels` interleaved `f32`

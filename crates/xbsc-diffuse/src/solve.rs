@@ -12,14 +12,14 @@
 use crate::constraints::Constraints;
 use crate::grid::{try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
-use crate::multigrid::{Hierarchy, Workspace};
+use crate::multigrid::{Hierarchy, Operator, Workspace};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::DiffuseError;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count: about 44 bytes a pixel on one thread (the hierarchy and one channel's
-/// vectors), 23 more for each further thread (see [`crate::MAX_PIXELS`]).
+/// pixel count: about 40 bytes a pixel on one thread (the hierarchy, 20, and one channel's
+/// vectors, 19), 19 more for each further thread (see [`crate::MAX_PIXELS`]).
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
@@ -30,10 +30,15 @@ pub struct Solver {
 
 /// One channel's iteration vectors on the pixels, in the finest level's layout (see
 /// [`crate::layout::Layout`]), and the coarse levels' vectors.
+///
+/// `u` holds the solution at the unknowns and the fixed values at the fixed pixels, so that
+/// the right-hand side needs no vector of its own: at an unknown `p`,
+/// `b_p - (A u)_p = sum_q u_q - d_p u_p` over all four neighbours `q`, the fixed ones
+/// included, which is minus the product of the kernels (they see every neighbour's value
+/// and give 0 where `d_p = 0`). Every other vector is 0 off the unknowns.
 #[derive(Default)]
 struct ChannelSpace {
     u: Vec<f32>,
-    b: Vec<f32>,
     r: Vec<f32>,
     z: Vec<f32>,
     p: Vec<f32>,
@@ -278,13 +283,7 @@ impl ChannelSpace {
         let hierarchy = problem.hierarchy;
         let layout = hierarchy.fine.layout;
         let (span, cells) = (layout.span, layout.len(1));
-        for buffer in [
-            &mut self.u,
-            &mut self.b,
-            &mut self.r,
-            &mut self.z,
-            &mut self.p,
-        ] {
+        for buffer in [&mut self.u, &mut self.r, &mut self.z, &mut self.p] {
             // Every kernel writes all interior cells and none of the padding, which stays 0:
             // a buffer of the right size is reused as it is.
             if buffer.len() != cells {
@@ -295,16 +294,20 @@ impl ChannelSpace {
             try_refill(&mut self.row, span, 0.0)?;
         }
         self.cycle.fit(hierarchy, 1)?;
-        self.load(problem, channel);
+        let fine = &hierarchy.fine;
+        // u = f, the fixed values (`Constraints` keeps 0 at the free pixels): then
+        // r = b - A u = b.
+        let channels = problem.constraints.channels();
+        layout.scatter_channel(problem.constraints.values(), channels, channel, &mut self.u);
+        let b_norms = fine.negated_product::<1>(&self.u, &mut self.r);
 
         let mut outcome = ChannelOutcome {
             converged: true,
             ..ChannelOutcome::default()
         };
-        let b_norms = norms(span, &self.b);
         if problem.free_pixels == 0 || b_norms[0] == 0.0 {
-            // Nothing free, or a nonsingular system with a zero right-hand side: u = 0 exactly.
-            self.u.fill(0.0);
+            // Nothing free, or a nonsingular system with a zero right-hand side: u = 0 exactly
+            // at the unknowns.
             return Ok(outcome);
         }
         let options = problem.options;
@@ -314,21 +317,24 @@ impl ChannelSpace {
         // is still too large. "Too large" is above the target and above what rounding the
         // solution to f32 leaves (see `rounding_floor`).
         let mut iterations = 0;
-        // r = b - A u; from a zero start, b itself.
-        let mut residual_norms = if problem.warm_start.is_none() {
-            self.r.copy_from_slice(&self.b);
-            b_norms
-        } else {
-            hierarchy.fine.residual::<1>(&self.u, &self.b, &mut self.r)
-        };
+        let mut residual_norms = b_norms;
+        if let Some(warm) = problem.warm_start {
+            // The warm start at the unknowns (z as scratch), the fixed values kept.
+            layout.scatter_channel(warm, channels, channel, &mut self.z);
+            fine.keep_unknowns::<1>(&mut self.z);
+            for (u, &w) in self.u.iter_mut().zip(&self.z) {
+                *u += w;
+            }
+            residual_norms = fine.negated_product::<1>(&self.u, &mut self.r);
+        }
         // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and for
         // the change a warm start leaves alike.
         if options.method == Method::Multigrid && residual_norms[0] > target {
             hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, &mut self.u);
-            residual_norms = hierarchy.fine.residual::<1>(&self.u, &self.b, &mut self.r);
+            residual_norms = fine.negated_product::<1>(&self.u, &mut self.r);
         }
         loop {
-            let floor = rounding_floor(span, &self.u, &b_norms);
+            let floor = rounding_floor(fine, &self.u, &b_norms);
             let thresholds = floor.map(|f| f.max(target));
             let converged = converged(&residual_norms, &thresholds);
             if converged || iterations >= options.max_iterations {
@@ -342,29 +348,7 @@ impl ChannelSpace {
                 Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
                 Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left)?,
             };
-            residual_norms = hierarchy.fine.residual::<1>(&self.u, &self.b, &mut self.r);
-        }
-    }
-
-    /// Fills `b` (the sum of the fixed neighbours' values at each unknown, 0 elsewhere) and the
-    /// initial `u` (the warm start or 0 at the unknowns, 0 elsewhere) for `channel`.
-    fn load(&mut self, problem: &ChannelProblem, channel: usize) {
-        let fine = &problem.hierarchy.fine;
-        let layout = fine.layout;
-        let channels = problem.constraints.channels();
-        // f, the fixed values, in r until the iteration starts; `Constraints` keeps 0 at the
-        // free pixels, so f is 0 at the unknowns. Since the diagonal is 0 where f is not and
-        // the pixels' weights are all 1, (A f)_p at an unknown p is minus the sum of its fixed
-        // neighbours' values: b = -A f.
-        let f = &mut self.r;
-        layout.scatter_channel(problem.constraints.values(), channels, channel, f);
-        fine.apply_negated::<1>(f, &mut self.b);
-        match problem.warm_start {
-            Some(warm) => {
-                layout.scatter_channel(warm, channels, channel, &mut self.u);
-                fine.keep_unknowns::<1>(&mut self.u);
-            }
-            None => self.u.fill(0.0),
+            residual_norms = fine.negated_product::<1>(&self.u, &mut self.r);
         }
     }
 
@@ -523,8 +507,8 @@ const F32_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
 /// conjugate gradients restarted from the true residual to the iteration limit. A residual at
 /// the floor is a solution as accurate as `f32` holds (a pixel is off by a few roundoffs, far
 /// below the 8-bit output's step).
-fn rounding_floor(span: usize, u: &[f32], b_norms: &[f64; 1]) -> [f64; 1] {
-    let u_norms = norms(span, u);
+fn rounding_floor(fine: &Operator, u: &[f32], b_norms: &[f64; 1]) -> [f64; 1] {
+    let u_norms = [fine.unknowns_norm(u)];
     std::array::from_fn(|k| F32_ROUNDOFF * (8.0 * u_norms[k] + b_norms[k]))
 }
 

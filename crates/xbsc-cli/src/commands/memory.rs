@@ -4,8 +4,8 @@
 //!
 //! The bytes a pixel costs were measured: the peak resident size (`/usr/bin/time -v`) of
 //! `xbsc render --width W` at W = 1024, 2048 and 4096 grows by 21 bytes a pixel in flat mode;
-//! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 72 bytes a
-//! pixel on one thread, and 23 more for each further thread; of `xbsc render` in diffuse mode
+//! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 68 bytes a
+//! pixel on one thread, and 19 more for each further thread; of `xbsc render` in diffuse mode
 //! by 13 bytes a picture pixel more than that. The constants round up. See
 //! `docs/FORMAT.md`, "Limits".
 
@@ -18,15 +18,15 @@ pub const FLAT_BYTES_PER_PIXEL: u64 = 22;
 /// edge rasters, the composed image and the PNG encoder's copy).
 pub const DIFFUSE_PICTURE_BYTES_PER_PIXEL: u64 = 16;
 /// Bytes a pixel of the solved domain costs, on one thread, whatever the channels: the
-/// multigrid hierarchy (20), one channel's vectors (23), the fixed-pixel flags and claims (5),
+/// multigrid hierarchy (20), one channel's vectors (19), the fixed-pixel flags and claims (5),
 /// rounded up; [`SOLVE_BYTES_PER_CHANNEL`] more per channel.
-pub const SOLVE_BYTES_PER_PIXEL: u64 = 50;
+pub const SOLVE_BYTES_PER_PIXEL: u64 = 46;
 /// Bytes a pixel of the solved domain costs per colour channel: its value in the constraints
 /// and in the solution.
 pub const SOLVE_BYTES_PER_CHANNEL: u64 = 8;
 /// Bytes a pixel of the solved domain costs for each thread beyond the first (each solves a
 /// channel of its own, with vectors of its own).
-pub const SOLVE_BYTES_PER_THREAD: u64 = 24;
+pub const SOLVE_BYTES_PER_THREAD: u64 = 20;
 
 /// Bytes a pixel of the solved domain costs a solve of `channels` channels on `threads`
 /// threads (no more threads work than there are channels).
@@ -221,13 +221,13 @@ mod tests {
             max_memory: Some("1G".to_owned()),
         };
         let pixels = 8192 * 8192;
-        // 16 + 50 + 3 * 8 = 90 bytes a pixel on one thread: 5.6 GiB with the 64 MiB base.
+        // 16 + 46 + 3 * 8 = 86 bytes a pixel on one thread: 5.4 GiB with the 64 MiB base.
         let error = args
             .check_diffuse("a 8192x8192 diffuse render", pixels, pixels, 3, 1)
             .unwrap_err()
             .to_string();
         assert!(
-            error.contains("needs about 5.7 GiB (90 bytes a pixel)"),
+            error.contains("needs about 5.4 GiB (86 bytes a pixel)"),
             "{error}"
         );
         assert!(
@@ -242,11 +242,11 @@ mod tests {
 
     #[test]
     fn the_estimate_counts_the_grown_domain_and_the_threads() {
-        assert_eq!(solve_bytes_per_pixel(3, 1), 74);
+        assert_eq!(solve_bytes_per_pixel(3, 1), 70);
         // A thread per channel at most.
-        assert_eq!(solve_bytes_per_pixel(3, 2), 98);
-        assert_eq!(solve_bytes_per_pixel(3, 16), 122);
-        assert_eq!(solve_bytes_per_pixel(4, 16), 154);
+        assert_eq!(solve_bytes_per_pixel(3, 2), 90);
+        assert_eq!(solve_bytes_per_pixel(3, 16), 110);
+        assert_eq!(solve_bytes_per_pixel(4, 16), 138);
         let args = MemoryArgs {
             max_memory: Some("1G".to_owned()),
         };
@@ -260,7 +260,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            error.contains("74 a pixel of the 16000000-pixel domain solved"),
+            error.contains("70 a pixel of the 16000000-pixel domain solved"),
             "{error}"
         );
     }

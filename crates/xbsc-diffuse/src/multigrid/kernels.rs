@@ -307,14 +307,6 @@ impl Operator {
         )
     }
 
-    /// `out = -A x`.
-    pub(crate) fn apply_negated<const N: usize>(&self, x: &[f32], out: &mut [f32]) {
-        wide(
-            #[inline(always)]
-            || self.apply_rows::<N, NEGATED_PRODUCT>(x, out),
-        )
-    }
-
     #[inline(always)]
     pub(super) fn apply_rows<const N: usize, const MODE: u8>(&self, x: &[f32], out: &mut [f32]) {
         let span = self.layout.span;
@@ -335,16 +327,29 @@ impl Operator {
         }
     }
 
-    /// `r = b - A x`; returns the per-channel `||r||_2`.
+    /// `r = b - A x`; returns the per-channel `||r||_2`. The reference of the tests; a solve
+    /// keeps `b` in `x` instead ([`Operator::negated_product`]).
+    #[cfg(test)]
     pub(crate) fn residual<const N: usize>(&self, x: &[f32], b: &[f32], r: &mut [f32]) -> [f64; N] {
         wide(
             #[inline(always)]
-            || self.residual_rows::<N>(x, b, r),
+            || self.residual_rows::<N, RESIDUAL>(x, b, r),
+        )
+    }
+
+    /// `out = -A x` at the unknowns, the values of `x` off the unknowns (fixed pixels) taken as
+    /// neighbours; returns the per-channel `||out||_2`. With `x` holding the fixed values at
+    /// the fixed pixels, `out` is the residual `b - A x` of the unknowns (see
+    /// [`crate::Solver`]).
+    pub(crate) fn negated_product<const N: usize>(&self, x: &[f32], out: &mut [f32]) -> [f64; N] {
+        wide(
+            #[inline(always)]
+            || self.residual_rows::<N, NEGATED_PRODUCT>(x, x, out),
         )
     }
 
     #[inline(always)]
-    pub(super) fn residual_rows<const N: usize>(
+    fn residual_rows<const N: usize, const MODE: u8>(
         &self,
         x: &[f32],
         b: &[f32],
@@ -357,7 +362,7 @@ impl Operator {
                 for (k, square) in squares.iter_mut().enumerate() {
                     let start = self.layout.row(N, yp, colour, k);
                     let row = &mut r[start..start + span];
-                    self.residual_row::<N, RESIDUAL>(x, b, yp, colour, k, row);
+                    self.residual_row::<N, MODE>(x, b, yp, colour, k, row);
                     *square += f64::from(row_dot(row, row));
                 }
             }

@@ -240,6 +240,21 @@ impl Operator {
         }
     }
 
+    /// `||x||_2` over the unknowns of a one-channel vector.
+    pub(crate) fn unknowns_norm(&self, x: &[f32]) -> f64 {
+        let span = self.layout.span;
+        let mut square = 0.0f64;
+        for (row, diagonal) in x.chunks_exact(span).zip(self.diagonal.chunks_exact(span)) {
+            let row_square: f32 = row
+                .iter()
+                .zip(diagonal)
+                .map(|(&v, &d)| if d > 0.0 { v * v } else { 0.0 })
+                .sum();
+            square += f64::from(row_square);
+        }
+        square.sqrt()
+    }
+
     /// `x = 0` at the cells that are not unknowns (the fixed pixels of a warm start).
     pub(crate) fn keep_unknowns<const N: usize>(&self, x: &mut [f32]) {
         let span = self.layout.span;
