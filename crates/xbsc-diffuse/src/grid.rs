@@ -2,9 +2,9 @@ use crate::DiffuseError;
 
 /// The largest number of pixels a grid may have: 8192 x 8192 = 2^26.
 ///
-/// A one-shot solve on one thread keeps about 68 bytes a pixel for RGB at its peak (the
+/// A one-shot solve on one thread keeps about 65 bytes a pixel for RGB at its peak (the
 /// multigrid hierarchy, one channel's vectors, the constraints and the solution; see
-/// [`crate::Solver`]), so the largest grid needs about 4.6 GB; each further thread solving a
+/// [`crate::Solver`]), so the largest grid needs about 4.4 GB; each further thread solving a
 /// channel of its own adds 19 bytes a pixel.
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 

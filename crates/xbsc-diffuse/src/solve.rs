@@ -18,7 +18,7 @@ use crate::DiffuseError;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count: about 40 bytes a pixel on one thread (the hierarchy, 20, and one channel's
+/// pixel count: about 36 bytes a pixel on one thread (the hierarchy, 17, and one channel's
 /// vectors, 19), 19 more for each further thread (see [`crate::MAX_PIXELS`]).
 pub struct Solver {
     grid: Grid,

@@ -4,7 +4,7 @@
 //!
 //! The bytes a pixel costs were measured: the peak resident size (`/usr/bin/time -v`) of
 //! `xbsc render --width W` at W = 1024, 2048 and 4096 grows by 21 bytes a pixel in flat mode;
-//! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 68 bytes a
+//! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 65 bytes a
 //! pixel on one thread, and 19 more for each further thread; of `xbsc render` in diffuse mode
 //! by 13 bytes a picture pixel more than that. The constants round up. See
 //! `docs/FORMAT.md`, "Limits".
@@ -18,7 +18,7 @@ pub const FLAT_BYTES_PER_PIXEL: u64 = 22;
 /// edge rasters, the composed image and the PNG encoder's copy).
 pub const DIFFUSE_PICTURE_BYTES_PER_PIXEL: u64 = 16;
 /// Bytes a pixel of the solved domain costs, on one thread, whatever the channels: the
-/// multigrid hierarchy (20), one channel's vectors (19), the fixed-pixel flags and claims (5),
+/// multigrid hierarchy (17), one channel's vectors (19), the fixed-pixel flags and claims (5),
 /// rounded up; [`SOLVE_BYTES_PER_CHANNEL`] more per channel.
 pub const SOLVE_BYTES_PER_PIXEL: u64 = 46;
 /// Bytes a pixel of the solved domain costs per colour channel: its value in the constraints

@@ -8,8 +8,6 @@ use crate::simd::wide;
 /// The weights towards the four neighbours in one colour row's kernel: all 1 at the pixels
 /// (every vector being 0 where a neighbour is not an unknown), stored at the coarse levels.
 pub(super) trait Couplings: Copy {
-    /// These couplings for the `n` cells from slot 1 on.
-    fn cells(self, n: usize) -> Self;
     /// `w_east right + w_west left + w_south below + w_north above` at cell `j`.
     fn sum(&self, j: usize, left: f32, right: f32, above: f32, below: f32) -> f32;
 }
@@ -19,26 +17,19 @@ pub(super) struct UnitWeights;
 
 impl Couplings for UnitWeights {
     #[inline(always)]
-    fn cells(self, _n: usize) -> Self {
-        self
-    }
-
-    #[inline(always)]
     fn sum(&self, _j: usize, left: f32, right: f32, above: f32, below: f32) -> f32 {
         (left + right) + (above + below)
     }
 }
 
-/// One colour row of the four weight planes: east, west, south, north.
+/// The weights of the `n` cells of one colour row: east, west, south, north. Only the east
+/// and south weights are stored; a cell's west weight is the east weight of its left
+/// neighbour, in the other colour's plane row at the neighbour's slot, and its north weight
+/// the south weight of the cell above, likewise.
 #[derive(Clone, Copy)]
 pub(super) struct StoredWeights<'a>([&'a [f32]; 4]);
 
 impl Couplings for StoredWeights<'_> {
-    #[inline(always)]
-    fn cells(self, n: usize) -> Self {
-        StoredWeights(self.0.map(|plane| &plane[1..1 + n]))
-    }
-
     #[inline(always)]
     fn sum(&self, j: usize, left: f32, right: f32, above: f32, below: f32) -> f32 {
         let [east, west, south, north] = self.0;
@@ -85,7 +76,6 @@ pub(super) fn relax_cells<W: Couplings>(
     let b = &b[1..1 + n];
     let inverse = &inverse[1..1 + n];
     let [left, right, above, below] = neighbours;
-    let weights = weights.cells(n);
     for j in 0..n {
         let around = weights.sum(j, left[j], right[j], above[j], below[j]);
         target[j] = inverse[j] * (b[j] + around);
@@ -110,7 +100,6 @@ pub(super) fn residual_cells<W: Couplings, const MODE: u8>(
     let x = &x[1..1 + n];
     let diagonal = &diagonal[1..1 + n];
     let [left, right, above, below] = neighbours;
-    let weights = weights.cells(n);
     for j in 0..n {
         let around = weights.sum(j, left[j], right[j], above[j], below[j]);
         let around = if diagonal[j] > 0.0 { around } else { 0.0 };
@@ -171,11 +160,25 @@ impl Operator {
         if self.weights.is_empty() {
             return None;
         }
-        let start = self.layout.plane_row(yp, colour);
-        let (span, plane) = (self.layout.span, self.layout.plane_len());
-        Some(StoredWeights(std::array::from_fn(|w| {
-            &self.weights[w * plane + start..w * plane + start + span]
-        })))
+        let layout = &self.layout;
+        let (n, shift, plane) = (
+            layout.lanes(),
+            Layout::shift(yp, colour),
+            layout.plane_len(),
+        );
+        let (east, south) = self.weights.split_at(plane);
+        let other = 1 - colour;
+        let own = layout.plane_row(yp, colour) + 1;
+        // The left neighbour of cell j sits at slot j - 1 + shift of the other colour's row,
+        // the cell above at slot j of the other colour's row above (see `Around::cells`).
+        let left = layout.plane_row(yp, other) + shift;
+        let above = layout.plane_row(yp - 1, other) + 1;
+        Some(StoredWeights([
+            &east[own..own + n],
+            &east[left..left + n],
+            &south[own..own + n],
+            &south[above..above + n],
+        ]))
     }
 
     /// The slots where the other colour's rows around colour row `(yp, colour)` of channel `k`

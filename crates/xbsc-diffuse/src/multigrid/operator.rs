@@ -13,8 +13,8 @@ pub(crate) struct Operator {
     pub(super) diagonal: Vec<f32>,
     /// `1 / d_p`, 0 where `p` is not an unknown: relaxation multiplies rather than divides.
     pub(super) inverse: Vec<f32>,
-    /// The east, west, south and north weight planes, one after the other; empty at the
-    /// pixels, whose weights are all 1.
+    /// The east and south weight planes, one after the other (a cell's west and north weights
+    /// are its neighbours' east and south ones); empty at the pixels, whose weights are all 1.
     pub(super) weights: Vec<f32>,
     /// Every cell's stencil towards east and south, row by row: what coarsening reads. Empty
     /// at the pixels, whose rows are made from the fixed pixels as they are needed
@@ -129,7 +129,7 @@ impl Operator {
         try_refill(&mut self.diagonal, cells, 0.0)?;
         try_refill(&mut self.inverse, cells, 0.0)?;
         if weighted {
-            try_refill(&mut self.weights, 4 * cells, 0.0)
+            try_refill(&mut self.weights, 2 * cells, 0.0)
         } else {
             self.weights = Vec::new();
             Ok(())
@@ -141,21 +141,15 @@ impl Operator {
         let width = self.layout.width;
         let stencils = std::mem::take(&mut self.row_stencils);
         for y in 0..self.layout.height {
-            let above = (y > 0).then(|| stencils.row(y - 1, width)[2]);
-            self.fill_plane_row(y, stencils.row(y, width), above);
+            self.fill_plane_row(y, stencils.row(y, width));
         }
         self.row_stencils = stencils;
     }
 
     /// Fills row `y` of the planes from the row's stencils `[diagonal, east, south]`: `d`,
-    /// `1 / d` and, at a coarse level, the four weights (west and north being the east and
-    /// south weights of the neighbours; `above` is the south row of row `y - 1`).
-    pub(super) fn fill_plane_row(
-        &mut self,
-        y: usize,
-        [diagonals, easts, souths]: [&[f32]; 3],
-        above: Option<&[f32]>,
-    ) {
+    /// `1 / d` and, at a coarse level, the east and south weights (the kernels read a cell's
+    /// west and north weights as its neighbours' east and south ones).
+    pub(super) fn fill_plane_row(&mut self, y: usize, [diagonals, easts, souths]: [&[f32]; 3]) {
         let layout = self.layout;
         let plane = layout.plane_len();
         let yp = y + 1;
@@ -175,34 +169,12 @@ impl Operator {
             if self.weights.is_empty() {
                 continue;
             }
-            let [east, west, south, north] = [0, 1, 2, 3].map(|w| w * plane + start);
+            let (east, south) = (start, plane + start);
             for (weight, value) in self.weights[east..east + n].iter_mut().zip(cells(easts)) {
                 *weight = value;
             }
             for (weight, value) in self.weights[south..south + n].iter_mut().zip(cells(souths)) {
                 *weight = value;
-            }
-            // West: the east weight of the cell to the left (none left of x = 0).
-            let wests = &mut self.weights[west..west + n];
-            if shift == 1 {
-                for (weight, value) in wests.iter_mut().zip(easts.iter().step_by(2)) {
-                    *weight = *value;
-                }
-            } else if let Some((first, rest)) = wests.split_first_mut() {
-                *first = 0.0;
-                for (weight, value) in rest.iter_mut().zip(easts[1..].iter().step_by(2)) {
-                    *weight = *value;
-                }
-            }
-            // North: the south weight of the cell above (none above y = 0).
-            let norths = &mut self.weights[north..north + n];
-            match above {
-                Some(above) => {
-                    for (weight, value) in norths.iter_mut().zip(cells(above)) {
-                        *weight = value;
-                    }
-                }
-                None => norths.fill(0.0),
             }
         }
     }
@@ -285,7 +257,7 @@ impl Operator {
         for y0 in (0..height).step_by(2) {
             for (j, y) in (y0..height.min(y0 + 2)).enumerate() {
                 pixel_row(fixed, (width, height), y, rows.row_mut(j, width));
-                self.fill_plane_row(y, rows.row(j, width), None);
+                self.fill_plane_row(y, rows.row(j, width));
             }
             if y0 + 1 >= height {
                 // A missing row of children (odd height) has the zero stencil.
