@@ -66,7 +66,7 @@ fn one_short_curve_on_5000_by_5000_converges_in_a_few_iterations() {
 }
 
 #[test]
-#[ignore = "4.5 GB of memory (the 5000 x 5000 test takes 3.2 GB) and about 20 s at the test \
+#[ignore = "3 GB of memory (the 5000 x 5000 test takes 2.1 GB) and about 20 s at the test \
             profile's opt-level: run with `cargo test -p xbsc-diffuse --test convergence -- \
             --ignored`"]
 fn one_short_curve_on_6000_by_6000_converges_in_a_few_iterations() {
