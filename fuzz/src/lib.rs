@@ -98,6 +98,8 @@ fn stroke(u: &mut Unstructured, index: usize) -> Result<Stroke> {
             _ if u.ratio(1u8, 3)? => Some(format!("s{}", u.int_in_range(0..=index - 1)?)),
             _ => None,
         },
+        hidden: u.ratio(1u8, 8)?,
+        locked: u.ratio(1u8, 8)?,
     })
 }
 

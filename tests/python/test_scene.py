@@ -239,3 +239,15 @@ def test_saving_to_a_fifo_streams_into_it(scratch):
     reader.join(timeout=30)
     assert fifo.exists() and not fifo.is_file()
     assert xbsc.validate(received[0]) == []
+
+
+def test_hidden_and_locked_are_read_written_and_kept():
+    text = BAR.replace('"id": "mark",', '"id": "mark", "hidden": true, "locked": true,')
+    scene = xbsc.Scene.from_json(text)
+    bar, mark = scene.strokes
+    assert (bar.hidden, bar.locked, mark.hidden, mark.locked) == (False, False, True, True)
+    bar.locked = True
+    again = xbsc.Scene.from_json(scene.to_json())
+    assert [(s.hidden, s.locked) for s in again.strokes] == [(False, True), (True, True)]
+    # Written only when true.
+    assert '"hidden"' not in xbsc.Scene.from_json(BAR).to_json()

@@ -841,3 +841,192 @@ test("the point window's alpha gives #rrggbbaa; the recent colours row offers co
   await win.getByRole("button", { name: "Cancel", exact: true }).click();
   await page.keyboard.press("Backspace");
 });
+
+const row = (page, id) => page.getByRole("listitem", { name: `Stroke ${id}`, exact: true });
+const ids = async (page) => (await scene(page)).strokes.map((s) => s.id);
+
+test("the stroke list renames, hides, locks and reorders by dragging; hidden and locked are saved, reopened and restored on reload", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Example gallery").selectOption("vase");
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  const markings = (await scene(page)).strokes.filter((s) => s.parent === "vase").map((s) => s.id);
+  assert.ok(markings.length >= 3);
+
+  // Rename: the id field, Enter; the markings' parent follows.
+  await page.getByLabel("Name of stroke vase", { exact: true }).fill("pot");
+  await page.keyboard.press("Enter");
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "pot"));
+  assert.deepEqual(
+    (await scene(page)).strokes.filter((s) => s.parent === "pot").map((s) => s.id),
+    markings,
+  );
+
+  // Hide a marking: not drawn, not hit; the button says so.
+  const hiddenId = markings[0];
+  await page.getByLabel(`Hide stroke ${hiddenId}`, { exact: true }).click();
+  assert.equal(await page.getByLabel(`Hide stroke ${hiddenId}`, { exact: true }).getAttribute("aria-pressed"), "true");
+  assert.equal((await scene(page)).strokes.find((s) => s.id === hiddenId).hidden, true);
+  assert.ok(!(await page.evaluate(() => window.xbsc.editor.visibleScene.strokes.map((s) => s.id))).includes(hiddenId));
+
+  // Lock the pot: a click on its body selects nothing, a drag moves nothing.
+  await page.getByLabel("Lock stroke pot", { exact: true }).click();
+  const body = await page.evaluate(() => {
+    const { editor, core } = window.xbsc;
+    const s = editor.scene;
+    const v = s.strokes.find((x) => x.id === "pot");
+    for (const p of v.points)
+      for (const f of [0.55, -0.55, 0.75, -0.75]) {
+        const q = { x: p.x + f * Math.min(p.r[0], p.r[1]), y: p.y };
+        if (core.strokeAt(s, q.x, q.y) === "pot") return q;
+      }
+    return null;
+  });
+  assert.ok(body);
+  await page.keyboard.press("Escape");
+  const before = (await scene(page)).strokes.find((s) => s.id === "pot").points;
+  const at = await screenOf(page, body.x, body.y);
+  await page.mouse.move(at.x, at.y);
+  await page.mouse.down();
+  await page.mouse.move(at.x + 30, at.y + 20, { steps: 4 });
+  await page.mouse.up();
+  assert.deepEqual(await selection(page), []);
+  assert.deepEqual((await scene(page)).strokes.find((s) => s.id === "pot").points, before);
+
+  // Reorder: drag the last row onto the first.
+  const order = await ids(page);
+  const last = order.at(-1);
+  await row(page, last).dragTo(row(page, order[0]));
+  await page.waitForFunction((last) => window.xbsc.editor.scene.strokes[0].id === last, last);
+  assert.deepEqual(await ids(page), [last, ...order.slice(0, -1)]);
+  await waitFrames(page);
+  await shot(ctx, "27-stroke-list-renamed-hidden-locked-reordered");
+
+  // Saved with the file, and back from it.
+  const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
+  const text = await readFile(await download.path(), "utf8");
+  const saved = JSON.parse(text);
+  assert.equal(saved.strokes.find((s) => s.id === hiddenId).hidden, true);
+  assert.equal(saved.strokes.find((s) => s.id === "pot").locked, true);
+  assert.ok(saved.strokes.filter((s) => s.hidden || s.locked).length === 2, "only the two flagged strokes carry a flag");
+  // A reload restores them from the autosave.
+  await page.reload();
+  await page.waitForSelector("body[data-ready=true]", { timeout: 20_000 });
+  assert.deepEqual(await page.evaluate(() => [[...window.xbsc.editor.hidden], [...window.xbsc.editor.locked]]), [[hiddenId], ["pot"]]);
+  // Open the saved file after a New: the flags come back from it.
+  await page.getByLabel("New drawing").click();
+  await page.getByLabel("Canvas OK").click();
+  const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.getByLabel("Open scene file").click()]);
+  await chooser.setFiles({ name: "flagged.json", mimeType: "application/json", buffer: Buffer.from(text) });
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "pot"));
+  assert.deepEqual(await page.evaluate(() => [[...window.xbsc.editor.hidden], [...window.xbsc.editor.locked]]), [[hiddenId], ["pot"]]);
+  assert.equal(await page.getByLabel(`Hide stroke ${hiddenId}`, { exact: true }).getAttribute("aria-pressed"), "true");
+  assert.equal(await page.getByLabel("Lock stroke pot", { exact: true }).getAttribute("aria-pressed"), "true");
+  await page.getByLabel(`Hide stroke ${hiddenId}`, { exact: true }).click();
+  await page.getByLabel("Lock stroke pot", { exact: true }).click();
+  assert.deepEqual(await page.evaluate(() => [[...window.xbsc.editor.hidden], [...window.xbsc.editor.locked]]), [[], []]);
+  assert.deepEqual(ctx.errors, []);
+});
+
+test("Enter on a colour swatch confirms the point window", async (ctx) => {
+  const { page } = ctx;
+  await page.getByRole("button", { name: "Points", exact: true }).click();
+  const n = (await page.evaluate(() => window.xbsc.editor.pending.length));
+  const at = await screenOf(page, 30, 30);
+  await page.mouse.click(at.x, at.y);
+  const win = page.getByRole("dialog", { name: "Control point" });
+  await win.waitFor({ state: "visible" });
+  await page.getByLabel("Side 2 colour", { exact: true }).focus();
+  await page.keyboard.press("Enter");
+  await win.waitFor({ state: "hidden" });
+  assert.equal(await page.evaluate(() => window.xbsc.editor.pending.length), n + 1);
+  await page.keyboard.press("Backspace");
+  assert.equal(await page.evaluate(() => window.xbsc.editor.pending.length), n);
+});
+
+test("a window resize fits the canvas into the new view", async (ctx) => {
+  const { page } = ctx;
+  const fitted = () =>
+    page.evaluate(() => {
+      const { editor } = window.xbsc;
+      const c = document.getElementById("stage");
+      const { width, height } = editor.scene.canvas;
+      const { zoom, x, y } = editor.camera;
+      // Inside the view, centred, touching it on one axis less the 24 px margin.
+      const inside = x >= 0 && y >= 0 && x + width * zoom <= c.clientWidth + 0.5 && y + height * zoom <= c.clientHeight + 0.5;
+      const centred = Math.abs(2 * x + width * zoom - c.clientWidth) < 1 && Math.abs(2 * y + height * zoom - c.clientHeight) < 1;
+      const snug = Math.abs(zoom - Math.min((c.clientWidth - 48) / width, (c.clientHeight - 48) / height)) < 1e-9;
+      return { inside, centred, snug, zoom, w: c.clientWidth };
+    });
+  // Zoom in first, so a stale view would show.
+  await page.locator("#stage").focus();
+  const mid = await screenOf(page, 100, 100);
+  await page.mouse.move(mid.x, mid.y);
+  await page.mouse.wheel(0, -400);
+  await waitFrames(page);
+  const big = await fitted();
+  await page.setViewportSize({ width: 900, height: 640 });
+  await page.waitForFunction((w) => document.getElementById("stage").clientWidth !== w, big.w);
+  await waitFrames(page, 3);
+  const small = await fitted();
+  assert.deepEqual([small.inside, small.centred, small.snug], [true, true, true], JSON.stringify(small));
+  await shot(ctx, "28-window-resized-refit");
+  await page.setViewportSize({ width: 1280, height: 860 });
+  await waitFrames(page, 3);
+  const back = await fitted();
+  assert.deepEqual([back.inside, back.centred, back.snug], [true, true, true], JSON.stringify(back));
+});
+
+test("a custom cap's points are handles: a drag reshapes the cap, one undo step; a side handle scales one axis", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Example gallery").selectOption("vase");
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  await page.evaluate(() => window.xbsc.editor.select(["vase"]));
+  await page.getByLabel("End cap", { exact: true }).selectOption("custom");
+  await waitFrames(page);
+  const handles = await page.evaluate(() => window.xbsc.editor.capHandles("vase"));
+  assert.ok(handles.length >= 1, "the custom cap has handles");
+  await shot(ctx, "29-custom-cap-handles");
+  // The first point: the middle one of the default bulge lies below the view on the vase.
+  const h = handles[0];
+  const capBefore = (await scene(page)).strokes[0].caps.end;
+  const from = await screenOf(page, h.x, h.y);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(from.x + 25, from.y + 15, { steps: 5 });
+  await page.mouse.up();
+  const capAfter = (await scene(page)).strokes[0].caps.end;
+  assert.equal(capAfter.shape, "custom");
+  assert.notDeepEqual(capAfter.points[h.index], capBefore.points[h.index]);
+  capAfter.points.forEach((p, i) => i !== h.index && assert.deepEqual(p, capBefore.points[i]));
+  const moved = await page.evaluate((i) => window.xbsc.editor.capHandles("vase")[i], handles.indexOf(h));
+  const zoom = await page.evaluate(() => window.xbsc.editor.camera.zoom);
+  assert.ok(Math.abs(moved.x - h.x - 25 / zoom) < 1.5 / zoom && Math.abs(moved.y - h.y - 15 / zoom) < 1.5 / zoom, JSON.stringify([h, moved]));
+  await waitFrames(page);
+  await shot(ctx, "30-custom-cap-dragged");
+  await page.keyboard.press("Control+z");
+  assert.deepEqual((await scene(page)).strokes[0].caps.end, capBefore, "one undo step");
+
+  // The box's right-side handle: x scales about the left side, y stays.
+  const box = await page.evaluate(() => window.xbsc.editor.selectionBounds());
+  const pointsBefore = (await scene(page)).strokes[0].points;
+  const e = await screenOf(page, box.maxX + 8 / zoom, (box.minY + box.maxY) / 2);
+  await page.mouse.move(e.x, e.y);
+  await page.mouse.down();
+  await page.mouse.move(e.x + 60, e.y + 40, { steps: 5 });
+  await page.mouse.up();
+  const pointsAfter = (await scene(page)).strokes[0].points;
+  const sx = (pointsAfter[0].x - box.minX) / (pointsBefore[0].x - box.minX);
+  assert.ok(sx > 1.05, `scaled along x by ${sx}`);
+  pointsAfter.forEach((p, i) => {
+    assert.ok(Math.abs(p.y - pointsBefore[i].y) < 1e-9, `y of point ${i} kept`);
+    assert.ok(Math.abs(p.x - box.minX - sx * (pointsBefore[i].x - box.minX)) < 1e-6, `x of point ${i}`);
+    assert.ok(Math.abs(p.r[0] - pointsBefore[i].r[0] * Math.sqrt(sx)) < 1e-6, `radius of point ${i}: geometric mean`);
+  });
+  await waitFrames(page);
+  await shot(ctx, "31-side-handle-scaled-x");
+  await page.keyboard.press("Control+z");
+  await page.keyboard.press("Control+z");
+  assert.deepEqual(ctx.errors, []);
+});

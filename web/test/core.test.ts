@@ -87,7 +87,7 @@ describe("geometry for the construction view", () => {
     expect(g.caps[1].at(-2)).toBeCloseTo(500, 6);
   });
 
-  it("strokeAt finds the innermost stroke holding a point, and none outside", () => {
+  it("strokeAt finds the topmost stroke in paint order holding a point, and none outside", () => {
     const scene = straight(30);
     const inner = structuredClone(scene.strokes[0]!);
     inner.id = "inner";
@@ -96,6 +96,39 @@ describe("geometry for the construction view", () => {
     expect(core.strokeAt(scene, 300, 200)).toBe("inner");
     expect(core.strokeAt(scene, 300, 220)).toBe("bar");
     expect(core.strokeAt(scene, 300, 260)).toBeNull();
+    // The wide stroke drawn last covers the thin one: a click there is on the wide one.
+    scene.strokes.reverse();
+    expect(core.strokeAt(scene, 300, 200)).toBe("bar");
+  });
+
+  it("the stroke index follows edits, finds bands and skips hidden strokes", () => {
+    const scene = straight(30);
+    const index = core.strokeIndex();
+    try {
+      index.update(scene);
+      expect(index.strokeAt(300, 200)).toBe("bar");
+      expect(index.strokesWithin({ minX: 0, minY: 0, maxX: 700, maxY: 400 })).toEqual(["bar"]);
+      const [b] = index.bounds();
+      expect(b!.minX).toBeCloseTo(70, 0);
+      expect(b!.maxY).toBeCloseTo(230, 0);
+      index.update({ ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true }] });
+      expect(index.strokeAt(300, 200)).toBeNull();
+      expect(index.bounds()).toEqual([]);
+    } finally {
+      index.free();
+    }
+  });
+
+  it("hidden and locked survive the core's reader and writer, written only when true", () => {
+    const scene = straight(30);
+    const flagged = { ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true, locked: true }] };
+    const back = core.normalizeScene(JSON.stringify(flagged));
+    expect(back.strokes[0]).toMatchObject({ hidden: true, locked: true });
+    const plain = core.normalizeScene(JSON.stringify({ ...scene, strokes: [{ ...scene.strokes[0]!, hidden: false }] }));
+    expect("hidden" in plain.strokes[0]!).toBe(false);
+    expect(() => core.normalizeScene(JSON.stringify({ ...scene, strokes: [{ ...scene.strokes[0]!, hidden: "yes" }] }))).toThrow(
+      /strokes\[0\]\.hidden: expected true or false/,
+    );
   });
 
   it("points placed inside a stroke group into a marking of it", () => {
@@ -229,6 +262,37 @@ describe("whole-stroke and point editing through the core", () => {
     const at = core.strokeAt(t.editor.scene, mid.x, mid.y);
     t.click(mid.x, mid.y);
     expect([...t.editor.selection]).toEqual([at]);
+  });
+
+  it("a selected stroke's custom cap points are handles: a drag moves one in the end's frame, one undo step", () => {
+    // The straight bar (radius 30) with a custom end cap; the end's frame: c = (500, 200),
+    // U = +x, V toward side 1 = -y (side 1 is on the left walking right, y down), r1 = r2 = 30.
+    const scene = straight(30);
+    scene.strokes[0]!.caps = { start: { shape: "round" }, end: { shape: "custom", points: [[1, 1], [2, 0], [1, -1]] } };
+    const t = new TestEditor(core, scene).use("select");
+    t.editor.select(["bar"]);
+    const handles = t.editor.capHandles("bar");
+    expect(handles.map((h) => [h.end, h.index])).toEqual([[1, 0], [1, 1], [1, 2]]);
+    expect(handles[1]!.x).toBeCloseTo(560, 9);
+    expect(handles[1]!.y).toBeCloseTo(200, 9);
+    expect(handles[0]!.x).toBeCloseTo(530, 9);
+    expect(handles[0]!.y).toBeCloseTo(170, 9);
+    // Drag the tip (2, 0) to (590, 215): u = 90/30 = 3, v = -15/30 = -0.5.
+    t.drag([560, 200], [590, 215], 3).expectState("idle");
+    const cap = t.editor.stroke("bar")!.caps!.end;
+    expect(cap.shape).toBe("custom");
+    if (cap.shape !== "custom") return;
+    expect(cap.points[1]![0]).toBeCloseTo(3, 9);
+    expect(cap.points[1]![1]).toBeCloseTo(-0.5, 9);
+    expect(cap.points[0]).toEqual([1, 1]);
+    expect(t.editor.stroke("bar")!.points).toEqual(scene.strokes[0]!.points);
+    t.editor.undo();
+    const back = t.editor.stroke("bar")!.caps!.end;
+    expect(back.shape === "custom" && back.points).toEqual([[1, 1], [2, 0], [1, -1]]);
+    // Round caps have no such handles.
+    expect(t.editor.capHandles("nope")).toEqual([]);
+    t.editor.setStroke("bar", { end: { shape: "round" } });
+    expect(t.editor.capHandles("bar")).toEqual([]);
   });
 
   it("moving the vase moves its markings with it; dragging one of its points makes them follow by the core's binding", () => {

@@ -9,6 +9,25 @@ import { ToolBox } from "../src/editor/toolbox";
 import { TOOLS } from "../src/editor/tools";
 import type { PointerInput } from "../src/editor/tools/tool";
 import type { SceneDoc } from "../src/doc/scene";
+import type { StrokeIndexView } from "../src/core/types";
+
+/**
+ * A stand-in core's spatial index: its `strokeAt` and `strokeBounds` over the whole scene, the
+ * linear scan the core's R-tree replaces (the core's own tests hold the two to the same hits).
+ */
+export function scanIndex(core: Pick<EditorCore, "strokeAt" | "strokeBounds">): StrokeIndexView {
+  let scene: SceneDoc | null = null;
+  return {
+    update: (next) => void (scene = next),
+    strokeAt: (x, y) => (scene && scene.strokes.length > 0 ? core.strokeAt(scene, x, y) : null),
+    strokesWithin: (band) =>
+      (scene && scene.strokes.length > 0 ? core.strokeBounds(scene) : [])
+        .filter((b) => b.minX >= band.minX && b.maxX <= band.maxX && b.minY >= band.minY && b.maxY <= band.maxY)
+        .map((b) => b.id),
+    bounds: () => (scene && scene.strokes.length > 0 ? core.strokeBounds(scene) : []),
+    free: () => {},
+  };
+}
 
 export class TestEditor {
   readonly editor: Editor;
@@ -19,7 +38,14 @@ export class TestEditor {
   constructor(core: Partial<EditorCore> | null = null, scene?: SceneDoc) {
     const full: EditorCore | null = core && {
       strokeAt: () => null,
+      // Replaced below by a scan over this stand-in's strokeAt and strokeBounds.
+      strokeIndex: () => scanIndex({ strokeAt: () => null, strokeBounds: () => [] }),
       strokeBounds: () => [],
+      geometry: () => [],
+      capFramePoint: () => {
+        throw new Error("this stand-in core has no cap frames");
+      },
+      capFrameCoordinates: () => null,
       followParents: (_before, after) => after,
       insertPoint: () => null,
       fitStroke: () => {
@@ -30,6 +56,10 @@ export class TestEditor {
       },
       ...core,
     };
+    if (full && !core?.strokeIndex) {
+      const scanned = full;
+      full.strokeIndex = () => scanIndex(scanned);
+    }
     this.editor = new Editor(full, scene);
     this.tool = new ToolBox(this.editor, TOOLS);
   }

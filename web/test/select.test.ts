@@ -301,6 +301,32 @@ describe("the stroke list: rename, hide, lock", () => {
   });
 });
 
+describe("hidden and locked are the strokes' own fields", () => {
+  it("they are saved in the scene, one undo step each, follow a rename and survive a reload", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    const marking = t.editor.stroke("m");
+    t.editor.setHidden("a", true);
+    t.editor.setLocked("b", true);
+    expect(t.editor.stroke("a")?.hidden).toBe(true);
+    expect(t.editor.stroke("b")?.locked).toBe(true);
+    // Only the flag changed: the marking was not re-placed.
+    expect(t.editor.stroke("m")).toBe(marking);
+    t.editor.renameStroke("b", "bee");
+    expect([...t.editor.locked]).toEqual(["bee"]);
+    const saved = JSON.parse(JSON.stringify(t.editor.scene)) as SceneDoc;
+    const reopened = new TestEditor(boxCore, scene()).use("select");
+    reopened.editor.loadScene(saved);
+    expect([...reopened.editor.hidden]).toEqual(["a"]);
+    expect([...reopened.editor.locked]).toEqual(["bee"]);
+    t.editor.undo();
+    t.editor.undo();
+    expect([...t.editor.locked]).toEqual([]);
+    t.editor.undo();
+    expect([...t.editor.hidden]).toEqual([]);
+    expect("hidden" in t.editor.stroke("a")!).toBe(false);
+  });
+});
+
 describe("markings follow every edit of their parent", () => {
   it("a drag of the parent's point asks the core to re-place the untouched markings, from the gesture's start", () => {
     const calls: Array<{ before: SceneDoc; ids: readonly string[] }> = [];
@@ -366,6 +392,44 @@ describe("transform handles on the selection box", () => {
     expect(a.points[0]!.y).toBeCloseTo(cy + (100 - cx), 9);
     expect(m.points[0]!.y).toBeCloseTo(cy + (110 - cx), 9);
     expect(a.points[0]!.r).toEqual([5, 5]);
+  });
+
+  it("a side handle scales one axis about the opposite side; radii by the geometric mean", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["b"]);
+    // The e handle sits 8 px right of the box's right side (165), at its middle (300); the
+    // fixed side is x = 95. Dragging it from 173 to 251 doubles the width.
+    t.drag([173, 300], [251, 340], 3).expectState("idle");
+    const b = t.editor.stroke("b")!;
+    expect(b.points.map((p) => p.x)).toEqual([105, 145, 185, 225]);
+    expect(b.points.every((p) => p.y === 300)).toBe(true);
+    for (const p of b.points) for (const r of p.r) expect(r).toBeCloseTo(5 * Math.SQRT2, 12);
+    t.editor.undo();
+    // The n handle: only y, about the bottom side (305).
+    t.drag([130, 287], [130, 287 - 18], 2);
+    const n = t.editor.stroke("b")!;
+    expect(n.points.map((p) => p.x)).toEqual([100, 120, 140, 160]);
+    for (const p of n.points) expect(p.y).toBeCloseTo(305 - 5 * 2, 12);
+  });
+
+  it("a corner scales both axes freely; with Shift in proportion", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    t.editor.select(["b"]);
+    // se handle at (173, 313), fixed corner (95, 295): x doubles, y halves; radii keep √(2·½) = 1.
+    t.drag([173, 313], [251, 304], 3);
+    let b = t.editor.stroke("b")!;
+    expect(b.points.map((p) => p.x)).toEqual([105, 145, 185, 225]);
+    for (const p of b.points) expect(p.y).toBeCloseTo(297.5, 12);
+    for (const p of b.points) for (const r of p.r) expect(r).toBeCloseTo(5, 12);
+    t.editor.undo();
+    t.drag([173, 313], [251, 304], 3, { shift: true });
+    b = t.editor.stroke("b")!;
+    const k = (b.points[3]!.x - 95) / (160 - 95);
+    expect(k).toBeGreaterThan(1.5);
+    for (const p of b.points) {
+      expect(p.y).toBeCloseTo(295 + 5 * k, 9);
+      for (const r of p.r) expect(r).toBeCloseTo(5 * k, 9);
+    }
   });
 
   it("a scale that would push a radius past the bound is refused with a message", () => {

@@ -32,6 +32,12 @@ pub struct PyStroke {
     /// The id of the stroke this one is a marking inside of, or None.
     #[pyo3(get, set)]
     pub parent: Option<String>,
+    /// Hidden in the editor's stroke list, and not drawn by a render (`docs/FORMAT.md`).
+    #[pyo3(get, set)]
+    pub hidden: bool,
+    /// Locked in the editor's stroke list against canvas edits.
+    #[pyo3(get, set)]
+    pub locked: bool,
     color_mode: ColorMode,
     outline_mode: OutlineMode,
     caps: Caps,
@@ -153,6 +159,8 @@ impl PyStroke {
             id: stroke.id.clone(),
             degree: stroke.degree,
             parent: stroke.parent.clone(),
+            hidden: stroke.hidden,
+            locked: stroke.locked,
             color_mode: stroke.color_mode,
             outline_mode: stroke.outline_mode,
             caps: stroke.caps.clone(),
@@ -229,6 +237,8 @@ impl PyStroke {
             caps: self.caps.clone(),
             points: control_points,
             parent: self.parent.clone(),
+            hidden: self.hidden,
+            locked: self.locked,
         })
     }
 }
@@ -277,6 +287,8 @@ impl PyStroke {
             id,
             degree,
             parent,
+            hidden: false,
+            locked: false,
             color_mode: ColorMode::default(),
             outline_mode: OutlineMode::default(),
             caps: Caps::default(),

@@ -41,13 +41,15 @@ pub fn geometry_options(viewport: &Viewport, tolerance_px: f64) -> GeometryOptio
     GeometryOptions::tolerance(viewport.canvas_tolerance(tolerance_px))
 }
 
-/// Each stroke in drawing order with its geometry.
+/// Each stroke in drawing order with its geometry; hidden strokes are not drawn (their markings
+/// are, unless hidden too: `docs/FORMAT.md`).
 pub fn stroke_layers<'a>(
     scene: &'a Scene,
     options: &GeometryOptions,
 ) -> Vec<(&'a Stroke, StrokeGeometry)> {
     drawing_order(scene)
         .into_iter()
+        .filter(|&index| !scene.strokes[index].hidden)
         .map(|index| {
             let stroke = &scene.strokes[index];
             (stroke, StrokeGeometry::new(stroke, options))
@@ -87,6 +89,8 @@ mod tests {
                 2
             ],
             parent: parent.map(String::from),
+            hidden: false,
+            locked: false,
         }
     }
 
@@ -111,6 +115,18 @@ mod tests {
             stroke("pupil", Some("eye")),
         ]);
         assert_eq!(drawing_order(&s), vec![2, 0, 1, 3]);
+    }
+
+    #[test]
+    fn hidden_strokes_are_not_drawn_and_their_markings_are() {
+        let mut s = scene(vec![stroke("face", None), stroke("eye", Some("face"))]);
+        s.strokes[0].hidden = true;
+        let options = GeometryOptions::tolerance(0.25);
+        let ids: Vec<&str> = stroke_layers(&s, &options)
+            .iter()
+            .map(|(stroke, _)| stroke.id.as_str())
+            .collect();
+        assert_eq!(ids, ["eye"]);
     }
 
     #[test]

@@ -1,7 +1,6 @@
 //! Stroke geometry for the editor's construction view: skeleton, envelopes, caps, areas, and
 //! which stroke's painted region holds a point.
 
-use kurbo::Shape;
 use wasm_bindgen::prelude::*;
 use xbsc::{OutlinePart, Side, StrokeGeometry};
 
@@ -89,6 +88,16 @@ impl SceneGeometry {
         ))
     }
 
+    /// The local frame of the start cap (`end` 0) or the end cap (`end` 1), in which a custom
+    /// cap's points are given: `[cx, cy, Ux, Uy, Vx, Vy, r1, r2]` (see [`xbsc::CapFrame`]).
+    #[wasm_bindgen(js_name = capFrame)]
+    pub fn cap_frame(&self, index: usize, end_index: u32) -> Result<Vec<f64>, JsError> {
+        let end = end(end_index)?;
+        let caps = &self.get(index)?.tessellation.caps;
+        let f = caps[usize::from(end == xbsc::End::End)].curve.frame();
+        Ok(frame_numbers(&f).to_vec())
+    }
+
     /// The paper's triangle-sum area of the stroke, caps included, px².
     #[wasm_bindgen(js_name = meshArea)]
     pub fn mesh_area(&self, index: usize) -> Result<f64, JsError> {
@@ -102,8 +111,145 @@ impl SceneGeometry {
     }
 }
 
-/// The id of the innermost stroke (smallest painted area) whose painted region holds `(x, y)`,
-/// or `undefined` when none does. Used to bind a new stroke drawn inside another as its marking.
+fn frame_numbers(f: &xbsc::CapFrame) -> [f64; 8] {
+    [
+        f.center.x,
+        f.center.y,
+        f.outward.x,
+        f.outward.y,
+        f.toward_side_one.x,
+        f.toward_side_one.y,
+        f.radius[0],
+        f.radius[1],
+    ]
+}
+
+fn frame_of(numbers: &[f64]) -> Result<xbsc::CapFrame, JsError> {
+    match *numbers {
+        [cx, cy, ux, uy, vx, vy, r1, r2] => Ok(xbsc::CapFrame {
+            center: kurbo::Point::new(cx, cy),
+            outward: kurbo::Vec2::new(ux, uy),
+            toward_side_one: kurbo::Vec2::new(vx, vy),
+            radius: [r1, r2],
+        }),
+        _ => Err(JsError::new(&format!(
+            "a cap frame is 8 numbers [cx, cy, Ux, Uy, Vx, Vy, r1, r2], not {}",
+            numbers.len()
+        ))),
+    }
+}
+
+/// The canvas point `[x, y]` of a custom cap's point `(u, v)` in the cap frame `frame` (as
+/// `SceneGeometry.capFrame` gives it).
+#[wasm_bindgen(js_name = capFramePoint)]
+pub fn cap_frame_point(frame: &[f64], u: f64, v: f64) -> Result<Vec<f64>, JsError> {
+    let p = frame_of(frame)?.point(u, v);
+    Ok(vec![p.x, p.y])
+}
+
+/// The frame coordinates `[u, v]` of canvas point `(x, y)` in the cap frame `frame`, or
+/// `undefined` where the frame cannot measure it (an end radius of zero).
+#[wasm_bindgen(js_name = capFrameCoordinates)]
+pub fn cap_frame_coordinates(frame: &[f64], x: f64, y: f64) -> Result<Option<Vec<f64>>, JsError> {
+    Ok(frame_of(frame)?
+        .coordinates(kurbo::Point::new(x, y))
+        .map(|c| c.to_vec()))
+}
+
+/// The strokes of a scene behind the core's spatial index ([`xbsc::HitIndex`]): which stroke
+/// is under the pointer, which lie in a rubber band, and each one's painted bounding box. The
+/// editor keeps one and calls `update` with each new scene; only changed strokes are rebuilt.
+/// Free it once done.
+#[wasm_bindgen]
+pub struct StrokeIndex {
+    index: xbsc::HitIndex,
+    ids: Vec<String>,
+    /// Each stroke's place in the paint order (a marking after its parent).
+    rank: Vec<usize>,
+}
+
+impl StrokeIndex {
+    fn follow(&mut self, scene: &xbsc::Scene) -> usize {
+        let built = self.index.update(scene);
+        self.name(scene);
+        built
+    }
+
+    /// Ids and paint ranks of `scene`'s strokes.
+    fn name(&mut self, scene: &xbsc::Scene) {
+        self.ids = scene.strokes.iter().map(|s| s.id.clone()).collect();
+        self.rank = vec![0; scene.strokes.len()];
+        for (place, i) in xbsc_render::layers::drawing_order(scene)
+            .into_iter()
+            .enumerate()
+        {
+            self.rank[i] = place;
+        }
+    }
+
+    /// The topmost stroke in paint order whose painted region holds `(x, y)`.
+    fn topmost_at(&self, x: f64, y: f64) -> Option<&str> {
+        self.index
+            .strokes_at(kurbo::Point::new(x, y))
+            .into_iter()
+            .max_by_key(|&i| self.rank[i])
+            .map(|i| self.ids[i].as_str())
+    }
+}
+
+#[wasm_bindgen]
+impl StrokeIndex {
+    /// The index of `scene_json`'s strokes, regions within `tolerance` px.
+    #[wasm_bindgen(constructor)]
+    pub fn new(scene_json: &str, tolerance: f64) -> Result<StrokeIndex, JsError> {
+        let scene = parse(scene_json)?;
+        let mut index = StrokeIndex {
+            index: xbsc::HitIndex::new(&scene, geometry_options(tolerance)?),
+            ids: Vec::new(),
+            rank: Vec::new(),
+        };
+        index.name(&scene);
+        Ok(index)
+    }
+
+    /// Follow a new version of the scene; returns how many strokes were rebuilt.
+    pub fn update(&mut self, scene_json: &str) -> Result<usize, JsError> {
+        Ok(self.follow(&parse(scene_json)?))
+    }
+
+    /// The id of the topmost stroke (last in paint order) whose painted body is under
+    /// `(x, y)`, or `undefined`.
+    #[wasm_bindgen(js_name = strokeAt)]
+    pub fn stroke_at(&self, x: f64, y: f64) -> Option<String> {
+        self.topmost_at(x, y).map(str::to_owned)
+    }
+
+    /// The ids of the strokes whose painted bounding box lies wholly inside the band, in scene
+    /// order.
+    #[wasm_bindgen(js_name = strokesWithin)]
+    pub fn strokes_within(&self, min_x: f64, min_y: f64, max_x: f64, max_y: f64) -> Vec<String> {
+        self.index
+            .strokes_within(kurbo::Rect::new(min_x, min_y, max_x, max_y))
+            .into_iter()
+            .map(|i| self.ids[i].clone())
+            .collect()
+    }
+
+    /// Every stroke's painted bounding box as `[minX, minY, maxX, maxY]` in scene order; NaN
+    /// for a stroke that paints nothing or is hidden.
+    pub fn bounds(&self) -> Vec<f64> {
+        (0..self.ids.len())
+            .flat_map(|i| match self.index.bounds(i) {
+                Some(b) => [b.x0, b.y0, b.x1, b.y1],
+                None => [f64::NAN; 4],
+            })
+            .collect()
+    }
+}
+
+/// The id of the topmost stroke in paint order (file order, a marking after its parent) whose
+/// painted region holds `(x, y)`, or `undefined` when none does. Through the same index as
+/// [`StrokeIndex`], built for this one call.
 #[wasm_bindgen(js_name = strokeAt)]
 pub fn stroke_at(
     scene_json: &str,
@@ -111,31 +257,5 @@ pub fn stroke_at(
     y: f64,
     tolerance: f64,
 ) -> Result<Option<String>, JsError> {
-    let scene = parse(scene_json)?;
-    let options = geometry_options(tolerance)?;
-    let point = kurbo::Point::new(x, y);
-    let mut best: Option<(f64, &str)> = None;
-    for stroke in &scene.strokes {
-        let g = StrokeGeometry::new(stroke, &options);
-        let region = g.region();
-        // Non-zero rule over all contours: outer boundaries count +1, holes -1.
-        let winding: i32 = region
-            .contours
-            .iter()
-            .map(|contour| {
-                let mut path = kurbo::BezPath::new();
-                let mut points = contour.iter();
-                if let Some(&first) = points.next() {
-                    path.move_to(first);
-                    points.for_each(|&p| path.line_to(p));
-                    path.close_path();
-                }
-                path.winding(point)
-            })
-            .sum();
-        if winding != 0 && best.is_none_or(|(area, _)| region.area < area) {
-            best = Some((region.area, &stroke.id));
-        }
-    }
-    Ok(best.map(|(_, id)| id.to_string()))
+    Ok(StrokeIndex::new(scene_json, tolerance)?.stroke_at(x, y))
 }

@@ -21,7 +21,9 @@ mod render;
 pub use deform::{deform, follow_parents};
 pub use edit::insert_point;
 pub use fit::{fit_stroke, preview_stroke};
-pub use geometry::{scene_geometry, stroke_at, SceneGeometry};
+pub use geometry::{
+    cap_frame_coordinates, cap_frame_point, scene_geometry, stroke_at, SceneGeometry, StrokeIndex,
+};
 pub use render::{export_png, export_svg, render, scene_from_svg, DiffusionSession};
 
 /// Parse and validate a scene file; return it as the core writes it (canonical JSON).
@@ -34,13 +36,14 @@ pub fn normalize_scene(json: &str) -> Result<String, JsError> {
 
 /// The format's rules the editor needs, from the core's own constants (`docs/FORMAT.md`), so
 /// that the editor does not restate them: degree range and default, the fewest control points
-/// per degree (`minimumPoints[d]` for degree `d`), coordinate, radius and cap-length bounds,
+/// per degree (`minimumPoints[d]` for degree `d`), coordinate, radius, cap-length and custom
+/// cap coordinate bounds,
 /// the default caps, colour and outline modes, and a pointed cap's default length.
 #[wasm_bindgen(js_name = formatRules)]
 pub fn format_rules() -> String {
     use xbsc::scene::{
-        minimum_points, DEFAULT_DEGREE, MAX_CANVAS_SIZE, MAX_CAP_LENGTH, MAX_COORDINATE,
-        MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
+        minimum_points, DEFAULT_DEGREE, MAX_CANVAS_SIZE, MAX_CAP_COORDINATE, MAX_CAP_LENGTH,
+        MAX_COORDINATE, MAX_DEGREE, MAX_RADIUS, MIN_DEGREE,
     };
     let caps = xbsc::Caps::default();
     let color_mode = match xbsc::ColorMode::default() {
@@ -60,6 +63,7 @@ pub fn format_rules() -> String {
         "maxRadius": MAX_RADIUS,
         "maxCanvasSize": MAX_CANVAS_SIZE,
         "maxCapLength": MAX_CAP_LENGTH,
+        "maxCapCoordinate": MAX_CAP_COORDINATE,
         "pointCapLength": xbsc::Cap::DEFAULT_POINT_LENGTH,
         "defaultCaps": { "start": caps.start.shape_name(), "end": caps.end.shape_name() },
         "defaultColorMode": color_mode,
@@ -158,6 +162,57 @@ mod tests {
             Some("bar")
         );
         assert_eq!(stroke_at(STRAIGHT, 300.0, 230.0, 0.25).ok().unwrap(), None);
+    }
+
+    #[test]
+    fn stroke_at_picks_the_topmost_in_paint_order_not_the_smallest() {
+        // "bar" (radius 15) drawn over a wider stroke and under a thinner one; then the thinner
+        // one moved before it in the file, so that "bar" is on top of both.
+        let mut scene: serde_json::Value = serde_json::from_str(STRAIGHT).unwrap();
+        let bar = scene["strokes"][0].clone();
+        let with_radius = |id: &str, r: f64| {
+            let mut s = bar.clone();
+            s["id"] = id.into();
+            for p in s["points"].as_array_mut().unwrap() {
+                p["r"] = serde_json::json!([r, r]);
+            }
+            s
+        };
+        scene["strokes"] =
+            serde_json::json!([with_radius("wide", 40.0), bar, with_radius("thin", 5.0)]);
+        let at = |scene: &serde_json::Value, y: f64| {
+            stroke_at(&scene.to_string(), 300.0, y, 0.25).ok().unwrap()
+        };
+        assert_eq!(at(&scene, 200.0).as_deref(), Some("thin"));
+        assert_eq!(at(&scene, 210.0).as_deref(), Some("bar"));
+        assert_eq!(at(&scene, 230.0).as_deref(), Some("wide"));
+        scene["strokes"].as_array_mut().unwrap().swap(1, 2);
+        assert_eq!(at(&scene, 200.0).as_deref(), Some("bar"));
+        // A marking is painted after its parent wherever it is in the file.
+        scene["strokes"][0]["parent"] = "thin".into();
+        assert_eq!(at(&scene, 230.0).as_deref(), Some("wide"));
+        assert_eq!(at(&scene, 200.0).as_deref(), Some("bar"));
+        scene["strokes"][1]["parent"] = "wide".into();
+        scene["strokes"][0]["parent"] = serde_json::Value::Null;
+        // File order wide, thin (marking of wide), bar: paint order is the same; then bar hidden.
+        scene["strokes"][2]["hidden"] = true.into();
+        assert_eq!(at(&scene, 200.0).as_deref(), Some("thin"));
+    }
+
+    #[test]
+    fn the_stroke_index_follows_edits_and_finds_bands() {
+        let mut index = StrokeIndex::new(STRAIGHT, 0.25).ok().unwrap();
+        assert_eq!(index.strokes_within(0.0, 0.0, 700.0, 400.0), ["bar"]);
+        assert!(index.strokes_within(0.0, 0.0, 300.0, 400.0).is_empty());
+        let b = index.bounds();
+        assert!(
+            (b[0] - 85.0).abs() < 0.5 && (b[1] - 185.0).abs() < 0.5 && (b[2] - 515.0).abs() < 0.5
+        );
+        let moved = STRAIGHT.replace("\"y\":200", "\"y\":100");
+        assert_eq!(index.update(&moved).ok().unwrap(), 1);
+        assert_eq!(index.stroke_at(300.0, 100.0).as_deref(), Some("bar"));
+        assert_eq!(index.stroke_at(300.0, 200.0), None);
+        assert_eq!(index.update(&moved).ok().unwrap(), 0);
     }
 
     #[test]

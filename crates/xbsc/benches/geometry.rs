@@ -36,6 +36,8 @@ fn wavy(count: usize) -> Stroke {
         caps: Caps::default(),
         points,
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }
 

@@ -46,6 +46,44 @@ impl End {
     }
 }
 
+/// An end's local frame (`docs/FORMAT.md`, Caps): origin the skeleton end `c`, `U` the outward
+/// unit tangent, `V` the unit normal toward side 1, `r1`, `r2` the end radii and `ρ` their mean.
+/// The frame point `(u, v)` is `c + u ρ U + v r1 V` for `v > 0` and `c + u ρ U + v r2 V`
+/// otherwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CapFrame {
+    pub center: Point,
+    pub outward: Vec2,
+    pub toward_side_one: Vec2,
+    pub radius: [f64; 2],
+}
+
+impl CapFrame {
+    /// The canvas point of frame coordinates `(u, v)`.
+    pub fn point(&self, u: f64, v: f64) -> Point {
+        let [r1, r2] = self.radius;
+        let across = if v > 0.0 { v * r1 } else { v * r2 };
+        self.center + self.outward * (u * 0.5 * (r1 + r2)) + self.toward_side_one * across
+    }
+
+    /// The frame coordinates `(u, v)` of canvas point `p`, the inverse of [`CapFrame::point`]
+    /// (`U` and `V` are orthonormal). `None` where the frame cannot measure it: a mean radius
+    /// of zero, or `p` off the skeleton's line on a side whose radius is zero.
+    pub fn coordinates(&self, p: Point) -> Option<[f64; 2]> {
+        let d = p - self.center;
+        let [r1, r2] = self.radius;
+        let mean = 0.5 * (r1 + r2);
+        let along = d.dot(self.outward);
+        let across = d.dot(self.toward_side_one);
+        let v = match across {
+            a if a > 0.0 => (r1 > 0.0).then(|| a / r1)?,
+            a if a < 0.0 => (r2 > 0.0).then(|| a / r2)?,
+            _ => 0.0,
+        };
+        (mean > 0.0 && v.is_finite()).then(|| [along / mean, v])
+    }
+}
+
 /// One end's cap as a curve from side 1's envelope end to side 2's.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CapCurve {
@@ -84,13 +122,14 @@ impl CapCurve {
             End::End => section.tangent,
         };
         let toward_side_one = section.normal;
-        let [r1, r2] = section.radius;
-        let mean = 0.5 * (r1 + r2);
         let [e1, e2] = section.envelope;
-        let local = |u: f64, v: f64| {
-            let across = if v > 0.0 { v * r1 } else { v * r2 };
-            section.point + outward * (u * mean) + toward_side_one * across
+        let frame = CapFrame {
+            center: section.point,
+            outward,
+            toward_side_one,
+            radius: section.radius,
         };
+        let local = |u: f64, v: f64| frame.point(u, v);
         let shape = match cap {
             Cap::Round => {
                 let angle = [0, 1].map(|k| {
@@ -125,6 +164,16 @@ impl CapCurve {
             toward_side_one,
             radius: section.radius,
             shape,
+        }
+    }
+
+    /// The end's local frame, in which a custom cap's points are given.
+    pub fn frame(&self) -> CapFrame {
+        CapFrame {
+            center: self.center,
+            outward: self.outward,
+            toward_side_one: self.toward_side_one,
+            radius: self.radius,
         }
     }
 
@@ -234,6 +283,41 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn frame_coordinates_invert_frame_points_and_place_the_custom_cap() {
+        let skeleton = skeleton([10.0, 4.0], 3);
+        let points = vec![[1.2, 1.4], [2.2, 0.0], [1.2, -1.4]];
+        for end in [End::Start, End::End] {
+            let cap = Cap::Custom {
+                points: points.clone(),
+            };
+            let curve = CapCurve::new(&skeleton, end, &cap, OutlineMode::Exact);
+            let frame = curve.frame();
+            for &[u, v] in &points {
+                let p = frame.point(u, v);
+                let [u2, v2] = frame.coordinates(p).unwrap();
+                assert!((u2 - u).abs() < 1e-12 && (v2 - v).abs() < 1e-12, "{end:?}");
+            }
+            // A one-point cap runs through e1, the point, e2: its middle is the point.
+            let one = Cap::Custom {
+                points: vec![[2.0, 0.0]],
+            };
+            let curve = CapCurve::new(&skeleton, end, &one, OutlineMode::Exact);
+            let tip = frame.point(2.0, 0.0);
+            let middle = curve.eval(0.5);
+            let e = (curve.eval(0.0).to_vec2() + curve.eval(1.0).to_vec2()) * 0.25
+                + tip.to_vec2() * 0.5;
+            assert!((middle.to_vec2() - e).hypot() < 1e-9, "{end:?}");
+        }
+        let flat = CapFrame {
+            center: Point::ZERO,
+            outward: Vec2::new(1.0, 0.0),
+            toward_side_one: Vec2::new(0.0, -1.0),
+            radius: [0.0, 0.0],
+        };
+        assert_eq!(flat.coordinates(Point::new(1.0, 1.0)), None);
     }
 
     #[test]

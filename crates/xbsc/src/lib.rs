@@ -34,6 +34,7 @@ pub mod envelope;
 mod error;
 pub mod fit;
 pub mod geometry;
+pub mod hit;
 pub mod insert;
 pub mod mesh;
 pub mod outline;
@@ -54,12 +55,13 @@ pub use scene::{
 pub use kurbo;
 
 pub use bspline::{BSplineCurve, ClampedBasis};
-pub use cap::{CapCurve, End};
+pub use cap::{CapCurve, CapFrame, End};
 pub use closest::{closest_point, ClosestPoint, Feature, FeatureSamples};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use error::GeometryError;
 pub use fit::{fit_stroke, Fit, FitError, FitOptions, FitStats, PressureMode, Sample};
 pub use geometry::{mesh_area, painted_area, GeometryOptions, StrokeGeometry};
+pub use hit::HitIndex;
 pub use insert::insert_point;
 pub use mesh::{Mesh, MeshVertex};
 pub use outline::{Outline, OutlinePart, OutlineVertex};

@@ -216,6 +216,10 @@ pub struct Stroke {
     pub points: Vec<ControlPoint>,
     /// The id of the stroke this one is a marking inside of.
     pub parent: Option<String>,
+    /// Hidden: kept in the file, not drawn; every render leaves it out.
+    pub hidden: bool,
+    /// Locked in the editor against canvas edits; no effect on geometry or renders.
+    pub locked: bool,
 }
 
 impl Stroke {

@@ -24,5 +24,7 @@ pub(crate) fn stroke(points: Vec<ControlPoint>, degree: usize) -> Stroke {
         caps: Caps::default(),
         points,
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }

@@ -30,6 +30,8 @@ fn stroke(points: Vec<ControlPoint>, degree: usize, caps: Caps, mode: OutlineMod
         caps,
         points,
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }
 

@@ -39,6 +39,8 @@ fn deform_jump(factor: f64, caps: Caps) -> Stroke {
         caps,
         points,
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }
 

@@ -53,6 +53,8 @@ fn stroke_strategy() -> impl Strategy<Value = Stroke> {
                     })
                     .collect(),
                 parent: None,
+                hidden: false,
+                locked: false,
             }
         })
 }

@@ -27,6 +27,8 @@ fn stroke(points: &[(f64, f64, f64, f64)], degree: usize) -> Stroke {
             })
             .collect(),
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }
 

@@ -739,3 +739,43 @@ mod never_panics {
         })
     }
 }
+
+#[test]
+fn hidden_and_locked_are_booleans_named_by_their_path() {
+    let bad = with(valid(), |v| {
+        v["strokes"][0]["hidden"] = json!("yes");
+        v["strokes"][0]["locked"] = json!(1);
+    });
+    let found = errors_of(&bad);
+    assert_eq!(found.len(), 2, "{found:#?}");
+    assert!(
+        found[0].starts_with("strokes[0].hidden: expected true or false, got a string"),
+        "{found:#?}"
+    );
+    assert!(
+        found[1].starts_with("strokes[0].locked: expected true or false, got a number"),
+        "{found:#?}"
+    );
+}
+
+#[test]
+fn hidden_and_locked_round_trip_and_are_written_only_when_set() {
+    let plain = Scene::from_json_str(&valid().to_string()).unwrap();
+    assert!(!plain.strokes[0].hidden && !plain.strokes[0].locked);
+    let text = plain.to_json_string();
+    assert!(
+        !text.contains("hidden") && !text.contains("locked"),
+        "{text}"
+    );
+    let flagged = with(valid(), |v| {
+        v["strokes"][0]["hidden"] = json!(true);
+        v["strokes"][0]["locked"] = json!(true);
+    });
+    let scene = Scene::from_json_str(&flagged.to_string()).unwrap();
+    assert!(scene.strokes[0].hidden && scene.strokes[0].locked);
+    let again = Scene::from_json_str(&scene.to_json_string()).unwrap();
+    assert_eq!(again, scene);
+    // `false` written by another program reads as the default.
+    let explicit = with(valid(), |v| v["strokes"][0]["hidden"] = json!(false));
+    assert_eq!(Scene::from_json_str(&explicit.to_string()).unwrap(), plain);
+}

@@ -83,6 +83,8 @@ fn stroke(index: usize) -> impl Strategy<Value = Stroke> {
                 caps: Caps { start, end },
                 points,
                 parent: None,
+                hidden: false,
+                locked: false,
             },
         )
 }
@@ -164,6 +166,8 @@ fn sample_scene() -> Scene {
             caps: Caps::default(),
             points: vec![point(0.0), point(10.0), point(20.0), point(30.5)],
             parent: None,
+            hidden: false,
+            locked: false,
         }],
     }
 }

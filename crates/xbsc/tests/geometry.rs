@@ -28,6 +28,8 @@ fn stroke(points: Vec<ControlPoint>, degree: usize, caps: Caps) -> Stroke {
         caps,
         points,
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }
 

@@ -71,6 +71,8 @@ prop_compose! {
             caps: Caps { start, end },
             points,
             parent: None,
+            hidden: false,
+            locked: false,
         }
     }
 }
@@ -178,6 +180,8 @@ prop_compose! {
             caps: Caps { start, end },
             points,
             parent: None,
+            hidden: false,
+            locked: false,
         }
     }
 }

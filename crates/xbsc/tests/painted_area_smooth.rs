@@ -23,6 +23,8 @@ fn stroke(points: Vec<ControlPoint>) -> Stroke {
         caps: Caps::default(),
         points,
         parent: None,
+        hidden: false,
+        locked: false,
     }
 }
 

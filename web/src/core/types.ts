@@ -15,6 +15,8 @@ export interface StrokeGeometry {
   caps: [Float64Array, Float64Array];
   /** Area of the stroke's triangle mesh, caps included (the paper's area), px². */
   meshArea: number;
+  /** The start and end caps' local frames, `[cx, cy, Ux, Uy, Vx, Vy, r1, r2]` (xbsc::CapFrame). */
+  capFrames: [Float64Array, Float64Array];
 }
 
 export interface StrokeBounds {
@@ -23,6 +25,21 @@ export interface StrokeBounds {
   minY: number;
   maxX: number;
   maxY: number;
+}
+
+/**
+ * The core's spatial index over the strokes' painted regions. `update` rebuilds only the
+ * strokes that changed; free it when done.
+ */
+export interface StrokeIndexView {
+  update(scene: SceneDoc): void;
+  /** The topmost stroke (in paint order) whose painted region holds (x, y), or null. */
+  strokeAt(x: number, y: number): string | null;
+  /** The strokes whose painted bounding box lies wholly inside the band, in scene order. */
+  strokesWithin(band: { minX: number; minY: number; maxX: number; maxY: number }): string[];
+  /** Each stroke's painted bounding box (strokes that paint nothing left out). */
+  bounds(): StrokeBounds[];
+  free(): void;
 }
 
 export interface InsertedPoint {
@@ -127,8 +144,14 @@ export interface Core {
   /** Parse and validate a scene file; throws an Error with the core's field-named message. */
   normalizeScene(json: string): SceneDoc;
   geometry(scene: SceneDoc): StrokeGeometry[];
-  /** The innermost stroke whose painted region holds (x, y), or null. */
+  /** The topmost stroke (in paint order) whose painted region holds (x, y), or null. */
   strokeAt(scene: SceneDoc, x: number, y: number): string | null;
+  /** A spatial index of a scene's strokes (the core's R-tree), kept up to date by `update`. */
+  strokeIndex(): StrokeIndexView;
+  /** The canvas point of a custom cap's point (u, v) in a cap frame (`StrokeGeometry.capFrames`). */
+  capFramePoint(frame: Float64Array, u: number, v: number): { x: number; y: number };
+  /** The (u, v) of canvas point (x, y) in a cap frame; null where an end radius is zero. */
+  capFrameCoordinates(frame: Float64Array, x: number, y: number): [number, number] | null;
   /** The bounding box of each stroke's painted region (outline and caps), canvas pixels. */
   strokeBounds(scene: SceneDoc): StrokeBounds[];
   deform(scene: SceneDoc, request: DeformRequest): DeformResult;

@@ -8,7 +8,7 @@
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import { setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
-import type { Core, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
+import type { Core, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -57,6 +57,7 @@ export const wasmCore: Core = {
           envelopes: [g.envelope(i, 0), g.envelope(i, 1)],
           caps: [g.cap(i, 0), g.cap(i, 1)],
           meshArea: g.meshArea(i),
+          capFrames: [g.capFrame(i, 0), g.capFrame(i, 1)],
         });
       }
       return out;
@@ -67,6 +68,44 @@ export const wasmCore: Core = {
 
   strokeAt(scene: SceneDoc, x: number, y: number): string | null {
     return call(() => raw.strokeAt(json(scene), x, y, OUTLINE_TOLERANCE_PX)) ?? null;
+  },
+
+  capFramePoint(frame: Float64Array, u: number, v: number): { x: number; y: number } {
+    const [x, y] = call(() => raw.capFramePoint(frame, u, v));
+    return { x: x!, y: y! };
+  },
+
+  capFrameCoordinates(frame: Float64Array, x: number, y: number): [number, number] | null {
+    const uv = call(() => raw.capFrameCoordinates(frame, x, y));
+    return uv ? [uv[0]!, uv[1]!] : null;
+  },
+
+  strokeIndex(): StrokeIndexView {
+    let index: raw.StrokeIndex | null = null;
+    let ids: string[] = [];
+    return {
+      update(scene: SceneDoc) {
+        const text = json(scene);
+        if (index) call(() => index!.update(text));
+        else index = call(() => new raw.StrokeIndex(text, OUTLINE_TOLERANCE_PX));
+        ids = scene.strokes.map((s) => s.id);
+      },
+      strokeAt: (x, y) => index?.strokeAt(x, y) ?? null,
+      strokesWithin: (b) => index?.strokesWithin(b.minX, b.minY, b.maxX, b.maxY) ?? [],
+      bounds() {
+        const flat = index?.bounds() ?? new Float64Array();
+        const out: StrokeBounds[] = [];
+        for (let i = 0; i < ids.length; i++) {
+          const [minX, minY, maxX, maxY] = flat.subarray(4 * i, 4 * i + 4);
+          if (Number.isFinite(minX)) out.push({ id: ids[i]!, minX: minX!, minY: minY!, maxX: maxX!, maxY: maxY! });
+        }
+        return out;
+      },
+      free() {
+        index?.free();
+        index = null;
+      },
+    };
   },
 
   strokeBounds(scene: SceneDoc): StrokeBounds[] {

@@ -156,34 +156,49 @@ export function renameProblem(scene: SceneDoc, from: string, to: string): string
 }
 
 /**
- * A similarity transform of the canvas: rotation by `angle` (radians, clockwise on the y-down
- * screen) and uniform scale by `scale` > 0 about the point (cx, cy), then no further shift.
+ * A transform of the canvas about the point (cx, cy): scale by `sx` > 0 along x and `sy` > 0
+ * along y, then rotate by `angle` (radians, clockwise on the y-down screen):
+ * `p' = c + R(angle) · diag(sx, sy) · (p − c)`. The selection box's handles give either a
+ * scale (angle 0) or a rotation (sx = sy = 1).
  */
-export interface Similarity {
+export interface BoxTransform {
   cx: number;
   cy: number;
-  scale: number;
+  sx: number;
+  sy: number;
   angle: number;
 }
 
 /**
- * The strokes `ids` and their markings transformed by `t`: every control point mapped, every
- * radius multiplied by the scale (a similarity keeps a stroke's shape, so its outline is the
- * transformed outline). Null when a radius would exceed `maxRadius` or the scale is not a
- * positive finite number.
+ * The factor radii are multiplied by under a scale of `sx` by `sy`: the geometric mean
+ * `√(sx·sy)`. A disk of radius r becomes an ellipse of area `π r² sx sy`; the disk of the
+ * same area has radius `r √(sx·sy)`. So a stroke keeps its share of the painted area, and a
+ * uniform scale `s` gives `s` exactly.
  */
-export function transformStrokes(scene: SceneDoc, ids: Iterable<string>, t: Similarity, maxRadius: number): SceneDoc | null {
-  if (!(Number.isFinite(t.scale) && t.scale > 0 && Number.isFinite(t.angle))) return null;
+export function radiusScale(sx: number, sy: number): number {
+  return Math.sqrt(sx * sy);
+}
+
+/**
+ * The strokes `ids` and their markings transformed by `t`: every control point mapped, every
+ * radius multiplied by `radiusScale(sx, sy)` (for a uniform scale or a rotation the outline is
+ * exactly the transformed outline). Null when a radius would exceed `maxRadius` or a scale is
+ * not a positive finite number.
+ */
+export function transformStrokes(scene: SceneDoc, ids: Iterable<string>, t: BoxTransform, maxRadius: number): SceneDoc | null {
+  const positive = (v: number) => Number.isFinite(v) && v > 0;
+  if (!(positive(t.sx) && positive(t.sy) && Number.isFinite(t.angle))) return null;
   const moving = withMarkings(scene, ids);
-  const cos = Math.cos(t.angle) * t.scale;
-  const sin = Math.sin(t.angle) * t.scale;
+  const cos = Math.cos(t.angle);
+  const sin = Math.sin(t.angle);
+  const k = radiusScale(t.sx, t.sy);
   let ok = true;
   const strokes = scene.strokes.map((s) => {
     if (!moving.has(s.id)) return s;
     const points = s.points.map((p) => {
-      const dx = p.x - t.cx;
-      const dy = p.y - t.cy;
-      const r: [number, number] = [p.r[0] * t.scale, p.r[1] * t.scale];
+      const dx = (p.x - t.cx) * t.sx;
+      const dy = (p.y - t.cy) * t.sy;
+      const r: [number, number] = [p.r[0] * k, p.r[1] * k];
       if (!(r[0] <= maxRadius && r[1] <= maxRadius)) ok = false;
       return { ...p, x: t.cx + cos * dx - sin * dy, y: t.cy + sin * dx + cos * dy, r };
     });

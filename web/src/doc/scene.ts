@@ -43,6 +43,10 @@ export interface StrokeDoc {
   points: PointDoc[];
   /** The id of the stroke this one is a marking inside of. */
   parent?: string;
+  /** Not drawn (kept in the file); written only when true. */
+  hidden?: boolean;
+  /** Canvas clicks, bands and moves leave it alone; written only when true. */
+  locked?: boolean;
 }
 
 export interface CanvasDoc {
@@ -73,6 +77,8 @@ export interface FormatRules {
   maxRadius: number;
   maxCanvasSize: number;
   maxCapLength: number;
+  /** The largest |u| and |v| of a custom cap's point (end radii). */
+  maxCapCoordinate: number;
   /** A pointed cap's `length` when the file gives none. */
   pointCapLength: number;
   defaultCaps: { start: "round" | "flat"; end: "round" | "flat" };

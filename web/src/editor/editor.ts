@@ -30,10 +30,11 @@ import {
   transformStrokes,
   translateStrokes,
   type Reorder,
-  type Similarity,
+  type BoxTransform,
 } from "../doc/edit";
-import type { Core } from "../core/types";
+import type { Core, StrokeIndexView } from "../core/types";
 import { messageOf } from "../util/errors";
+import { GeometryCache } from "../view/geometryCache";
 import { DEFAULT_PEN_SETTINGS, checkPenSettings, type PenSettings } from "./freehand";
 
 /** What undo/redo steps through. */
@@ -99,7 +100,9 @@ export interface Rect {
 }
 
 /** What the editor itself asks of the core: which stroke is where. */
-export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds" | "followParents" | "insertPoint" | "fitStroke" | "previewStroke">;
+export type EditorCore = Pick<
+  Core,
+  "strokeAt" | "strokeIndex" | "strokeBounds" | "geometry" | "capFramePoint" | "capFrameCoordinates" | "followParents" | "insertPoint" | "fitStroke" | "previewStroke">;
 
 export type GroupResult = { ok: true; id: string; parent: string | null } | { ok: false; message: string };
 
@@ -120,8 +123,19 @@ export const DEFAULT_ATTRIBUTES: PointAttributes = {
 
 type Listener = () => void;
 
+/** A handle on a custom cap's control point: which cap, which point, and where it is drawn. */
+export interface CapHandle {
+  stroke: string;
+  end: 0 | 1;
+  index: number;
+  x: number;
+  y: number;
+}
+
 export class Editor {
   private readonly history: History<Drawing>;
+  /** Each stroke's geometry from the core, kept while its record is unchanged (null: no core). */
+  readonly geometry: GeometryCache | null;
   private readonly listeners = new Set<Listener>();
   private placements = 0;
 
@@ -142,13 +156,12 @@ export class Editor {
   recentColors: readonly string[] = [];
   view: ViewMode = "construction";
   camera: Camera = { zoom: 1, x: 0, y: 0 };
-  /** Strokes not drawn (and not hit); kept in the file. Session state, like the selection. */
-  hidden: ReadonlySet<string> = new Set();
-  /** Strokes that canvas clicks, bands and moves leave alone. */
-  locked: ReadonlySet<string> = new Set();
   private boundsMemo: { scene: SceneDoc; selection: ReadonlySet<string>; out: Rect | null } | null = null;
-  private visibleMemo: { scene: SceneDoc; hidden: ReadonlySet<string>; out: SceneDoc } | null = null;
-  private hitMemo: { scene: SceneDoc; hidden: ReadonlySet<string>; locked: ReadonlySet<string>; out: SceneDoc } | null = null;
+  private flagsMemo: { scene: SceneDoc; hidden: ReadonlySet<string>; locked: ReadonlySet<string> } | null = null;
+  private visibleMemo: { scene: SceneDoc; out: SceneDoc } | null = null;
+  private hitMemo: { scene: SceneDoc; out: SceneDoc } | null = null;
+  /** The core's spatial index over `reachableScene`, and the scene it was last updated to. */
+  private index: { view: StrokeIndexView; scene: SceneDoc | null } | null = null;
   /** Radii kept during deformation. */
   lockedRadii: readonly RadiusRef[] = [];
   /** Control points kept in place during deformation. */
@@ -163,6 +176,7 @@ export class Editor {
     scene: SceneDoc = emptyScene(),
   ) {
     this.history = new History<Drawing>({ scene, pending: [] });
+    this.geometry = core ? new GeometryCache(core) : null;
   }
 
   // ---- reading ----
@@ -191,21 +205,46 @@ export class Editor {
     return this.history.inGesture;
   }
 
+  private get flags(): { hidden: ReadonlySet<string>; locked: ReadonlySet<string> } {
+    const m = this.flagsMemo;
+    if (m && m.scene === this.scene) return m;
+    const strokes = this.scene.strokes;
+    const next = {
+      scene: this.scene,
+      hidden: new Set(strokes.filter((s) => s.hidden).map((s) => s.id)),
+      locked: new Set(strokes.filter((s) => s.locked).map((s) => s.id)),
+    };
+    this.flagsMemo = next;
+    return next;
+  }
+
+  /** Strokes not drawn (and not hit): the strokes' `hidden` fields, kept in the file. */
+  get hidden(): ReadonlySet<string> {
+    return this.flags.hidden;
+  }
+
+  /** Strokes that canvas clicks, bands and moves leave alone: their `locked` fields. */
+  get locked(): ReadonlySet<string> {
+    return this.flags.locked;
+  }
+
   /** The scene without its hidden strokes: what the views draw. */
   get visibleScene(): SceneDoc {
     const m = this.visibleMemo;
-    if (m && m.scene === this.scene && m.hidden === this.hidden) return m.out;
-    const out = subScene(this.scene, (id) => !this.hidden.has(id));
-    this.visibleMemo = { scene: this.scene, hidden: this.hidden, out };
+    if (m && m.scene === this.scene) return m.out;
+    const hidden = this.hidden;
+    const out = subScene(this.scene, (id) => !hidden.has(id));
+    this.visibleMemo = { scene: this.scene, out };
     return out;
   }
 
   /** The scene without hidden and locked strokes: what canvas clicks and bands can reach. */
   get reachableScene(): SceneDoc {
     const m = this.hitMemo;
-    if (m && m.scene === this.scene && m.hidden === this.hidden && m.locked === this.locked) return m.out;
-    const out = subScene(this.scene, (id) => !this.hidden.has(id) && !this.locked.has(id));
-    this.hitMemo = { scene: this.scene, hidden: this.hidden, locked: this.locked, out };
+    if (m && m.scene === this.scene) return m.out;
+    const { hidden, locked } = this;
+    const out = subScene(this.scene, (id) => !hidden.has(id) && !locked.has(id));
+    this.hitMemo = { scene: this.scene, out };
     return out;
   }
 
@@ -436,6 +475,53 @@ export class Editor {
     return true;
   }
 
+  // ---- custom caps ----
+
+  /**
+   * The control points of stroke `id`'s custom caps, placed on the canvas through each end's
+   * local frame (the core's `CapFrame`). Empty for other caps or a stroke the core cannot draw.
+   */
+  capHandles(id: string): CapHandle[] {
+    const stroke = this.stroke(id);
+    if (!stroke || !this.core || !this.geometry) return [];
+    const caps = stroke.caps ?? defaultCaps();
+    const out: CapHandle[] = [];
+    ([caps.start, caps.end] as const).forEach((cap, end) => {
+      if (cap.shape !== "custom") return;
+      const g = this.geometry!.get(this.scene, stroke);
+      if (g instanceof Error) return;
+      cap.points.forEach(([u, v], index) => {
+        const p = this.core!.capFramePoint(g.capFrames[end]!, u, v);
+        out.push({ stroke: id, end: end as 0 | 1, index, x: p.x, y: p.y });
+      });
+    });
+    return out;
+  }
+
+  /**
+   * Move point `index` of stroke `id`'s custom cap at `end` to the canvas point (x, y): its
+   * (u, v) in the end's frame, kept within the format's bound. Inside a gesture, part of it.
+   */
+  moveCapPoint(id: string, end: 0 | 1, index: number, x: number, y: number): void {
+    const stroke = this.stroke(id);
+    if (!stroke || !this.core || !this.geometry || !Number.isFinite(x) || !Number.isFinite(y)) return;
+    const caps = stroke.caps ?? defaultCaps();
+    const cap = end === 0 ? caps.start : caps.end;
+    if (cap.shape !== "custom" || !cap.points[index]) return;
+    const g = this.geometry.get(this.scene, stroke);
+    if (g instanceof Error) return;
+    const uv = this.core.capFrameCoordinates(g.capFrames[end]!, x, y);
+    if (!uv) {
+      this.say(`The ${end === 0 ? "start" : "end"} cap of ${id} has an end radius of 0: its points cannot be placed by dragging`, true);
+      return;
+    }
+    const bound = formatRules().maxCapCoordinate;
+    const clamp = (v: number) => Math.min(bound, Math.max(-bound, v));
+    const points = cap.points.map((p, i) => (i === index ? ([clamp(uv[0]), clamp(uv[1])] as Pair<number>) : p));
+    const next: CapDoc = { shape: "custom", points };
+    this.apply(this.withStroke(this.drawing, id, (s) => ({ ...s, caps: end === 0 ? { start: next, end: caps.end } : { start: caps.start, end: next } })));
+  }
+
   // ---- whole strokes ----
 
   /** The selected strokes that a move takes along. */
@@ -457,8 +543,6 @@ export class Editor {
     const swap = (id: string) => (id === from ? to : id);
     this.apply({ scene: renameStroke(this.scene, from, to), pending: this.drawing.pending });
     this.selection = new Set([...this.selection].map(swap));
-    this.hidden = new Set([...this.hidden].map(swap));
-    this.locked = new Set([...this.locked].map(swap));
     this.lockedRadii = this.lockedRadii.map((k) => ({ ...k, stroke: swap(k.stroke) }));
     this.fixedPoints = this.fixedPoints.map((k) => ({ ...k, stroke: swap(k.stroke) }));
     this.say(`Stroke ${from} is now ${to}`);
@@ -466,17 +550,30 @@ export class Editor {
     return true;
   }
 
-  /** Hide or show stroke `id` (the list's eye). A hidden stroke leaves the selection. */
+  /**
+   * Hide or show stroke `id` (the list's eye): its `hidden` field, saved with the drawing, one
+   * undo step. A hidden stroke leaves the selection.
+   */
   setHidden(id: string, hidden: boolean): void {
-    this.hidden = flagged(this.hidden, id, hidden);
     if (hidden) this.selection = new Set([...this.selection].filter((s) => s !== id));
-    this.changed();
+    this.setFlag(id, "hidden", hidden);
   }
 
-  /** Lock or unlock stroke `id` against canvas edits (the list's lock). */
+  /** Lock or unlock stroke `id` against canvas edits (the list's lock): its `locked` field. */
   setLocked(id: string, locked: boolean): void {
-    this.locked = flagged(this.locked, id, locked);
-    this.emit();
+    this.setFlag(id, "locked", locked);
+  }
+
+  /** A flag is no edit of the stroke's shape: its markings are not re-placed. */
+  private setFlag(id: string, flag: "hidden" | "locked", on: boolean): void {
+    const stroke = this.stroke(id);
+    if (!stroke || (stroke[flag] ?? false) === on) return;
+    const next = this.withStroke(this.drawing, id, (s) => {
+      const { [flag]: _old, ...rest } = s;
+      return on ? { ...rest, [flag]: true } : rest;
+    });
+    this.history.commit(next);
+    this.changed();
   }
 
   /** Move the selection (and its markings) by (dx, dy); inside a gesture, part of it. */
@@ -508,10 +605,10 @@ export class Editor {
 
   /**
    * Inside a gesture: the selection as it was at the gesture's start (`base`) transformed by
-   * `t`, radii scaled with it. A scale that would push a radius past the format's bound is
+   * `t`, radii scaled by the geometric mean of the two factors (`radiusScale`). A scale that would push a radius past the format's bound is
    * refused with a message, the last good state staying.
    */
-  transformSelection(base: SceneDoc, t: Similarity): void {
+  transformSelection(base: SceneDoc, t: BoxTransform): void {
     const next = transformStrokes(base, this.selectionMovable(), t, MAX_DRAG_RADIUS);
     if (!next) {
       this.say(`A radius would exceed ${MAX_DRAG_RADIUS} px at this scale`, true);
@@ -579,8 +676,6 @@ export class Editor {
     this.selection = new Set();
     this.lockedRadii = [];
     this.fixedPoints = [];
-    this.hidden = new Set();
-    this.locked = new Set();
     this.changed();
   }
 
@@ -594,8 +689,6 @@ export class Editor {
   restore(drawing: Drawing): void {
     this.history.reset(drawing);
     this.selection = new Set();
-    this.hidden = new Set();
-    this.locked = new Set();
     this.changed();
   }
 
@@ -824,29 +917,36 @@ export class Editor {
 
   // ---- asking the core where strokes are ----
 
-  /** The innermost stroke whose painted body holds (x, y), or null. */
-  strokeAt(x: number, y: number): string | null {
+  /** The core's index over the strokes the canvas can reach, brought up to date (null: no core). */
+  private strokeIndex(): StrokeIndexView | null {
+    if (!this.core) return null;
     const scene = this.reachableScene;
-    if (!this.core || scene.strokes.length === 0) return null;
+    this.index ??= { view: this.core.strokeIndex(), scene: null };
+    if (this.index.scene !== scene) {
+      this.index.view.update(scene);
+      this.index.scene = scene;
+    }
+    return this.index.view;
+  }
+
+  /** The topmost stroke (in paint order) whose painted body holds (x, y), or null. */
+  strokeAt(x: number, y: number): string | null {
     try {
-      return this.core.strokeAt(scene, x, y);
+      return this.strokeIndex()?.strokeAt(x, y) ?? null;
     } catch (e) {
       this.say(messageOf(e), true);
       return null;
     }
   }
 
-  /** The painted bounding box of each stroke the core can draw. */
-  strokeBounds(): Map<string, Rect> {
-    const out = new Map<string, Rect>();
-    if (!this.core) return out;
+  /** The strokes the canvas can reach whose painted bounding box lies wholly inside `band`. */
+  strokesWithin(band: Rect): string[] {
     try {
-      const scene = this.reachableScene;
-      if (scene.strokes.length > 0) for (const b of this.core.strokeBounds(scene)) out.set(b.id, b);
+      return this.strokeIndex()?.strokesWithin(band) ?? [];
     } catch (e) {
       this.say(messageOf(e), true);
+      return [];
     }
-    return out;
   }
 
   setView(view: ViewMode): void {
@@ -968,14 +1068,6 @@ export class Editor {
   private emit(): void {
     for (const listener of this.listeners) listener();
   }
-}
-
-function flagged(set: ReadonlySet<string>, id: string, on: boolean): ReadonlySet<string> {
-  if (set.has(id) === on) return set;
-  const next = new Set(set);
-  if (on) next.add(id);
-  else next.delete(id);
-  return next;
 }
 
 export function clampRadius(r: number): number {

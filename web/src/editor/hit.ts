@@ -6,10 +6,12 @@
 import type { Editor, PointRef } from "./editor";
 import type { PointDoc } from "../doc/scene";
 
-export type Hit = { kind: "point"; ref: PointRef } | { kind: "radius"; ref: PointRef; side: 0 | 1 };
+/** `cap`: point `ref.index` of the custom cap at `end` of stroke `ref.stroke`. */
+export type Hit = { kind: "point"; ref: PointRef } | { kind: "radius"; ref: PointRef; side: 0 | 1 } | { kind: "cap"; ref: PointRef; end: 0 | 1 };
 
 /** Handle sizes in screen pixels. */
 export const POINT_HANDLE_PX = 7;
+export const CAP_HANDLE_PX = 6;
 export const RING_HANDLE_PX = 5;
 
 /**
@@ -28,6 +30,14 @@ export function handlesShown(editor: Editor, strokeId: string): boolean {
  */
 export function hitTest(editor: Editor, x: number, y: number, include: (strokeId: string) => boolean = () => true): Hit | null {
   const zoom = editor.camera.zoom;
+  // A selected stroke's custom cap points lie outside its body, on top of everything.
+  const capTol = CAP_HANDLE_PX / zoom;
+  for (const id of editor.selection) {
+    if (!editor.reachable(id) || !include(id)) continue;
+    for (const h of editor.capHandles(id)) {
+      if (Math.abs(x - h.x) <= capTol && Math.abs(y - h.y) <= capTol) return { kind: "cap", ref: { stroke: id, index: h.index }, end: h.end };
+    }
+  }
   const pointTol = POINT_HANDLE_PX / zoom;
   const ringTol = RING_HANDLE_PX / zoom;
   const candidates: Array<{ ref: PointRef; p: PointDoc }> = [];

@@ -9,7 +9,7 @@ import type { PointDoc, SceneDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
 import { messageOf } from "../util/errors";
-import { handlesShown } from "../editor/hit";
+import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
 
 export const ENVELOPE_COLORS = ["#00e676", "#b040ff"] as const;
@@ -70,7 +70,7 @@ export class Stage {
     if (!ctx) throw new Error("This browser gives no 2D canvas context");
     this.ctx = ctx;
     this.picture = document.createElement("canvas");
-    this.geometry = new GeometryCache(core);
+    this.geometry = editor.geometry ?? new GeometryCache(core);
     editor.subscribe(() => {
       if (editor.revision !== this.lastRevision) {
         this.lastRevision = editor.revision;
@@ -262,6 +262,7 @@ export class Stage {
       const selected = editor.selection.has(stroke.id);
       if (handlesShown(editor, stroke.id)) stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
     }
+    for (const id of editor.selection) this.drawCapHandles(id, px);
     this.drawPending(editor.pending, px);
     const placement = editor.placement;
     if (placement && !placement.editing) this.drawPreview(placement.x, placement.y, placement.attrs, px);
@@ -376,6 +377,43 @@ export class Stage {
     ctx.strokeStyle = "#000000";
     ctx.lineWidth = px;
     ctx.stroke();
+  }
+
+  /** A selected stroke's custom cap points: diamonds joined by the cap's control polygon. */
+  private drawCapHandles(id: string, px: number): void {
+    const handles = this.editor.capHandles(id);
+    if (handles.length === 0) return;
+    const ctx = this.ctx;
+    const g = this.geometry.get(this.editor.scene, this.editor.stroke(id)!);
+    for (const end of [0, 1] as const) {
+      const mine = handles.filter((h) => h.end === end);
+      if (mine.length === 0 || g instanceof Error) continue;
+      // From side 1's envelope end through the points to side 2's, as the cap's B-spline.
+      const cap = g.caps[end];
+      ctx.beginPath();
+      ctx.moveTo(cap[0]!, cap[1]!);
+      for (const h of mine) ctx.lineTo(h.x, h.y);
+      ctx.lineTo(cap[cap.length - 2]!, cap[cap.length - 1]!);
+      ctx.setLineDash([3 * px, 3 * px]);
+      ctx.strokeStyle = "rgba(255, 120, 120, 0.9)";
+      ctx.lineWidth = px;
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+    const size = CAP_HANDLE_PX * 0.75 * px;
+    for (const h of handles) {
+      ctx.beginPath();
+      ctx.moveTo(h.x, h.y - size);
+      ctx.lineTo(h.x + size, h.y);
+      ctx.lineTo(h.x, h.y + size);
+      ctx.lineTo(h.x - size, h.y);
+      ctx.closePath();
+      ctx.fillStyle = CAP_COLOR;
+      ctx.fill();
+      ctx.strokeStyle = "#ffffff";
+      ctx.lineWidth = px;
+      ctx.stroke();
+    }
   }
 
   private drawPending(points: readonly PointDoc[], px: number): void {

@@ -17,6 +17,10 @@ class Stroke:
     id: str
     degree: int
     parent: Optional[str]
+    hidden: bool
+    """Kept in the file but not drawn by any render."""
+    locked: bool
+    """Locked in the editor against canvas edits; no effect on geometry or renders."""
     color_mode: str
     """"linear" or "radial"."""
     outline_mode: str

@@ -46,6 +46,8 @@ pub fn random_scene(count: usize, seed: u64) -> Scene {
                 caps: Caps::default(),
                 points,
                 parent: None,
+                hidden: false,
+                locked: false,
             }
         })
         .collect();

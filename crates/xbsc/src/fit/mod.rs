@@ -402,6 +402,8 @@ fn build_stroke(
             })
             .collect(),
         parent: None,
+        hidden: false,
+        locked: false,
     };
     let mut errors = Vec::new();
     check_stroke(&stroke, "stroke", &mut errors);

@@ -110,6 +110,8 @@ const CANVAS_FIELDS: &[&str] = &["width", "height", "background", "diffusion"];
 const STROKE_FIELDS: &[&str] = &[
     "id",
     "parent",
+    "hidden",
+    "locked",
     "degree",
     "colorMode",
     "outlineMode",
@@ -228,6 +230,17 @@ impl Reader {
             _ => {
                 self.fail_expected(path, "a string", value);
                 None
+            }
+        }
+    }
+
+    /// `true` or `false`; `false` as a placeholder.
+    fn boolean(&mut self, value: &Json, path: &str) -> bool {
+        match value {
+            Json::Bool(b) => *b,
+            _ => {
+                self.fail_expected(path, "true or false", value);
+                false
             }
         }
     }
@@ -382,6 +395,8 @@ impl Reader {
             caps: Caps::default(),
             points: Vec::new(),
             parent: None,
+            hidden: false,
+            locked: false,
         };
         let Some(object) = self.object(value, path, "a stroke", STROKE_FIELDS) else {
             // Without this the placeholder would also fail "needs at least 4 points".
@@ -402,6 +417,12 @@ impl Reader {
                     .string(parent, &field_path(path, "parent"))
                     .map(str::to_owned)
             }
+        }
+        if let Some(hidden) = object.get("hidden") {
+            stroke.hidden = self.boolean(hidden, &field_path(path, "hidden"));
+        }
+        if let Some(locked) = object.get("locked") {
+            stroke.locked = self.boolean(locked, &field_path(path, "locked"));
         }
         if let Some(degree) = object.get("degree") {
             let errors_before = self.errors.len();

@@ -53,6 +53,13 @@ fn stroke(stroke: &Stroke) -> Json {
     if let Some(parent) = &stroke.parent {
         fields.push(field("parent", Json::String(parent.clone())));
     }
+    // Written only when set, so a file without hidden or locked strokes stays as it was.
+    if stroke.hidden {
+        fields.push(field("hidden", Json::Bool(true)));
+    }
+    if stroke.locked {
+        fields.push(field("locked", Json::Bool(true)));
+    }
     // Written even at its default: the point count only makes sense next to it.
     fields.push(field("degree", Json::Number(stroke.degree as f64)));
     if stroke.color_mode == ColorMode::Radial {

@@ -1,9 +1,10 @@
 /**
  * What every drawing tool shares: panning (Space+drag, middle button), and the handles of
  * control points, where a drag moves the point or sets a radius and, in lock mode, a click
- * locks a radius or fixes a point. A tool embeds these states in its own machine:
+ * locks a radius or fixes a point; a drag of a selected stroke's custom cap point moves it in
+ * the end's frame (one undo step). A tool embeds these states in its own machine:
  *
- *   pointingHandle → draggingPoint | draggingRadius → (up) idle
+ *   pointingHandle → draggingPoint | draggingRadius | draggingCap → (up) idle
  *   panning → (up) idle
  */
 import type { Editor, PointRef } from "../editor";
@@ -14,6 +15,7 @@ export type HandleState =
   | { name: "pointingHandle"; sx: number; sy: number; hit: Hit; additive: boolean }
   | { name: "draggingPoint"; ref: PointRef; dx: number; dy: number; from: { x: number; y: number } }
   | { name: "draggingRadius"; ref: PointRef; side: 0 | 1 }
+  | { name: "draggingCap"; stroke: string; end: 0 | 1; index: number }
   | { name: "panning"; sx: number; sy: number };
 
 export function isPan(e: PointerInput): boolean {
@@ -35,6 +37,10 @@ export function moveHandle(editor: Editor, s: HandleState, e: PointerInput): Han
     }
     case "pointingHandle": {
       if (editor.lockMode || !movedBeyondSlop(e, s.sx, s.sy)) return s;
+      if (s.hit.kind === "cap" && s.hit.ref.stroke !== null) {
+        editor.beginGesture();
+        return moveHandle(editor, { name: "draggingCap", stroke: s.hit.ref.stroke, end: s.hit.end, index: s.hit.ref.index }, e);
+      }
       const point = editor.point(s.hit.ref);
       if (!point) return "idle";
       editor.beginGesture();
@@ -45,7 +51,7 @@ export function moveHandle(editor: Editor, s: HandleState, e: PointerInput): Han
               const start = editor.toCanvas(s.sx, s.sy);
               return { name: "draggingPoint", ref: s.hit.ref, dx: point.x - start.x, dy: point.y - start.y, from: { x: point.x, y: point.y } } as const;
             })()
-          : { name: "draggingRadius", ref: s.hit.ref, side: s.hit.side };
+          : { name: "draggingRadius", ref: s.hit.ref, side: s.hit.kind === "radius" ? s.hit.side : 0 };
       return moveHandle(editor, next, e);
     }
     case "draggingPoint": {
@@ -59,6 +65,9 @@ export function moveHandle(editor: Editor, s: HandleState, e: PointerInput): Han
       if (point) editor.setRadius(s.ref, s.side, Math.hypot(e.x - point.x, e.y - point.y));
       return s;
     }
+    case "draggingCap":
+      editor.moveCapPoint(s.stroke, s.end, s.index, e.x, e.y);
+      return s;
   }
 }
 
@@ -96,6 +105,7 @@ export function upHandle(editor: Editor, s: HandleState, pickPoints = false): vo
       return;
     case "draggingPoint":
     case "draggingRadius":
+    case "draggingCap":
       editor.endGesture();
       return;
     case "panning":
@@ -104,13 +114,17 @@ export function upHandle(editor: Editor, s: HandleState, pickPoints = false): vo
 }
 
 export function cancelHandle(editor: Editor, s: HandleState): void {
-  if (s.name === "draggingPoint" || s.name === "draggingRadius") editor.cancelGesture();
+  if (s.name === "draggingPoint" || s.name === "draggingRadius" || s.name === "draggingCap") editor.cancelGesture();
 }
 
 /** A click on a handle: in lock mode it toggles the lock, otherwise it selects the stroke. */
 function clickHandle(editor: Editor, hit: Hit, additiveClick: boolean, pickPoints: boolean): void {
   const stroke = hit.ref.stroke;
   if (stroke === null) return;
+  if (hit.kind === "cap") {
+    editor.select([stroke], additiveClick);
+    return;
+  }
   if (editor.lockMode) {
     if (hit.kind === "radius") editor.toggleLockedRadius({ stroke, index: hit.ref.index, side: hit.side });
     else editor.toggleFixedPoint({ stroke, index: hit.ref.index });
@@ -122,5 +136,5 @@ function clickHandle(editor: Editor, hit: Hit, additiveClick: boolean, pickPoint
 
 /** The cursor over a handle: a point moves, a circle sets a radius. */
 export function handleCursor(hit: Hit | null): string {
-  return hit?.kind === "point" ? "move" : hit ? "ew-resize" : "";
+  return hit?.kind === "point" || hit?.kind === "cap" ? "move" : hit ? "ew-resize" : "";
 }

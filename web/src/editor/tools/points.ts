@@ -9,7 +9,7 @@
  * click on a point fixes or frees it.
  *
  * States: idle → pointingCanvas → (up) idle + window open
- *         idle → pointingHandle → draggingPoint | draggingRadius → idle   (handles.ts)
+ *         idle → pointingHandle → draggingPoint | draggingRadius | draggingCap → idle   (handles.ts)
  *         idle → panning → idle
  */
 import type { Editor } from "../editor";

@@ -6,18 +6,20 @@
  * work as in the Points tool: drag a point or a circle (Shift: along a multiple of 45°),
  * double-click a point for its window; a click on a point picks it for Delete (Shift adds).
  * Alt-click on a skeleton inserts a control point there.
- * The selection's bounding box has handles: a corner scales the selection about the opposite
- * corner (radii with it), the knob above rotates it about the centre (Shift: 15° steps).
+ * The selection's bounding box has handles: a side scales the selection along one axis about
+ * the opposite side, a corner along both about the opposite corner (Shift: in proportion),
+ * radii by the geometric mean of the two factors; the knob above rotates it about the centre
+ * (Shift: 15° steps).
  *
  * States: idle → pointingStroke → (move) translating → (up) idle
  *         idle → scaling | rotating → (up) idle
  *         idle → pointingCanvas → (move) brushing → (up) idle
- *         idle → pointingHandle → draggingPoint | draggingRadius → idle   (handles.ts)
+ *         idle → pointingHandle → draggingPoint | draggingRadius | draggingCap → idle   (handles.ts)
  *         idle → panning → idle
  */
 import type { Editor, Rect } from "../editor";
 import type { SceneDoc } from "../../doc/scene";
-import { oppositeCorner, transformHandleAt } from "../transformHandles";
+import { scaleAnchor, scaleCursor, transformHandleAt } from "../transformHandles";
 
 type Pt = { x: number; y: number };
 
@@ -31,10 +33,10 @@ type State =
   | { name: "idle" }
   | { name: "pointingStroke"; sx: number; sy: number; x: number; y: number; id: string; additive: boolean }
   | { name: "translating"; x: number; y: number }
-  | { name: "scaling"; base: SceneDoc; anchor: Pt; start: Pt }
+  | { name: "scaling"; base: SceneDoc; anchor: Pt; start: Pt; alongX: boolean; alongY: boolean }
   | { name: "rotating"; base: SceneDoc; centre: Pt; startAngle: number }
   | { name: "pointingCanvas"; sx: number; sy: number; x: number; y: number; additive: boolean }
-  | { name: "brushing"; x: number; y: number; additive: boolean; before: ReadonlySet<string>; bounds: ReadonlyMap<string, Rect> }
+  | { name: "brushing"; x: number; y: number; additive: boolean; before: ReadonlySet<string> }
   | HandleState;
 
 export class SelectTool implements Tool {
@@ -74,7 +76,8 @@ export class SelectTool implements Tool {
         const centre = { x: (box.minX + box.maxX) / 2, y: (box.minY + box.maxY) / 2 };
         this.current = { name: "rotating", base, centre, startAngle: Math.atan2(e.y - centre.y, e.x - centre.x) };
       } else {
-        this.current = { name: "scaling", base, anchor: oppositeCorner(box, handle), start: { x: e.x, y: e.y } };
+        const { x, y, alongX, alongY } = scaleAnchor(box, handle);
+        this.current = { name: "scaling", base, anchor: { x, y }, start: { x: e.x, y: e.y }, alongX, alongY };
       }
       return;
     }
@@ -109,11 +112,16 @@ export class SelectTool implements Tool {
         this.current = { name: "translating", x: e.x, y: e.y };
         return;
       case "scaling": {
-        // The pointer's progress along the diagonal from the fixed corner.
         const ux = s.start.x - s.anchor.x;
         const uy = s.start.y - s.anchor.y;
-        const scale = ((e.x - s.anchor.x) * ux + (e.y - s.anchor.y) * uy) / (ux * ux + uy * uy);
-        editor.transformSelection(s.base, { cx: s.anchor.x, cy: s.anchor.y, scale: Math.max(MIN_SCALE, scale), angle: 0 });
+        let sx = s.alongX ? (e.x - s.anchor.x) / ux : 1;
+        let sy = s.alongY ? (e.y - s.anchor.y) / uy : 1;
+        if (e.shift && s.alongX && s.alongY) {
+          // In proportion: the pointer's progress along the diagonal from the fixed corner.
+          sx = sy = ((e.x - s.anchor.x) * ux + (e.y - s.anchor.y) * uy) / (ux * ux + uy * uy);
+        }
+        const clamp = (v: number) => (Number.isFinite(v) ? Math.max(MIN_SCALE, v) : 1);
+        editor.transformSelection(s.base, { cx: s.anchor.x, cy: s.anchor.y, sx: clamp(sx), sy: clamp(sy), angle: 0 });
         return;
       }
       case "rotating": {
@@ -122,18 +130,19 @@ export class SelectTool implements Tool {
           const step = (ROTATE_SNAP_DEG * Math.PI) / 180;
           angle = Math.round(angle / step) * step;
         }
-        editor.transformSelection(s.base, { cx: s.centre.x, cy: s.centre.y, scale: 1, angle });
+        editor.transformSelection(s.base, { cx: s.centre.x, cy: s.centre.y, sx: 1, sy: 1, angle });
         return;
       }
       case "pointingCanvas": {
         if (!movedBeyondSlop(e, s.sx, s.sy)) return;
-        this.current = { name: "brushing", x: s.x, y: s.y, additive: s.additive, before: editor.selection, bounds: editor.strokeBounds() };
+        this.current = { name: "brushing", x: s.x, y: s.y, additive: s.additive, before: editor.selection };
         this.move(e);
         return;
       }
       case "brushing": {
         const band: Rect = { minX: Math.min(s.x, e.x), minY: Math.min(s.y, e.y), maxX: Math.max(s.x, e.x), maxY: Math.max(s.y, e.y) };
-        const inside = [...s.bounds].filter(([, b]) => contains(band, b)).map(([id]) => id);
+        // The core's index answers; the scene does not change while the band is drawn.
+        const inside = editor.strokesWithin(band);
         editor.setBrush(band, s.additive ? [...s.before, ...inside] : inside);
         return;
       }
@@ -187,7 +196,7 @@ export class SelectTool implements Tool {
     else if (s.name === "brushing") {
       editor.setBrush(null);
       editor.select(s.before);
-    } else if (s.name === "pointingHandle" || s.name === "draggingPoint" || s.name === "draggingRadius" || s.name === "panning") {
+    } else if (s.name === "pointingHandle" || s.name === "draggingPoint" || s.name === "draggingRadius" || s.name === "draggingCap" || s.name === "panning") {
       cancelHandle(editor, s);
     }
   }
@@ -199,17 +208,13 @@ export class SelectTool implements Tool {
     const box = editor.selection.size > 0 ? editor.selectionBounds() : null;
     const handle = box ? transformHandleAt(box, editor.camera.zoom, x, y) : null;
     if (handle === "rotate") return "grab";
-    if (handle) return handle === "nw" || handle === "se" ? "nwse-resize" : "nesw-resize";
+    if (handle) return scaleCursor(handle);
     return "";
   }
 }
 
-/** The smallest scale a corner drag gives (the selection never flips or vanishes). */
+/** The smallest scale a handle's drag gives (the selection never flips or vanishes). */
 const MIN_SCALE = 0.01;
-
-function contains(outer: Rect, inner: Rect): boolean {
-  return inner.minX >= outer.minX && inner.maxX <= outer.maxX && inner.minY >= outer.minY && inner.maxY <= outer.maxY;
-}
 
 export const selectTool: ToolSpec = {
   id: "select",

@@ -1,0 +1,238 @@
+//! Which strokes are where: an R-tree ([`rstar`]) over the bounding boxes of the strokes'
+//! painted regions, so that a click or a rubber band examines only the strokes whose boxes it
+//! meets, not every stroke of the scene. The editor keeps one index and updates it after each
+//! edit; an update rebuilds the geometry of the changed strokes only.
+//!
+//! A point is inside a stroke when the non-zero winding number of the stroke's painted region
+//! ([`StrokeGeometry::region_path`]: outer boundaries +1, holes −1) about it is not zero. Hidden
+//! strokes are not drawn, so they are not indexed.
+
+use std::collections::HashMap;
+
+use kurbo::{BezPath, Point, Rect, Shape};
+use rstar::primitives::{GeomWithData, Rectangle};
+use rstar::{RTree, AABB};
+
+use crate::{GeometryOptions, Scene, Stroke, StrokeGeometry};
+
+type Boxed = GeomWithData<Rectangle<[f64; 2]>, usize>;
+
+/// One stroke's painted region and its bounding box (`None`: nothing painted, or hidden).
+#[derive(Clone)]
+struct Entry {
+    stroke: Stroke,
+    region: BezPath,
+    bounds: Option<Rect>,
+}
+
+impl Entry {
+    fn new(stroke: &Stroke, options: &GeometryOptions) -> Entry {
+        if stroke.hidden {
+            return Entry {
+                stroke: stroke.clone(),
+                region: BezPath::new(),
+                bounds: None,
+            };
+        }
+        let region = StrokeGeometry::new(stroke, options).region_path();
+        let bounds = (!region.elements().is_empty()).then(|| region.bounding_box());
+        Entry {
+            stroke: stroke.clone(),
+            region,
+            bounds: bounds.filter(|b| b.is_finite()),
+        }
+    }
+
+    fn holds(&self, p: Point) -> bool {
+        self.bounds.is_some_and(|b| b.contains(p)) && self.region.winding(p) != 0
+    }
+}
+
+/// The painted regions of a scene's strokes behind an R-tree of their bounding boxes. Strokes
+/// are named by their index in the scene given last.
+pub struct HitIndex {
+    options: GeometryOptions,
+    entries: Vec<Entry>,
+    tree: RTree<Boxed>,
+}
+
+impl HitIndex {
+    /// The index of every stroke of `scene`, regions within `options.tolerance`.
+    pub fn new(scene: &Scene, options: GeometryOptions) -> HitIndex {
+        let mut index = HitIndex {
+            options,
+            entries: Vec::new(),
+            tree: RTree::new(),
+        };
+        index.update(scene);
+        index
+    }
+
+    /// Follow `scene`: a stroke equal to one already indexed (same id, same content) keeps its
+    /// region, the others are built afresh. Returns how many strokes were built.
+    pub fn update(&mut self, scene: &Scene) -> usize {
+        let mut old: HashMap<String, Entry> = self
+            .entries
+            .drain(..)
+            .map(|entry| (entry.stroke.id.clone(), entry))
+            .collect();
+        let mut built = 0;
+        self.entries = scene
+            .strokes
+            .iter()
+            .map(|stroke| match old.remove(&stroke.id) {
+                Some(entry) if entry.stroke == *stroke => entry,
+                _ => {
+                    built += 1;
+                    Entry::new(stroke, &self.options)
+                }
+            })
+            .collect();
+        // Bulk loading is O(n log n) and gives a better tree than n insertions.
+        self.tree = RTree::bulk_load(
+            self.entries
+                .iter()
+                .enumerate()
+                .filter_map(|(i, entry)| {
+                    let b = entry.bounds?;
+                    Some(Boxed::new(
+                        Rectangle::from_corners([b.x0, b.y0], [b.x1, b.y1]),
+                        i,
+                    ))
+                })
+                .collect(),
+        );
+        built
+    }
+
+    /// How many strokes the scene had.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether the scene had no strokes.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// The bounding box of stroke `index`'s painted region; `None` when it paints nothing, is
+    /// hidden or out of range.
+    pub fn bounds(&self, index: usize) -> Option<Rect> {
+        self.entries.get(index)?.bounds
+    }
+
+    /// The strokes whose painted region holds `p`, in scene order.
+    pub fn strokes_at(&self, p: Point) -> Vec<usize> {
+        let mut hits: Vec<usize> = self
+            .tree
+            .locate_all_at_point(&[p.x, p.y])
+            .map(|boxed| boxed.data)
+            .filter(|&i| self.entries[i].holds(p))
+            .collect();
+        hits.sort_unstable();
+        hits
+    }
+
+    /// The strokes whose painted bounding box lies wholly inside `band` (the rubber band), in
+    /// scene order.
+    pub fn strokes_within(&self, band: Rect) -> Vec<usize> {
+        let envelope = AABB::from_corners([band.x0, band.y0], [band.x1, band.y1]);
+        let mut hits: Vec<usize> = self
+            .tree
+            .locate_in_envelope(&envelope)
+            .map(|boxed| boxed.data)
+            .collect();
+        hits.sort_unstable();
+        hits
+    }
+
+    /// [`HitIndex::strokes_at`] by looking at every stroke: the reference the tests hold the
+    /// index to.
+    pub fn strokes_at_by_scan(&self, p: Point) -> Vec<usize> {
+        (0..self.entries.len())
+            .filter(|&i| self.entries[i].holds(p))
+            .collect()
+    }
+
+    /// [`HitIndex::strokes_within`] by looking at every stroke.
+    pub fn strokes_within_by_scan(&self, band: Rect) -> Vec<usize> {
+        (0..self.entries.len())
+            .filter(|&i| {
+                self.entries[i].bounds.is_some_and(|b| {
+                    b.x0 >= band.x0 && b.x1 <= band.x1 && b.y0 >= band.y0 && b.y1 <= band.y1
+                })
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::{point, stroke};
+
+    fn straight(id: &str, y: f64, r: f64) -> Stroke {
+        let mut s = stroke(
+            (0..4)
+                .map(|i| point(100.0 + 100.0 * f64::from(i), y, [r, r]))
+                .collect(),
+            3,
+        );
+        s.id = id.to_owned();
+        s
+    }
+
+    fn scene(strokes: Vec<Stroke>) -> Scene {
+        Scene {
+            canvas: crate::Canvas {
+                width: 700.0,
+                height: 400.0,
+                background: crate::Color::WHITE,
+                diffusion: crate::DiffusionExtent::Strokes,
+            },
+            strokes,
+        }
+    }
+
+    #[test]
+    fn overlapping_strokes_are_all_hit_and_hidden_ones_never() {
+        let mut s = scene(vec![
+            straight("wide", 200.0, 30.0),
+            straight("thin", 205.0, 10.0),
+            straight("far", 350.0, 10.0),
+        ]);
+        let index = HitIndex::new(&s, GeometryOptions::DEFAULT);
+        assert_eq!(index.strokes_at(Point::new(250.0, 205.0)), [0, 1]);
+        assert_eq!(index.strokes_at(Point::new(250.0, 225.0)), [0]);
+        assert_eq!(
+            index.strokes_at(Point::new(250.0, 300.0)),
+            Vec::<usize>::new()
+        );
+        let band = Rect::new(50.0, 150.0, 600.0, 260.0);
+        assert_eq!(index.strokes_within(band), [0, 1]);
+        s.strokes[1].hidden = true;
+        let index = HitIndex::new(&s, GeometryOptions::DEFAULT);
+        assert_eq!(index.strokes_at(Point::new(250.0, 205.0)), [0]);
+        assert_eq!(index.bounds(1), None);
+    }
+
+    #[test]
+    fn an_update_rebuilds_only_the_changed_strokes() {
+        let mut s = scene(vec![
+            straight("a", 100.0, 10.0),
+            straight("b", 200.0, 10.0),
+            straight("c", 300.0, 10.0),
+        ]);
+        let mut index = HitIndex::new(&s, GeometryOptions::DEFAULT);
+        s.strokes[1].points[0].y += 50.0;
+        s.strokes.swap(0, 2);
+        assert_eq!(index.update(&s), 1);
+        // Scene order now: c, b (moved), a.
+        assert_eq!(index.strokes_at(Point::new(200.0, 300.0)), [0]);
+        assert_eq!(index.strokes_at(Point::new(200.0, 100.0)), [2]);
+        assert_eq!(
+            index.strokes_at(Point::new(400.0, 200.0)),
+            index.strokes_at_by_scan(Point::new(400.0, 200.0))
+        );
+    }
+}
