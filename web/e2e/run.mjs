@@ -1,6 +1,7 @@
 // End-to-end tests of the editor: the built app served by `vite preview` on a free local port,
 // driven in Debian's Chromium through playwright-core (no browser download).
 //   node e2e/run.mjs            (after `npm run build`; scripts/e2e.sh does both)
+//   node e2e/run.mjs bench      the scale measurement instead (scripts/e2e-bench.sh)
 // Screenshots go to out/screenshots/ at the repository root (or E2E_SCREENSHOTS).
 import { spawn } from "node:child_process";
 import { mkdirSync, readdirSync, rmSync } from "node:fs";
@@ -9,7 +10,14 @@ import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 import { runAll } from "./harness.mjs";
-import "./tests.mjs";
+
+const suites = { tests: "./tests.mjs", bench: "./bench.mjs" };
+const suite = process.argv[2] ?? "tests";
+if (!(suite in suites)) {
+  console.log(`e2e: unknown suite ${suite}; expected one of: ${Object.keys(suites).join(", ")}`);
+  process.exit(2);
+}
+await import(suites[suite]);
 
 const here = dirname(fileURLToPath(import.meta.url));
 const web = resolve(here, "..");

@@ -41,6 +41,8 @@ export class Stage {
   readonly frameTimes: number[] = [];
   /** For each edit the diffused view showed: ms from the edit to its first diffused picture. */
   readonly diffusionLatencies: number[] = [];
+  /** When each flat or diffused picture went on screen, and at what scale (the e2e measurement). */
+  readonly pictureLog: Array<{ mode: "flat" | "diffused"; scale: number; at: number }> = [];
 
   private readonly ctx: CanvasRenderingContext2D;
   private readonly picture: HTMLCanvasElement;
@@ -172,6 +174,7 @@ export class Stage {
       const fresh = this.shownRevision !== this.editor.revision;
       this.diffusionConverged = view.step(DIFFUSION_BUDGET_MS);
       this.putPicture(view.pixels(), view.width, view.height);
+      this.logPicture("diffused", view.scale);
       if (fresh) {
         this.shownRevision = this.editor.revision;
         this.diffusionLatencies.push(performance.now() - this.lastChange);
@@ -194,6 +197,11 @@ export class Stage {
     this.diffusionScene = null;
   }
 
+  private logPicture(mode: "flat" | "diffused", scale: number): void {
+    this.pictureLog.push({ mode, scale, at: performance.now() });
+    if (this.pictureLog.length > 600) this.pictureLog.shift();
+  }
+
   private putPicture(pixels: Uint8ClampedArray, width: number, height: number): void {
     if (this.picture.width !== width || this.picture.height !== height) {
       this.picture.width = width;
@@ -212,6 +220,7 @@ export class Stage {
     try {
       const picture = this.core.render(editor.visibleScene, "flat", scale);
       this.putPicture(picture.pixels, picture.width, picture.height);
+      this.logPicture("flat", scale);
       this.pictureMode = "flat";
       this.pictureKey = key;
       return true;

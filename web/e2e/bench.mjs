@@ -1,0 +1,237 @@
+// The editor's scale measurement (issue 15), run by scripts/e2e-bench.sh: the generated scenes of
+// 1,000 and 10,000 random strokes (scripts/random-scene.sh N 1) in Chromium. It prints figures;
+// it asserts only that it could measure them (speed is never a pass/fail test here).
+//   frame time: from the input that changed the view to the frame drawn (stage.frameTimes)
+//   view switch: from the click to the first picture on screen, and to the full-resolution one
+//   Open / Save: from handing the file over to the drawn scene / from the click to the download
+//   autosave: the longest main-thread task (PerformanceObserver "longtask") around an edit
+import { join } from "node:path";
+import { readFile } from "node:fs/promises";
+import { test, assert } from "./harness.mjs";
+
+const scenes = process.env.BENCH_SCENES;
+const shot = (ctx, name) => ctx.page.screenshot({ path: join(ctx.shots, `${name}.png`) });
+
+async function waitFrames(page, n = 2) {
+  await page.evaluate(
+    (n) =>
+      new Promise((done) => {
+        let left = n;
+        const tick = () => (--left <= 0 ? done() : requestAnimationFrame(tick));
+        requestAnimationFrame(tick);
+      }),
+    n,
+  );
+}
+
+async function screenOf(page, x, y) {
+  return page.evaluate(
+    ([x, y]) => {
+      const { editor } = window.xbsc;
+      const rect = document.getElementById("stage").getBoundingClientRect();
+      const { zoom, x: ox, y: oy } = editor.camera;
+      return { x: rect.left + x * zoom + ox, y: rect.top + y * zoom + oy };
+    },
+    [x, y],
+  );
+}
+
+function stats(values) {
+  const v = [...values].sort((a, b) => a - b);
+  const q = (f) => v[Math.min(v.length - 1, Math.floor(f * v.length))];
+  return { n: v.length, median: q(0.5), p95: q(0.95), max: v.at(-1) };
+}
+
+const fmt = (s) => `median ${s.median.toFixed(1)} ms, p95 ${s.p95.toFixed(1)} ms, max ${s.max.toFixed(1)} ms (${s.n} frames)`;
+const report = (what, text) => console.log(`       ${what.padEnd(44)} ${text}`);
+
+async function resetFrames(page) {
+  await page.evaluate(() => {
+    window.xbsc.stage.frameTimes.length = 0;
+    window.xbsc.stage.pictureLog.length = 0;
+  });
+}
+
+const frameTimes = (page) => page.evaluate(() => [...window.xbsc.stage.frameTimes]);
+
+/** Open `file` through the file chooser; ms from handing it over to its first frame drawn. */
+async function openScene(page, file, n) {
+  const text = await readFile(join(scenes, file));
+  const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.getByLabel("Open scene file").click()]);
+  const started = await page.evaluate(() => performance.now());
+  await chooser.setFiles({ name: file, mimeType: "application/json", buffer: text });
+  await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000 });
+  await waitFrames(page, 1);
+  return (await page.evaluate(() => performance.now())) - started;
+}
+
+/** Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one. */
+async function switchView(page, label, mode) {
+  await resetFrames(page);
+  const t0 = await page.evaluate(() => performance.now());
+  await page.getByLabel(label).check();
+  await page.waitForFunction(
+    (mode) => window.xbsc.stage.pictureLog.some((p) => p.mode === mode && p.scale === 1) && (mode !== "diffused" || window.xbsc.stage.diffusionSettled),
+    mode,
+    { timeout: 120_000 },
+  );
+  const log = await page.evaluate(() => window.xbsc.stage.pictureLog);
+  const first = log.find((p) => p.mode === mode);
+  const full = log.find((p) => p.mode === mode && p.scale === 1);
+  const settled = (await page.evaluate(() => performance.now())) - t0;
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled };
+}
+
+/** 30 wheel steps in and out about the canvas centre: the frame times. */
+async function zoom(page) {
+  const c = await page.evaluate(() => window.xbsc.editor.scene.canvas);
+  const at = await screenOf(page, c.width / 2, c.height / 2);
+  await page.mouse.move(at.x, at.y);
+  await waitFrames(page);
+  await resetFrames(page);
+  for (let i = 0; i < 30; i++) {
+    await page.mouse.wheel(0, i < 15 ? -100 : 100);
+    await waitFrames(page, 1);
+  }
+  await waitFrames(page);
+  return stats(await frameTimes(page));
+}
+
+/** A middle-button drag of 30 steps: the frame times. */
+async function pan(page) {
+  const c = await page.evaluate(() => window.xbsc.editor.scene.canvas);
+  const at = await screenOf(page, c.width / 2, c.height / 2);
+  await page.mouse.move(at.x, at.y);
+  await waitFrames(page);
+  await resetFrames(page);
+  await page.mouse.down({ button: "middle" });
+  for (let i = 1; i <= 30; i++) {
+    await page.mouse.move(at.x + 4 * i, at.y + 2 * i);
+    await waitFrames(page, 1);
+  }
+  await page.mouse.up({ button: "middle" });
+  await waitFrames(page);
+  return stats(await frameTimes(page));
+}
+
+/** Select the stroke nearest the canvas centre and drag its middle control point 30 steps. */
+async function dragPoint(page) {
+  const p = await page.evaluate(() => {
+    const { editor } = window.xbsc;
+    const { width, height } = editor.scene.canvas;
+    let best = null;
+    for (const s of editor.scene.strokes) {
+      const q = s.points[2];
+      const d = Math.hypot(q.x - width / 2, q.y - height / 2);
+      if (!best || d < best.d) best = { d, id: s.id, x: q.x, y: q.y };
+    }
+    editor.select([best.id]);
+    return best;
+  });
+  const at = await screenOf(page, p.x, p.y);
+  await page.mouse.move(at.x, at.y);
+  await waitFrames(page);
+  await resetFrames(page);
+  await page.mouse.down();
+  for (let i = 1; i <= 30; i++) {
+    await page.mouse.move(at.x + 20 * Math.sin(i / 5), at.y + 12 * Math.cos(i / 4) - 12);
+    await waitFrames(page, 1);
+  }
+  await page.mouse.up();
+  await waitFrames(page);
+  const times = stats(await frameTimes(page));
+  await page.keyboard.press("Control+z");
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  return times;
+}
+
+async function observeLongTasks(page) {
+  await page.evaluate(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    }).observe({ type: "longtask" });
+  });
+}
+
+const longest = async (page) => page.evaluate(() => Math.max(0, ...window.__longTasks.splice(0)));
+
+test("the editor loads", async (ctx) => {
+  const { page, url } = ctx;
+  assert.ok(scenes, "BENCH_SCENES names the folder of the generated scenes");
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]", { timeout: 20_000 });
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  await observeLongTasks(page);
+});
+
+test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) => {
+  const { page } = ctx;
+  report("open 1,000 strokes (to the first frame)", `${(await openScene(page, "random-1000.json", 1000)).toFixed(0)} ms`);
+  await waitFrames(page, 3);
+  await shot(ctx, "1000-construction");
+  report("zoom, construction view", fmt(await zoom(page)));
+  await page.keyboard.press("Shift+!");
+  report("pan, construction view", fmt(await pan(page)));
+  await page.keyboard.press("Shift+!");
+  report("drag a point, construction view", fmt(await dragPoint(page)));
+  await page.mouse.move(5, 300);
+  await waitFrames(page, 3);
+  await shot(ctx, "1000-construction-after-drag");
+
+  const flat = await switchView(page, "Flat colours view", "flat");
+  report("switch to flat", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms`);
+  await shot(ctx, "1000-flat");
+  report("zoom, flat view", fmt(await zoom(page)));
+  await page.keyboard.press("Shift+!");
+  report("pan, flat view", fmt(await pan(page)));
+  await page.keyboard.press("Shift+!");
+  report("drag a point, flat view", fmt(await dragPoint(page)));
+  const diffused = await switchView(page, "Diffused view", "diffused");
+  report(
+    "switch to diffused",
+    `first picture ${diffused.first.toFixed(0)} ms (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms, converged ${diffused.settled.toFixed(0)} ms`,
+  );
+  await shot(ctx, "1000-diffused");
+  report("drag a point, diffused view", fmt(await dragPoint(page)));
+  await page.getByLabel("Construction view").check();
+  await waitFrames(page, 3);
+  await longest(page);
+});
+
+test("10,000 strokes: open, save, autosave and the longest task of an edit", async (ctx) => {
+  const { page } = ctx;
+  const opened = await openScene(page, "random-10000.json", 10000);
+  const openTask = await longest(page);
+  report("open 10,000 strokes (to the first frame)", `${opened.toFixed(0)} ms; longest task ${openTask.toFixed(0)} ms`);
+  await waitFrames(page, 3);
+  await shot(ctx, "10000-construction");
+  const t0 = Date.now();
+  const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
+  const saveMs = Date.now() - t0;
+  const saved = JSON.parse(await readFile(await download.path(), "utf8"));
+  assert.equal(saved.strokes.length, 10000);
+  report("save 10,000 strokes (click to download)", `${saveMs} ms; longest task ${(await longest(page)).toFixed(0)} ms`);
+  // An edit: select one stroke and nudge it; the autosave follows it.
+  await page.evaluate(() => window.xbsc.editor.select([window.xbsc.editor.scene.strokes[0].id]));
+  await waitFrames(page, 3);
+  await longest(page);
+  const before = await page.evaluate(() => {
+    window.__saved = localStorage.getItem("xbsc.editor.autosave");
+    return window.__saved?.length ?? 0;
+  });
+  const e0 = await page.evaluate(() => performance.now());
+  await page.locator("#stage").focus();
+  await page.keyboard.press("ArrowRight");
+  // Saved (the stored text changed), or refused (the status line says so).
+  await page.waitForFunction(
+    () => localStorage.getItem("xbsc.editor.autosave") !== window.__saved || /Autosave failed/.test(document.getElementById("status").textContent),
+    null,
+    { timeout: 60_000 },
+  );
+  const autosaved = (await page.evaluate(() => performance.now())) - e0;
+  await waitFrames(page, 3);
+  const editTask = await longest(page);
+  const status = await page.locator("#status").textContent();
+  report("nudge + autosave of 10,000 strokes", `saved ${autosaved.toFixed(0)} ms after the key; longest task ${editTask.toFixed(0)} ms; ${before} chars stored; status: ${status}`);
+});
