@@ -1,6 +1,6 @@
-import { describe, expect, it } from "vitest";
+import { describe, expect, it, vi } from "vitest";
 import { TestEditor, FIG8_POINTS } from "./helpers";
-import { AUTOSAVE_KEY, load, save, type KeyValueStore } from "../src/editor/autosave";
+import { AUTOSAVE_DELAY_MS, AUTOSAVE_KEY, keep, load, save, serialize, snapshot, type KeyValueStore } from "../src/editor/autosave";
 import type { SceneDoc } from "../src/doc/scene";
 
 class MapStore implements KeyValueStore {
@@ -71,5 +71,51 @@ describe("autosave", () => {
       },
     };
     expect(save(full, t.editor)).toBe(false);
+  });
+
+  it("writes exactly what JSON.stringify writes, reusing each unchanged stroke's text", () => {
+    const t = new TestEditor();
+    FIG8_POINTS.forEach(([x, y]) => t.place(x, y, { r: [4, 8] }));
+    t.rightClick();
+    FIG8_POINTS.forEach(([x, y]) => t.place(x + 5, y + 40));
+    t.rightClick();
+    t.place(1, 2);
+    expect(serialize(snapshot(t.editor))).toBe(JSON.stringify(snapshot(t.editor)));
+    t.editor.movePoint({ stroke: "s2", index: 0 }, 7, 8);
+    expect(serialize(snapshot(t.editor))).toBe(JSON.stringify(snapshot(t.editor)));
+    const empty = new TestEditor();
+    expect(serialize(snapshot(empty.editor))).toBe(JSON.stringify(snapshot(empty.editor)));
+  });
+
+  it("keeps the drawing once it rests, once per drag, and when the page goes away", () => {
+    vi.useFakeTimers();
+    try {
+      const t = new TestEditor();
+      const store = new MapStore();
+      let writes = 0;
+      const counting: KeyValueStore = { getItem: (k) => store.getItem(k), setItem: (k, v) => (writes++, store.setItem(k, v)) };
+      const handlers: Record<string, () => void> = {};
+      keep(counting, t.editor, { addEventListener: (type: string, f: () => void) => (handlers[type] = f), setTimeout, clearTimeout } as never);
+      FIG8_POINTS.forEach(([x, y]) => t.place(x, y));
+      expect(writes).toBe(0);
+      vi.advanceTimersByTime(AUTOSAVE_DELAY_MS + 1);
+      expect(writes).toBe(1);
+      t.rightClick();
+      t.editor.beginGesture();
+      for (let i = 0; i < 20; i++) {
+        t.editor.movePoint({ stroke: "s1", index: 0 }, 100 + i, 300);
+        vi.advanceTimersByTime(AUTOSAVE_DELAY_MS + 1);
+      }
+      expect(writes).toBe(1);
+      t.editor.endGesture();
+      vi.advanceTimersByTime(AUTOSAVE_DELAY_MS + 1);
+      expect(writes).toBe(2);
+      expect(JSON.parse(store.getItem(AUTOSAVE_KEY)!).drawing.scene.strokes[0].points[0].x).toBe(119);
+      t.editor.movePoint({ stroke: "s1", index: 0 }, 5, 5);
+      handlers.pagehide!();
+      expect(writes).toBe(3);
+    } finally {
+      vi.useRealTimers();
+    }
   });
 });

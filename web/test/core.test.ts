@@ -11,6 +11,7 @@ import type { Core } from "../src/core/types";
 import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
+import { GeometryCache } from "../src/view/geometryCache";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -262,6 +263,35 @@ describe("whole-stroke and point editing through the core", () => {
     const at = core.strokeAt(t.editor.scene, mid.x, mid.y);
     t.click(mid.x, mid.y);
     expect([...t.editor.selection]).toEqual([at]);
+  });
+
+  it("the geometry cache fetches many strokes in one call of the core, the same geometry as one by one", () => {
+    let calls = 0;
+    const counting = { geometry: (s: SceneDoc) => (calls++, core.geometry(s)) };
+    const scene = straight(20);
+    const strokes = [0, 1, 2].map((k) => ({ ...structuredClone(scene.strokes[0]!), id: `s${k}`, points: scene.strokes[0]!.points.map((p) => ({ ...p, y: p.y + 40 * k })) }));
+    strokes[2]!.parent = "s0";
+    const many = { ...scene, strokes };
+    const batch = new GeometryCache(counting);
+    batch.prefetch(many, strokes);
+    expect(calls).toBe(1);
+    const single = new GeometryCache(core);
+    for (const s of strokes) {
+      const a = batch.get(many, s);
+      const b = single.get(many, s);
+      expect(a).not.toBeInstanceOf(Error);
+      expect(a).toEqual(b);
+    }
+    expect(calls).toBe(1);
+    // A batch the core refuses caches nothing; each stroke then gets its own error.
+    const broken = { ...strokes[1]!, id: "bad", points: strokes[1]!.points.map((p) => ({ ...p, r: [-1, 5] as [number, number] })) };
+    const mixed = { ...scene, strokes: [strokes[0]!, broken] };
+    const again = new GeometryCache(counting);
+    again.prefetch(mixed, mixed.strokes);
+    expect(again.get(mixed, strokes[0]!)).not.toBeInstanceOf(Error);
+    const error = again.get(mixed, broken);
+    expect(error).toBeInstanceOf(Error);
+    expect((error as Error).message).toMatch(/^strokes\[1\]\.points\[0\]\.r\[0\]/);
   });
 
   it("a selected stroke's custom cap points are handles: a drag moves one in the end's frame, one undo step", () => {

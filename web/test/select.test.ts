@@ -1,4 +1,5 @@
 import { describe, expect, it } from "vitest";
+import { handlesShown, hitTest } from "../src/editor/hit";
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import type { SceneDoc, StrokeDoc } from "../src/doc/scene";
 import type { EditorCore } from "../src/editor/editor";
@@ -298,6 +299,40 @@ describe("the stroke list: rename, hide, lock", () => {
     t.editor.select(["b"]);
     expect(t.editor.nudge(5, 0)).toBe(true);
     expect(xs(t, "b")).toEqual([100, 120, 140, 160]);
+  });
+});
+
+describe("handles: the selection's and the hovered stroke's only", () => {
+  it("the stroke under the pointer gets its handles, the others not, unless All handles is on", () => {
+    const t = new TestEditor(boxCore, scene()).use("select");
+    const shown = () => t.editor.scene.strokes.filter((s) => handlesShown(t.editor, s.id)).map((s) => s.id);
+    expect(shown()).toEqual([]);
+    t.pointerMove(130, 300);
+    expect(t.editor.hovered).toBe("b");
+    expect(shown()).toEqual(["b"]);
+    // The hovered stroke's point catches a press; an unshown stroke's would not.
+    expect(hitTest(t.editor, 120, 300)).toEqual({ kind: "point", ref: { stroke: "b", index: 1 } });
+    expect(hitTest(t.editor, 120, 100)).toBeNull();
+    // Off every body, but on b's radius circle: b stays hovered.
+    expect(boxCore.strokeAt(t.editor.scene, 100, 306.5)).toBeNull();
+    t.pointerMove(100, 306.5);
+    expect(t.editor.hovered).toBe("b");
+    t.pointerMove(400, 200);
+    expect(shown()).toEqual([]);
+    t.editor.select(["a"]);
+    expect(shown()).toEqual(["a"]);
+    t.editor.setAllHandles(true);
+    expect(shown()).toEqual(["a", "m", "b"]);
+    t.editor.setAllHandles(false);
+    t.pointerMove(130, 300);
+    t.editor.setView("flat");
+    expect(shown()).toEqual(["a"]);
+    // A press drags a hovered, unselected stroke's point (and selects the stroke).
+    t.editor.setView("construction");
+    t.editor.select([]);
+    t.drag([120, 300], [120, 330], 3);
+    expect(t.editor.stroke("b")!.points[1]).toMatchObject({ x: 120, y: 330 });
+    expect([...t.editor.selection]).toEqual(["b"]);
   });
 });
 

@@ -4,7 +4,7 @@
  */
 import { messageOf } from "../util/errors";
 import type { Drawing, Editor, PointAttributes, ViewMode } from "./editor";
-import type { SceneDoc } from "../doc/scene";
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
 
 export const AUTOSAVE_KEY = "xbsc.editor.autosave";
 
@@ -25,10 +25,33 @@ export function snapshot(editor: Editor): Saved {
   return { version: 1, drawing: editor.drawing, lastAttributes: editor.lastAttributes, view: editor.view };
 }
 
+/** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
+const strokeText = new WeakMap<StrokeDoc, string>();
+
+/**
+ * `JSON.stringify(saved)`, with each stroke's text kept from the last time: a save after an edit
+ * of one stroke of ten thousand writes one stroke's JSON and joins the others'.
+ */
+export function serialize(saved: Saved): string {
+  const { strokes, ...rest } = saved.drawing.scene;
+  const texts = strokes.map((s) => {
+    let t = strokeText.get(s);
+    if (t === undefined) {
+      t = JSON.stringify(s);
+      strokeText.set(s, t);
+    }
+    return t;
+  });
+  const head = JSON.stringify(rest);
+  const scene = `${head.slice(0, -1)}${head.length > 2 ? "," : ""}"strokes":[${texts.join(",")}]}`;
+  const drawing = `{"scene":${scene},"pending":${JSON.stringify(saved.drawing.pending)}}`;
+  return `{"version":${saved.version},"drawing":${drawing},"lastAttributes":${JSON.stringify(saved.lastAttributes)},"view":${JSON.stringify(saved.view)}}`;
+}
+
 /** Write the editor's state; false (and nothing thrown) when the store refuses, e.g. full. */
 export function save(store: KeyValueStore, editor: Editor): boolean {
   try {
-    store.setItem(AUTOSAVE_KEY, JSON.stringify(snapshot(editor)));
+    store.setItem(AUTOSAVE_KEY, serialize(snapshot(editor)));
     return true;
   } catch {
     return false;
@@ -74,21 +97,31 @@ function isPoint(p: unknown): p is Drawing["pending"][number] {
   return typeof q.x === "number" && Number.isFinite(q.x) && typeof q.y === "number" && Number.isFinite(q.y) && isPair(q.r, "number") && isPair(q.color, "string");
 }
 
+/** How long the drawing rests before it is saved, ms. */
+export const AUTOSAVE_DELAY_MS = 400;
+
 /**
- * Save after every change of the drawing (once per burst of changes, in a microtask) and when
- * the page goes away; a refusal of the store shows on the status line.
+ * Save once the drawing has rested `AUTOSAVE_DELAY_MS` after a change (not during a drag: one
+ * save per gesture, not one per frame), and when the page goes away; a refusal of the store
+ * shows on the status line.
  */
-export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "addEventListener">): void {
-  let queued = false;
-  let savedRevision = -1;
+export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "addEventListener" | "setTimeout" | "clearTimeout">): void {
+  let timer: number | null = null;
+  let savedRevision = editor.revision;
+  const flush = () => {
+    timer = null;
+    if (editor.revision === savedRevision) return;
+    if (editor.inGesture) {
+      timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
+      return;
+    }
+    savedRevision = editor.revision;
+    if (!save(store, editor)) editor.say("Autosave failed: this browser's storage is full or off", true);
+  };
   editor.subscribe(() => {
-    if (queued || editor.revision === savedRevision) return;
-    queued = true;
-    queueMicrotask(() => {
-      queued = false;
-      savedRevision = editor.revision;
-      if (!save(store, editor)) editor.say("Autosave failed: this browser's storage is full or off", true);
-    });
+    if (editor.revision === savedRevision) return;
+    if (timer !== null) page.clearTimeout(timer);
+    timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
   });
   page.addEventListener("pagehide", () => save(store, editor));
 }

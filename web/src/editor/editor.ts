@@ -35,6 +35,7 @@ import {
 import type { Core, StrokeIndexView } from "../core/types";
 import { messageOf } from "../util/errors";
 import { GeometryCache } from "../view/geometryCache";
+import { hitTest } from "./hit";
 import { DEFAULT_PEN_SETTINGS, checkPenSettings, type PenSettings } from "./freehand";
 
 /** What undo/redo steps through. */
@@ -155,6 +156,10 @@ export class Editor {
   /** Colours of confirmed points, the latest first, each once (the point window's row). */
   recentColors: readonly string[] = [];
   view: ViewMode = "construction";
+  /** The stroke under the pointer (its handles show in the construction view), or null. */
+  hovered: string | null = null;
+  /** "All handles": every stroke's control points and radius circles, not only the selection's. */
+  allHandles = false;
   camera: Camera = { zoom: 1, x: 0, y: 0 };
   private boundsMemo: { scene: SceneDoc; selection: ReadonlySet<string>; out: Rect | null } | null = null;
   private flagsMemo: { scene: SceneDoc; hidden: ReadonlySet<string>; locked: ReadonlySet<string> } | null = null;
@@ -543,6 +548,7 @@ export class Editor {
     const swap = (id: string) => (id === from ? to : id);
     this.apply({ scene: renameStroke(this.scene, from, to), pending: this.drawing.pending });
     this.selection = new Set([...this.selection].map(swap));
+    if (this.hovered !== null) this.hovered = swap(this.hovered);
     this.lockedRadii = this.lockedRadii.map((k) => ({ ...k, stroke: swap(k.stroke) }));
     this.fixedPoints = this.fixedPoints.map((k) => ({ ...k, stroke: swap(k.stroke) }));
     this.say(`Stroke ${from} is now ${to}`);
@@ -947,6 +953,33 @@ export class Editor {
       this.say(messageOf(e), true);
       return [];
     }
+  }
+
+  /**
+   * The pointer rests at (x, y): the stroke under it becomes the hovered one, by its painted
+   * body (the core's index), else by one of its control points or radius circles. While the
+   * pointer is on a handle of the hovered stroke (a circle reaches beyond the body), it stays.
+   */
+  hoverAt(x: number, y: number): void {
+    const current = this.hovered;
+    const keep = current !== null && this.stroke(current) !== undefined && hitTest(this, x, y, (id) => id === current) !== null;
+    const next = keep ? current : (this.strokeAt(x, y) ?? hitTest(this, x, y, () => true, true)?.ref.stroke ?? null);
+    if (next !== current) {
+      this.hovered = next;
+      this.emit();
+    }
+  }
+
+  /** The pointer left the canvas. */
+  clearHover(): void {
+    if (this.hovered === null) return;
+    this.hovered = null;
+    this.emit();
+  }
+
+  setAllHandles(on: boolean): void {
+    this.allHandles = on;
+    this.emit();
   }
 
   setView(view: ViewMode): void {

@@ -15,20 +15,30 @@ export const CAP_HANDLE_PX = 6;
 export const RING_HANDLE_PX = 5;
 
 /**
- * Whose handles the stage draws: the ungrouped points, the selected strokes, and in the
- * construction view every stroke. Hidden handles catch no clicks.
+ * Whose control points and radius circles the stage draws (the ungrouped points always): the
+ * selected strokes, and in the construction view the stroke under the pointer, or every stroke
+ * while "All handles" is on (as Illustrator and Inkscape do: a scene of a thousand strokes is
+ * not a wall of circles). Hidden handles catch no clicks.
  */
 export function handlesShown(editor: Editor, strokeId: string): boolean {
   if (editor.hidden.has(strokeId)) return false;
-  return editor.view === "construction" || editor.selection.has(strokeId);
+  if (editor.selection.has(strokeId)) return true;
+  return editor.view === "construction" && (editor.allHandles || editor.hovered === strokeId);
 }
 
 /**
  * The handle nearest (x, y) in canvas pixels, within the tolerances scaled by the zoom. Points
- * drawn later lie on top, and a centre wins over a ring. Only handles on screen count, and of
- * those only the strokes `include` accepts (all by default).
+ * drawn later lie on top, and a centre wins over a ring. Only handles on screen count (with
+ * `everyStroke`, those of every stroke the canvas can reach, shown or not), and of those only
+ * the strokes `include` accepts (all by default).
  */
-export function hitTest(editor: Editor, x: number, y: number, include: (strokeId: string) => boolean = () => true): Hit | null {
+export function hitTest(
+  editor: Editor,
+  x: number,
+  y: number,
+  include: (strokeId: string) => boolean = () => true,
+  everyStroke = false,
+): Hit | null {
   const zoom = editor.camera.zoom;
   // A selected stroke's custom cap points lie outside its body, on top of everything.
   const capTol = CAP_HANDLE_PX / zoom;
@@ -42,7 +52,7 @@ export function hitTest(editor: Editor, x: number, y: number, include: (strokeId
   const ringTol = RING_HANDLE_PX / zoom;
   const candidates: Array<{ ref: PointRef; p: PointDoc }> = [];
   for (const s of editor.scene.strokes) {
-    if (!handlesShown(editor, s.id) || editor.locked.has(s.id) || !include(s.id)) continue;
+    if (!(everyStroke ? !editor.hidden.has(s.id) : handlesShown(editor, s.id)) || editor.locked.has(s.id) || !include(s.id)) continue;
     s.points.forEach((p, index) => candidates.push({ ref: { stroke: s.id, index }, p }));
   }
   editor.pending.forEach((p, index) => candidates.push({ ref: { stroke: null, index }, p }));

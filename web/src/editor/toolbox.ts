@@ -7,6 +7,8 @@ import type { PointerInput, Tool, ToolSpec } from "./tools/tool";
 
 export class ToolBox implements Tool {
   private readonly tools = new Map<string, Tool>();
+  /** Between a press and its release: the stroke under the pointer stays as it was. */
+  private pressed = false;
 
   constructor(
     private readonly editor: Editor,
@@ -47,13 +49,19 @@ export class ToolBox implements Tool {
   get state(): string {
     return this.active.state;
   }
+  // The stroke under the pointer gets its handles (`Editor.hoverAt`); a press lands where the
+  // pointer rests, so it is brought up to date first.
   down(e: PointerInput): void {
+    this.editor.hoverAt(e.x, e.y);
+    this.pressed = true;
     this.active.down(e);
   }
   move(e: PointerInput): void {
+    if (!this.pressed) this.editor.hoverAt(e.x, e.y);
     this.active.move(e);
   }
   up(e: PointerInput): void {
+    this.pressed = false;
     this.active.up(e);
   }
   doubleClick(e: PointerInput): void {
@@ -63,6 +71,7 @@ export class ToolBox implements Tool {
     this.active.contextMenu(e);
   }
   cancel(): void {
+    this.pressed = false;
     this.active.cancel();
   }
   cursor(x: number, y: number): string {

@@ -1,6 +1,6 @@
 /**
  * The page around the canvas that mirrors the editor's state: the status line, the undo and
- * redo buttons, the view radios, Fit and the help dialog.
+ * redo buttons, the view radios, the "All handles" toggle, Fit and the help dialog.
  */
 import type { Editor, ViewMode } from "../editor/editor";
 import type { Stage } from "../view/stage";
@@ -11,10 +11,12 @@ export function mountChrome(editor: Editor, stage: Stage, fit: () => void): void
   const undo = byId<HTMLButtonElement>("undo");
   const redo = byId<HTMLButtonElement>("redo");
   const views = [...document.querySelectorAll<HTMLInputElement>('input[name="view"]')];
+  const allHandles = byId<HTMLInputElement>("all-handles");
   const sync = () => {
     undo.disabled = !editor.canUndo;
     redo.disabled = !editor.canRedo;
     for (const radio of views) radio.checked = radio.value === editor.view;
+    allHandles.checked = editor.allHandles;
     const m = editor.message;
     status.textContent = m?.text ?? "";
     status.className = m?.error ? "error" : "";
@@ -27,6 +29,7 @@ export function mountChrome(editor: Editor, stage: Stage, fit: () => void): void
   editor.subscribe(() => {
     if (editor.view !== "diffused") stage.releaseDiffusion();
   });
+  allHandles.addEventListener("change", () => editor.setAllHandles(allHandles.checked));
   byId("fit").addEventListener("click", fit);
   const help = byId<HTMLDialogElement>("help-dialog");
   byId("help").addEventListener("click", () => help.showModal());

@@ -111,6 +111,7 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     // Say what a press would grab: a point moves, a circle sets a radius.
     if (!space && tool.state === "idle") canvas.style.cursor = tool.cursor(input.x, input.y);
   });
+  canvas.addEventListener("pointerleave", () => editor.clearHover());
   const release = (e: PointerEvent) => {
     touches.delete(e.pointerId);
     if (pinch) {

@@ -12,6 +12,11 @@ import { messageOf } from "../util/errors";
 
 const areaText = (a: number) => (Number.isFinite(a) ? a.toFixed(1) : "—");
 
+/** The stroke list's row height and its greatest height (style.css), and rows kept beyond view. */
+const LIST_ROW_PX = 26;
+const LIST_MAX_PX = 220;
+const LIST_OVERSCAN = 10;
+
 export class Panel {
   private readonly list = byId<HTMLUListElement>("stroke-list");
   private readonly props = byId("stroke-props");
@@ -23,9 +28,8 @@ export class Panel {
   private readonly outlineMode = byId<HTMLSelectElement>("outline-mode");
   private readonly factor = byId<HTMLInputElement>("deform-factor");
   private readonly factorValue = byId<HTMLOutputElement>("deform-factor-value");
-  private listedScene: unknown = null;
-  private listedSelection: unknown = null;
-  private listedFlags = "";
+  /** What the list's visible rows show, so that an unchanged window is not rebuilt. */
+  private listedKey = "";
   /** Squash & stretch from the rest shape. */
   readonly squash: SquashSession;
   /** A slider drag (one undo step) is in progress. */
@@ -94,12 +98,47 @@ export class Panel {
     this.factor.addEventListener("input", () => this.deform());
     this.factor.addEventListener("change", () => this.endDeform());
     editor.subscribe(() => this.sync());
+    // Only the rows in view exist (see `syncList`): scrolling shows others.
+    let scrollQueued = false;
+    this.list.addEventListener("scroll", () => {
+      if (scrollQueued) return;
+      scrollQueued = true;
+      requestAnimationFrame(() => {
+        scrollQueued = false;
+        this.syncList();
+      });
+    });
     this.sync();
   }
 
-  /** Hidden and locked, as one value that changes when either does. */
-  private flags(): string {
-    return JSON.stringify([[...this.editor.hidden], [...this.editor.locked]]);
+  /**
+   * The stroke list, virtualised: rows of a fixed height (`LIST_ROW_PX`), of which only those in
+   * the scrolled window (and `LIST_OVERSCAN` on either side) are in the page, between two
+   * spacers of the height of the rows left out. A thousand strokes cost as much as thirty.
+   */
+  private syncList(): void {
+    const editor = this.editor;
+    const strokes = editor.scene.strokes;
+    const rowsInView = Math.ceil((this.list.clientHeight || LIST_MAX_PX) / LIST_ROW_PX);
+    const first = Math.max(0, Math.floor(this.list.scrollTop / LIST_ROW_PX) - LIST_OVERSCAN);
+    const last = Math.min(strokes.length, first + rowsInView + 2 * LIST_OVERSCAN);
+    const shown = strokes.slice(first, last);
+    const key = JSON.stringify([
+      strokes.length,
+      first,
+      shown.map((s) => [s.id, s.parent ?? null, s.points.length, editor.selection.has(s.id), s.hidden === true, s.locked === true]),
+    ]);
+    if (key === this.listedKey) return;
+    this.listedKey = key;
+    const spacer = (rows: number) => {
+      const li = document.createElement("li");
+      li.className = "spacer";
+      li.setAttribute("aria-hidden", "true");
+      li.style.height = `${rows * LIST_ROW_PX}px`;
+      return li;
+    };
+    const rows = shown.map((s, i) => this.listItem(s.id, s.parent, s.points.length, first + i));
+    this.list.replaceChildren(spacer(first), ...rows, spacer(strokes.length - last));
   }
 
   /**
@@ -229,12 +268,7 @@ export class Panel {
       void this.squash.rest;
       this.showFactor();
     }
-    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection || this.listedFlags !== this.flags()) {
-      this.listedScene = editor.scene;
-      this.listedSelection = editor.selection;
-      this.listedFlags = this.flags();
-      this.list.replaceChildren(...editor.scene.strokes.map((s, index) => this.listItem(s.id, s.parent, s.points.length, index)));
-    }
+    this.syncList();
     const n = editor.pending.length;
     const need = minimumPoints(formatRules().defaultDegree) - n;
     byId("pending-info").textContent =

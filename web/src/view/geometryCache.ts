@@ -11,6 +11,25 @@ export class GeometryCache {
 
   constructor(private readonly core: Pick<Core, "geometry">) {}
 
+  /**
+   * Compute the geometry of those of `strokes` not cached yet in one call of the core (a scene
+   * of a thousand strokes opens with one call, not a thousand). When the core refuses the batch,
+   * nothing is cached here: `get` then asks stroke by stroke and keeps each one's own error.
+   */
+  prefetch(scene: SceneDoc, strokes: readonly StrokeDoc[]): void {
+    const missing = strokes.filter((s) => !this.byStroke.has(s));
+    if (missing.length < 2) return;
+    let geometry: StrokeGeometry[];
+    try {
+      // Alone: a stroke's geometry does not depend on its parent (which may not be in the batch).
+      geometry = this.core.geometry({ ...scene, strokes: missing.map(({ parent: _parent, ...alone }) => alone) });
+    } catch {
+      return;
+    }
+    if (geometry.length !== missing.length) return;
+    missing.forEach((s, i) => this.byStroke.set(s, geometry[i]!));
+  }
+
   /** Geometry of the stroke, or the core's error for it. */
   get(scene: SceneDoc, stroke: StrokeDoc): StrokeGeometry | Error {
     const cached = this.byStroke.get(stroke);

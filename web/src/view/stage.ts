@@ -5,7 +5,7 @@
  * two radius circles). All curves come from the core through the geometry cache.
  */
 import type { Editor, PointAttributes } from "../editor/editor";
-import type { PointDoc, SceneDoc } from "../doc/scene";
+import type { PointDoc, SceneDoc, StrokeDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
 import { messageOf } from "../util/errors";
@@ -23,6 +23,28 @@ export interface BackgroundImage {
   opacity: number;
 }
 
+/** A stroke's construction lines as paths, built once per stroke record. */
+interface StrokePaths {
+  envelopes: [Path2D, Path2D];
+  caps: Path2D;
+  skeleton: Path2D;
+}
+
+/** Many strokes' lines merged, one path per colour. */
+interface MergedPaths {
+  strokes: readonly StrokeDoc[];
+  envelopes: [Path2D, Path2D];
+  caps: Path2D;
+  skeleton: Path2D;
+}
+
+function polylinePath(points: Float64Array, into = new Path2D()): Path2D {
+  if (points.length < 4) return into;
+  into.moveTo(points[0]!, points[1]!);
+  for (let i = 2; i + 1 < points.length; i += 2) into.lineTo(points[i]!, points[i + 1]!);
+  return into;
+}
+
 /** Time budget of the diffusion solver per animation frame, ms. */
 const DIFFUSION_BUDGET_MS = 12;
 /**
@@ -37,7 +59,7 @@ const SETTLE_MS = 250;
 export class Stage {
   readonly geometry: GeometryCache;
   background: BackgroundImage | null = null;
-  /** Frame times (ms, from input to drawn) of the last frames, for the e2e measurement. */
+  /** Frame times (ms, from input to painted) of the last frames, for the e2e measurement. */
   readonly frameTimes: number[] = [];
   /** For each edit the diffused view showed: ms from the edit to its first diffused picture. */
   readonly diffusionLatencies: number[] = [];
@@ -45,6 +67,14 @@ export class Stage {
   readonly pictureLog: Array<{ mode: "flat" | "diffused"; scale: number; at: number }> = [];
 
   private readonly ctx: CanvasRenderingContext2D;
+  private readonly paths = new WeakMap<StrokeDoc, StrokePaths | null>();
+  /** The construction lines of the strokes no one is editing, merged (see `draw`). */
+  private merged: MergedPaths | null = null;
+  /** Those lines drawn into a bitmap, with what they were drawn for (see `drawLayer`). */
+  private layer: { canvas: HTMLCanvasElement; merged: MergedPaths | null; zoom: number; x: number; y: number; dpr: number; margin: number } | null = null;
+  /** When the camera last changed: a scaled or uncovered layer is redrawn once it rests. */
+  private lastCamera = { zoom: NaN, x: NaN, y: NaN, at: 0 };
+  private layerTimer: ReturnType<typeof setTimeout> | null = null;
   private readonly picture: HTMLCanvasElement;
   /** What the picture canvas holds: mode, revision and scale it was made for. */
   private pictureKey = "";
@@ -58,6 +88,9 @@ export class Stage {
   private diffusion: DiffusionView | null = null;
   private diffusionScene: SceneDoc | null = null;
   private diffusionConverged = false;
+  /** The view last drawn, and the view whose first picture is still a preview (see `pictureScale`). */
+  private lastView: string | null = null;
+  private previewing: string | null = null;
   private dirty = true;
   private dirtySince = 0;
   private frame = 0;
@@ -98,12 +131,16 @@ export class Stage {
     );
   }
 
-  /** The scale the pictures are made at now: reduced while the user edits. */
+  /**
+   * The scale the pictures are made at now: reduced while the user edits, and for the first
+   * picture after a switch to the flat or diffused view (so that one shows at once; the
+   * full-resolution one follows on the next frames).
+   */
   private pictureScale(): number {
     // Only a gesture in progress (a drag whose pointer moved within SETTLE_MS) keeps the
     // preview scale: once it ends, or the pointer rests, the full-resolution picture follows.
     const editing = this.editor.inGesture && performance.now() - this.lastChange < SETTLE_MS;
-    if (!editing) return 1;
+    if (!editing && this.previewing !== this.editor.view) return 1;
     const { width, height } = this.editor.visibleScene.canvas;
     return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
   }
@@ -133,14 +170,25 @@ export class Stage {
   private tick(): void {
     this.frame = 0;
     let again = false;
+    if (this.editor.view !== this.lastView) {
+      this.lastView = this.editor.view;
+      this.previewing = this.editor.view === "construction" ? null : this.editor.view;
+    }
     if (this.editor.view === "diffused") again = this.stepDiffusion();
     if (this.dirty || again) {
       const started = this.dirtySince;
       this.dirty = false;
       this.draw();
       if (started) {
-        this.frameTimes.push(performance.now() - started);
-        if (this.frameTimes.length > 600) this.frameTimes.shift();
+        // Measured by a message posted now: it runs after this frame's task, once the browser
+        // has painted (the canvas's drawing is rasterised then, on this thread).
+        const channel = new MessageChannel();
+        channel.port1.onmessage = () => {
+          this.frameTimes.push(performance.now() - started);
+          if (this.frameTimes.length > 600) this.frameTimes.shift();
+          channel.port1.close();
+        };
+        channel.port2.postMessage(null);
       }
       this.dirtySince = 0;
     }
@@ -182,6 +230,11 @@ export class Stage {
       }
       this.pictureMode = "diffused";
       this.pictureKey = "";
+      if (this.previewing === "diffused" && (this.diffusionConverged || view.scale === 1)) {
+        // The preview after the switch has converged: the full resolution next.
+        this.previewing = null;
+        if (view.scale < 1) return true;
+      }
       return !this.diffusionConverged;
     } catch (e) {
       this.onError(messageOf(e));
@@ -223,6 +276,11 @@ export class Stage {
       this.logPicture("flat", scale);
       this.pictureMode = "flat";
       this.pictureKey = key;
+      if (this.previewing === "flat") {
+        // The first picture after the switch is on screen: the full-resolution one next frame.
+        this.previewing = null;
+        if (scale < 1) this.invalidate();
+      }
       return true;
     } catch (e) {
       this.onError(messageOf(e));
@@ -263,13 +321,23 @@ export class Stage {
     // the flat or diffused picture (so that one can trace the picture against it).
     if (this.background) this.drawBackground(this.background, width, height);
 
-    for (const stroke of scene.strokes) {
-      const selected = editor.selection.has(stroke.id);
-      if (view === "construction" || selected) this.drawStrokeLines(scene, stroke, px, selected);
+    // The lines: in the construction view every stroke's. The strokes that may change from one
+    // frame to the next (the selected ones and their markings) are drawn one by one on top;
+    // the others are one merged path per colour, drawn into a bitmap layer that is redrawn
+    // only when one of them changes, or once the camera rests after a zoom or a pan beyond the
+    // layer's margin. Each stroke's paths are built once per record (records are immutable).
+    if (view === "construction") {
+      const active = this.activeStrokes();
+      this.drawLayer(scene, scene.strokes.filter((s) => !active.has(s.id)), dpr);
+      ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x, dpr * y);
+      for (const stroke of scene.strokes) if (active.has(stroke.id)) this.drawStrokeLines(scene, stroke, px, true);
+    } else {
+      for (const stroke of scene.strokes) if (editor.selection.has(stroke.id)) this.drawStrokeLines(scene, stroke, px, true);
     }
     for (const stroke of scene.strokes) {
+      if (!handlesShown(editor, stroke.id)) continue;
       const selected = editor.selection.has(stroke.id);
-      if (handlesShown(editor, stroke.id)) stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
+      stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
     }
     for (const id of editor.selection) this.drawCapHandles(id, px);
     this.drawPending(editor.pending, px);
@@ -324,39 +392,163 @@ export class Stage {
     ctx.globalAlpha = 1;
   }
 
-  private drawStrokeLines(scene: SceneDoc, stroke: SceneDoc["strokes"][number], px: number, selected: boolean): void {
-    const ctx = this.ctx;
+  /** The selected strokes and their markings (they follow every edit of a parent). */
+  private activeStrokes(): Set<string> {
+    const editor = this.editor;
+    const active = new Set(editor.selection);
+    if (editor.selection.size > 0) {
+      // Markings of markings too: repeat until nothing is added (chains are short).
+      for (let grew = true; grew; ) {
+        grew = false;
+        for (const s of editor.scene.strokes) {
+          if (s.parent !== undefined && active.has(s.parent) && !active.has(s.id)) {
+            active.add(s.id);
+            grew = true;
+          }
+        }
+      }
+    }
+    return active;
+  }
+
+  /** The stroke's paths from the core's geometry, once per record; null (reported) on failure. */
+  private pathsOf(scene: SceneDoc, stroke: StrokeDoc): StrokePaths | null {
+    const known = this.paths.get(stroke);
+    if (known !== undefined) return known;
     const g = this.geometry.get(scene, stroke);
+    let out: StrokePaths | null = null;
     if (g instanceof Error) {
       // Once per failure (the cache keeps the error object), not once per frame.
       if (g !== this.reportedError) {
         this.reportedError = g;
         queueMicrotask(() => this.onError(g.message));
       }
-      return;
+    } else {
+      const caps = polylinePath(g.caps[1], polylinePath(g.caps[0]));
+      out = { envelopes: [polylinePath(g.envelopes[0]), polylinePath(g.envelopes[1])], caps, skeleton: polylinePath(g.skeleton) };
     }
-    const line = (points: Float64Array, color: string, widthPx: number, halo: boolean) => {
-      if (points.length < 4) return;
-      ctx.beginPath();
-      ctx.moveTo(points[0]!, points[1]!);
-      for (let i = 2; i + 1 < points.length; i += 2) ctx.lineTo(points[i]!, points[i + 1]!);
-      if (halo) {
-        ctx.strokeStyle = "rgba(0,0,0,0.6)";
-        ctx.lineWidth = (widthPx + 2) * px;
-        ctx.stroke();
+    this.paths.set(stroke, out);
+    return out;
+  }
+
+  /**
+   * The lines of `strokes` through the layer: a bitmap of the viewport and a margin of half of
+   * it on every side, drawn at one camera. A pan within the margin moves the bitmap, a zoom
+   * scales it; once the camera has rested `SETTLE_MS` it is drawn afresh at the new camera.
+   * Leaves the context's transform at the identity.
+   */
+  private drawLayer(scene: SceneDoc, strokes: readonly StrokeDoc[], dpr: number): void {
+    const ctx = this.ctx;
+    const { zoom, x, y } = this.editor.camera;
+    const now = performance.now();
+    const c = this.lastCamera;
+    if (c.zoom !== zoom || c.x !== x || c.y !== y) this.lastCamera = { zoom, x, y, at: now };
+    const merged = this.mergedPaths(scene, strokes);
+    const w = this.canvas.width;
+    const h = this.canvas.height;
+    let layer = this.layer;
+    const k = layer ? zoom / layer.zoom : 1;
+    // Where the layer's origin lands on the canvas (device pixels), and whether it covers it.
+    const ox = layer ? dpr * (x - k * layer.x) - k * layer.margin : 0;
+    const oy = layer ? dpr * (y - k * layer.y) - k * layer.margin : 0;
+    const covers = layer !== null && ox <= 0 && oy <= 0 && ox + k * layer.canvas.width >= w && oy + k * layer.canvas.height >= h;
+    const exact = layer !== null && layer.merged === merged && layer.dpr === dpr && k === 1 && covers;
+    const resting = now - this.lastCamera.at >= SETTLE_MS;
+    const usable = layer !== null && layer.merged === merged && layer.dpr === dpr && (exact || !resting);
+    if (!usable) {
+      layer = this.renderLayer(merged, zoom, x, y, dpr, w, h);
+    } else if (!exact) {
+      // Scaled or uncovered: good enough while the camera moves; drawn afresh once it rests.
+      if (this.layerTimer) clearTimeout(this.layerTimer);
+      this.layerTimer = setTimeout(() => {
+        this.layerTimer = null;
+        this.invalidate();
+      }, SETTLE_MS + 10);
+    }
+    const l = layer!;
+    const kk = zoom / l.zoom;
+    ctx.setTransform(kk, 0, 0, kk, dpr * (x - kk * l.x) - kk * l.margin, dpr * (y - kk * l.y) - kk * l.margin);
+    ctx.drawImage(l.canvas, 0, 0);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+  }
+
+  private renderLayer(merged: MergedPaths, zoom: number, x: number, y: number, dpr: number, w: number, h: number) {
+    const margin = Math.round(Math.max(w, h) / 2);
+    const canvas = this.layer?.canvas ?? document.createElement("canvas");
+    if (canvas.width !== w + 2 * margin || canvas.height !== h + 2 * margin) {
+      canvas.width = w + 2 * margin;
+      canvas.height = h + 2 * margin;
+    }
+    const ctx = canvas.getContext("2d");
+    if (ctx) {
+      ctx.setTransform(1, 0, 0, 1, 0, 0);
+      ctx.clearRect(0, 0, canvas.width, canvas.height);
+      ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x + margin, dpr * y + margin);
+      // One device pixel wide and without halos: the rasteriser's fast path for thin lines
+      // (a 1.75 px line costs it some twenty times as much), and a calm picture of many strokes.
+      const hairline = 1 / (dpr * zoom);
+      ctx.lineWidth = hairline;
+      ctx.lineJoin = "miter";
+      ctx.lineCap = "butt";
+      for (const [path, color] of [
+        [merged.envelopes[0], ENVELOPE_COLORS[0]],
+        [merged.envelopes[1], ENVELOPE_COLORS[1]],
+        [merged.caps, CAP_COLOR],
+        [merged.skeleton, SKELETON_COLOR],
+      ] as const) {
+        ctx.strokeStyle = color;
+        ctx.stroke(path);
       }
-      ctx.strokeStyle = color;
-      ctx.lineWidth = widthPx * px;
-      ctx.stroke();
-    };
+    }
+    this.layer = { canvas, merged, zoom, x, y, dpr, margin };
+    return this.layer;
+  }
+
+  /** Lines of `strokes` in one path per colour, kept while the same records come back. */
+  private mergedPaths(scene: SceneDoc, strokes: readonly StrokeDoc[]): MergedPaths {
+    const m = this.merged;
+    const same = m !== null && m.strokes.length === strokes.length && m.strokes.every((s, i) => s === strokes[i]);
+    if (!same) {
+      this.geometry.prefetch(scene, strokes);
+      const next: MergedPaths = { strokes, envelopes: [new Path2D(), new Path2D()], caps: new Path2D(), skeleton: new Path2D() };
+      for (const stroke of strokes) {
+        const p = this.pathsOf(scene, stroke);
+        if (!p) continue;
+        next.envelopes[0].addPath(p.envelopes[0]);
+        next.envelopes[1].addPath(p.envelopes[1]);
+        next.caps.addPath(p.caps);
+        next.skeleton.addPath(p.skeleton);
+      }
+      this.merged = next;
+    }
+    return this.merged!;
+  }
+
+  private drawStrokeLines(scene: SceneDoc, stroke: StrokeDoc, px: number, selected: boolean): void {
+    const p = this.pathsOf(scene, stroke);
+    if (!p) return;
+    this.strokePaths(p, selected ? 2.5 : 1.75, px);
+  }
+
+  /** Each path under a dark halo, in the paper's colours: envelopes green and purple, caps red, skeleton white. */
+  private strokePaths(p: StrokePaths, widthPx: number, px: number): void {
+    const ctx = this.ctx;
     ctx.lineJoin = "round";
     ctx.lineCap = "round";
-    const w = selected ? 2.5 : 1.75;
-    line(g.envelopes[0], ENVELOPE_COLORS[0], w, true);
-    line(g.envelopes[1], ENVELOPE_COLORS[1], w, true);
-    line(g.caps[0], CAP_COLOR, w, true);
-    line(g.caps[1], CAP_COLOR, w, true);
-    line(g.skeleton, SKELETON_COLOR, w, true);
+    const lines: Array<[Path2D, string]> = [
+      [p.envelopes[0], ENVELOPE_COLORS[0]],
+      [p.envelopes[1], ENVELOPE_COLORS[1]],
+      [p.caps, CAP_COLOR],
+      [p.skeleton, SKELETON_COLOR],
+    ];
+    ctx.strokeStyle = "rgba(0,0,0,0.6)";
+    ctx.lineWidth = (widthPx + 2) * px;
+    for (const [path] of lines) ctx.stroke(path);
+    ctx.lineWidth = widthPx * px;
+    for (const [path, color] of lines) {
+      ctx.strokeStyle = color;
+      ctx.stroke(path);
+    }
   }
 
   private drawHandle(p: PointDoc, px: number, selected: boolean, stroke: string | null, index: number): void {
