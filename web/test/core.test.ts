@@ -12,6 +12,7 @@ import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/do
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
 import { GeometryCache } from "../src/view/geometryCache";
+import { pixelRect, regionScene, replacedStrokes } from "../src/view/regions";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -263,6 +264,63 @@ describe("whole-stroke and point editing through the core", () => {
     const at = core.strokeAt(t.editor.scene, mid.x, mid.y);
     t.click(mid.x, mid.y);
     expect([...t.editor.selection]).toEqual([at]);
+  });
+
+  it("a flat region render gives the full render's pixels in its rectangle", () => {
+    // Three strokes, one a marking of the first; the middle one moves down by 12 px.
+    const base = straight(20);
+    const bar = base.strokes[0]!;
+    const at = (id: string, dy: number, r: number, parent?: string) => {
+      const s = { ...structuredClone(bar), id, points: bar.points.map((p) => ({ ...p, y: p.y + dy, r: [r, r] as [number, number], color: [`#${id === "b" ? "00a0ff" : "ff8000"}`, "#20c040"] as [string, string] })) };
+      if (parent) s.parent = parent;
+      return s;
+    };
+    const before = { ...base, strokes: [at("m", -5, 4, "a"), at("a", 0, 20), at("b", 25, 12)] };
+    const moved = { ...before.strokes[2]!, points: before.strokes[2]!.points.map((p) => ({ ...p, y: p.y + 12 })) };
+    const after = { ...before, strokes: [before.strokes[0]!, before.strokes[1]!, moved] };
+    const pairs = replacedStrokes(before, after)!;
+    expect(pairs.map(([x, y]) => [x.id, y.id])).toEqual([["b", "b"]]);
+    const geometry = new GeometryCache(core);
+    const boxOf = (scene: SceneDoc) => (s: SceneDoc["strokes"][number]) => {
+      const g = geometry.get(scene, s);
+      if (g instanceof Error) return null;
+      const xs: number[] = [];
+      const ys: number[] = [];
+      for (const line of [...g.envelopes, ...g.caps]) for (let i = 0; i < line.length; i += 2) (xs.push(line[i]!), ys.push(line[i + 1]!));
+      return { minX: Math.min(...xs), minY: Math.min(...ys), maxX: Math.max(...xs), maxY: Math.max(...ys) };
+    };
+    const rect = pixelRect([boxOf(before)(before.strokes[2]!)!, boxOf(after)(moved)!], 2, 700, 400)!;
+    expect(rect.y).toBeLessThan(225 - 12);
+    const sub = regionScene(after, rect, boxOf(after));
+    // The wide stroke a meets the rectangle, so its marking m comes along (a family stays whole).
+    expect(sub.strokes.map((s) => s.id)).toEqual(["m", "a", "b"]);
+    const full = core.render(after, "flat", 1);
+    const part = core.render(sub, "flat", 1);
+    expect([part.width, part.height]).toEqual([rect.width, rect.height]);
+    let worst = 0;
+    for (let y = 0; y < rect.height; y++) {
+      for (let x = 0; x < rect.width; x++) {
+        for (let c = 0; c < 4; c++) {
+          const u = full.pixels[((rect.y + y) * full.width + rect.x + x) * 4 + c]!;
+          const v = part.pixels[(y * rect.width + x) * 4 + c]!;
+          worst = Math.max(worst, Math.abs(u - v));
+        }
+      }
+    }
+    expect(worst).toBeLessThanOrEqual(1);
+    // And outside the rectangle nothing changed between before and after.
+    const old = core.render(before, "flat", 1);
+    for (let y = 0; y < 400; y += 3) {
+      for (let x = 0; x < 700; x += 3) {
+        if (x >= rect.x && x < rect.x + rect.width && y >= rect.y && y < rect.y + rect.height) continue;
+        const i = (y * 700 + x) * 4;
+        expect([full.pixels[i], full.pixels[i + 1], full.pixels[i + 2]]).toEqual([old.pixels[i], old.pixels[i + 1], old.pixels[i + 2]]);
+      }
+    }
+    // Anything but replaced strokes is not a region edit.
+    expect(replacedStrokes(before, { ...after, strokes: [...after.strokes].reverse() })).toBeNull();
+    expect(replacedStrokes(before, { ...after, strokes: after.strokes.slice(1) })).toBeNull();
+    expect(replacedStrokes(before, { ...after, canvas: { ...after.canvas, width: 600 } })).toBeNull();
   });
 
   it("the geometry cache fetches many strokes in one call of the core, the same geometry as one by one", () => {

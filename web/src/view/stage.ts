@@ -8,6 +8,7 @@ import type { Editor, PointAttributes } from "../editor/editor";
 import type { PointDoc, SceneDoc, StrokeDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
+import { pixelRect, regionScene, replacedStrokes, type Box } from "./regions";
 import { messageOf } from "../util/errors";
 import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
@@ -76,8 +77,10 @@ export class Stage {
   private lastCamera = { zoom: NaN, x: NaN, y: NaN, at: 0 };
   private layerTimer: ReturnType<typeof setTimeout> | null = null;
   private readonly picture: HTMLCanvasElement;
-  /** What the picture canvas holds: mode, revision and scale it was made for. */
-  private pictureKey = "";
+  /** The flat picture, and the scene and scale it shows (kept across view switches). */
+  private readonly flatPicture: HTMLCanvasElement;
+  private flatShown: { scene: SceneDoc; scale: number } | null = null;
+  private readonly boxes = new WeakMap<StrokeDoc, Box | null>();
   private pictureMode: string | null = null;
   private lastRevision = -1;
   private reportedError: Error | null = null;
@@ -105,6 +108,7 @@ export class Stage {
     if (!ctx) throw new Error("This browser gives no 2D canvas context");
     this.ctx = ctx;
     this.picture = document.createElement("canvas");
+    this.flatPicture = document.createElement("canvas");
     this.geometry = editor.geometry ?? new GeometryCache(core);
     editor.subscribe(() => {
       if (editor.revision !== this.lastRevision) {
@@ -229,7 +233,6 @@ export class Stage {
         if (this.diffusionLatencies.length > 600) this.diffusionLatencies.shift();
       }
       this.pictureMode = "diffused";
-      this.pictureKey = "";
       if (this.previewing === "diffused" && (this.diffusionConverged || view.scale === 1)) {
         // The preview after the switch has converged: the full resolution next.
         this.previewing = null;
@@ -255,27 +258,93 @@ export class Stage {
     if (this.pictureLog.length > 600) this.pictureLog.shift();
   }
 
-  private putPicture(pixels: Uint8ClampedArray, width: number, height: number): void {
-    if (this.picture.width !== width || this.picture.height !== height) {
-      this.picture.width = width;
-      this.picture.height = height;
+  private putPicture(pixels: Uint8ClampedArray, width: number, height: number, into = this.picture): void {
+    if (into.width !== width || into.height !== height) {
+      into.width = width;
+      into.height = height;
     }
-    const ctx = this.picture.getContext("2d");
+    const ctx = into.getContext("2d");
     if (!ctx) return;
     ctx.putImageData(new ImageData(new Uint8ClampedArray(pixels), width, height), 0, 0);
   }
 
+  /** The canvas box of a stroke's outline (the core's polylines), null if it paints nothing or fails. */
+  private boxOf(scene: SceneDoc, stroke: StrokeDoc): Box | null {
+    const known = this.boxes.get(stroke);
+    if (known !== undefined) return known;
+    const g = this.geometry.get(scene, stroke);
+    let box: Box | null = null;
+    if (!(g instanceof Error)) {
+      const b = { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+      for (const line of [g.envelopes[0], g.envelopes[1], g.caps[0], g.caps[1]]) {
+        for (let i = 0; i + 1 < line.length; i += 2) {
+          b.minX = Math.min(b.minX, line[i]!);
+          b.maxX = Math.max(b.maxX, line[i]!);
+          b.minY = Math.min(b.minY, line[i + 1]!);
+          b.maxY = Math.max(b.maxY, line[i + 1]!);
+        }
+      }
+      if (b.minX <= b.maxX) box = b;
+    }
+    this.boxes.set(stroke, box);
+    return box;
+  }
+
+  /**
+   * After an edit that replaced some strokes of the full-resolution flat picture's scene, render
+   * only the rectangle they touch (before and after; `regions.ts`) and put it in place. False
+   * when that does not apply (strokes added, removed or reordered, a geometry error, or a
+   * rectangle of more than half the canvas): then the whole picture is rendered.
+   */
+  private renderFlatRegion(before: SceneDoc, after: SceneDoc): boolean {
+    const pairs = replacedStrokes(before, after);
+    if (!pairs) return false;
+    const boxes: Box[] = [];
+    for (const [a, b] of pairs) {
+      for (const [scene, s] of [[before, a], [after, b]] as const) {
+        const g = this.geometry.get(scene, s);
+        if (g instanceof Error) return false;
+        const box = this.boxOf(scene, s);
+        if (box) boxes.push(box);
+      }
+    }
+    const { width, height } = after.canvas;
+    // Anti-aliasing reaches a pixel beyond an outline.
+    const rect = pixelRect(boxes, 2, width, height);
+    if (rect && rect.width * rect.height > (width * height) / 2) return false;
+    if (rect) {
+      this.geometry.prefetch(after, after.strokes);
+      const sub = regionScene(after, rect, (s) => this.boxOf(after, s));
+      const picture = this.core.render(sub, "flat", 1);
+      const ctx = this.flatPicture.getContext("2d");
+      if (!ctx) return false;
+      ctx.putImageData(new ImageData(new Uint8ClampedArray(picture.pixels), rect.width, rect.height), rect.x, rect.y);
+    }
+    this.flatShown = { scene: after, scale: 1 };
+    this.logPicture("flat", 1);
+    return true;
+  }
+
   private ensureFlatPicture(): boolean {
     const editor = this.editor;
-    const scale = this.pictureScale();
-    const key = `flat ${editor.revision} ${scale}`;
-    if (this.pictureKey === key) return true;
+    const scene = editor.visibleScene;
+    const shown = this.flatShown;
+    if (shown && shown.scene === scene && (shown.scale === 1 || shown.scale === this.pictureScale())) {
+      if (shown.scale === 1 && this.previewing === "flat") this.previewing = null;
+      return true;
+    }
     try {
-      const picture = this.core.render(editor.visibleScene, "flat", scale);
-      this.putPicture(picture.pixels, picture.width, picture.height);
+      if (shown && shown.scale === 1 && this.renderFlatRegion(shown.scene, scene)) {
+        this.pictureMode = "flat";
+        if (this.previewing === "flat") this.previewing = null;
+        return true;
+      }
+      const scale = this.pictureScale();
+      const picture = this.core.render(scene, "flat", scale);
+      this.putPicture(picture.pixels, picture.width, picture.height, this.flatPicture);
+      this.flatShown = { scene, scale };
       this.logPicture("flat", scale);
       this.pictureMode = "flat";
-      this.pictureKey = key;
       if (this.previewing === "flat") {
         // The first picture after the switch is on screen: the full-resolution one next frame.
         this.previewing = null;
@@ -303,7 +372,7 @@ export class Stage {
     ctx.fillStyle = scene.canvas.background ?? "#ffffff";
     ctx.fillRect(0, 0, width, height);
     const view = editor.view;
-    if (view === "flat" && this.ensureFlatPicture()) ctx.drawImage(this.picture, 0, 0, width, height);
+    if (view === "flat" && this.ensureFlatPicture()) ctx.drawImage(this.flatPicture, 0, 0, width, height);
     if (view === "diffused" && this.pictureMode === "diffused") ctx.drawImage(this.picture, 0, 0, width, height);
 
     ctx.save();

@@ -1,0 +1,93 @@
+/**
+ * Re-rendering only the part of a picture an edit touched. A flat picture is the strokes painted
+ * in order over the background; the pixels of a rectangle depend only on the strokes whose painted
+ * region meets it. So the rectangle's pixels are the core's render of a scene holding just those
+ * strokes, in the same order, moved so that the rectangle's corner is the origin, on a canvas of
+ * the rectangle's size (a whole-pixel move keeps every pixel's sample positions).
+ */
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
+
+/** A rectangle of whole canvas pixels. */
+export interface PixelRect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+export interface Box {
+  minX: number;
+  minY: number;
+  maxX: number;
+  maxY: number;
+}
+
+/**
+ * The strokes `after` holds in place of `before`'s (same ids in the same order, the canvas the
+ * same), as [before, after] pairs; null when strokes were added, removed or reordered, or the
+ * canvas changed: then the whole picture changes.
+ */
+export function replacedStrokes(before: SceneDoc, after: SceneDoc): Array<[StrokeDoc, StrokeDoc]> | null {
+  if (before.canvas !== after.canvas && JSON.stringify(before.canvas) !== JSON.stringify(after.canvas)) return null;
+  if (before.strokes.length !== after.strokes.length) return null;
+  const out: Array<[StrokeDoc, StrokeDoc]> = [];
+  for (let i = 0; i < after.strokes.length; i++) {
+    const a = before.strokes[i]!;
+    const b = after.strokes[i]!;
+    if (a.id !== b.id) return null;
+    if (a !== b) out.push([a, b]);
+  }
+  return out;
+}
+
+/** The whole pixels covering `boxes` grown by `margin` px, within the canvas; null if empty. */
+export function pixelRect(boxes: readonly Box[], margin: number, width: number, height: number): PixelRect | null {
+  if (boxes.length === 0) return null;
+  let minX = Infinity;
+  let minY = Infinity;
+  let maxX = -Infinity;
+  let maxY = -Infinity;
+  for (const b of boxes) {
+    minX = Math.min(minX, b.minX);
+    minY = Math.min(minY, b.minY);
+    maxX = Math.max(maxX, b.maxX);
+    maxY = Math.max(maxY, b.maxY);
+  }
+  const x0 = Math.max(0, Math.floor(minX - margin));
+  const y0 = Math.max(0, Math.floor(minY - margin));
+  const x1 = Math.min(width, Math.ceil(maxX + margin));
+  const y1 = Math.min(height, Math.ceil(maxY + margin));
+  if (!(x1 > x0 && y1 > y0)) return null;
+  return { x: x0, y: y0, width: x1 - x0, height: y1 - y0 };
+}
+
+/**
+ * The scene whose render is `rect` of `scene`'s: the strokes whose box (`boxOf`, null for a
+ * stroke that paints nothing) meets the rectangle, each with its whole family of markings and
+ * parents (the core paints a marking right after its parent, so a family is kept whole to keep
+ * the order), in scene order, moved by −(rect.x, rect.y), on a canvas of the rectangle's size.
+ */
+export function regionScene(scene: SceneDoc, rect: PixelRect, boxOf: (s: StrokeDoc) => Box | null): SceneDoc {
+  const meets = (b: Box) => b.maxX >= rect.x && b.minX <= rect.x + rect.width && b.maxY >= rect.y && b.minY <= rect.y + rect.height;
+  const byId = new Map(scene.strokes.map((s) => [s.id, s]));
+  const rootOf = (s: StrokeDoc): string => {
+    const seen = new Set<string>();
+    let r = s;
+    while (r.parent !== undefined && !seen.has(r.id)) {
+      seen.add(r.id);
+      const p = byId.get(r.parent);
+      if (!p) break;
+      r = p;
+    }
+    return r.id;
+  };
+  const roots = new Set<string>();
+  for (const s of scene.strokes) {
+    const b = boxOf(s);
+    if (b !== null && meets(b)) roots.add(rootOf(s));
+  }
+  const strokes = scene.strokes
+    .filter((s) => roots.has(rootOf(s)))
+    .map((s) => ({ ...s, points: s.points.map((p) => ({ ...p, x: p.x - rect.x, y: p.y - rect.y })) }));
+  return { ...scene, canvas: { ...scene.canvas, width: rect.width, height: rect.height }, strokes };
+}
