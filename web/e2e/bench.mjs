@@ -54,7 +54,10 @@ async function resetFrames(page) {
 
 const frameTimes = (page) => page.evaluate(() => [...window.xbsc.stage.frameTimes]);
 
-/** Open `file` through the file chooser; ms from handing it over to its first frame drawn. */
+/**
+ * Open `file` through the file chooser: ms from handing it over to its first frame drawn, and
+ * to the frame with every stroke's construction lines.
+ */
 async function openScene(page, file, n) {
   const text = await readFile(join(scenes, file));
   const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.getByLabel("Open scene file").click()]);
@@ -62,8 +65,14 @@ async function openScene(page, file, n) {
   await chooser.setFiles({ name: file, mimeType: "application/json", buffer: text });
   await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000 });
   await waitFrames(page, 1);
-  return (await page.evaluate(() => performance.now())) - started;
+  const first = (await page.evaluate(() => performance.now())) - started;
+  await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000 });
+  await waitFrames(page, 1);
+  const all = (await page.evaluate(() => performance.now())) - started;
+  return { first, all };
 }
+
+const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms`;
 
 /** Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one. */
 async function switchView(page, label, mode) {
@@ -167,7 +176,7 @@ test("the editor loads", async (ctx) => {
 
 test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) => {
   const { page } = ctx;
-  report("open 1,000 strokes (to the first frame)", `${(await openScene(page, "random-1000.json", 1000)).toFixed(0)} ms`);
+  report("open 1,000 strokes", opened(await openScene(page, "random-1000.json", 1000)));
   await waitFrames(page, 3);
   await shot(ctx, "1000-construction");
   report("zoom, construction view", fmt(await zoom(page)));
@@ -201,9 +210,9 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
 
 test("10,000 strokes: open, save, autosave and the longest task of an edit", async (ctx) => {
   const { page } = ctx;
-  const opened = await openScene(page, "random-10000.json", 10000);
+  const open = await openScene(page, "random-10000.json", 10000);
   const openTask = await longest(page);
-  report("open 10,000 strokes (to the first frame)", `${opened.toFixed(0)} ms; longest task ${openTask.toFixed(0)} ms`);
+  report("open 10,000 strokes", `${opened(open)}; longest task ${openTask.toFixed(0)} ms`);
   await waitFrames(page, 3);
   await shot(ctx, "10000-construction");
   const t0 = Date.now();

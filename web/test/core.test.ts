@@ -121,6 +121,14 @@ describe("geometry for the construction view", () => {
     }
   });
 
+  it("sceneText is the core's scene file: what normalizeScene reads, and read back the same", () => {
+    const scene = straight(30);
+    const text = core.sceneText(scene);
+    expect(JSON.parse(text)).toEqual(core.normalizeScene(JSON.stringify(scene)));
+    expect(core.sceneText(core.normalizeScene(text))).toBe(text);
+    expect(() => core.sceneText({ ...scene, strokes: [{ ...scene.strokes[0]!, degree: 9 }] })).toThrow(/strokes\[0\]\.degree/);
+  });
+
   it("hidden and locked survive the core's reader and writer, written only when true", () => {
     const scene = straight(30);
     const flagged = { ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true, locked: true }] };

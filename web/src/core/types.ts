@@ -143,6 +143,8 @@ export interface Core {
   formatRules(): FormatRules;
   /** Parse and validate a scene file; throws an Error with the core's field-named message. */
   normalizeScene(json: string): SceneDoc;
+  /** The scene checked and written by the core as a scene file (pretty JSON, as the CLI writes). */
+  sceneText(scene: SceneDoc): string;
   geometry(scene: SceneDoc): StrokeGeometry[];
   /** The topmost stroke (in paint order) whose painted region holds (x, y), or null. */
   strokeAt(scene: SceneDoc, x: number, y: number): string | null;

@@ -46,6 +46,10 @@ export const wasmCore: Core = {
     return JSON.parse(call(() => raw.normalizeScene(text))) as SceneDoc;
   },
 
+  sceneText(scene: SceneDoc): string {
+    return call(() => raw.normalizeScene(json(scene)));
+  },
+
   geometry(scene: SceneDoc): StrokeGeometry[] {
     const g = call(() => raw.sceneGeometry(json(scene), OUTLINE_TOLERANCE_PX));
     try {

@@ -88,8 +88,9 @@ export class Files {
   save(): void {
     const editor = this.editor;
     try {
-      const text = JSON.stringify(this.core.normalizeScene(JSON.stringify(editor.scene)), null, 2);
-      download(this.fileName, `${text}\n`, "application/json");
+      // The core's own text, checked on the way: the file the CLI would write.
+      const text = this.core.sceneText(editor.scene);
+      download(this.fileName, text.endsWith("\n") ? text : `${text}\n`, "application/json");
       const n = editor.pending.length;
       editor.say(`Saved ${this.fileName}${n ? ` (the ${n} ungrouped points are not in the file)` : ""}`);
     } catch (e) {

@@ -34,10 +34,18 @@ interface StrokePaths {
 /** Many strokes' lines merged, one path per colour. */
 interface MergedPaths {
   strokes: readonly StrokeDoc[];
-  envelopes: [Path2D, Path2D];
-  caps: Path2D;
-  skeleton: Path2D;
+  /** The paths of `strokes[0..done]`, built a slice per frame (see `mergedPaths`). */
+  slices: StrokePaths[];
+  done: number;
 }
+
+/**
+ * Time a frame spends building the merged paths of strokes it has no geometry for yet, ms: a
+ * scene of ten thousand strokes opens and draws its lines over some frames, never in one long
+ * task.
+ */
+const SLICE_BUDGET_MS = 12;
+const SLICE_STROKES = 100;
 
 function polylinePath(points: Float64Array, into = new Path2D()): Path2D {
   if (points.length < 4) return into;
@@ -72,7 +80,7 @@ export class Stage {
   /** The construction lines of the strokes no one is editing, merged (see `draw`). */
   private merged: MergedPaths | null = null;
   /** Those lines drawn into a bitmap, with what they were drawn for (see `drawLayer`). */
-  private layer: { canvas: HTMLCanvasElement; merged: MergedPaths | null; zoom: number; x: number; y: number; dpr: number; margin: number } | null = null;
+  private layer: { canvas: HTMLCanvasElement; merged: MergedPaths; slices: number; zoom: number; x: number; y: number; dpr: number; margin: number } | null = null;
   /** When the camera last changed: a scaled or uncovered layer is redrawn once it rests. */
   private lastCamera = { zoom: NaN, x: NaN, y: NaN, at: 0 };
   private layerTimer: ReturnType<typeof setTimeout> | null = null;
@@ -535,6 +543,7 @@ export class Stage {
       }, SETTLE_MS + 10);
     }
     const l = layer!;
+    if (l.slices < merged.slices.length) this.drawSlices(l);
     const kk = zoom / l.zoom;
     ctx.setTransform(kk, 0, 0, kk, dpr * (x - kk * l.x) - kk * l.margin, dpr * (y - kk * l.y) - kk * l.margin);
     ctx.drawImage(l.canvas, 0, 0);
@@ -552,45 +561,69 @@ export class Stage {
     if (ctx) {
       ctx.setTransform(1, 0, 0, 1, 0, 0);
       ctx.clearRect(0, 0, canvas.width, canvas.height);
-      ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x + margin, dpr * y + margin);
-      // One device pixel wide and without halos: the rasteriser's fast path for thin lines
-      // (a 1.75 px line costs it some twenty times as much), and a calm picture of many strokes.
-      const hairline = 1 / (dpr * zoom);
-      ctx.lineWidth = hairline;
-      ctx.lineJoin = "miter";
-      ctx.lineCap = "butt";
+    }
+    this.layer = { canvas, merged, slices: 0, zoom, x, y, dpr, margin };
+    this.drawSlices(this.layer);
+    return this.layer;
+  }
+
+  /** Stroke onto the layer the slices of its merged paths it does not hold yet. */
+  private drawSlices(layer: NonNullable<Stage["layer"]>): void {
+    const ctx = layer.canvas.getContext("2d");
+    if (!ctx) return;
+    const { zoom, x, y, dpr, margin } = layer;
+    ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x + margin, dpr * y + margin);
+    // One device pixel wide and without halos: the rasteriser's fast path for thin lines
+    // (a 1.75 px line costs it some twenty times as much), and a calm picture of many strokes.
+    ctx.lineWidth = 1 / (dpr * zoom);
+    ctx.lineJoin = "miter";
+    ctx.lineCap = "butt";
+    for (const slice of layer.merged.slices.slice(layer.slices)) {
       for (const [path, color] of [
-        [merged.envelopes[0], ENVELOPE_COLORS[0]],
-        [merged.envelopes[1], ENVELOPE_COLORS[1]],
-        [merged.caps, CAP_COLOR],
-        [merged.skeleton, SKELETON_COLOR],
+        [slice.envelopes[0], ENVELOPE_COLORS[0]],
+        [slice.envelopes[1], ENVELOPE_COLORS[1]],
+        [slice.caps, CAP_COLOR],
+        [slice.skeleton, SKELETON_COLOR],
       ] as const) {
         ctx.strokeStyle = color;
         ctx.stroke(path);
       }
     }
-    this.layer = { canvas, merged, zoom, x, y, dpr, margin };
-    return this.layer;
+    layer.slices = layer.merged.slices.length;
+  }
+
+  /** Whether the construction lines of every stroke are drawn (none waits for a later frame). */
+  get linesComplete(): boolean {
+    const m = this.merged;
+    return this.editor.view !== "construction" || (m !== null && m.done === m.strokes.length && this.layer?.slices === m.slices.length);
   }
 
   /** Lines of `strokes` in one path per colour, kept while the same records come back. */
   private mergedPaths(scene: SceneDoc, strokes: readonly StrokeDoc[]): MergedPaths {
     const m = this.merged;
     const same = m !== null && m.strokes.length === strokes.length && m.strokes.every((s, i) => s === strokes[i]);
-    if (!same) {
-      this.geometry.prefetch(scene, strokes);
-      const next: MergedPaths = { strokes, envelopes: [new Path2D(), new Path2D()], caps: new Path2D(), skeleton: new Path2D() };
-      for (const stroke of strokes) {
+    const merged = same ? m : { strokes, slices: [], done: 0 };
+    this.merged = merged;
+    // Slices of strokes, each one merged path per colour, until the frame's budget is spent:
+    // the geometry of strokes not seen before comes from the core a slice at a time.
+    const started = performance.now();
+    while (merged.done < strokes.length && performance.now() - started < SLICE_BUDGET_MS) {
+      const part = strokes.slice(merged.done, merged.done + SLICE_STROKES);
+      this.geometry.prefetch(scene, part);
+      const slice: StrokePaths = { envelopes: [new Path2D(), new Path2D()], caps: new Path2D(), skeleton: new Path2D() };
+      for (const stroke of part) {
         const p = this.pathsOf(scene, stroke);
         if (!p) continue;
-        next.envelopes[0].addPath(p.envelopes[0]);
-        next.envelopes[1].addPath(p.envelopes[1]);
-        next.caps.addPath(p.caps);
-        next.skeleton.addPath(p.skeleton);
+        slice.envelopes[0].addPath(p.envelopes[0]);
+        slice.envelopes[1].addPath(p.envelopes[1]);
+        slice.caps.addPath(p.caps);
+        slice.skeleton.addPath(p.skeleton);
       }
-      this.merged = next;
+      merged.slices.push(slice);
+      merged.done += part.length;
     }
-    return this.merged!;
+    if (merged.done < strokes.length) this.invalidate();
+    return merged;
   }
 
   private drawStrokeLines(scene: SceneDoc, stroke: StrokeDoc, px: number, selected: boolean): void {
