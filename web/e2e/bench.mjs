@@ -225,22 +225,41 @@ test("10,000 strokes: open, save, autosave and the longest task of an edit", asy
   await page.evaluate(() => window.xbsc.editor.select([window.xbsc.editor.scene.strokes[0].id]));
   await waitFrames(page, 3);
   await longest(page);
-  const before = await page.evaluate(() => {
-    window.__saved = localStorage.getItem("xbsc.editor.autosave");
-    return window.__saved?.length ?? 0;
-  });
   const e0 = await page.evaluate(() => performance.now());
   await page.locator("#stage").focus();
   await page.keyboard.press("ArrowRight");
-  // Saved (the stored text changed), or refused (the status line says so).
-  await page.waitForFunction(
-    () => localStorage.getItem("xbsc.editor.autosave") !== window.__saved || /Autosave failed/.test(document.getElementById("status").textContent),
-    null,
-    { timeout: 60_000 },
-  );
+  // Saved: the stored drawing (localStorage, or IndexedDB where localStorage holds the marker)
+  // has the nudged point; or refused: the status line says so.
+  await page.evaluate(async () => {
+    const want = `"x":${JSON.stringify(window.xbsc.editor.scene.strokes[0].points[0].x)}`;
+    const fromIdb = () =>
+      new Promise((resolve) => {
+        const r = indexedDB.open("xbsc-editor", 1);
+        r.onsuccess = () => {
+          const get = r.result.transaction("autosave", "readonly").objectStore("autosave").get("xbsc.editor.autosave");
+          get.onsuccess = () => resolve(get.result ?? null);
+          get.onerror = () => resolve(null);
+        };
+        r.onerror = () => resolve(null);
+      });
+    const deadline = performance.now() + 60_000;
+    while (performance.now() < deadline) {
+      if (/Autosave failed/.test(document.getElementById("status").textContent)) return;
+      let text = localStorage.getItem("xbsc.editor.autosave");
+      if (text && text.length < 100) text = await fromIdb();
+      if (text && text.includes(want)) return;
+      await new Promise((r) => setTimeout(r, 50));
+    }
+    throw new Error("the autosave did not follow the edit within 60 s");
+  });
   const autosaved = (await page.evaluate(() => performance.now())) - e0;
   await waitFrames(page, 3);
   const editTask = await longest(page);
   const status = await page.locator("#status").textContent();
-  report("nudge + autosave of 10,000 strokes", `saved ${autosaved.toFixed(0)} ms after the key; longest task ${editTask.toFixed(0)} ms; ${before} chars stored; status: ${status}`);
+  const stored = await page.evaluate(() => localStorage.getItem("xbsc.editor.autosave")?.slice(0, 40));
+  report("nudge + autosave of 10,000 strokes", `saved ${autosaved.toFixed(0)} ms after the key (${400} ms of it the rest before saving); longest task ${editTask.toFixed(0)} ms; localStorage holds ${JSON.stringify(stored)}; status: ${status}`);
+  const r0 = Date.now();
+  await page.reload();
+  await page.waitForFunction(() => window.xbsc?.editor.scene.strokes.length === 10000, null, { timeout: 60_000 });
+  report("reload: the autosave restores 10,000 strokes", `${Date.now() - r0} ms to the restored scene`);
 });

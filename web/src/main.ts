@@ -7,6 +7,7 @@ import { Editor } from "./editor/editor";
 import { ToolBox } from "./editor/toolbox";
 import { TOOLS } from "./editor/tools";
 import * as autosave from "./editor/autosave";
+import { indexedDbStore } from "./ui/bigStore";
 import { emptyScene, type SceneDoc } from "./doc/scene";
 import { Stage } from "./view/stage";
 import { PointWindow } from "./ui/pointWindow";
@@ -50,7 +51,8 @@ async function main(): Promise<void> {
   const files = new Files(editor, core, fit, (file) => void background.load(file), new CanvasDialog((t) => core.normalizeScene(t)));
 
   // ---- start: the autosave, else the eye example ----
-  const restored = autosave.load(localStorage, (text) => core.normalizeScene(text));
+  const big = indexedDbStore();
+  const restored = await autosave.loadAnywhere(localStorage, big, (text) => core.normalizeScene(text));
   if (restored && "saved" in restored) {
     editor.restore(restored.saved.drawing);
     editor.lastAttributes = restored.saved.lastAttributes;
@@ -74,7 +76,7 @@ async function main(): Promise<void> {
   fit();
   // A new window size fits the canvas into it again.
   new ResizeObserver(() => fit()).observe(canvas);
-  autosave.keep(localStorage, editor, window);
+  autosave.keep(localStorage, editor, window, big);
   background.restore();
 
   mountChrome(editor, stage, fit);

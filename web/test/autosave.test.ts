@@ -1,6 +1,6 @@
 import { describe, expect, it, vi } from "vitest";
 import { TestEditor, FIG8_POINTS } from "./helpers";
-import { AUTOSAVE_DELAY_MS, AUTOSAVE_KEY, keep, load, save, serialize, snapshot, type KeyValueStore } from "../src/editor/autosave";
+import { AUTOSAVE_DELAY_MS, AUTOSAVE_KEY, SPILLED, keep, load, loadAnywhere, save, saveAnywhere, serialize, snapshot, type BigStore, type KeyValueStore } from "../src/editor/autosave";
 import type { SceneDoc } from "../src/doc/scene";
 
 class MapStore implements KeyValueStore {
@@ -117,5 +117,40 @@ describe("autosave", () => {
     } finally {
       vi.useRealTimers();
     }
+  });
+
+  it("a drawing too big for localStorage goes to the big store, the marker written only once it is there", async () => {
+    const t = new TestEditor();
+    FIG8_POINTS.forEach(([x, y]) => t.place(x, y));
+    t.rightClick();
+    const store = new MapStore();
+    const kept = new Map<string, string>();
+    let fail = false;
+    const big: BigStore = {
+      get: async (k) => kept.get(k) ?? null,
+      set: async (k, v) => {
+        if (fail) throw new Error("quota");
+        kept.set(k, v);
+      },
+    };
+    const text = serialize(snapshot(t.editor));
+    // Small enough: localStorage, as before.
+    expect(await saveAnywhere(store, big, t.editor, text.length)).toBe(true);
+    expect(store.getItem(AUTOSAVE_KEY)).toBe(text);
+    // Too big: the big store, and the marker.
+    t.editor.movePoint({ stroke: "s1", index: 0 }, 1, 2);
+    expect(await saveAnywhere(store, big, t.editor, 10)).toBe(true);
+    expect(store.getItem(AUTOSAVE_KEY)).toBe(SPILLED);
+    const back = await loadAnywhere(store, big, passThrough);
+    expect(back && "saved" in back && back.saved.drawing.scene.strokes[0]!.points[0]).toMatchObject({ x: 1, y: 2 });
+    // A failed big write keeps the last complete save.
+    fail = true;
+    t.editor.movePoint({ stroke: "s1", index: 0 }, 3, 4);
+    expect(await saveAnywhere(store, big, t.editor, 10)).toBe(false);
+    const still = await loadAnywhere(store, big, passThrough);
+    expect(still && "saved" in still && still.saved.drawing.scene.strokes[0]!.points[0]).toMatchObject({ x: 1, y: 2 });
+    // The marker without the big store's copy is an error, not an empty drawing.
+    kept.clear();
+    expect(await loadAnywhere(store, big, passThrough)).toEqual({ error: expect.stringMatching(/IndexedDB/) });
   });
 });

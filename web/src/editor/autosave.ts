@@ -21,6 +21,19 @@ export interface KeyValueStore {
   setItem(key: string, value: string): void;
 }
 
+/**
+ * Where a drawing too big for localStorage goes (IndexedDB in the browser: `ui/bigStore.ts`).
+ * Browsers give localStorage about five million characters; ten thousand strokes take some six.
+ */
+export interface BigStore {
+  get(key: string): Promise<string | null>;
+  set(key: string, value: string): Promise<void>;
+}
+
+/** Texts longer than this go to the big store; localStorage then holds `SPILLED`. */
+export const LOCAL_LIMIT = 4_000_000;
+export const SPILLED = '{"version":1,"in":"big store"}';
+
 export function snapshot(editor: Editor): Saved {
   return { version: 1, drawing: editor.drawing, lastAttributes: editor.lastAttributes, view: editor.view };
 }
@@ -59,6 +72,44 @@ export function save(store: KeyValueStore, editor: Editor): boolean {
 }
 
 /**
+ * Write the editor's state to localStorage, or, when longer than `LOCAL_LIMIT`, to `big`: the
+ * marker `SPILLED` replaces the local copy only once the big store has the text, so a failure
+ * or a closed page on the way leaves the last complete save readable.
+ */
+export async function saveAnywhere(store: KeyValueStore, big: BigStore | null, editor: Editor, limit = LOCAL_LIMIT): Promise<boolean> {
+  const text = serialize(snapshot(editor));
+  try {
+    if (text.length <= limit || !big) {
+      store.setItem(AUTOSAVE_KEY, text);
+      return true;
+    }
+    await big.set(AUTOSAVE_KEY, text);
+    store.setItem(AUTOSAVE_KEY, SPILLED);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+/** `load`, following the marker to the big store when the drawing is there. */
+export async function loadAnywhere(
+  store: KeyValueStore,
+  big: BigStore | null,
+  validate: (json: string) => SceneDoc,
+): Promise<{ saved: Saved } | { error: string } | null> {
+  let text = store.getItem(AUTOSAVE_KEY);
+  if (text === SPILLED) {
+    try {
+      text = big ? await big.get(AUTOSAVE_KEY) : null;
+    } catch (e) {
+      return { error: `the autosaved drawing could not be read from this browser's IndexedDB: ${messageOf(e)}` };
+    }
+    if (text === null) return { error: "the autosaved drawing was kept in this browser's IndexedDB, and is not there any more" };
+  }
+  return parseSaved(text, validate);
+}
+
+/**
  * Read the saved state. The scene goes through `validate` (the core), so a damaged store
  * cannot put an invalid document in the editor: it gives an error to show instead.
  */
@@ -66,7 +117,10 @@ export function load(
   store: KeyValueStore,
   validate: (json: string) => SceneDoc,
 ): { saved: Saved } | { error: string } | null {
-  const text = store.getItem(AUTOSAVE_KEY);
+  return parseSaved(store.getItem(AUTOSAVE_KEY), validate);
+}
+
+function parseSaved(text: string | null, validate: (json: string) => SceneDoc): { saved: Saved } | { error: string } | null {
   if (text === null) return null;
   try {
     const raw = JSON.parse(text) as Partial<Saved>;
@@ -105,7 +159,12 @@ export const AUTOSAVE_DELAY_MS = 400;
  * save per gesture, not one per frame), and when the page goes away; a refusal of the store
  * shows on the status line.
  */
-export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "addEventListener" | "setTimeout" | "clearTimeout">): void {
+export function keep(
+  store: KeyValueStore,
+  editor: Editor,
+  page: Pick<Window, "addEventListener" | "setTimeout" | "clearTimeout">,
+  big: BigStore | null = null,
+): void {
   let timer: number | null = null;
   let savedRevision = editor.revision;
   const flush = () => {
@@ -116,12 +175,15 @@ export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "a
       return;
     }
     savedRevision = editor.revision;
-    if (!save(store, editor)) editor.say("Autosave failed: this browser's storage is full or off", true);
+    void saveAnywhere(store, big, editor).then((ok) => {
+      if (!ok) editor.say("Autosave failed: this browser's storage is full or off", true);
+    });
   };
   editor.subscribe(() => {
     if (editor.revision === savedRevision) return;
     if (timer !== null) page.clearTimeout(timer);
     timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
   });
-  page.addEventListener("pagehide", () => save(store, editor));
+  // A big drawing's write to IndexedDB may not finish as the page goes; the last one that did stays.
+  page.addEventListener("pagehide", () => void saveAnywhere(store, big, editor));
 }
