@@ -1030,3 +1030,38 @@ test("a custom cap's points are handles: a drag reshapes the cap, one undo step;
   await page.keyboard.press("Control+z");
   assert.deepEqual(ctx.errors, []);
 });
+
+test("the construction view shows handles of the stroke under the pointer only; All handles shows every stroke's", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Example gallery").selectOption("vase");
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  await page.keyboard.press("Escape");
+  const body = await page.evaluate(() => {
+    const { editor, core } = window.xbsc;
+    const s = editor.scene;
+    const v = s.strokes.find((x) => x.id === "vase");
+    for (const p of v.points)
+      for (const f of [0.55, -0.55, 0.75, -0.75]) {
+        const q = { x: p.x + f * Math.min(p.r[0], p.r[1]), y: p.y };
+        if (core.strokeAt(s, q.x, q.y) === "vase") return q;
+      }
+    return null;
+  });
+  const at = await screenOf(page, body.x, body.y);
+  await page.mouse.move(at.x, at.y);
+  await waitFrames(page);
+  assert.equal(await page.evaluate(() => window.xbsc.editor.hovered), "vase");
+  await shot(ctx, "32-hovered-stroke-handles");
+  // Off the canvas: no stroke's handles.
+  await page.mouse.move(5, 400);
+  await page.mouse.move(3, 420);
+  await waitFrames(page);
+  assert.equal(await page.evaluate(() => window.xbsc.editor.hovered), null);
+  await page.getByLabel("Show all handles").check();
+  assert.equal(await page.evaluate(() => window.xbsc.editor.allHandles), true);
+  await waitFrames(page);
+  await shot(ctx, "33-all-handles");
+  await page.getByLabel("Show all handles").uncheck();
+  assert.deepEqual(ctx.errors, []);
+});
