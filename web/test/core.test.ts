@@ -129,6 +129,36 @@ describe("geometry for the construction view", () => {
     expect(() => core.sceneText({ ...scene, strokes: [{ ...scene.strokes[0]!, degree: 9 }] })).toThrow(/strokes\[0\]\.degree/);
   });
 
+  it("the stroke index follows an edit of one stroke of many by that stroke alone", () => {
+    const base = straight(8);
+    const strokes = Array.from({ length: 8 }, (_, k) => ({
+      ...structuredClone(base.strokes[0]!),
+      id: `s${k}`,
+      points: base.strokes[0]!.points.map((p) => ({ ...p, y: 20 + 45 * k })),
+    }));
+    strokes[3]!.parent = "s2";
+    const scene = { ...base, strokes };
+    const index = core.strokeIndex();
+    try {
+      index.update(scene);
+      expect(index.strokeAt(300, 20 + 45 * 5)).toBe("s5");
+      // s5 moves down 20 px; s3 (a marking) is moved too and keeps its parent.
+      const moved = strokes.map((s, k) => (k === 5 || k === 3 ? { ...s, points: s.points.map((p) => ({ ...p, y: p.y + 20 })) } : s));
+      const next = { ...scene, strokes: moved };
+      index.update(next);
+      expect(index.strokeAt(300, 20 + 45 * 5)).toBeNull();
+      expect(index.strokeAt(300, 20 + 45 * 5 + 20)).toBe("s5");
+      expect(index.strokeAt(300, 20 + 45 * 3 + 20)).toBe("s3");
+      const fresh = core.strokeIndex();
+      fresh.update(next);
+      expect(index.bounds()).toEqual(fresh.bounds());
+      expect(index.strokesWithin({ minX: 0, minY: 100, maxX: 700, maxY: 300 })).toEqual(fresh.strokesWithin({ minX: 0, minY: 100, maxX: 700, maxY: 300 }));
+      fresh.free();
+    } finally {
+      index.free();
+    }
+  });
+
   it("hidden and locked survive the core's reader and writer, written only when true", () => {
     const scene = straight(30);
     const flagged = { ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true, locked: true }] };

@@ -163,15 +163,18 @@ pub fn cap_frame_coordinates(frame: &[f64], x: f64, y: f64) -> Result<Option<Vec
 #[wasm_bindgen]
 pub struct StrokeIndex {
     index: xbsc::HitIndex,
+    /// The scene last given, for the paint order after a `replace`.
+    scene: xbsc::Scene,
     ids: Vec<String>,
     /// Each stroke's place in the paint order (a marking after its parent).
     rank: Vec<usize>,
 }
 
 impl StrokeIndex {
-    fn follow(&mut self, scene: &xbsc::Scene) -> usize {
-        let built = self.index.update(scene);
-        self.name(scene);
+    fn follow(&mut self, scene: xbsc::Scene) -> usize {
+        let built = self.index.update(&scene);
+        self.name(&scene);
+        self.scene = scene;
         built
     }
 
@@ -205,16 +208,61 @@ impl StrokeIndex {
         let scene = parse(scene_json)?;
         let mut index = StrokeIndex {
             index: xbsc::HitIndex::new(&scene, geometry_options(tolerance)?),
+            scene: xbsc::Scene {
+                canvas: scene.canvas.clone(),
+                strokes: Vec::new(),
+            },
             ids: Vec::new(),
             rank: Vec::new(),
         };
         index.name(&scene);
+        index.scene = scene;
         Ok(index)
     }
 
     /// Follow a new version of the scene; returns how many strokes were rebuilt.
     pub fn update(&mut self, scene_json: &str) -> Result<usize, JsError> {
-        Ok(self.follow(&parse(scene_json)?))
+        Ok(self.follow(parse(scene_json)?))
+    }
+
+    /// Follow an edit that replaced some strokes and kept the others, their order and every
+    /// stroke's `parent`: `changed_json` is a scene holding only the new versions of the replaced
+    /// strokes (each named by its id, without its `parent`, which the index keeps). Cheaper than
+    /// `update` by the size of the rest of the scene. Returns how many strokes were rebuilt; an
+    /// id the index does not hold is an error.
+    pub fn replace(&mut self, changed_json: &str) -> Result<usize, JsError> {
+        let changed = parse(changed_json)?;
+        let place: std::collections::HashMap<&str, usize> = self
+            .ids
+            .iter()
+            .enumerate()
+            .map(|(i, id)| (id.as_str(), i))
+            .collect();
+        let mut changes = Vec::with_capacity(changed.strokes.len());
+        for (k, mut stroke) in changed.strokes.into_iter().enumerate() {
+            let Some(&i) = place.get(stroke.id.as_str()) else {
+                return Err(JsError::new(&format!(
+                    "strokes[{k}].id: the index holds no stroke \"{}\"",
+                    stroke.id
+                )));
+            };
+            stroke.parent = self.scene.strokes[i].parent.clone();
+            changes.push((i, stroke));
+        }
+        let built = self.index.replace(&changes);
+        for (i, stroke) in changes {
+            self.scene.strokes[i] = stroke;
+        }
+        let scene = std::mem::replace(
+            &mut self.scene,
+            xbsc::Scene {
+                canvas: changed.canvas,
+                strokes: Vec::new(),
+            },
+        );
+        self.name(&scene);
+        self.scene = scene;
+        Ok(built)
     }
 
     /// The id of the topmost stroke (last in paint order) whose painted body is under

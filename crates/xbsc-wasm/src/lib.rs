@@ -213,6 +213,11 @@ mod tests {
         assert_eq!(index.stroke_at(300.0, 100.0).as_deref(), Some("bar"));
         assert_eq!(index.stroke_at(300.0, 200.0), None);
         assert_eq!(index.update(&moved).ok().unwrap(), 0);
+        // Only the changed stroke crosses: back to y = 200.
+        assert_eq!(index.replace(STRAIGHT).ok().unwrap(), 1);
+        assert_eq!(index.stroke_at(300.0, 200.0).as_deref(), Some("bar"));
+        assert_eq!(index.stroke_at(300.0, 100.0), None);
+        assert_eq!(index.bounds()[1].round(), 185.0);
     }
 
     #[test]

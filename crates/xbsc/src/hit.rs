@@ -88,6 +88,28 @@ impl HitIndex {
                 }
             })
             .collect();
+        self.rebuild_tree();
+        built
+    }
+
+    /// Put each `(index, stroke)` in place of the stroke at that index (an edit that replaced
+    /// some strokes and kept the others and their order), building only those. Indices out of
+    /// range are left out; returns how many strokes were built.
+    pub fn replace(&mut self, changes: &[(usize, Stroke)]) -> usize {
+        let mut built = 0;
+        for (i, stroke) in changes {
+            if let Some(entry) = self.entries.get_mut(*i) {
+                if entry.stroke != *stroke {
+                    *entry = Entry::new(stroke, &self.options);
+                    built += 1;
+                }
+            }
+        }
+        self.rebuild_tree();
+        built
+    }
+
+    fn rebuild_tree(&mut self) {
         // Bulk loading is O(n log n) and gives a better tree than n insertions.
         self.tree = RTree::bulk_load(
             self.entries
@@ -102,7 +124,6 @@ impl HitIndex {
                 })
                 .collect(),
         );
-        built
     }
 
     /// How many strokes the scene had.

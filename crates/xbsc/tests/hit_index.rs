@@ -114,6 +114,7 @@ proptest! {
         same_hits(&index, &on_points, &[])?;
         prop_assert!(on_points.iter().any(|&(x, y)| !index.strokes_at(Point::new(x, y)).is_empty()));
 
+        let before = scene.clone();
         let mut changed = std::collections::BTreeSet::new();
         for (at, replacement) in replacements {
             let i = at.index(scene.strokes.len());
@@ -121,14 +122,24 @@ proptest! {
             scene.strokes[i] = Stroke { id, ..replacement };
             changed.insert(i);
         }
+        let mut replaced = HitIndex::new(&before, GeometryOptions::tolerance(0.25));
         let built = index.update(&scene);
         prop_assert!(built <= changed.len());
         same_hits(&index, &probes, &bands)?;
+        // Replacing just the changed strokes gives the same index as the update.
+        let changes: Vec<(usize, Stroke)> = changed.iter().map(|&i| (i, scene.strokes[i].clone())).collect();
+        prop_assert!(replaced.replace(&changes) <= changed.len());
+        same_hits(&replaced, &probes, &bands)?;
         // After the update the index answers as a fresh one does.
         let fresh = HitIndex::new(&scene, GeometryOptions::tolerance(0.25));
         for &(x, y) in &probes {
             let p = Point::new(x, y);
             prop_assert_eq!(index.strokes_at(p), fresh.strokes_at(p));
+            prop_assert_eq!(replaced.strokes_at(p), fresh.strokes_at(p));
+        }
+        for &[x0, y0, w, h] in &bands {
+            let band = Rect::new(x0, y0, x0 + w, y0 + h);
+            prop_assert_eq!(replaced.strokes_within(band), fresh.strokes_within(band));
         }
     }
 }

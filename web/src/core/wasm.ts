@@ -8,6 +8,7 @@
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import { setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
+import { replacedStrokes } from "../doc/edit";
 import type { Core, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
@@ -86,12 +87,25 @@ export const wasmCore: Core = {
 
   strokeIndex(): StrokeIndexView {
     let index: raw.StrokeIndex | null = null;
+    let last: SceneDoc | null = null;
     let ids: string[] = [];
     return {
       update(scene: SceneDoc) {
-        const text = json(scene);
-        if (index) call(() => index!.update(text));
-        else index = call(() => new raw.StrokeIndex(text, OUTLINE_TOLERANCE_PX));
+        // An edit of a few strokes sends only those (their parents stay as they were).
+        const replaced = index && last ? replacedStrokes(last, scene) : null;
+        const same = replaced !== null && replaced.every(([a, b]) => a.parent === b.parent);
+        if (index && same && replaced.length <= scene.strokes.length / 4) {
+          const changed = replaced.map(([, s]) => {
+            const { parent: _kept, ...alone } = s;
+            return alone;
+          });
+          call(() => index!.replace(json({ ...scene, strokes: changed })));
+        } else {
+          const text = json(scene);
+          if (index) call(() => index!.update(text));
+          else index = call(() => new raw.StrokeIndex(text, OUTLINE_TOLERANCE_PX));
+        }
+        last = scene;
         ids = scene.strokes.map((s) => s.id);
       },
       strokeAt: (x, y) => index?.strokeAt(x, y) ?? null,

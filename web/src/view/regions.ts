@@ -7,6 +7,8 @@
  */
 import type { SceneDoc, StrokeDoc } from "../doc/scene";
 
+export { replacedStrokes } from "../doc/edit";
+
 /** A rectangle of whole canvas pixels. */
 export interface PixelRect {
   x: number;
@@ -20,24 +22,6 @@ export interface Box {
   minY: number;
   maxX: number;
   maxY: number;
-}
-
-/**
- * The strokes `after` holds in place of `before`'s (same ids in the same order, the canvas the
- * same), as [before, after] pairs; null when strokes were added, removed or reordered, or the
- * canvas changed: then the whole picture changes.
- */
-export function replacedStrokes(before: SceneDoc, after: SceneDoc): Array<[StrokeDoc, StrokeDoc]> | null {
-  if (before.canvas !== after.canvas && JSON.stringify(before.canvas) !== JSON.stringify(after.canvas)) return null;
-  if (before.strokes.length !== after.strokes.length) return null;
-  const out: Array<[StrokeDoc, StrokeDoc]> = [];
-  for (let i = 0; i < after.strokes.length; i++) {
-    const a = before.strokes[i]!;
-    const b = after.strokes[i]!;
-    if (a.id !== b.id) return null;
-    if (a !== b) out.push([a, b]);
-  }
-  return out;
 }
 
 /** The whole pixels covering `boxes` grown by `margin` px, within the canvas; null if empty. */
