@@ -11,6 +11,8 @@ import type { Core } from "../src/core/types";
 import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
+import { GeometryCache } from "../src/view/geometryCache";
+import { pixelRect, regionScene, replacedStrokes } from "../src/view/regions";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -87,7 +89,7 @@ describe("geometry for the construction view", () => {
     expect(g.caps[1].at(-2)).toBeCloseTo(500, 6);
   });
 
-  it("strokeAt finds the innermost stroke holding a point, and none outside", () => {
+  it("strokeAt finds the topmost stroke in paint order holding a point, and none outside", () => {
     const scene = straight(30);
     const inner = structuredClone(scene.strokes[0]!);
     inner.id = "inner";
@@ -96,6 +98,77 @@ describe("geometry for the construction view", () => {
     expect(core.strokeAt(scene, 300, 200)).toBe("inner");
     expect(core.strokeAt(scene, 300, 220)).toBe("bar");
     expect(core.strokeAt(scene, 300, 260)).toBeNull();
+    // The wide stroke drawn last covers the thin one: a click there is on the wide one.
+    scene.strokes.reverse();
+    expect(core.strokeAt(scene, 300, 200)).toBe("bar");
+  });
+
+  it("the stroke index follows edits, finds bands and skips hidden strokes", () => {
+    const scene = straight(30);
+    const index = core.strokeIndex();
+    try {
+      index.update(scene);
+      expect(index.strokeAt(300, 200)).toBe("bar");
+      expect(index.strokesWithin({ minX: 0, minY: 0, maxX: 700, maxY: 400 })).toEqual(["bar"]);
+      const [b] = index.bounds();
+      expect(b!.minX).toBeCloseTo(70, 0);
+      expect(b!.maxY).toBeCloseTo(230, 0);
+      index.update({ ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true }] });
+      expect(index.strokeAt(300, 200)).toBeNull();
+      expect(index.bounds()).toEqual([]);
+    } finally {
+      index.free();
+    }
+  });
+
+  it("sceneText is the core's scene file: what normalizeScene reads, and read back the same", () => {
+    const scene = straight(30);
+    const text = core.sceneText(scene);
+    expect(JSON.parse(text)).toEqual(core.normalizeScene(JSON.stringify(scene)));
+    expect(core.sceneText(core.normalizeScene(text))).toBe(text);
+    expect(() => core.sceneText({ ...scene, strokes: [{ ...scene.strokes[0]!, degree: 9 }] })).toThrow(/strokes\[0\]\.degree/);
+  });
+
+  it("the stroke index follows an edit of one stroke of many by that stroke alone", () => {
+    const base = straight(8);
+    const strokes = Array.from({ length: 8 }, (_, k) => ({
+      ...structuredClone(base.strokes[0]!),
+      id: `s${k}`,
+      points: base.strokes[0]!.points.map((p) => ({ ...p, y: 20 + 45 * k })),
+    }));
+    strokes[3]!.parent = "s2";
+    const scene = { ...base, strokes };
+    const index = core.strokeIndex();
+    try {
+      index.update(scene);
+      expect(index.strokeAt(300, 20 + 45 * 5)).toBe("s5");
+      // s5 moves down 20 px; s3 (a marking) is moved too and keeps its parent.
+      const moved = strokes.map((s, k) => (k === 5 || k === 3 ? { ...s, points: s.points.map((p) => ({ ...p, y: p.y + 20 })) } : s));
+      const next = { ...scene, strokes: moved };
+      index.update(next);
+      expect(index.strokeAt(300, 20 + 45 * 5)).toBeNull();
+      expect(index.strokeAt(300, 20 + 45 * 5 + 20)).toBe("s5");
+      expect(index.strokeAt(300, 20 + 45 * 3 + 20)).toBe("s3");
+      const fresh = core.strokeIndex();
+      fresh.update(next);
+      expect(index.bounds()).toEqual(fresh.bounds());
+      expect(index.strokesWithin({ minX: 0, minY: 100, maxX: 700, maxY: 300 })).toEqual(fresh.strokesWithin({ minX: 0, minY: 100, maxX: 700, maxY: 300 }));
+      fresh.free();
+    } finally {
+      index.free();
+    }
+  });
+
+  it("hidden and locked survive the core's reader and writer, written only when true", () => {
+    const scene = straight(30);
+    const flagged = { ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true, locked: true }] };
+    const back = core.normalizeScene(JSON.stringify(flagged));
+    expect(back.strokes[0]).toMatchObject({ hidden: true, locked: true });
+    const plain = core.normalizeScene(JSON.stringify({ ...scene, strokes: [{ ...scene.strokes[0]!, hidden: false }] }));
+    expect("hidden" in plain.strokes[0]!).toBe(false);
+    expect(() => core.normalizeScene(JSON.stringify({ ...scene, strokes: [{ ...scene.strokes[0]!, hidden: "yes" }] }))).toThrow(
+      /strokes\[0\]\.hidden: expected true or false/,
+    );
   });
 
   it("points placed inside a stroke group into a marking of it", () => {
@@ -229,6 +302,123 @@ describe("whole-stroke and point editing through the core", () => {
     const at = core.strokeAt(t.editor.scene, mid.x, mid.y);
     t.click(mid.x, mid.y);
     expect([...t.editor.selection]).toEqual([at]);
+  });
+
+  it("a flat region render gives the full render's pixels in its rectangle", () => {
+    // Three strokes, one a marking of the first; the middle one moves down by 12 px.
+    const base = straight(20);
+    const bar = base.strokes[0]!;
+    const at = (id: string, dy: number, r: number, parent?: string) => {
+      const s = { ...structuredClone(bar), id, points: bar.points.map((p) => ({ ...p, y: p.y + dy, r: [r, r] as [number, number], color: [`#${id === "b" ? "00a0ff" : "ff8000"}`, "#20c040"] as [string, string] })) };
+      if (parent) s.parent = parent;
+      return s;
+    };
+    const before = { ...base, strokes: [at("m", -5, 4, "a"), at("a", 0, 20), at("b", 25, 12)] };
+    const moved = { ...before.strokes[2]!, points: before.strokes[2]!.points.map((p) => ({ ...p, y: p.y + 12 })) };
+    const after = { ...before, strokes: [before.strokes[0]!, before.strokes[1]!, moved] };
+    const pairs = replacedStrokes(before, after)!;
+    expect(pairs.map(([x, y]) => [x.id, y.id])).toEqual([["b", "b"]]);
+    const geometry = new GeometryCache(core);
+    const boxOf = (scene: SceneDoc) => (s: SceneDoc["strokes"][number]) => {
+      const g = geometry.get(scene, s);
+      if (g instanceof Error) return null;
+      const xs: number[] = [];
+      const ys: number[] = [];
+      for (const line of [...g.envelopes, ...g.caps]) for (let i = 0; i < line.length; i += 2) (xs.push(line[i]!), ys.push(line[i + 1]!));
+      return { minX: Math.min(...xs), minY: Math.min(...ys), maxX: Math.max(...xs), maxY: Math.max(...ys) };
+    };
+    const rect = pixelRect([boxOf(before)(before.strokes[2]!)!, boxOf(after)(moved)!], 2, 700, 400)!;
+    expect(rect.y).toBeLessThan(225 - 12);
+    const sub = regionScene(after, rect, boxOf(after));
+    // The wide stroke a meets the rectangle, so its marking m comes along (a family stays whole).
+    expect(sub.strokes.map((s) => s.id)).toEqual(["m", "a", "b"]);
+    const full = core.render(after, "flat", 1);
+    const part = core.render(sub, "flat", 1);
+    expect([part.width, part.height]).toEqual([rect.width, rect.height]);
+    let worst = 0;
+    for (let y = 0; y < rect.height; y++) {
+      for (let x = 0; x < rect.width; x++) {
+        for (let c = 0; c < 4; c++) {
+          const u = full.pixels[((rect.y + y) * full.width + rect.x + x) * 4 + c]!;
+          const v = part.pixels[(y * rect.width + x) * 4 + c]!;
+          worst = Math.max(worst, Math.abs(u - v));
+        }
+      }
+    }
+    expect(worst).toBeLessThanOrEqual(1);
+    // And outside the rectangle nothing changed between before and after.
+    const old = core.render(before, "flat", 1);
+    for (let y = 0; y < 400; y += 3) {
+      for (let x = 0; x < 700; x += 3) {
+        if (x >= rect.x && x < rect.x + rect.width && y >= rect.y && y < rect.y + rect.height) continue;
+        const i = (y * 700 + x) * 4;
+        expect([full.pixels[i], full.pixels[i + 1], full.pixels[i + 2]]).toEqual([old.pixels[i], old.pixels[i + 1], old.pixels[i + 2]]);
+      }
+    }
+    // Anything but replaced strokes is not a region edit.
+    expect(replacedStrokes(before, { ...after, strokes: [...after.strokes].reverse() })).toBeNull();
+    expect(replacedStrokes(before, { ...after, strokes: after.strokes.slice(1) })).toBeNull();
+    expect(replacedStrokes(before, { ...after, canvas: { ...after.canvas, width: 600 } })).toBeNull();
+  });
+
+  it("the geometry cache fetches many strokes in one call of the core, the same geometry as one by one", () => {
+    let calls = 0;
+    const counting = { geometry: (s: SceneDoc) => (calls++, core.geometry(s)) };
+    const scene = straight(20);
+    const strokes = [0, 1, 2].map((k) => ({ ...structuredClone(scene.strokes[0]!), id: `s${k}`, points: scene.strokes[0]!.points.map((p) => ({ ...p, y: p.y + 40 * k })) }));
+    strokes[2]!.parent = "s0";
+    const many = { ...scene, strokes };
+    const batch = new GeometryCache(counting);
+    batch.prefetch(many, strokes);
+    expect(calls).toBe(1);
+    const single = new GeometryCache(core);
+    for (const s of strokes) {
+      const a = batch.get(many, s);
+      const b = single.get(many, s);
+      expect(a).not.toBeInstanceOf(Error);
+      expect(a).toEqual(b);
+    }
+    expect(calls).toBe(1);
+    // A batch the core refuses caches nothing; each stroke then gets its own error.
+    const broken = { ...strokes[1]!, id: "bad", points: strokes[1]!.points.map((p) => ({ ...p, r: [-1, 5] as [number, number] })) };
+    const mixed = { ...scene, strokes: [strokes[0]!, broken] };
+    const again = new GeometryCache(counting);
+    again.prefetch(mixed, mixed.strokes);
+    expect(again.get(mixed, strokes[0]!)).not.toBeInstanceOf(Error);
+    const error = again.get(mixed, broken);
+    expect(error).toBeInstanceOf(Error);
+    expect((error as Error).message).toMatch(/^strokes\[1\]\.points\[0\]\.r\[0\]/);
+  });
+
+  it("a selected stroke's custom cap points are handles: a drag moves one in the end's frame, one undo step", () => {
+    // The straight bar (radius 30) with a custom end cap; the end's frame: c = (500, 200),
+    // U = +x, V toward side 1 = -y (side 1 is on the left walking right, y down), r1 = r2 = 30.
+    const scene = straight(30);
+    scene.strokes[0]!.caps = { start: { shape: "round" }, end: { shape: "custom", points: [[1, 1], [2, 0], [1, -1]] } };
+    const t = new TestEditor(core, scene).use("select");
+    t.editor.select(["bar"]);
+    const handles = t.editor.capHandles("bar");
+    expect(handles.map((h) => [h.end, h.index])).toEqual([[1, 0], [1, 1], [1, 2]]);
+    expect(handles[1]!.x).toBeCloseTo(560, 9);
+    expect(handles[1]!.y).toBeCloseTo(200, 9);
+    expect(handles[0]!.x).toBeCloseTo(530, 9);
+    expect(handles[0]!.y).toBeCloseTo(170, 9);
+    // Drag the tip (2, 0) to (590, 215): u = 90/30 = 3, v = -15/30 = -0.5.
+    t.drag([560, 200], [590, 215], 3).expectState("idle");
+    const cap = t.editor.stroke("bar")!.caps!.end;
+    expect(cap.shape).toBe("custom");
+    if (cap.shape !== "custom") return;
+    expect(cap.points[1]![0]).toBeCloseTo(3, 9);
+    expect(cap.points[1]![1]).toBeCloseTo(-0.5, 9);
+    expect(cap.points[0]).toEqual([1, 1]);
+    expect(t.editor.stroke("bar")!.points).toEqual(scene.strokes[0]!.points);
+    t.editor.undo();
+    const back = t.editor.stroke("bar")!.caps!.end;
+    expect(back.shape === "custom" && back.points).toEqual([[1, 1], [2, 0], [1, -1]]);
+    // Round caps have no such handles.
+    expect(t.editor.capHandles("nope")).toEqual([]);
+    t.editor.setStroke("bar", { end: { shape: "round" } });
+    expect(t.editor.capHandles("bar")).toEqual([]);
   });
 
   it("moving the vase moves its markings with it; dragging one of its points makes them follow by the core's binding", () => {

@@ -33,6 +33,7 @@ pub mod deform;
 pub mod envelope;
 pub mod fit;
 pub mod geometry;
+pub mod hit;
 pub mod insert;
 pub mod mesh;
 pub mod outline;
@@ -53,11 +54,12 @@ pub use scene::{
 pub use kurbo;
 
 pub use bspline::{BSplineCurve, ClampedBasis};
-pub use cap::{CapCurve, End};
+pub use cap::{CapCurve, CapFrame, End};
 pub use closest::{closest_point, ClosestPoint, Feature, FeatureSamples};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use fit::{fit_stroke, Fit, FitError, FitOptions, FitStats, PressureMode, Sample};
 pub use geometry::{mesh_area, painted_area, GeometryOptions, StrokeGeometry};
+pub use hit::HitIndex;
 pub use insert::insert_point;
 pub use mesh::{Mesh, MeshVertex};
 pub use outline::{Outline, OutlinePart, OutlineVertex};

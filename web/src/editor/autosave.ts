@@ -4,7 +4,7 @@
  */
 import { messageOf } from "../util/errors";
 import type { Drawing, Editor, PointAttributes, ViewMode } from "./editor";
-import type { SceneDoc } from "../doc/scene";
+import type { SceneDoc, StrokeDoc } from "../doc/scene";
 
 export const AUTOSAVE_KEY = "xbsc.editor.autosave";
 
@@ -21,18 +21,92 @@ export interface KeyValueStore {
   setItem(key: string, value: string): void;
 }
 
+/**
+ * Where a drawing too big for localStorage goes (IndexedDB in the browser: `ui/bigStore.ts`).
+ * Browsers give localStorage about five million characters; ten thousand strokes take some six.
+ */
+export interface BigStore {
+  get(key: string): Promise<string | null>;
+  set(key: string, value: string): Promise<void>;
+}
+
+/** Texts longer than this go to the big store; localStorage then holds `SPILLED`. */
+export const LOCAL_LIMIT = 4_000_000;
+export const SPILLED = '{"version":1,"in":"big store"}';
+
 export function snapshot(editor: Editor): Saved {
   return { version: 1, drawing: editor.drawing, lastAttributes: editor.lastAttributes, view: editor.view };
+}
+
+/** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
+const strokeText = new WeakMap<StrokeDoc, string>();
+
+/**
+ * `JSON.stringify(saved)`, with each stroke's text kept from the last time: a save after an edit
+ * of one stroke of ten thousand writes one stroke's JSON and joins the others'.
+ */
+export function serialize(saved: Saved): string {
+  const { strokes, ...rest } = saved.drawing.scene;
+  const texts = strokes.map((s) => {
+    let t = strokeText.get(s);
+    if (t === undefined) {
+      t = JSON.stringify(s);
+      strokeText.set(s, t);
+    }
+    return t;
+  });
+  const head = JSON.stringify(rest);
+  const scene = `${head.slice(0, -1)}${head.length > 2 ? "," : ""}"strokes":[${texts.join(",")}]}`;
+  const drawing = `{"scene":${scene},"pending":${JSON.stringify(saved.drawing.pending)}}`;
+  return `{"version":${saved.version},"drawing":${drawing},"lastAttributes":${JSON.stringify(saved.lastAttributes)},"view":${JSON.stringify(saved.view)}}`;
 }
 
 /** Write the editor's state; false (and nothing thrown) when the store refuses, e.g. full. */
 export function save(store: KeyValueStore, editor: Editor): boolean {
   try {
-    store.setItem(AUTOSAVE_KEY, JSON.stringify(snapshot(editor)));
+    store.setItem(AUTOSAVE_KEY, serialize(snapshot(editor)));
     return true;
   } catch {
     return false;
   }
+}
+
+/**
+ * Write the editor's state to localStorage, or, when longer than `LOCAL_LIMIT`, to `big`: the
+ * marker `SPILLED` replaces the local copy only once the big store has the text, so a failure
+ * or a closed page on the way leaves the last complete save readable.
+ */
+export async function saveAnywhere(store: KeyValueStore, big: BigStore | null, editor: Editor, limit = LOCAL_LIMIT): Promise<boolean> {
+  const text = serialize(snapshot(editor));
+  try {
+    if (text.length <= limit || !big) {
+      store.setItem(AUTOSAVE_KEY, text);
+      return true;
+    }
+    await big.set(AUTOSAVE_KEY, text);
+    store.setItem(AUTOSAVE_KEY, SPILLED);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+/** `load`, following the marker to the big store when the drawing is there. */
+export async function loadAnywhere(
+  store: KeyValueStore,
+  big: BigStore | null,
+  validate: (json: string) => SceneDoc,
+): Promise<{ saved: Saved } | { error: string } | null> {
+  let text = store.getItem(AUTOSAVE_KEY);
+  if (text === SPILLED) {
+    try {
+      text = big ? await big.get(AUTOSAVE_KEY) : null;
+    } catch (e) {
+      return { error: `the autosaved drawing could not be read from this browser's IndexedDB: ${messageOf(e)}` };
+    }
+    if (text === null) return { error: "the autosaved drawing was kept in this browser's IndexedDB, and is not there any more" };
+  }
+  return parseSaved(text, validate);
 }
 
 /**
@@ -43,7 +117,10 @@ export function load(
   store: KeyValueStore,
   validate: (json: string) => SceneDoc,
 ): { saved: Saved } | { error: string } | null {
-  const text = store.getItem(AUTOSAVE_KEY);
+  return parseSaved(store.getItem(AUTOSAVE_KEY), validate);
+}
+
+function parseSaved(text: string | null, validate: (json: string) => SceneDoc): { saved: Saved } | { error: string } | null {
   if (text === null) return null;
   try {
     const raw = JSON.parse(text) as Partial<Saved>;
@@ -74,21 +151,39 @@ function isPoint(p: unknown): p is Drawing["pending"][number] {
   return typeof q.x === "number" && Number.isFinite(q.x) && typeof q.y === "number" && Number.isFinite(q.y) && isPair(q.r, "number") && isPair(q.color, "string");
 }
 
+/** How long the drawing rests before it is saved, ms. */
+export const AUTOSAVE_DELAY_MS = 400;
+
 /**
- * Save after every change of the drawing (once per burst of changes, in a microtask) and when
- * the page goes away; a refusal of the store shows on the status line.
+ * Save once the drawing has rested `AUTOSAVE_DELAY_MS` after a change (not during a drag: one
+ * save per gesture, not one per frame), and when the page goes away; a refusal of the store
+ * shows on the status line.
  */
-export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "addEventListener">): void {
-  let queued = false;
-  let savedRevision = -1;
-  editor.subscribe(() => {
-    if (queued || editor.revision === savedRevision) return;
-    queued = true;
-    queueMicrotask(() => {
-      queued = false;
-      savedRevision = editor.revision;
-      if (!save(store, editor)) editor.say("Autosave failed: this browser's storage is full or off", true);
+export function keep(
+  store: KeyValueStore,
+  editor: Editor,
+  page: Pick<Window, "addEventListener" | "setTimeout" | "clearTimeout">,
+  big: BigStore | null = null,
+): void {
+  let timer: number | null = null;
+  let savedRevision = editor.revision;
+  const flush = () => {
+    timer = null;
+    if (editor.revision === savedRevision) return;
+    if (editor.inGesture) {
+      timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
+      return;
+    }
+    savedRevision = editor.revision;
+    void saveAnywhere(store, big, editor).then((ok) => {
+      if (!ok) editor.say("Autosave failed: this browser's storage is full or off", true);
     });
+  };
+  editor.subscribe(() => {
+    if (editor.revision === savedRevision) return;
+    if (timer !== null) page.clearTimeout(timer);
+    timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
   });
-  page.addEventListener("pagehide", () => save(store, editor));
+  // A big drawing's write to IndexedDB may not finish as the page goes; the last one that did stays.
+  page.addEventListener("pagehide", () => void saveAnywhere(store, big, editor));
 }

@@ -5,11 +5,12 @@
  * two radius circles). All curves come from the core through the geometry cache.
  */
 import type { Editor, PointAttributes } from "../editor/editor";
-import type { PointDoc, SceneDoc } from "../doc/scene";
+import type { PointDoc, SceneDoc, StrokeDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
+import { pixelRect, regionScene, replacedStrokes, type Box } from "./regions";
 import { messageOf } from "../util/errors";
-import { handlesShown } from "../editor/hit";
+import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
 
 export const ENVELOPE_COLORS = ["#00e676", "#b040ff"] as const;
@@ -21,6 +22,36 @@ export interface BackgroundImage {
   image: CanvasImageSource & { width: number; height: number };
   name: string;
   opacity: number;
+}
+
+/** A stroke's construction lines as paths, built once per stroke record. */
+interface StrokePaths {
+  envelopes: [Path2D, Path2D];
+  caps: Path2D;
+  skeleton: Path2D;
+}
+
+/** Many strokes' lines merged, one path per colour. */
+interface MergedPaths {
+  strokes: readonly StrokeDoc[];
+  /** The paths of `strokes[0..done]`, built a slice per frame (see `mergedPaths`). */
+  slices: StrokePaths[];
+  done: number;
+}
+
+/**
+ * Time a frame spends building the merged paths of strokes it has no geometry for yet, ms: a
+ * scene of ten thousand strokes opens and draws its lines over some frames, never in one long
+ * task.
+ */
+const SLICE_BUDGET_MS = 12;
+const SLICE_STROKES = 100;
+
+function polylinePath(points: Float64Array, into = new Path2D()): Path2D {
+  if (points.length < 4) return into;
+  into.moveTo(points[0]!, points[1]!);
+  for (let i = 2; i + 1 < points.length; i += 2) into.lineTo(points[i]!, points[i + 1]!);
+  return into;
 }
 
 /** Time budget of the diffusion solver per animation frame, ms. */
@@ -37,15 +68,27 @@ const SETTLE_MS = 250;
 export class Stage {
   readonly geometry: GeometryCache;
   background: BackgroundImage | null = null;
-  /** Frame times (ms, from input to drawn) of the last frames, for the e2e measurement. */
+  /** Frame times (ms, from input to painted) of the last frames, for the e2e measurement. */
   readonly frameTimes: number[] = [];
   /** For each edit the diffused view showed: ms from the edit to its first diffused picture. */
   readonly diffusionLatencies: number[] = [];
+  /** When each flat or diffused picture went on screen, and at what scale (the e2e measurement). */
+  readonly pictureLog: Array<{ mode: "flat" | "diffused"; scale: number; at: number }> = [];
 
   private readonly ctx: CanvasRenderingContext2D;
+  private readonly paths = new WeakMap<StrokeDoc, StrokePaths | null>();
+  /** The construction lines of the strokes no one is editing, merged (see `draw`). */
+  private merged: MergedPaths | null = null;
+  /** Those lines drawn into a bitmap, with what they were drawn for (see `drawLayer`). */
+  private layer: { canvas: HTMLCanvasElement; merged: MergedPaths; slices: number; zoom: number; x: number; y: number; dpr: number; margin: number } | null = null;
+  /** When the camera last changed: a scaled or uncovered layer is redrawn once it rests. */
+  private lastCamera = { zoom: NaN, x: NaN, y: NaN, at: 0 };
+  private layerTimer: ReturnType<typeof setTimeout> | null = null;
   private readonly picture: HTMLCanvasElement;
-  /** What the picture canvas holds: mode, revision and scale it was made for. */
-  private pictureKey = "";
+  /** The flat picture, and the scene and scale it shows (kept across view switches). */
+  private readonly flatPicture: HTMLCanvasElement;
+  private flatShown: { scene: SceneDoc; scale: number } | null = null;
+  private readonly boxes = new WeakMap<StrokeDoc, Box | null>();
   private pictureMode: string | null = null;
   private lastRevision = -1;
   private reportedError: Error | null = null;
@@ -56,6 +99,9 @@ export class Stage {
   private diffusion: DiffusionView | null = null;
   private diffusionScene: SceneDoc | null = null;
   private diffusionConverged = false;
+  /** The view last drawn, and the view whose first picture is still a preview (see `pictureScale`). */
+  private lastView: string | null = null;
+  private previewing: string | null = null;
   private dirty = true;
   private dirtySince = 0;
   private frame = 0;
@@ -70,7 +116,8 @@ export class Stage {
     if (!ctx) throw new Error("This browser gives no 2D canvas context");
     this.ctx = ctx;
     this.picture = document.createElement("canvas");
-    this.geometry = new GeometryCache(core);
+    this.flatPicture = document.createElement("canvas");
+    this.geometry = editor.geometry ?? new GeometryCache(core);
     editor.subscribe(() => {
       if (editor.revision !== this.lastRevision) {
         this.lastRevision = editor.revision;
@@ -96,12 +143,16 @@ export class Stage {
     );
   }
 
-  /** The scale the pictures are made at now: reduced while the user edits. */
+  /**
+   * The scale the pictures are made at now: reduced while the user edits, and for the first
+   * picture after a switch to the flat or diffused view (so that one shows at once; the
+   * full-resolution one follows on the next frames).
+   */
   private pictureScale(): number {
     // Only a gesture in progress (a drag whose pointer moved within SETTLE_MS) keeps the
     // preview scale: once it ends, or the pointer rests, the full-resolution picture follows.
     const editing = this.editor.inGesture && performance.now() - this.lastChange < SETTLE_MS;
-    if (!editing) return 1;
+    if (!editing && this.previewing !== this.editor.view) return 1;
     const { width, height } = this.editor.visibleScene.canvas;
     return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
   }
@@ -131,14 +182,25 @@ export class Stage {
   private tick(): void {
     this.frame = 0;
     let again = false;
+    if (this.editor.view !== this.lastView) {
+      this.lastView = this.editor.view;
+      this.previewing = this.editor.view === "construction" ? null : this.editor.view;
+    }
     if (this.editor.view === "diffused") again = this.stepDiffusion();
     if (this.dirty || again) {
       const started = this.dirtySince;
       this.dirty = false;
       this.draw();
       if (started) {
-        this.frameTimes.push(performance.now() - started);
-        if (this.frameTimes.length > 600) this.frameTimes.shift();
+        // Measured by a message posted now: it runs after this frame's task, once the browser
+        // has painted (the canvas's drawing is rasterised then, on this thread).
+        const channel = new MessageChannel();
+        channel.port1.onmessage = () => {
+          this.frameTimes.push(performance.now() - started);
+          if (this.frameTimes.length > 600) this.frameTimes.shift();
+          channel.port1.close();
+        };
+        channel.port2.postMessage(null);
       }
       this.dirtySince = 0;
     }
@@ -172,13 +234,18 @@ export class Stage {
       const fresh = this.shownRevision !== this.editor.revision;
       this.diffusionConverged = view.step(DIFFUSION_BUDGET_MS);
       this.putPicture(view.pixels(), view.width, view.height);
+      this.logPicture("diffused", view.scale);
       if (fresh) {
         this.shownRevision = this.editor.revision;
         this.diffusionLatencies.push(performance.now() - this.lastChange);
         if (this.diffusionLatencies.length > 600) this.diffusionLatencies.shift();
       }
       this.pictureMode = "diffused";
-      this.pictureKey = "";
+      if (this.previewing === "diffused" && (this.diffusionConverged || view.scale === 1)) {
+        // The preview after the switch has converged: the full resolution next.
+        this.previewing = null;
+        if (view.scale < 1) return true;
+      }
       return !this.diffusionConverged;
     } catch (e) {
       this.onError(messageOf(e));
@@ -194,26 +261,103 @@ export class Stage {
     this.diffusionScene = null;
   }
 
-  private putPicture(pixels: Uint8ClampedArray, width: number, height: number): void {
-    if (this.picture.width !== width || this.picture.height !== height) {
-      this.picture.width = width;
-      this.picture.height = height;
+  private logPicture(mode: "flat" | "diffused", scale: number): void {
+    this.pictureLog.push({ mode, scale, at: performance.now() });
+    if (this.pictureLog.length > 600) this.pictureLog.shift();
+  }
+
+  private putPicture(pixels: Uint8ClampedArray, width: number, height: number, into = this.picture): void {
+    if (into.width !== width || into.height !== height) {
+      into.width = width;
+      into.height = height;
     }
-    const ctx = this.picture.getContext("2d");
+    const ctx = into.getContext("2d");
     if (!ctx) return;
     ctx.putImageData(new ImageData(new Uint8ClampedArray(pixels), width, height), 0, 0);
   }
 
+  /** The canvas box of a stroke's outline (the core's polylines), null if it paints nothing or fails. */
+  private boxOf(scene: SceneDoc, stroke: StrokeDoc): Box | null {
+    const known = this.boxes.get(stroke);
+    if (known !== undefined) return known;
+    const g = this.geometry.get(scene, stroke);
+    let box: Box | null = null;
+    if (!(g instanceof Error)) {
+      const b = { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+      for (const line of [g.envelopes[0], g.envelopes[1], g.caps[0], g.caps[1]]) {
+        for (let i = 0; i + 1 < line.length; i += 2) {
+          b.minX = Math.min(b.minX, line[i]!);
+          b.maxX = Math.max(b.maxX, line[i]!);
+          b.minY = Math.min(b.minY, line[i + 1]!);
+          b.maxY = Math.max(b.maxY, line[i + 1]!);
+        }
+      }
+      if (b.minX <= b.maxX) box = b;
+    }
+    this.boxes.set(stroke, box);
+    return box;
+  }
+
+  /**
+   * After an edit that replaced some strokes of the full-resolution flat picture's scene, render
+   * only the rectangle they touch (before and after; `regions.ts`) and put it in place. False
+   * when that does not apply (strokes added, removed or reordered, a geometry error, or a
+   * rectangle of more than half the canvas): then the whole picture is rendered.
+   */
+  private renderFlatRegion(before: SceneDoc, after: SceneDoc): boolean {
+    const pairs = replacedStrokes(before, after);
+    if (!pairs) return false;
+    const boxes: Box[] = [];
+    for (const [a, b] of pairs) {
+      for (const [scene, s] of [[before, a], [after, b]] as const) {
+        const g = this.geometry.get(scene, s);
+        if (g instanceof Error) return false;
+        const box = this.boxOf(scene, s);
+        if (box) boxes.push(box);
+      }
+    }
+    const { width, height } = after.canvas;
+    // Anti-aliasing reaches a pixel beyond an outline.
+    const rect = pixelRect(boxes, 2, width, height);
+    if (rect && rect.width * rect.height > (width * height) / 2) return false;
+    if (rect) {
+      this.geometry.prefetch(after, after.strokes);
+      const sub = regionScene(after, rect, (s) => this.boxOf(after, s));
+      const picture = this.core.render(sub, "flat", 1);
+      const ctx = this.flatPicture.getContext("2d");
+      if (!ctx) return false;
+      ctx.putImageData(new ImageData(new Uint8ClampedArray(picture.pixels), rect.width, rect.height), rect.x, rect.y);
+    }
+    this.flatShown = { scene: after, scale: 1 };
+    this.logPicture("flat", 1);
+    return true;
+  }
+
   private ensureFlatPicture(): boolean {
     const editor = this.editor;
-    const scale = this.pictureScale();
-    const key = `flat ${editor.revision} ${scale}`;
-    if (this.pictureKey === key) return true;
+    const scene = editor.visibleScene;
+    const shown = this.flatShown;
+    if (shown && shown.scene === scene && (shown.scale === 1 || shown.scale === this.pictureScale())) {
+      if (shown.scale === 1 && this.previewing === "flat") this.previewing = null;
+      return true;
+    }
     try {
-      const picture = this.core.render(editor.visibleScene, "flat", scale);
-      this.putPicture(picture.pixels, picture.width, picture.height);
+      if (shown && shown.scale === 1 && this.renderFlatRegion(shown.scene, scene)) {
+        this.pictureMode = "flat";
+        if (this.previewing === "flat") this.previewing = null;
+        return true;
+      }
+      const scale = this.pictureScale();
+      const picture = this.core.render(scene, "flat", scale);
+      this.putPicture(picture.pixels, picture.width, picture.height, this.flatPicture);
+      this.flatShown = { scene, scale };
+      this.logPicture("flat", scale);
       this.pictureMode = "flat";
-      this.pictureKey = key;
+      if (this.previewing === "flat") {
+        // The first picture after the switch is on screen: the full-resolution one next frame.
+        this.previewing = null;
+        if (scale < 1) this.invalidate();
+      }
       return true;
     } catch (e) {
       this.onError(messageOf(e));
@@ -236,7 +380,7 @@ export class Stage {
     ctx.fillStyle = scene.canvas.background ?? "#ffffff";
     ctx.fillRect(0, 0, width, height);
     const view = editor.view;
-    if (view === "flat" && this.ensureFlatPicture()) ctx.drawImage(this.picture, 0, 0, width, height);
+    if (view === "flat" && this.ensureFlatPicture()) ctx.drawImage(this.flatPicture, 0, 0, width, height);
     if (view === "diffused" && this.pictureMode === "diffused") ctx.drawImage(this.picture, 0, 0, width, height);
 
     ctx.save();
@@ -254,14 +398,25 @@ export class Stage {
     // the flat or diffused picture (so that one can trace the picture against it).
     if (this.background) this.drawBackground(this.background, width, height);
 
-    for (const stroke of scene.strokes) {
-      const selected = editor.selection.has(stroke.id);
-      if (view === "construction" || selected) this.drawStrokeLines(scene, stroke, px, selected);
+    // The lines: in the construction view every stroke's. The strokes that may change from one
+    // frame to the next (the selected ones and their markings) are drawn one by one on top;
+    // the others are one merged path per colour, drawn into a bitmap layer that is redrawn
+    // only when one of them changes, or once the camera rests after a zoom or a pan beyond the
+    // layer's margin. Each stroke's paths are built once per record (records are immutable).
+    if (view === "construction") {
+      const active = this.activeStrokes();
+      this.drawLayer(scene, scene.strokes.filter((s) => !active.has(s.id)), dpr);
+      ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x, dpr * y);
+      for (const stroke of scene.strokes) if (active.has(stroke.id)) this.drawStrokeLines(scene, stroke, px, true);
+    } else {
+      for (const stroke of scene.strokes) if (editor.selection.has(stroke.id)) this.drawStrokeLines(scene, stroke, px, true);
     }
     for (const stroke of scene.strokes) {
+      if (!handlesShown(editor, stroke.id)) continue;
       const selected = editor.selection.has(stroke.id);
-      if (handlesShown(editor, stroke.id)) stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
+      stroke.points.forEach((p, i) => this.drawHandle(p, px, selected, stroke.id, i));
     }
+    for (const id of editor.selection) this.drawCapHandles(id, px);
     this.drawPending(editor.pending, px);
     const placement = editor.placement;
     if (placement && !placement.editing) this.drawPreview(placement.x, placement.y, placement.attrs, px);
@@ -314,39 +469,188 @@ export class Stage {
     ctx.globalAlpha = 1;
   }
 
-  private drawStrokeLines(scene: SceneDoc, stroke: SceneDoc["strokes"][number], px: number, selected: boolean): void {
-    const ctx = this.ctx;
+  /** The selected strokes and their markings (they follow every edit of a parent). */
+  private activeStrokes(): Set<string> {
+    const editor = this.editor;
+    const active = new Set(editor.selection);
+    if (editor.selection.size > 0) {
+      // Markings of markings too: repeat until nothing is added (chains are short).
+      for (let grew = true; grew; ) {
+        grew = false;
+        for (const s of editor.scene.strokes) {
+          if (s.parent !== undefined && active.has(s.parent) && !active.has(s.id)) {
+            active.add(s.id);
+            grew = true;
+          }
+        }
+      }
+    }
+    return active;
+  }
+
+  /** The stroke's paths from the core's geometry, once per record; null (reported) on failure. */
+  private pathsOf(scene: SceneDoc, stroke: StrokeDoc): StrokePaths | null {
+    const known = this.paths.get(stroke);
+    if (known !== undefined) return known;
     const g = this.geometry.get(scene, stroke);
+    let out: StrokePaths | null = null;
     if (g instanceof Error) {
       // Once per failure (the cache keeps the error object), not once per frame.
       if (g !== this.reportedError) {
         this.reportedError = g;
         queueMicrotask(() => this.onError(g.message));
       }
-      return;
+    } else {
+      const caps = polylinePath(g.caps[1], polylinePath(g.caps[0]));
+      out = { envelopes: [polylinePath(g.envelopes[0]), polylinePath(g.envelopes[1])], caps, skeleton: polylinePath(g.skeleton) };
     }
-    const line = (points: Float64Array, color: string, widthPx: number, halo: boolean) => {
-      if (points.length < 4) return;
-      ctx.beginPath();
-      ctx.moveTo(points[0]!, points[1]!);
-      for (let i = 2; i + 1 < points.length; i += 2) ctx.lineTo(points[i]!, points[i + 1]!);
-      if (halo) {
-        ctx.strokeStyle = "rgba(0,0,0,0.6)";
-        ctx.lineWidth = (widthPx + 2) * px;
-        ctx.stroke();
+    this.paths.set(stroke, out);
+    return out;
+  }
+
+  /**
+   * The lines of `strokes` through the layer: a bitmap of the viewport and a margin of half of
+   * it on every side, drawn at one camera. A pan within the margin moves the bitmap, a zoom
+   * scales it; once the camera has rested `SETTLE_MS` it is drawn afresh at the new camera.
+   * Leaves the context's transform at the identity.
+   */
+  private drawLayer(scene: SceneDoc, strokes: readonly StrokeDoc[], dpr: number): void {
+    const ctx = this.ctx;
+    const { zoom, x, y } = this.editor.camera;
+    const now = performance.now();
+    const c = this.lastCamera;
+    if (c.zoom !== zoom || c.x !== x || c.y !== y) this.lastCamera = { zoom, x, y, at: now };
+    const merged = this.mergedPaths(scene, strokes);
+    const w = this.canvas.width;
+    const h = this.canvas.height;
+    let layer = this.layer;
+    const k = layer ? zoom / layer.zoom : 1;
+    // Where the layer's origin lands on the canvas (device pixels), and whether it covers it.
+    const ox = layer ? dpr * (x - k * layer.x) - k * layer.margin : 0;
+    const oy = layer ? dpr * (y - k * layer.y) - k * layer.margin : 0;
+    const covers = layer !== null && ox <= 0 && oy <= 0 && ox + k * layer.canvas.width >= w && oy + k * layer.canvas.height >= h;
+    const exact = layer !== null && layer.merged === merged && layer.dpr === dpr && k === 1 && covers;
+    const resting = now - this.lastCamera.at >= SETTLE_MS;
+    const usable = layer !== null && layer.merged === merged && layer.dpr === dpr && (exact || !resting);
+    if (!usable) {
+      layer = this.renderLayer(merged, zoom, x, y, dpr, w, h);
+    } else if (!exact) {
+      // Scaled or uncovered: good enough while the camera moves; drawn afresh once it rests.
+      if (this.layerTimer) clearTimeout(this.layerTimer);
+      this.layerTimer = setTimeout(() => {
+        this.layerTimer = null;
+        this.invalidate();
+      }, SETTLE_MS + 10);
+    }
+    const l = layer!;
+    if (l.slices < merged.slices.length) this.drawSlices(l);
+    const kk = zoom / l.zoom;
+    ctx.setTransform(kk, 0, 0, kk, dpr * (x - kk * l.x) - kk * l.margin, dpr * (y - kk * l.y) - kk * l.margin);
+    ctx.drawImage(l.canvas, 0, 0);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+  }
+
+  private renderLayer(merged: MergedPaths, zoom: number, x: number, y: number, dpr: number, w: number, h: number) {
+    const margin = Math.round(Math.max(w, h) / 2);
+    const canvas = this.layer?.canvas ?? document.createElement("canvas");
+    if (canvas.width !== w + 2 * margin || canvas.height !== h + 2 * margin) {
+      canvas.width = w + 2 * margin;
+      canvas.height = h + 2 * margin;
+    }
+    const ctx = canvas.getContext("2d");
+    if (ctx) {
+      ctx.setTransform(1, 0, 0, 1, 0, 0);
+      ctx.clearRect(0, 0, canvas.width, canvas.height);
+    }
+    this.layer = { canvas, merged, slices: 0, zoom, x, y, dpr, margin };
+    this.drawSlices(this.layer);
+    return this.layer;
+  }
+
+  /** Stroke onto the layer the slices of its merged paths it does not hold yet. */
+  private drawSlices(layer: NonNullable<Stage["layer"]>): void {
+    const ctx = layer.canvas.getContext("2d");
+    if (!ctx) return;
+    const { zoom, x, y, dpr, margin } = layer;
+    ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x + margin, dpr * y + margin);
+    // One device pixel wide and without halos: the rasteriser's fast path for thin lines
+    // (a 1.75 px line costs it some twenty times as much), and a calm picture of many strokes.
+    ctx.lineWidth = 1 / (dpr * zoom);
+    ctx.lineJoin = "miter";
+    ctx.lineCap = "butt";
+    for (const slice of layer.merged.slices.slice(layer.slices)) {
+      for (const [path, color] of [
+        [slice.envelopes[0], ENVELOPE_COLORS[0]],
+        [slice.envelopes[1], ENVELOPE_COLORS[1]],
+        [slice.caps, CAP_COLOR],
+        [slice.skeleton, SKELETON_COLOR],
+      ] as const) {
+        ctx.strokeStyle = color;
+        ctx.stroke(path);
       }
-      ctx.strokeStyle = color;
-      ctx.lineWidth = widthPx * px;
-      ctx.stroke();
-    };
+    }
+    layer.slices = layer.merged.slices.length;
+  }
+
+  /** Whether the construction lines of every stroke are drawn (none waits for a later frame). */
+  get linesComplete(): boolean {
+    const m = this.merged;
+    return this.editor.view !== "construction" || (m !== null && m.done === m.strokes.length && this.layer?.slices === m.slices.length);
+  }
+
+  /** Lines of `strokes` in one path per colour, kept while the same records come back. */
+  private mergedPaths(scene: SceneDoc, strokes: readonly StrokeDoc[]): MergedPaths {
+    const m = this.merged;
+    const same = m !== null && m.strokes.length === strokes.length && m.strokes.every((s, i) => s === strokes[i]);
+    const merged = same ? m : { strokes, slices: [], done: 0 };
+    this.merged = merged;
+    // Slices of strokes, each one merged path per colour, until the frame's budget is spent:
+    // the geometry of strokes not seen before comes from the core a slice at a time.
+    const started = performance.now();
+    while (merged.done < strokes.length && performance.now() - started < SLICE_BUDGET_MS) {
+      const part = strokes.slice(merged.done, merged.done + SLICE_STROKES);
+      this.geometry.prefetch(scene, part);
+      const slice: StrokePaths = { envelopes: [new Path2D(), new Path2D()], caps: new Path2D(), skeleton: new Path2D() };
+      for (const stroke of part) {
+        const p = this.pathsOf(scene, stroke);
+        if (!p) continue;
+        slice.envelopes[0].addPath(p.envelopes[0]);
+        slice.envelopes[1].addPath(p.envelopes[1]);
+        slice.caps.addPath(p.caps);
+        slice.skeleton.addPath(p.skeleton);
+      }
+      merged.slices.push(slice);
+      merged.done += part.length;
+    }
+    if (merged.done < strokes.length) this.invalidate();
+    return merged;
+  }
+
+  private drawStrokeLines(scene: SceneDoc, stroke: StrokeDoc, px: number, selected: boolean): void {
+    const p = this.pathsOf(scene, stroke);
+    if (!p) return;
+    this.strokePaths(p, selected ? 2.5 : 1.75, px);
+  }
+
+  /** Each path under a dark halo, in the paper's colours: envelopes green and purple, caps red, skeleton white. */
+  private strokePaths(p: StrokePaths, widthPx: number, px: number): void {
+    const ctx = this.ctx;
     ctx.lineJoin = "round";
     ctx.lineCap = "round";
-    const w = selected ? 2.5 : 1.75;
-    line(g.envelopes[0], ENVELOPE_COLORS[0], w, true);
-    line(g.envelopes[1], ENVELOPE_COLORS[1], w, true);
-    line(g.caps[0], CAP_COLOR, w, true);
-    line(g.caps[1], CAP_COLOR, w, true);
-    line(g.skeleton, SKELETON_COLOR, w, true);
+    const lines: Array<[Path2D, string]> = [
+      [p.envelopes[0], ENVELOPE_COLORS[0]],
+      [p.envelopes[1], ENVELOPE_COLORS[1]],
+      [p.caps, CAP_COLOR],
+      [p.skeleton, SKELETON_COLOR],
+    ];
+    ctx.strokeStyle = "rgba(0,0,0,0.6)";
+    ctx.lineWidth = (widthPx + 2) * px;
+    for (const [path] of lines) ctx.stroke(path);
+    ctx.lineWidth = widthPx * px;
+    for (const [path, color] of lines) {
+      ctx.strokeStyle = color;
+      ctx.stroke(path);
+    }
   }
 
   private drawHandle(p: PointDoc, px: number, selected: boolean, stroke: string | null, index: number): void {
@@ -376,6 +680,43 @@ export class Stage {
     ctx.strokeStyle = "#000000";
     ctx.lineWidth = px;
     ctx.stroke();
+  }
+
+  /** A selected stroke's custom cap points: diamonds joined by the cap's control polygon. */
+  private drawCapHandles(id: string, px: number): void {
+    const handles = this.editor.capHandles(id);
+    if (handles.length === 0) return;
+    const ctx = this.ctx;
+    const g = this.geometry.get(this.editor.scene, this.editor.stroke(id)!);
+    for (const end of [0, 1] as const) {
+      const mine = handles.filter((h) => h.end === end);
+      if (mine.length === 0 || g instanceof Error) continue;
+      // From side 1's envelope end through the points to side 2's, as the cap's B-spline.
+      const cap = g.caps[end];
+      ctx.beginPath();
+      ctx.moveTo(cap[0]!, cap[1]!);
+      for (const h of mine) ctx.lineTo(h.x, h.y);
+      ctx.lineTo(cap[cap.length - 2]!, cap[cap.length - 1]!);
+      ctx.setLineDash([3 * px, 3 * px]);
+      ctx.strokeStyle = "rgba(255, 120, 120, 0.9)";
+      ctx.lineWidth = px;
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+    const size = CAP_HANDLE_PX * 0.75 * px;
+    for (const h of handles) {
+      ctx.beginPath();
+      ctx.moveTo(h.x, h.y - size);
+      ctx.lineTo(h.x + size, h.y);
+      ctx.lineTo(h.x, h.y + size);
+      ctx.lineTo(h.x - size, h.y);
+      ctx.closePath();
+      ctx.fillStyle = CAP_COLOR;
+      ctx.fill();
+      ctx.strokeStyle = "#ffffff";
+      ctx.lineWidth = px;
+      ctx.stroke();
+    }
   }
 
   private drawPending(points: readonly PointDoc[], px: number): void {
