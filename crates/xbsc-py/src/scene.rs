@@ -424,6 +424,7 @@ impl PyScene {
         let scene = xbsc::Scene {
             canvas: self.canvas.clone(),
             strokes,
+            animation: None,
         };
         if let Err(found) = scene.validate() {
             errors.extend(found.into_vec());

@@ -99,6 +99,7 @@ mod tests {
                 diffusion: DiffusionExtent::Strokes,
             },
             strokes,
+            animation: None,
         }
     }
 

@@ -26,6 +26,7 @@
 //!
 //! Freehand input: [`fit::fit_stroke`] fits pen, touch or mouse samples into a stroke.
 
+pub mod animation;
 pub mod bspline;
 pub mod cap;
 pub mod closest;

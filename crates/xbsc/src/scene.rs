@@ -6,7 +6,7 @@
 //! `MIN_DEGREE..=MAX_DEGREE`, unique non-empty ids and an acyclic `parent` relation. A model
 //! built in code can be checked the same way with [`Scene::validate`].
 
-mod error;
+pub(crate) mod error;
 pub(crate) mod json;
 pub(crate) mod read;
 pub(crate) mod validate;
@@ -16,8 +16,12 @@ pub use error::{SceneError, SceneErrors};
 
 /// The value of the `format` field of every scene file.
 pub const FORMAT_NAME: &str = "xbsc";
-/// The version of the scene format this crate reads and writes.
-pub const FORMAT_VERSION: u32 = 1;
+/// The version of the scene format this crate writes, and the newest it reads.
+pub const FORMAT_VERSION: u32 = 2;
+/// The oldest version this crate reads: a version 1 file reads exactly as it always did.
+pub const MIN_FORMAT_VERSION: u32 = 1;
+/// The version that added `animation` (version 2 is version 1 plus `animation`).
+pub const ANIMATION_VERSION: u32 = 2;
 
 /// The smallest and largest B-spline degree a stroke may have.
 pub const MIN_DEGREE: usize = 1;
@@ -229,10 +233,12 @@ impl Stroke {
 pub struct Scene {
     pub canvas: Canvas,
     pub strokes: Vec<Stroke>,
+    /// Keys on a timeline (format version 2); `None` for a still scene.
+    pub animation: Option<crate::animation::Animation>,
 }
 
 impl Scene {
-    /// Reads and validates a scene file (format version 1, `docs/FORMAT.md`).
+    /// Reads and validates a scene file (format version 1 or 2, `docs/FORMAT.md`).
     ///
     /// On failure, every error found, each naming where it is (`strokes[2].points[1].r[0]`);
     /// nothing is repaired or guessed.

@@ -67,6 +67,7 @@ fn scene(stroke: Stroke) -> Scene {
     Scene {
         canvas,
         strokes: vec![stroke],
+        animation: None,
     }
 }
 

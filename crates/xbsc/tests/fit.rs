@@ -194,6 +194,7 @@ fn round_trip_spaced(name: &str, original: &Stroke, noise: f64, spacing: f64) ->
             diffusion: Default::default(),
         },
         strokes: vec![fit.stroke.clone()],
+        animation: None,
     };
     scene.validate().unwrap();
     count

@@ -129,6 +129,7 @@ fn assert_valid(stroke: &xbsc::Stroke) {
             diffusion: Default::default(),
         },
         strokes: vec![stroke.clone()],
+        animation: None,
     };
     scene.validate().unwrap();
     assert!(stroke.points.len() > stroke.degree);

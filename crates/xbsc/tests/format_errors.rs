@@ -108,18 +108,27 @@ fn the_top_level_must_be_an_object() {
 fn wrong_format_and_version() {
     let found = errors_of(&with(valid(), |v| v["format"] = json!("svg")));
     assert_single(&found, "format", &["\"xbsc\"", "got a string \"svg\""]);
-    let found = errors_of(&with(valid(), |v| v["version"] = json!(2)));
-    assert_single(
-        &found,
-        "version",
-        &["unsupported version 2", "reads version 1"],
-    );
+    for version in [json!(3), json!(0), json!(1.5)] {
+        let found = errors_of(&with(valid(), |v| v["version"] = version.clone()));
+        assert_single(
+            &found,
+            "version",
+            &[
+                &format!("unsupported version {}", version.as_f64().unwrap()),
+                "reads versions 1 to 2",
+            ],
+        );
+    }
     let found = errors_of(&with(valid(), |v| v["version"] = json!("1")));
     assert_single(
         &found,
         "version",
-        &["expected the number 1, got a string \"1\""],
+        &["expected a version number (1 to 2), got a string \"1\""],
     );
+    // Version 2 is version 1 plus `animation`: the same scene reads the same in both.
+    let v1 = Scene::from_json_str(&valid().to_string()).unwrap();
+    let v2 = Scene::from_json_str(&with(valid(), |v| v["version"] = json!(2)).to_string()).unwrap();
+    assert_eq!(v1, v2);
 }
 
 #[test]
@@ -650,6 +659,17 @@ fn validate_catches_what_only_code_can_build() {
     assert!(found
         .iter()
         .any(|l| l.starts_with("strokes[0].caps.end.length: ")));
+}
+
+#[test]
+fn an_unknown_field_with_a_newline_in_its_name_is_one_line() {
+    let text = valid().to_string().replace("\"canvas\"", "\"c\\nvas\"");
+    let found = errors(&text);
+    assert!(
+        found[0].starts_with("[\"c\\nvas\"]: unknown field `c\\nvas`"),
+        "{found:#?}"
+    );
+    assert!(found.iter().all(|line| !line.contains('\n')), "{found:#?}");
 }
 
 #[test]

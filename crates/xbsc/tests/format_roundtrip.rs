@@ -116,7 +116,11 @@ fn scene() -> impl Strategy<Value = Scene> {
             for i in 1..strokes.len() {
                 strokes[i].parent = Some(strokes[0].id.clone());
             }
-            Scene { canvas, strokes }
+            Scene {
+                canvas,
+                strokes,
+                animation: None,
+            }
         })
 }
 
@@ -165,6 +169,7 @@ fn sample_scene() -> Scene {
             points: vec![point(0.0), point(10.0), point(20.0), point(30.5)],
             parent: None,
         }],
+        animation: None,
     }
 }
 
@@ -179,6 +184,7 @@ fn defaults_are_left_out_and_points_are_one_line_each() {
         "parent",
         "diffusion",
         "length",
+        "animation",
     ] {
         assert!(
             !text.contains(absent),
@@ -190,7 +196,7 @@ fn defaults_are_left_out_and_points_are_one_line_each() {
         "degree is always written:\n{text}"
     );
     assert!(
-        text.starts_with("{\n  \"format\": \"xbsc\",\n  \"version\": 1,\n"),
+        text.starts_with("{\n  \"format\": \"xbsc\",\n  \"version\": 2,\n"),
         "{text}"
     );
     assert!(

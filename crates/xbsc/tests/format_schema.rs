@@ -1,5 +1,6 @@
-//! Scene format v1: the JSON Schema and the reader agree. Every example scene passes both and
-//! round-trips; a corpus of broken scenes fails both.
+//! Scene format v1 and v2: the JSON Schemas and the reader agree. Every example scene passes
+//! both and round-trips; a corpus of broken scenes fails both. The version 1 schema stays as
+//! it was: every version 1 example still passes it.
 
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -9,8 +10,13 @@ fn repository_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// The schema of the newest version, which reads every version.
 fn schema_validator() -> jsonschema::Validator {
-    let path = repository_root().join("schema/xbsc-scene-v1.schema.json");
+    schema_validator_of(2)
+}
+
+fn schema_validator_of(version: u32) -> jsonschema::Validator {
+    let path = repository_root().join(format!("schema/xbsc-scene-v{version}.schema.json"));
     let text = std::fs::read_to_string(&path).expect("the schema file");
     let schema: Value = serde_json::from_str(&text).expect("the schema is JSON");
     jsonschema::draft202012::new(&schema).expect("the schema is a valid draft 2020-12 schema")
@@ -52,6 +58,14 @@ fn every_example_passes_the_schema_and_the_reader_and_round_trips() {
             path.display(),
             errors.join("\n")
         );
+        if document["version"] == json!(1) {
+            let errors = schema_errors(&schema_validator_of(1), &document);
+            assert!(
+                errors.is_empty(),
+                "{} fails the version 1 schema",
+                path.display()
+            );
+        }
         let scene = Scene::from_json_str(&text)
             .unwrap_or_else(|e| panic!("{} fails the reader:\n{e}", path.display()));
         let written = scene.to_json_string();
@@ -134,7 +148,14 @@ fn schema_and_reader_reject_the_same_broken_scenes() {
     let p = ["strokes", "0", "points", "1"];
     let cases: Vec<(&str, Edit)> = vec![
         ("wrong format", Box::new(set(&["format"], json!("svg")))),
-        ("wrong version", Box::new(set(&["version"], json!(2)))),
+        ("wrong version", Box::new(set(&["version"], json!(3)))),
+        (
+            "animation in version 1",
+            Box::new(set(
+                &["animation"],
+                json!({ "fps": 24, "duration": 1, "tracks": [] }),
+            )),
+        ),
         ("unknown top field", Box::new(set(&["title"], json!("x")))),
         ("no canvas", Box::new(remove(&[], "canvas"))),
         ("no strokes", Box::new(remove(&[], "strokes"))),
@@ -323,6 +344,116 @@ fn schema_and_reader_reject_the_same_broken_scenes() {
     }
 }
 
+/// A valid version 2 scene: `full()` with an animation using every kind of track.
+fn animated_full() -> Value {
+    let mut document = full();
+    document["$schema"] = json!("../schema/xbsc-scene-v2.schema.json");
+    document["version"] = json!(2);
+    document["animation"] = json!({
+        "fps": 24, "duration": 2, "loop": true,
+        "tracks": [
+            { "strokes": ["body"], "deform": "squash-stretch", "axis": "x", "pivot": [100, 50],
+              "mode": "skeleton", "method": "anneal", "iterations": 10, "rate": 0.1, "seed": 3, "area": "mesh",
+              "lock": [{ "stroke": "body", "point": 0, "side": 1 }], "fix": [{ "stroke": "body", "point": 2 }],
+              "keys": [{ "time": 0, "value": 1, "easing": "ease-in-out" }, { "time": 1, "value": 0.6, "easing": [0.3, -0.4, 0.7, 1.5] }, { "time": 2, "value": 1 }] },
+            { "stroke": "mark", "point": 1, "property": "y", "keys": [{ "time": 0, "value": 50, "easing": "hold" }, { "time": 1, "value": 55 }] },
+            { "stroke": "mark", "point": 0, "property": "color1", "keys": [{ "time": 0, "value": "#ff0000" }, { "time": 2, "value": "#0000ff80" }] },
+            { "stroke": "body", "property": "capStartLength", "keys": [{ "time": 0.5, "value": 2 }, { "time": 1.5, "value": 3 }] }
+        ]
+    });
+    document
+}
+
+#[test]
+fn the_animated_scene_passes_both_and_round_trips() {
+    let document = animated_full();
+    assert_eq!(
+        schema_errors(&schema_validator(), &document),
+        Vec::<String>::new()
+    );
+    let scene = Scene::from_json_str(&document.to_string()).unwrap();
+    let written = scene.to_json_string();
+    let rewritten: Value = serde_json::from_str(&written).unwrap();
+    assert!(
+        schema_errors(&schema_validator(), &rewritten).is_empty(),
+        "{written}"
+    );
+    assert_eq!(Scene::from_json_str(&written).unwrap(), scene);
+    // The version 1 schema knows no animation.
+    assert!(!schema_errors(&schema_validator_of(1), &document).is_empty());
+}
+
+#[test]
+fn schema_and_reader_reject_the_same_broken_animations() {
+    let validator = schema_validator();
+    let cases: Vec<(&str, Edit)> = vec![
+        ("fps 0", Box::new(set(&["animation", "fps"], json!(0)))),
+        ("no tracks", Box::new(remove(&["animation"], "tracks"))),
+        (
+            "easing with 3 numbers",
+            Box::new(set(
+                &["animation", "tracks", "0", "keys", "0", "easing"],
+                json!([0.4, 0, 1]),
+            )),
+        ),
+        (
+            "unknown property",
+            Box::new(set(
+                &["animation", "tracks", "1", "property"],
+                json!("radius"),
+            )),
+        ),
+        (
+            "negative time",
+            Box::new(set(
+                &["animation", "tracks", "1", "keys", "0", "time"],
+                json!(-1),
+            )),
+        ),
+        (
+            "factor 0",
+            Box::new(set(
+                &["animation", "tracks", "0", "keys", "0", "value"],
+                json!(0),
+            )),
+        ),
+        (
+            "unknown deformation",
+            Box::new(set(&["animation", "tracks", "0", "deform"], json!("twist"))),
+        ),
+        (
+            "side 3",
+            Box::new(set(
+                &["animation", "tracks", "0", "lock", "0", "side"],
+                json!(3),
+            )),
+        ),
+        (
+            "colour for y",
+            Box::new(set(
+                &["animation", "tracks", "1", "keys", "0", "value"],
+                json!("#ffffff"),
+            )),
+        ),
+        (
+            "seed with exact",
+            Box::new(set(&["animation", "tracks", "0", "method"], json!("exact"))),
+        ),
+    ];
+    for (name, edit) in cases {
+        let mut document = animated_full();
+        edit(&mut document);
+        assert!(
+            !schema_errors(&validator, &document).is_empty(),
+            "{name}: the schema accepts it:\n{document:#}"
+        );
+        assert!(
+            Scene::from_json_str(&document.to_string()).is_err(),
+            "{name}: the reader accepts it"
+        );
+    }
+}
+
 #[test]
 fn rules_beyond_the_schema_are_left_to_the_reader() {
     // Unique ids and existing, acyclic parents cannot be said in JSON Schema: the schema
@@ -339,6 +470,39 @@ fn rules_beyond_the_schema_are_left_to_the_reader() {
             set(&["strokes", "0", "parent"], json!("body")),
         ),
     ];
+    let animated = |path: &[&str], value: Value| -> Edit {
+        let edit = set(path, value);
+        Box::new(move |document: &mut Value| {
+            *document = animated_full();
+            edit(document)
+        })
+    };
+    let cases: Vec<(&str, Edit)> = cases
+        .into_iter()
+        .map(|(name, edit)| (name, Box::new(edit) as Edit))
+        .chain([
+            (
+                "key out of order",
+                animated(&["animation", "tracks", "1", "keys", "1", "time"], json!(0)),
+            ),
+            (
+                "missing stroke",
+                animated(&["animation", "tracks", "1", "stroke"], json!("nose")),
+            ),
+            (
+                "missing point",
+                animated(&["animation", "tracks", "1", "point"], json!(40)),
+            ),
+            (
+                "key after the end",
+                animated(&["animation", "tracks", "1", "keys", "1", "time"], json!(5)),
+            ),
+            (
+                "not a whole number of frames",
+                animated(&["animation", "duration"], json!(1.01)),
+            ),
+        ])
+        .collect();
     for (name, edit) in cases {
         let mut document = full();
         edit(&mut document);

@@ -244,6 +244,7 @@ fn new_scene(stroke: xbsc::Stroke) -> Result<Scene, CliError> {
             diffusion: Default::default(),
         },
         strokes: vec![stroke],
+        animation: None,
     })
 }
 

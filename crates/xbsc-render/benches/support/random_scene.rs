@@ -57,6 +57,7 @@ pub fn random_scene(count: usize, seed: u64) -> Scene {
             diffusion: DiffusionExtent::Strokes,
         },
         strokes,
+        animation: None,
     }
 }
 

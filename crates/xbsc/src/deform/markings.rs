@@ -375,6 +375,7 @@ mod tests {
                 diffusion: Default::default(),
             },
             strokes,
+            animation: None,
         }
     }
 

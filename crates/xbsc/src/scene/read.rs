@@ -8,11 +8,12 @@
 
 use super::error::echo;
 use super::json::{self, Json};
-use super::validate::{stroke_index, validate_scene};
+use super::validate::{document_order, validate_scene};
 use super::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene,
-    SceneError, SceneErrors, Stroke, DEFAULT_DEGREE, FORMAT_NAME, FORMAT_VERSION, MAX_DEGREE,
-    MAX_FILE_BYTES, MAX_POINTS_PER_STROKE, MAX_STROKES, MIN_DEGREE,
+    SceneError, SceneErrors, Stroke, ANIMATION_VERSION, DEFAULT_DEGREE, FORMAT_NAME,
+    FORMAT_VERSION, MAX_DEGREE, MAX_FILE_BYTES, MAX_POINTS_PER_STROKE, MAX_STROKES, MIN_DEGREE,
+    MIN_FORMAT_VERSION,
 };
 use std::collections::HashSet;
 
@@ -38,7 +39,7 @@ pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
             .filter(|error| reader.keeps(error)),
     );
     // Group by stroke, keeping each group's order: the reader's errors, then the validator's.
-    errors.sort_by_key(|error| stroke_index(&error.path));
+    errors.sort_by_key(|error| document_order(&error.path));
     match SceneErrors::from_vec(errors) {
         Some(errors) => Err(errors),
         None => Ok(scene),
@@ -105,7 +106,14 @@ impl<'a> Object<'a> {
     }
 }
 
-const SCENE_FIELDS: &[&str] = &["$schema", "format", "version", "canvas", "strokes"];
+const SCENE_FIELDS: &[&str] = &[
+    "$schema",
+    "format",
+    "version",
+    "canvas",
+    "strokes",
+    "animation",
+];
 const CANVAS_FIELDS: &[&str] = &["width", "height", "background", "diffusion"];
 const STROKE_FIELDS: &[&str] = &[
     "id",
@@ -181,7 +189,8 @@ impl Reader {
                         &key_path,
                         format!(
                             "unknown field `{}` in {what}{hint}; expected one of: {}",
-                            echo(key),
+                            // Control characters escaped: a message is one line.
+                            echo(key).escape_debug(),
                             known.join(", ")
                         ),
                     );
@@ -222,7 +231,7 @@ impl Reader {
         }
     }
 
-    fn string<'a>(&mut self, value: &'a Json, path: &str) -> Option<&'a str> {
+    pub(crate) fn string<'a>(&mut self, value: &'a Json, path: &str) -> Option<&'a str> {
         match value {
             Json::String(text) => Some(text),
             _ => {
@@ -233,7 +242,7 @@ impl Reader {
     }
 
     /// A colour, or black as a placeholder.
-    fn color(&mut self, value: &Json, path: &str) -> Color {
+    pub(crate) fn color(&mut self, value: &Json, path: &str) -> Color {
         let parsed = match value {
             Json::String(text) => Color::from_hex(text),
             _ => None,
@@ -245,7 +254,12 @@ impl Reader {
     }
 
     /// One of the names in `options`, or `None` (reported).
-    fn name<T: Copy>(&mut self, value: &Json, path: &str, options: &[(&str, T)]) -> Option<T> {
+    pub(crate) fn name<T: Copy>(
+        &mut self,
+        value: &Json,
+        path: &str,
+        options: &[(&str, T)],
+    ) -> Option<T> {
         let names: Vec<String> = options
             .iter()
             .map(|(name, _)| format!("\"{name}\""))
@@ -264,7 +278,7 @@ impl Reader {
     }
 
     /// An array of exactly two items read by `item`; placeholders when it is not one.
-    fn pair<T: Clone>(
+    pub(crate) fn pair<T: Clone>(
         &mut self,
         value: &Json,
         path: &str,
@@ -297,6 +311,7 @@ impl Reader {
         let mut scene = Scene {
             canvas: placeholder_canvas(),
             strokes: Vec::new(),
+            animation: None,
         };
         let Some(object) = self.object(value, "", "a scene", SCENE_FIELDS) else {
             return scene;
@@ -313,16 +328,26 @@ impl Reader {
                 );
             }
         }
+        let mut version_read = None;
         if let Some(version) = self.required(&object, "", "version") {
+            let versions = format!("{MIN_FORMAT_VERSION} to {FORMAT_VERSION}");
             match version {
-                Json::Number(n) if *n == f64::from(FORMAT_VERSION) => {}
+                Json::Number(n)
+                    if n.fract() == 0.0
+                        && (f64::from(MIN_FORMAT_VERSION)..=f64::from(FORMAT_VERSION))
+                            .contains(n) =>
+                {
+                    version_read = Some(*n as u32)
+                }
                 Json::Number(n) => self.fail(
                     "version",
-                    format!("unsupported version {n}; this reader reads version {FORMAT_VERSION}"),
+                    format!("unsupported version {n}; this reader reads versions {versions}"),
                 ),
-                _ => {
-                    self.fail_expected("version", &format!("the number {FORMAT_VERSION}"), version)
-                }
+                _ => self.fail_expected(
+                    "version",
+                    &format!("a version number ({versions})"),
+                    version,
+                ),
             }
         }
         if let Some(canvas) = self.required(&object, "", "canvas") {
@@ -342,6 +367,17 @@ impl Reader {
                         .collect();
                 }
                 _ => self.fail_expected("strokes", "an array of strokes", strokes),
+            }
+        }
+        if let Some(animation) = object.get("animation") {
+            match version_read {
+                Some(version) if version < ANIMATION_VERSION => self.fail(
+                    "animation",
+                    format!(
+                        "an animation needs version {ANIMATION_VERSION} or later; this file says version {version} (see docs/FORMAT.md, \"Versions\")"
+                    ),
+                ),
+                _ => scene.animation = Some(self.animation(animation, "animation")),
             }
         }
         scene
@@ -618,7 +654,7 @@ impl Reader {
 }
 
 /// `got 150000 strokes; a scene may have at most 100000`.
-pub(super) fn too_many(count: usize, items: &str, owner: &str, limit: usize) -> String {
+pub(crate) fn too_many(count: usize, items: &str, owner: &str, limit: usize) -> String {
     format!("{owner} may have at most {limit} {items}, got {count}")
 }
 
@@ -643,7 +679,7 @@ fn placeholder_point() -> ControlPoint {
 
 /// The known name a misspelt one most likely meant: the same letters ignoring case, `_` and
 /// `-`, or at most two edits away.
-fn closest_name<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
+pub(crate) fn closest_name<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
     let normalise = |s: &str| {
         s.chars()
             .filter(|c| *c != '_' && *c != '-')

@@ -24,12 +24,24 @@ pub(super) fn validate_scene(scene: &Scene) -> Vec<SceneError> {
         check_stroke(stroke, &format!("strokes[{i}]"), &mut errors);
     }
     check_ids_and_parents(&scene.strokes, &mut errors);
-    errors.sort_by_key(|error| stroke_index(&error.path));
+    if let Some(animation) = &scene.animation {
+        crate::animation::validate::check_animation(animation, scene, &mut errors);
+    }
+    errors.sort_by_key(|error| document_order(&error.path));
     errors
 }
 
-/// The `i` of a path under `strokes[i]`, `None` for the rest of the document: sorting by it
-/// (stably) puts errors in document order by group, the canvas first, then each stroke.
+/// Where a path lies in the document, for sorting errors (stably) into document order by group:
+/// the top and the canvas first, then each stroke, then the animation.
+pub(super) fn document_order(path: &str) -> (u8, usize) {
+    if path == "animation" || path.starts_with("animation.") || path.starts_with("animation[") {
+        (2, 0)
+    } else {
+        stroke_index(path).map_or((0, 0), |i| (1, i))
+    }
+}
+
+/// The `i` of a path under `strokes[i]`, `None` for the rest of the document.
 pub(super) fn stroke_index(path: &str) -> Option<usize> {
     let rest = path.strip_prefix("strokes[")?;
     rest[..rest.find(']')?].parse().ok()

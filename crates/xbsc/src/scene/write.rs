@@ -7,7 +7,7 @@ use super::{
 };
 
 pub(super) fn write_scene(scene: &Scene) -> String {
-    let tree = Json::Object(vec![
+    let mut fields = vec![
         field("format", Json::String(FORMAT_NAME.to_owned())),
         field("version", Json::Number(f64::from(FORMAT_VERSION))),
         field("canvas", canvas(&scene.canvas)),
@@ -15,7 +15,14 @@ pub(super) fn write_scene(scene: &Scene) -> String {
             "strokes",
             Json::Array(scene.strokes.iter().map(stroke).collect()),
         ),
-    ]);
+    ];
+    if let Some(animation) = &scene.animation {
+        fields.push(field(
+            "animation",
+            crate::animation::write::animation(animation),
+        ));
+    }
+    let tree = Json::Object(fields);
     let mut text = String::new();
     write_pretty(&tree, &mut text);
     text
