@@ -271,7 +271,7 @@ fn animate_writes_every_frame_with_the_area_held() {
     assert_eq!(lines.len(), 4);
     let factors: Vec<f64> = lines
         .iter()
-        .map(|line| line["factor"].as_f64().unwrap())
+        .map(|line| line["factors"][0].as_f64().unwrap())
         .collect();
     assert!(
         (factors[1] - 0.7).abs() < 1e-12 && (factors[3] - 1.0 / 0.7).abs() < 1e-12,

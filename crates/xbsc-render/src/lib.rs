@@ -15,6 +15,7 @@ pub mod orzan;
 pub mod outline_view;
 pub mod painter;
 pub mod raster;
+pub mod sequence;
 pub mod svg_read;
 pub mod svg_write;
 
@@ -23,7 +24,7 @@ pub use error::RenderError;
 pub use image::Image;
 pub use options::{OutputSize, RenderMode, RenderOptions, Viewport};
 pub use svg_read::scene_from_svg;
-pub use svg_write::{export_svg, export_svg_with_image};
+pub use svg_write::{export_animated_svg, export_svg, export_svg_with_image};
 
 use xbsc::Scene;
 

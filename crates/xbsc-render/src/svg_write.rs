@@ -71,7 +71,12 @@ pub fn export_svg_with_image(
 
     let _ = writeln!(svg, "<defs>");
     for (index, (stroke, geometry)) in layers.iter().enumerate() {
-        write_gradient(&mut svg, index, geometry, stroke.color_mode);
+        write_gradient(
+            &mut svg,
+            &format!("flat-{index}"),
+            geometry,
+            stroke.color_mode,
+        );
     }
     let _ = writeln!(svg, r#"<clipPath id="strokes">"#);
     for path in &paths {
@@ -104,6 +109,124 @@ pub fn export_svg_with_image(
         svg,
         r#"<g id="diffused"{clip}><image width="{width}" height="{height}" preserveAspectRatio="none" href="data:image/png;base64,{png}"/></g>"#
     );
+    let _ = writeln!(svg, "</svg>");
+    Ok(svg)
+}
+
+/// An SVG animation of the filled outlines of `frames` (the scenes of one sequence, each with
+/// the same strokes in the same order), played by the browser itself with SMIL: each stroke is
+/// one `<path>` whose `d` and `fill` are `<animate>`d with `calcMode="discrete"`, one value a
+/// frame, each shown for `1 / fps` s (`keyTimes` at `k / n`), repeating forever when
+/// `timing.looping`, else holding the last frame. Path data cannot be interpolated between
+/// frames (their outlines have different numbers of segments), so the picture steps from
+/// frame to frame as the raster formats do. Each frame's fill is its own gradient along the
+/// stroke, as [`export_svg`]'s flat layer (`flat-{frame}-{stroke}`); the diffused layer is
+/// left out. `source`, the animated scene, goes into `<metadata>`, so that
+/// [`crate::scene_from_svg`] gives the animation back.
+pub fn export_animated_svg(
+    source: &Scene,
+    frames: &[Scene],
+    timing: crate::sequence::SequenceTiming,
+    options: &RenderOptions,
+) -> Result<String, RenderError> {
+    options.check()?;
+    let first = frames
+        .first()
+        .ok_or_else(|| RenderError::Size("an SVG animation needs at least 1 frame".into()))?;
+    if !(timing.fps.is_finite() && timing.fps > 0.0) {
+        return Err(RenderError::Size(format!(
+            "the frame rate must be a number above 0, got {}",
+            timing.fps
+        )));
+    }
+    let (width, height) = (first.canvas.width, first.canvas.height);
+    let viewport = Viewport::new(width, height, options.size)?;
+    let geometry = geometry_options(&viewport, options.tolerance);
+    let count = frames.len();
+    // paths[frame][stroke]
+    let mut paths: Vec<Vec<String>> = Vec::with_capacity(count);
+    let mut defs = String::new();
+    let mut ids: Vec<String> = Vec::new();
+    for (k, frame) in frames.iter().enumerate() {
+        let layers = stroke_layers(frame, &geometry);
+        let frame_ids: Vec<&str> = layers
+            .iter()
+            .map(|(stroke, _)| stroke.id.as_str())
+            .collect();
+        if k == 0 {
+            ids = frame_ids.iter().map(|id| id.to_string()).collect();
+        } else if frame_ids != ids {
+            return Err(RenderError::Size(format!(
+                "frame {k} of the SVG animation has other strokes than frame 0"
+            )));
+        }
+        let mut row = Vec::with_capacity(layers.len());
+        for (index, (stroke, g)) in layers.iter().enumerate() {
+            write_gradient(
+                &mut defs,
+                &format!("flat-{k}-{index}"),
+                g,
+                stroke.color_mode,
+            );
+            row.push(path_data(&region_curves(g, geometry.tolerance)));
+        }
+        paths.push(row);
+    }
+    let duration = count as f64 / timing.fps;
+    let key_times: Vec<String> = (0..count)
+        .map(|k| format!("{:.6}", k as f64 / count as f64))
+        .collect();
+    let key_times = key_times.join(";");
+    let repeat = if timing.looping {
+        r#" repeatCount="indefinite""#
+    } else {
+        r#" fill="freeze""#
+    };
+    let mut svg = String::new();
+    let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}">"#
+    );
+    let _ = writeln!(
+        svg,
+        r#"<metadata><{SCENE_ELEMENT} xmlns="{SCENE_NAMESPACE}">{}</{SCENE_ELEMENT}></metadata>"#,
+        escape_xml_text(&source.to_json_string())
+    );
+    let _ = writeln!(svg, "<defs>\n{defs}</defs>");
+    let _ = writeln!(
+        svg,
+        r#"<rect id="background" width="{width}" height="{height}" fill="{}"{}/>"#,
+        hex_rgb(&unit(first.canvas.background)),
+        opacity_attribute("fill-opacity", f64::from(first.canvas.background.a) / 255.0)
+    );
+    let _ = writeln!(svg, r#"<g id="flat">"#);
+    for (index, id) in ids.iter().enumerate() {
+        let _ = writeln!(
+            svg,
+            r#"<path data-stroke-id="{}" d="{}" fill="url(#flat-0-{index})" fill-rule="nonzero">"#,
+            escape_xml(id),
+            paths[0][index]
+        );
+        if count > 1 {
+            let values: Vec<&str> = paths.iter().map(|row| row[index].as_str()).collect();
+            let _ = writeln!(
+                svg,
+                r#"<animate attributeName="d" dur="{duration}s" calcMode="discrete" keyTimes="{key_times}" values="{}"{repeat}/>"#,
+                values.join(";")
+            );
+            let fills: Vec<String> = (0..count)
+                .map(|k| format!("url(#flat-{k}-{index})"))
+                .collect();
+            let _ = writeln!(
+                svg,
+                r#"<animate attributeName="fill" dur="{duration}s" calcMode="discrete" keyTimes="{key_times}" values="{}"{repeat}/>"#,
+                fills.join(";")
+            );
+        }
+        let _ = writeln!(svg, "</path>");
+    }
+    let _ = writeln!(svg, "</g>");
     let _ = writeln!(svg, "</svg>");
     Ok(svg)
 }
@@ -182,13 +305,8 @@ fn trim(value: f64) -> String {
     }
 }
 
-/// The `linearGradient` `flat-{index}` along the chord of the stroke's skeleton.
-fn write_gradient(
-    svg: &mut String,
-    index: usize,
-    geometry: &StrokeGeometry,
-    mode: xbsc::ColorMode,
-) {
+/// The `linearGradient` `id` along the chord of the stroke's skeleton.
+fn write_gradient(svg: &mut String, id: &str, geometry: &StrokeGeometry, mode: xbsc::ColorMode) {
     let skeleton = &geometry.skeleton;
     let (start, end) = (skeleton.point(0.0), skeleton.point(1.0));
     let chord = end - start;
@@ -196,7 +314,7 @@ fn write_gradient(
     let tiny = (1e-9 * (1.0 + skeleton.extent())).powi(2);
     let _ = write!(
         svg,
-        r#"<linearGradient id="flat-{index}" gradientUnits="userSpaceOnUse" x1="{}" y1="{}" x2="{}" y2="{}">"#,
+        r#"<linearGradient id="{id}" gradientUnits="userSpaceOnUse" x1="{}" y1="{}" x2="{}" y2="{}">"#,
         start.x, start.y, end.x, end.y
     );
     if length_squared <= tiny {

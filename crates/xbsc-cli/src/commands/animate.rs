@@ -1,51 +1,88 @@
-//! `xbsc animate`: the PNG frames of a squash-and-stretch cycle (paper Fig. 14), each stroke's
-//! area held on every frame.
+//! `xbsc animate`: the frames of a scene's keyframed animation (`docs/FORMAT.md`,
+//! "Animation") as PNG files in a folder, an APNG, a GIF or an SVG animation; or, for a scene
+//! without one, a squash-and-stretch cycle built on the fly from `--squash-to` (paper Fig. 14).
+//!
+//! Everything is checked before the first frame is written: the options, the output, the
+//! memory, the size of the whole sequence, and every frame's scene (each is computed first,
+//! cheap beside rendering). The outputs appear only when all frames were written.
 
-use super::deform::{deform_error, ModeArg, SolveArgs};
+use super::deform::{ModeArg, SolveArgs};
 use super::memory::MemoryArgs;
+use super::output::{self, Outputs};
 use super::render::check_memory;
-use super::{files, output, CliError};
+use super::{files, CliError};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use xbsc::animation::{
+    scene_at, Animation, DeformTrack, Frame, Key, PointFix, RadiusLock, Timeline, Track,
+};
+use xbsc::deform::ExactOptions;
+use xbsc::Scene;
+use xbsc_render::sequence::{SequenceEncoder, SequenceFormat, SequenceTiming, MAX_GIF_FPS};
 use xbsc_render::{DiffusionSession, OutputSize, RenderMode, RenderOptions, Viewport};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The scene file.
+    /// The scene file, with an animation (or see --squash-to).
     pub scene: PathBuf,
-    /// The folder to write the frames into, as frame-0000.png, frame-0001.png, ... (created
-    /// if missing; its parent folder must exist). The frames appear only when all were
-    /// rendered; in an existing folder they replace the frames of an earlier run, and that
-    /// run's frames beyond this run's last are removed.
-    #[arg(short, long, value_name = "DIR/")]
+    /// Where the frames go; the form of OUT picks the output. A folder (an existing one, a
+    /// name ending in /, or a name without an extension): frame-0000.png, frame-0001.png, ...,
+    /// created if missing (its parent must exist), appearing only when all were rendered; in
+    /// an existing folder they replace the frames of an earlier run, and that run's frames
+    /// beyond this run's last are removed. NAME.png or NAME.apng: an animated PNG. NAME.gif:
+    /// a GIF, each frame with its own 256-colour palette. NAME.svg: the filled outlines as an
+    /// SVG animation (SMIL, one step a frame) that browsers play.
+    #[arg(short, long, value_name = "DIR/|OUT.png|OUT.apng|OUT.gif|OUT.svg")]
     pub output: PathBuf,
-    /// The deepest squash of the cycle, 0 < F <= 1; the cycle stretches to 1/F.
-    #[arg(long, value_name = "F", allow_hyphen_values = true)]
-    pub squash_to: f64,
-    /// Frames in one cycle (the cycle loops: the frame after the last is the first).
-    #[arg(long, value_name = "N", default_value_t = 24)]
-    pub frames: usize,
-    /// outline, flat or diffuse.
-    #[arg(long, default_value = "flat")]
-    pub mode: String,
-    /// What the squash does to the shape before the area is restored (`xbsc deform --mode`).
-    #[arg(long = "squash-mode", value_enum, default_value_t = ModeArg::Classic)]
-    pub squash_mode: ModeArg,
+    /// outline, flat or diffuse [default: flat]; not for .svg, which has its own look.
+    #[arg(long)]
+    pub mode: Option<String>,
     /// The frame width in pixels (default: the canvas width); the height keeps the aspect.
     #[arg(long)]
     pub width: Option<u32>,
+    /// The first frame's time, seconds [default: 0].
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub from: Option<f64>,
+    /// The last frame's time, seconds [default: the duration; a looping animation leaves its
+    /// end out, the frame there being the first again].
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub to: Option<f64>,
+    /// Frames per second [default: the animation's].
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    pub fps: Option<f64>,
+    /// Print one JSON line per frame: frame, time, ms, relative_error (the largest relative
+    /// area error of its deformed strokes) and factors (each deformation track's).
+    #[arg(long)]
+    pub stats: bool,
+    /// With a folder: also write each frame's scene, frame-0000.json, ... (valid scenes
+    /// without the animation).
+    #[arg(long)]
+    pub scenes: bool,
+    /// For a scene without an animation: build a squash-and-stretch cycle on the fly, the
+    /// deepest squash F (0 < F <= 1), stretching to 1/F, with the strokes of --stroke or
+    /// --all and the deformation options of `xbsc deform`.
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    pub squash_to: Option<f64>,
+    /// With --squash-to: frames in one cycle [default: 24], played at --fps [default: 24].
+    #[arg(long, value_name = "N")]
+    pub frames: Option<usize>,
+    /// With --squash-to: what the squash does to the shape (`xbsc deform --mode`) [default:
+    /// classic].
+    #[arg(long = "squash-mode", value_enum)]
+    pub squash_mode: Option<ModeArg>,
     #[command(flatten)]
     pub solve: SolveArgs,
     #[command(flatten)]
     pub memory: MemoryArgs,
-    /// Print one JSON line per frame: frame, factor, the largest relative area error, ms.
-    #[arg(long)]
-    pub stats: bool,
 }
 
-/// The most frames one cycle may have.
-const MAX_FRAMES: usize = 10_000;
+/// The most frames a --squash-to cycle may have.
+const MAX_CYCLE_FRAMES: usize = 10_000;
+/// The most pixels a whole sequence may have (frames × width × height): 2³⁰, about 2,000
+/// frames of 700 × 700. Beyond it a run takes hours or fills a disk; it is refused before
+/// anything is rendered.
+pub const MAX_SEQUENCE_PIXELS: u64 = 1 << 30;
 
 /// The squash factor of frame `k` of `n`: `F^sin(2π k / n)`, a smooth loop 1 → F → 1 → 1/F → 1
 /// (squash, back, stretch by the reciprocal, back), symmetric in log scale so that the stretch
@@ -59,21 +96,70 @@ pub fn run(args: Args) -> Result<(), CliError> {
     animate(args).map_err(|e| e.prefixed("xbsc animate: "))
 }
 
-fn animate(args: Args) -> Result<(), CliError> {
-    if !(args.squash_to.is_finite() && args.squash_to > 0.0 && args.squash_to <= 1.0) {
-        return Err(CliError::new(format!(
-            "--squash-to takes a factor with 0 < F <= 1, got {}",
-            args.squash_to
-        )));
+/// Where the frames go.
+enum Target {
+    Folder(FrameFolder),
+    Sequence(SequenceFormat, Outputs),
+    Svg(Outputs),
+}
+
+impl Target {
+    fn check(given: &Path, input: &Path) -> Result<Target, CliError> {
+        if given.as_os_str() == "-" {
+            return Err(CliError::new(
+                "-o takes a folder or a file name ending in .png, .apng, .gif or .svg, not - (stdout)",
+            ));
+        }
+        let is_folder = given.as_os_str().as_encoded_bytes().ends_with(b"/") || given.is_dir();
+        let extension = given
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        let file = |format: Option<SequenceFormat>| {
+            let outputs = Outputs::check(&[input], &[("-o", given)])?;
+            Ok(match format {
+                Some(format) => Target::Sequence(format, outputs),
+                None => Target::Svg(outputs),
+            })
+        };
+        match extension.as_deref() {
+            _ if is_folder => Ok(Target::Folder(FrameFolder::check(given, input)?)),
+            None => Ok(Target::Folder(FrameFolder::check(given, input)?)),
+            Some("png" | "apng") => file(Some(SequenceFormat::Apng)),
+            Some("gif") => file(Some(SequenceFormat::Gif)),
+            Some("svg") => file(None),
+            Some(other) => Err(CliError::new(format!(
+                "-o {}: xbsc animate writes a folder of PNG frames, .png or .apng (animated PNG), .gif or .svg, not .{other}",
+                given.display()
+            ))),
+        }
     }
-    if !(2..=MAX_FRAMES).contains(&args.frames) {
-        return Err(CliError::new(format!(
-            "--frames takes 2 to {MAX_FRAMES}, got {}",
-            args.frames
-        )));
+
+    fn what(&self) -> &'static str {
+        match self {
+            Target::Folder(_) => "PNG frames",
+            Target::Sequence(SequenceFormat::Apng, _) => "an animated PNG",
+            Target::Sequence(SequenceFormat::Gif, _) => "a GIF",
+            Target::Svg(_) => "an SVG animation",
+        }
+    }
+}
+
+fn animate(args: Args) -> Result<(), CliError> {
+    let target = Target::check(&args.output, &args.scene)?;
+    if args.scenes && !matches!(target, Target::Folder(_)) {
+        return Err(CliError::new(
+            "--scenes writes frame-NNNN.json beside the PNG frames: give -o a folder",
+        ));
+    }
+    if matches!(target, Target::Svg(_)) && args.mode.is_some() {
+        return Err(CliError::new(
+            "--mode does not apply to an SVG animation, which shows each stroke's filled outline with its colours along the stroke",
+        ));
     }
     let mode: RenderMode = args
         .mode
+        .as_deref()
+        .unwrap_or("flat")
         .parse()
         .map_err(|e: xbsc_render::RenderError| CliError::new(e.to_string()))?;
     let size = match args.width {
@@ -84,72 +170,188 @@ fn animate(args: Args) -> Result<(), CliError> {
     render_options
         .check()
         .map_err(|e| CliError::new(e.to_string()))?;
-    let folder = FrameFolder::check(&args.output, &args.scene)?;
-    let scene = files::read_scene_json(&args.scene, "animate")?;
-    // A frame of a stretched scene has the canvas's size; the warm start keeps one solve's
-    // buffers, which the estimate of one diffuse render includes.
+    let mut scene = files::read_scene_json(&args.scene, "animate")?;
+    let cycle_fps = match args.squash_to {
+        Some(squash_to) => {
+            if scene.animation.is_some() {
+                return Err(CliError::new(format!(
+                    "{} has an animation of its own; --squash-to builds one for a scene without",
+                    args.scene.display()
+                )));
+            }
+            let fps = args.fps.unwrap_or(24.0);
+            scene.animation = Some(squash_cycle(&scene, &args, squash_to, fps)?);
+            scene.validate().map_err(|errors| {
+                CliError::new(format!(
+                    "the squash cycle of --squash-to does not fit {}: {}",
+                    args.scene.display(),
+                    errors.errors()[0].message
+                ))
+            })?;
+            Some(fps)
+        }
+        None => {
+            let mut legacy = args.solve.given();
+            for (given, flag) in [
+                (args.frames.is_some(), "--frames"),
+                (args.squash_mode.is_some(), "--squash-mode"),
+            ] {
+                if given {
+                    legacy.push(flag);
+                }
+            }
+            if let Some(flag) = legacy.first() {
+                return Err(CliError::new(format!(
+                    "{flag} belongs to --squash-to, which builds a squash cycle for a scene without an animation"
+                )));
+            }
+            if scene.animation.is_none() {
+                return Err(CliError::new(format!(
+                    "{} has no animation: add one (docs/FORMAT.md, \"Animation\"), or build a squash cycle with --squash-to F and --stroke ID or --all",
+                    args.scene.display()
+                )));
+            }
+            None
+        }
+    };
+    let animation = scene
+        .animation
+        .as_ref()
+        .ok_or_else(|| CliError::new("no animation"))?;
+    // A cycle's --fps is its own already.
+    let fps = if cycle_fps.is_some() { None } else { args.fps };
+    let timeline = Timeline::between(animation, args.from, args.to, fps)
+        .map_err(|e| CliError::new(format!("--from, --to, --fps: {e}")))?;
+    let looping = animation.looping && args.to.is_none_or(|to| to == animation.duration);
+    let timing = SequenceTiming {
+        fps: timeline.fps,
+        looping,
+    };
+    if matches!(target, Target::Sequence(SequenceFormat::Gif, _)) && timeline.fps > MAX_GIF_FPS {
+        return Err(CliError::new(format!(
+            "a GIF plays at most {MAX_GIF_FPS} fps (its delays are whole centiseconds, and browsers slow delays below 2 cs to 10 cs); got {} fps: give --fps {MAX_GIF_FPS} or less, or write an APNG",
+            timeline.fps
+        )));
+    }
     let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, render_options.size)
         .map_err(|e| CliError::new(format!("{}: {e}", args.scene.display())))?;
     check_memory(&args.memory, &viewport, mode)?;
-    let (plan, squash, options) =
-        args.solve
-            .prepare(&scene, args.squash_to, args.squash_mode, "animate")?;
-    let deform = |factor: f64| {
-        plan.apply(&squash_with(&squash, factor), &options)
-            .map_err(|e| deform_error("animate", e))
-    };
-    // The deepest squash and the furthest stretch are where a deformation fails, if anywhere:
-    // try them before the first frame is rendered.
-    let factors: Vec<f64> = (0..args.frames)
-        .map(|k| cycle_factor(args.squash_to, k, args.frames))
-        .collect();
-    for extreme in [
-        factors.iter().copied().fold(f64::INFINITY, f64::min),
-        factors.iter().copied().fold(0.0, f64::max),
-    ] {
-        deform(extreme)?;
+    let pixels = u64::from(viewport.width) * u64::from(viewport.height);
+    let total = pixels.saturating_mul(timeline.count as u64);
+    if total > MAX_SEQUENCE_PIXELS {
+        return Err(CliError::new(format!(
+            "{} frames of {}x{} pixels are {total} pixels, more than the {MAX_SEQUENCE_PIXELS} (2^30) a sequence may have: give fewer frames (--from, --to, --fps) or a smaller --width",
+            timeline.count, viewport.width, viewport.height
+        )));
     }
-    let staging = folder.stage()?;
+
+    // Every frame's scene first: a frame that cannot be computed stops the run before anything
+    // is rendered or written.
+    let mut frames: Vec<(Frame, f64)> = Vec::with_capacity(timeline.count);
+    for (k, t) in timeline.times().enumerate() {
+        let start = Instant::now();
+        let frame = scene_at(&scene, t).map_err(|e| CliError::new(format!("frame {k} {e}")))?;
+        let tolerance = ExactOptions::DEFAULT.relative_tolerance;
+        for report in &frame.reports {
+            if let Some(warning) = report.shortfall(tolerance) {
+                output::print_error_line(&format!("xbsc animate: warning: frame {k}: {warning}"));
+            }
+        }
+        frames.push((frame, start.elapsed().as_secs_f64() * 1e3));
+    }
+
+    let stats_line = |k: usize, frame: &Frame, ms: f64| {
+        serde_json::json!({
+            "frame": k,
+            "time": frame.time,
+            "ms": ms,
+            "relative_error": frame.largest_relative_error(),
+            "factors": frame.factors,
+        })
+        .to_string()
+    };
+    let render_fail =
+        |k: usize| move |e: xbsc_render::RenderError| CliError::new(format!("frame {k}: {e}"));
     // The diffuse mode warm-starts each frame's solve from the previous frame's picture.
     let mut session = DiffusionSession::new();
-    for (k, &factor) in factors.iter().enumerate() {
-        let start = Instant::now();
-        let frame = deform(factor)?;
-        let render_fail = |e: xbsc_render::RenderError| CliError::new(format!("frame {k}: {e}"));
-        let image = match mode {
-            RenderMode::Diffuse => {
-                session
-                    .render(&frame.scene, &render_options)
-                    .map_err(render_fail)?
-                    .0
+    let mut render = |k: usize, scene: &Scene| match mode {
+        RenderMode::Diffuse => session
+            .render(scene, &render_options)
+            .map(|(image, _)| image)
+            .map_err(render_fail(k)),
+        _ => xbsc_render::render_rgba(scene, mode, &render_options).map_err(render_fail(k)),
+    };
+    let count = timeline.count;
+    let removed = match &target {
+        Target::Folder(folder) => {
+            let staging = folder.stage()?;
+            for (k, (frame, ms)) in frames.iter().enumerate() {
+                let start = Instant::now();
+                let png = render(k, &frame.scene)?
+                    .encode_png()
+                    .map_err(render_fail(k))?;
+                write_staged(&staging, &frame_name(k, "png"), &png, k)?;
+                if args.scenes {
+                    let json = frame.scene.to_json_string();
+                    write_staged(&staging, &frame_name(k, "json"), json.as_bytes(), k)?;
+                }
+                if args.stats {
+                    let ms = ms + start.elapsed().as_secs_f64() * 1e3;
+                    output::print_line(&stats_line(k, frame, ms))?;
+                }
             }
-            _ => xbsc_render::render_rgba(&frame.scene, mode, &render_options)
-                .map_err(render_fail)?,
-        };
-        let png = image.encode_png().map_err(render_fail)?;
-        let path = staging.path().join(frame_name(k));
-        fs::write(&path, png).map_err(|e| {
-            CliError::new(format!(
-                "cannot write frame {k} into the temporary folder {}: {e}",
-                staging.path().display()
-            ))
-        })?;
-        if args.stats {
-            let worst = frame
-                .reports
-                .iter()
-                .map(|report| report.relative_error)
-                .fold(0.0, f64::max);
-            let line = serde_json::json!({
-                "frame": k,
-                "factor": factor,
-                "relative_error": worst,
-                "ms": start.elapsed().as_secs_f64() * 1e3,
-            });
-            output::print_line(&line.to_string())?;
+            let extensions: &[&str] = if args.scenes {
+                &["png", "json"]
+            } else {
+                &["png"]
+            };
+            folder.commit(staging, count, extensions)?
         }
-    }
-    let removed = folder.commit(staging, args.frames)?;
+        Target::Sequence(format, outputs) => {
+            let mut bytes = Vec::new();
+            let frame_count = u32::try_from(count)
+                .map_err(|_| CliError::new(format!("{count} frames are too many")))?;
+            let mut encoder = SequenceEncoder::new(
+                &mut bytes,
+                *format,
+                viewport.width,
+                viewport.height,
+                frame_count,
+                timing,
+            )
+            .map_err(|e| CliError::new(e.to_string()))?;
+            for (k, (frame, ms)) in frames.iter().enumerate() {
+                let start = Instant::now();
+                let image = render(k, &frame.scene)?;
+                encoder.push(&image).map_err(render_fail(k))?;
+                if args.stats {
+                    let ms = ms + start.elapsed().as_secs_f64() * 1e3;
+                    output::print_line(&stats_line(k, frame, ms))?;
+                }
+            }
+            encoder.finish().map_err(|e| CliError::new(e.to_string()))?;
+            outputs.write_all(&[Some(&bytes)])?;
+            0
+        }
+        Target::Svg(outputs) => {
+            let start = Instant::now();
+            let scenes: Vec<Scene> = frames
+                .iter()
+                .map(|(frame, _)| frame.scene.clone())
+                .collect();
+            let svg = xbsc_render::export_animated_svg(&scene, &scenes, timing, &render_options)
+                .map_err(|e| CliError::new(e.to_string()))?;
+            if args.stats {
+                // One SVG is written for all frames: its time is spread over them.
+                let each = start.elapsed().as_secs_f64() * 1e3 / count as f64;
+                for (k, (frame, ms)) in frames.iter().enumerate() {
+                    output::print_line(&stats_line(k, frame, ms + each))?;
+                }
+            }
+            outputs.write_all(&[Some(svg.as_bytes())])?;
+            0
+        }
+    };
     if !args.stats {
         let removed = if removed > 0 {
             format!(" ({removed} frames of an earlier, longer run removed)")
@@ -157,24 +359,122 @@ fn animate(args: Args) -> Result<(), CliError> {
             String::new()
         };
         output::print_line(&format!(
-            "{}: {} frames, squash to {} and stretch to {}{removed}",
+            "{}: {count} frames at {} fps, {}{removed}",
             args.output.display(),
-            args.frames,
-            args.squash_to,
-            1.0 / args.squash_to
+            timeline.fps,
+            target.what(),
         ))?;
     }
     Ok(())
 }
 
-/// The file name of frame `k`.
-fn frame_name(k: usize) -> String {
-    format!("frame-{k:04}.png")
+/// The animation `--squash-to F` builds: one deformation track with the options of
+/// `xbsc deform`, a key at every frame time `k / fps` with the factor
+/// [`cycle_factor`]`(F, k, n)` (linear between them, so each frame has exactly its factor),
+/// `n / fps` seconds, looping.
+fn squash_cycle(
+    scene: &Scene,
+    args: &Args,
+    squash_to: f64,
+    fps: f64,
+) -> Result<Animation, CliError> {
+    if !(squash_to.is_finite() && squash_to > 0.0 && squash_to <= 1.0) {
+        return Err(CliError::new(format!(
+            "--squash-to takes a factor with 0 < F <= 1, got {squash_to}"
+        )));
+    }
+    let n = args.frames.unwrap_or(24);
+    if !(2..=MAX_CYCLE_FRAMES).contains(&n) {
+        return Err(CliError::new(format!(
+            "--frames takes 2 to {MAX_CYCLE_FRAMES}, got {n}"
+        )));
+    }
+    if !(fps.is_finite() && fps > 0.0 && fps <= xbsc::animation::MAX_FPS) {
+        return Err(CliError::new(format!(
+            "--fps takes a number above 0 and at most {}, got {fps}",
+            xbsc::animation::MAX_FPS
+        )));
+    }
+    if args.solve.tolerance.is_some() {
+        return Err(CliError::new(
+            "--tolerance does not apply to xbsc animate: an animation keeps the area measured at the default 0.1 px",
+        ));
+    }
+    let strokes = match args.solve.selection()? {
+        xbsc::deform::Selection::All => scene
+            .strokes
+            .iter()
+            .filter(|stroke| stroke.parent.is_none())
+            .map(|stroke| stroke.id.clone())
+            .collect(),
+        xbsc::deform::Selection::Strokes(ids) => ids,
+    };
+    let timeline = Timeline {
+        from: 0.0,
+        fps,
+        count: n + 1,
+    };
+    let keys = timeline
+        .times()
+        .enumerate()
+        .map(|(k, t)| Key::new(t, cycle_factor(squash_to, k, n)))
+        .collect();
+    let mut track = DeformTrack::new(strokes, keys);
+    track.axis = args.solve.axis()?;
+    track.pivot = args.solve.pivot()?;
+    track.mode = args.squash_mode.unwrap_or(ModeArg::Classic).squash_mode();
+    track.method = args.solve.method()?;
+    track.area = args.solve.area_kind();
+    let (locks, fixes) = args.solve.constraints()?;
+    track.locks = locks
+        .into_iter()
+        .map(|(stroke, point, side)| RadiusLock {
+            stroke: stroke.to_owned(),
+            point,
+            side,
+        })
+        .collect();
+    track.fixes = fixes
+        .into_iter()
+        .map(|(stroke, point)| PointFix {
+            stroke: stroke.to_owned(),
+            point,
+        })
+        .collect();
+    Ok(Animation {
+        fps,
+        duration: timeline.time(n),
+        looping: true,
+        tracks: vec![Track::Deform(track)],
+    })
 }
 
-/// Whether `name` is a frame's file name (`frame-` four or more digits `.png`), and which.
+fn write_staged(
+    staging: &tempfile::TempDir,
+    name: &str,
+    bytes: &[u8],
+    k: usize,
+) -> Result<(), CliError> {
+    fs::write(staging.path().join(name), bytes).map_err(|e| {
+        CliError::new(format!(
+            "cannot write frame {k} into the temporary folder {}: {e}",
+            staging.path().display()
+        ))
+    })
+}
+
+/// The file name of frame `k`, `frame-0007.png`.
+fn frame_name(k: usize, extension: &str) -> String {
+    format!("frame-{k:04}.{extension}")
+}
+
+/// Whether `name` is a frame's file name (`frame-`, four or more digits, `.png` or `.json`),
+/// and which.
 fn frame_number(name: &str) -> Option<usize> {
-    let digits = name.strip_prefix("frame-")?.strip_suffix(".png")?;
+    let rest = name.strip_prefix("frame-")?;
+    let digits = rest
+        .strip_suffix(".png")
+        .or_else(|| rest.strip_suffix(".json"))?;
     if digits.len() >= 4 && digits.bytes().all(|b| b.is_ascii_digit()) {
         digits.parse().ok()
     } else {
@@ -249,10 +549,15 @@ impl FrameFolder {
     }
 
     /// Puts the frames in place: a new folder is the temporary one renamed; in an existing
-    /// folder each frame replaces its namesake, and frames numbered `frames` and above (left
-    /// by an earlier, longer run, which would otherwise play on after this one) are removed.
-    /// Returns how many were removed.
-    fn commit(&self, staging: tempfile::TempDir, frames: usize) -> Result<usize, CliError> {
+    /// folder each frame file (of each of `extensions`) replaces its namesake, and frame files
+    /// numbered `frames` and above (left by an earlier, longer run, which would otherwise play
+    /// on after this one) are removed. Returns how many frames were removed.
+    fn commit(
+        &self,
+        staging: tempfile::TempDir,
+        frames: usize,
+        extensions: &[&str],
+    ) -> Result<usize, CliError> {
         let fail = |what: String, e: std::io::Error| CliError::new(format!("{what}: {e}"));
         if !self.exists {
             let path = staging.keep();
@@ -265,15 +570,17 @@ impl FrameFolder {
             });
         }
         for k in 0..frames {
-            let name = frame_name(k);
-            fs::rename(staging.path().join(&name), self.target.join(&name)).map_err(|e| {
-                fail(
-                    format!("cannot move {name} into {}", self.target.display()),
-                    e,
-                )
-            })?;
+            for extension in extensions {
+                let name = frame_name(k, extension);
+                fs::rename(staging.path().join(&name), self.target.join(&name)).map_err(|e| {
+                    fail(
+                        format!("cannot move {name} into {}", self.target.display()),
+                        e,
+                    )
+                })?;
+            }
         }
-        let mut removed = 0;
+        let mut removed = std::collections::BTreeSet::new();
         let entries = fs::read_dir(&self.target)
             .map_err(|e| fail(format!("cannot list {}", self.target.display()), e))?;
         for entry in entries.flatten() {
@@ -281,23 +588,21 @@ impl FrameFolder {
             let stale = name
                 .to_str()
                 .and_then(frame_number)
-                .is_some_and(|number| number >= frames);
-            if stale && entry.file_type().is_ok_and(|t| t.is_file()) {
-                fs::remove_file(entry.path()).map_err(|e| {
-                    fail(
-                        format!("cannot remove the old frame {}", entry.path().display()),
-                        e,
-                    )
-                })?;
-                removed += 1;
+                .filter(|&number| number >= frames);
+            if let Some(number) = stale {
+                if entry.file_type().is_ok_and(|t| t.is_file()) {
+                    fs::remove_file(entry.path()).map_err(|e| {
+                        fail(
+                            format!("cannot remove the old frame {}", entry.path().display()),
+                            e,
+                        )
+                    })?;
+                    removed.insert(number);
+                }
             }
         }
-        Ok(removed)
+        Ok(removed.len())
     }
-}
-
-fn squash_with(squash: &xbsc::deform::Squash, factor: f64) -> xbsc::deform::Squash {
-    xbsc::deform::Squash { factor, ..*squash }
 }
 
 #[cfg(test)]
@@ -306,8 +611,8 @@ mod tests {
 
     #[test]
     fn frame_names_read_back() {
-        assert_eq!(frame_number(&frame_name(7)), Some(7));
-        assert_eq!(frame_number(&frame_name(12345)), Some(12345));
+        assert_eq!(frame_number(&frame_name(7, "png")), Some(7));
+        assert_eq!(frame_number(&frame_name(12345, "json")), Some(12345));
         assert_eq!(frame_number("frame-12.png"), None);
         assert_eq!(frame_number("frame-0001.png.bak"), None);
         assert_eq!(frame_number("cover.png"), None);

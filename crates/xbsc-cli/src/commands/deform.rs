@@ -37,39 +37,30 @@ pub enum AreaArg {
 }
 
 /// The options shared by `deform` and `animate`: which strokes, which area, which method, and
-/// what stays put.
+/// what stays put. Each is optional so that `animate` can tell a given option from a default
+/// (they only build a squash cycle there); the defaults are in the help.
 #[derive(clap::Args)]
 pub struct SolveArgs {
     /// A stroke to deform, by id (repeat for several; they share one pivot).
-    #[arg(
-        long = "stroke",
-        value_name = "ID",
-        required_unless_present = "all",
-        conflicts_with = "all"
-    )]
+    #[arg(long = "stroke", value_name = "ID", conflicts_with = "all")]
     pub strokes: Vec<String>,
     /// Deform every stroke that is not a marking; markings follow their parents.
     #[arg(long)]
     pub all: bool,
     /// The axis to squash or stretch along: x, y, or an angle in degrees from +x toward +y
-    /// (clockwise on screen).
-    #[arg(
-        long,
-        value_name = "x|y|ANGLE_DEG",
-        default_value = "y",
-        allow_hyphen_values = true
-    )]
-    pub axis: String,
+    /// (clockwise on screen) [default: y].
+    #[arg(long, value_name = "x|y|ANGLE_DEG", allow_hyphen_values = true)]
+    pub axis: Option<String>,
     /// The point that stays put (default: the centre of the bounding box of the deformed
     /// strokes' control points).
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub pivot: Option<String>,
-    /// How the area is restored.
-    #[arg(long, value_enum, default_value_t = MethodArg::Exact)]
-    pub method: MethodArg,
-    /// Which area is kept.
-    #[arg(long, value_enum, default_value_t = AreaArg::Region)]
-    pub area: AreaArg,
+    /// How the area is restored [default: exact].
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
+    /// Which area is kept [default: region].
+    #[arg(long, value_enum)]
+    pub area: Option<AreaArg>,
     /// Annealing iterations (with --method anneal; default 1000).
     #[arg(long, value_name = "N")]
     pub iterations: Option<usize>,
@@ -86,9 +77,9 @@ pub struct SolveArgs {
     /// Keep control point INDEX (from 0) of stroke ID in place (repeatable).
     #[arg(long = "fix", value_name = "ID:INDEX")]
     pub fixes: Vec<String>,
-    /// The flattening tolerance of the area, in pixels.
-    #[arg(long, value_name = "PX", default_value_t = xbsc::GeometryOptions::DEFAULT.tolerance)]
-    pub tolerance: f64,
+    /// The flattening tolerance of the area, in pixels [default: 0.1].
+    #[arg(long, value_name = "PX")]
+    pub tolerance: Option<f64>,
 }
 
 #[derive(clap::Args)]
@@ -191,16 +182,31 @@ fn stats_line(report: &StrokeReport, ms: f64) -> String {
 }
 
 impl SolveArgs {
-    /// Checks the options against `scene` and prepares the plan for a squash by `factor`.
-    pub fn prepare(
-        &self,
-        scene: &xbsc::Scene,
-        factor: f64,
-        mode: ModeArg,
-        subcommand: &str,
-    ) -> Result<(DeformPlan, Squash, DeformOptions), CliError> {
-        let fail = |e| deform_error(subcommand, e);
-        let method = match self.method {
+    /// The options given, as the command line spells them.
+    pub fn given(&self) -> Vec<&'static str> {
+        [
+            (!self.strokes.is_empty(), "--stroke"),
+            (self.all, "--all"),
+            (self.axis.is_some(), "--axis"),
+            (self.pivot.is_some(), "--pivot"),
+            (self.method.is_some(), "--method"),
+            (self.area.is_some(), "--area"),
+            (self.iterations.is_some(), "--iterations"),
+            (self.rate.is_some(), "--rate"),
+            (self.seed.is_some(), "--seed"),
+            (!self.locks.is_empty(), "--lock"),
+            (!self.fixes.is_empty(), "--fix"),
+            (self.tolerance.is_some(), "--tolerance"),
+        ]
+        .into_iter()
+        .filter_map(|(given, flag)| given.then_some(flag))
+        .collect()
+    }
+
+    /// The method: exact, or annealing with its settings; annealing's settings without
+    /// `--method anneal` are an error.
+    pub fn method(&self) -> Result<Method, CliError> {
+        match self.method.unwrap_or(MethodArg::Exact) {
             MethodArg::Exact => {
                 for (given, flag) in [
                     (self.iterations.is_some(), "--iterations"),
@@ -213,54 +219,112 @@ impl SolveArgs {
                         )));
                     }
                 }
-                Method::Exact(ExactOptions::DEFAULT)
+                Ok(Method::Exact(ExactOptions::DEFAULT))
             }
             MethodArg::Anneal => {
                 let defaults = AnnealOptions::DEFAULT;
-                Method::Anneal(AnnealOptions {
+                Ok(Method::Anneal(AnnealOptions {
                     iterations: self.iterations.unwrap_or(defaults.iterations),
                     rate: self.rate.unwrap_or(defaults.rate),
                     seed: self.seed.unwrap_or(defaults.seed),
-                })
+                }))
             }
-        };
-        let kind = match self.area {
+        }
+    }
+
+    pub fn area_kind(&self) -> AreaKind {
+        match self.area.unwrap_or(AreaArg::Region) {
             AreaArg::Region => AreaKind::Painted,
             AreaArg::Mesh => AreaKind::Mesh,
-        };
+        }
+    }
+
+    pub fn axis(&self) -> Result<Axis, CliError> {
+        parse_axis(self.axis.as_deref().unwrap_or("y"))
+    }
+
+    pub fn pivot(&self) -> Result<Option<xbsc::deform::Point>, CliError> {
+        self.pivot
+            .as_deref()
+            .map(|pivot| {
+                parse_numbers::<2>(pivot, "--pivot", "X,Y").map(|[x, y]| kurbo_point(x, y))
+            })
+            .transpose()
+    }
+
+    /// The locks as (stroke, point, side) and the fixes as (stroke, point).
+    #[allow(clippy::type_complexity)]
+    pub fn constraints(&self) -> Result<(Vec<(&str, usize, Side)>, Vec<(&str, usize)>), CliError> {
+        let locks = self
+            .locks
+            .iter()
+            .map(|l| parse_lock(l))
+            .collect::<Result<_, _>>()?;
+        let fixes = self
+            .fixes
+            .iter()
+            .map(|f| parse_fix(f))
+            .collect::<Result<_, _>>()?;
+        Ok((locks, fixes))
+    }
+
+    /// `--stroke ID ...` or `--all`, one of which is needed.
+    pub fn selection(&self) -> Result<Selection, CliError> {
+        if self.all {
+            Ok(Selection::All)
+        } else if self.strokes.is_empty() {
+            Err(CliError::new(
+                "give the strokes to deform: --stroke ID (repeatable) or --all",
+            ))
+        } else {
+            Ok(Selection::Strokes(self.strokes.clone()))
+        }
+    }
+
+    /// Checks the options against `scene` and prepares the plan for a squash by `factor`.
+    pub fn prepare(
+        &self,
+        scene: &xbsc::Scene,
+        factor: f64,
+        mode: ModeArg,
+        subcommand: &str,
+    ) -> Result<(DeformPlan, Squash, DeformOptions), CliError> {
+        let fail = |e| deform_error(subcommand, e);
+        let selection = self.selection()?;
+        let tolerance = self
+            .tolerance
+            .unwrap_or(xbsc::GeometryOptions::DEFAULT.tolerance);
         let options = DeformOptions {
-            method,
-            area: AreaMeasure::new(kind).with_tolerance(self.tolerance),
+            method: self.method()?,
+            area: AreaMeasure::new(self.area_kind()).with_tolerance(tolerance),
         };
         options.check().map_err(fail)?;
-        let mode = match mode {
-            ModeArg::Classic => SquashMode::Classic,
-            ModeArg::Skeleton => SquashMode::Skeleton,
-        };
         let mut squash = Squash::new(factor)
-            .with_axis(parse_axis(&self.axis)?)
-            .with_mode(mode);
-        if let Some(pivot) = &self.pivot {
-            let [x, y] = parse_numbers::<2>(pivot, "--pivot", "X,Y")?;
-            squash = squash.with_pivot(kurbo_point(x, y));
+            .with_axis(self.axis()?)
+            .with_mode(mode.squash_mode());
+        if let Some(pivot) = self.pivot()? {
+            squash = squash.with_pivot(pivot);
         }
         squash.check().map_err(fail)?;
         let mut constraints = SceneConstraints::default();
-        for lock in &self.locks {
-            let (id, index, side) = parse_lock(lock)?;
+        let (locks, fixes) = self.constraints()?;
+        for (id, index, side) in locks {
             constraints.lock_radius(id, index, side);
         }
-        for fix in &self.fixes {
-            let (id, index) = parse_fix(fix)?;
+        for (id, index) in fixes {
             constraints.fix_point(id, index);
         }
-        let selection = if self.all {
-            Selection::All
-        } else {
-            Selection::Strokes(self.strokes.clone())
-        };
         let plan = DeformPlan::new(scene, &selection, &constraints).map_err(fail)?;
         Ok((plan, squash, options))
+    }
+}
+
+impl ModeArg {
+    pub fn squash_mode(self) -> SquashMode {
+        match self {
+            ModeArg::Classic => SquashMode::Classic,
+            ModeArg::Skeleton => SquashMode::Skeleton,
+        }
     }
 }
 
