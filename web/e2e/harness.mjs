@@ -11,7 +11,10 @@ export function test(name, fn) {
 export async function runAll(context) {
   let passed = 0;
   let failed = 0;
-  for (const { name, fn } of tests) {
+  // E2E_ONLY=regex runs the first scenario (it opens the page) and those whose names match.
+  const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
+  for (const [index, { name, fn }] of tests.entries()) {
+    if (only && index > 0 && !only.test(name)) continue;
     const started = Date.now();
     try {
       await fn(context);

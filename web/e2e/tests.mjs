@@ -841,3 +841,96 @@ test("the point window's alpha gives #rrggbbaa; the recent colours row offers co
   await win.getByRole("button", { name: "Cancel", exact: true }).click();
   await page.keyboard.press("Backspace");
 });
+
+const timeNow = (page) => page.evaluate(() => window.xbsc.editor.time);
+const documentScene = (page) => page.evaluate(() => window.xbsc.editor.document.scene);
+
+test("timeline: open the bouncing vase, play, scrub, add a key, change its easing, undo, export a GIF", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Example gallery").selectOption("vase-bounce");
+  await page.waitForFunction(() => (window.xbsc.editor.document.scene.animation?.tracks.length ?? 0) > 0);
+  const tracksBefore = (await documentScene(page)).animation.tracks;
+  const lanes = page.getByLabel("Tracks").locator(".tl-row");
+  assert.ok((await lanes.count()) >= 1, "a lane per track");
+
+  // Play for two seconds, counting the frames shown (the playback benchmark), then pause: the
+  // time moved, and stopped on a frame.
+  await page.getByRole("button", { name: "Play", exact: true }).click();
+  const shown = await page.evaluate(
+    () =>
+      new Promise((done) => {
+        const { editor, stage } = window.xbsc;
+        const times = new Set();
+        const drawn = stage.frameTimes.length;
+        const stop = editor.subscribe(() => times.add(editor.time));
+        setTimeout(() => {
+          stop();
+          done({ frames: times.size, drawMs: stage.frameTimes.slice(drawn) });
+        }, 2000);
+      }),
+  );
+  await page.getByRole("button", { name: "Pause", exact: true }).click();
+  const median = [...shown.drawMs].sort((a, b) => a - b)[Math.floor(shown.drawMs.length / 2)] ?? NaN;
+  console.log(`       playback (${await page.evaluate(() => window.xbsc.editor.view)} view): ${shown.frames / 2} frames/s shown, median ${median.toFixed(1)} ms a frame`);
+  assert.ok(shown.frames > 2, `playback showed ${shown.frames} frames in 2 s`);
+  const fps = (await documentScene(page)).animation.fps;
+  const paused = await timeNow(page);
+  assert.ok(Math.abs(paused * fps - Math.round(paused * fps)) < 1e-6, `paused on a frame (${paused} s)`);
+  // Space taps play and pause too (the canvas has the focus, nothing is panned).
+  await page.locator("#stage").focus();
+  await page.keyboard.press("Space");
+  assert.equal(await page.evaluate(() => window.xbsc.timeline.isPlaying), true);
+  await page.keyboard.press("Space");
+  assert.equal(await page.evaluate(() => window.xbsc.timeline.isPlaying), false);
+
+  // Scrub to the squash: the shown vase differs from its rest shape, whose area the core keeps.
+  await page.getByLabel("Onion skin").check();
+  await page.getByLabel("Time", { exact: true }).fill("0.5");
+  assert.equal(await timeNow(page), 0.5);
+  const posed = await page.evaluate(() => {
+    const { editor, core } = window.xbsc;
+    const area = (scene, id) => core.geometry(scene).find((g) => g.id === id).meshArea;
+    const id = editor.document.scene.animation.tracks.find((t) => "deform" in t).strokes[0];
+    const shown = editor.scene.strokes.find((s) => s.id === id);
+    const rest = editor.document.scene.strokes.find((s) => s.id === id);
+    return { differs: JSON.stringify(shown) !== JSON.stringify(rest), shownArea: area(editor.scene, id), restArea: area(core.sceneAt(editor.document.scene, 0), id) };
+  });
+  assert.ok(posed.differs, "the pose at 0.5 s is not the rest shape");
+  await waitFrames(page);
+  await shot(ctx, "27-timeline-squash-onion");
+
+  // Add a key (K) for the selected vase at 0.25 s: the squash factor of the slider.
+  const track = (await documentScene(page)).animation.tracks.findIndex((t) => "deform" in t);
+  const strokes = (await documentScene(page)).animation.tracks[track].strokes;
+  await page.evaluate((ids) => window.xbsc.editor.select(ids), strokes);
+  await page.getByLabel("Time", { exact: true }).fill("0.25");
+  await page.locator("#stage").focus();
+  await page.keyboard.press("k");
+  const keyed = (await documentScene(page)).animation.tracks[track].keys;
+  assert.equal(keyed.length, tracksBefore[track].keys.length + 1, "one more key");
+  assert.ok(keyed.some((k) => Math.abs(k.time - 0.25) < 1e-9));
+
+  // Pick the new diamond and ease it out.
+  await page.getByRole("button", { name: /at 0\.25 s$/ }).first().click();
+  await page.getByLabel("Key easing").selectOption("ease-out");
+  const eased = (await documentScene(page)).animation.tracks[track].keys.find((k) => Math.abs(k.time - 0.25) < 1e-9);
+  assert.equal(eased.easing, "ease-out");
+  await waitFrames(page);
+  await shot(ctx, "28-timeline-key-easing");
+
+  // Undo twice: first the easing, then the key.
+  await page.locator("#stage").focus();
+  await page.keyboard.press("Control+z");
+  const undone = (await documentScene(page)).animation.tracks[track].keys.find((k) => Math.abs(k.time - 0.25) < 1e-9);
+  assert.equal(undone.easing, undefined);
+  await page.keyboard.press("Control+z");
+  assert.deepEqual((await documentScene(page)).animation.tracks, tracksBefore);
+
+  // Export a GIF: the core renders every frame and encodes them.
+  const [gif] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Export GIF").click()]);
+  const bytes = await readFile(await gif.path());
+  assert.equal(bytes.subarray(0, 6).toString("latin1"), "GIF89a");
+  assert.match(gif.suggestedFilename(), /\.gif$/);
+  assert.match(await status(page), /Exported GIF: \d+ frames/);
+  assert.deepEqual(ctx.errors, []);
+});

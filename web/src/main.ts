@@ -11,6 +11,7 @@ import { emptyScene, type SceneDoc } from "./doc/scene";
 import { Stage } from "./view/stage";
 import { PointWindow } from "./ui/pointWindow";
 import { Panel } from "./ui/panel";
+import { Timeline } from "./ui/timeline";
 import { attachInput } from "./ui/input";
 import { startExample } from "./ui/examples";
 import { mountChrome } from "./ui/chrome";
@@ -38,7 +39,8 @@ async function main(): Promise<void> {
   const stage = new Stage(canvas, editor, core);
   stage.onError = (m) => editor.say(m, true);
   new PointWindow(editor);
-  new Panel(editor, core, stage);
+  const panel = new Panel(editor, core, stage);
+  const timeline = new Timeline(editor, core, stage, panel);
   mountPenSettings(editor);
   const fit = () => editor.zoomToFit(canvas.clientWidth, canvas.clientHeight);
   const background = new Background(editor, stage, localStorage, {
@@ -80,9 +82,9 @@ async function main(): Promise<void> {
   mountChrome(editor, stage, fit);
   mountToolButtons(byId("tools"), editor, tools);
   files.mount(byId("stage-wrap"), byId("drop-hint"));
-  attachInput(canvas, editor, tools, { save: () => files.save(), open: () => files.open(), fit, validate: (t) => core.normalizeScene(t) }, byId("coords"));
+  attachInput(canvas, editor, tools, { save: () => files.save(), open: () => files.open(), fit, validate: (t) => core.normalizeScene(t), play: () => timeline.togglePlay(), key: () => timeline.addKey() }, byId("coords"));
   // For the end-to-end tests and for poking around in the console.
-  Object.assign(window, { xbsc: { editor, stage, core, tools, tool: tools } });
+  Object.assign(window, { xbsc: { editor, stage, core, tools, tool: tools, timeline } });
   document.body.dataset.ready = "true";
 }
 

@@ -10,6 +10,11 @@
 
 use crate::{Image, RenderError};
 
+/// The most pixels a whole sequence may have (frames × width × height): 2³⁰, about 2,000
+/// frames of 700 × 700. Beyond it a run takes hours or fills a disk; `xbsc animate` and the
+/// editor's export refuse it before anything is rendered.
+pub const MAX_SEQUENCE_PIXELS: u64 = 1 << 30;
+
 /// The highest frame rate a GIF is written at: 50 fps is 2 cs a frame, the shortest delay
 /// browsers honour.
 pub const MAX_GIF_FPS: f64 = 50.0;

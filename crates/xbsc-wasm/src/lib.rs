@@ -12,12 +12,14 @@
 use wasm_bindgen::prelude::*;
 use xbsc::{End, GeometryOptions, OutlinePart, Scene, Side, StrokeGeometry};
 
+mod animate;
 mod deform;
 mod edit;
 mod fit;
 mod geometry;
 mod render;
 
+pub use animate::{export_animation, factors_at, frame_times, scene_at_time};
 pub use deform::{deform, follow_parents};
 pub use edit::insert_point;
 pub use fit::{fit_stroke, preview_stroke};

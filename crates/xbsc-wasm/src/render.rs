@@ -8,7 +8,7 @@ use xbsc_render::{DiffusionProblem, Image, RenderMode, RenderOptions};
 
 use crate::parse;
 
-fn render_error(e: xbsc_render::RenderError) -> JsError {
+pub(crate) fn render_error(e: xbsc_render::RenderError) -> JsError {
     JsError::new(&e.to_string())
 }
 

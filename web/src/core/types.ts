@@ -156,4 +156,18 @@ export interface Core {
   /** The scene an exported SVG carries (the core's SVG reader, as `xbsc render` uses it). */
   sceneFromSvg(svg: string): SceneDoc;
   png(scene: SceneDoc, mode: RenderMode): Uint8Array;
+  /**
+   * The scene at `time` seconds, without its animation (the core's `scene_at`, as
+   * `xbsc animate` renders it); a scene without an animation comes back as it is.
+   */
+  sceneAt(scene: SceneDoc, time: number): SceneDoc;
+  /** The factor of each deformation track at `time`, in their order in the file. */
+  factorsAt(scene: SceneDoc, time: number): Float64Array;
+  /** The times of the animation's frames, seconds (docs/FORMAT.md, "Frames"); empty without one. */
+  frameTimes(scene: SceneDoc): Float64Array;
+  /**
+   * Every frame of the animation rendered in `mode` at one pixel per canvas pixel, as an animated
+   * image file: `"gif"` or `"apng"` (the encoders `xbsc animate` writes with).
+   */
+  exportAnimation(scene: SceneDoc, format: "gif" | "apng", mode: RenderMode): Uint8Array;
 }

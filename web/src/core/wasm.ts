@@ -151,4 +151,20 @@ export const wasmCore: Core = {
   png(scene: SceneDoc, mode: RenderMode): Uint8Array {
     return call(() => raw.exportPng(json(scene), mode));
   },
+
+  sceneAt(scene: SceneDoc, time: number): SceneDoc {
+    return JSON.parse(call(() => raw.sceneAt(json(scene), time))) as SceneDoc;
+  },
+
+  factorsAt(scene: SceneDoc, time: number): Float64Array {
+    return call(() => raw.factorsAt(json(scene), time));
+  },
+
+  frameTimes(scene: SceneDoc): Float64Array {
+    return call(() => raw.frameTimes(json(scene)));
+  },
+
+  exportAnimation(scene: SceneDoc, format: "gif" | "apng", mode: RenderMode): Uint8Array {
+    return call(() => raw.exportAnimation(json(scene), format, mode));
+  },
 };

@@ -7,6 +7,8 @@
  * when walking from the first control point to the last, as seen on screen.
  */
 
+import type { AnimationDoc } from "./animation";
+
 /** A colour as `#rrggbb` or `#rrggbbaa`. */
 export type Hex = string;
 
@@ -54,9 +56,12 @@ export interface CanvasDoc {
 
 export interface SceneDoc {
   format: "xbsc";
-  version: 1;
+  /** 1, or 2 with an animation (the core writes 2). */
+  version: 1 | 2;
   canvas: CanvasDoc;
   strokes: StrokeDoc[];
+  /** Keys on a timeline (version 2; docs/FORMAT.md, "Animation"). */
+  animation?: AnimationDoc;
 }
 
 /**

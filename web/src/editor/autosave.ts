@@ -22,7 +22,7 @@ export interface KeyValueStore {
 }
 
 export function snapshot(editor: Editor): Saved {
-  return { version: 1, drawing: editor.drawing, lastAttributes: editor.lastAttributes, view: editor.view };
+  return { version: 1, drawing: editor.document, lastAttributes: editor.lastAttributes, view: editor.view };
 }
 
 /** Write the editor's state; false (and nothing thrown) when the store refuses, e.g. full. */
@@ -82,11 +82,11 @@ export function keep(store: KeyValueStore, editor: Editor, page: Pick<Window, "a
   let queued = false;
   let savedRevision = -1;
   editor.subscribe(() => {
-    if (queued || editor.revision === savedRevision) return;
+    if (queued || editor.documentRevision === savedRevision) return;
     queued = true;
     queueMicrotask(() => {
       queued = false;
-      savedRevision = editor.revision;
+      savedRevision = editor.documentRevision;
       if (!save(store, editor)) editor.say("Autosave failed: this browser's storage is full or off", true);
     });
   });

@@ -18,7 +18,8 @@ import {
   formatRules,
   defaultCaps,
 } from "../doc/scene";
-import { History } from "../doc/history";
+import { PosedHistory } from "./posed";
+import type { AnimationDoc } from "../doc/animation";
 import {
   copyStrokes,
   insertCopies,
@@ -99,7 +100,8 @@ export interface Rect {
 }
 
 /** What the editor itself asks of the core: which stroke is where. */
-export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds" | "followParents" | "insertPoint" | "fitStroke" | "previewStroke">;
+export type EditorCore = Pick<Core, "strokeAt" | "strokeBounds" | "followParents" | "insertPoint" | "fitStroke" | "previewStroke"> &
+  Partial<Pick<Core, "sceneAt">>;
 
 export type GroupResult = { ok: true; id: string; parent: string | null } | { ok: false; message: string };
 
@@ -121,7 +123,7 @@ export const DEFAULT_ATTRIBUTES: PointAttributes = {
 type Listener = () => void;
 
 export class Editor {
-  private readonly history: History<Drawing>;
+  private readonly history: PosedHistory;
   private readonly listeners = new Set<Listener>();
   private placements = 0;
 
@@ -157,18 +159,49 @@ export class Editor {
   message: { text: string; error: boolean } | null = null;
   /** Counts every change of the drawing; views cache on it. */
   revision = 0;
+  /** Counts the changes of what is saved (not a new time on the timeline); autosave keys on it. */
+  documentRevision = 0;
 
   constructor(
     readonly core: EditorCore | null = null,
     scene: SceneDoc = emptyScene(),
   ) {
-    this.history = new History<Drawing>({ scene, pending: [] });
+    const pose = core?.sceneAt;
+    this.history = new PosedHistory({ scene, pending: [] }, pose ? (s, t) => pose.call(core, s, t) : null, (m) => this.say(m, true));
   }
 
   // ---- reading ----
 
+  /** What the editor shows and edits: the drawing, posed at the timeline's time when animated. */
   get drawing(): Drawing {
     return this.history.current;
+  }
+
+  /** The drawing itself, rest shape and animation: what is saved. */
+  get document(): Drawing {
+    return this.history.rest;
+  }
+
+  /** Seconds: the timeline's time, whose pose the editor shows. */
+  get time(): number {
+    return this.history.time;
+  }
+
+  setTime(time: number): void {
+    if (!Number.isFinite(time) || time === this.history.time) return;
+    this.history.time = time;
+    // The pose changed, the document did not: views redraw, autosave has nothing new.
+    this.revision++;
+    this.emit();
+  }
+
+  /** Set (or, with undefined, remove) the document's animation: one undo step. */
+  setAnimation(animation: AnimationDoc | undefined, message?: string): void {
+    const { scene, pending } = this.history.rest;
+    const { animation: _old, ...rest } = scene;
+    this.history.commitRest({ scene: animation ? { ...rest, version: 2, animation } : rest, pending });
+    if (message) this.say(message);
+    this.changed();
   }
 
   get scene(): SceneDoc {
@@ -575,7 +608,7 @@ export class Editor {
   loadScene(scene: SceneDoc, pending: PointDoc[] = []): void {
     this.placement = null;
     this.history.cancel();
-    this.history.commit({ scene, pending });
+    this.history.commitRest({ scene, pending });
     this.selection = new Set();
     this.lockedRadii = [];
     this.fixedPoints = [];
@@ -962,6 +995,7 @@ export class Editor {
 
   private changed(): void {
     this.revision++;
+    this.documentRevision++;
     this.emit();
   }
 

@@ -25,6 +25,11 @@ export class SquashSession {
   /** Set while this session changes the scene, so that its own change is not an outside edit. */
   private producing = false;
   factor = 1;
+  /**
+   * Asked first with each slider value: true when it keyed the factor on a deformation track
+   * (the timeline), so the rest shape is left as it is.
+   */
+  keyed: ((factor: number) => boolean) | null = null;
   /** The areas of the last deformation, px², summed over the strokes (NaN before any). */
   areas = { before: Number.NaN, after: Number.NaN };
 
@@ -67,6 +72,13 @@ export class SquashSession {
   setFactor(factor: number, settings: DeformSettings): boolean {
     const editor = this.editor;
     if (editor.selection.size === 0) return false;
+    if (this.keyed?.(factor)) {
+      this.factor = factor;
+      this.restScene = editor.scene;
+      this.restSelection = editor.selection;
+      this.produced = editor.scene;
+      return true;
+    }
     const rest = this.rest;
     let scene: SceneDoc;
     if (factor === 1) {

@@ -88,7 +88,7 @@ export class Files {
   save(): void {
     const editor = this.editor;
     try {
-      const text = JSON.stringify(this.core.normalizeScene(JSON.stringify(editor.scene)), null, 2);
+      const text = JSON.stringify(this.core.normalizeScene(JSON.stringify(editor.document.scene)), null, 2);
       download(this.fileName, `${text}\n`, "application/json");
       const n = editor.pending.length;
       editor.say(`Saved ${this.fileName}${n ? ` (the ${n} ungrouped points are not in the file)` : ""}`);

@@ -14,6 +14,10 @@ export interface Shortcuts {
   fit(): void;
   /** The core's scene validation, for pasted text. */
   validate(json: string): SceneDoc;
+  /** Play or pause the timeline (a tap of Space, not held to pan). */
+  play?(): void;
+  /** Add a key at the timeline's time (K). */
+  key?(): void;
 }
 
 /** Arrow keys nudge by this many canvas pixels, with Shift by the larger step. */
@@ -29,6 +33,8 @@ const ARROWS: Record<string, [number, number] | undefined> = {
 
 export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: ToolBox, shortcuts: Shortcuts, coords: HTMLElement): void {
   let space = false;
+  /** Whether the canvas was pressed while Space was held: then Space panned, and does not play. */
+  let spacePanned = false;
   const toInput = (e: PointerEvent | MouseEvent): PointerInput => {
     const rect = canvas.getBoundingClientRect();
     const sx = e.clientX - rect.left;
@@ -71,6 +77,7 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
   };
 
   canvas.addEventListener("pointerdown", (e) => {
+    if (space) spacePanned = true;
     canvas.focus();
     if (e.button === 2) return; // the context menu event groups
     if (rejected(e)) return;
@@ -175,6 +182,7 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
     }
     if (typing) return;
     if (e.code === "Space") {
+      if (!space) spacePanned = false;
       space = true;
       canvas.style.cursor = "grab";
       e.preventDefault();
@@ -224,6 +232,10 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
       if (e.key === "1") editor.setView("construction");
       if (e.key === "2") editor.setView("flat");
       if (e.key === "3") editor.setView("diffused");
+      if (e.key === "k" || e.key === "K") {
+        shortcuts.key?.();
+        return;
+      }
       const spec = tool.byShortcut(e.key);
       if (spec) tool.use(spec.id);
     }
@@ -249,8 +261,12 @@ export function attachInput(canvas: HTMLCanvasElement, editor: Editor, tool: Too
   });
   window.addEventListener("keyup", (e) => {
     if (e.code === "Space") {
+      const tapped = space && !spacePanned;
       space = false;
       canvas.style.cursor = "";
+      const target = e.target as HTMLElement | null;
+      const onControl = target && (target.tagName === "INPUT" || target.tagName === "SELECT" || target.tagName === "TEXTAREA");
+      if (tapped && !onControl) shortcuts.play?.();
     }
   });
   window.addEventListener("blur", () => {

@@ -214,6 +214,11 @@ export class Panel {
     this.editor.endGesture();
   }
 
+  /** Show the squash session's factor on the slider (the timeline sets it to a track's). */
+  refreshFactor(): void {
+    if (!this.dragging) this.showFactor();
+  }
+
   private showFactor(): void {
     const f = this.squash.factor;
     if (document.activeElement !== this.factor || !this.dragging) this.factor.value = String(f);

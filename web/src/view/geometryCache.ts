@@ -18,8 +18,10 @@ export class GeometryCache {
     let result: StrokeGeometry | Error;
     try {
       // Alone in a scene of its own: a stroke's geometry does not depend on its parent.
+      // Its animation is left out too, as its tracks may name other strokes.
       const { parent: _parent, ...alone } = stroke;
-      const geometry = this.core.geometry({ ...scene, strokes: [alone] })[0];
+      const { animation: _animation, ...still } = scene;
+      const geometry = this.core.geometry({ ...still, strokes: [alone] })[0];
       result = geometry ?? new Error(`stroke ${stroke.id}: the core returned no geometry`);
     } catch (e) {
       // The core named the stroke as the only one of its scene: give its place in this one.

@@ -16,6 +16,8 @@ export const ENVELOPE_COLORS = ["#00e676", "#b040ff"] as const;
 export const SKELETON_COLOR = "#ffffff";
 export const CAP_COLOR = "#ff3030";
 const WORKSPACE_COLOR = "#3a3d42";
+/** The onion skin's previous and next frames. */
+export const ONION_COLORS = ["#ff7043", "#4fc3f7"] as const;
 
 export interface BackgroundImage {
   image: CanvasImageSource & { width: number; height: number };
@@ -59,6 +61,8 @@ export class Stage {
   private dirty = true;
   private dirtySince = 0;
   private frame = 0;
+  /** Neighbouring frames of the animation, drawn faintly (the timeline's onion skin). */
+  private onion: SceneDoc[] = [];
   onError: (message: string) => void = () => {};
 
   constructor(
@@ -86,6 +90,13 @@ export class Stage {
     });
     new ResizeObserver(() => this.resize()).observe(canvas);
     this.resize();
+  }
+
+  /** Show `frames` faintly under the construction lines (none: no onion skin). */
+  setOnion(frames: SceneDoc[]): void {
+    if (frames.length === 0 && this.onion.length === 0) return;
+    this.onion = frames;
+    this.invalidate();
   }
 
   /** Whether the diffused picture has converged, at full resolution, for the current scene. */
@@ -253,6 +264,7 @@ export class Stage {
     // The tracing image shows in every view, at its opacity: under the construction lines, over
     // the flat or diffused picture (so that one can trace the picture against it).
     if (this.background) this.drawBackground(this.background, width, height);
+    this.onion.forEach((frame, i) => this.drawOnion(frame, i === 0 ? ONION_COLORS[0] : ONION_COLORS[1], px));
 
     for (const stroke of scene.strokes) {
       const selected = editor.selection.has(stroke.id);
@@ -301,6 +313,27 @@ export class Stage {
     ctx.strokeStyle = "rgba(255,255,255,0.25)";
     ctx.lineWidth = 1;
     ctx.strokeRect(x - 0.5, y - 0.5, width * zoom + 1, height * zoom + 1);
+  }
+
+  /** A neighbouring frame's outlines, faint and in one colour (previous red, next blue). */
+  private drawOnion(scene: SceneDoc, color: string, px: number): void {
+    const ctx = this.ctx;
+    ctx.save();
+    ctx.globalAlpha = 0.45;
+    ctx.strokeStyle = color;
+    ctx.lineWidth = 1.5 * px;
+    for (const stroke of scene.strokes) {
+      const g = this.geometry.get(scene, stroke);
+      if (g instanceof Error) continue;
+      for (const points of [...g.envelopes, ...g.caps]) {
+        if (points.length < 4) continue;
+        ctx.beginPath();
+        ctx.moveTo(points[0]!, points[1]!);
+        for (let i = 2; i + 1 < points.length; i += 2) ctx.lineTo(points[i]!, points[i + 1]!);
+        ctx.stroke();
+      }
+    }
+    ctx.restore();
   }
 
   private drawBackground(bg: BackgroundImage, width: number, height: number): void {

@@ -19,7 +19,9 @@ use xbsc::animation::{
 };
 use xbsc::deform::ExactOptions;
 use xbsc::Scene;
-use xbsc_render::sequence::{SequenceEncoder, SequenceFormat, SequenceTiming, MAX_GIF_FPS};
+use xbsc_render::sequence::{
+    SequenceEncoder, SequenceFormat, SequenceTiming, MAX_GIF_FPS, MAX_SEQUENCE_PIXELS,
+};
 use xbsc_render::{DiffusionSession, OutputSize, RenderMode, RenderOptions, Viewport};
 
 #[derive(clap::Args)]
@@ -79,10 +81,6 @@ pub struct Args {
 
 /// The most frames a --squash-to cycle may have.
 const MAX_CYCLE_FRAMES: usize = 10_000;
-/// The most pixels a whole sequence may have (frames × width × height): 2³⁰, about 2,000
-/// frames of 700 × 700. Beyond it a run takes hours or fills a disk; it is refused before
-/// anything is rendered.
-pub const MAX_SEQUENCE_PIXELS: u64 = 1 << 30;
 
 /// The squash factor of frame `k` of `n`: `F^sin(2π k / n)`, a smooth loop 1 → F → 1 → 1/F → 1
 /// (squash, back, stretch by the reciprocal, back), symmetric in log scale so that the stretch
