@@ -853,26 +853,34 @@ test("timeline: open the bouncing vase, play, scrub, add a key, change its easin
   const lanes = page.getByLabel("Tracks").locator(".tl-row");
   assert.ok((await lanes.count()) >= 1, "a lane per track");
 
-  // Play for two seconds, counting the frames shown (the playback benchmark), then pause: the
-  // time moved, and stopped on a frame.
-  await page.getByRole("button", { name: "Play", exact: true }).click();
-  const shown = await page.evaluate(
-    () =>
-      new Promise((done) => {
-        const { editor, stage } = window.xbsc;
-        const times = new Set();
-        const drawn = stage.frameTimes.length;
-        const stop = editor.subscribe(() => times.add(editor.time));
-        setTimeout(() => {
-          stop();
-          done({ frames: times.size, drawMs: stage.frameTimes.slice(drawn) });
-        }, 2000);
-      }),
-  );
-  await page.getByRole("button", { name: "Pause", exact: true }).click();
-  const median = [...shown.drawMs].sort((a, b) => a - b)[Math.floor(shown.drawMs.length / 2)] ?? NaN;
-  console.log(`       playback (${await page.evaluate(() => window.xbsc.editor.view)} view): ${shown.frames / 2} frames/s shown, median ${median.toFixed(1)} ms a frame`);
-  assert.ok(shown.frames > 2, `playback showed ${shown.frames} frames in 2 s`);
+  // Play for two seconds in the construction and the flat view, counting the frames shown (the
+  // playback benchmark), then pause: the time moved, and stopped on a frame.
+  for (const view of ["Construction view", "Flat colours view"]) {
+    await page.getByLabel(view).check();
+    await page.getByRole("button", { name: "Play", exact: true }).click();
+    const shown = await page.evaluate(
+      () =>
+        new Promise((done) => {
+          const { editor, stage } = window.xbsc;
+          let frames = 0;
+          let last = editor.time;
+          const drawn = stage.frameTimes.length;
+          const stop = editor.subscribe(() => {
+            if (editor.time !== last) frames++;
+            last = editor.time;
+          });
+          setTimeout(() => {
+            stop();
+            done({ frames, drawMs: stage.frameTimes.slice(drawn) });
+          }, 2000);
+        }),
+    );
+    await page.getByRole("button", { name: "Pause", exact: true }).click();
+    const median = [...shown.drawMs].sort((a, b) => a - b)[Math.floor(shown.drawMs.length / 2)] ?? NaN;
+    console.log(`       playback (${view}): ${shown.frames / 2} frames/s shown, median ${median.toFixed(1)} ms a frame`);
+    assert.ok(shown.frames > 2, `playback showed ${shown.frames} frames in 2 s`);
+  }
+  await page.getByLabel("Construction view").check();
   const fps = (await documentScene(page)).animation.fps;
   const paused = await timeNow(page);
   assert.ok(Math.abs(paused * fps - Math.round(paused * fps)) < 1e-6, `paused on a frame (${paused} s)`);

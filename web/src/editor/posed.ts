@@ -16,9 +16,13 @@ import type { Drawing } from "./editor";
 
 export type Pose = (scene: SceneDoc, time: number) => SceneDoc;
 
+/** The most poses kept per document state. */
+const MAX_CACHED_POSES = 4096;
+
 export class PosedHistory {
   private readonly inner: History<Drawing>;
-  private readonly poses = new WeakMap<Drawing, { time: number; drawing: Drawing }>();
+  /** Poses of each document state by time: a looping playback computes each frame once. */
+  private readonly poses = new WeakMap<Drawing, Map<number, Drawing>>();
   /** Seconds: the time whose pose the editor shows and edits. */
   private at = 0;
 
@@ -108,8 +112,9 @@ export class PosedHistory {
 
   private posed(rest: Drawing): Drawing {
     if (!this.pose || !isAnimated(rest.scene)) return rest;
-    const known = this.poses.get(rest);
-    if (known && known.time === this.at) return known.drawing;
+    let byTime = this.poses.get(rest);
+    const known = byTime?.get(this.at);
+    if (known) return known;
     let drawing: Drawing;
     try {
       drawing = { scene: this.pose(rest.scene, this.at), pending: rest.pending };
@@ -119,7 +124,13 @@ export class PosedHistory {
       const { animation: _tracks, ...still } = rest.scene;
       drawing = { scene: still, pending: rest.pending };
     }
-    this.poses.set(rest, { time: this.at, drawing });
+    if (!byTime) {
+      byTime = new Map();
+      this.poses.set(rest, byTime);
+    }
+    // An hour at 240 fps has 864 000 frames: keep the last few thousand poses of a state.
+    if (byTime.size >= MAX_CACHED_POSES) byTime.clear();
+    byTime.set(this.at, drawing);
     return drawing;
   }
 

@@ -234,8 +234,9 @@ export class Panel {
       void this.squash.rest;
       this.showFactor();
     }
-    if (this.listedScene !== editor.scene || this.listedSelection !== editor.selection || this.listedFlags !== this.flags()) {
-      this.listedScene = editor.scene;
+    // The list shows the document: the pose at another time has the same strokes and points.
+    if (this.listedScene !== editor.document.scene || this.listedSelection !== editor.selection || this.listedFlags !== this.flags()) {
+      this.listedScene = editor.document.scene;
       this.listedSelection = editor.selection;
       this.listedFlags = this.flags();
       this.list.replaceChildren(...editor.scene.strokes.map((s, index) => this.listItem(s.id, s.parent, s.points.length, index)));

@@ -272,15 +272,18 @@ export class Timeline {
       this.shownSelection = editor.selection;
       if (!editor.inGesture) this.showTrackFactor();
     }
-    if (animation !== this.shownAnimation || time !== this.shownTime) {
-      if (animation !== this.shownAnimation) {
-        if (document.activeElement !== this.fps) this.fps.value = String(fps);
-        if (document.activeElement !== this.duration) this.duration.value = String(Number(duration.toFixed(6)));
-        this.loop.checked = loop ?? false;
-      }
+    if (animation !== this.shownAnimation) {
+      if (document.activeElement !== this.fps) this.fps.value = String(fps);
+      if (document.activeElement !== this.duration) this.duration.value = String(Number(duration.toFixed(6)));
+      this.loop.checked = loop ?? false;
       this.shownAnimation = animation;
       this.shownTime = time;
       this.drawTracks();
+      this.updateOnion();
+    } else if (time !== this.shownTime) {
+      // Only the playhead moves.
+      this.shownTime = time;
+      for (const head of this.tracks.querySelectorAll<HTMLElement>(".tl-head")) head.style.left = `${(100 * time) / duration}%`;
       this.updateOnion();
     }
     const rows = this.rows();
