@@ -103,6 +103,7 @@ mod tests {
                 diffusion: DiffusionExtent::Strokes,
             },
             strokes,
+            animation: None,
         }
     }
 

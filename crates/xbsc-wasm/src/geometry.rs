@@ -211,6 +211,7 @@ impl StrokeIndex {
             scene: xbsc::Scene {
                 canvas: scene.canvas.clone(),
                 strokes: Vec::new(),
+                animation: None,
             },
             ids: Vec::new(),
             rank: Vec::new(),
@@ -258,6 +259,7 @@ impl StrokeIndex {
             xbsc::Scene {
                 canvas: changed.canvas,
                 strokes: Vec::new(),
+                animation: None,
             },
         );
         self.name(&scene);

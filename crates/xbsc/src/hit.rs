@@ -212,6 +212,7 @@ mod tests {
                 diffusion: crate::DiffusionExtent::Strokes,
             },
             strokes,
+            animation: None,
         }
     }
 

@@ -69,6 +69,7 @@ fn scene(stroke: Stroke) -> Scene {
     Scene {
         canvas,
         strokes: vec![stroke],
+        animation: None,
     }
 }
 

@@ -118,7 +118,11 @@ fn scene() -> impl Strategy<Value = Scene> {
             for i in 1..strokes.len() {
                 strokes[i].parent = Some(strokes[0].id.clone());
             }
-            Scene { canvas, strokes }
+            Scene {
+                canvas,
+                strokes,
+                animation: None,
+            }
         })
 }
 
@@ -169,6 +173,7 @@ fn sample_scene() -> Scene {
             hidden: false,
             locked: false,
         }],
+        animation: None,
     }
 }
 
@@ -183,6 +188,7 @@ fn defaults_are_left_out_and_points_are_one_line_each() {
         "parent",
         "diffusion",
         "length",
+        "animation",
     ] {
         assert!(
             !text.contains(absent),
@@ -194,7 +200,7 @@ fn defaults_are_left_out_and_points_are_one_line_each() {
         "degree is always written:\n{text}"
     );
     assert!(
-        text.starts_with("{\n  \"format\": \"xbsc\",\n  \"version\": 1,\n"),
+        text.starts_with("{\n  \"format\": \"xbsc\",\n  \"version\": 2,\n"),
         "{text}"
     );
     assert!(

@@ -67,6 +67,7 @@ fn scene(strokes: Vec<Stroke>) -> Scene {
             diffusion: DiffusionExtent::Strokes,
         },
         strokes,
+        animation: None,
     }
 }
 

@@ -35,7 +35,7 @@ export const LOCAL_LIMIT = 4_000_000;
 export const SPILLED = '{"version":1,"in":"big store"}';
 
 export function snapshot(editor: Editor): Saved {
-  return { version: 1, drawing: editor.drawing, lastAttributes: editor.lastAttributes, view: editor.view };
+  return { version: 1, drawing: editor.document, lastAttributes: editor.lastAttributes, view: editor.view };
 }
 
 /** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
@@ -166,21 +166,22 @@ export function keep(
   big: BigStore | null = null,
 ): void {
   let timer: number | null = null;
-  let savedRevision = editor.revision;
+  // The document's revision: a new time on the timeline changes nothing that is saved.
+  let savedRevision = editor.documentRevision;
   const flush = () => {
     timer = null;
-    if (editor.revision === savedRevision) return;
+    if (editor.documentRevision === savedRevision) return;
     if (editor.inGesture) {
       timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
       return;
     }
-    savedRevision = editor.revision;
+    savedRevision = editor.documentRevision;
     void saveAnywhere(store, big, editor).then((ok) => {
       if (!ok) editor.say("Autosave failed: this browser's storage is full or off", true);
     });
   };
   editor.subscribe(() => {
-    if (editor.revision === savedRevision) return;
+    if (editor.documentRevision === savedRevision) return;
     if (timer !== null) page.clearTimeout(timer);
     timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
   });

@@ -89,7 +89,7 @@ export class Files {
     const editor = this.editor;
     try {
       // The core's own text, checked on the way: the file the CLI would write.
-      const text = this.core.sceneText(editor.scene);
+      const text = this.core.sceneText(editor.document.scene);
       download(this.fileName, text.endsWith("\n") ? text : `${text}\n`, "application/json");
       const n = editor.pending.length;
       editor.say(`Saved ${this.fileName}${n ? ` (the ${n} ungrouped points are not in the file)` : ""}`);
