@@ -49,6 +49,11 @@ pub fn deform_error(py: Python<'_>, message: String) -> PyErr {
     raise(py, "DeformError", (message,))
 }
 
+/// `xbsc.AnimationError` with this message.
+pub fn animation_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "AnimationError", (message,))
+}
+
 /// `xbsc.FitError` with this message.
 pub fn fit_error(py: Python<'_>, message: String) -> PyErr {
     raise(py, "FitError", (message,))

@@ -6,6 +6,7 @@
 //! root; the Python side (exception classes, stubs) lives in `python/xbsc/`. See
 //! `docs/PYTHON.md`.
 
+mod animate;
 mod arrays;
 mod deform;
 mod diffuse;
@@ -29,6 +30,8 @@ fn _xbsc(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(diffuse::diffuse, module)?)?;
     module.add_function(wrap_pyfunction!(deform::deform, module)?)?;
     module.add_function(wrap_pyfunction!(fit::fit, module)?)?;
+    module.add_class::<animate::AnimationFrames>()?;
+    module.add_function(wrap_pyfunction!(animate::animate, module)?)?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use xbsc_render::{orzan, Image, OutputSize, RenderError, RenderMode, RenderOptions, Viewport};
 
 /// `width` or `scale` (at most one) as the renderer's output size.
-fn output_size(width: Option<i64>, scale: Option<f64>) -> PyResult<OutputSize> {
+pub(crate) fn output_size(width: Option<i64>, scale: Option<f64>) -> PyResult<OutputSize> {
     Ok(match (width, scale) {
         (Some(_), Some(_)) => {
             return Err(PyValueError::new_err(
@@ -30,7 +30,7 @@ fn output_size(width: Option<i64>, scale: Option<f64>) -> PyResult<OutputSize> {
 }
 
 /// An image as an (H, W, 4) uint8 array.
-fn image_array(py: Python<'_>, image: Image) -> PyResult<Bound<'_, PyArray3<u8>>> {
+pub(crate) fn image_array(py: Python<'_>, image: Image) -> PyResult<Bound<'_, PyArray3<u8>>> {
     let (width, height) = (image.width() as usize, image.height() as usize);
     let pixels = Array3::from_shape_vec((height, width, 4), image.into_pixels())
         .map_err(|e| PyValueError::new_err(format!("internal error: image size: {e}")))?;

@@ -390,6 +390,8 @@ impl PyStroke {
 pub struct PyScene {
     canvas: Canvas,
     strokes: Py<PyList>,
+    /// Kept as read (format version 2), written back, and played by `xbsc.animate`.
+    animation: Option<xbsc::animation::Animation>,
 }
 
 impl PyScene {
@@ -402,6 +404,7 @@ impl PyScene {
         Ok(PyScene {
             canvas: scene.canvas.clone(),
             strokes: PyList::new(py, strokes)?.unbind(),
+            animation: scene.animation.clone(),
         })
     }
 
@@ -424,7 +427,7 @@ impl PyScene {
         let scene = xbsc::Scene {
             canvas: self.canvas.clone(),
             strokes,
-            animation: None,
+            animation: self.animation.clone(),
         };
         if let Err(found) = scene.validate() {
             errors.extend(found.into_vec());
@@ -525,6 +528,7 @@ impl PyScene {
                 diffusion: parse_name(diffusion, &EXTENTS, "diffusion")?,
             },
             strokes: list.unbind(),
+            animation: None,
         })
     }
 
@@ -576,6 +580,29 @@ impl PyScene {
         let items = value.try_iter()?.collect::<PyResult<Vec<_>>>()?;
         self.strokes = PyList::new(py, items)?.unbind();
         Ok(())
+    }
+
+    /// The times of the frames of the scene's animation, seconds (`xbsc animate`'s frames:
+    /// a looping animation of D s at F fps has D·F, at k / F; otherwise one more, the last at
+    /// D); empty for a scene without an animation.
+    #[getter]
+    fn frame_times(&self) -> Vec<f64> {
+        self.animation
+            .as_ref()
+            .map(|animation| xbsc::animation::Timeline::of(animation).times().collect())
+            .unwrap_or_default()
+    }
+
+    /// The scene at `time` seconds: its animation's property tracks, then its deformation
+    /// tracks, applied (`xbsc animate`'s frame at that time), as a scene without an animation.
+    /// A scene without one is the same at every time. Raises `AnimationError` naming the time
+    /// and the field when a track takes a value out of range there.
+    fn at(&self, py: Python<'_>, time: f64) -> PyResult<PyScene> {
+        let scene = self.to_core(py)?;
+        let frame = py
+            .detach(|| xbsc::animation::scene_at(&scene, time))
+            .map_err(|e| crate::errors::animation_error(py, e.to_string()))?;
+        PyScene::from_core(py, &frame.scene)
     }
 
     /// The stroke with this id, or None.
@@ -633,8 +660,15 @@ impl PyScene {
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {
+        let animated = match &self.animation {
+            Some(animation) => format!(
+                ", animated {} s at {} fps",
+                animation.duration, animation.fps
+            ),
+            None => String::new(),
+        };
         format!(
-            "Scene({}x{}, {} strokes)",
+            "Scene({}x{}, {} strokes{animated})",
             self.canvas.width,
             self.canvas.height,
             self.strokes.bind(py).len()

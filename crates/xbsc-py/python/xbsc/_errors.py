@@ -49,3 +49,10 @@ class FitError(XbscError):
     """Samples that could be read but not fitted into a valid stroke (samples at the very edge
     of the coordinate range, an internal failure of the least-squares solve), with the
     fitter's message. Bad samples raise ``SceneError``, bad options ``ValueError``."""
+
+
+class AnimationError(XbscError):
+    """A scene that cannot be computed at a time (a track whose overshooting easing takes a
+    radius below 0 there, a deformation that fails at that factor), with the text of
+    ``xbsc animate``'s error after its ``xbsc animate: frame K`` prefix: ``at T s: path:
+    message``."""

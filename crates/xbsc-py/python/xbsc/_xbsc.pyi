@@ -90,6 +90,11 @@ class Scene:
         """The strokes (the list itself: edit it in place)."""
     @strokes.setter
     def strokes(self, value: Iterable[Stroke]) -> None: ...
+    @property
+    def frame_times(self) -> List[float]:
+        """The times of the animation's frames (empty without an animation)."""
+    def at(self, time: float) -> "Scene":
+        """The scene at `time` seconds, without its animation. Raises AnimationError."""
     def stroke(self, id: str) -> Optional[Stroke]:
         """The stroke with this id, or None."""
 
@@ -161,3 +166,19 @@ def fit(
     stroke, as `xbsc fit` does; pressure is "pen", "speed" or "none" (None: "pen" when every
     sample has a pressure, else "speed"). Releases the GIL."""
     ...
+
+class AnimationFrames:
+    """The frames of `animate`: an iterator of (time, (H, W, 4) uint8 image)."""
+    def __iter__(self) -> "AnimationFrames": ...
+    def __next__(self) -> Tuple[float, npt.NDArray[np.uint8]]: ...
+    def __len__(self) -> int: ...
+
+def animate(
+    scene: Scene,
+    times: Optional[Sequence[float]] = None,
+    mode: str = "flat",
+    width: Optional[int] = None,
+    scale: Optional[float] = None,
+) -> AnimationFrames:
+    """The frames of the scene's animation at `times` (default: every frame), each the pixels
+    of `xbsc animate`'s PNG frame at that time. Releases the GIL for each frame."""
