@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../fuzz"
 seconds="${FUZZ_SECONDS:-600}"
-targets="${FUZZ_TARGETS:-scene_reader geometry deform orzan_reader svg_reader constraint_png}"
+targets="${FUZZ_TARGETS:-scene_reader geometry deform animation orzan_reader svg_reader constraint_png}"
 if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
     echo "make fuzz needs nightly Rust and cargo-fuzz: rustup toolchain install nightly; cargo install cargo-fuzz --locked" >&2
     exit 1
@@ -22,6 +22,7 @@ for target in $targets; do
     # input length would keep them on tiny scenes, so they start at their full length.
     case "$target" in
         geometry | deform) lengths=(-len_control=0 -max_len=512) ;;
+        animation) lengths=(-len_control=0 -max_len=1024) ;;
         *) lengths=(-max_len=8192) ;;
     esac
     set +e

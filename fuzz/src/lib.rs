@@ -123,6 +123,7 @@ impl<'a> Arbitrary<'a> for FuzzScene {
                 },
             },
             strokes,
+            animation: None,
         };
         // The generator stays inside the format; a scene it gets wrong is its bug.
         if let Err(errors) = scene.validate() {
