@@ -12,12 +12,14 @@
 use wasm_bindgen::prelude::*;
 use xbsc::{End, GeometryOptions, OutlinePart, Scene, Side, StrokeGeometry};
 
+mod animation;
 mod deform;
 mod edit;
 mod fit;
 mod geometry;
 mod render;
 
+pub use animation::{encode_animation, frame_times, scene_at};
 pub use deform::{deform, follow_parents};
 pub use edit::insert_point;
 pub use fit::{fit_stroke, preview_stroke};
