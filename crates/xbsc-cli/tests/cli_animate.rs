@@ -245,6 +245,17 @@ fn an_svg_animates_each_outline_and_keeps_the_animated_scene() {
 }
 
 #[test]
+fn validate_summarises_the_animation() {
+    let line = succeeds(&["validate", BOUNCE]);
+    assert!(
+        line.trim_end()
+            .ends_with("canvas 700x700; animated: 1 s, 24 frames at 24 fps, looping, 12 tracks"),
+        "{line}"
+    );
+    assert!(!succeeds(&["validate", VASE]).contains("animated"));
+}
+
+#[test]
 fn bad_requests_are_refused_before_anything_is_written() {
     let scratch = Scratch::new("errors");
     let folder = scratch.path("frames");

@@ -16,6 +16,7 @@
 //! the paper's exploration of other shapes of the same area would differ from frame to frame
 //! and flicker, which is what this avoids.
 
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 
 use super::interpolate::sample;
@@ -148,31 +149,48 @@ fn edit(rest: &Scene, animation: &Animation, t: f64) -> Result<Scene, (String, S
     // `edited`: every edit.
     let mut before = rest.clone();
     let mut edited = rest.clone();
+    let mut index_of: HashMap<&str, usize> = HashMap::with_capacity(rest.strokes.len());
+    for (i, stroke) in rest.strokes.iter().enumerate() {
+        index_of.entry(stroke.id.as_str()).or_insert(i);
+    }
     for track in &property_tracks {
-        if let Some(stroke) = edited.strokes.iter_mut().find(|s| s.id == track.stroke) {
-            apply(stroke, track, t);
-        }
-        let marking = |s: &&mut crate::scene::Stroke| s.id == track.stroke && s.parent.is_some();
-        if let Some(stroke) = before.strokes.iter_mut().find(marking) {
-            apply(stroke, track, t);
+        let Some(&i) = index_of.get(track.stroke.as_str()) else {
+            continue; // validation rules it out
+        };
+        apply(&mut edited.strokes[i], track, t);
+        if before.strokes[i].parent.is_some() {
+            apply(&mut before.strokes[i], track, t);
         }
     }
-    let edited_ids: Vec<&str> = property_tracks.iter().map(|t| t.stroke.as_str()).collect();
+    let edited_ids: HashSet<&str> = property_tracks.iter().map(|t| t.stroke.as_str()).collect();
     let parents = rest.parent_indices();
-    let moves_with_edit = |mut index: usize| {
-        let mut steps = 0;
-        while let Some(parent) = parents[index] {
-            if edited_ids.contains(&rest.strokes[parent].id.as_str()) {
-                return true;
+    // Whether a stroke has an edited ancestor, each stroke's answer computed once.
+    let mut moves: Vec<Option<bool>> = vec![None; rest.strokes.len()];
+    let mut chain = Vec::new();
+    for start in 0..rest.strokes.len() {
+        let mut current = start;
+        let answer = loop {
+            if let Some(known) = moves[current] {
+                break known;
             }
-            index = parent;
-            steps += 1;
-            if steps > parents.len() {
-                break;
+            let Some(parent) = parents[current] else {
+                break false;
+            };
+            chain.push(current);
+            if edited_ids.contains(rest.strokes[parent].id.as_str()) {
+                break true;
             }
+            if chain.len() > parents.len() {
+                break false; // a cycle, which validation rules out
+            }
+            current = parent;
+        };
+        for index in chain.drain(..) {
+            moves[index] = Some(answer);
         }
-        false
-    };
+        moves[start].get_or_insert(answer);
+    }
+    let moves_with_edit = |i: usize| moves[i] == Some(true) && parents[i].is_some();
     let follow: Vec<&str> = (0..rest.strokes.len())
         .filter(|&i| moves_with_edit(i))
         .map(|i| rest.strokes[i].id.as_str())

@@ -2,7 +2,7 @@
 //! frames, key order and times, and the strokes and points the tracks name. Run by the reader
 //! and by [`crate::Scene::validate`].
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use super::model::{
     Animation, CapEnd, DeformTrack, Key, PointField, Property, PropertyKeys, PropertyTrack, Track,
@@ -52,14 +52,24 @@ pub(crate) fn check_animation(animation: &Animation, scene: &Scene, errors: &mut
         ));
     }
     let duration = timing_ok.then_some(animation.duration);
+    // One look-up table for every track: linear in tracks plus strokes, not their product.
+    let mut strokes: Strokes = HashMap::with_capacity(scene.strokes.len());
+    for stroke in &scene.strokes {
+        strokes.entry(stroke.id.as_str()).or_insert(stroke);
+    }
     for (i, track) in animation.tracks.iter().enumerate() {
         let path = format!("{path}.tracks[{i}]");
         match track {
-            Track::Deform(track) => check_deform_track(track, scene, &path, duration, errors),
-            Track::Property(track) => check_property_track(track, scene, &path, duration, errors),
+            Track::Deform(track) => check_deform_track(track, &strokes, &path, duration, errors),
+            Track::Property(track) => {
+                check_property_track(track, &strokes, &path, duration, errors)
+            }
         }
     }
 }
+
+/// The scene's strokes by id (the first of each id).
+type Strokes<'a> = HashMap<&'a str, &'a Stroke>;
 
 fn no_stroke(id: &str) -> String {
     format!("no stroke has the id \"{}\"", crate::scene::error::echo(id))
@@ -81,7 +91,7 @@ fn check_point_index(stroke: &Stroke, index: usize, path: String, errors: &mut V
 
 fn check_deform_track(
     track: &DeformTrack,
-    scene: &Scene,
+    scene: &Strokes<'_>,
     path: &str,
     duration: Option<f64>,
     errors: &mut Vec<SceneError>,
@@ -94,7 +104,7 @@ fn check_deform_track(
     }
     let mut seen = HashSet::new();
     for (j, id) in track.strokes.iter().enumerate() {
-        if scene.stroke(id).is_none() {
+        if !scene.contains_key(id.as_str()) {
             errors.push(SceneError::new(
                 format!("{path}.strokes[{j}]"),
                 no_stroke(id),
@@ -156,25 +166,27 @@ fn check_deform_track(
     }
     // Locks and fixes name strokes of this track (a constraint on a stroke the track does not
     // solve would do nothing, silently).
-    let in_track =
-        |id: &str, what: &str, at: String, errors: &mut Vec<SceneError>| match scene.stroke(id) {
-            None => {
-                errors.push(SceneError::new(at, no_stroke(id)));
-                None
-            }
-            Some(_) if !track.strokes.iter().any(|s| s == id) => {
-                errors.push(SceneError::new(
-                    at,
-                    format!(
-                        "{what} stroke \"{}\", which this track does not deform (its strokes: {})",
-                        crate::scene::error::echo(id),
-                        track.strokes.join(", ")
-                    ),
-                ));
-                None
-            }
-            stroke => stroke,
-        };
+    let in_track = |id: &str, what: &str, at: String, errors: &mut Vec<SceneError>| match scene
+        .get(id)
+        .copied()
+    {
+        None => {
+            errors.push(SceneError::new(at, no_stroke(id)));
+            None
+        }
+        Some(_) if !track.strokes.iter().any(|s| s == id) => {
+            errors.push(SceneError::new(
+                at,
+                format!(
+                    "{what} stroke \"{}\", which this track does not deform (its strokes: {})",
+                    crate::scene::error::echo(id),
+                    track.strokes.join(", ")
+                ),
+            ));
+            None
+        }
+        stroke => stroke,
+    };
     for (j, lock) in track.locks.iter().enumerate() {
         let at = format!("{path}.lock[{j}]");
         if let Some(stroke) = in_track(&lock.stroke, "a lock names", format!("{at}.stroke"), errors)
@@ -204,12 +216,12 @@ pub const MAX_FACTOR: f64 = 100.0;
 
 fn check_property_track(
     track: &PropertyTrack,
-    scene: &Scene,
+    scene: &Strokes<'_>,
     path: &str,
     duration: Option<f64>,
     errors: &mut Vec<SceneError>,
 ) {
-    let stroke = scene.stroke(&track.stroke);
+    let stroke = scene.get(track.stroke.as_str()).copied();
     if stroke.is_none() {
         errors.push(SceneError::new(
             format!("{path}.stroke"),
