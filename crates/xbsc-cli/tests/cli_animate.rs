@@ -228,8 +228,17 @@ fn an_svg_animates_each_outline_and_keeps_the_animated_scene() {
     let animates = svg
         .matches(r#"<animate attributeName="d" dur="1s" calcMode="discrete""#)
         .count();
-    assert_eq!(animates, 7, "one a stroke");
-    assert_eq!(svg.matches("repeatCount=\"indefinite\"").count(), 14);
+    // The ground stands still: one animated path for each of the other 6 strokes.
+    assert_eq!(animates, 6);
+    assert_eq!(svg.matches("<linearGradient id=\"flat-").count(), 7);
+    assert!(
+        svg.contains(r#"<animate attributeName="y1" dur="1s""#),
+        "the gradients move too"
+    );
+    assert!(
+        !svg.contains(r#"attributeName="fill""#),
+        "Chromium cannot animate fill between gradients"
+    );
     let first = svg.split(r#"attributeName="d""#).nth(1).unwrap();
     let values = first
         .split("values=\"")

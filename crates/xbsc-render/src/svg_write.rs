@@ -115,13 +115,14 @@ pub fn export_svg_with_image(
 
 /// An SVG animation of the filled outlines of `frames` (the scenes of one sequence, each with
 /// the same strokes in the same order), played by the browser itself with SMIL: each stroke is
-/// one `<path>` whose `d` and `fill` are `<animate>`d with `calcMode="discrete"`, one value a
-/// frame, each shown for `1 / fps` s (`keyTimes` at `k / n`), repeating forever when
-/// `timing.looping`, else holding the last frame. Path data cannot be interpolated between
-/// frames (their outlines have different numbers of segments), so the picture steps from
-/// frame to frame as the raster formats do. Each frame's fill is its own gradient along the
-/// stroke, as [`export_svg`]'s flat layer (`flat-{frame}-{stroke}`); the diffused layer is
-/// left out. `source`, the animated scene, goes into `<metadata>`, so that
+/// one `<path>` whose `d` is `<animate>`d with `calcMode="discrete"`, one value a frame, each
+/// shown for `1 / fps` s (`keyTimes` at `k / n`), repeating forever when `timing.looping`,
+/// else holding the last frame. Path data cannot be interpolated between frames (their
+/// outlines have different numbers of segments), so the picture steps from frame to frame as
+/// the raster formats do. Each stroke's fill is one gradient along the stroke, as
+/// [`export_svg`]'s flat layer (`flat-{stroke}`), whose end points and stops (offset, colour,
+/// opacity) are animated the same way: Chromium cannot animate `fill` from one gradient to
+/// another. Only what changes is animated. The diffused layer is left out. `source`, the animated scene, goes into `<metadata>`, so that
 /// [`crate::scene_from_svg`] gives the animation back.
 pub fn export_animated_svg(
     source: &Scene,
@@ -143,9 +144,9 @@ pub fn export_animated_svg(
     let viewport = Viewport::new(width, height, options.size)?;
     let geometry = geometry_options(&viewport, options.tolerance);
     let count = frames.len();
-    // paths[frame][stroke]
+    // paths[frame][stroke], gradients[frame][stroke]
     let mut paths: Vec<Vec<String>> = Vec::with_capacity(count);
-    let mut defs = String::new();
+    let mut gradients: Vec<Vec<Gradient>> = Vec::with_capacity(count);
     let mut ids: Vec<String> = Vec::new();
     for (k, frame) in frames.iter().enumerate() {
         let layers = stroke_layers(frame, &geometry);
@@ -160,17 +161,18 @@ pub fn export_animated_svg(
                 "frame {k} of the SVG animation has other strokes than frame 0"
             )));
         }
-        let mut row = Vec::with_capacity(layers.len());
-        for (index, (stroke, g)) in layers.iter().enumerate() {
-            write_gradient(
-                &mut defs,
-                &format!("flat-{k}-{index}"),
-                g,
-                stroke.color_mode,
-            );
-            row.push(path_data(&region_curves(g, geometry.tolerance)));
-        }
-        paths.push(row);
+        paths.push(
+            layers
+                .iter()
+                .map(|(_, g)| path_data(&region_curves(g, geometry.tolerance)))
+                .collect(),
+        );
+        gradients.push(
+            layers
+                .iter()
+                .map(|(stroke, g)| gradient(g, stroke.color_mode))
+                .collect(),
+        );
     }
     let duration = count as f64 / timing.fps;
     let key_times: Vec<String> = (0..count)
@@ -193,7 +195,80 @@ pub fn export_animated_svg(
         r#"<metadata><{SCENE_ELEMENT} xmlns="{SCENE_NAMESPACE}">{}</{SCENE_ELEMENT}></metadata>"#,
         escape_xml_text(&source.to_json_string())
     );
-    let _ = writeln!(svg, "<defs>\n{defs}</defs>");
+    // `fill` cannot be animated between paint servers in every browser (Chromium paints
+    // black), so each stroke has one gradient whose coordinates and stops are animated.
+    let animate = |svg: &mut String, attribute: &str, values: Vec<String>| {
+        if values.iter().all(|v| *v == values[0]) {
+            return;
+        }
+        let _ = write!(
+            svg,
+            r#"<animate attributeName="{attribute}" dur="{duration}s" calcMode="discrete" keyTimes="{key_times}" values="{}"{repeat}/>"#,
+            values.join(";")
+        );
+    };
+    let _ = writeln!(svg, "<defs>");
+    for index in 0..ids.len() {
+        let first = &gradients[0][index];
+        let _ = write!(
+            svg,
+            r#"<linearGradient id="flat-{index}" gradientUnits="userSpaceOnUse" x1="{}" y1="{}" x2="{}" y2="{}">"#,
+            first.start.x, first.start.y, first.end.x, first.end.y
+        );
+        let coordinate = |pick: fn(&Gradient) -> f64| -> Vec<String> {
+            gradients
+                .iter()
+                .map(|row| trim(pick(&row[index])))
+                .collect()
+        };
+        animate(&mut svg, "x1", coordinate(|g| g.start.x));
+        animate(&mut svg, "y1", coordinate(|g| g.start.y));
+        animate(&mut svg, "x2", coordinate(|g| g.end.x));
+        animate(&mut svg, "y2", coordinate(|g| g.end.y));
+        // A stroke whose ends meet has one stop: repeat its last for the same count in every
+        // frame, which paints the same.
+        let stops = gradients
+            .iter()
+            .map(|row| row[index].stops.len())
+            .max()
+            .unwrap_or(1);
+        let stop = |row: &[Gradient], j: usize| {
+            let list = &row[index].stops;
+            list[j.min(list.len() - 1)]
+        };
+        for j in 0..stops {
+            let (offset, color) = stop(&gradients[0], j);
+            let _ = write!(
+                svg,
+                r#"<stop offset="{offset:.6}" stop-color="{}" stop-opacity="{:.4}">"#,
+                hex_rgb(&color),
+                color[3]
+            );
+            let pick = |f: &dyn Fn(f64, &Rgba) -> String| -> Vec<String> {
+                gradients
+                    .iter()
+                    .map(|row| {
+                        let (offset, color) = stop(row, j);
+                        f(offset, &color)
+                    })
+                    .collect()
+            };
+            animate(
+                &mut svg,
+                "offset",
+                pick(&|offset, _| format!("{offset:.6}")),
+            );
+            animate(&mut svg, "stop-color", pick(&|_, color| hex_rgb(color)));
+            animate(
+                &mut svg,
+                "stop-opacity",
+                pick(&|_, color| format!("{:.4}", color[3])),
+            );
+            let _ = write!(svg, "</stop>");
+        }
+        let _ = writeln!(svg, "</linearGradient>");
+    }
+    let _ = writeln!(svg, "</defs>");
     let _ = writeln!(
         svg,
         r#"<rect id="background" width="{width}" height="{height}" fill="{}"{}/>"#,
@@ -202,28 +277,17 @@ pub fn export_animated_svg(
     );
     let _ = writeln!(svg, r#"<g id="flat">"#);
     for (index, id) in ids.iter().enumerate() {
-        let _ = writeln!(
+        let _ = write!(
             svg,
-            r#"<path data-stroke-id="{}" d="{}" fill="url(#flat-0-{index})" fill-rule="nonzero">"#,
+            r#"<path data-stroke-id="{}" d="{}" fill="url(#flat-{index})" fill-rule="nonzero">"#,
             escape_xml(id),
             paths[0][index]
         );
-        if count > 1 {
-            let values: Vec<&str> = paths.iter().map(|row| row[index].as_str()).collect();
-            let _ = writeln!(
-                svg,
-                r#"<animate attributeName="d" dur="{duration}s" calcMode="discrete" keyTimes="{key_times}" values="{}"{repeat}/>"#,
-                values.join(";")
-            );
-            let fills: Vec<String> = (0..count)
-                .map(|k| format!("url(#flat-{k}-{index})"))
-                .collect();
-            let _ = writeln!(
-                svg,
-                r#"<animate attributeName="fill" dur="{duration}s" calcMode="discrete" keyTimes="{key_times}" values="{}"{repeat}/>"#,
-                fills.join(";")
-            );
-        }
+        animate(
+            &mut svg,
+            "d",
+            paths.iter().map(|row| row[index].clone()).collect(),
+        );
         let _ = writeln!(svg, "</path>");
     }
     let _ = writeln!(svg, "</g>");
@@ -305,29 +369,47 @@ fn trim(value: f64) -> String {
     }
 }
 
-/// The `linearGradient` `id` along the chord of the stroke's skeleton.
-fn write_gradient(svg: &mut String, id: &str, geometry: &StrokeGeometry, mode: xbsc::ColorMode) {
+/// A stroke's flat fill as an SVG gradient: along the chord of its skeleton, from `start` to
+/// `end`, with its stops (offset, colour); a single stop, the mid colour, for a stroke whose
+/// ends meet.
+struct Gradient {
+    start: kurbo::Point,
+    end: kurbo::Point,
+    stops: Vec<(f64, Rgba)>,
+}
+
+fn gradient(geometry: &StrokeGeometry, mode: xbsc::ColorMode) -> Gradient {
     let skeleton = &geometry.skeleton;
     let (start, end) = (skeleton.point(0.0), skeleton.point(1.0));
     let chord = end - start;
     let length_squared = chord.hypot2();
     let tiny = (1e-9 * (1.0 + skeleton.extent())).powi(2);
+    let stops = if length_squared <= tiny {
+        vec![(0.0, skeleton.color_at(0.5, 0.0, mode))]
+    } else {
+        let mut offset = 0.0f64;
+        (0..GRADIENT_STOPS)
+            .map(|k| {
+                let t = k as f64 / (GRADIENT_STOPS - 1) as f64;
+                let along = (skeleton.point(t) - start).dot(chord) / length_squared;
+                offset = along.clamp(offset, 1.0);
+                (offset, skeleton.color_at(t, 0.0, mode))
+            })
+            .collect()
+    };
+    Gradient { start, end, stops }
+}
+
+/// The `linearGradient` `id` along the chord of the stroke's skeleton.
+fn write_gradient(svg: &mut String, id: &str, geometry: &StrokeGeometry, mode: xbsc::ColorMode) {
+    let Gradient { start, end, stops } = gradient(geometry, mode);
     let _ = write!(
         svg,
         r#"<linearGradient id="{id}" gradientUnits="userSpaceOnUse" x1="{}" y1="{}" x2="{}" y2="{}">"#,
         start.x, start.y, end.x, end.y
     );
-    if length_squared <= tiny {
-        let color = skeleton.color_at(0.5, 0.0, mode);
-        write_stop(svg, 0.0, &color);
-    } else {
-        let mut offset = 0.0f64;
-        for k in 0..GRADIENT_STOPS {
-            let t = k as f64 / (GRADIENT_STOPS - 1) as f64;
-            let along = (skeleton.point(t) - start).dot(chord) / length_squared;
-            offset = along.clamp(offset, 1.0);
-            write_stop(svg, offset, &skeleton.color_at(t, 0.0, mode));
-        }
+    for (offset, color) in &stops {
+        write_stop(svg, *offset, color);
     }
     let _ = writeln!(svg, "</linearGradient>");
 }
