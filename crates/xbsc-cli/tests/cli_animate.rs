@@ -306,11 +306,11 @@ fn bad_requests_are_refused_before_anything_is_written() {
     );
     refused(
         &["animate", BOUNCE, "-o", &folder, "--from", "-1"],
-        "--from, --to, --fps: the start time",
+        "--from: the start time",
     );
     refused(
         &["animate", BOUNCE, "-o", &folder, "--to", "3"],
-        "the end time must be from 0",
+        "--to: the end time must be from 0",
     );
     refused(
         &["animate", BOUNCE, "-o", &folder, "--all"],

@@ -220,8 +220,19 @@ fn animate(args: Args) -> Result<(), CliError> {
         .ok_or_else(|| CliError::new("no animation"))?;
     // A cycle's --fps is its own already.
     let fps = if cycle_fps.is_some() { None } else { args.fps };
-    let timeline = Timeline::between(animation, args.from, args.to, fps)
-        .map_err(|e| CliError::new(format!("--from, --to, --fps: {e}")))?;
+    let timeline = Timeline::between(animation, args.from, args.to, fps).map_err(|e| {
+        // The core names the value; the user gave it as an option.
+        let option = if e.starts_with("the fps") {
+            "--fps"
+        } else if e.contains("is after") {
+            "--from, --to"
+        } else if e.starts_with("the start") {
+            "--from"
+        } else {
+            "--to"
+        };
+        CliError::new(format!("{option}: {e}"))
+    })?;
     let looping = animation.looping && args.to.is_none_or(|to| to == animation.duration);
     let timing = SequenceTiming {
         fps: timeline.fps,
