@@ -228,8 +228,17 @@ fn an_svg_animates_each_outline_and_keeps_the_animated_scene() {
     let animates = svg
         .matches(r#"<animate attributeName="d" dur="1s" calcMode="discrete""#)
         .count();
-    assert_eq!(animates, 7, "one a stroke");
-    assert_eq!(svg.matches("repeatCount=\"indefinite\"").count(), 14);
+    // The ground stands still: one animated path for each of the other 6 strokes.
+    assert_eq!(animates, 6);
+    assert_eq!(svg.matches("<linearGradient id=\"flat-").count(), 7);
+    assert!(
+        svg.contains(r#"<animate attributeName="y1" dur="1s""#),
+        "the gradients move too"
+    );
+    assert!(
+        !svg.contains(r#"attributeName="fill""#),
+        "Chromium cannot animate fill between gradients"
+    );
     let first = svg.split(r#"attributeName="d""#).nth(1).unwrap();
     let values = first
         .split("values=\"")
@@ -242,6 +251,17 @@ fn an_svg_animates_each_outline_and_keeps_the_animated_scene() {
     let scene = xbsc_render::scene_from_svg(&svg).unwrap();
     let original = xbsc::Scene::from_json_str(&std::fs::read_to_string(BOUNCE).unwrap()).unwrap();
     assert_eq!(scene, original);
+}
+
+#[test]
+fn validate_summarises_the_animation() {
+    let line = succeeds(&["validate", BOUNCE]);
+    assert!(
+        line.trim_end()
+            .ends_with("canvas 700x700; animated: 1 s, 24 frames at 24 fps, looping, 12 tracks"),
+        "{line}"
+    );
+    assert!(!succeeds(&["validate", VASE]).contains("animated"));
 }
 
 #[test]
@@ -286,11 +306,11 @@ fn bad_requests_are_refused_before_anything_is_written() {
     );
     refused(
         &["animate", BOUNCE, "-o", &folder, "--from", "-1"],
-        "--from, --to, --fps: the start time",
+        "--from: the start time",
     );
     refused(
         &["animate", BOUNCE, "-o", &folder, "--to", "3"],
-        "the end time must be from 0",
+        "--to: the end time must be from 0",
     );
     refused(
         &["animate", BOUNCE, "-o", &folder, "--all"],
