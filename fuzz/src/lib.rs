@@ -160,3 +160,130 @@ pub fn check_geometry(scene: &Scene) {
         assert!((fast - painted).abs() <= slack, "{fast} against {painted}");
     }
 }
+
+/// At most this many samples in a fitter input.
+pub const MAX_SAMPLES: usize = 400;
+
+/// Input for the freehand fitter: the flat array the editor sends (`x, y, pressure, tiltX,
+/// tiltY, time` a sample, NaN for "not given") and the options. Mostly a pen's path (a random
+/// walk, with repeats, pauses and jumps, plausible pressure, tilt and time), sometimes any
+/// `f64` at all, and the options mostly within their ranges.
+#[derive(Debug)]
+pub struct FuzzSamples {
+    pub flat: Vec<f64>,
+    pub options: xbsc::FitOptions,
+}
+
+/// An optional number: NaN ("not given") sometimes, else `value`.
+fn optional(u: &mut Unstructured, value: f64) -> Result<f64> {
+    Ok(if u.ratio(1u8, 8)? { f64::NAN } else { value })
+}
+
+/// Any `f64` bit pattern, rarely; else `value`.
+fn wild(u: &mut Unstructured, value: f64) -> Result<f64> {
+    Ok(if u.ratio(1u8, 64)? {
+        f64::from_bits(u.arbitrary()?)
+    } else {
+        value
+    })
+}
+
+fn fit_options(u: &mut Unstructured) -> Result<xbsc::FitOptions> {
+    let mut options = xbsc::FitOptions::DEFAULT;
+    options.tolerance = match u.int_in_range(0u8..=7)? {
+        0 => f64::from(u.int_in_range(1u32..=1000)?) / 1000.0,
+        1 => f64::from(u.int_in_range(1u32..=1000)?),
+        _ => f64::from(u.int_in_range(1u32..=40)?) / 10.0,
+    };
+    options.degree = u.int_in_range(1usize..=5)?;
+    let max = f64::from(u.int_in_range(0u32..=400)?) / 4.0;
+    let min = max * f64::from(u.int_in_range(0u8..=4)?) / 4.0;
+    options.width = [min, max];
+    options.gamma = f64::from(u.int_in_range(1u32..=400)?) / 20.0;
+    options.pressure = match u.int_in_range(0u8..=2)? {
+        0 => xbsc::PressureMode::Pen,
+        1 => xbsc::PressureMode::Speed,
+        _ => xbsc::PressureMode::Constant,
+    };
+    options.taper = u
+        .arbitrary::<bool>()?
+        .then(|| u.int_in_range(0u32..=200).map(f64::from))
+        .transpose()?;
+    options.tilt_strength = f64::from(u.int_in_range(0u8..=4)?) / 4.0;
+    options.smoothing = 10f64.powi(-i32::from(u.int_in_range(0u8..=6)?));
+    // Rarely, any value in one field: the option checks must name it.
+    if u.ratio(1u8, 16)? {
+        let value = f64::from_bits(u.arbitrary()?);
+        match u.int_in_range(0u8..=6)? {
+            0 => options.tolerance = value,
+            1 => options.degree = u.int_in_range(0usize..=7)?,
+            2 => options.width[0] = value,
+            3 => options.gamma = value,
+            4 => options.taper = Some(value),
+            5 => options.tilt_strength = value,
+            _ => options.smoothing = value,
+        }
+    }
+    Ok(options)
+}
+
+impl<'a> Arbitrary<'a> for FuzzSamples {
+    fn arbitrary(u: &mut Unstructured<'a>) -> Result<Self> {
+        let options = fit_options(u)?;
+        let count = u.int_in_range(1..=MAX_SAMPLES)?;
+        let step = match u.int_in_range(0u8..=3)? {
+            0 => 0.05,
+            1 => 20.0,
+            _ => 2.0,
+        };
+        let mut flat = Vec::with_capacity(count * 6);
+        let (mut x, mut y, mut time) = (
+            f64::from(u.int_in_range(-100i32..=800)?),
+            f64::from(u.int_in_range(-100i32..=800)?),
+            0.0,
+        );
+        let (mut dx, mut dy) = (step, 0.0);
+        for _ in 0..count {
+            if u.is_empty() {
+                break;
+            }
+            match u.int_in_range(0u8..=31)? {
+                // A repeat of the last sample (a pen held still).
+                0..=2 => {}
+                // A jump, now and then to the edge of the coordinate range.
+                3 => {
+                    let far = if u.ratio(1u8, 4)? { 1e6 } else { 1000.0 };
+                    x = f64::from(u.int_in_range(-1000i32..=1000)?) * far / 1000.0;
+                    y = f64::from(u.int_in_range(-1000i32..=1000)?) * far / 1000.0;
+                }
+                // A turn: the direction changes by up to about a radian a sample.
+                _ => {
+                    let turn = f64::from(u.int_in_range(-16i8..=16)?) / 16.0;
+                    let (s, c) = turn.sin_cos();
+                    (dx, dy) = (c * dx - s * dy, s * dx + c * dy);
+                    x += dx;
+                    y += dy;
+                }
+            }
+            time += f64::from(u.int_in_range(0u8..=40)?);
+            let pressure = f64::from(u.int_in_range(0u8..=100)?) / 100.0;
+            let tilt_x = f64::from(u.int_in_range(-90i8..=90)?);
+            let tilt_y = f64::from(u.int_in_range(-90i8..=90)?);
+            for value in [
+                x,
+                y,
+                optional(u, pressure)?,
+                optional(u, tilt_x)?,
+                optional(u, tilt_y)?,
+                optional(u, time)?,
+            ] {
+                flat.push(wild(u, value)?);
+            }
+        }
+        // Rarely, a length that is no whole number of samples.
+        if u.ratio(1u8, 64)? {
+            flat.pop();
+        }
+        Ok(FuzzSamples { flat, options })
+    }
+}
