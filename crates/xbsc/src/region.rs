@@ -23,6 +23,16 @@
 //! 4e-14 of the area on the gallery's folded strokes, against 1e-9 on the 32-bit grid), at
 //! about 1.6 times the cost of the 32-bit union.
 //!
+//! Cost: folded strokes (a radius hundreds of times the skeleton's length) give hundreds of long
+//! slivers that nearly all cross each other, most of the crossings inside the result. One boolean
+//! operation over all of them meets every crossing: about 490,000 crossing edge pairs for the
+//! 497 contours of one such stroke found by fuzzing, 0.8 s. The union is therefore taken as a
+//! tree ([`union_tree`]): groups of [`UNION_LEAF`] consecutive contours (neighbours along the
+//! stroke) first, then the unions of halves, so each operation sees only the boundaries of two
+//! smaller unions and a crossing hidden inside one is gone before the next level (about 5,400
+//! crossing pairs over the tree's 127 operations, 14 ms). The work is then bounded by the
+//! boundaries' size rather than by the square of the slivers' count.
+//!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
 //! which then equals the mesh area. This skips the boolean operation, the common case for the
@@ -75,7 +85,10 @@ impl Region {
     }
 
     fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let contours = non_zero_union(&union_input(mesh, outline, slack));
+        let contours: Vec<Vec<Point>> = union_tree(&union_input(mesh, outline, slack), &mut |_| {})
+            .into_iter()
+            .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
+            .collect();
         let area = contours
             .iter()
             .map(|c| shoelace(c.iter().copied()))
@@ -89,14 +102,36 @@ impl Region {
     }
 }
 
+/// A closed contour as `i_overlay` takes it.
+type Contour = Vec<[f64; 2]>;
+
+/// The most contours handed to one boolean operation at the leaves of [`union_tree`].
+const UNION_LEAF: usize = 8;
+
+/// The non-zero union of `contours` (each with a winding number never negative) as a tree of
+/// boolean operations: up to [`UNION_LEAF`] contours at once, else the union of the unions of
+/// the two halves (see the module docs for why). Outer contours keep the input's turn and
+/// holes turn the other way, so each half's result is again a set of contours whose windings
+/// are 1 inside and 0 outside, and their sum is non-zero exactly on the union. `operation` sees
+/// each operation's input: the tests count its work.
+fn union_tree(contours: &[Contour], operation: &mut dyn FnMut(&[Contour])) -> Vec<Contour> {
+    if contours.len() <= UNION_LEAF {
+        return non_zero_union(contours, operation);
+    }
+    let (first, second) = contours.split_at(contours.len() / 2);
+    let mut halves = union_tree(first, operation);
+    halves.extend(union_tree(second, operation));
+    non_zero_union(&halves, operation)
+}
+
 /// The contours of the non-zero union of `contours`, by `i_overlay` on its 64-bit integer
 /// engine (see the module docs for why not the default 32-bit one).
-fn non_zero_union(contours: &[Vec<[f64; 2]>]) -> Vec<Vec<Point>> {
+fn non_zero_union(contours: &[Contour], operation: &mut dyn FnMut(&[Contour])) -> Vec<Contour> {
+    operation(contours);
     contours
         .simplify_shape_as::<i64>(FillRule::NonZero)
         .into_iter()
         .flatten()
-        .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
         .collect()
 }
 
@@ -333,6 +368,10 @@ fn segments_meet(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
 mod tests {
     use super::*;
 
+    fn area(contour: &[[f64; 2]]) -> f64 {
+        shoelace(contour.iter().map(|&[x, y]| Point::new(x, y)))
+    }
+
     fn pts(list: &[(f64, f64)]) -> Vec<Point> {
         list.iter().map(|&(x, y)| Point::new(x, y)).collect()
     }
@@ -431,9 +470,9 @@ mod tests {
         let expected = shoelace(a.iter().copied()) + shoelace(b.iter().copied()) - overlap;
         assert!(overlap > 1000.0, "the triangles must overlap: {overlap}");
         let xy = |t: &[Point]| t.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>();
-        let got: f64 = non_zero_union(&[xy(&a), xy(&b)])
+        let got: f64 = non_zero_union(&[xy(&a), xy(&b)], &mut |_| {})
             .iter()
-            .map(|c| shoelace(c.iter().copied()))
+            .map(|c| area(c))
             .sum();
         assert!(
             (got - expected).abs() <= 1e-13 * expected,
@@ -448,17 +487,17 @@ mod tests {
         let a = square(10.0);
         assert!(shoelace(a.iter().map(|&[x, y]| Point::new(x, y))) < 0.0);
         let b: Vec<[f64; 2]> = a.iter().rev().copied().collect();
-        let contours = non_zero_union(&[b]);
+        let contours = non_zero_union(&[b], &mut |_| {});
         assert_eq!(contours.len(), 1);
-        let area = shoelace(contours[0].iter().copied());
-        assert!((area - 100.0).abs() < 1e-12, "{area}");
+        let square_area = area(&contours[0]);
+        assert!((square_area - 100.0).abs() < 1e-12, "{square_area}");
         let ring = vec![
             square(10.0).into_iter().rev().collect::<Vec<_>>(),
             vec![[2.0, 2.0], [2.0, 8.0], [8.0, 8.0], [8.0, 2.0]],
         ];
-        let areas: Vec<f64> = non_zero_union(&ring)
+        let areas: Vec<f64> = non_zero_union(&ring, &mut |_| {})
             .iter()
-            .map(|c| shoelace(c.iter().copied()))
+            .map(|c| area(c))
             .collect();
         assert_eq!(areas.len(), 2);
         assert!(
@@ -466,5 +505,101 @@ mod tests {
             "{areas:?}"
         );
         assert!(areas.iter().any(|&a| (a + 36.0).abs() < 1e-12), "{areas:?}");
+    }
+
+    /// Pairs of edges of `contours` that cross at an interior point of both: the crossings a
+    /// boolean operation has to find and split, the term that grows with the square of the
+    /// slivers' count.
+    fn crossing_pairs(contours: &[Vec<[f64; 2]>]) -> usize {
+        let edges: Vec<(Point, Point)> = contours
+            .iter()
+            .flat_map(|c| {
+                (0..c.len()).map(move |i| {
+                    let ([ax, ay], [bx, by]) = (c[i], c[(i + 1) % c.len()]);
+                    (Point::new(ax, ay), Point::new(bx, by))
+                })
+            })
+            .collect();
+        let mut count = 0;
+        for (i, &(a0, a1)) in edges.iter().enumerate() {
+            for &(b0, b1) in &edges[i + 1..] {
+                let across = |p, q, r, s| orient(p, q, r) * orient(p, q, s) < 0.0;
+                if across(a0, a1, b0, b1) && across(b0, b1, a0, a1) {
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
+
+    /// The union's input for a stroke given as scene JSON, at the fuzz targets' tolerance.
+    fn union_input_of(stroke: &str) -> Vec<Vec<[f64; 2]>> {
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{stroke}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let geometry =
+            crate::StrokeGeometry::new(&scene.strokes[0], &crate::GeometryOptions::tolerance(0.25));
+        let mesh = &geometry.mesh;
+        union_input(mesh, &outline_points(mesh), inversion_slack(mesh))
+    }
+
+    /// The crossing pairs the tree's operations meet, and its area. Asserts the bound: at most
+    /// four crossings per input vertex over the whole tree, where one operation over all the
+    /// contours would meet 40 to 160 per vertex on the inputs below.
+    fn assert_union_work_is_bounded(stroke: &str) -> f64 {
+        let input = union_input_of(stroke);
+        let vertices: usize = input.iter().map(Vec::len).sum();
+        let all_at_once = crossing_pairs(&input);
+        assert!(
+            all_at_once > 30 * vertices,
+            "the input must be a heavy fold: {all_at_once} crossings, {vertices} vertices"
+        );
+        let (mut operations, mut crossings) = (0, 0);
+        let union = union_tree(&input, &mut |contours| {
+            operations += 1;
+            crossings += crossing_pairs(contours);
+        });
+        assert!(
+            crossings <= 4 * vertices,
+            "{crossings} crossings over {operations} operations for {vertices} vertices"
+        );
+        union.iter().map(|c| area(c)).sum::<f64>().abs()
+    }
+
+    // Slow inputs of the `geometry` and `deform` fuzz targets (0.5 to 1.2 s each for the union
+    // of one stroke in a release build before the tree, 10 to 18 s in the fuzz build), named by
+    // their file in fuzz/slow/: folded strokes whose radii are hundreds of times their length.
+
+    const FUZZ_SLOW_GEOMETRY_EF8E3745AB04: &str = r##"{"id":"s0","degree":2,"outlineMode":"offset","points":[{"x":-128,"y":256,"r":[12,12],"color":["#ff01f2","#ff7d09df"]},{"x":-128,"y":256,"r":[75,67],"color":["#e5e5e5","#050505"]},{"x":-112,"y":176,"r":[1,66821],"color":["#050505","#05ff01"]},{"x":-48,"y":256,"r":[63020,97],"color":["#000000","#000000"]},{"x":-48,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-48,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-48,"y":256,"r":[0,0],"color":["#000000","#000000"]}]}"##;
+
+    #[test]
+    fn fuzz_slow_geometry_ef8e3745ab04_union_work_is_bounded_and_the_area_unchanged() {
+        let tree = assert_union_work_is_bounded(FUZZ_SLOW_GEOMETRY_EF8E3745AB04);
+        // The tree's union is the same region as one operation over everything.
+        let input = union_input_of(FUZZ_SLOW_GEOMETRY_EF8E3745AB04);
+        let direct: f64 = non_zero_union(&input, &mut |_| {})
+            .iter()
+            .map(|c| area(c))
+            .sum::<f64>()
+            .abs();
+        assert!(
+            (tree - direct).abs() <= 1e-12 * direct,
+            "{tree} vs {direct}"
+        );
+    }
+
+    #[test]
+    fn fuzz_slow_deform_0cb04d284aec_union_work_is_bounded() {
+        assert_union_work_is_bounded(
+            r##"{"id":"s0","degree":3,"outlineMode":"offset","points":[{"x":160,"y":160,"r":[36,36],"color":["#757575","#757575"]},{"x":160,"y":160,"r":[36,36],"color":["#757575","#75dede"]},{"x":256,"y":160,"r":[76851,12],"color":["#0000dc","#ffde1bde"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]}]}"##,
+        );
+    }
+
+    #[test]
+    fn fuzz_slow_deform_09a29e8b109c_union_work_is_bounded() {
+        assert_union_work_is_bounded(
+            r##"{"id":"s0","degree":3,"outlineMode":"offset","points":[{"x":16,"y":16,"r":[77861,53893],"color":["#6bded5fe","#5d0526"]},{"x":176,"y":256,"r":[12,4],"color":["#555556de","#de6b0e"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]}]}"##,
+        );
     }
 }
