@@ -388,3 +388,81 @@ fn mode_classic_is_the_default_and_skeleton_is_the_papers_deformation() {
     assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
     assert!(stderr(&bad).contains("--mode"), "{}", stderr(&bad));
 }
+
+/// A degree-1 star of `n` points, each segment nearly a diameter of the circle: its control
+/// polygon crosses itself about `n² / 2` times.
+fn star_scene(n: usize) -> String {
+    let points: Vec<String> = (0..n)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::PI * (1.0 - 1.0 / n as f64);
+            format!(
+                r##"{{"x":{},"y":{},"r":[2,2],"color":["#ff0000","#0000ff"]}}"##,
+                500.0 + 450.0 * a.cos(),
+                500.0 + 450.0 * a.sin()
+            )
+        })
+        .collect();
+    format!(
+        r#"{{"format":"xbsc","version":1,"canvas":{{"width":1000,"height":1000}},"strokes":[{{"id":"star","degree":1,"points":[{}]}}]}}"#,
+        points.join(",")
+    )
+}
+
+#[test]
+fn a_deformation_too_large_for_the_memory_is_refused_before_the_work_with_the_figure() {
+    let scratch = Scratch::new("memory");
+    let input = scratch.path("star.json");
+    std::fs::write(&input, star_scene(3000)).unwrap();
+    let out = scratch.path("out.json");
+    let frames = scratch.path("frames");
+    let crossings = xbsc::region::control_polygon_crossings(&scene(&input).strokes[0]);
+    assert!(crossings > 4_000_000, "{crossings}");
+    for args in [
+        vec!["deform", &input, "-o", &out, "--all", "--squash", "0.7"],
+        vec![
+            "animate",
+            &input,
+            "-o",
+            &frames,
+            "--all",
+            "--squash-to",
+            "0.7",
+        ],
+    ] {
+        let mut args = args.clone();
+        args.extend(["--max-memory", "1G"]);
+        let run = xbsc(&args);
+        assert_eq!(run.status.code(), Some(1), "{args:?}");
+        let message = stderr(&run);
+        if args[0] == "animate" {
+            assert!(message.starts_with("xbsc animate: "), "{message}");
+        }
+        assert!(
+            message.contains("the deformation needs about 4.8 GiB"),
+            "{message}"
+        );
+        assert!(
+            message.contains(&format!(
+                "stroke \"star\" whose control polygon crosses itself {crossings} times"
+            )),
+            "{message}"
+        );
+        assert!(message.contains("--max-memory 5G"), "{message}");
+        assert!(!Path::new(&out).exists() && !Path::new(&frames).exists());
+    }
+    // The mesh area needs no union: only the points count, and it fits.
+    let run = xbsc(&[
+        "deform",
+        &input,
+        "-o",
+        &out,
+        "--all",
+        "--squash",
+        "0.7",
+        "--area",
+        "mesh",
+        "--max-memory",
+        "1G",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+}

@@ -102,6 +102,36 @@ impl Region {
     }
 }
 
+/// The crossings of the control polygon of `stroke` with itself: pairs of segments, not
+/// neighbours, that cross at a point inside both. The skeleton follows its control polygon, and
+/// where two pieces of it cross, the four envelope curves cross pairwise, so four times this is
+/// an estimate of the painted region's self-crossings: the term of the boolean union's memory
+/// and time that grows with the square of the control points (a star of 3,000 points crossing
+/// itself 4.5 million times needs over 4.5 GB). A sweep along x: `O(n log n)` plus the pairs
+/// whose x extents overlap.
+pub fn control_polygon_crossings(stroke: &crate::Stroke) -> u64 {
+    let p: Vec<Point> = stroke.points.iter().map(|c| Point::new(c.x, c.y)).collect();
+    let mut segments: Vec<(f64, f64, usize)> = (0..p.len().saturating_sub(1))
+        .map(|i| (p[i].x.min(p[i + 1].x), p[i].x.max(p[i + 1].x), i))
+        .collect();
+    segments.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let across = |a: Point, b: Point, c: Point, d: Point| orient(a, b, c) * orient(a, b, d) < 0.0;
+    let mut active: Vec<(f64, usize)> = Vec::new();
+    let mut count = 0u64;
+    for &(low, high, i) in &segments {
+        active.retain(|&(end, _)| end >= low);
+        let (a0, a1) = (p[i], p[i + 1]);
+        for &(_, j) in &active {
+            let (b0, b1) = (p[j], p[j + 1]);
+            if i.abs_diff(j) > 1 && across(a0, a1, b0, b1) && across(b0, b1, a0, a1) {
+                count += 1;
+            }
+        }
+        active.push((high, i));
+    }
+    count
+}
+
 /// A closed contour as `i_overlay` takes it.
 type Contour = Vec<[f64; 2]>;
 
@@ -505,6 +535,45 @@ mod tests {
             "{areas:?}"
         );
         assert!(areas.iter().any(|&a| (a + 36.0).abs() < 1e-12), "{areas:?}");
+    }
+
+    fn stroke_through(points: &[(f64, f64)]) -> crate::Stroke {
+        let list: Vec<String> = points
+            .iter()
+            .map(|(x, y)| {
+                format!(r##"{{"x":{x},"y":{y},"r":[1,1],"color":["#000000","#000000"]}}"##)
+            })
+            .collect();
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{{"id":"s","degree":1,"points":[{}]}}]}}"#,
+            list.join(",")
+        );
+        crate::Scene::from_json_str(&scene)
+            .unwrap()
+            .strokes
+            .remove(0)
+    }
+
+    #[test]
+    fn control_polygon_crossings_counts_proper_crossings_of_segments_not_neighbours() {
+        // A pentagram drawn as an open polygon back to its start: 5 crossings; the shared
+        // start and end point is a touch, not a crossing.
+        let star: Vec<(f64, f64)> = (0..=5)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (2 * k % 5) as f64 / 5.0;
+                (100.0 * a.cos(), 100.0 * a.sin())
+            })
+            .collect();
+        assert_eq!(control_polygon_crossings(&stroke_through(&star)), 5);
+        // A bow tie crosses once; a zigzag, a straight line and a point never.
+        let bow = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)];
+        assert_eq!(control_polygon_crossings(&stroke_through(&bow)), 1);
+        let zigzag = [(0.0, 0.0), (1.0, 5.0), (2.0, 0.0), (3.0, 5.0), (4.0, 0.0)];
+        assert_eq!(control_polygon_crossings(&stroke_through(&zigzag)), 0);
+        assert_eq!(
+            control_polygon_crossings(&stroke_through(&[(0.0, 0.0), (5.0, 5.0)])),
+            0
+        );
     }
 
     /// Pairs of edges of `contours` that cross at an interior point of both: the crossings a

@@ -94,6 +94,7 @@ fn animate(args: Args) -> Result<(), CliError> {
     let (plan, squash, options) =
         args.solve
             .prepare(&scene, args.squash_to, args.squash_mode, "animate")?;
+    args.solve.check_memory(&args.memory, &plan)?;
     let deform = |factor: f64| {
         plan.apply(&squash_with(&squash, factor), &options)
             .map_err(|e| deform_error("animate", e))

@@ -1,5 +1,6 @@
 //! `xbsc deform`: squash or stretch strokes, keeping each stroke's area; markings follow.
 
+use super::memory::{self, MemoryArgs};
 use super::output::{self, Outputs};
 use super::{files, CliError};
 use std::path::PathBuf;
@@ -115,6 +116,8 @@ pub struct Args {
     pub stretch: Option<f64>,
     #[command(flatten)]
     pub solve: SolveArgs,
+    #[command(flatten)]
+    pub memory: MemoryArgs,
     /// Print one JSON line per deformed stroke: stroke, area_before, area_after,
     /// relative_error, iterations, ms.
     #[arg(long)]
@@ -127,6 +130,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     outputs.check_stdout_free(args.stats, "--stats")?;
     let scene = files::read_scene_json(&args.scene, "deform")?;
     let (plan, squash, options) = args.solve.prepare(&scene, factor, args.mode, "deform")?;
+    args.solve.check_memory(&args.memory, &plan)?;
     let mut deformed = plan.scene().clone();
     for k in 0..plan.solved_ids().len() {
         let start = Instant::now();
@@ -261,6 +265,46 @@ impl SolveArgs {
         };
         let plan = DeformPlan::new(scene, &selection, &constraints).map_err(fail)?;
         Ok((plan, squash, options))
+    }
+}
+
+impl SolveArgs {
+    /// Refuses, before the work, a deformation of `plan` estimated to need more memory than
+    /// allowed ([`memory::deform_estimate`]): the scene's control points, and for the painted
+    /// area the union of the solved stroke whose control polygon crosses itself most.
+    pub fn check_memory(&self, memory: &MemoryArgs, plan: &DeformPlan) -> Result<(), CliError> {
+        let scene = plan.scene();
+        let points: u64 = scene.strokes.iter().map(|s| s.points.len() as u64).sum();
+        let worst: Option<(&str, u64)> = match self.area {
+            AreaArg::Region => {
+                let solved: std::collections::HashSet<&str> = plan.solved_ids().collect();
+                scene
+                    .strokes
+                    .iter()
+                    .filter(|s| solved.contains(s.id.as_str()))
+                    .map(|s| (s.id.as_str(), xbsc::region::control_polygon_crossings(s)))
+                    .max_by_key(|&(_, crossings)| crossings)
+            }
+            AreaArg::Mesh => None,
+        };
+        let crossings = worst.map_or(0, |(_, c)| c);
+        let mut how = format!(
+            "{points} control points at {} bytes each",
+            memory::DEFORM_BYTES_PER_POINT
+        );
+        if let Some((id, crossings)) = worst.filter(|&(_, c)| c > 0) {
+            how += &format!(
+                ", and stroke \"{id}\" whose control polygon crosses itself {crossings} times, at {} \
+                 bytes a crossing in the painted region's union",
+                memory::DEFORM_BYTES_PER_CROSSING
+            );
+        }
+        memory.check_bytes(
+            "the deformation",
+            memory::deform_estimate(points, crossings),
+            &how,
+            "deform fewer strokes (or keep the mesh area, --area mesh, which needs no union)",
+        )
     }
 }
 

@@ -32,17 +32,33 @@ impl MemoryArgs {
     /// Refuses a run of `pixels` output pixels at `bytes_per_pixel` (`what` says what it is,
     /// such as "a 8192x8192 diffuse render") when it exceeds the allowance.
     pub fn check(&self, what: &str, pixels: u64, bytes_per_pixel: u64) -> Result<(), CliError> {
+        self.check_bytes(
+            what,
+            estimate(pixels, bytes_per_pixel),
+            &format!("{bytes_per_pixel} bytes a pixel"),
+            "render smaller",
+        )
+    }
+
+    /// Refuses a run estimated at `needed` bytes (`how` says how the figure was made, `instead`
+    /// what else the user can do) when it exceeds the allowance.
+    pub fn check_bytes(
+        &self,
+        what: &str,
+        needed: u64,
+        how: &str,
+        instead: &str,
+    ) -> Result<(), CliError> {
         let (limit, source) = match &self.max_memory {
             Some(text) => (parse_size(text)?, "--max-memory"),
             None => default_limit(),
         };
-        let needed = estimate(pixels, bytes_per_pixel);
         if needed <= limit {
             return Ok(());
         }
         Err(CliError::new(format!(
-            "{what} needs about {} ({bytes_per_pixel} bytes a pixel), more than the {} allowed by {source}; \
-             give --max-memory {} to allow it, or render smaller",
+            "{what} needs about {} ({how}), more than the {} allowed by {source}; \
+             give --max-memory {} to allow it, or {instead}",
             show_bytes(needed),
             show_bytes(limit),
             round_up_size(needed)
@@ -53,6 +69,32 @@ impl MemoryArgs {
 /// The estimated peak of a run of `pixels` at `bytes_per_pixel`.
 pub fn estimate(pixels: u64, bytes_per_pixel: u64) -> u64 {
     BASE_BYTES.saturating_add(pixels.saturating_mul(bytes_per_pixel))
+}
+
+/// Bytes a control point of the scene costs a deformation at its peak (the scene as read, the
+/// plan's copy, the deformed copy and the geometry of the stroke being solved). Measured: the
+/// peak resident size of `xbsc deform --all` on the random scenes of 10,000 and 30,000
+/// five-point strokes grows by 1.45 KB a control point.
+pub const DEFORM_BYTES_PER_POINT: u64 = 1536;
+/// Bytes the painted-region union of the stroke being solved costs besides its self-crossings:
+/// its tessellation is capped (`xbsc::tessellation::MAX_SAMPLES` samples a curve), and the
+/// largest measured, a 10,000-point stroke with radii of 5,000 px at a 0.01 px tolerance
+/// (341,000 mesh vertices), peaked at 54 MB.
+pub const DEFORM_STROKE_BYTES: u64 = 96 << 20;
+/// Bytes a self-crossing of a stroke's control polygon
+/// ([`xbsc::region::control_polygon_crossings`]) costs the painted-region union: measured
+/// 1.02 KB on stars of 300, 600 and 1,000 points (44,000 to 500,000 crossings, 50 to 508 MB),
+/// of degree 1 and 3, 4 and 40 px wide.
+pub const DEFORM_BYTES_PER_CROSSING: u64 = 1100;
+
+/// The estimated peak of deforming a scene of `points` control points whose most
+/// self-crossing solved stroke crosses its control polygon `crossings` times (0 for the mesh
+/// area, which needs no union).
+pub fn deform_estimate(points: u64, crossings: u64) -> u64 {
+    BASE_BYTES
+        .saturating_add(points.saturating_mul(DEFORM_BYTES_PER_POINT))
+        .saturating_add(DEFORM_STROKE_BYTES)
+        .saturating_add(crossings.saturating_mul(DEFORM_BYTES_PER_CROSSING))
 }
 
 /// Half the physical memory (`MemTotal` of `/proc/meminfo`), or [`FALLBACK_LIMIT`] where it
@@ -182,5 +224,31 @@ mod tests {
         assert!(args
             .check("a small render", 100 * 100, DIFFUSE_BYTES_PER_PIXEL)
             .is_ok());
+    }
+
+    #[test]
+    fn a_deformation_is_estimated_from_its_points_and_self_crossings() {
+        let base = BASE_BYTES + DEFORM_STROKE_BYTES;
+        assert_eq!(deform_estimate(0, 0), base);
+        assert_eq!(
+            deform_estimate(10, 1000),
+            base + 10 * DEFORM_BYTES_PER_POINT + 1000 * DEFORM_BYTES_PER_CROSSING
+        );
+        assert_eq!(deform_estimate(u64::MAX, u64::MAX), u64::MAX);
+        let args = MemoryArgs {
+            max_memory: Some("1G".to_owned()),
+        };
+        // A star of 3,000 points crosses itself about 4.5 million times: about 4.8 GiB.
+        let error = args
+            .check_bytes(
+                "deforming stroke \"s\"",
+                deform_estimate(3000, 4_500_000),
+                "its control polygon crosses itself 4500000 times",
+                "deform fewer crossings",
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("needs about 4.8 GiB"), "{error}");
+        assert!(error.contains("--max-memory 5G"), "{error}");
     }
 }
