@@ -490,3 +490,47 @@ fn the_preview_follows_the_samples_cheaply() {
     }
     assert!(preview_stroke(&[Sample::new(1.0, 1.0)], &options()).is_ok());
 }
+
+/// Found by the `fit` fuzz target (crash-45f29c46): a smoothing weight of 1.9e-117, which the
+/// option check allowed (above 0), left the normal equations numerically singular, and the fit
+/// failed with the internal error. The check now names the option; the least allowed value fits.
+#[test]
+fn fuzz_fit_45f29c46_a_vanishing_smoothing_is_an_option_error_not_a_singular_fit() {
+    let samples = [
+        Sample::new(0.0, 0.0)
+            .with_pressure(0.0)
+            .with_tilt(0.0, 0.0)
+            .with_time(0.0),
+        Sample::new(-46.91939538826372, 331.3170580303842)
+            .with_pressure(6.63123685e-316)
+            .with_tilt(0.0, 0.0)
+            .with_time(0.0),
+        Sample {
+            tilt_y: Some(-90.0),
+            time: Some(29.0),
+            ..Sample::new(-46.91939538826372, 331.3170580303842)
+        },
+        Sample::new(-45.16423026448298, 330.3582069531758)
+            .with_pressure(0.53)
+            .with_tilt(-16.0, -16.0)
+            .with_time(38.0),
+    ];
+    let mut options = FitOptions::DEFAULT
+        .with_tolerance(0.1)
+        .with_degree(1)
+        .with_width(0.0, 64.0)
+        .with_gamma(0.05);
+    options.tilt_strength = 0.0;
+    options.smoothing = 1.8836287073827084e-117;
+    match fit_stroke(&samples, &options) {
+        Err(FitError::Option { option, message }) => {
+            assert_eq!(option, "smoothing");
+            assert!(message.contains("from 1e-6 to 1"), "{message}");
+        }
+        other => panic!("expected the smoothing option error, got {other:?}"),
+    }
+    options.smoothing = xbsc::fit::MIN_SMOOTHING;
+    let fit = fit_stroke(&samples, &options).unwrap();
+    assert!(fit.stats.tolerance_met, "{:?}", fit.stats);
+    assert_eq!(fit.stroke.degree, 1);
+}

@@ -53,6 +53,13 @@ use std::fmt;
 /// The length of a dot's skeleton, in pixels, at most: short enough to look round, long
 /// enough that its direction is defined. A tolerance below twice this shortens it.
 pub const DOT_LENGTH: f64 = 0.5;
+/// The least [`FitOptions::smoothing`]. The smoothing term is what keeps the normal equations
+/// positive definite where a knot span holds no sample: its diagonal there is about
+/// `6 · smoothing / (n + 1)` of the largest, and the solver takes a pivot below `1e-14` of the
+/// largest for zero, so at the most points ([`MAX_FIT_POINTS`]) a smoothing below about 3e-11
+/// can make the fit fail. The fuzzer found a failure at 1.9e-117 (and four samples, at 1e-30
+/// too).
+pub const MIN_SMOOTHING: f64 = 1e-6;
 /// The id of a fitted stroke; callers rename it.
 pub const DEFAULT_ID: &str = "freehand";
 
@@ -75,7 +82,8 @@ pub struct FitOptions {
     pub taper: Option<f64>,
     /// `k` of the tilt rule, 0 (tilt ignored) to 1. Default 1.
     pub tilt_strength: f64,
-    /// The weight of the smoothing term relative to the samples, above 0. Default 1e-3.
+    /// The weight of the smoothing term relative to the samples, [`MIN_SMOOTHING`] to 1.
+    /// Default 1e-3.
     pub smoothing: f64,
     /// The inner colours of side 1 and side 2. Default black on both.
     pub colors: [Color; 2],
@@ -183,11 +191,11 @@ impl FitOptions {
                 format!("must be a number from 0 to 1, got {}", self.tilt_strength),
             );
         }
-        if !(self.smoothing.is_finite() && self.smoothing > 0.0 && self.smoothing <= 1.0) {
+        if !(self.smoothing.is_finite() && (MIN_SMOOTHING..=1.0).contains(&self.smoothing)) {
             return bad(
                 "smoothing",
                 format!(
-                    "must be a number above 0 and at most 1, got {}",
+                    "must be a number from {MIN_SMOOTHING:e} to 1, got {}",
                     self.smoothing
                 ),
             );
