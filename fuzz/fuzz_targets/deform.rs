@@ -9,9 +9,10 @@ use xbsc::deform::{
 };
 use xbsc_fuzz::{check_geometry, FuzzScene};
 
+/// The scene comes last: it takes what the data has left, and the options before it then see
+/// real bytes (first, they were always zero: the scene had used up the input).
 #[derive(Debug, Arbitrary)]
 struct Input {
-    scene: FuzzScene,
     /// The factor in hundredths.
     factor: u16,
     horizontal: bool,
@@ -19,6 +20,7 @@ struct Input {
     iterations: u8,
     seed: u64,
     lock_first_radius: bool,
+    scene: FuzzScene,
 }
 
 fuzz_target!(|input: Input| {
