@@ -1,8 +1,9 @@
 //! Compositing: a premultiplied floating-point RGBA buffer that strokes are laid onto with
 //! the source-over operator, and the anti-aliased coverage masks that cut them out.
 
+use crate::image::{try_filled, try_with_capacity};
 use crate::{Image, RenderError, Viewport};
-use tiny_skia::{FillRule, Mask, PathBuilder, Transform};
+use tiny_skia::{FillRule, IntSize, Mask, PathBuilder, Transform};
 
 /// A picture being composed: premultiplied RGBA in `0..=1`, one `[f32; 4]` a pixel.
 ///
@@ -17,14 +18,14 @@ pub struct Composition {
 
 impl Composition {
     /// A picture filled with one straight-alpha colour; the size has been checked by the
-    /// [`Viewport`].
-    pub fn new(viewport: &Viewport, background: xbsc::Color) -> Composition {
+    /// [`Viewport`], and the pixels are allocated fallibly.
+    pub fn new(viewport: &Viewport, background: xbsc::Color) -> Result<Composition, RenderError> {
         let count = viewport.width as usize * viewport.height as usize;
-        Composition {
+        Ok(Composition {
             width: viewport.width,
             height: viewport.height,
-            data: vec![premultiply(background); count],
-        }
+            data: try_filled(count, premultiply(background), "the picture")?,
+        })
     }
 
     pub fn width(&self) -> u32 {
@@ -54,7 +55,7 @@ impl Composition {
 
     /// The picture as straight-alpha RGBA8.
     pub fn to_image(&self) -> Result<Image, RenderError> {
-        let mut pixels = Vec::with_capacity(self.data.len() * 4);
+        let mut pixels = try_with_capacity(self.data.len() * 4, "the image pixels")?;
         for p in &self.data {
             let a = p[3];
             let unpremultiply = |v: f32| if a > 0.0 { v / a } else { 0.0 };
@@ -130,9 +131,15 @@ impl Coverage {
 
 /// The anti-aliased coverage of closed polygons (canvas coordinates) under the nonzero rule,
 /// in output pixels. Polygons with fewer than three finite points are skipped; `None` when
-/// nothing is left to fill or the polygons lie outside the output.
-pub fn coverage_mask(contours: &[Vec<[f64; 2]>], viewport: &Viewport) -> Option<Coverage> {
-    let path = contours_path(contours, viewport.scale)?;
+/// nothing is left to fill or the polygons lie outside the output. The mask (the polygons'
+/// pixel box) is allocated fallibly: an error when the memory is not there.
+pub fn coverage_mask(
+    contours: &[Vec<[f64; 2]>],
+    viewport: &Viewport,
+) -> Result<Option<Coverage>, RenderError> {
+    let Some(path) = contours_path(contours, viewport.scale) else {
+        return Ok(None);
+    };
     // The path's pixels, one more on each side for the anti-aliased edge, clipped to the output.
     let bounds = path.bounds();
     let clip = |low: f32, high: f32, size: u32| -> Option<(u32, u32)> {
@@ -140,16 +147,24 @@ pub fn coverage_mask(contours: &[Vec<[f64; 2]>], viewport: &Viewport) -> Option<
         let last = (high.ceil() + 1.0).min(size as f32);
         (first < last).then_some((first as u32, last as u32))
     };
-    let (x0, x1) = clip(bounds.left(), bounds.right(), viewport.width)?;
-    let (y0, y1) = clip(bounds.top(), bounds.bottom(), viewport.height)?;
-    let mut mask = Mask::new(x1 - x0, y1 - y0)?;
+    let (Some((x0, x1)), Some((y0, y1))) = (
+        clip(bounds.left(), bounds.right(), viewport.width),
+        clip(bounds.top(), bounds.bottom(), viewport.height),
+    ) else {
+        return Ok(None);
+    };
+    let (w, h) = (x1 - x0, y1 - y0);
+    let data = try_filled(w as usize * h as usize, 0u8, "a coverage mask")?;
+    let Some(mut mask) = IntSize::from_wh(w, h).and_then(|size| Mask::from_vec(data, size)) else {
+        return Ok(None);
+    };
     let shift = Transform::from_translate(-(x0 as f32), -(y0 as f32));
     mask.fill_path(&path, FillRule::Winding, true, shift);
-    Some(Coverage {
+    Ok(Some(Coverage {
         mask,
         x0: x0 as usize,
         y0: y0 as usize,
-    })
+    }))
 }
 
 /// The closed polygons as one tiny-skia path in output pixels (`scale × canvas`).
@@ -208,7 +223,9 @@ mod tests {
     #[test]
     fn square_coverage_is_its_area() {
         let square = vec![[1.0, 1.0], [5.0, 1.0], [5.0, 5.0], [1.0, 5.0]];
-        let coverage = coverage_mask(&[square], &viewport(20, 20, 2.0)).unwrap();
+        let coverage = coverage_mask(&[square], &viewport(20, 20, 2.0))
+            .unwrap()
+            .unwrap();
         let total: f64 = coverage
             .covered(20)
             .map(|(_, c)| f64::from(c) / 255.0)
@@ -227,17 +244,25 @@ mod tests {
     fn nonzero_rule_fills_overlaps_once() {
         let a = vec![[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [0.0, 6.0]];
         let b = vec![[3.0, 3.0], [9.0, 3.0], [9.0, 9.0], [3.0, 9.0]];
-        let coverage = coverage_mask(&[a, b], &viewport(10, 10, 1.0)).unwrap();
+        let coverage = coverage_mask(&[a, b], &viewport(10, 10, 1.0))
+            .unwrap()
+            .unwrap();
         assert!(coverage.covered(10).all(|(_, c)| c == 255));
         assert_eq!(coverage.covered(10).count(), 36 + 36 - 9);
     }
 
     #[test]
     fn degenerate_contours_fill_nothing() {
-        assert!(coverage_mask(&[vec![[0.0, 0.0], [1.0, 1.0]]], &viewport(4, 4, 1.0)).is_none());
-        assert!(coverage_mask(&[], &viewport(4, 4, 1.0)).is_none());
+        assert!(
+            coverage_mask(&[vec![[0.0, 0.0], [1.0, 1.0]]], &viewport(4, 4, 1.0))
+                .unwrap()
+                .is_none()
+        );
+        assert!(coverage_mask(&[], &viewport(4, 4, 1.0)).unwrap().is_none());
         let outside = vec![[10.0, 10.0], [12.0, 10.0], [12.0, 12.0]];
-        assert!(coverage_mask(&[outside], &viewport(4, 4, 1.0)).is_none());
+        assert!(coverage_mask(&[outside], &viewport(4, 4, 1.0))
+            .unwrap()
+            .is_none());
     }
 
     /// The bounded mask gives each output pixel the coverage a whole-output mask gives it, for
@@ -246,7 +271,9 @@ mod tests {
     fn bounded_coverage_equals_a_whole_output_fill() {
         let triangle = vec![[-3.3, 2.7], [13.9, 5.2], [6.1, 11.8]];
         let view = viewport(12, 9, 1.0);
-        let coverage = coverage_mask(std::slice::from_ref(&triangle), &view).unwrap();
+        let coverage = coverage_mask(std::slice::from_ref(&triangle), &view)
+            .unwrap()
+            .unwrap();
         let mut whole = Mask::new(12, 9).unwrap();
         let path = contours_path(&[triangle], 1.0).unwrap();
         whole.fill_path(&path, FillRule::Winding, true, Transform::identity());
@@ -272,13 +299,15 @@ mod tests {
 
     #[test]
     fn blend_over_is_source_over() {
-        let mut picture = Composition::new(&viewport(1, 1, 1.0), xbsc::Color::rgb(0, 0, 255));
+        let mut picture =
+            Composition::new(&viewport(1, 1, 1.0), xbsc::Color::rgb(0, 0, 255)).unwrap();
         picture.blend_over(0, [1.0, 0.0, 0.0, 1.0], 0.5);
         assert_eq!(
             picture.to_image().unwrap().pixel(0, 0),
             Some([128, 0, 128, 255])
         );
-        let mut clear = Composition::new(&viewport(1, 1, 1.0), xbsc::Color::rgba(0, 0, 0, 0));
+        let mut clear =
+            Composition::new(&viewport(1, 1, 1.0), xbsc::Color::rgba(0, 0, 0, 0)).unwrap();
         clear.blend_over(0, [1.0, 0.0, 0.0, 1.0], 0.5);
         assert_eq!(
             clear.to_image().unwrap().pixel(0, 0),

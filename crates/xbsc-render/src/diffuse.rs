@@ -297,7 +297,7 @@ impl DiffusionProblem {
             .map_err(|e| RenderError::Diffusion(e.to_string()))?;
         let offset = (f64::from(domain.left), f64::from(domain.top));
         for (number, ((_, geometry), outline)) in layers.into_iter().zip(&outlines).enumerate() {
-            if let Some(stroke_coverage) = coverage_mask(&region_polygons(&geometry), &viewport) {
+            if let Some(stroke_coverage) = coverage_mask(&region_polygons(&geometry), &viewport)? {
                 if let Some(edges) = &mut edges {
                     edges.add_stroke(number as u32, &stroke_coverage);
                 }
@@ -361,7 +361,7 @@ impl DiffusionProblem {
     /// The picture from a solution of this problem; `None` (nothing fixed) gives the
     /// background alone.
     pub fn compose(&self, solution: Option<&Solution>) -> Result<Image, RenderError> {
-        let mut picture = Composition::new(&self.viewport, self.background);
+        let mut picture = Composition::new(&self.viewport, self.background)?;
         let Some(solution) = solution else {
             return picture.to_image();
         };

@@ -26,12 +26,12 @@ pub fn render_flat(
     viewport: &Viewport,
     options: &RenderOptions,
 ) -> Result<Image, RenderError> {
-    let mut picture = Composition::new(viewport, scene.canvas.background);
-    let mut attributes = AttributeBuffer::new(viewport.width, viewport.height);
+    let mut picture = Composition::new(viewport, scene.canvas.background)?;
+    let mut attributes = AttributeBuffer::new(viewport.width, viewport.height)?;
     let scale = viewport.scale;
     let width = viewport.width as usize;
     for (stroke, geometry) in stroke_layers(scene, &geometry_options(viewport, options.tolerance)) {
-        let Some(coverage) = coverage_mask(&region_polygons(&geometry), viewport) else {
+        let Some(coverage) = coverage_mask(&region_polygons(&geometry), viewport)? else {
             continue;
         };
         let Some((x0, y0, x1, y1)) = coverage.bounds() else {

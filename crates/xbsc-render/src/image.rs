@@ -20,6 +20,13 @@ pub struct Image {
 /// A buffer of `len` copies of `value`, allocated fallibly: when the memory is not there, an
 /// error naming `what` rather than an abort of the whole program.
 pub fn try_filled<T: Clone>(len: usize, value: T, what: &str) -> Result<Vec<T>, RenderError> {
+    let mut buffer = try_with_capacity(len, what)?;
+    buffer.resize(len, value);
+    Ok(buffer)
+}
+
+/// An empty buffer with room for `len` elements, allocated fallibly (see [`try_filled`]).
+pub fn try_with_capacity<T>(len: usize, what: &str) -> Result<Vec<T>, RenderError> {
     let mut buffer = Vec::new();
     buffer.try_reserve_exact(len).map_err(|_| {
         RenderError::Size(format!(
@@ -27,7 +34,6 @@ pub fn try_filled<T: Clone>(len: usize, value: T, what: &str) -> Result<Vec<T>, 
             std::mem::size_of::<T>()
         ))
     })?;
-    buffer.resize(len, value);
     Ok(buffer)
 }
 
@@ -53,12 +59,26 @@ pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
     Ok(())
 }
 
+/// RGBA8 from `data` in pixels of `channels` bytes, each spread by `rgba`, into a buffer
+/// allocated fallibly.
+fn expand(
+    data: &[u8],
+    channels: usize,
+    rgba: impl Fn(&[u8]) -> [u8; 4],
+) -> Result<Vec<u8>, RenderError> {
+    let mut pixels = try_with_capacity(data.len() / channels * 4, "the image")?;
+    for pixel in data.chunks_exact(channels) {
+        pixels.extend_from_slice(&rgba(pixel));
+    }
+    Ok(pixels)
+}
+
 impl Image {
     /// An image filled with one straight-alpha RGBA colour.
     pub fn filled(width: u32, height: u32, rgba: [u8; 4]) -> Result<Image, RenderError> {
         check_size(width, height)?;
         let count = width as usize * height as usize;
-        let mut pixels = Vec::with_capacity(count * 4);
+        let mut pixels = try_with_capacity(count * 4, "the image pixels")?;
         for _ in 0..count {
             pixels.extend_from_slice(&rgba);
         }
@@ -123,7 +143,10 @@ impl Image {
 
     /// Encodes as an 8-bit RGBA PNG.
     pub fn encode_png(&self) -> Result<Vec<u8>, RenderError> {
-        let mut bytes = Vec::new();
+        // Room for the worst case up front, fallibly: deflate's stored blocks for data that does
+        // not compress (5 bytes a 64 KiB block), a filter byte a row, the chunks' headers.
+        let raw = self.pixels.len() + self.height as usize;
+        let mut bytes = try_with_capacity(raw + raw / 8192 + 4096, "the PNG file")?;
         {
             let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
             encoder.set_color(png::ColorType::Rgba);
@@ -174,15 +197,9 @@ impl Image {
                 pixels.copy_from_slice(data);
                 pixels
             }
-            png::ColorType::Rgb => data
-                .chunks_exact(3)
-                .flat_map(|p| [p[0], p[1], p[2], 255])
-                .collect(),
-            png::ColorType::GrayscaleAlpha => data
-                .chunks_exact(2)
-                .flat_map(|p| [p[0], p[0], p[0], p[1]])
-                .collect(),
-            png::ColorType::Grayscale => data.iter().flat_map(|&g| [g, g, g, 255]).collect(),
+            png::ColorType::Rgb => expand(data, 3, |p| [p[0], p[1], p[2], 255])?,
+            png::ColorType::GrayscaleAlpha => expand(data, 2, |p| [p[0], p[0], p[0], p[1]])?,
+            png::ColorType::Grayscale => expand(data, 1, |p| [p[0], p[0], p[0], 255])?,
             png::ColorType::Indexed => {
                 return Err(RenderError::Png(
                     "an indexed PNG was not expanded to RGB".to_string(),
@@ -203,7 +220,7 @@ impl Image {
     pub fn downsample_2x(&self) -> Result<Image, RenderError> {
         let (w, h) = (self.width / 2, self.height / 2);
         check_size(w, h)?;
-        let mut out = Vec::with_capacity(w as usize * h as usize * 4);
+        let mut out = try_with_capacity(w as usize * h as usize * 4, "the half-size image")?;
         for y in 0..h {
             for x in 0..w {
                 let mut sum = [0.0f64; 4];
@@ -291,6 +308,16 @@ mod tests {
             .to_string()
             .contains("out of memory: cannot allocate a huge buffer"));
         assert_eq!(try_filled(3, 7u32, "a small one").unwrap(), [7, 7, 7]);
+        let error = try_with_capacity::<[f32; 4]>(usize::MAX / 32, "the picture").unwrap_err();
+        assert!(
+            error.to_string().contains(&format!(
+                "cannot allocate the picture ({} x 16 bytes)",
+                usize::MAX / 32
+            )),
+            "{error}"
+        );
+        let room: Vec<u8> = try_with_capacity(100, "a small one").unwrap();
+        assert!(room.is_empty() && room.capacity() >= 100);
     }
 
     #[test]

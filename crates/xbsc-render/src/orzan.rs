@@ -304,7 +304,8 @@ impl DiffusionCurves {
         let constraints = self.constraints(width)?;
         let solution = xbsc_diffuse::solve(&constraints, options, None)
             .map_err(|error| RenderError::Xml(format!("diffusing the curves: {error}")))?;
-        let mut pixels = Vec::with_capacity(solution.values.len() / 3 * 4);
+        let mut pixels =
+            crate::image::try_with_capacity(solution.values.len() / 3 * 4, "the image pixels")?;
         for rgb in solution.values.chunks_exact(3) {
             pixels.extend(
                 rgb.iter()

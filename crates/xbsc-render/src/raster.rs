@@ -6,6 +6,9 @@
 //! interpolated with the centre's barycentric coordinates (affine interpolation, exact for the
 //! 2D mesh, which has no perspective). Where triangles overlap, the last one drawn wins.
 
+use crate::image::try_filled;
+use crate::RenderError;
+
 /// Two attributes a pixel, with a flag for the pixels that some triangle has reached.
 #[derive(Clone, Debug)]
 pub struct AttributeBuffer {
@@ -20,15 +23,16 @@ pub struct AttributeBuffer {
 
 impl AttributeBuffer {
     /// An empty buffer; the caller has checked the size (see [`crate::image::check_size`]).
-    pub fn new(width: u32, height: u32) -> AttributeBuffer {
+    /// Allocated fallibly: an error when the memory is not there.
+    pub fn new(width: u32, height: u32) -> Result<AttributeBuffer, RenderError> {
         let count = width as usize * height as usize;
-        AttributeBuffer {
+        Ok(AttributeBuffer {
             width: width as usize,
             height: height as usize,
-            values: vec![[0.0; 2]; count],
-            set: vec![false; count],
+            values: try_filled(count, [0.0; 2], "the mesh attribute raster")?,
+            set: try_filled(count, false, "the mesh attribute mask")?,
             dirty: None,
-        }
+        })
     }
 
     /// Forgets every attribute, keeping the allocation.
@@ -191,7 +195,7 @@ mod tests {
     #[test]
     fn interpolates_affine_attributes_exactly() {
         // Attributes equal to the position: every covered pixel holds its own centre.
-        let mut buffer = AttributeBuffer::new(16, 16);
+        let mut buffer = AttributeBuffer::new(16, 16).unwrap();
         let corners = [[1.0, 1.0], [15.0, 2.0], [3.0, 14.0]];
         buffer.draw_triangle(corners, corners);
         let mut covered = 0;
@@ -210,7 +214,7 @@ mod tests {
 
     #[test]
     fn two_triangles_of_a_square_leave_no_gap() {
-        let mut buffer = AttributeBuffer::new(10, 10);
+        let mut buffer = AttributeBuffer::new(10, 10).unwrap();
         let (a, b, c, d) = ([0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]);
         buffer.draw_triangle([a, b, c], [[0.0; 2]; 3]);
         buffer.draw_triangle([a, c, d], [[1.0; 2]; 3]);
@@ -223,8 +227,8 @@ mod tests {
 
     #[test]
     fn orientation_does_not_matter() {
-        let mut cw = AttributeBuffer::new(8, 8);
-        let mut ccw = AttributeBuffer::new(8, 8);
+        let mut cw = AttributeBuffer::new(8, 8).unwrap();
+        let mut ccw = AttributeBuffer::new(8, 8).unwrap();
         cw.draw_triangle([[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]], [[0.0; 2]; 3]);
         ccw.draw_triangle([[0.0, 0.0], [0.0, 8.0], [8.0, 0.0]], [[0.0; 2]; 3]);
         assert_eq!(cw.set, ccw.set);
@@ -233,7 +237,7 @@ mod tests {
 
     #[test]
     fn degenerate_and_offscreen_triangles_draw_nothing() {
-        let mut buffer = AttributeBuffer::new(8, 8);
+        let mut buffer = AttributeBuffer::new(8, 8).unwrap();
         buffer.draw_triangle([[0.0, 0.0], [4.0, 4.0], [8.0, 8.0]], [[0.0; 2]; 3]);
         buffer.draw_triangle(
             [[-20.0, -20.0], [-10.0, -20.0], [-10.0, -10.0]],
@@ -245,7 +249,7 @@ mod tests {
 
     #[test]
     fn clear_forgets_every_pixel_drawn_since_the_last_clear() {
-        let mut buffer = AttributeBuffer::new(12, 12);
+        let mut buffer = AttributeBuffer::new(12, 12).unwrap();
         buffer.draw_triangle([[1.0, 1.0], [5.0, 1.0], [1.0, 5.0]], [[0.0; 2]; 3]);
         buffer.draw_triangle([[7.0, 6.0], [11.0, 11.0], [6.0, 11.0]], [[1.0; 2]; 3]);
         assert!(buffer.get(1, 1).is_some() && buffer.get(8, 9).is_some());
@@ -258,7 +262,7 @@ mod tests {
 
     #[test]
     fn nearest_fills_edge_pixels() {
-        let mut buffer = AttributeBuffer::new(8, 8);
+        let mut buffer = AttributeBuffer::new(8, 8).unwrap();
         buffer.draw_triangle([[2.0, 2.0], [6.0, 2.0], [2.0, 6.0]], [[5.0, 7.0]; 3]);
         assert_eq!(buffer.get(7, 7), None);
         assert_eq!(buffer.get_or_nearest(1, 1, 2), Some([5.0, 7.0]));
