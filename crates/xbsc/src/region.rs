@@ -8,9 +8,9 @@
 //! The union is computed with `i_overlay` under the non-zero fill rule from contours whose
 //! winding numbers are never negative: runs of consecutive strip quads whose triangles all turn
 //! the same way become one polygon each (its winding is plus or minus the number of its
-//! triangles covering a point, since inner edges cancel; inverted runs are reversed), a cap fan
-//! with no inverted triangle is one polygon, and every other triangle is added on its own, turned
-//! positive. Where no triangle is inverted the whole outline is such a polygon.
+//! triangles covering a point, since inner edges cancel; inverted runs are reversed), a cap fan's
+//! runs of triangles that turn the same way likewise, and every other triangle (those of a strip
+//! quad whose two triangles turn differently) is added on its own, turned positive. Where no triangle is inverted the whole outline is such a polygon.
 //!
 //! Precision: `i_overlay` rounds every vertex, and every intersection point it creates, to an
 //! integer grid scaled to the input's bounds. Its default 32-bit engine keeps 29 bits, a grid of
@@ -265,12 +265,29 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
                     .collect(),
             );
         } else {
-            let step = boundary.len().div_ceil(MAX_MIXED_QUADS).max(1);
-            let mut corners: Vec<u32> = boundary.iter().copied().step_by(step).collect();
-            if corners.last() != boundary.last() {
-                corners.extend(boundary.last());
+            // Runs of fan triangles that turn the same way are one polygon each (the apex and
+            // their stretch of the boundary), reversed when they turn negative, as the strip's
+            // runs are: exact, where merging triangles into coarser ones could cover more than
+            // they do (found by the geometry fuzz target: a painted area 0.7 % above the mesh
+            // area, for a 60,000 px custom cap).
+            let positive: Vec<bool> = mesh
+                .fan(cap)
+                .map(|t| mesh.signed_double_area(t) >= -slack)
+                .collect();
+            let mut start = 0;
+            while start < positive.len() {
+                let turn = positive[start];
+                let end = start + positive[start..].iter().take_while(|&&p| p == turn).count();
+                let mut polygon: Vec<[f64; 2]> = std::iter::once(apex)
+                    .chain(boundary[start..=end].iter().copied())
+                    .map(xy)
+                    .collect();
+                if !turn {
+                    polygon.reverse();
+                }
+                contours.push(polygon);
+                start = end;
             }
-            contours.extend(corners.windows(2).map(|w| oriented([apex, w[0], w[1]])));
         }
     }
     contours
@@ -670,5 +687,28 @@ mod tests {
         assert_union_work_is_bounded(
             r##"{"id":"s0","degree":3,"outlineMode":"offset","points":[{"x":16,"y":16,"r":[77861,53893],"color":["#6bded5fe","#5d0526"]},{"x":176,"y":256,"r":[12,4],"color":["#555556de","#de6b0e"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]}]}"##,
         );
+    }
+
+    /// Found by the `geometry` fuzz target (crash-af6080d0): a 60,000 px custom start cap whose
+    /// fan has inverted triangles. Its triangles used to be merged into at most 256 coarser
+    /// ones, which covered more than they did: a painted area 0.7 % above the mesh area, which
+    /// a union of the mesh's own triangles can never be.
+    #[test]
+    fn fuzz_geometry_af6080d0_the_painted_area_is_at_most_the_mesh_area() {
+        let stroke = r##"{"id":"s0","degree":5,"colorMode":"radial","caps":{"start":{"shape":"custom","points":[[-12.539634146341463,-12.539634146341463],[-12.539634146341463,-12.539634146341463],[-12.539634146341463,-42.198170731707314],[0,0],[0,0],[0,0]]},"end":{"shape":"round"}},"points":[{"x":144,"y":144,"r":[60765,63279],"color":["#02e6e6","#e6e6e6"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#00009e"],"outer":["#000000",null]},{"x":-128,"y":112,"r":[0,5],"color":["#050505","#efefefef"]},{"x":0,"y":0,"r":[77,77],"color":["#efefefef","#010000"]},{"x":0,"y":0,"r":[77,77],"color":["#efefefef","#efefefef"]}]}"##;
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{stroke}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let geometry =
+            crate::StrokeGeometry::new(&scene.strokes[0], &crate::GeometryOptions::tolerance(0.25));
+        let (mesh_area, painted) = (geometry.mesh_area(), geometry.painted_area());
+        assert!(geometry.mesh.has_inverted_triangle(0.0));
+        assert!(
+            painted <= mesh_area * (1.0 + 1e-9),
+            "painted {painted} above the mesh area {mesh_area}"
+        );
+        // Well above the biggest triangle alone: the union covers the fan.
+        assert!(painted > 0.5 * mesh_area, "{painted} {mesh_area}");
     }
 }
