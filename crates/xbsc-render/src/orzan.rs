@@ -297,7 +297,8 @@ impl DiffusionCurves {
     ) -> Result<(Image, SolveStats), RenderError> {
         let constraints = self.constraints(width)?;
         let solution = xbsc_diffuse::solve(&constraints, options, None)?;
-        let mut pixels = Vec::with_capacity(solution.values.len() / 3 * 4);
+        let mut pixels =
+            crate::image::try_with_capacity(solution.values.len() / 3 * 4, "the image pixels")?;
         for rgb in solution.values.chunks_exact(3) {
             pixels.extend(
                 rgb.iter()

@@ -8,9 +8,9 @@
 //! The union is computed with `i_overlay` under the non-zero fill rule from contours whose
 //! winding numbers are never negative: runs of consecutive strip quads whose triangles all turn
 //! the same way become one polygon each (its winding is plus or minus the number of its
-//! triangles covering a point, since inner edges cancel; inverted runs are reversed), a cap fan
-//! with no inverted triangle is one polygon, and every other triangle is added on its own, turned
-//! positive. Where no triangle is inverted the whole outline is such a polygon.
+//! triangles covering a point, since inner edges cancel; inverted runs are reversed), a cap fan's
+//! runs of triangles that turn the same way likewise, and every other triangle (those of a strip
+//! quad whose two triangles turn differently) is added on its own, turned positive. Where no triangle is inverted the whole outline is such a polygon.
 //!
 //! Precision: `i_overlay` rounds every vertex, and every intersection point it creates, to an
 //! integer grid scaled to the input's bounds. Its default 32-bit engine keeps 29 bits, a grid of
@@ -22,6 +22,16 @@
 //! rounding (neighbouring radius factors 1e-7 apart give first differences that agree to about
 //! 4e-14 of the area on the gallery's folded strokes, against 1e-9 on the 32-bit grid), at
 //! about 1.6 times the cost of the 32-bit union.
+//!
+//! Cost: folded strokes (a radius hundreds of times the skeleton's length) give hundreds of long
+//! slivers that nearly all cross each other, most of the crossings inside the result. One boolean
+//! operation over all of them meets every crossing: about 490,000 crossing edge pairs for the
+//! 497 contours of one such stroke found by fuzzing, 0.8 s. The union is therefore taken as a
+//! tree ([`union_tree`]): groups of [`UNION_LEAF`] consecutive contours (neighbours along the
+//! stroke) first, then the unions of halves, so each operation sees only the boundaries of two
+//! smaller unions and a crossing hidden inside one is gone before the next level (about 5,400
+//! crossing pairs over the tree's 127 operations, 14 ms). The work is then bounded by the
+//! boundaries' size rather than by the square of the slivers' count.
 //!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
@@ -75,7 +85,10 @@ impl Region {
     }
 
     fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let contours = non_zero_union(&union_input(mesh, outline, slack));
+        let contours: Vec<Vec<Point>> = union_tree(&union_input(mesh, outline, slack), &mut |_| {})
+            .into_iter()
+            .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
+            .collect();
         let area = contours
             .iter()
             .map(|c| shoelace(c.iter().copied()))
@@ -89,14 +102,66 @@ impl Region {
     }
 }
 
+/// The crossings of the control polygon of `stroke` with itself: pairs of segments, not
+/// neighbours, that cross at a point inside both. The skeleton follows its control polygon, and
+/// where two pieces of it cross, the four envelope curves cross pairwise, so four times this is
+/// an estimate of the painted region's self-crossings: the term of the boolean union's memory
+/// and time that grows with the square of the control points (a star of 3,000 points crossing
+/// itself 4.5 million times needs over 4.5 GB). A sweep along x: `O(n log n)` plus the pairs
+/// whose x extents overlap.
+pub fn control_polygon_crossings(stroke: &crate::Stroke) -> u64 {
+    let p: Vec<Point> = stroke.points.iter().map(|c| Point::new(c.x, c.y)).collect();
+    let mut segments: Vec<(f64, f64, usize)> = (0..p.len().saturating_sub(1))
+        .map(|i| (p[i].x.min(p[i + 1].x), p[i].x.max(p[i + 1].x), i))
+        .collect();
+    segments.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let across = |a: Point, b: Point, c: Point, d: Point| orient(a, b, c) * orient(a, b, d) < 0.0;
+    let mut active: Vec<(f64, usize)> = Vec::new();
+    let mut count = 0u64;
+    for &(low, high, i) in &segments {
+        active.retain(|&(end, _)| end >= low);
+        let (a0, a1) = (p[i], p[i + 1]);
+        for &(_, j) in &active {
+            let (b0, b1) = (p[j], p[j + 1]);
+            if i.abs_diff(j) > 1 && across(a0, a1, b0, b1) && across(b0, b1, a0, a1) {
+                count += 1;
+            }
+        }
+        active.push((high, i));
+    }
+    count
+}
+
+/// A closed contour as `i_overlay` takes it.
+type Contour = Vec<[f64; 2]>;
+
+/// The most contours handed to one boolean operation at the leaves of [`union_tree`].
+const UNION_LEAF: usize = 8;
+
+/// The non-zero union of `contours` (each with a winding number never negative) as a tree of
+/// boolean operations: up to [`UNION_LEAF`] contours at once, else the union of the unions of
+/// the two halves (see the module docs for why). Outer contours keep the input's turn and
+/// holes turn the other way, so each half's result is again a set of contours whose windings
+/// are 1 inside and 0 outside, and their sum is non-zero exactly on the union. `operation` sees
+/// each operation's input: the tests count its work.
+fn union_tree(contours: &[Contour], operation: &mut dyn FnMut(&[Contour])) -> Vec<Contour> {
+    if contours.len() <= UNION_LEAF {
+        return non_zero_union(contours, operation);
+    }
+    let (first, second) = contours.split_at(contours.len() / 2);
+    let mut halves = union_tree(first, operation);
+    halves.extend(union_tree(second, operation));
+    non_zero_union(&halves, operation)
+}
+
 /// The contours of the non-zero union of `contours`, by `i_overlay` on its 64-bit integer
 /// engine (see the module docs for why not the default 32-bit one).
-fn non_zero_union(contours: &[Vec<[f64; 2]>]) -> Vec<Vec<Point>> {
+fn non_zero_union(contours: &[Contour], operation: &mut dyn FnMut(&[Contour])) -> Vec<Contour> {
+    operation(contours);
     contours
         .simplify_shape_as::<i64>(FillRule::NonZero)
         .into_iter()
         .flatten()
-        .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
         .collect()
 }
 
@@ -200,12 +265,29 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
                     .collect(),
             );
         } else {
-            let step = boundary.len().div_ceil(MAX_MIXED_QUADS).max(1);
-            let mut corners: Vec<u32> = boundary.iter().copied().step_by(step).collect();
-            if corners.last() != boundary.last() {
-                corners.extend(boundary.last());
+            // Runs of fan triangles that turn the same way are one polygon each (the apex and
+            // their stretch of the boundary), reversed when they turn negative, as the strip's
+            // runs are: exact, where merging triangles into coarser ones could cover more than
+            // they do (found by the geometry fuzz target: a painted area 0.7 % above the mesh
+            // area, for a 60,000 px custom cap).
+            let positive: Vec<bool> = mesh
+                .fan(cap)
+                .map(|t| mesh.signed_double_area(t) >= -slack)
+                .collect();
+            let mut start = 0;
+            while start < positive.len() {
+                let turn = positive[start];
+                let end = start + positive[start..].iter().take_while(|&&p| p == turn).count();
+                let mut polygon: Vec<[f64; 2]> = std::iter::once(apex)
+                    .chain(boundary[start..=end].iter().copied())
+                    .map(xy)
+                    .collect();
+                if !turn {
+                    polygon.reverse();
+                }
+                contours.push(polygon);
+                start = end;
             }
-            contours.extend(corners.windows(2).map(|w| oriented([apex, w[0], w[1]])));
         }
     }
     contours
@@ -333,6 +415,10 @@ fn segments_meet(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
 mod tests {
     use super::*;
 
+    fn area(contour: &[[f64; 2]]) -> f64 {
+        shoelace(contour.iter().map(|&[x, y]| Point::new(x, y)))
+    }
+
     fn pts(list: &[(f64, f64)]) -> Vec<Point> {
         list.iter().map(|&(x, y)| Point::new(x, y)).collect()
     }
@@ -431,9 +517,9 @@ mod tests {
         let expected = shoelace(a.iter().copied()) + shoelace(b.iter().copied()) - overlap;
         assert!(overlap > 1000.0, "the triangles must overlap: {overlap}");
         let xy = |t: &[Point]| t.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>();
-        let got: f64 = non_zero_union(&[xy(&a), xy(&b)])
+        let got: f64 = non_zero_union(&[xy(&a), xy(&b)], &mut |_| {})
             .iter()
-            .map(|c| shoelace(c.iter().copied()))
+            .map(|c| area(c))
             .sum();
         assert!(
             (got - expected).abs() <= 1e-13 * expected,
@@ -448,17 +534,17 @@ mod tests {
         let a = square(10.0);
         assert!(shoelace(a.iter().map(|&[x, y]| Point::new(x, y))) < 0.0);
         let b: Vec<[f64; 2]> = a.iter().rev().copied().collect();
-        let contours = non_zero_union(&[b]);
+        let contours = non_zero_union(&[b], &mut |_| {});
         assert_eq!(contours.len(), 1);
-        let area = shoelace(contours[0].iter().copied());
-        assert!((area - 100.0).abs() < 1e-12, "{area}");
+        let square_area = area(&contours[0]);
+        assert!((square_area - 100.0).abs() < 1e-12, "{square_area}");
         let ring = vec![
             square(10.0).into_iter().rev().collect::<Vec<_>>(),
             vec![[2.0, 2.0], [2.0, 8.0], [8.0, 8.0], [8.0, 2.0]],
         ];
-        let areas: Vec<f64> = non_zero_union(&ring)
+        let areas: Vec<f64> = non_zero_union(&ring, &mut |_| {})
             .iter()
-            .map(|c| shoelace(c.iter().copied()))
+            .map(|c| area(c))
             .collect();
         assert_eq!(areas.len(), 2);
         assert!(
@@ -466,5 +552,163 @@ mod tests {
             "{areas:?}"
         );
         assert!(areas.iter().any(|&a| (a + 36.0).abs() < 1e-12), "{areas:?}");
+    }
+
+    fn stroke_through(points: &[(f64, f64)]) -> crate::Stroke {
+        let list: Vec<String> = points
+            .iter()
+            .map(|(x, y)| {
+                format!(r##"{{"x":{x},"y":{y},"r":[1,1],"color":["#000000","#000000"]}}"##)
+            })
+            .collect();
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{{"id":"s","degree":1,"points":[{}]}}]}}"#,
+            list.join(",")
+        );
+        crate::Scene::from_json_str(&scene)
+            .unwrap()
+            .strokes
+            .remove(0)
+    }
+
+    #[test]
+    fn control_polygon_crossings_counts_proper_crossings_of_segments_not_neighbours() {
+        // A pentagram drawn as an open polygon back to its start: 5 crossings; the shared
+        // start and end point is a touch, not a crossing.
+        let star: Vec<(f64, f64)> = (0..=5)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (2 * k % 5) as f64 / 5.0;
+                (100.0 * a.cos(), 100.0 * a.sin())
+            })
+            .collect();
+        assert_eq!(control_polygon_crossings(&stroke_through(&star)), 5);
+        // A bow tie crosses once; a zigzag, a straight line and a point never.
+        let bow = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)];
+        assert_eq!(control_polygon_crossings(&stroke_through(&bow)), 1);
+        let zigzag = [(0.0, 0.0), (1.0, 5.0), (2.0, 0.0), (3.0, 5.0), (4.0, 0.0)];
+        assert_eq!(control_polygon_crossings(&stroke_through(&zigzag)), 0);
+        assert_eq!(
+            control_polygon_crossings(&stroke_through(&[(0.0, 0.0), (5.0, 5.0)])),
+            0
+        );
+    }
+
+    /// Pairs of edges of `contours` that cross at an interior point of both: the crossings a
+    /// boolean operation has to find and split, the term that grows with the square of the
+    /// slivers' count.
+    fn crossing_pairs(contours: &[Vec<[f64; 2]>]) -> usize {
+        let edges: Vec<(Point, Point)> = contours
+            .iter()
+            .flat_map(|c| {
+                (0..c.len()).map(move |i| {
+                    let ([ax, ay], [bx, by]) = (c[i], c[(i + 1) % c.len()]);
+                    (Point::new(ax, ay), Point::new(bx, by))
+                })
+            })
+            .collect();
+        let mut count = 0;
+        for (i, &(a0, a1)) in edges.iter().enumerate() {
+            for &(b0, b1) in &edges[i + 1..] {
+                let across = |p, q, r, s| orient(p, q, r) * orient(p, q, s) < 0.0;
+                if across(a0, a1, b0, b1) && across(b0, b1, a0, a1) {
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
+
+    /// The union's input for a stroke given as scene JSON, at the fuzz targets' tolerance.
+    fn union_input_of(stroke: &str) -> Vec<Vec<[f64; 2]>> {
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{stroke}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let geometry =
+            crate::StrokeGeometry::new(&scene.strokes[0], &crate::GeometryOptions::tolerance(0.25));
+        let mesh = &geometry.mesh;
+        union_input(mesh, &outline_points(mesh), inversion_slack(mesh))
+    }
+
+    /// The crossing pairs the tree's operations meet, and its area. Asserts the bound: at most
+    /// four crossings per input vertex over the whole tree, where one operation over all the
+    /// contours would meet 40 to 160 per vertex on the inputs below.
+    fn assert_union_work_is_bounded(stroke: &str) -> f64 {
+        let input = union_input_of(stroke);
+        let vertices: usize = input.iter().map(Vec::len).sum();
+        let all_at_once = crossing_pairs(&input);
+        assert!(
+            all_at_once > 30 * vertices,
+            "the input must be a heavy fold: {all_at_once} crossings, {vertices} vertices"
+        );
+        let (mut operations, mut crossings) = (0, 0);
+        let union = union_tree(&input, &mut |contours| {
+            operations += 1;
+            crossings += crossing_pairs(contours);
+        });
+        assert!(
+            crossings <= 4 * vertices,
+            "{crossings} crossings over {operations} operations for {vertices} vertices"
+        );
+        union.iter().map(|c| area(c)).sum::<f64>().abs()
+    }
+
+    // Slow inputs of the `geometry` and `deform` fuzz targets (0.5 to 1.2 s each for the union
+    // of one stroke in a release build before the tree, 10 to 18 s in the fuzz build), named by
+    // their file in fuzz/slow/: folded strokes whose radii are hundreds of times their length.
+
+    const FUZZ_SLOW_GEOMETRY_EF8E3745AB04: &str = r##"{"id":"s0","degree":2,"outlineMode":"offset","points":[{"x":-128,"y":256,"r":[12,12],"color":["#ff01f2","#ff7d09df"]},{"x":-128,"y":256,"r":[75,67],"color":["#e5e5e5","#050505"]},{"x":-112,"y":176,"r":[1,66821],"color":["#050505","#05ff01"]},{"x":-48,"y":256,"r":[63020,97],"color":["#000000","#000000"]},{"x":-48,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-48,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-48,"y":256,"r":[0,0],"color":["#000000","#000000"]}]}"##;
+
+    #[test]
+    fn fuzz_slow_geometry_ef8e3745ab04_union_work_is_bounded_and_the_area_unchanged() {
+        let tree = assert_union_work_is_bounded(FUZZ_SLOW_GEOMETRY_EF8E3745AB04);
+        // The tree's union is the same region as one operation over everything.
+        let input = union_input_of(FUZZ_SLOW_GEOMETRY_EF8E3745AB04);
+        let direct: f64 = non_zero_union(&input, &mut |_| {})
+            .iter()
+            .map(|c| area(c))
+            .sum::<f64>()
+            .abs();
+        assert!(
+            (tree - direct).abs() <= 1e-12 * direct,
+            "{tree} vs {direct}"
+        );
+    }
+
+    #[test]
+    fn fuzz_slow_deform_0cb04d284aec_union_work_is_bounded() {
+        assert_union_work_is_bounded(
+            r##"{"id":"s0","degree":3,"outlineMode":"offset","points":[{"x":160,"y":160,"r":[36,36],"color":["#757575","#757575"]},{"x":160,"y":160,"r":[36,36],"color":["#757575","#75dede"]},{"x":256,"y":160,"r":[76851,12],"color":["#0000dc","#ffde1bde"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]},{"x":-128,"y":256,"r":[0,0],"color":["#000000","#000000"]}]}"##,
+        );
+    }
+
+    #[test]
+    fn fuzz_slow_deform_09a29e8b109c_union_work_is_bounded() {
+        assert_union_work_is_bounded(
+            r##"{"id":"s0","degree":3,"outlineMode":"offset","points":[{"x":16,"y":16,"r":[77861,53893],"color":["#6bded5fe","#5d0526"]},{"x":176,"y":256,"r":[12,4],"color":["#555556de","#de6b0e"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]}]}"##,
+        );
+    }
+
+    /// Found by the `geometry` fuzz target (crash-af6080d0): a 60,000 px custom start cap whose
+    /// fan has inverted triangles. Its triangles used to be merged into at most 256 coarser
+    /// ones, which covered more than they did: a painted area 0.7 % above the mesh area, which
+    /// a union of the mesh's own triangles can never be.
+    #[test]
+    fn fuzz_geometry_af6080d0_the_painted_area_is_at_most_the_mesh_area() {
+        let stroke = r##"{"id":"s0","degree":5,"colorMode":"radial","caps":{"start":{"shape":"custom","points":[[-12.539634146341463,-12.539634146341463],[-12.539634146341463,-12.539634146341463],[-12.539634146341463,-42.198170731707314],[0,0],[0,0],[0,0]]},"end":{"shape":"round"}},"points":[{"x":144,"y":144,"r":[60765,63279],"color":["#02e6e6","#e6e6e6"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":144,"y":144,"r":[0,0],"color":["#000000","#00009e"],"outer":["#000000",null]},{"x":-128,"y":112,"r":[0,5],"color":["#050505","#efefefef"]},{"x":0,"y":0,"r":[77,77],"color":["#efefefef","#010000"]},{"x":0,"y":0,"r":[77,77],"color":["#efefefef","#efefefef"]}]}"##;
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{stroke}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let geometry =
+            crate::StrokeGeometry::new(&scene.strokes[0], &crate::GeometryOptions::tolerance(0.25));
+        let (mesh_area, painted) = (geometry.mesh_area(), geometry.painted_area());
+        assert!(geometry.mesh.has_inverted_triangle(0.0));
+        assert!(
+            painted <= mesh_area * (1.0 + 1e-9),
+            "painted {painted} above the mesh area {mesh_area}"
+        );
+        // Well above the biggest triangle alone: the union covers the fan.
+        assert!(painted > 0.5 * mesh_area, "{painted} {mesh_area}");
     }
 }

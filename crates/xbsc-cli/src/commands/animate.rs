@@ -6,7 +6,7 @@
 //! memory, the size of the whole sequence, and every frame's scene (each is computed first,
 //! cheap beside rendering). The outputs appear only when all frames were written.
 
-use super::deform::{ModeArg, SolveArgs};
+use super::deform::{check_deform_memory, ModeArg, SolveArgs};
 use super::memory::MemoryArgs;
 use super::output::{self, Outputs};
 use super::render::check_memory;
@@ -245,6 +245,28 @@ fn animate(args: Args) -> Result<(), CliError> {
     let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, render_options.size)
         .map_err(|e| CliError::new(format!("{}: {e}", args.scene.display())))?;
     check_memory(&args.memory, &viewport, mode)?;
+    // The deformation tracks' memory, as xbsc deform estimates it: every stroke a track
+    // deforms, its painted-region union the costliest.
+    let deformed: Vec<&str> = animation
+        .tracks
+        .iter()
+        .filter_map(|track| match track {
+            Track::Deform(track) => Some(track),
+            Track::Property(_) => None,
+        })
+        .flat_map(|track| track.strokes.iter().map(String::as_str))
+        .collect();
+    if !deformed.is_empty() {
+        let painted = animation.tracks.iter().any(|track| {
+            matches!(track, Track::Deform(track) if track.area == xbsc::deform::AreaKind::Painted)
+        });
+        let area = if painted {
+            xbsc::deform::AreaKind::Painted
+        } else {
+            xbsc::deform::AreaKind::Mesh
+        };
+        check_deform_memory(&args.memory, &scene, deformed, area)?;
+    }
     let pixels = u64::from(viewport.width) * u64::from(viewport.height);
     let total = pixels.saturating_mul(timeline.count as u64);
     if total > MAX_SEQUENCE_PIXELS {
