@@ -727,3 +727,35 @@ fn the_skeleton_mode_is_unchanged_from_before_the_classic_mode() {
         assert_eq!(now.canvas, before.canvas);
     }
 }
+
+/// The apple's folded body halves take the painted region's boolean union on every area
+/// evaluation, so the exact solver's evaluation count is its cost: a squash to 0.6 of the whole
+/// apple (the `deform/exact, apple` benchmark) meets the 1e-9 tolerance in at most 8
+/// evaluations per stroke and 30 in all (the earlier regula falsi took 9 on each body half,
+/// 35 in all).
+#[test]
+fn the_apple_squash_needs_few_area_evaluations() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/apple.json");
+    let scene = Scene::from_json_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let deformed = deform_scene(
+        &scene,
+        &Selection::All,
+        &SceneConstraints::default(),
+        &Squash::new(0.6),
+        &DeformOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(deformed.reports.len(), 5);
+    let mut total = 0;
+    for report in &deformed.reports {
+        assert!(report.relative_error <= 1e-9, "{report:?}");
+        assert!(
+            report.iterations <= 8,
+            "{}: {} area evaluations",
+            report.stroke,
+            report.iterations
+        );
+        total += report.iterations;
+    }
+    assert!(total <= 30, "{total} area evaluations in all");
+}

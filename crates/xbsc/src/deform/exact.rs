@@ -1,5 +1,5 @@
-//! The exact area solver: one common factor on the free radii, found by safeguarded regula
-//! falsi.
+//! The exact area solver: one common factor on the free radii, found by safeguarded inverse
+//! quadratic interpolation.
 //!
 //! With base radii `r_i` (the free ones) and the locked radii as they are, the area as a
 //! function of a common factor `s`, `A(s)` = area with `r_i ← s r_i`, is continuous and
@@ -7,15 +7,15 @@
 //! disk grows with `s`; other caps and the mesh area behave alike in practice, and the method
 //! below needs only a sign change, not monotonicity. So `A(s) = target` is solvable when
 //! `A(0) <= target <= A(s_max)`, where `s_max` puts the largest free radius at
-//! [`MAX_RADIUS`]; outside that range the error says which end fails. We bracket the root
-//! and run the Illinois
-//! variant of regula falsi (Dowell and Jarratt, "A modified regula falsi method for computing
-//! the root of an equation", BIT 11 (1971) 168–174, doi:10.1007/BF01934364): a secant step
-//! inside the bracket, halving the stale end's value when the same end is kept twice, which
-//! restores superlinear convergence (order ≈ 1.44); a bisection when the secant point falls
-//! outside the bracket. The area of a stroke is close to quadratic in `s` (for a straight
-//! round-capped stroke `2sRL + π s²R²`), so it takes a handful of area evaluations (7 to 10
-//! for the gallery's strokes).
+//! [`MAX_RADIUS`]; outside that range the error says which end fails. Each step is the root of
+//! the inverse quadratic interpolation through the last three evaluations (the step of Brent's
+//! method: R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 4), kept
+//! inside the bracket once the sign has changed, with a bisection whenever a step fails to
+//! halve the best |A − target|, so it never does worse than bisection. The area of a stroke is
+//! close to quadratic in `s` (for a straight round-capped stroke `2sRL + π s²R²`), which the
+//! interpolation follows closely: 4 to 8 area evaluations on the apple's strokes squashed to
+//! 0.6 (8 on each folded body half, each evaluation a boolean union), against 5 to 9 with the
+//! Illinois regula falsi used before.
 //!
 //! The tolerance is met whenever the area is continuous in `s`. The measured area can jump a
 //! little where the adaptive tessellation adds a sample (rare at the root; the painted-region
@@ -114,124 +114,122 @@ pub fn restore_area_exact_with(
         return unreachable(stroke, Unreachable::FreeRadiiAllZero);
     }
 
-    // Bracket the root from a first guess. The area grows between linearly (a long thin
-    // stroke: A ≈ 2sRL) and quadratically (a round blob: A ≈ πs²R²) in s, so
-    // s ≈ (target / A(1))^(2/3) is usually within a few percent. While the guess falls short,
-    // step on by an overshooting secant, at least doubling the step, until the sign changes or
-    // s reaches 0 (radii would have to go negative) or the radius limit.
+    // A first guess: the area grows between linearly (a long thin stroke: A ≈ 2sRL) and
+    // quadratically (a round blob: A ≈ πs²R²) in s, so s ≈ (target / A(1))^(2/3) is usually
+    // within a few percent. From there, inverse quadratic interpolation through the last three
+    // evaluations (a secant through the last two while there are only two), kept inside the
+    // bracket once the sign has changed, and a bisection whenever a step fails to halve the
+    // best |f|. Before the sign changes, a step that does not move toward the target steps on,
+    // at least doubling the last step, until s reaches 0 (radii would have to go negative) or
+    // the radius limit.
     let largest_scale = MAX_RADIUS / largest_base;
-    let shrinking = at_one > 0.0;
-    let (mut near, mut near_value) = (1.0, at_one);
     let mut guess = (target / (at_one + target)).powf(2.0 / 3.0);
     guess = if guess.is_nan() {
         1.0
     } else {
         guess.clamp(0.0, largest_scale)
     };
-    let (mut low, mut low_value, mut high, mut high_value);
-    loop {
-        let value = excess(stroke, guess);
-        if value.abs() <= tolerance {
-            return done(guess, value);
-        }
-        if (value > 0.0) != shrinking {
-            (low, low_value, high, high_value) = if shrinking {
-                (guess, value, near, near_value)
-            } else {
-                (near, near_value, guess, value)
-            };
-            break;
-        }
-        if shrinking && guess <= 0.0 {
-            return unreachable(
-                stroke,
-                Unreachable::NeedsNegativeRadii {
-                    smallest: value + target,
-                },
-            );
-        }
-        if !shrinking && guess >= largest_scale {
-            return unreachable(
-                stroke,
-                Unreachable::NeedsRadiusAboveMaximum {
-                    largest: value + target,
-                },
-            );
-        }
-        let secant = guess - value * (guess - near) / (value - near_value);
-        let least = (2.0 * (guess - near).abs()).max(1e-6);
-        let next = if shrinking {
-            let step = guess - secant;
-            guess
-                - if step.is_finite() {
-                    (1.5 * step).max(least)
-                } else {
-                    least
-                }
-        } else {
-            let step = secant - guess;
-            guess
-                + if step.is_finite() {
-                    (1.5 * step).max(least)
-                } else {
-                    least
-                }
-        };
-        (near, near_value) = (guess, value);
-        guess = next.clamp(0.0, largest_scale);
-    }
-
-    let mut best = if -low_value < high_value {
-        (low, low_value)
+    // The largest scale known to fall short and the smallest known to exceed.
+    let (mut low, mut high) = if at_one < 0.0 {
+        (Some((1.0, at_one)), None)
     } else {
-        (high, high_value)
+        (None, Some((1.0, at_one)))
     };
-    #[derive(PartialEq)]
-    enum Kept {
-        Neither,
-        Low,
-        High,
-    }
-    let mut last_kept = Kept::Neither;
+    let mut history = [(f64::NAN, f64::NAN), (f64::NAN, f64::NAN), (1.0, at_one)];
+    let mut best = (1.0, at_one);
+    let mut scale = guess;
+    // Aim a hundred times inside the tolerance: the steps converge superlinearly, so this
+    // rarely costs an evaluation, and the result does not sit at the tolerance's edge, where
+    // it would depend on the path the steps took.
+    let aim = 0.01 * tolerance;
     while evaluations.get() < options.max_evaluations.max(3) {
-        let mut scale = (low * high_value - high * low_value) / (high_value - low_value);
-        if !(scale > low && scale < high) {
-            scale = 0.5 * (low + high);
-        }
         let value = excess(stroke, scale);
+        if value.abs() <= aim {
+            return done(scale, value);
+        }
+        let improved = value.abs() <= 0.5 * best.1.abs();
         if value.abs() < best.1.abs() {
             best = (scale, value);
         }
-        if value.abs() <= tolerance {
-            return done(scale, value);
-        }
-        if value > 0.0 {
-            (high, high_value) = (scale, value);
-            if last_kept == Kept::Low {
-                low_value *= 0.5;
-            }
-            last_kept = Kept::Low;
+        if value < 0.0 {
+            low = Some((scale, value));
         } else {
-            (low, low_value) = (scale, value);
-            if last_kept == Kept::High {
-                high_value *= 0.5;
+            high = Some((scale, value));
+        }
+        history = [history[1], history[2], (scale, value)];
+        let previous = history[1].0;
+        scale = match (low, high) {
+            (Some((low, _)), Some((high, _))) => {
+                // The area's relative change over the bracket is about (s A'/A) times its
+                // relative width, and s A'/A is between 1 and 2: once the bracket is a
+                // thousandth of the tolerance wide, a continuous area would have met the
+                // tolerance, so the area jumps across the target here (the tessellation
+                // changing its sample count, or the painted region's boolean union rounding
+                // its vertices): keep the closer end.
+                if high - low <= (1e-3 * options.relative_tolerance).max(4.0 * f64::EPSILON) * high
+                {
+                    break;
+                }
+                let next = interpolate(&history);
+                if improved && next > low && next < high {
+                    next
+                } else {
+                    0.5 * (low + high)
+                }
             }
-            last_kept = Kept::High;
-        }
-        // The area's relative change over the bracket is about (s A'/A) times its relative
-        // width, and s A'/A is between 1 and 2: once the bracket is a thousandth of the
-        // tolerance wide, a continuous area would have met the tolerance, so the area jumps
-        // across the target here (the tessellation changing its sample count, or the
-        // painted region's boolean union rounding its vertices): keep the closer end.
-        if high - low <= (1e-3 * options.relative_tolerance).max(4.0 * f64::EPSILON) * high {
-            break;
-        }
+            (_, None) => {
+                if scale >= largest_scale {
+                    return unreachable(
+                        stroke,
+                        Unreachable::NeedsRadiusAboveMaximum {
+                            largest: value + target,
+                        },
+                    );
+                }
+                let next = interpolate(&history);
+                let least = scale + (2.0 * (scale - previous).abs()).max(1e-6);
+                (if next > scale { next } else { least }).min(largest_scale)
+            }
+            (None, Some(_)) => {
+                if scale <= 0.0 {
+                    return unreachable(
+                        stroke,
+                        Unreachable::NeedsNegativeRadii {
+                            smallest: value + target,
+                        },
+                    );
+                }
+                let next = interpolate(&history);
+                let least = scale - (2.0 * (scale - previous).abs()).max(1e-6);
+                (if next < scale { next } else { least }).max(0.0)
+            }
+        };
     }
     let (scale, value) = best;
     for (radius, &r) in free.iter().zip(&base) {
         stroke.points[radius.point].r[radius.side.index()] = r * scale;
     }
     done(scale, value)
+}
+
+/// The next scale from the last three evaluations `(s, f(s))`, oldest first: the root of the
+/// inverse quadratic interpolation through them (the quadratic `s(f)` at `f = 0`) where their
+/// values are distinct, else the secant through the last two; NaN when neither exists.
+fn interpolate(history: &[(f64, f64); 3]) -> f64 {
+    let [(a, fa), (b, fb), (c, fc)] = *history;
+    if fa.is_finite() && fa != fb && fa != fc && fb != fc {
+        let next = a * fb * fc / ((fa - fb) * (fa - fc))
+            + b * fa * fc / ((fb - fa) * (fb - fc))
+            + c * fa * fb / ((fc - fa) * (fc - fb));
+        if next.is_finite() {
+            return next;
+        }
+    }
+    if fb != fc {
+        c - fc * (c - b) / (fc - fb)
+    } else {
+        f64::NAN
+    }
 }
 
 /// A target area must be a finite number >= 0.
