@@ -730,8 +730,8 @@ fn the_skeleton_mode_is_unchanged_from_before_the_classic_mode() {
 
 /// The apple's folded body halves take the painted region's boolean union on every area
 /// evaluation, so the exact solver's evaluation count is its cost: a squash to 0.6 of the whole
-/// apple (the `deform/exact, apple` benchmark) meets the 1e-9 tolerance in at most 8
-/// evaluations per stroke and 30 in all (the earlier regula falsi took 9 on each body half,
+/// apple (the `deform/exact, apple` benchmark) meets the 1e-9 tolerance in at most 7
+/// evaluations per stroke and 28 in all (the earlier regula falsi took 9 on each body half,
 /// 35 in all).
 #[test]
 fn the_apple_squash_needs_few_area_evaluations() {
@@ -750,12 +750,12 @@ fn the_apple_squash_needs_few_area_evaluations() {
     for report in &deformed.reports {
         assert!(report.relative_error <= 1e-9, "{report:?}");
         assert!(
-            report.iterations <= 8,
+            report.iterations <= 7,
             "{}: {} area evaluations",
             report.stroke,
             report.iterations
         );
         total += report.iterations;
     }
-    assert!(total <= 30, "{total} area evaluations in all");
+    assert!(total <= 28, "{total} area evaluations in all");
 }

@@ -13,8 +13,8 @@
 //! inside the bracket once the sign has changed, with a bisection whenever a step fails to
 //! halve the best |A − target|, so it never does worse than bisection. The area of a stroke is
 //! close to quadratic in `s` (for a straight round-capped stroke `2sRL + π s²R²`), which the
-//! interpolation follows closely: 4 to 8 area evaluations on the apple's strokes squashed to
-//! 0.6 (8 on each folded body half, each evaluation a boolean union), against 5 to 9 with the
+//! interpolation follows closely: 4 to 7 area evaluations on the apple's strokes squashed to
+//! 0.6 (7 on each folded body half, each evaluation a boolean union), against 5 to 9 with the
 //! Illinois regula falsi used before.
 //!
 //! The tolerance is met whenever the area is continuous in `s`. The measured area can jump a
@@ -138,10 +138,11 @@ pub fn restore_area_exact_with(
     let mut history = [(f64::NAN, f64::NAN), (f64::NAN, f64::NAN), (1.0, at_one)];
     let mut best = (1.0, at_one);
     let mut scale = guess;
-    // Aim a hundred times inside the tolerance: the steps converge superlinearly, so this
-    // rarely costs an evaluation, and the result does not sit at the tolerance's edge, where
-    // it would depend on the path the steps took.
-    let aim = 0.01 * tolerance;
+    // Aim five times inside the tolerance: the steps converge superlinearly, so this rarely
+    // costs an evaluation, and the result does not sit at the tolerance's edge, where it would
+    // depend on the path the steps took (the skeleton-mode files in the tests were written by
+    // the earlier solver and must be met to 1e-9 in the radii).
+    let aim = 0.2 * tolerance;
     while evaluations.get() < options.max_evaluations.max(3) {
         let value = excess(stroke, scale);
         if value.abs() <= aim {
