@@ -759,3 +759,33 @@ fn the_apple_squash_needs_few_area_evaluations() {
     }
     assert!(total <= 28, "{total} area evaluations in all");
 }
+
+/// A plan keeps each stroke's target area between applies; a later apply with another area
+/// measure or tolerance still restores the area by that measure.
+#[test]
+fn a_plan_reused_with_another_measure_keeps_that_measure() {
+    let scene = vase();
+    let plan = DeformPlan::new(&scene, &Selection::All, &all()).unwrap();
+    let squash = Squash::new(0.7);
+    let measures = [
+        AreaMeasure::new(AreaKind::Painted),
+        AreaMeasure::new(AreaKind::Mesh),
+        AreaMeasure::new(AreaKind::Painted).with_tolerance(0.5),
+        AreaMeasure::new(AreaKind::Painted),
+    ];
+    for measure in measures {
+        let options = DeformOptions {
+            method: exact(),
+            area: measure,
+        };
+        let deformed = plan.apply(&squash, &options).unwrap();
+        assert_eq!(
+            deformed,
+            deform_scene(&scene, &Selection::All, &all(), &squash, &options).unwrap()
+        );
+        for report in &deformed.reports {
+            let stroke = scene.stroke(&report.stroke).unwrap();
+            assert_eq!(report.area_before, measure.measure(stroke), "{measure:?}");
+        }
+    }
+}

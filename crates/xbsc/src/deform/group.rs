@@ -3,12 +3,13 @@
 
 use kurbo::Point;
 
+use super::area::AreaMeasure;
 use super::constraints::SceneConstraints;
 use super::markings::MarkingBinding;
 use super::restore::{restore_area, DeformOptions, StrokeReport};
 use super::squash::{control_point_centre, squash_shape, Squash};
 use super::DeformError;
-use crate::scene::Scene;
+use crate::scene::{Scene, Stroke};
 
 /// Which strokes a deformation acts on.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -41,6 +42,38 @@ pub struct DeformPlan {
     /// In an order where every parent comes before its markings.
     followers: Vec<Follower>,
     pivot: Point,
+    /// Each solved stroke's area before the deformation, by the first measure asked: every
+    /// [`DeformPlan::apply`] needs it, and for a folded stroke it is a boolean union.
+    targets: Targets,
+}
+
+/// The cached target areas of [`DeformPlan`], one per solved stroke: a cache, so it takes no
+/// part in comparing plans.
+#[derive(Clone, Debug, Default)]
+struct Targets(Vec<std::sync::OnceLock<(AreaMeasure, f64)>>);
+
+impl PartialEq for Targets {
+    fn eq(&self, _: &Targets) -> bool {
+        true
+    }
+}
+
+impl Targets {
+    /// The area of `stroke` (the `k`-th solved stroke) by `measure`, from the cache when it
+    /// was measured the same way before.
+    fn get(&self, k: usize, stroke: &Stroke, measure: &AreaMeasure) -> f64 {
+        match self.0.get(k).and_then(|slot| slot.get()) {
+            Some((cached, area)) if cached == measure => *area,
+            _ => {
+                let area = measure.measure(stroke);
+                if let Some(slot) = self.0.get(k) {
+                    // Only the first measure is kept; another one is measured each time.
+                    let _ = slot.set((*measure, area));
+                }
+                area
+            }
+        }
+    }
 }
 
 /// A deformed scene and one report per solved stroke, in scene order.
@@ -127,6 +160,7 @@ impl DeformPlan {
             .ok_or(DeformError::EmptySelection)?;
         Ok(DeformPlan {
             original: scene.clone(),
+            targets: Targets(vec![std::sync::OnceLock::new(); solved.len()]),
             solved,
             constraints: constraints.clone(),
             followers,
@@ -176,7 +210,7 @@ impl DeformPlan {
         })?;
         let original = &self.original.strokes[index];
         let constraints = self.constraints.get(&original.id);
-        let target = options.area.measure(original);
+        let target = self.targets.get(k, original, &options.area);
         let mut stroke = original.clone();
         let pivot = squash.pivot.unwrap_or(self.pivot);
         squash_shape(&mut stroke, pivot, direction, squash, &constraints)?;
