@@ -11,11 +11,11 @@
 //! the inverse quadratic interpolation through the last three evaluations (the step of Brent's
 //! method: R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 4), kept
 //! inside the bracket once the sign has changed, with a bisection whenever a step fails to
-//! halve the best |A − target|, so it never does worse than bisection. The area of a stroke is
-//! close to quadratic in `s` (for a straight round-capped stroke `2sRL + π s²R²`), which the
-//! interpolation follows closely: 4 to 7 area evaluations on the apple's strokes squashed to
-//! 0.6 (7 on each folded body half, each evaluation a boolean union), against 5 to 9 with the
-//! Illinois regula falsi used before.
+//! halve the best |A − target|, so it takes at most about twice the steps of bisection. The
+//! area of a stroke is close to quadratic in `s` (for a straight round-capped stroke
+//! `2sRL + π s²R²`), which the interpolation follows closely: 4 to 7 area evaluations on the
+//! apple's strokes squashed to 0.6 (7 on each folded body half, each evaluation a boolean
+//! union), against 5 to 9 with the Illinois regula falsi used before.
 //!
 //! The tolerance is met whenever the area is continuous in `s`. The measured area can jump a
 //! little where the adaptive tessellation adds a sample (rare at the root; the painted-region
