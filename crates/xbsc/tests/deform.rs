@@ -727,3 +727,65 @@ fn the_skeleton_mode_is_unchanged_from_before_the_classic_mode() {
         assert_eq!(now.canvas, before.canvas);
     }
 }
+
+/// The apple's folded body halves take the painted region's boolean union on every area
+/// evaluation, so the exact solver's evaluation count is its cost: a squash to 0.6 of the whole
+/// apple (the `deform/exact, apple` benchmark) meets the 1e-9 tolerance in at most 7
+/// evaluations per stroke and 28 in all (the earlier regula falsi took 9 on each body half,
+/// 35 in all).
+#[test]
+fn the_apple_squash_needs_few_area_evaluations() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/apple.json");
+    let scene = Scene::from_json_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let deformed = deform_scene(
+        &scene,
+        &Selection::All,
+        &SceneConstraints::default(),
+        &Squash::new(0.6),
+        &DeformOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(deformed.reports.len(), 5);
+    let mut total = 0;
+    for report in &deformed.reports {
+        assert!(report.relative_error <= 1e-9, "{report:?}");
+        assert!(
+            report.iterations <= 7,
+            "{}: {} area evaluations",
+            report.stroke,
+            report.iterations
+        );
+        total += report.iterations;
+    }
+    assert!(total <= 28, "{total} area evaluations in all");
+}
+
+/// A plan keeps each stroke's target area between applies; a later apply with another area
+/// measure or tolerance still restores the area by that measure.
+#[test]
+fn a_plan_reused_with_another_measure_keeps_that_measure() {
+    let scene = vase();
+    let plan = DeformPlan::new(&scene, &Selection::All, &all()).unwrap();
+    let squash = Squash::new(0.7);
+    let measures = [
+        AreaMeasure::new(AreaKind::Painted),
+        AreaMeasure::new(AreaKind::Mesh),
+        AreaMeasure::new(AreaKind::Painted).with_tolerance(0.5),
+        AreaMeasure::new(AreaKind::Painted),
+    ];
+    for measure in measures {
+        let options = DeformOptions {
+            method: exact(),
+            area: measure,
+        };
+        let deformed = plan.apply(&squash, &options).unwrap();
+        assert_eq!(
+            deformed,
+            deform_scene(&scene, &Selection::All, &all(), &squash, &options).unwrap()
+        );
+        for report in &deformed.reports {
+            let stroke = scene.stroke(&report.stroke).unwrap();
+            assert_eq!(report.area_before, measure.measure(stroke), "{measure:?}");
+        }
+    }
+}
