@@ -1150,6 +1150,22 @@ test("timeline: open the bouncing vase, play, scrub, add a key, change its easin
   await waitFrames(page);
   await shot(ctx, "28-timeline-key-easing");
 
+  // Drag the diamond two frames later in time; undo puts it back.
+  const diamond = page.getByRole("button", { name: /at 0\.25 s$/ }).first();
+  const box = await diamond.boundingBox();
+  const lane = await diamond.locator("..").boundingBox();
+  const step = (lane.width * 2) / 24; // two frames of the 1 s animation at 24 fps
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + step / 2, box.y + box.height / 2, { steps: 3 });
+  await page.mouse.move(box.x + box.width / 2 + step, box.y + box.height / 2, { steps: 3 });
+  await page.mouse.up();
+  const movedTimes = (await documentScene(page)).animation.tracks[track].keys.map((k) => k.time);
+  assert.ok(movedTimes.some((t) => Math.abs(t - 0.25 - 2 / 24) < 1e-6), `the key moved two frames: ${movedTimes}`);
+  await page.locator("#stage").focus();
+  await page.keyboard.press("Control+z");
+  assert.ok((await documentScene(page)).animation.tracks[track].keys.some((k) => Math.abs(k.time - 0.25) < 1e-9));
+
   // Undo twice: first the easing, then the key.
   await page.locator("#stage").focus();
   await page.keyboard.press("Control+z");
@@ -1164,5 +1180,11 @@ test("timeline: open the bouncing vase, play, scrub, add a key, change its easin
   assert.equal(bytes.subarray(0, 6).toString("latin1"), "GIF89a");
   assert.match(gif.suggestedFilename(), /\.gif$/);
   assert.match(await status(page), /Exported GIF: \d+ frames/);
+  // And a WebM, recorded by the browser at the animation's pace: a Matroska (EBML) file.
+  const [webm] = await Promise.all([page.waitForEvent("download", { timeout: 30_000 }), page.getByLabel("Export WebM").click()]);
+  const video = await readFile(await webm.path());
+  assert.equal(video.subarray(0, 4).toString("hex"), "1a45dfa3");
+  assert.ok(video.length > 1000, `a WebM of ${video.length} bytes`);
+  assert.match(await status(page), /Exported WebM: \d+ frames/);
   assert.deepEqual(ctx.errors, []);
 });
