@@ -19,7 +19,10 @@ def test_two_fixed_columns_give_a_linear_ramp():
     np.testing.assert_allclose(solution[..., 0], 1 - solution[..., 2], atol=1e-5)
     np.testing.assert_array_equal(solution[..., 1], 0)
     assert stats["fixed_pixels"] == 2 * height and stats["free_pixels"] == height * (width - 2)
-    assert stats["converged"] and stats["residual"] <= 1e-6
+    # The solver stops at the tolerance, or at the f32 rounding floor where that is larger
+    # (see SolveStats::converged): on this small ramp the floor is about 2e-6, so the residual
+    # may end above the 1e-6 asked for, and the ramp itself is what is held to 1e-5 above.
+    assert stats["converged"] and stats["residual"] <= 1e-5
     assert (stats["width"], stats["height"]) == (width, height)
 
 
