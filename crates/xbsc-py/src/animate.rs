@@ -40,13 +40,9 @@ impl AnimationFrames {
         let session = &mut self.session;
         let image = py.detach(|| {
             let frame = scene_at(scene, time).map_err(|e| Err(e.to_string()))?;
-            match mode {
-                RenderMode::Diffuse => session
-                    .render(&frame.scene, options)
-                    .map(|(image, _)| image),
-                _ => xbsc_render::render_rgba(&frame.scene, mode, options),
-            }
-            .map_err(Ok)
+            session
+                .render_frame(&frame.scene, mode, options)
+                .map_err(Ok)
         });
         match image {
             Ok(image) => Ok(Some((time, image_array(py, image)?))),

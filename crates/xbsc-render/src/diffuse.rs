@@ -513,6 +513,21 @@ impl DiffusionSession {
         Ok(Some(resolver.resolve(constraints, &options.solve)?))
     }
 
+    /// One frame of a sequence in `mode`: a diffuse frame through this session (its solve
+    /// starts from the previous frame's), any other mode as [`crate::render_rgba`] renders it.
+    /// `xbsc animate`, the editor's export and Python's `xbsc.animate` render their frames so.
+    pub fn render_frame(
+        &mut self,
+        scene: &Scene,
+        mode: crate::RenderMode,
+        options: &RenderOptions,
+    ) -> Result<Image, RenderError> {
+        match mode {
+            crate::RenderMode::Diffuse => self.render(scene, options).map(|(image, _)| image),
+            _ => crate::render_rgba(scene, mode, options),
+        }
+    }
+
     /// The whole diffuse render: problem, solve from the previous solution, picture.
     pub fn render(
         &mut self,

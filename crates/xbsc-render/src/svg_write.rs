@@ -56,18 +56,7 @@ pub fn export_svg_with_image(
         .map(|(_, g)| path_data(&region_curves(g, geometry.tolerance)))
         .collect();
 
-    let mut svg = String::new();
-    // `write!` to a String cannot fail.
-    let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}">"#
-    );
-    let _ = writeln!(
-        svg,
-        r#"<metadata><{SCENE_ELEMENT} xmlns="{SCENE_NAMESPACE}">{}</{SCENE_ELEMENT}></metadata>"#,
-        escape_xml_text(&scene.to_json_string())
-    );
+    let mut svg = svg_start(width, height, scene);
 
     let _ = writeln!(svg, "<defs>");
     for (index, (stroke, geometry)) in layers.iter().enumerate() {
@@ -184,17 +173,7 @@ pub fn export_animated_svg(
     } else {
         r#" fill="freeze""#
     };
-    let mut svg = String::new();
-    let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}">"#
-    );
-    let _ = writeln!(
-        svg,
-        r#"<metadata><{SCENE_ELEMENT} xmlns="{SCENE_NAMESPACE}">{}</{SCENE_ELEMENT}></metadata>"#,
-        escape_xml_text(&source.to_json_string())
-    );
+    let mut svg = svg_start(width, height, source);
     // `fill` cannot be animated between paint servers in every browser (Chromium paints
     // black), so each stroke has one gradient whose coordinates and stops are animated.
     let animate = |svg: &mut String, attribute: &str, values: Vec<String>| {
@@ -304,6 +283,24 @@ const CORNER_DEGREES: f64 = 25.0;
 /// to the region's polygons within `accuracy` px, keeping the area, instead of the polygons'
 /// hundreds of segments; corners as [`CORNER_DEGREES`] says. A contour the fit cannot shorten
 /// (it subdivides some polygons into more pieces than they have) stays a polygon.
+/// The XML declaration, the `<svg>` element of the canvas's size and the metadata carrying
+/// `scene`, so that the file opens again as that scene.
+fn svg_start(width: f64, height: f64, scene: &Scene) -> String {
+    let mut svg = String::new();
+    // `write!` to a String cannot fail.
+    let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}">"#
+    );
+    let _ = writeln!(
+        svg,
+        r#"<metadata><{SCENE_ELEMENT} xmlns="{SCENE_NAMESPACE}">{}</{SCENE_ELEMENT}></metadata>"#,
+        escape_xml_text(&scene.to_json_string())
+    );
+    svg
+}
+
 fn region_curves(geometry: &StrokeGeometry, accuracy: f64) -> kurbo::BezPath {
     let options = SimplifyOptions::default().angle_thresh(CORNER_DEGREES.to_radians().tan());
     let mut out = kurbo::BezPath::new();

@@ -102,11 +102,9 @@ pub fn export_animation(scene_json: &str, format: &str, mode: &str) -> Result<Ve
     .map_err(render_error)?;
     let mut session = DiffusionSession::new();
     for (k, frame) in frames.iter().enumerate() {
-        let image = match mode {
-            RenderMode::Diffuse => session.render(frame, &options).map(|(image, _)| image),
-            _ => xbsc_render::render_rgba(frame, mode, &options),
-        }
-        .map_err(|e| JsError::new(&format!("frame {k}: {e}")))?;
+        let image = session
+            .render_frame(frame, mode, &options)
+            .map_err(|e| JsError::new(&format!("frame {k}: {e}")))?;
         encoder.push(&image).map_err(render_error)?;
     }
     encoder.finish().map_err(render_error)?;

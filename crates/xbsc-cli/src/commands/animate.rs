@@ -305,12 +305,10 @@ fn animate(args: Args) -> Result<(), CliError> {
         |k: usize| move |e: xbsc_render::RenderError| CliError::new(format!("frame {k}: {e}"));
     // The diffuse mode warm-starts each frame's solve from the previous frame's picture.
     let mut session = DiffusionSession::new();
-    let mut render = |k: usize, scene: &Scene| match mode {
-        RenderMode::Diffuse => session
-            .render(scene, &render_options)
-            .map(|(image, _)| image)
-            .map_err(render_fail(k)),
-        _ => xbsc_render::render_rgba(scene, mode, &render_options).map_err(render_fail(k)),
+    let mut render = |k: usize, scene: &Scene| {
+        session
+            .render_frame(scene, mode, &render_options)
+            .map_err(render_fail(k))
     };
     let count = timeline.count;
     let removed = match &target {
