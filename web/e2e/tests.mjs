@@ -613,19 +613,19 @@ test("the tool buttons show the active tool; V and N pick Select and Points", as
   assert.equal(await pressed(page, "Select"), "true");
 });
 
-/** A canvas point inside the vase's body, off its markings and its handles. */
-const vaseBody = (page) =>
-  page.evaluate(() => {
+/** A canvas point inside the body of stroke `id`, off its markings and its handles. */
+const bodyOf = (page, id) =>
+  page.evaluate((id) => {
     const { editor, core } = window.xbsc;
     const s = editor.scene;
-    const v = s.strokes.find((x) => x.id === "vase");
+    const v = s.strokes.find((x) => x.id === id);
     for (const p of v.points)
       for (const f of [0.55, -0.55, 0.75, -0.75]) {
         const q = { x: p.x + f * Math.min(p.r[0], p.r[1]), y: p.y };
-        if (core.strokeAt(s, q.x, q.y) === "vase") return q;
+        if (core.strokeAt(s, q.x, q.y) === id) return q;
       }
     return null;
-  });
+  }, id);
 
 test("Select: drag the vase's body to move it; its markings move with it, in the saved file too", async (ctx) => {
   const { page } = ctx;
@@ -633,7 +633,7 @@ test("Select: drag the vase's body to move it; its markings move with it, in the
   await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
   await page.getByRole("button", { name: "Select", exact: true }).click();
   const before = await scene(page);
-  const body = await vaseBody(page);
+  const body = await bodyOf(page, "vase");
   assert.ok(body, "a point inside the vase's body");
   const at = await screenOf(page, body.x, body.y);
   await page.mouse.click(at.x, at.y);
@@ -691,7 +691,7 @@ test("Ctrl+A selects every stroke, not the page's text; Escape clears; a rubber 
 
 test("arrows nudge, Ctrl+D duplicates, Ctrl+C / Ctrl+V copy and paste with fresh ids, Ctrl+] raises", async (ctx) => {
   const { page } = ctx;
-  const body = await vaseBody(page);
+  const body = await bodyOf(page, "vase");
   const at = await screenOf(page, body.x, body.y);
   await page.mouse.click(at.x, at.y);
   const x0 = (await scene(page)).strokes[0].points[0].x;
@@ -871,17 +871,7 @@ test("the stroke list renames, hides, locks and reorders by dragging; hidden and
 
   // Lock the pot: a click on its body selects nothing, a drag moves nothing.
   await page.getByLabel("Lock stroke pot", { exact: true }).click();
-  const body = await page.evaluate(() => {
-    const { editor, core } = window.xbsc;
-    const s = editor.scene;
-    const v = s.strokes.find((x) => x.id === "pot");
-    for (const p of v.points)
-      for (const f of [0.55, -0.55, 0.75, -0.75]) {
-        const q = { x: p.x + f * Math.min(p.r[0], p.r[1]), y: p.y };
-        if (core.strokeAt(s, q.x, q.y) === "pot") return q;
-      }
-    return null;
-  });
+  const body = await bodyOf(page, "pot");
   assert.ok(body);
   await page.keyboard.press("Escape");
   const before = (await scene(page)).strokes.find((s) => s.id === "pot").points;
@@ -1037,17 +1027,7 @@ test("the construction view shows handles of the stroke under the pointer only; 
   await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => s.id === "vase"));
   await page.getByRole("button", { name: "Select", exact: true }).click();
   await page.keyboard.press("Escape");
-  const body = await page.evaluate(() => {
-    const { editor, core } = window.xbsc;
-    const s = editor.scene;
-    const v = s.strokes.find((x) => x.id === "vase");
-    for (const p of v.points)
-      for (const f of [0.55, -0.55, 0.75, -0.75]) {
-        const q = { x: p.x + f * Math.min(p.r[0], p.r[1]), y: p.y };
-        if (core.strokeAt(s, q.x, q.y) === "vase") return q;
-      }
-    return null;
-  });
+  const body = await bodyOf(page, "vase");
   const at = await screenOf(page, body.x, body.y);
   await page.mouse.move(at.x, at.y);
   await waitFrames(page);
@@ -1173,6 +1153,27 @@ test("timeline: open the bouncing vase, play, scrub, add a key, change its easin
   assert.equal(undone.easing, undefined);
   await page.keyboard.press("Control+z");
   assert.deepEqual((await documentScene(page)).animation.tracks, tracksBefore);
+
+  // A frame rate out of range is refused by the core, naming the field; a duration goes to a
+  // whole number of frames, one undo step.
+  await page.getByLabel("Frames per second").fill("500");
+  await page.getByLabel("Frames per second").press("Enter");
+  assert.match(await status(page), /animation\.fps/);
+  assert.equal((await documentScene(page)).animation.fps, fps);
+  assert.equal(await page.getByLabel("Frames per second").inputValue(), String(fps));
+  await page.getByLabel("Duration").fill("1.01");
+  await page.getByLabel("Duration").press("Enter");
+  assert.equal((await documentScene(page)).animation.duration, 1);
+  await page.getByLabel("Duration").fill("1.52");
+  await page.getByLabel("Duration").press("Enter");
+  assert.equal((await documentScene(page)).animation.duration, 1.5);
+  assert.match(await status(page), /36 frames/);
+  assert.equal(await page.getByLabel("Duration").inputValue(), "1.5");
+  await page.locator("#stage").focus();
+  await page.keyboard.press("Control+z");
+  await page.keyboard.press("Control+z");
+  assert.deepEqual((await documentScene(page)).animation.tracks, tracksBefore);
+  assert.equal((await documentScene(page)).animation.duration, 1);
 
   // Export a GIF: the core renders every frame and encodes them.
   const [gif] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Export GIF").click()]);

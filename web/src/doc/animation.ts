@@ -256,14 +256,19 @@ export function keyPoints(
   return { ...animation, tracks };
 }
 
+/** The index of the deformation track of exactly `strokes` (in any order), or -1. */
+export function deformTrackOf(animation: AnimationDoc, strokes: Iterable<string>): number {
+  const wanted = [...strokes].sort().join("\n");
+  return animation.tracks.findIndex((t) => isDeformTrack(t) && [...t.strokes].sort().join("\n") === wanted);
+}
+
 /**
  * Key a squash-and-stretch factor of `strokes` at `time`: on the deformation track of exactly
  * those strokes, or on a new one (axis in degrees from the panel, the other settings the
  * format's defaults: pivot at the centre of the control points, classic, exact).
  */
 export function keyDeformation(animation: AnimationDoc, strokes: readonly string[], axisDegrees: number, factor: number, time: number): AnimationDoc {
-  const wanted = [...strokes].sort().join("\n");
-  const at = animation.tracks.findIndex((t) => isDeformTrack(t) && [...t.strokes].sort().join("\n") === wanted);
+  const at = deformTrackOf(animation, strokes);
   const tracks = [...animation.tracks];
   if (at >= 0) {
     const track = tracks[at] as DeformTrackDoc;

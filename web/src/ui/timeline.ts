@@ -18,6 +18,7 @@ import {
   type TimelineRow,
   EASING_NAMES,
   SAME_TIME,
+  deformTrackOf,
   deleteRowKey,
   easeRowKey,
   formatTime,
@@ -146,28 +147,34 @@ export class Timeline {
     this.editor.setAnimation(animation, message);
   }
 
+  /**
+   * A new fps, duration or loop: the duration goes to the nearest whole frame (the format wants
+   * a whole number of them), and the core checks the result (the fps and duration ranges, keys
+   * after the end) and names what is wrong.
+   */
   private setTiming(change: Partial<Pick<AnimationDoc, "fps" | "duration" | "loop">>): void {
     const next = { ...this.timing, ...change };
-    const fpsOk = Number.isFinite(next.fps) && next.fps > 0 && next.fps <= 240;
-    const durationOk = Number.isFinite(next.duration) && next.duration > 0 && next.duration <= 3600;
-    if (!fpsOk || !durationOk) {
-      this.editor.say(!fpsOk ? "fps must be a number above 0 and at most 240" : "The duration must be above 0 s and at most 3600 s", true);
-      this.shownAnimation = null; // show the document's values again
-      this.sync();
-      return;
-    }
-    // The format wants a whole number of frames: the duration goes to the nearest frame.
     const frames = Math.max(1, Math.round(next.duration * next.fps));
-    const duration = frames / next.fps;
-    const late = next.tracks.find((t) => t.keys.some((k) => k.time > duration + SAME_TIME));
-    if (late) {
-      this.editor.say(`A key lies after ${formatTime(duration)}: move or delete the keys after it first`, true);
-      this.shownAnimation = null;
-      this.sync();
+    const duration = Number.isFinite(frames) && next.fps > 0 ? frames / next.fps : next.duration;
+    const animation = { ...next, duration };
+    try {
+      this.core.normalizeScene(JSON.stringify({ ...this.editor.document.scene, version: 2, animation }));
+    } catch (e) {
+      this.editor.say(messageOf(e), true);
+      this.showTiming();
       return;
     }
     const rounded = Math.abs(duration - next.duration) > 1e-9 ? ` (${frames} frames: ${formatTime(duration)})` : "";
-    this.commit({ ...next, duration }, `Animation: ${next.fps} fps, ${formatTime(duration)}${next.loop ? ", looping" : ""}${rounded}`);
+    this.commit(animation, `Animation: ${next.fps} fps, ${formatTime(duration)}${next.loop ? ", looping" : ""}${rounded}`);
+    this.showTiming();
+  }
+
+  /** The document's fps, duration and loop in their fields, the one just typed into too. */
+  private showTiming(): void {
+    const { fps, duration, loop } = this.timing;
+    this.fps.value = String(fps);
+    this.duration.value = String(Number(duration.toFixed(6)));
+    this.loop.checked = loop ?? false;
   }
 
   /**
@@ -211,8 +218,8 @@ export class Timeline {
   }
 
   private deformTrackOfSelection(): number {
-    const wanted = [...this.editor.selection].sort().join("\n");
-    return (this.animation?.tracks ?? []).findIndex((t) => isDeformTrack(t) && [...t.strokes].sort().join("\n") === wanted);
+    const animation = this.animation;
+    return animation ? deformTrackOf(animation, this.editor.selection) : -1;
   }
 
   /**
@@ -270,9 +277,11 @@ export class Timeline {
     const animation = this.animation;
     if (editor.selection !== this.shownSelection || time !== this.shownTime) {
       this.shownSelection = editor.selection;
-      if (!editor.inGesture) this.showTrackFactor();
+      // Not on every frame of playback: the slider is not used while playing.
+      if (!editor.inGesture && !this.playing) this.showTrackFactor();
     }
     if (animation !== this.shownAnimation) {
+      // Not into a field being typed in (its change event shows the result).
       if (document.activeElement !== this.fps) this.fps.value = String(fps);
       if (document.activeElement !== this.duration) this.duration.value = String(Number(duration.toFixed(6)));
       this.loop.checked = loop ?? false;
