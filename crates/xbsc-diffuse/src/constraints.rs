@@ -20,7 +20,11 @@ pub struct Constraints {
     fixed: Vec<bool>,
     values: Vec<f32>,
     /// Distance from the pixel centre to the curve that set it; `f32::INFINITY` when free. The
-    /// nearest curve wins a pixel that several curves reach.
+    /// nearest curve wins a pixel that several curves reach. Empty until a curve or
+    /// [`Constraints::set_fixed`] writes one: a solve never reads it, and constraints read from
+    /// an image ([`Constraints::from_rgba8`]) need not keep its 4 bytes a pixel. The empty list
+    /// stands for 0 at the fixed pixels (no curve takes them) and `f32::INFINITY` at the free
+    /// ones.
     claim_distance: Vec<f32>,
     fixed_count: usize,
 }
@@ -42,7 +46,7 @@ impl Constraints {
             grid,
             fixed: try_filled(grid.pixel_count(), false)?,
             values: try_filled(grid.value_count(), 0.0)?,
-            claim_distance: try_filled(grid.pixel_count(), f32::INFINITY)?,
+            claim_distance: Vec::new(),
             fixed_count: 0,
         })
     }
@@ -51,18 +55,24 @@ impl Constraints {
     /// a pixel with alpha 255 is fixed at its RGB colour (divided by 255), any other is free.
     /// The problem has 3 channels.
     pub fn from_rgba8(width: u32, height: u32, rgba: &[u8]) -> Result<Self, DiffuseError> {
-        let mut constraints = Constraints::new(width, height, 3)?;
-        if rgba.len() != constraints.grid.pixel_count() * 4 {
+        let grid = Grid::new(width, height, 3)?;
+        if rgba.len() != grid.pixel_count() * 4 {
             return Err(DiffuseError::ImageSize {
                 width,
                 height,
                 bytes: rgba.len(),
             });
         }
+        let mut constraints = Constraints {
+            grid,
+            fixed: try_filled(grid.pixel_count(), false)?,
+            values: try_filled(grid.value_count(), 0.0)?,
+            claim_distance: Vec::new(),
+            fixed_count: 0,
+        };
         for (index, pixel) in rgba.chunks_exact(4).enumerate() {
             if pixel[3] == 255 {
                 constraints.fixed[index] = true;
-                constraints.claim_distance[index] = 0.0;
                 for (value, &byte) in constraints.values[index * 3..index * 3 + 3]
                     .iter_mut()
                     .zip(pixel)
@@ -161,7 +171,7 @@ impl Constraints {
         }
         self.write_pixel(index, &padded[..channels], 0.0);
         // A later curve never takes an explicitly set pixel.
-        self.claim_distance[index] = f32::NEG_INFINITY;
+        self.claims()[index] = f32::NEG_INFINITY;
     }
 
     /// Makes pixel `(x, y)` free again, as if nothing had been drawn there; later curves may
@@ -177,7 +187,22 @@ impl Constraints {
         }
         let channels = self.grid.channels();
         self.values[index * channels..(index + 1) * channels].fill(0.0);
-        self.claim_distance[index] = f32::INFINITY;
+        if !self.claim_distance.is_empty() {
+            self.claim_distance[index] = f32::INFINITY;
+        }
+    }
+
+    /// The claim distances, made from the fixed pixels if they are not kept (see
+    /// [`Constraints::claim_distance`]).
+    fn claims(&mut self) -> &mut [f32] {
+        if self.claim_distance.is_empty() {
+            let fixed = &self.fixed;
+            self.claim_distance = fixed
+                .iter()
+                .map(|&is_fixed| if is_fixed { 0.0 } else { f32::INFINITY })
+                .collect();
+        }
+        &mut self.claim_distance
     }
 
     /// Rasterises a polyline whose vertices carry optional side colours.
@@ -339,7 +364,7 @@ impl Constraints {
                 }
                 let index = y as usize * self.grid.width() as usize + x as usize;
                 let distance = distance as f32;
-                if distance >= self.claim_distance[index] {
+                if distance >= self.claims()[index] {
                     continue;
                 }
                 let cross = side_direction.0 * (cy - from.1) - side_direction.1 * (cx - from.0);
@@ -368,7 +393,7 @@ impl Constraints {
             self.fixed_count += 1;
         }
         self.values[index * channels..(index + 1) * channels].copy_from_slice(value);
-        self.claim_distance[index] = distance;
+        self.claims()[index] = distance;
     }
 
     fn index(&self, x: u32, y: u32) -> Option<usize> {

@@ -67,25 +67,87 @@ impl Grid {
     }
 }
 
-/// A zero-filled vector of `len` elements, or [`DiffuseError::OutOfMemory`] instead of an abort.
-pub(crate) fn try_filled<T: Clone>(len: usize, value: T) -> Result<Vec<T>, DiffuseError> {
+/// Element types of the solver's buffers whose all-zero bytes are a valid value (0 or
+/// `false`), so that a zero-filled buffer can come straight from the allocator.
+///
+/// # Safety
+///
+/// All-zero bytes must be a valid value of the type, and the type must not be zero-sized.
+pub(crate) unsafe trait Element: Clone {
+    /// Whether the value's bytes are all zero.
+    fn is_zero(&self) -> bool;
+}
+
+// SAFETY: all-zero bytes are 0.0, 0, `false` and arrays of 0.0; none is zero-sized.
+unsafe impl Element for f32 {
+    fn is_zero(&self) -> bool {
+        self.to_bits() == 0
+    }
+}
+unsafe impl Element for f64 {
+    fn is_zero(&self) -> bool {
+        self.to_bits() == 0
+    }
+}
+unsafe impl Element for u8 {
+    fn is_zero(&self) -> bool {
+        *self == 0
+    }
+}
+unsafe impl Element for u32 {
+    fn is_zero(&self) -> bool {
+        *self == 0
+    }
+}
+unsafe impl Element for bool {
+    fn is_zero(&self) -> bool {
+        !*self
+    }
+}
+unsafe impl Element for [f64; 4] {
+    fn is_zero(&self) -> bool {
+        self.iter().all(Element::is_zero)
+    }
+}
+
+/// A vector of `len` elements all equal to `value`, or [`DiffuseError::OutOfMemory`] instead
+/// of an abort.
+pub(crate) fn try_filled<T: Element>(len: usize, value: T) -> Result<Vec<T>, DiffuseError> {
     let mut vector = Vec::new();
     try_refill(&mut vector, len, value)?;
     Ok(vector)
 }
 
-/// Resizes `vector` to `len` elements all equal to `value`, reusing its allocation.
-pub(crate) fn try_refill<T: Clone>(
+/// Resizes `vector` to `len` elements all equal to `value`, reusing its allocation when it is
+/// large enough. A zero-filled buffer that needs a new allocation takes zeroed memory from the
+/// allocator: a large one is fresh pages, already zero, so nothing passes over it until it is
+/// used (a one-shot solve would otherwise write each buffer twice, and fault its pages in
+/// before their first use).
+pub(crate) fn try_refill<T: Element>(
     vector: &mut Vec<T>,
     len: usize,
     value: T,
 ) -> Result<(), DiffuseError> {
+    let out_of_memory = || DiffuseError::OutOfMemory {
+        bytes: len.saturating_mul(std::mem::size_of::<T>()),
+    };
     vector.clear();
-    vector
-        .try_reserve_exact(len)
-        .map_err(|_| DiffuseError::OutOfMemory {
-            bytes: len.saturating_mul(std::mem::size_of::<T>()),
-        })?;
+    if value.is_zero() && vector.capacity() < len {
+        // Released first, so that the old and the new buffer are never held together.
+        *vector = Vec::new();
+        let layout = std::alloc::Layout::array::<T>(len).map_err(|_| out_of_memory())?;
+        // SAFETY: the layout's size is not zero (`len > capacity >= 0` elements of a type
+        // that is not zero-sized).
+        let pointer = unsafe { std::alloc::alloc_zeroed(layout) }.cast::<T>();
+        if pointer.is_null() {
+            return Err(out_of_memory());
+        }
+        // SAFETY: allocated by the global allocator with the layout of `len` elements of `T`
+        // (so the capacity is `len`), all of them initialised: zero bytes are a valid `T`.
+        *vector = unsafe { Vec::from_raw_parts(pointer, len, len) };
+        return Ok(());
+    }
+    vector.try_reserve_exact(len).map_err(|_| out_of_memory())?;
     vector.resize(len, value);
     Ok(())
 }
@@ -109,7 +171,29 @@ mod tests {
         // The vector given back is still usable.
         let mut vector = vec![1.0f32; 3];
         assert!(try_refill(&mut vector, len, 0.0).is_err());
+        assert!(try_refill(&mut vector, len, 1.0).is_err());
         try_refill(&mut vector, 2, 5.0).unwrap();
         assert_eq!(vector, [5.0, 5.0]);
+    }
+
+    #[test]
+    fn a_refilled_vector_holds_the_value_whether_it_is_reused_or_allocated_anew() {
+        let mut vector = vec![1.0f32; 3];
+        // Reused (large enough), then grown (a zeroed allocation), then reused again.
+        try_refill(&mut vector, 2, 0.0).unwrap();
+        assert_eq!(vector, [0.0, 0.0]);
+        try_refill(&mut vector, 1000, 0.0).unwrap();
+        assert!(vector.len() == 1000 && vector.iter().all(|&v| v == 0.0));
+        vector[7] = 3.0;
+        try_refill(&mut vector, 10, 0.0).unwrap();
+        assert_eq!(vector, [0.0; 10]);
+        try_refill(&mut vector, 2000, 2.5).unwrap();
+        assert!(vector.len() == 2000 && vector.iter().all(|&v| v == 2.5));
+        // -0.0 is not all-zero bytes: filled, not taken from zeroed memory.
+        let negative = try_filled(5000, -0.0f32).unwrap();
+        assert!(negative.iter().all(|v| v.to_bits() == (-0.0f32).to_bits()));
+        assert_eq!(try_filled(0, 0.0f64).unwrap(), Vec::<f64>::new());
+        assert_eq!(try_filled(3, [0.0f64; 4]).unwrap(), [[0.0; 4]; 3]);
+        assert_eq!(try_filled(4, false).unwrap(), [false; 4]);
     }
 }

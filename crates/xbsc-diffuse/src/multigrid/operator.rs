@@ -3,6 +3,7 @@
 use super::galerkin::coarsen_row;
 use crate::grid::try_refill;
 use crate::layout::Layout;
+use crate::simd::wide;
 use crate::DiffuseError;
 
 /// The 5-point operator of one level.
@@ -212,19 +213,39 @@ impl Operator {
         }
     }
 
-    /// `||x||_2` over the unknowns of a one-channel vector.
+    /// `||x||_2` over the unknowns of a one-channel vector: per row in `f32`, with eight
+    /// partial sums so that it vectorises, accumulated in `f64`.
     pub(crate) fn unknowns_norm(&self, x: &[f32]) -> f64 {
+        wide(
+            #[inline(always)]
+            || self.unknowns_square(x),
+        )
+        .sqrt()
+    }
+
+    #[inline(always)]
+    fn unknowns_square(&self, x: &[f32]) -> f64 {
         let span = self.layout.span;
         let mut square = 0.0f64;
         for (row, diagonal) in x.chunks_exact(span).zip(self.diagonal.chunks_exact(span)) {
-            let row_square: f32 = row
+            let mut partial = [0.0f32; 8];
+            let (groups, diagonals) = (row.chunks_exact(8), diagonal.chunks_exact(8));
+            let masked = |v: f32, d: f32| if d > 0.0 { v } else { 0.0 };
+            let tail: f32 = groups
+                .remainder()
                 .iter()
-                .zip(diagonal)
-                .map(|(&v, &d)| if d > 0.0 { v * v } else { 0.0 })
+                .zip(diagonals.remainder())
+                .map(|(&v, &d)| masked(v, d) * masked(v, d))
                 .sum();
-            square += f64::from(row_square);
+            for (values, diagonal) in groups.zip(diagonals) {
+                for lane in 0..8 {
+                    let v = masked(values[lane], diagonal[lane]);
+                    partial[lane] += v * v;
+                }
+            }
+            square += f64::from(tail + partial.iter().sum::<f32>());
         }
-        square.sqrt()
+        square
     }
 
     /// `x = 0` at the cells that are not unknowns (the fixed pixels of a warm start).
