@@ -23,6 +23,7 @@ mod error;
 mod grid;
 mod layout;
 mod multigrid;
+mod parallel;
 mod problem;
 mod resolve;
 mod simd;

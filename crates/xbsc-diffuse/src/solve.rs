@@ -13,6 +13,7 @@ use crate::constraints::Constraints;
 use crate::grid::{try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Operator, Workspace};
+use crate::parallel::threads;
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::DiffuseError;
 
@@ -184,19 +185,6 @@ impl Solver {
             values,
             stats,
         })
-    }
-}
-
-/// The threads a solve may use: rayon's pool (`RAYON_NUM_THREADS`, or the pool a caller
-/// installs), one in WebAssembly.
-fn threads() -> usize {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        rayon::current_num_threads()
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        1
     }
 }
 

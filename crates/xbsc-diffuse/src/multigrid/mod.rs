@@ -81,7 +81,7 @@ use crate::grid::try_refill;
 use crate::layout::channel_dots;
 use crate::DiffuseError;
 use coarsest::{CoarsestFactor, CoarsestSolve};
-use galerkin::coarsen;
+use galerkin::{coarsen, Finer};
 pub(crate) use operator::Operator;
 use passes::{Restriction, Sweeps, Update};
 use transfer::restrict_all;
@@ -196,10 +196,14 @@ impl Hierarchy {
             op.resize(w, h, true)?;
         }
         self.fine.resize(width, height, false)?;
-        self.fine.set_pixels(fixed, self.levels.first_mut())?;
+        let pixels = &mut self.fine;
+        match self.levels.first_mut() {
+            Some(first) => coarsen(Finer::Pixels { fixed, pixels }, first),
+            None => pixels.set_pixels(fixed),
+        }
         for depth in 1..self.levels.len() {
             let (finer, coarser) = self.levels.split_at_mut(depth);
-            coarsen(&finer[depth - 1], &mut coarser[0]);
+            coarsen(Finer::Level(&finer[depth - 1]), &mut coarser[0]);
         }
         match self.levels.last() {
             Some(op) => self.coarsest.build(op),

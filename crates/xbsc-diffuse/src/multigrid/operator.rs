@@ -1,6 +1,5 @@
 //! The 5-point operator of one level: its stencils, row by row and in the layout's planes.
 
-use super::galerkin::coarsen_row;
 use crate::grid::try_refill;
 use crate::layout::Layout;
 use crate::simd::wide;
@@ -17,14 +16,12 @@ pub(crate) struct Operator {
     /// The east and south weight planes, one after the other (a cell's west and north weights
     /// are its neighbours' east and south ones); empty at the pixels, whose weights are all 1.
     pub(super) weights: Vec<f32>,
-    /// Every cell's stencil towards east and south, row by row: what coarsening reads. Empty
-    /// at the pixels, whose rows are made from the fixed pixels as they are needed
-    /// ([`Operator::set_pixels`]).
-    pub(super) row_stencils: RowStencils,
 }
 
-/// The stencils of a level's cells towards east and south, each part in its own array, row by
-/// row (`width` values a row), so that building them and coarsening them vectorise.
+/// The stencils of a few grid rows of a level towards east and south in x order, each part in
+/// its own array (`width` values a row), so that making them and coarsening them vectorise:
+/// what coarsening reads and writes, two rows of children and a coarse row at a time (the
+/// levels keep only their planes).
 #[derive(Default)]
 pub(super) struct RowStencils {
     pub(super) diagonal: Vec<f32>,
@@ -33,10 +30,15 @@ pub(super) struct RowStencils {
 }
 
 impl RowStencils {
-    pub(super) fn resize(&mut self, cells: usize) -> Result<(), DiffuseError> {
-        try_refill(&mut self.diagonal, cells, 0.0)?;
-        try_refill(&mut self.east, cells, 0.0)?;
-        try_refill(&mut self.south, cells, 0.0)
+    /// `rows` rows of `width` cells, all 0 (a small scratch: a failed allocation aborts, as
+    /// any small one does).
+    pub(super) fn new(rows: usize, width: usize) -> RowStencils {
+        let zeros = || vec![0.0; rows * width];
+        RowStencils {
+            diagonal: zeros(),
+            east: zeros(),
+            south: zeros(),
+        }
     }
 
     /// Row `y` of a grid `width` cells wide: diagonal, east, south.
@@ -107,8 +109,8 @@ pub(super) struct HalfStencil {
 }
 impl Operator {
     /// Sizes the planes for a `width` x `height` grid. Every cell is written by
-    /// [`Operator::fill_planes`] and nothing else, so planes of the right size are kept as
-    /// they are: their padding is still 0.
+    /// [`fill_plane_row`] and nothing else, so planes of the right size are kept as they are:
+    /// their padding is still 0.
     pub(super) fn resize(
         &mut self,
         width: usize,
@@ -121,11 +123,6 @@ impl Operator {
             return Ok(());
         }
         self.layout = layout;
-        if weighted {
-            self.row_stencils.resize(width * height)?;
-        } else {
-            self.row_stencils = RowStencils::default();
-        }
         let cells = self.layout.plane_len();
         try_refill(&mut self.diagonal, cells, 0.0)?;
         try_refill(&mut self.inverse, cells, 0.0)?;
@@ -134,49 +131,6 @@ impl Operator {
         } else {
             self.weights = Vec::new();
             Ok(())
-        }
-    }
-
-    /// Fills the planes from [`Operator::row_stencils`] (see [`Operator::fill_plane_row`]).
-    pub(super) fn fill_planes(&mut self) {
-        let width = self.layout.width;
-        let stencils = std::mem::take(&mut self.row_stencils);
-        for y in 0..self.layout.height {
-            self.fill_plane_row(y, stencils.row(y, width));
-        }
-        self.row_stencils = stencils;
-    }
-
-    /// Fills row `y` of the planes from the row's stencils `[diagonal, east, south]`: `d`,
-    /// `1 / d` and, at a coarse level, the east and south weights (the kernels read a cell's
-    /// west and north weights as its neighbours' east and south ones).
-    pub(super) fn fill_plane_row(&mut self, y: usize, [diagonals, easts, souths]: [&[f32]; 3]) {
-        let layout = self.layout;
-        let plane = layout.plane_len();
-        let yp = y + 1;
-        for colour in 0..2 {
-            let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
-            let start = layout.plane_row(yp, colour) + 1;
-            let cells = |row| every_other(row, shift);
-            let slots = start..start + n;
-            for ((d, inverse), diagonal) in self.diagonal[slots.clone()]
-                .iter_mut()
-                .zip(&mut self.inverse[slots.clone()])
-                .zip(cells(diagonals))
-            {
-                *d = diagonal;
-                *inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
-            }
-            if self.weights.is_empty() {
-                continue;
-            }
-            let (east, south) = (start, plane + start);
-            for (weight, value) in self.weights[east..east + n].iter_mut().zip(cells(easts)) {
-                *weight = value;
-            }
-            for (weight, value) in self.weights[south..south + n].iter_mut().zip(cells(souths)) {
-                *weight = value;
-            }
         }
     }
 
@@ -204,12 +158,11 @@ impl Operator {
                 south: both(x, y + 1),
             };
         }
-        let i = y * layout.width + x;
-        let stencils = &self.row_stencils;
+        let i = layout.index(1, x, y, 0);
         HalfStencil {
-            diagonal: stencils.diagonal[i],
-            east: stencils.east[i],
-            south: stencils.south[i],
+            diagonal: self.diagonal[i],
+            east: self.weights[i],
+            south: self.weights[layout.plane_len() + i],
         }
     }
 
@@ -264,35 +217,100 @@ impl Operator {
     }
 
     /// The pixels' planes from `fixed` (`fixed[y * width + x]` for a fixed pixel, the others
-    /// unknowns), and the first coarse level's operator from them, when there is one: two
-    /// rows of the pixels' stencils at a time, so that they are never all stored.
-    pub(super) fn set_pixels(
-        &mut self,
-        fixed: &[bool],
-        coarse: Option<&mut Operator>,
-    ) -> Result<(), DiffuseError> {
-        let (width, height) = (self.layout.width, self.layout.height);
-        let mut rows = RowStencils::default();
-        rows.resize(2 * width)?;
-        let mut coarse = coarse;
-        for y0 in (0..height).step_by(2) {
-            for (j, y) in (y0..height.min(y0 + 2)).enumerate() {
-                pixel_row(fixed, (width, height), y, rows.row_mut(j, width));
-                self.fill_plane_row(y, rows.row(j, width));
-            }
-            if y0 + 1 >= height {
-                // A missing row of children (odd height) has the zero stencil.
-                for part in rows.row_mut(1, width) {
-                    part.fill(0.0);
+    /// unknowns), when there is no coarse level; otherwise coarsening writes them on its way
+    /// ([`super::galerkin::Finer::Pixels`]).
+    pub(super) fn set_pixels(&mut self, fixed: &[bool]) {
+        let layout = self.layout;
+        let mut row = RowStencils::new(1, layout.width);
+        let rows = 2 * layout.span;
+        let planes = self
+            .diagonal
+            .chunks_exact_mut(rows)
+            .zip(self.inverse.chunks_exact_mut(rows));
+        for (y, (diagonal, inverse)) in planes.skip(1).take(layout.height).enumerate() {
+            pixel_row(
+                fixed,
+                (layout.width, layout.height),
+                y,
+                row.row_mut(0, layout.width),
+            );
+            let rows = PlaneRows {
+                diagonal,
+                inverse,
+                east: &mut [],
+                south: &mut [],
+            };
+            fill_plane_row(&layout, y + 1, row.row(0, layout.width), rows);
+        }
+    }
+
+    /// Row `y` of a coarse level's stencils in x order into `[diagonal, east, south]`
+    /// (`width` cells each), read from its planes.
+    pub(super) fn stencil_row(&self, y: usize, [diagonals, easts, souths]: [&mut [f32]; 3]) {
+        let layout = &self.layout;
+        let (yp, plane) = (y + 1, layout.plane_len());
+        for colour in 0..2 {
+            let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
+            let start = layout.plane_row(yp, colour) + 1;
+            let cells = start..start + n;
+            let parts = [
+                (&mut *diagonals, &self.diagonal[cells.clone()]),
+                (&mut *easts, &self.weights[cells.clone()]),
+                (
+                    &mut *souths,
+                    &self.weights[plane + start..plane + start + n],
+                ),
+            ];
+            for (out, values) in parts {
+                for (slot, &value) in out[shift..].iter_mut().step_by(2).zip(values) {
+                    *slot = value;
                 }
             }
-            if let Some(coarse) = coarse.as_mut() {
-                coarsen_row(rows.row(0, width), rows.row(1, width), coarse, y0 / 2);
-            }
         }
-        if let Some(coarse) = coarse {
-            coarse.fill_planes();
+    }
+}
+
+/// The two colour rows of one grid row (`2 span` slots) in each of a level's planes; `east`
+/// and `south` are empty at the pixels.
+pub(super) struct PlaneRows<'a> {
+    pub(super) diagonal: &'a mut [f32],
+    pub(super) inverse: &'a mut [f32],
+    pub(super) east: &'a mut [f32],
+    pub(super) south: &'a mut [f32],
+}
+
+/// Fills padded row `yp` of a level's planes (`rows`) from the row's stencils
+/// `[diagonal, east, south]` in x order: `d`, `1 / d` and, at a coarse level, the east and
+/// south weights (the kernels read a cell's west and north weights as its neighbours' east and
+/// south ones).
+pub(super) fn fill_plane_row(
+    layout: &Layout,
+    yp: usize,
+    [diagonals, easts, souths]: [&[f32]; 3],
+    rows: PlaneRows,
+) {
+    let span = layout.span;
+    for colour in 0..2 {
+        let (n, shift) = (layout.count(yp, colour), Layout::shift(yp, colour));
+        let start = colour * span + 1;
+        let cells = |row| every_other(row, shift);
+        let slots = start..start + n;
+        for ((d, inverse), diagonal) in rows.diagonal[slots.clone()]
+            .iter_mut()
+            .zip(&mut rows.inverse[slots.clone()])
+            .zip(cells(diagonals))
+        {
+            *d = diagonal;
+            *inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
         }
-        Ok(())
+        if rows.east.is_empty() {
+            continue;
+        }
+        for (weight, value) in rows.east[slots.clone()].iter_mut().zip(cells(easts)) {
+            *weight = value;
+        }
+        for (weight, value) in rows.south[slots].iter_mut().zip(cells(souths)) {
+            *weight = value;
+        }
     }
 }
