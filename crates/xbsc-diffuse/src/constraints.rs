@@ -137,6 +137,12 @@ impl Constraints {
         &self.values
     }
 
+    /// The fixed-pixel flags and the values, for a solve that writes its solution over the
+    /// values ([`crate::solve_owned`]).
+    pub(crate) fn into_parts(self) -> (Vec<bool>, Vec<f32>) {
+        (self.fixed, self.values)
+    }
+
     /// Whether pixel `(x, y)` is fixed; `false` outside the grid.
     pub fn is_fixed(&self, x: u32, y: u32) -> bool {
         self.index(x, y).is_some_and(|index| self.fixed[index])

@@ -118,6 +118,18 @@ pub(crate) fn try_filled<T: Element>(len: usize, value: T) -> Result<Vec<T>, Dif
     Ok(vector)
 }
 
+/// `vector` made a copy of `values`, reusing its allocation when it is large enough.
+pub(crate) fn try_copy<T: Clone>(vector: &mut Vec<T>, values: &[T]) -> Result<(), DiffuseError> {
+    vector.clear();
+    vector
+        .try_reserve_exact(values.len())
+        .map_err(|_| DiffuseError::OutOfMemory {
+            bytes: std::mem::size_of_val(values),
+        })?;
+    vector.extend_from_slice(values);
+    Ok(())
+}
+
 /// Resizes `vector` to `len` elements all equal to `value`, reusing its allocation when it is
 /// large enough. A zero-filled buffer that needs a new allocation takes zeroed memory from the
 /// allocator: a large one is fresh pages, already zero, so nothing passes over it until it is

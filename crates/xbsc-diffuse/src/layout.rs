@@ -109,11 +109,12 @@ impl Layout {
     }
 
     /// Row `y` (unpadded) of the one-channel vector `x` into channel `channel` of `values`
-    /// (`channels` interleaved per cell): the inverse of [`Layout::scatter_channel`], a row at
-    /// a time.
+    /// (`channels` interleaved per cell) at the cells where the plane `keep` is positive (the
+    /// unknowns, by the diagonal): the inverse of [`Layout::scatter_channel`], a row at a time.
     pub(crate) fn gather_channel_row(
         &self,
         x: &[f32],
+        keep: &[f32],
         y: usize,
         channels: usize,
         channel: usize,
@@ -127,8 +128,11 @@ impl Layout {
                 .iter_mut()
                 .skip(shift * channels + channel)
                 .step_by(2 * channels);
-            for (value, &slot) in cells.zip(&x[start..start + n]) {
-                *value = slot;
+            let slots = x[start..start + n].iter().zip(&keep[start..start + n]);
+            for (value, (&slot, &keep)) in cells.zip(slots) {
+                if keep > 0.0 {
+                    *value = slot;
+                }
             }
         }
     }

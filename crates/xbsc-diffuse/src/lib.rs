@@ -35,4 +35,4 @@ pub use error::DiffuseError;
 pub use grid::{Grid, MAX_PIXELS};
 pub use problem::{Method, Solution, SolveOptions, SolveStats};
 pub use resolve::Resolver;
-pub use solve::{solve, Solver};
+pub use solve::{solve, solve_owned, Solver};

@@ -10,7 +10,7 @@
 //! with vectors of its own; in WebAssembly one.
 
 use crate::constraints::Constraints;
-use crate::grid::{try_filled, try_refill, Grid};
+use crate::grid::{try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Operator, Workspace};
 use crate::parallel::threads;
@@ -71,6 +71,24 @@ pub fn solve(
     )
 }
 
+/// [`solve`] for constraints that are not needed afterwards, as in a one-shot run: the
+/// solution is written over their values (the fixed pixels keep theirs), so that the solve
+/// holds one buffer of values instead of two (12 bytes a pixel for RGB). The same solution,
+/// to the bit, as [`solve`] gives.
+pub fn solve_owned(
+    constraints: Constraints,
+    options: &SolveOptions,
+    warm_start: Option<&[f32]>,
+) -> Result<Solution, DiffuseError> {
+    let grid = constraints.grid();
+    let mut solver = Solver::new(grid.width(), grid.height(), grid.channels())?;
+    validate(grid, &constraints, options, warm_start)?;
+    let fixed_count = constraints.fixed_count();
+    let (fixed, mut values) = constraints.into_parts();
+    let stats = solver.solve_values(&fixed, fixed_count, &mut values, options, warm_start)?;
+    Ok(solver.solution(values, stats))
+}
+
 impl Solver {
     /// A solver for `width` x `height` grids with 3 or 4 channels; the size is validated as by
     /// [`Grid::new`]. Buffers are allocated on the first solve.
@@ -113,25 +131,49 @@ impl Solver {
         options: &SolveOptions,
         warm_start: Option<&[f32]>,
     ) -> Result<Solution, DiffuseError> {
-        let grid = self.grid;
-        validate(grid, constraints, options, warm_start)?;
-        let channels = grid.channels();
-        self.hierarchy.build(
-            grid.width() as usize,
-            grid.height() as usize,
+        validate(self.grid, constraints, options, warm_start)?;
+        let mut values = Vec::new();
+        try_copy(&mut values, constraints.values())?;
+        let stats = self.solve_values(
             constraints.fixed_mask(),
-        )?;
-        let free_pixels = grid.pixel_count() - constraints.fixed_count();
-        let b_norm = rhs_norms(constraints).into_iter().fold(0.0f64, f64::max);
-        let problem = ChannelProblem {
-            hierarchy: &self.hierarchy,
-            constraints,
+            constraints.fixed_count(),
+            &mut values,
             options,
             warm_start,
-            target: f64::from(options.tolerance) * b_norm,
-            free_pixels,
-        };
-        let mut values = try_filled(grid.value_count(), 0.0f32)?;
+        )?;
+        Ok(self.solution(values, stats))
+    }
+
+    fn solution(&self, values: Vec<f32>, stats: SolveStats) -> Solution {
+        Solution {
+            width: self.grid.width(),
+            height: self.grid.height(),
+            channels: self.grid.channels(),
+            values,
+            stats,
+        }
+    }
+
+    /// The solve of validated inputs: `fixed` the fixed-pixel flags (`fixed_count` of them
+    /// set), `values` the fixed values at the fixed pixels and 0 elsewhere, as
+    /// [`Constraints::values`] holds them, overwritten with the solution at the free pixels.
+    fn solve_values(
+        &mut self,
+        fixed: &[bool],
+        fixed_count: usize,
+        values: &mut [f32],
+        options: &SolveOptions,
+        warm_start: Option<&[f32]>,
+    ) -> Result<SolveStats, DiffuseError> {
+        let grid = self.grid;
+        let channels = grid.channels();
+        self.hierarchy
+            .build(grid.width() as usize, grid.height() as usize, fixed)?;
+        let free_pixels = grid.pixel_count() - fixed_count;
+        let b_norm = rhs_norms(grid, fixed, values)
+            .into_iter()
+            .fold(0.0f64, f64::max);
+        let target = f64::from(options.tolerance) * b_norm;
         // As many channels at a time as there are threads, each with its own vectors.
         let at_once = threads().clamp(1, channels);
         while self.spaces.len() < at_once {
@@ -142,28 +184,22 @@ impl Solver {
         for first in (0..channels).step_by(at_once) {
             let round = first..channels.min(first + at_once);
             let spaces = &mut self.spaces[..round.len()];
+            let problem = ChannelProblem {
+                hierarchy: &self.hierarchy,
+                values,
+                channels,
+                options,
+                warm_start,
+                target,
+                free_pixels,
+            };
             let solved = for_each_space(spaces, first, |space, channel| {
                 space.solve(&problem, channel)
             });
             for (outcome, result) in outcomes[round.clone()].iter_mut().zip(solved) {
                 *outcome = result?;
             }
-            gather_channels(
-                &self.hierarchy,
-                &self.spaces[..round.len()],
-                round,
-                &mut values,
-            );
-        }
-        // The fixed pixels hold exactly their values (`u` is 0 there).
-        for ((out, fixed_value), &is_fixed) in values
-            .chunks_exact_mut(channels)
-            .zip(constraints.values().chunks_exact(channels))
-            .zip(constraints.fixed_mask())
-        {
-            if is_fixed {
-                out.copy_from_slice(fixed_value);
-            }
+            gather_channels(&self.hierarchy, &self.spaces[..round.len()], round, values);
         }
         let outcomes = &outcomes[..channels];
         let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
@@ -175,16 +211,10 @@ impl Solver {
                 Method::Multigrid => self.hierarchy.depth(),
                 Method::BiCgStab => 1,
             },
-            fixed_pixels: constraints.fixed_count(),
+            fixed_pixels: fixed_count,
             free_pixels,
         };
-        Ok(Solution {
-            width: grid.width(),
-            height: grid.height(),
-            channels,
-            values,
-            stats,
-        })
+        Ok(stats)
     }
 }
 
@@ -216,8 +246,9 @@ where
         .collect()
 }
 
-/// The channels `channels` of `values` (`grid.channels()` interleaved per pixel) from the `u`
-/// of `spaces`, one space per channel; by rows, on several threads where there are.
+/// The channels `channels` of `values` (`grid.channels()` interleaved per pixel) at the free
+/// pixels from the `u` of `spaces`, one space per channel; by rows, on several threads where
+/// there are. The fixed pixels keep their values.
 fn gather_channels(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
@@ -228,7 +259,14 @@ fn gather_channels(
     let stride = values.len() / (layout.width * layout.height);
     let gather_row = |(y, row): (usize, &mut [f32])| {
         for (space, channel) in spaces.iter().zip(channels.clone()) {
-            layout.gather_channel_row(&space.u, y, stride, channel, row);
+            layout.gather_channel_row(
+                &space.u,
+                hierarchy.fine.diagonal_plane(),
+                y,
+                stride,
+                channel,
+                row,
+            );
         }
     };
     let row_len = layout.width * stride;
@@ -252,7 +290,9 @@ fn gather_channels(
 /// What every channel's solve shares.
 struct ChannelProblem<'a> {
     hierarchy: &'a Hierarchy,
-    constraints: &'a Constraints,
+    /// The fixed values, `channels` per pixel (0 at the free pixels).
+    values: &'a [f32],
+    channels: usize,
     options: &'a SolveOptions,
     warm_start: Option<&'a [f32]>,
     /// The residual norm every channel must reach: the tolerance times the largest channel's
@@ -285,8 +325,8 @@ impl ChannelSpace {
         let fine = &hierarchy.fine;
         // u = f, the fixed values (`Constraints` keeps 0 at the free pixels): then
         // r = b - A u = b.
-        let channels = problem.constraints.channels();
-        layout.scatter_channel(problem.constraints.values(), channels, channel, &mut self.u);
+        let channels = problem.channels;
+        layout.scatter_channel(problem.values, channels, channel, &mut self.u);
         let b_norms = fine.negated_product::<1>(&self.u, &mut self.r);
 
         let mut outcome = ChannelOutcome {
@@ -508,14 +548,12 @@ fn norms(span: usize, a: &[f32]) -> [f64; 1] {
 /// Per channel, `||b||_2` of the right-hand side `b` (the sum of the fixed neighbours' values
 /// at each free pixel), from the constraints; in `f64`. Row by row, a pixel visited only when
 /// it is free and has a fixed neighbour (a pass over the flags that vectorises finds them).
-fn rhs_norms(constraints: &Constraints) -> [f64; 4] {
-    let grid = constraints.grid();
+fn rhs_norms(grid: Grid, fixed: &[bool], values: &[f32]) -> [f64; 4] {
     let (width, height, channels) = (
         grid.width() as usize,
         grid.height() as usize,
         grid.channels(),
     );
-    let (fixed, values) = (constraints.fixed_mask(), constraints.values());
     let mut squares = [0.0f64; 4];
     let mut beside = vec![false; width];
     for y in 0..height {

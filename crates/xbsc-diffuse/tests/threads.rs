@@ -2,7 +2,7 @@
 //! solved by itself, whichever thread runs it. Native builds only (WebAssembly has one thread).
 #![cfg(not(target_arch = "wasm32"))]
 
-use xbsc_diffuse::{solve, Constraints, Resolver, Solution, SolveOptions};
+use xbsc_diffuse::{solve, solve_owned, Constraints, Resolver, Solution, SolveOptions};
 
 /// The ladybug diffusion-curve scene's constraint image at 700 x 700 (the benchmark's).
 fn lady_bug() -> Constraints {
@@ -68,6 +68,13 @@ fn two_and_three_threads_give_the_one_thread_result_to_the_bit() {
             let many = on_threads(threads, || solve(&constraints, &options, None).unwrap());
             assert_bit_identical(&one, &many, &format!("{name}, {threads} threads"));
         }
+        // The one-shot solve over the constraints' own values.
+        for threads in [1, 2] {
+            let owned = on_threads(threads, || {
+                solve_owned(constraints.clone(), &options, None).unwrap()
+            });
+            assert_bit_identical(&one, &owned, &format!("{name}, owned, {threads} threads"));
+        }
         // Warm-started from a rough solution, too.
         let rough = options.with_max_iterations(1);
         let start = on_threads(1, || solve(&constraints, &rough, None).unwrap());
@@ -99,4 +106,30 @@ fn a_resolve_on_two_threads_gives_the_one_thread_result() {
         })
     };
     assert_bit_identical(&run(1), &run(2), "resolve after an edit");
+}
+
+#[test]
+fn the_fixed_pixels_keep_their_values_to_the_bit() {
+    // -0.0 is the value that an addition of 0 would change (to +0.0).
+    let mut constraints = rgba_rings();
+    constraints.set_fixed(150, 190, &[-0.0, 0.3, -0.0, 1.0]);
+    let index = (190 * 301 + 150) * 4;
+    let expected: Vec<u32> = constraints.fixed_value(150, 190).unwrap()[..4]
+        .iter()
+        .map(|v| v.to_bits())
+        .collect();
+    let options = SolveOptions::DEFAULT;
+    for (what, solution) in [
+        ("solve", solve(&constraints, &options, None).unwrap()),
+        (
+            "solve_owned",
+            solve_owned(constraints.clone(), &options, None).unwrap(),
+        ),
+    ] {
+        let got: Vec<u32> = solution.values[index..index + 4]
+            .iter()
+            .map(|v| v.to_bits())
+            .collect();
+        assert_eq!(got, expected, "{what}");
+    }
 }

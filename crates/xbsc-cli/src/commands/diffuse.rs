@@ -10,7 +10,7 @@ use super::threads::ThreadArgs;
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use xbsc_diffuse::{solve, Constraints, SolveOptions};
+use xbsc_diffuse::{solve_owned, Constraints, SolveOptions};
 use xbsc_render::Image;
 
 #[derive(clap::Args)]
@@ -71,10 +71,10 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
     }
     let options = SolveOptions::DEFAULT.with_tolerance(args.tolerance);
     let start = Instant::now();
-    let solution = solve(&constraints, &options, None)
+    // The solution is written over the constraints' values: one buffer of values, not two.
+    let solution = solve_owned(constraints, &options, None)
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
-    drop(constraints);
 
     let mut pixels = Vec::new();
     pixels

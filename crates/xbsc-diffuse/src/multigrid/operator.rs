@@ -134,6 +134,11 @@ impl Operator {
         }
     }
 
+    /// The diagonal plane: positive exactly at the unknowns.
+    pub(crate) fn diagonal_plane(&self) -> &[f32] {
+        &self.diagonal
+    }
+
     pub(super) fn is_unknown(&self, x: usize, y: usize) -> bool {
         self.diagonal[self.layout.index(1, x, y, 0)] > 0.0
     }
