@@ -12,7 +12,7 @@
 use crate::constraints::Constraints;
 use crate::grid::{try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
-use crate::multigrid::{Hierarchy, Operator, Workspace};
+use crate::multigrid::{Hierarchy, Workspace};
 use crate::parallel::threads;
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::DiffuseError;
@@ -327,7 +327,7 @@ impl ChannelSpace {
         // r = b - A u = b.
         let channels = problem.channels;
         layout.scatter_channel(problem.values, channels, channel, &mut self.u);
-        let b_norms = fine.negated_product::<1>(&self.u, &mut self.r);
+        let (b_norms, _) = fine.negated_product::<1>(&self.u, &mut self.r);
 
         let mut outcome = ChannelOutcome {
             converged: true,
@@ -345,7 +345,8 @@ impl ChannelSpace {
         // is still too large. "Too large" is above the target and above what rounding the
         // solution to f32 leaves (see `rounding_floor`).
         let mut iterations = 0;
-        let mut residual_norms = b_norms;
+        // `||u||_2` over the unknowns, for the rounding floor: 0 while `u = f`.
+        let (mut residual_norms, mut u_norms) = (b_norms, [0.0]);
         if let Some(warm) = problem.warm_start {
             // The warm start at the unknowns (z as scratch), the fixed values kept.
             layout.scatter_channel(warm, channels, channel, &mut self.z);
@@ -353,16 +354,16 @@ impl ChannelSpace {
             for (u, &w) in self.u.iter_mut().zip(&self.z) {
                 *u += w;
             }
-            residual_norms = fine.negated_product::<1>(&self.u, &mut self.r);
+            (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
         }
         // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and for
         // the change a warm start leaves alike.
         if options.method == Method::Multigrid && residual_norms[0] > target {
             hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, &mut self.u);
-            residual_norms = fine.negated_product::<1>(&self.u, &mut self.r);
+            (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
         }
         loop {
-            let floor = rounding_floor(fine, &self.u, &b_norms);
+            let floor = rounding_floor(&u_norms, &b_norms);
             let thresholds = floor.map(|f| f.max(target));
             let converged = converged(&residual_norms, &thresholds);
             if converged || iterations >= options.max_iterations {
@@ -376,7 +377,7 @@ impl ChannelSpace {
                 Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
                 Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left)?,
             };
-            residual_norms = fine.negated_product::<1>(&self.u, &mut self.r);
+            (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
         }
     }
 
@@ -534,9 +535,8 @@ const F32_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
 /// on a 6000 x 6000 canvas needs a residual of 7e-4, and the floor is 1e-3 there, so the
 /// conjugate gradients restarted from the true residual to the iteration limit. A residual at
 /// the floor is a solution as accurate as `f32` holds (a pixel is off by a few roundoffs, far
-/// below the 8-bit output's step).
-fn rounding_floor(fine: &Operator, u: &[f32], b_norms: &[f64; 1]) -> [f64; 1] {
-    let u_norms = [fine.unknowns_norm(u)];
+/// below the 8-bit output's step). `u_norms` are the `||u||_2` over the unknowns.
+fn rounding_floor(u_norms: &[f64; 1], b_norms: &[f64; 1]) -> [f64; 1] {
     std::array::from_fn(|k| F32_ROUNDOFF * (8.0 * u_norms[k] + b_norms[k]))
 }
 

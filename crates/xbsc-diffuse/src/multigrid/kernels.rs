@@ -112,6 +112,28 @@ pub(super) fn residual_cells<W: Couplings, const MODE: u8>(
     }
 }
 
+/// `sum_j x_j^2` over the unknowns of a row (where `diagonal_j > 0`), in `f32` with eight
+/// partial sums, so that it vectorises.
+#[inline(always)]
+pub(super) fn unknowns_square(x: &[f32], diagonal: &[f32]) -> f32 {
+    let mut partial = [0.0f32; 8];
+    let (groups, diagonals) = (x.chunks_exact(8), diagonal.chunks_exact(8));
+    let masked = |v: f32, d: f32| if d > 0.0 { v } else { 0.0 };
+    let tail: f32 = groups
+        .remainder()
+        .iter()
+        .zip(diagonals.remainder())
+        .map(|(&v, &d)| masked(v, d) * masked(v, d))
+        .sum();
+    for (values, diagonal) in groups.zip(diagonals) {
+        for lane in 0..8 {
+            let v = masked(values[lane], diagonal[lane]);
+            partial[lane] += v * v;
+        }
+    }
+    tail + partial.iter().sum::<f32>()
+}
+
 /// What [`residual_cells`] computes.
 pub(super) const RESIDUAL: u8 = 0;
 pub(super) const PRODUCT: u8 = 1;
@@ -338,13 +360,18 @@ impl Operator {
             #[inline(always)]
             || self.residual_rows::<N, RESIDUAL>(x, b, r),
         )
+        .0
     }
 
     /// `out = -A x` at the unknowns, the values of `x` off the unknowns (fixed pixels) taken as
-    /// neighbours; returns the per-channel `||out||_2`. With `x` holding the fixed values at
-    /// the fixed pixels, `out` is the residual `b - A x` of the unknowns (see
-    /// [`crate::Solver`]).
-    pub(crate) fn negated_product<const N: usize>(&self, x: &[f32], out: &mut [f32]) -> [f64; N] {
+    /// neighbours; returns the per-channel `||out||_2`, and `||x||_2` over the unknowns on the
+    /// way. With `x` holding the fixed values at the fixed pixels, `out` is the residual
+    /// `b - A x` of the unknowns (see [`crate::Solver`]).
+    pub(crate) fn negated_product<const N: usize>(
+        &self,
+        x: &[f32],
+        out: &mut [f32],
+    ) -> ([f64; N], [f64; N]) {
         wide(
             #[inline(always)]
             || self.residual_rows::<N, NEGATED_PRODUCT>(x, x, out),
@@ -357,19 +384,22 @@ impl Operator {
         x: &[f32],
         b: &[f32],
         r: &mut [f32],
-    ) -> [f64; N] {
+    ) -> ([f64; N], [f64; N]) {
         let span = self.layout.span;
-        let mut squares = [0.0f64; N];
+        let (mut squares, mut x_squares) = ([0.0f64; N], [0.0f64; N]);
         for yp in 1..=self.layout.height {
             for colour in 0..2 {
-                for (k, square) in squares.iter_mut().enumerate() {
+                let diagonal = self.diagonal_row(yp, colour);
+                for k in 0..N {
                     let start = self.layout.row(N, yp, colour, k);
                     let row = &mut r[start..start + span];
                     self.residual_row::<N, MODE>(x, b, yp, colour, k, row);
-                    *square += f64::from(row_dot(row, row));
+                    squares[k] += f64::from(row_dot(row, row));
+                    let x_row = &x[start..start + span];
+                    x_squares[k] += f64::from(unknowns_square(x_row, diagonal));
                 }
             }
         }
-        squares.map(f64::sqrt)
+        (squares.map(f64::sqrt), x_squares.map(f64::sqrt))
     }
 }

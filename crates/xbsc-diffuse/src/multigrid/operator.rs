@@ -2,7 +2,6 @@
 
 use crate::grid::try_refill;
 use crate::layout::Layout;
-use crate::simd::wide;
 use crate::DiffuseError;
 
 /// The 5-point operator of one level.
@@ -169,41 +168,6 @@ impl Operator {
             east: self.weights[i],
             south: self.weights[layout.plane_len() + i],
         }
-    }
-
-    /// `||x||_2` over the unknowns of a one-channel vector: per row in `f32`, with eight
-    /// partial sums so that it vectorises, accumulated in `f64`.
-    pub(crate) fn unknowns_norm(&self, x: &[f32]) -> f64 {
-        wide(
-            #[inline(always)]
-            || self.unknowns_square(x),
-        )
-        .sqrt()
-    }
-
-    #[inline(always)]
-    fn unknowns_square(&self, x: &[f32]) -> f64 {
-        let span = self.layout.span;
-        let mut square = 0.0f64;
-        for (row, diagonal) in x.chunks_exact(span).zip(self.diagonal.chunks_exact(span)) {
-            let mut partial = [0.0f32; 8];
-            let (groups, diagonals) = (row.chunks_exact(8), diagonal.chunks_exact(8));
-            let masked = |v: f32, d: f32| if d > 0.0 { v } else { 0.0 };
-            let tail: f32 = groups
-                .remainder()
-                .iter()
-                .zip(diagonals.remainder())
-                .map(|(&v, &d)| masked(v, d) * masked(v, d))
-                .sum();
-            for (values, diagonal) in groups.zip(diagonals) {
-                for lane in 0..8 {
-                    let v = masked(values[lane], diagonal[lane]);
-                    partial[lane] += v * v;
-                }
-            }
-            square += f64::from(tail + partial.iter().sum::<f32>());
-        }
-        square
     }
 
     /// `x = 0` at the cells that are not unknowns (the fixed pixels of a warm start).
