@@ -296,7 +296,8 @@ impl DiffusionCurves {
         options: &SolveOptions,
     ) -> Result<(Image, SolveStats), RenderError> {
         let constraints = self.constraints(width)?;
-        let solution = xbsc_diffuse::solve(&constraints, options, None)?;
+        // Solved over the constraints' own values (their curve claims are dropped first).
+        let solution = xbsc_diffuse::solve_owned(constraints, options, None)?;
         let mut pixels =
             crate::image::try_with_capacity(solution.values.len() / 3 * 4, "the image pixels")?;
         for rgb in solution.values.chunks_exact(3) {
