@@ -15,6 +15,7 @@ use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Workspace};
 use crate::parallel::threads;
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
+use crate::simd::wide;
 use crate::DiffuseError;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
@@ -556,17 +557,35 @@ fn rhs_norms(grid: Grid, fixed: &[bool], values: &[f32]) -> [f64; 4] {
     );
     let mut squares = [0.0f64; 4];
     let mut beside = vec![false; width];
+    // The row beyond the border: nothing fixed.
+    let outside = vec![false; width];
     for y in 0..height {
         let row = &fixed[y * width..(y + 1) * width];
-        let above = (y > 0).then(|| &fixed[(y - 1) * width..y * width]);
-        let below = (y + 1 < height).then(|| &fixed[(y + 1) * width..(y + 2) * width]);
-        // beside[x]: free, with a fixed neighbour.
-        for (x, flag) in beside.iter_mut().enumerate() {
-            let left = x > 0 && row[x - 1];
-            let right = x + 1 < width && row[x + 1];
-            let vertical = above.is_some_and(|a| a[x]) || below.is_some_and(|b| b[x]);
-            *flag = !row[x] && (left || right || vertical);
-        }
+        let above = if y > 0 {
+            &fixed[(y - 1) * width..y * width]
+        } else {
+            &outside
+        };
+        let below = if y + 1 < height {
+            &fixed[(y + 1) * width..(y + 2) * width]
+        } else {
+            &outside
+        };
+        // beside[x]: free, with a fixed neighbour; plain loops over the flags, which vectorise.
+        wide(
+            #[inline(always)]
+            || {
+                for (((flag, &at), &a), &b) in beside.iter_mut().zip(row).zip(above).zip(below) {
+                    *flag = !at & (a | b);
+                }
+                for (flag, pair) in beside[1..].iter_mut().zip(row.windows(2)) {
+                    *flag |= !pair[1] & pair[0];
+                }
+                for (flag, pair) in beside.iter_mut().zip(row.windows(2)) {
+                    *flag |= !pair[0] & pair[1];
+                }
+            },
+        );
         for x in beside
             .iter()
             .enumerate()
