@@ -429,10 +429,51 @@ fn unit(v: (f64, f64)) -> (f64, f64) {
     }
 }
 
-/// `0..=1` to `0..=255`, rounded; NaN maps to 0.
+/// `0..=1` to `0..=255`, rounded (halves up); NaN maps to 0. The rounding is spelled out
+/// (`round` is a library call on the baseline x86-64 target, which keeps a loop over an image
+/// from vectorising): `x - trunc(x)` is exact for `0 <= x <= 255`.
+#[inline]
 pub(crate) fn unit_to_u8(value: f32) -> u8 {
     if value.is_nan() {
         return 0;
     }
-    (value.clamp(0.0, 1.0) * 255.0).round() as u8
+    let scaled = value.clamp(0.0, 1.0) * 255.0;
+    let whole = scaled as u8;
+    whole + u8::from(scaled - f32::from(whole) >= 0.5)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unit_to_u8;
+
+    /// The reference: `f32::round`, halves away from zero.
+    fn rounded(value: f32) -> u8 {
+        if value.is_nan() {
+            0
+        } else {
+            (value.clamp(0.0, 1.0) * 255.0).round() as u8
+        }
+    }
+
+    #[test]
+    fn the_byte_of_a_unit_value_is_the_rounded_one() {
+        let mut values = vec![f32::NAN, -1.0, -0.0, 0.0, 1.0, 2.0, f32::INFINITY];
+        // Around every half step, where rounding decides, a few values either side.
+        for k in 0..255 {
+            let half = (k as f32 + 0.5) / 255.0;
+            let mut below = half;
+            let mut above = half;
+            for _ in 0..4 {
+                below = f32::from_bits(below.to_bits() - 1);
+                above = f32::from_bits(above.to_bits() + 1);
+                values.extend([below, above]);
+            }
+            values.push(half);
+        }
+        // And a spread over the whole range.
+        values.extend((0..=1_000_000).map(|i| i as f32 / 1_000_000.0));
+        for value in values {
+            assert_eq!(unit_to_u8(value), rounded(value), "{value:e}");
+        }
+    }
 }

@@ -2,8 +2,9 @@
 //! incremental one ([`crate::Resolver`]) and the direct one ([`crate::solve_direct`]): the
 //! options, what a solve did, the solution, and the checks of the inputs.
 
+use crate::constraints::unit_to_u8;
 use crate::constraints::Constraints;
-use crate::grid::Grid;
+use crate::grid::{try_filled, Grid};
 use crate::simd::wide;
 use crate::DiffuseError;
 
@@ -107,6 +108,25 @@ pub struct Solution {
     /// fixed values.
     pub values: Vec<f32>,
     pub stats: SolveStats,
+}
+
+impl Solution {
+    /// The picture as opaque 8-bit RGBA rows, top row first: the first three channels of each
+    /// pixel clamped to `0..=1`, times 255 and rounded, and alpha 255 (a fourth channel is not
+    /// written). [`DiffuseError::OutOfMemory`] when the image cannot be allocated.
+    pub fn to_rgba8(&self) -> Result<Vec<u8>, DiffuseError> {
+        let pixels = self.values.len() / self.channels.max(1);
+        let mut rgba = try_filled(pixels * 4, 255u8)?;
+        for (out, value) in rgba
+            .chunks_exact_mut(4)
+            .zip(self.values.chunks_exact(self.channels.max(1)))
+        {
+            for (byte, &v) in out[..3].iter_mut().zip(value) {
+                *byte = unit_to_u8(v);
+            }
+        }
+        Ok(rgba)
+    }
 }
 
 /// Checks the inputs of a solve on `grid` (see [`Solver::solve`] for the errors).

@@ -298,15 +298,7 @@ impl DiffusionCurves {
         let constraints = self.constraints(width)?;
         // Solved over the constraints' own values (their curve claims are dropped first).
         let solution = xbsc_diffuse::solve_owned(constraints, options, None)?;
-        let mut pixels =
-            crate::image::try_with_capacity(solution.values.len() / 3 * 4, "the image pixels")?;
-        for rgb in solution.values.chunks_exact(3) {
-            pixels.extend(
-                rgb.iter()
-                    .map(|&v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
-            );
-            pixels.push(255);
-        }
+        let pixels = solution.to_rgba8()?;
         Ok((
             Image::from_rgba(solution.width, solution.height, pixels)?,
             solution.stats,

@@ -76,22 +76,12 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
 
-    let mut pixels = Vec::new();
-    pixels
-        .try_reserve_exact(solution.values.len() / 3 * 4)
-        .map_err(|_| {
-            CliError::new(format!(
-                "out of memory: cannot allocate the {width}x{height} output image"
-            ))
-        })?;
     // Every pixel from the solution, which holds the fixed pixels' values exactly.
-    for rgb in solution.values.chunks_exact(3) {
-        pixels.extend(
-            rgb.iter()
-                .map(|&value| (value.clamp(0.0, 1.0) * 255.0).round() as u8),
-        );
-        pixels.push(255);
-    }
+    let pixels = solution.to_rgba8().map_err(|_| {
+        CliError::new(format!(
+            "out of memory: cannot allocate the {width}x{height} output image"
+        ))
+    })?;
     let png = Image::from_rgba(width, height, pixels)
         .and_then(|image| image.encode_png())
         .map_err(|e| CliError::new(format!("encoding {}: {e}", args.output.display())))?;
