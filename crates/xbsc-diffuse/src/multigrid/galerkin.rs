@@ -29,7 +29,7 @@ pub(super) fn coarsen(finer: Finer, coarse: &mut Operator) {
     let (fixed, fine_layout, fine_planes, level) = match finer {
         Finer::Pixels { fixed, pixels } => {
             let layout = pixels.layout;
-            let planes = (&mut pixels.diagonal[..], &mut pixels.inverse[..]);
+            let planes = &mut pixels.diagonal[..];
             (fixed, layout, Some(planes), None)
         }
         Finer::Level(op) => (&[][..], op.layout, None, Some(op)),
@@ -52,8 +52,8 @@ struct Band<'a> {
     /// The first coarse row.
     first: usize,
     coarse: [&'a mut [f32]; 4],
-    /// The fine planes `[diagonal, inverse]` of the band's rows of children, at the pixels.
-    fine: Option<[&'a mut [f32]; 2]>,
+    /// The fine diagonal plane's rows of the band's children, at the pixels.
+    fine: Option<&'a mut [f32]>,
 }
 
 /// The coarse rows in bands of [`BAND_ROWS`], each with the grid rows of the planes it
@@ -63,7 +63,7 @@ fn bands<'a>(
     coarse_layout: &Layout,
     coarse: &'a mut Operator,
     fine_layout: &Layout,
-    fine_planes: Option<(&'a mut [f32], &'a mut [f32])>,
+    fine_planes: Option<&'a mut [f32]>,
 ) -> Vec<Band<'a>> {
     let (span, height) = (coarse_layout.span, coarse_layout.height);
     let rows = |plane: &'a mut [f32]| {
@@ -79,16 +79,13 @@ fn bands<'a>(
         plane[2 * fine_span..2 * (fine_height + 1) * fine_span]
             .chunks_mut(BAND_ROWS * 4 * fine_span)
     };
-    let mut fine_rows = fine_planes.map(|(d, i)| fine_rows(d).zip(fine_rows(i)));
+    let mut fine_rows = fine_planes.map(fine_rows);
     coarse_rows
         .enumerate()
         .map(|(index, ((d, i), (e, s)))| Band {
             first: index * BAND_ROWS,
             coarse: [d, i, e, s],
-            fine: fine_rows
-                .as_mut()
-                .and_then(Iterator::next)
-                .map(|(d, i)| [d, i]),
+            fine: fine_rows.as_mut().and_then(Iterator::next),
         })
         .collect()
 }
@@ -116,11 +113,11 @@ fn coarsen_band(
                 continue;
             }
             fine_rows(y, part);
-            if let Some([diagonal, inverse]) = band.fine.as_mut() {
+            if let Some(diagonal) = band.fine.as_mut() {
                 let slots = (2 * row + j) * 2 * fine_span..(2 * row + j + 1) * 2 * fine_span;
                 let rows = PlaneRows {
-                    diagonal: &mut diagonal[slots.clone()],
-                    inverse: &mut inverse[slots],
+                    diagonal: &mut diagonal[slots],
+                    inverse: &mut [],
                     east: &mut [],
                     south: &mut [],
                 };

@@ -60,8 +60,20 @@ impl<'a> Around<'a> {
     }
 }
 
-/// `x_j = (b_j + sum of weighted neighbours) / d_j` on the `n` cells of a colour row, by the
-/// stored inverse, which is 0 where `d_j = 0` (not an unknown). `neighbours` are those of the
+/// `1 / d` on a colour row (`span` slots), 0 where `d = 0` (not an unknown).
+#[derive(Clone, Copy)]
+pub(super) enum Inverse<'a> {
+    /// Stored, at the coarse levels.
+    Stored(&'a [f32]),
+    /// At the pixels, from the diagonal: every unknown of a grid row but its two ends has the
+    /// same `d`, the count of its neighbours inside the grid, so `1 / d` is `inner` there (the
+    /// caller corrects the ends, [`Operator::relax_row`]). Exactly the `1 / d` a stored plane
+    /// would hold, without its 4 bytes a pixel.
+    Pixels { diagonal: &'a [f32], inner: f32 },
+}
+
+/// `x_j = (b_j + sum of weighted neighbours) / d_j` on the `n` cells of a colour row, by
+/// `inverse`, which is 0 where `d_j = 0` (not an unknown). `neighbours` are those of the
 /// cells, from [`Around::cells`].
 #[inline(always)]
 pub(super) fn relax_cells<W: Couplings>(
@@ -69,16 +81,28 @@ pub(super) fn relax_cells<W: Couplings>(
     target: &mut [f32],
     b: &[f32],
     neighbours: [&[f32]; 4],
-    inverse: &[f32],
+    inverse: Inverse,
     weights: W,
 ) {
     let target = &mut target[1..1 + n];
     let b = &b[1..1 + n];
-    let inverse = &inverse[1..1 + n];
     let [left, right, above, below] = neighbours;
-    for j in 0..n {
-        let around = weights.sum(j, left[j], right[j], above[j], below[j]);
-        target[j] = inverse[j] * (b[j] + around);
+    match inverse {
+        Inverse::Stored(inverse) => {
+            let inverse = &inverse[1..1 + n];
+            for j in 0..n {
+                let around = weights.sum(j, left[j], right[j], above[j], below[j]);
+                target[j] = inverse[j] * (b[j] + around);
+            }
+        }
+        Inverse::Pixels { diagonal, inner } => {
+            let diagonal = &diagonal[1..1 + n];
+            for j in 0..n {
+                let around = weights.sum(j, left[j], right[j], above[j], below[j]);
+                let inverse = if diagonal[j] > 0.0 { inner } else { 0.0 };
+                target[j] = inverse * (b[j] + around);
+            }
+        }
     }
 }
 
@@ -171,9 +195,41 @@ impl Operator {
 
     /// The inverse diagonal of colour row `(yp, colour)`.
     #[inline(always)]
-    pub(super) fn inverse_row(&self, yp: usize, colour: usize) -> &[f32] {
+    pub(super) fn inverse_row(&self, yp: usize, colour: usize) -> Inverse<'_> {
+        if self.inverse.is_empty() {
+            let (inner, _) = self.pixel_inverses(yp);
+            return Inverse::Pixels {
+                diagonal: self.diagonal_row(yp, colour),
+                inner,
+            };
+        }
         let start = self.layout.plane_row(yp, colour);
-        &self.inverse[start..start + self.layout.span]
+        Inverse::Stored(&self.inverse[start..start + self.layout.span])
+    }
+
+    /// At the pixels, `1 / d` of an unknown of padded row `yp` inside the row and at its two
+    /// ends: `d` counts the neighbours inside the grid.
+    #[inline(always)]
+    pub(super) fn pixel_inverses(&self, yp: usize) -> (f32, f32) {
+        let (width, height) = (self.layout.width, self.layout.height);
+        let vertical = usize::from(yp > 1) + usize::from(yp < height);
+        let inverse = |count: usize| if count > 0 { 1.0 / count as f32 } else { 0.0 };
+        (
+            inverse(vertical + 2),
+            inverse(vertical + usize::from(width > 1)),
+        )
+    }
+
+    /// The slots from slot 1 on of the cells at the two ends of colour row `(yp, colour)` (the
+    /// first and the last pixel of the grid row), where that row has them.
+    #[inline(always)]
+    pub(super) fn row_ends(&self, yp: usize, colour: usize) -> [Option<usize>; 2] {
+        let shift = Layout::shift(yp, colour);
+        let last = self.layout.width - 1;
+        [
+            (shift == 0).then_some(0),
+            (last >= shift && (last - shift).is_multiple_of(2)).then(|| (last - shift) / 2),
+        ]
     }
 
     /// The stored weights of colour row `(yp, colour)`, `None` at the pixels.
@@ -246,6 +302,16 @@ impl Operator {
                 None => relax_cells(n, target, b, neighbours, inverse, UnitWeights),
                 Some(weights) => relax_cells(n, target, b, neighbours, inverse, weights),
             }
+            if let Inverse::Pixels { diagonal, .. } = inverse {
+                // The row's ends have a neighbour fewer: their own 1 / d.
+                let (_, end) = self.pixel_inverses(yp);
+                let [left, right, above, below] = neighbours;
+                for j in self.row_ends(yp, colour).into_iter().flatten() {
+                    let around = UnitWeights.sum(j, left[j], right[j], above[j], below[j]);
+                    let inverse = if diagonal[1 + j] > 0.0 { end } else { 0.0 };
+                    target[1 + j] = inverse * (b[1 + j] + around);
+                }
+            }
         }
     }
 
@@ -254,12 +320,29 @@ impl Operator {
     #[inline(always)]
     pub(super) fn relax_row_from_zero<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize) {
         let n = self.layout.lanes();
-        let inverse = &self.inverse_row(yp, 0)[1..1 + n];
+        let inverse = self.inverse_row(yp, 0);
         for k in 0..N {
             let start = self.layout.row(N, yp, 0, k) + 1;
             let (target, b) = (&mut x[start..start + n], &b[start..start + n]);
-            for j in 0..n {
-                target[j] = inverse[j] * b[j];
+            match inverse {
+                Inverse::Stored(inverse) => {
+                    let inverse = &inverse[1..1 + n];
+                    for j in 0..n {
+                        target[j] = inverse[j] * b[j];
+                    }
+                }
+                Inverse::Pixels { diagonal, inner } => {
+                    let diagonal = &diagonal[1..1 + n];
+                    for j in 0..n {
+                        let inverse = if diagonal[j] > 0.0 { inner } else { 0.0 };
+                        target[j] = inverse * b[j];
+                    }
+                    let (_, end) = self.pixel_inverses(yp);
+                    for j in self.row_ends(yp, 0).into_iter().flatten() {
+                        let inverse = if diagonal[j] > 0.0 { end } else { 0.0 };
+                        target[j] = inverse * b[j];
+                    }
+                }
             }
         }
     }

@@ -11,6 +11,8 @@ pub(crate) struct Operator {
     /// `d_p`, 0 where `p` is not an unknown (where the kernels keep every vector at 0).
     pub(super) diagonal: Vec<f32>,
     /// `1 / d_p`, 0 where `p` is not an unknown: relaxation multiplies rather than divides.
+    /// Empty at the pixels, where it is the same for the unknowns of a row but its ends
+    /// ([`super::kernels::Inverse::Pixels`]).
     pub(super) inverse: Vec<f32>,
     /// The east and south weight planes, one after the other (a cell's west and north weights
     /// are its neighbours' east and south ones); empty at the pixels, whose weights are all 1.
@@ -124,10 +126,11 @@ impl Operator {
         self.layout = layout;
         let cells = self.layout.plane_len();
         try_refill(&mut self.diagonal, cells, 0.0)?;
-        try_refill(&mut self.inverse, cells, 0.0)?;
         if weighted {
+            try_refill(&mut self.inverse, cells, 0.0)?;
             try_refill(&mut self.weights, 2 * cells, 0.0)
         } else {
+            self.inverse = Vec::new();
             self.weights = Vec::new();
             Ok(())
         }
@@ -192,11 +195,8 @@ impl Operator {
         let layout = self.layout;
         let mut row = RowStencils::new(1, layout.width);
         let rows = 2 * layout.span;
-        let planes = self
-            .diagonal
-            .chunks_exact_mut(rows)
-            .zip(self.inverse.chunks_exact_mut(rows));
-        for (y, (diagonal, inverse)) in planes.skip(1).take(layout.height).enumerate() {
+        let planes = self.diagonal.chunks_exact_mut(rows);
+        for (y, diagonal) in planes.skip(1).take(layout.height).enumerate() {
             pixel_row(
                 fixed,
                 (layout.width, layout.height),
@@ -205,7 +205,7 @@ impl Operator {
             );
             let rows = PlaneRows {
                 diagonal,
-                inverse,
+                inverse: &mut [],
                 east: &mut [],
                 south: &mut [],
             };
@@ -239,8 +239,8 @@ impl Operator {
     }
 }
 
-/// The two colour rows of one grid row (`2 span` slots) in each of a level's planes; `east`
-/// and `south` are empty at the pixels.
+/// The two colour rows of one grid row (`2 span` slots) in each of a level's planes;
+/// `inverse`, `east` and `south` are empty at the pixels.
 pub(super) struct PlaneRows<'a> {
     pub(super) diagonal: &'a mut [f32],
     pub(super) inverse: &'a mut [f32],
@@ -249,7 +249,7 @@ pub(super) struct PlaneRows<'a> {
 }
 
 /// Fills padded row `yp` of a level's planes (`rows`) from the row's stencils
-/// `[diagonal, east, south]` in x order: `d`, `1 / d` and, at a coarse level, the east and
+/// `[diagonal, east, south]` in x order: `d` and, at a coarse level, `1 / d` and the east and
 /// south weights (the kernels read a cell's west and north weights as its neighbours' east and
 /// south ones).
 pub(super) fn fill_plane_row(
@@ -264,16 +264,20 @@ pub(super) fn fill_plane_row(
         let start = colour * span + 1;
         let cells = |row| every_other(row, shift);
         let slots = start..start + n;
-        for ((d, inverse), diagonal) in rows.diagonal[slots.clone()]
+        for (d, diagonal) in rows.diagonal[slots.clone()]
             .iter_mut()
-            .zip(&mut rows.inverse[slots.clone()])
             .zip(cells(diagonals))
         {
             *d = diagonal;
-            *inverse = if diagonal > 0.0 { 1.0 / diagonal } else { 0.0 };
         }
-        if rows.east.is_empty() {
+        if rows.inverse.is_empty() {
             continue;
+        }
+        for (inverse, &d) in rows.inverse[slots.clone()]
+            .iter_mut()
+            .zip(&rows.diagonal[slots.clone()])
+        {
+            *inverse = if d > 0.0 { 1.0 / d } else { 0.0 };
         }
         for (weight, value) in rows.east[slots.clone()].iter_mut().zip(cells(easts)) {
             *weight = value;

@@ -227,3 +227,39 @@ fn a_preconditioner_cycle_is_symmetric() {
         );
     }
 }
+
+#[test]
+fn the_pixels_inverse_diagonal_is_exactly_one_over_d() {
+    use super::kernels::Inverse;
+    for (width, height) in [(1, 1), (1, 7), (6, 1), (2, 5), (3, 3), (13, 9), (12, 10)] {
+        let hierarchy = hierarchy::<1>(width, height, 3);
+        let fine = &hierarchy.fine;
+        for y in 0..height {
+            for x in 0..width {
+                let (yp, colour) = (y + 1, (x + y) & 1);
+                let j = x / 2;
+                let Inverse::Pixels { diagonal, inner } = fine.inverse_row(yp, colour) else {
+                    panic!("the pixels store no inverse");
+                };
+                let (_, end) = fine.pixel_inverses(yp);
+                let at_end = fine.row_ends(yp, colour).contains(&Some(j));
+                let d = diagonal[1 + j];
+                let got = if d > 0.0 {
+                    if at_end {
+                        end
+                    } else {
+                        inner
+                    }
+                } else {
+                    0.0
+                };
+                let expected = if d > 0.0 { 1.0 / d } else { 0.0 };
+                assert_eq!(
+                    got.to_bits(),
+                    expected.to_bits(),
+                    "{width}x{height} ({x}, {y})"
+                );
+            }
+        }
+    }
+}
