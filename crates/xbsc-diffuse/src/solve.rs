@@ -17,6 +17,7 @@ use crate::parallel::threads;
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::simd::wide;
 use crate::DiffuseError;
+use std::borrow::Cow;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
@@ -86,7 +87,8 @@ pub fn solve_owned(
     validate(grid, &constraints, options, warm_start)?;
     let fixed_count = constraints.fixed_count();
     let (fixed, mut values) = constraints.into_parts();
-    let stats = solver.solve_values(&fixed, fixed_count, &mut values, options, warm_start)?;
+    let fixed = Cow::Owned(fixed);
+    let stats = solver.solve_values(fixed, fixed_count, &mut values, options, warm_start)?;
     Ok(solver.solution(values, stats))
 }
 
@@ -136,7 +138,7 @@ impl Solver {
         let mut values = Vec::new();
         try_copy(&mut values, constraints.values())?;
         let stats = self.solve_values(
-            constraints.fixed_mask(),
+            Cow::Borrowed(constraints.fixed_mask()),
             constraints.fixed_count(),
             &mut values,
             options,
@@ -156,11 +158,12 @@ impl Solver {
     }
 
     /// The solve of validated inputs: `fixed` the fixed-pixel flags (`fixed_count` of them
-    /// set), `values` the fixed values at the fixed pixels and 0 elsewhere, as
-    /// [`Constraints::values`] holds them, overwritten with the solution at the free pixels.
+    /// set; flags of its own are dropped once the hierarchy is built), `values` the fixed
+    /// values at the fixed pixels and 0 elsewhere, as [`Constraints::values`] holds them,
+    /// overwritten with the solution at the free pixels.
     fn solve_values(
         &mut self,
-        fixed: &[bool],
+        fixed: Cow<[bool]>,
         fixed_count: usize,
         values: &mut [f32],
         options: &SolveOptions,
@@ -169,11 +172,13 @@ impl Solver {
         let grid = self.grid;
         let channels = grid.channels();
         self.hierarchy
-            .build(grid.width() as usize, grid.height() as usize, fixed)?;
+            .build(grid.width() as usize, grid.height() as usize, &fixed)?;
         let free_pixels = grid.pixel_count() - fixed_count;
-        let b_norm = rhs_norms(grid, fixed, values)
+        let b_norm = rhs_norms(grid, &fixed, values)
             .into_iter()
             .fold(0.0f64, f64::max);
+        // The hierarchy holds what the channels need of the flags.
+        drop(fixed);
         let target = f64::from(options.tolerance) * b_norm;
         // As many channels at a time as there are threads, each with its own vectors.
         let at_once = threads().clamp(1, channels);
