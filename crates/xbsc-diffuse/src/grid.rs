@@ -2,10 +2,12 @@ use crate::DiffuseError;
 
 /// The largest number of pixels a grid may have: 8192 x 8192 = 2^26.
 ///
-/// A one-shot solve on one thread keeps about 65 bytes a pixel for RGB at its peak (the
-/// multigrid hierarchy, one channel's vectors, the constraints and the solution; see
-/// [`crate::Solver`]), so the largest grid needs about 4.4 GB; each further thread solving a
-/// channel of its own adds 19 bytes a pixel.
+/// A one-shot solve of RGB on one thread with [`crate::solve_owned`] keeps about 41 bytes a
+/// pixel at its peak (the values, which become the solution, 12; the multigrid hierarchy, 10;
+/// one channel's vectors, 19; see [`crate::Solver`]), so the largest grid needs about 2.8 GB;
+/// [`crate::solve`] keeps the constraints besides the solution, 13 bytes a pixel more (17 for
+/// constraints drawn from curves), and each further thread solving a channel of its own adds
+/// 19 bytes a pixel.
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// The size of a diffusion problem: `width` x `height` pixels, `channels` interleaved `f32`

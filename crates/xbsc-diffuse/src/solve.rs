@@ -21,8 +21,9 @@ use std::borrow::Cow;
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
-/// pixel count: about 36 bytes a pixel on one thread (the hierarchy, 17, and one channel's
-/// vectors, 19), 19 more for each further thread (see [`crate::MAX_PIXELS`]).
+/// pixel count: about 29 bytes a pixel on one thread (the hierarchy, 10: the pixels'
+/// diagonal, 4, and the coarse levels' planes; one channel's vectors, 19), 19 more for each
+/// further thread (see [`crate::MAX_PIXELS`]).
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,

@@ -58,8 +58,11 @@
 //! Every vector is 0 at the cells that are not unknowns (fixed pixels, coarse cells with no
 //! free child, padding, the unused end slot of a short colour row), which lets the finest level
 //! store no weights at all: between pixels the weight is 1, and the neighbours' sum is the
-//! plain sum of the four neighbours, masked at the fixed pixels. The coarse levels store their
-//! four weights per cell.
+//! plain sum of the four neighbours, masked at the fixed pixels. Nor does it store `1 / d`: an
+//! unknown pixel's `d` is the count of its neighbours inside the grid, the same along a row but
+//! at its two ends, so relaxation takes it from the row. The coarse levels store their four
+//! weights per cell and `1 / d`. A level keeps only these planes; coarsening reads the planes
+//! of the level above, row by row, in bands of rows on rayon's pool.
 //!
 //! The finest level's smoothing, residual and restriction run as one pass over the rows (a row
 //! is relaxed red, the row above it black, and so on for the second sweep, the row above those
