@@ -6,8 +6,9 @@
 //! pixels; [`solve`] fills every other pixel with the solution of the discrete Laplace equation
 //! (the 5-point stencil, zero flux through the image border), per colour channel, by conjugate
 //! gradients preconditioned with a multigrid W-cycle whose coarse levels keep the thin fixed
-//! curves (Galerkin coarsening, see [`Solver`]). A [`Solver`] keeps its buffers for repeated
-//! solves and takes a warm start; after an edit, a [`Resolver`] solves again only the
+//! curves (Galerkin coarsening, see [`Solver`]); [`solve_owned`] is the one-shot solve that
+//! writes the solution over the constraints' own values. A [`Solver`] keeps its buffers for
+//! repeated solves and takes a warm start; after an edit, a [`Resolver`] solves again only the
 //! free regions the edit touches. [`solve_direct`] solves the same system exactly (sparse
 //! Cholesky), the reference of the tests; [`Method::BiCgStab`] is the XBSC paper's method, a
 //! baseline for the benchmarks.

@@ -11,8 +11,8 @@ const BAND_ROWS: usize = 16;
 /// The finer level of a coarsening: what gives its stencil rows in x order.
 pub(super) enum Finer<'a> {
     /// The pixels, `fixed[y * width + x]` for a fixed pixel: their stencil rows are made as
-    /// they are needed ([`super::operator::pixel_row`]) and written into the planes of
-    /// `pixels` on the way.
+    /// they are needed ([`super::operator::pixel_row`]) and written into the diagonal plane
+    /// of `pixels` on the way (the pixels store nothing else).
     Pixels {
         fixed: &'a [bool],
         pixels: &'a mut Operator,
@@ -22,7 +22,7 @@ pub(super) enum Finer<'a> {
 }
 
 /// Fills the planes of `coarse` with the Galerkin operator of `finer` (see the module
-/// documentation of [`super`]), and at the pixels their own planes too. Every cell comes out
+/// documentation of [`super`]), and at the pixels their own diagonal too. Every cell comes out
 /// the same whatever the bands and the threads.
 pub(super) fn coarsen(finer: Finer, coarse: &mut Operator) {
     let coarse_layout = coarse.layout;
@@ -58,7 +58,7 @@ struct Band<'a> {
 
 /// The coarse rows in bands of [`BAND_ROWS`], each with the grid rows of the planes it
 /// writes: `2 span` slots a coarse row from padded row 1 on, and at the pixels `4 span` slots
-/// a coarse row of the fine planes (the last band's may end a row early, at an odd height).
+/// a coarse row of the fine diagonal (the last band's may end a row early, at an odd height).
 fn bands<'a>(
     coarse_layout: &Layout,
     coarse: &'a mut Operator,
