@@ -6,6 +6,9 @@ export default defineConfig({
   base: "./",
   server: { fs: { allow: [".."] } },
   build: { target: "es2022" },
+  // The diffused view's solver runs in a module worker (src/core/diffusionWorker.ts), which
+  // imports the core like the page does.
+  worker: { format: "es" },
   test: {
     include: ["test/**/*.test.ts"],
     environment: "node",

@@ -533,7 +533,7 @@ test("draw with the Pen tool: pen events with pressure and tilt make a stroke; u
   assert.deepEqual(ctx.errors, []);
 });
 
-test("measure frame times while dragging a control point of the eye example", async (ctx) => {
+test("measure frame times while dragging a control point of the eye example, and in the diffused view of the eye and the apple", async (ctx) => {
   const { page } = ctx;
   const names = await page.getByLabel("Example gallery").locator("option").allTextContents();
   const pick = names.find((n) => /eye/i.test(n)) ?? names.find((n) => /apple/i.test(n)) ?? names[1];
@@ -566,13 +566,68 @@ test("measure frame times while dragging a control point of the eye example", as
   assert.ok(times.length > 10);
   await page.keyboard.press("Control+z");
 
-  // The same drag in the diffused view: each frame re-solves warm-started within its budget.
+  await diffusedDrag(ctx, pick, from);
+
+  // The same in the diffused view of the apple.
+  const apple = names.find((n) => /apple/i.test(n));
+  assert.ok(apple, "the gallery has the apple");
+  await page.getByLabel("Example gallery").selectOption(apple);
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => /apple|body/i.test(s.id)));
+  await waitFrames(page);
+  const mid = await page.evaluate(() => {
+    const s = window.xbsc.editor.scene.strokes[0];
+    window.xbsc.editor.select([s.id]);
+    return s.points[Math.floor(s.points.length / 2)];
+  });
+  await diffusedDrag(ctx, apple, await screenOf(page, mid.x, mid.y));
+});
+
+/** Watch the page's long tasks (PerformanceObserver "longtask": 50 ms or more) from now on. */
+async function watchLongTasks(page) {
+  await page.evaluate(() => {
+    window.__longTaskObserver?.disconnect();
+    window.__longTasks = [];
+    window.__longTaskObserver = new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    });
+    window.__longTaskObserver.observe({ type: "longtask" });
+  });
+}
+
+/** The long tasks seen since `watchLongTasks`, as a phrase. */
+async function longTasks(page) {
+  const tasks = await page.evaluate(() => {
+    window.__longTaskObserver.disconnect();
+    return window.__longTasks;
+  });
+  return tasks.length ? `${Math.max(...tasks).toFixed(0)} ms (${tasks.length} tasks of 50 ms or more)` : "under 50 ms (no long task)";
+}
+
+/**
+ * Switch to the diffused view (timing its first and its full-resolution picture), then drag the
+ * point at `from` 30 steps: the frame times, the edit-to-picture latencies, the time from the
+ * pointer's release to the converged full-resolution picture, and the longest main-thread task.
+ */
+async function diffusedDrag(ctx, name, from) {
+  const { page } = ctx;
+  await page.evaluate(() => (window.xbsc.stage.pictureLog.length = 0));
+  const clicked = await page.evaluate(() => performance.now());
   await page.getByLabel("Diffused view").check();
-  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000, polling: "raf" });
+  const switched = await page.evaluate((clicked) => {
+    const log = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused");
+    const full = log.find((p) => p.scale === 1);
+    return { first: log[0].at - clicked, scale: log[0].scale, full: full.at - clicked, settled: performance.now() - clicked };
+  }, clicked);
+  console.log(`       switch to the diffused view of ${name}: first picture ${switched.first.toFixed(0)} ms (scale ${switched.scale.toFixed(2)}), full resolution ${switched.full.toFixed(0)} ms`);
   await page.evaluate(() => {
     window.xbsc.stage.frameTimes.length = 0;
     window.xbsc.stage.diffusionLatencies.length = 0;
+    window.xbsc.stage.pictureLog.length = 0;
+    window.__released = 0;
+    addEventListener("pointerup", () => (window.__released = performance.now()), { once: true, capture: true });
   });
+  await watchLongTasks(page);
   const started = Date.now();
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
@@ -583,20 +638,25 @@ test("measure frame times while dragging a control point of the eye example", as
   await page.mouse.up();
   const released = Date.now();
   const dragMs = released - started;
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000, polling: "raf" });
+  const settledMs = Date.now() - released;
   const diffused = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
   const d = (f) => diffused[Math.min(diffused.length - 1, Math.floor(f * diffused.length))].toFixed(1);
-  console.log(`       frame times dragging it in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
+  console.log(`       frame times dragging a point of ${name} in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
   const lat = (await page.evaluate(() => [...window.xbsc.stage.diffusionLatencies])).sort((a, b) => a - b);
   const l = (f) => lat[Math.min(lat.length - 1, Math.floor(f * lat.length))].toFixed(1);
   console.log(`       edit to its first diffused picture (${lat.length} edits, preview scale while dragging): median ${l(0.5)} ms, p95 ${l(0.95)} ms, max ${l(1)} ms`);
-  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
-  // The full-resolution picture follows once the pointer has rested (the stage waits for that
-  // before leaving the preview scale), so this includes the rest period.
-  console.log(`       last change to the full-resolution diffused picture: ${Date.now() - released} ms`);
-  await shot(ctx, "16-diffused-eye-after-drag");
+  // In the page: from the pointer's release to the last full-resolution picture on screen.
+  const fullAfterRelease = await page.evaluate(() => {
+    const full = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused" && p.scale === 1).at(-1);
+    return full.at - window.__released;
+  });
+  console.log(`       release to the full-resolution diffused picture: ${fullAfterRelease.toFixed(0)} ms in the page (${settledMs} ms seen by the test)`);
+  console.log(`       longest main-thread task during the diffused drag: ${await longTasks(page)}`);
+  await shot(ctx, `16-diffused-${name}-after-drag`);
   await page.getByLabel("Construction view").check();
   await page.keyboard.press("Control+z");
-});
+}
 
 const pressed = (page, name) => page.getByRole("button", { name, exact: true }).getAttribute("aria-pressed");
 const selection = (page) => page.evaluate(() => [...window.xbsc.editor.selection].sort());

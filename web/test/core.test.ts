@@ -246,14 +246,14 @@ describe("deformation and pictures", () => {
     try {
       expect([view.width, view.height, view.scale]).toEqual([700, 400, 1]);
       let steps = 0;
-      while (!view.step(50) && steps < 200) steps++;
+      while (!view.iterate(4) && steps < 200) steps++;
       expect(steps).toBeLessThan(200);
       const first = view.pixels().slice();
       const moved = straight(20);
       moved.strokes[0]!.points.forEach((p) => (p.y += 60));
       view.update(moved);
       steps = 0;
-      while (!view.step(50) && steps < 200) steps++;
+      while (!view.iterate(4) && steps < 200) steps++;
       expect(steps).toBeLessThan(200);
       const second = view.pixels();
       expect(second.length).toBe(first.length);
@@ -270,7 +270,7 @@ describe("deformation and pictures", () => {
     try {
       expect([view.width, view.height]).toEqual([210, 120]);
       expect(view.pixels().length).toBe(210 * 120 * 4);
-      view.step(50);
+      view.iterate(4);
       expect(view.pixels().length).toBe(210 * 120 * 4);
     } finally {
       view.free();

@@ -90,8 +90,12 @@ export interface Picture {
 export interface DiffusionView {
   /** Replace the scene; the solver keeps its current image as the starting guess. */
   update(scene: SceneDoc): void;
-  /** Run the solver for about `budgetMs`; true once converged. */
-  step(budgetMs: number): boolean;
+  /**
+   * Run at most `maxIterations` solver iterations (each a conjugate-gradient step preconditioned
+   * by one multigrid W-cycle) and compose the picture; true once converged. The first call after
+   * an update re-solves only the free regions the change touches, when the last solve converged.
+   */
+  iterate(maxIterations: number): boolean;
   /** RGBA pixels, width × height × 4. */
   pixels(): Uint8ClampedArray;
   readonly width: number;

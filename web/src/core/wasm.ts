@@ -171,9 +171,6 @@ export const wasmCore: Core = {
 
   diffusion(scene: SceneDoc, scale: number): DiffusionView {
     const session = call(() => new raw.DiffusionSession(json(scene), scale));
-    // Solver iterations per call (conjugate-gradient steps, each one multigrid W-cycle),
-    // adapted so that one call takes about the frame budget.
-    let maxIterations = 1;
     return {
       width: session.width(),
       height: session.height(),
@@ -181,15 +178,8 @@ export const wasmCore: Core = {
       update(next: SceneDoc) {
         call(() => session.update(json(next)));
       },
-      step(budgetMs: number): boolean {
-        const start = performance.now();
-        const converged = call(() => session.step(maxIterations));
-        const spent = performance.now() - start;
-        if (spent < budgetMs / 2 && maxIterations < 64) maxIterations *= 2;
-        else if (spent > budgetMs && maxIterations > 1) {
-          maxIterations = Math.max(1, Math.floor(maxIterations / 2));
-        }
-        return converged;
+      iterate(maxIterations: number): boolean {
+        return call(() => session.step(maxIterations));
       },
       pixels(): Uint8ClampedArray {
         return call(() => session.pixels());

@@ -6,7 +6,9 @@
  */
 import type { Editor, PointAttributes } from "../editor/editor";
 import type { PointDoc, SceneDoc, StrokeDoc } from "../doc/scene";
-import type { Core, DiffusionView } from "../core/types";
+import type { Core } from "../core/types";
+import type { DiffusionPicture } from "../core/diffusionSolver";
+import { DiffusionClient } from "./diffusionClient";
 import { GeometryCache } from "./geometryCache";
 import { pixelRect, regionScene, replacedStrokes, type Box } from "./regions";
 import { messageOf } from "../util/errors";
@@ -56,8 +58,6 @@ function polylinePath(points: Float64Array, into = new Path2D()): Path2D {
   return into;
 }
 
-/** Time budget of the diffusion solver per animation frame, ms. */
-const DIFFUSION_BUDGET_MS = 12;
 /**
  * While the user edits (a drag, or within `SETTLE_MS` of the last change) the flat and
  * diffused pictures are computed at a reduced scale of about this many output pixels, so they
@@ -98,9 +98,14 @@ export class Stage {
   private shownRevision = -1;
   private lastChange = 0;
   private settleTimer: ReturnType<typeof setTimeout> | null = null;
-  private diffusion: DiffusionView | null = null;
-  private diffusionScene: SceneDoc | null = null;
-  private diffusionConverged = false;
+  /**
+   * The diffused view's solver, in a Web Worker (so no solve blocks the page), made with the
+   * stage so that its core has loaded by the first switch to the view.
+   */
+  private readonly diffusion = new DiffusionClient<{ revision: number; changedAt: number }>();
+  /** The last diffused picture asked for, and the one on screen (with whether it converged). */
+  private diffusionAsked: { scene: SceneDoc; scale: number } | null = null;
+  private diffusionShown: { scene: SceneDoc; scale: number; converged: boolean } | null = null;
   /** The view last drawn, and the view whose first picture is still a preview (see `pictureScale`). */
   private lastView: string | null = null;
   private previewing: string | null = null;
@@ -122,6 +127,8 @@ export class Stage {
     this.picture = document.createElement("canvas");
     this.flatPicture = document.createElement("canvas");
     this.geometry = editor.geometry ?? new GeometryCache(core);
+    this.diffusion.onPicture = (picture, scene, note) => this.showDiffusion(picture, scene, note);
+    this.diffusion.onError = (message) => this.onError(message);
     editor.subscribe(() => {
       if (editor.revision !== this.lastRevision) {
         this.lastRevision = editor.revision;
@@ -148,10 +155,8 @@ export class Stage {
 
   /** Whether the diffused picture has converged, at full resolution, for the current scene. */
   get diffusionSettled(): boolean {
-    return (
-      this.editor.view !== "diffused" ||
-      (this.diffusionConverged && this.diffusionScene === this.editor.visibleScene && this.diffusion?.scale === 1)
-    );
+    const shown = this.diffusionShown;
+    return this.editor.view !== "diffused" || (shown !== null && shown.converged && shown.scene === this.editor.visibleScene && shown.scale === 1);
   }
 
   /**
@@ -170,7 +175,7 @@ export class Stage {
 
   /** Whether the diffused picture on screen was solved for the current scene (maybe not converged). */
   get diffusionCurrent(): boolean {
-    return this.editor.view === "diffused" && this.pictureMode === "diffused" && this.diffusionScene === this.editor.visibleScene;
+    return this.editor.view === "diffused" && this.pictureMode === "diffused" && this.diffusionShown?.scene === this.editor.visibleScene;
   }
 
   invalidate(): void {
@@ -192,13 +197,12 @@ export class Stage {
 
   private tick(): void {
     this.frame = 0;
-    let again = false;
     if (this.editor.view !== this.lastView) {
       this.lastView = this.editor.view;
       this.previewing = this.editor.view === "construction" ? null : this.editor.view;
     }
-    if (this.editor.view === "diffused") again = this.stepDiffusion();
-    if (this.dirty || again) {
+    if (this.editor.view === "diffused") this.requestDiffusion();
+    if (this.dirty) {
       const started = this.dirtySince;
       this.dirty = false;
       this.draw();
@@ -215,61 +219,43 @@ export class Stage {
       }
       this.dirtySince = 0;
     }
-    if (again) this.frame = requestAnimationFrame(() => this.tick());
   }
 
-  /** Advance the warm-started solver; true while it has more to do. */
-  private stepDiffusion(): boolean {
+  /** Ask the solver for the picture the diffused view needs now, unless it was asked for already. */
+  private requestDiffusion(): void {
     const scene = this.editor.visibleScene;
     const scale = this.pictureScale();
-    try {
-      const { width, height } = scene.canvas;
-      const fits =
-        this.diffusion !== null &&
-        this.diffusion.scale === scale &&
-        this.diffusion.width === Math.round(width * scale) &&
-        this.diffusion.height === Math.round(height * scale);
-      if (!fits) {
-        // A new size starts cold; the old picture stays on screen until the first step.
-        this.diffusion?.free();
-        this.diffusion = this.core.diffusion(scene, scale);
-        this.diffusionScene = scene;
-        this.diffusionConverged = false;
-      } else if (this.diffusionScene !== scene) {
-        this.diffusion?.update(scene);
-        this.diffusionScene = scene;
-        this.diffusionConverged = false;
-      }
-      const view = this.diffusion;
-      if (!view || this.diffusionConverged) return false;
-      const fresh = this.shownRevision !== this.editor.revision;
-      this.diffusionConverged = view.step(DIFFUSION_BUDGET_MS);
-      this.putPicture(view.pixels(), view.width, view.height);
-      this.logPicture("diffused", view.scale);
-      if (fresh) {
-        this.shownRevision = this.editor.revision;
-        this.diffusionLatencies.push(performance.now() - this.lastChange);
-        if (this.diffusionLatencies.length > 600) this.diffusionLatencies.shift();
-      }
-      this.pictureMode = "diffused";
-      if (this.previewing === "diffused" && (this.diffusionConverged || view.scale === 1)) {
-        // The preview after the switch has converged: the full resolution next.
-        this.previewing = null;
-        if (view.scale < 1) return true;
-      }
-      return !this.diffusionConverged;
-    } catch (e) {
-      this.onError(messageOf(e));
-      this.releaseDiffusion();
-      return false;
-    }
+    const asked = this.diffusionAsked;
+    if (asked && asked.scene === scene && asked.scale === scale) return;
+    const shown = this.diffusionShown;
+    // A converged full-resolution picture of this scene needs no preview.
+    if (shown && shown.scene === scene && shown.scale === 1 && shown.converged) return;
+    this.diffusionAsked = { scene, scale };
+    this.diffusion.request(scene, scale, { revision: this.editor.revision, changedAt: this.lastChange });
   }
 
-  /** Drop the solver (its memory is the canvas size times a few floats). */
+  /** A picture from the solver: on screen it goes, and the full resolution follows a preview. */
+  private showDiffusion(picture: DiffusionPicture, scene: SceneDoc, note: { revision: number; changedAt: number }): void {
+    if (this.editor.view !== "diffused") return;
+    this.putPicture(picture.pixels, picture.width, picture.height);
+    this.diffusionShown = { scene, scale: picture.scale, converged: picture.converged };
+    this.pictureMode = "diffused";
+    this.logPicture("diffused", picture.scale);
+    if (note.revision !== this.shownRevision) {
+      this.shownRevision = note.revision;
+      this.diffusionLatencies.push(performance.now() - note.changedAt);
+      if (this.diffusionLatencies.length > 600) this.diffusionLatencies.shift();
+    }
+    // The first picture after the switch is on screen: the full resolution next.
+    if (this.previewing === "diffused") this.previewing = null;
+    this.invalidate();
+  }
+
+  /** Drop the solver's sessions (their memory is the canvas size times a few floats). */
   releaseDiffusion(): void {
-    this.diffusion?.free();
-    this.diffusion = null;
-    this.diffusionScene = null;
+    this.diffusion.release();
+    this.diffusionAsked = null;
+    this.diffusionShown = null;
   }
 
   private logPicture(mode: "flat" | "diffused", scale: number): void {

@@ -1,0 +1,62 @@
+/**
+ * The diffused view's solves, one request at a time: the picture of a scene at a scale, solved
+ * to convergence. It keeps two warm solver sessions, one at full resolution and one at the
+ * preview scale the stage uses while the user drags, so that each scale's next solve starts
+ * from its own last solution: after a drag at the preview scale, the full-resolution solve
+ * re-solves only what the drag changed since the last full-resolution picture (see
+ * `Resolver` in crates/xbsc-diffuse), never from a cold start.
+ *
+ * The page runs this in a Web Worker (`diffusionWorker.ts`), so that no solve blocks it.
+ */
+import type { SceneDoc } from "../doc/scene";
+import type { Core, DiffusionView } from "./types";
+
+/** The solver's iterations per call (its own default limit, `SolveOptions::DEFAULT`). */
+const ITERATIONS_PER_CALL = 200;
+/** Calls before a solve that has not converged is given up (its last picture stays). */
+const MAX_CALLS = 5;
+
+export interface DiffusionPicture {
+  /** RGBA8, width × height × 4. */
+  pixels: Uint8ClampedArray;
+  width: number;
+  height: number;
+  scale: number;
+  /** Whether the solver reached its tolerance (false: given up after `MAX_CALLS` calls). */
+  converged: boolean;
+}
+
+export class DiffusionSolver {
+  /** By role: the full-resolution session and the preview one (any scale below 1). */
+  private readonly views = new Map<"full" | "preview", DiffusionView>();
+
+  constructor(private readonly core: Core) {}
+
+  /** The picture of `scene` at `scale`, solved from the last solution at that scale. */
+  solve(scene: SceneDoc, scale: number): DiffusionPicture {
+    const role = scale === 1 ? "full" : "preview";
+    const { width, height } = scene.canvas;
+    let view = this.views.get(role);
+    if (view && (view.scale !== scale || view.width !== Math.round(width * scale) || view.height !== Math.round(height * scale))) {
+      // Another size starts cold.
+      view.free();
+      view = undefined;
+      this.views.delete(role);
+    }
+    if (view) {
+      view.update(scene);
+    } else {
+      view = this.core.diffusion(scene, scale);
+      this.views.set(role, view);
+    }
+    let converged = false;
+    for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = view.iterate(ITERATIONS_PER_CALL);
+    return { pixels: view.pixels(), width: view.width, height: view.height, scale, converged };
+  }
+
+  /** Drop both sessions (their memory is the canvas size times a few floats each). */
+  free(): void {
+    for (const view of this.views.values()) view.free();
+    this.views.clear();
+  }
+}

@@ -1,0 +1,102 @@
+/**
+ * The diffused view's solver (`DiffusionSolver`, which the page runs in a Web Worker) against the
+ * real core: its warm, incremental solves after drags give the picture a cold render gives.
+ */
+import { readFileSync } from "node:fs";
+import { fileURLToPath } from "node:url";
+import { beforeAll, describe, expect, it } from "vitest";
+import { loadCore } from "../src/core/wasm";
+import type { Core } from "../src/core/types";
+import type { SceneDoc } from "../src/doc/scene";
+import { DiffusionSolver } from "../src/core/diffusionSolver";
+
+const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
+const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
+let core: Core;
+
+beforeAll(async () => {
+  core = await loadCore(readFileSync(wasmFile));
+});
+
+const example = (name: string): SceneDoc => core.normalizeScene(readFileSync(`${examplesDir}${name}.json`, "utf8"));
+
+/** The scene with the middle point of stroke `index` moved by (dx, dy), as a drag leaves it. */
+function dragged(scene: SceneDoc, index: number, dx: number, dy: number): SceneDoc {
+  const next = structuredClone(scene);
+  const stroke = next.strokes[index]!;
+  const point = stroke.points[Math.floor(stroke.points.length / 2)]!;
+  point.x += dx;
+  point.y += dy;
+  return next;
+}
+
+/**
+ * The largest difference of a channel between two RGBA8 pictures. The solver holds every pixel
+ * within 0.5/255 of the exact solution, cold or warm, so two solves of one scene round to values
+ * at most 1 apart.
+ */
+function largestDifference(a: Uint8ClampedArray, b: Uint8ClampedArray): number {
+  expect(a.length).toBe(b.length);
+  let most = 0;
+  for (let i = 0; i < a.length; i++) most = Math.max(most, Math.abs(a[i]! - b[i]!));
+  return most;
+}
+
+const cold = (scene: SceneDoc): Uint8ClampedArray => core.render(scene, "diffuse", 1).pixels;
+
+describe("the diffused view's solver", () => {
+  for (const name of ["eye", "apple"]) {
+    it(`${name}: two drags at the preview scale, each then at full resolution, then an undo, match cold renders`, () => {
+      const solver = new DiffusionSolver(core);
+      try {
+        const scene = example(name);
+        const preview = Math.sqrt((240 * 240) / (scene.canvas.width * scene.canvas.height));
+        const first = solver.solve(scene, 1);
+        expect(first.converged).toBe(true);
+        expect([first.width, first.height]).toEqual([scene.canvas.width, scene.canvas.height]);
+        // The first drag: previews while it moves, the full resolution once it ends.
+        const steps = [dragged(scene, 0, 6, -4), dragged(scene, 0, 12, -8), dragged(scene, 0, 20, -12)];
+        for (const step of steps) {
+          const p = solver.solve(step, preview);
+          expect(p.converged).toBe(true);
+          expect([p.width, p.height]).toEqual([Math.round(scene.canvas.width * preview), Math.round(scene.canvas.height * preview)]);
+        }
+        const once = steps[2]!;
+        const afterFirst = solver.solve(once, 1);
+        expect(afterFirst.converged).toBe(true);
+        expect(largestDifference(afterFirst.pixels, cold(once))).toBeLessThanOrEqual(1);
+        // The picture did change where the drag went.
+        expect(largestDifference(afterFirst.pixels, first.pixels)).toBeGreaterThan(16);
+        // A second drag, of another stroke, from there.
+        const twice = dragged(once, scene.strokes.length - 1, -15, 10);
+        solver.solve(twice, preview);
+        const afterSecond = solver.solve(twice, 1);
+        expect(afterSecond.converged).toBe(true);
+        expect(largestDifference(afterSecond.pixels, cold(twice))).toBeLessThanOrEqual(1);
+        // Undo both: back to the first picture, and to the cold render of the scene.
+        const undone = solver.solve(scene, 1);
+        expect(largestDifference(undone.pixels, cold(scene))).toBeLessThanOrEqual(1);
+        expect(largestDifference(undone.pixels, first.pixels)).toBeLessThanOrEqual(1);
+      } finally {
+        solver.free();
+      }
+    });
+  }
+
+  it("a new canvas size starts a session of that size; a scene that cannot be solved throws and the next one solves", () => {
+    const solver = new DiffusionSolver(core);
+    try {
+      const scene = example("eye");
+      solver.solve(scene, 0.25);
+      const wider = structuredClone(scene);
+      wider.canvas.width = 800;
+      const p = solver.solve(wider, 0.25);
+      expect([p.width, p.height]).toEqual([200, Math.round(scene.canvas.height * 0.25)]);
+      expect(p.pixels.length).toBe(p.width * p.height * 4);
+      expect(() => solver.solve(scene, Number.NaN)).toThrow(/scale/);
+      expect(solver.solve(scene, 1).converged).toBe(true);
+    } finally {
+      solver.free();
+    }
+  });
+});
