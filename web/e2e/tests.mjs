@@ -646,12 +646,17 @@ async function diffusedDrag(ctx, name, from) {
   const lat = (await page.evaluate(() => [...window.xbsc.stage.diffusionLatencies])).sort((a, b) => a - b);
   const l = (f) => lat[Math.min(lat.length - 1, Math.floor(f * lat.length))].toFixed(1);
   console.log(`       edit to its first diffused picture (${lat.length} edits, preview scale while dragging): median ${l(0.5)} ms, p95 ${l(0.95)} ms, max ${l(1)} ms`);
-  // In the page: from the pointer's release to the last full-resolution picture on screen.
-  const fullAfterRelease = await page.evaluate(() => {
-    const full = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused" && p.scale === 1).at(-1);
-    return full.at - window.__released;
+  // In the page: from the pointer's release to the first full-resolution picture on screen, and
+  // to the converged one (the last), with the worker's time on each.
+  const after = await page.evaluate(() => {
+    const full = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused" && p.scale === 1 && p.at >= window.__released);
+    const of = (p) => ({ at: p.at - window.__released, solveMs: p.solveMs ?? NaN });
+    return { first: of(full[0]), last: of(full.at(-1)) };
   });
-  console.log(`       release to the full-resolution diffused picture: ${fullAfterRelease.toFixed(0)} ms in the page (${settledMs} ms seen by the test)`);
+  const solving = (p) => (Number.isNaN(p.solveMs) ? "" : ` (the worker's solve ${p.solveMs.toFixed(0)} ms)`);
+  console.log(
+    `       release to the full-resolution diffused picture: first ${after.first.at.toFixed(0)} ms${solving(after.first)}, converged ${after.last.at.toFixed(0)} ms${solving(after.last)} in the page (${settledMs} ms seen by the test)`,
+  );
   console.log(`       longest main-thread task during the diffused drag: ${await longTasks(page)}`);
   await shot(ctx, `16-diffused-${name}-after-drag`);
   await page.getByLabel("Construction view").check();

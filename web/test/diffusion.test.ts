@@ -8,7 +8,7 @@ import { beforeAll, describe, expect, it } from "vitest";
 import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import type { SceneDoc } from "../src/doc/scene";
-import { DiffusionSolver } from "../src/core/diffusionSolver";
+import { DiffusionSolver, type DiffusionPicture } from "../src/core/diffusionSolver";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -62,9 +62,17 @@ describe("the diffused view's solver", () => {
           expect([p.width, p.height]).toEqual([Math.round(scene.canvas.width * preview), Math.round(scene.canvas.height * preview)]);
         }
         const once = steps[2]!;
-        const afterFirst = solver.solve(once, 1);
+        const early: DiffusionPicture[] = [];
+        const afterFirst = solver.solve(once, 1, (p) => early.push(p));
         expect(afterFirst.converged).toBe(true);
-        expect(largestDifference(afterFirst.pixels, cold(once))).toBeLessThanOrEqual(1);
+        const reference = cold(once);
+        expect(largestDifference(afterFirst.pixels, reference)).toBeLessThanOrEqual(1);
+        // The picture after the first iteration, shown while the solve goes on: full size, not
+        // converged, and already close to the converged one.
+        expect(early.length).toBe(1);
+        expect([early[0]!.width, early[0]!.height, early[0]!.converged]).toEqual([first.width, first.height, false]);
+        // (16/255 at most on the eye, 1/255 on the apple.)
+        expect(largestDifference(early[0]!.pixels, reference)).toBeLessThanOrEqual(24);
         // The picture did change where the drag went.
         expect(largestDifference(afterFirst.pixels, first.pixels)).toBeGreaterThan(16);
         // A second drag, of another stroke, from there.

@@ -13,6 +13,12 @@ import type { Core, DiffusionView } from "./types";
 
 /** The solver's iterations per call (its own default limit, `SolveOptions::DEFAULT`). */
 const ITERATIONS_PER_CALL = 200;
+/**
+ * Iterations before the first picture of a solve is shown: one gives a picture close to the
+ * converged one (the solver starts from the last solution, or from its coarse levels' nested
+ * start) at about a third of the cost; the converged one follows.
+ */
+const FIRST_ITERATIONS = 1;
 /** Calls before a solve that has not converged is given up (its last picture stays). */
 const MAX_CALLS = 5;
 
@@ -32,8 +38,11 @@ export class DiffusionSolver {
 
   constructor(private readonly core: Core) {}
 
-  /** The picture of `scene` at `scale`, solved from the last solution at that scale. */
-  solve(scene: SceneDoc, scale: number): DiffusionPicture {
+  /**
+   * The solve of `scene` at `scale`, from the last solution at that scale: its `first` picture
+   * after the first iteration, then (unless that one converged) the `rest`.
+   */
+  start(scene: SceneDoc, scale: number): DiffusionRun {
     const role = scale === 1 ? "full" : "preview";
     const { width, height } = scene.canvas;
     let view = this.views.get(role);
@@ -49,14 +58,47 @@ export class DiffusionSolver {
       view = this.core.diffusion(scene, scale);
       this.views.set(role, view);
     }
-    let converged = false;
-    for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = view.iterate(ITERATIONS_PER_CALL);
-    return { pixels: view.pixels(), width: view.width, height: view.height, scale, converged };
+    return new DiffusionRun(view, scale);
+  }
+
+  /**
+   * The whole solve of `scene` at `scale` (see `start`); `progress` gets the first picture when
+   * it has not converged.
+   */
+  solve(scene: SceneDoc, scale: number, progress: (picture: DiffusionPicture) => void = () => {}): DiffusionPicture {
+    const run = this.start(scene, scale);
+    const first = run.first();
+    if (first.converged) return first;
+    progress(first);
+    return run.rest();
   }
 
   /** Drop both sessions (their memory is the canvas size times a few floats each). */
   free(): void {
     for (const view of this.views.values()) view.free();
     this.views.clear();
+  }
+}
+
+/** One solve, in two parts (see `DiffusionSolver.start`); valid until its solver's next `start` or `free`. */
+export class DiffusionRun {
+  constructor(
+    private readonly view: DiffusionView,
+    private readonly scale: number,
+  ) {}
+
+  first(): DiffusionPicture {
+    return this.picture(this.view.iterate(FIRST_ITERATIONS));
+  }
+
+  rest(): DiffusionPicture {
+    let converged = false;
+    for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = this.view.iterate(ITERATIONS_PER_CALL);
+    return this.picture(converged);
+  }
+
+  private picture(converged: boolean): DiffusionPicture {
+    const { view } = this;
+    return { pixels: view.pixels(), width: view.width, height: view.height, scale: this.scale, converged };
   }
 }

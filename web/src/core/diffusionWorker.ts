@@ -1,43 +1,98 @@
 /**
  * The diffused view's solver off the page's thread: a Web Worker with its own instance of the
- * core, answering each `solve` request with its picture (`DiffusionSolver`). The page sends one
- * request at a time (`view/diffusionClient.ts`), so requests never queue up here.
+ * core, answering `solve` requests with pictures (`DiffusionSolver`): the picture after the
+ * first iteration, then, unless a newer request has come in meanwhile, the converged one. Only
+ * the newest request waiting is solved; the ones it replaced get no answer. So while the user
+ * drags, each new scene shows after one iteration, and once the pointer rests the solve of the
+ * last one runs to its end.
  */
 import { loadCore } from "./wasm";
-import { DiffusionSolver } from "./diffusionSolver";
+import { DiffusionSolver, type DiffusionPicture } from "./diffusionSolver";
 import type { SceneDoc } from "../doc/scene";
 
 export type DiffusionRequest = { type: "solve"; id: number; scene: SceneDoc; scale: number } | { type: "free" };
 
 export type DiffusionReply =
-  | { type: "picture"; id: number; pixels: Uint8ClampedArray; width: number; height: number; scale: number; converged: boolean }
+  /** `final`: the last picture of request `id` (converged, or given up). */
+  | { type: "picture"; id: number; pixels: Uint8ClampedArray; width: number; height: number; scale: number; converged: boolean; final: boolean; solveMs: number }
+  /** Request `id` was left after its first picture for a newer one. */
+  | { type: "dropped"; id: number }
   | { type: "error"; id: number; message: string };
 
+type Solve = Extract<DiffusionRequest, { type: "solve" }>;
+
 const solver = loadCore().then((core) => new DiffusionSolver(core));
-// In order: each message waits for the one before (and the first for the core to load; a core
-// that fails to load is reported to each request by `handle`).
-let queue: Promise<unknown> = solver.catch(() => undefined);
+/** The newest request not yet started; a `free` bumps the generation, which ends a solve. */
+let waiting: Solve | null = null;
+let generation = 0;
+let pumping = false;
 
 self.onmessage = (event: MessageEvent<DiffusionRequest>) => {
   const request = event.data;
-  queue = queue.then(() => handle(request));
+  if (request.type === "free") {
+    waiting = null;
+    generation++;
+    // Between two parts of a solve at most (messages come in while this thread yields).
+    void solver.then((s) => s.free(), () => {});
+    return;
+  }
+  waiting = request;
+  void pump();
 };
 
-async function handle(request: DiffusionRequest): Promise<void> {
-  let s: DiffusionSolver;
+/** Let the messages that came in meanwhile be handled. */
+const yieldToMessages = (() => {
+  const channel = new MessageChannel();
+  let resume: (() => void) | null = null;
+  channel.port1.onmessage = () => resume?.();
+  return () =>
+    new Promise<void>((done) => {
+      resume = done;
+      channel.port2.postMessage(null);
+    });
+})();
+
+async function pump(): Promise<void> {
+  if (pumping) return;
+  pumping = true;
   try {
-    s = await solver;
-  } catch (e) {
-    if (request.type === "solve") reply({ type: "error", id: request.id, message: `The WebAssembly core failed to load in the solver's worker: ${String(e)}` });
-    return;
+    let s: DiffusionSolver;
+    try {
+      s = await solver;
+    } catch (e) {
+      if (waiting) reply({ type: "error", id: waiting.id, message: `The WebAssembly core failed to load in the solver's worker: ${String(e)}` });
+      waiting = null;
+      return;
+    }
+    while (waiting) {
+      const request = waiting;
+      waiting = null;
+      await solve(s, request);
+      await yieldToMessages();
+    }
+  } finally {
+    pumping = false;
   }
-  if (request.type === "free") {
-    s.free();
-    return;
-  }
+}
+
+async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
+  const started = performance.now();
+  const at = generation;
+  // With the time the worker spent on the request so far (for the e2e measurement).
+  const send = (picture: DiffusionPicture, final: boolean) =>
+    reply({ type: "picture", id: request.id, final, solveMs: performance.now() - started, ...picture }, [picture.pixels.buffer as ArrayBuffer]);
   try {
-    const picture = s.solve(request.scene, request.scale);
-    reply({ type: "picture", id: request.id, ...picture }, [picture.pixels.buffer as ArrayBuffer]);
+    const run = s.start(request.scene, request.scale);
+    const first = run.first();
+    send(first, first.converged);
+    if (first.converged) return;
+    await yieldToMessages();
+    if (generation !== at) return;
+    if (waiting) {
+      reply({ type: "dropped", id: request.id });
+      return;
+    }
+    send(run.rest(), true);
   } catch (e) {
     // A failed solve may leave a session half-updated: the next request starts afresh.
     s.free();

@@ -1,28 +1,22 @@
 /**
- * The page's side of the diffused view's solver (`core/diffusionWorker.ts`): one request in the
- * worker at a time, and while it runs only the newest next one waits (a drag's intermediate
- * scenes are skipped, never queued). Each picture comes back with the scene it shows and the
- * caller's note of the request.
+ * The page's side of the diffused view's solver (`core/diffusionWorker.ts`): each request goes to
+ * the worker at once, which solves only the newest one waiting (a drag's intermediate scenes
+ * are skipped). Each picture comes back with the scene it shows and the caller's note of the
+ * request.
  */
 import type { SceneDoc } from "../doc/scene";
-import type { DiffusionPicture } from "../core/diffusionSolver";
 import type { DiffusionReply, DiffusionRequest } from "../core/diffusionWorker";
 
-interface Asked<T> {
-  scene: SceneDoc;
-  scale: number;
-  note: T;
-}
+export type DiffusionPictureReply = Extract<DiffusionReply, { type: "picture" }>;
 
 export class DiffusionClient<T> {
   private readonly worker: Worker;
   private nextId = 1;
-  /** The request the worker is solving (by id), and the one waiting for it. */
-  private running: (Asked<T> & { id: number }) | null = null;
-  private waiting: Asked<T> | null = null;
+  /** The requests that may still be answered, by id. */
+  private readonly asked = new Map<number, { scene: SceneDoc; note: T }>();
   /** Whether the worker may hold sessions (`release` frees them). */
   private holding = false;
-  onPicture: (picture: DiffusionPicture, scene: SceneDoc, note: T) => void = () => {};
+  onPicture: (picture: DiffusionPictureReply, scene: SceneDoc, note: T) => void = () => {};
   onError: (message: string) => void = () => {};
 
   constructor() {
@@ -31,40 +25,30 @@ export class DiffusionClient<T> {
     this.worker.onerror = (event) => this.onError(`The diffusion solver's worker failed: ${event.message}`);
   }
 
-  /** Ask for the picture of `scene` at `scale`; it replaces a request still waiting. */
+  /** Ask for the picture of `scene` at `scale`; it replaces every earlier request not yet started. */
   request(scene: SceneDoc, scale: number, note: T): void {
-    this.waiting = { scene, scale, note };
+    const id = this.nextId++;
+    this.asked.set(id, { scene, note });
     this.holding = true;
-    this.send();
+    this.post({ type: "solve", id, scene, scale });
   }
 
-  /** Forget the waiting request and the running one's answer, and free the worker's sessions. */
+  /** Forget every request (their answers are dropped) and free the worker's sessions. */
   release(): void {
     if (!this.holding) return;
     this.holding = false;
-    this.waiting = null;
-    // A reply to the running request is dropped (its id no longer matches).
-    if (this.running) this.running.id = 0;
+    this.asked.clear();
     this.post({ type: "free" });
   }
 
-  private send(): void {
-    if (this.running || !this.waiting) return;
-    const asked = this.waiting;
-    this.waiting = null;
-    const id = this.nextId++;
-    this.running = { ...asked, id };
-    this.post({ type: "solve", id, scene: asked.scene, scale: asked.scale });
-  }
-
   private received(reply: DiffusionReply): void {
-    const running = this.running;
-    this.running = null;
-    if (running && running.id === reply.id) {
-      if (reply.type === "picture") this.onPicture(reply, running.scene, running.note);
-      else this.onError(reply.message);
-    }
-    this.send();
+    const asked = this.asked.get(reply.id);
+    if (!asked) return;
+    // The worker answers in the order of the requests: the earlier ones will not be.
+    for (const id of this.asked.keys()) if (id < reply.id) this.asked.delete(id);
+    if (reply.type === "picture") this.onPicture(reply, asked.scene, asked.note);
+    if (reply.type === "error") this.onError(reply.message);
+    if (reply.type !== "picture" || reply.final) this.asked.delete(reply.id);
   }
 
   private post(message: DiffusionRequest): void {

@@ -7,8 +7,7 @@
 import type { Editor, PointAttributes } from "../editor/editor";
 import type { PointDoc, SceneDoc, StrokeDoc } from "../doc/scene";
 import type { Core } from "../core/types";
-import type { DiffusionPicture } from "../core/diffusionSolver";
-import { DiffusionClient } from "./diffusionClient";
+import { DiffusionClient, type DiffusionPictureReply } from "./diffusionClient";
 import { GeometryCache } from "./geometryCache";
 import { pixelRect, regionScene, replacedStrokes, type Box } from "./regions";
 import { messageOf } from "../util/errors";
@@ -75,7 +74,7 @@ export class Stage {
   /** For each edit the diffused view showed: ms from the edit to its first diffused picture. */
   readonly diffusionLatencies: number[] = [];
   /** When each flat or diffused picture went on screen, and at what scale (the e2e measurement). */
-  readonly pictureLog: Array<{ mode: "flat" | "diffused"; scale: number; at: number }> = [];
+  readonly pictureLog: Array<{ mode: "flat" | "diffused"; scale: number; at: number; solveMs?: number }> = [];
 
   private readonly ctx: CanvasRenderingContext2D;
   private readonly paths = new WeakMap<StrokeDoc, StrokePaths | null>();
@@ -235,12 +234,12 @@ export class Stage {
   }
 
   /** A picture from the solver: on screen it goes, and the full resolution follows a preview. */
-  private showDiffusion(picture: DiffusionPicture, scene: SceneDoc, note: { revision: number; changedAt: number }): void {
+  private showDiffusion(picture: DiffusionPictureReply, scene: SceneDoc, note: { revision: number; changedAt: number }): void {
     if (this.editor.view !== "diffused") return;
     this.putPicture(picture.pixels, picture.width, picture.height);
     this.diffusionShown = { scene, scale: picture.scale, converged: picture.converged };
     this.pictureMode = "diffused";
-    this.logPicture("diffused", picture.scale);
+    this.logPicture("diffused", picture.scale, picture.solveMs);
     if (note.revision !== this.shownRevision) {
       this.shownRevision = note.revision;
       this.diffusionLatencies.push(performance.now() - note.changedAt);
@@ -258,8 +257,8 @@ export class Stage {
     this.diffusionShown = null;
   }
 
-  private logPicture(mode: "flat" | "diffused", scale: number): void {
-    this.pictureLog.push({ mode, scale, at: performance.now() });
+  private logPicture(mode: "flat" | "diffused", scale: number, solveMs?: number): void {
+    this.pictureLog.push({ mode, scale, at: performance.now(), ...(solveMs === undefined ? {} : { solveMs }) });
     if (this.pictureLog.length > 600) this.pictureLog.shift();
   }
 
