@@ -617,9 +617,13 @@ async function diffusedDrag(ctx, name, from) {
   const switched = await page.evaluate((clicked) => {
     const log = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused");
     const full = log.find((p) => p.scale === 1);
-    return { first: log[0].at - clicked, scale: log[0].scale, full: full.at - clicked, settled: performance.now() - clicked };
+    const converged = log.at(-1);
+    return { first: log[0].at - clicked, scale: log[0].scale, solveMs: log[0].solveMs, full: full.at - clicked, converged: converged.at - clicked };
   }, clicked);
-  console.log(`       switch to the diffused view of ${name}: first picture ${switched.first.toFixed(0)} ms (scale ${switched.scale.toFixed(2)}), full resolution ${switched.full.toFixed(0)} ms`);
+  const worker = switched.solveMs === undefined ? "" : ` (the worker's solve ${switched.solveMs.toFixed(0)} ms)`;
+  console.log(
+    `       switch to the diffused view of ${name}: first picture ${switched.first.toFixed(0)} ms${worker} (scale ${switched.scale.toFixed(2)}), full resolution ${switched.full.toFixed(0)} ms, converged ${switched.converged.toFixed(0)} ms`,
+  );
   await page.evaluate(() => {
     window.xbsc.stage.frameTimes.length = 0;
     window.xbsc.stage.diffusionLatencies.length = 0;

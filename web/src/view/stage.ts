@@ -223,14 +223,22 @@ export class Stage {
   /** Ask the solver for the picture the diffused view needs now, unless it was asked for already. */
   private requestDiffusion(): void {
     const scene = this.editor.visibleScene;
-    const scale = this.pictureScale();
+    let scale = this.pictureScale();
+    const note = { revision: this.editor.revision, changedAt: this.lastChange };
+    if (this.previewing === "diffused") {
+      // The switch to the view: the preview first and the full resolution right behind it (the
+      // worker leaves the preview after its first picture for the newer request).
+      this.previewing = null;
+      if (scale < 1) this.diffusion.request(scene, scale, note);
+      scale = 1;
+    }
     const asked = this.diffusionAsked;
     if (asked && asked.scene === scene && asked.scale === scale) return;
     const shown = this.diffusionShown;
     // A converged full-resolution picture of this scene needs no preview.
     if (shown && shown.scene === scene && shown.scale === 1 && shown.converged) return;
     this.diffusionAsked = { scene, scale };
-    this.diffusion.request(scene, scale, { revision: this.editor.revision, changedAt: this.lastChange });
+    this.diffusion.request(scene, scale, note);
   }
 
   /** A picture from the solver: on screen it goes, and the full resolution follows a preview. */
@@ -245,8 +253,6 @@ export class Stage {
       this.diffusionLatencies.push(performance.now() - note.changedAt);
       if (this.diffusionLatencies.length > 600) this.diffusionLatencies.shift();
     }
-    // The first picture after the switch is on screen: the full resolution next.
-    if (this.previewing === "diffused") this.previewing = null;
     this.invalidate();
   }
 
