@@ -102,6 +102,11 @@ impl Coverage {
         Some((x0 + self.x0, y0 + self.y0, x1 + self.x0, y1 + self.y0))
     }
 
+    /// The bytes it holds (one a pixel of its rectangle).
+    pub fn byte_len(&self) -> usize {
+        self.mask.data().len()
+    }
+
     /// The coverage (0–255) of output pixel `(x, y)`; zero outside the rectangle.
     pub fn get(&self, x: usize, y: usize) -> u8 {
         let (width, height) = (self.mask.width() as usize, self.mask.height() as usize);

@@ -29,9 +29,11 @@
 
 use crate::compose::{coverage_mask, Composition, Coverage};
 use crate::image::try_filled;
-use crate::layers::{geometry_options, region_polygons, stroke_layers};
+use crate::layers::{drawn_strokes, geometry_options, region_polygons};
 use crate::{Image, RenderError, RenderOptions, Viewport};
-use xbsc::{DiffusionExtent, Scene};
+use std::collections::HashMap;
+use std::sync::Arc;
+use xbsc::{DiffusionExtent, GeometryOptions, Scene, Stroke, StrokeGeometry};
 use xbsc_diffuse::{Constraints, Resolver, Solution, SolveStats};
 
 /// How much larger than the picture the solved domain may be, in pixels: the domain grows to
@@ -100,7 +102,10 @@ impl Domain {
     /// allows: beyond it every side's growth is cut in the same proportion. A stroke wholly
     /// outside the picture grows nothing (as before, it is clipped away), so one parked off
     /// the canvas does not slow every solve down.
-    fn covering(viewport: &Viewport, outlines: &[Vec<(f64, f64)>]) -> Domain {
+    fn covering<'a>(
+        viewport: &Viewport,
+        outlines: impl IntoIterator<Item = &'a [(f64, f64)]>,
+    ) -> Domain {
         let (w, h) = (f64::from(viewport.width), f64::from(viewport.height));
         let margin = 2.0 * xbsc_diffuse::BAND_HALF_WIDTH + 2.0;
         let (mut min_x, mut min_y, mut max_x, mut max_y) = (0.0f64, 0.0f64, w, h);
@@ -293,28 +298,42 @@ impl DiffusionProblem {
         options: &RenderOptions,
         admit: impl FnOnce(DomainSize) -> Result<(), String>,
     ) -> Result<DiffusionProblem, RenderError> {
+        DiffusionProblem::build(scene, options, admit, None)
+    }
+
+    /// [`DiffusionProblem::new`], rasterising again only the strokes that differ from those
+    /// `rasters` holds (from the problem built before), and keeping the new ones there.
+    fn new_from(
+        scene: &Scene,
+        options: &RenderOptions,
+        rasters: &mut StrokeRasters,
+    ) -> Result<DiffusionProblem, RenderError> {
+        DiffusionProblem::build(scene, options, |_| Ok(()), Some(rasters))
+    }
+
+    fn build(
+        scene: &Scene,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+        kept: Option<&mut StrokeRasters>,
+    ) -> Result<DiffusionProblem, RenderError> {
         options.check()?;
         let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
         let channels = if has_translucent_color(scene) { 4 } else { 3 };
         let pixel_count = viewport.width as usize * viewport.height as usize;
         let mut coverage = try_filled(pixel_count, 0.0f32, "the coverage raster")?;
-        let scale = viewport.scale;
         let width = viewport.width as usize;
         let mut edges = (scene.canvas.diffusion == DiffusionExtent::Canvas)
             .then(|| EdgeCoverage::new(width, viewport.height as usize))
             .transpose()?;
-        let layers = stroke_layers(scene, &geometry_options(&viewport, options.tolerance));
-        let outlines: Vec<Vec<(f64, f64)>> = layers
-            .iter()
-            .map(|(_, geometry)| {
-                let vertices = &geometry.outline.vertices;
-                vertices
-                    .iter()
-                    .map(|v| (v.position.x * scale, v.position.y * scale))
-                    .collect()
-            })
-            .collect();
-        let domain = Domain::covering(&viewport, &outlines);
+        let geometry = geometry_options(&viewport, options.tolerance);
+        let rasters = match kept {
+            Some(kept) => kept.rasters(scene, &geometry, &viewport, options.tolerance)?,
+            None => drawn_strokes(scene)
+                .map(|stroke| Arc::new(StrokeRaster::new(stroke, &geometry, &viewport)))
+                .collect(),
+        };
+        let domain = Domain::covering(&viewport, rasters.iter().map(|r| &r.outline[..]));
         admit(DomainSize {
             width: domain.width,
             height: domain.height,
@@ -323,10 +342,19 @@ impl DiffusionProblem {
         .map_err(RenderError::Memory)?;
         let mut constraints = Constraints::new(domain.width, domain.height, channels)?;
         let offset = (f64::from(domain.left), f64::from(domain.top));
-        for (number, ((_, geometry), outline)) in layers.into_iter().zip(&outlines).enumerate() {
-            if let Some(stroke_coverage) = coverage_mask(&region_polygons(&geometry), &viewport)? {
+        for (number, raster) in rasters.iter().enumerate() {
+            // A kept coverage, or one made for this problem alone (see `MAX_KEPT_COVERAGE`).
+            let made;
+            let stroke_coverage = match &raster.coverage {
+                Some(kept) => kept.as_ref(),
+                None => {
+                    made = coverage_mask(&raster.region, &viewport)?;
+                    made.as_ref()
+                }
+            };
+            if let Some(stroke_coverage) = stroke_coverage {
                 if let Some(edges) = &mut edges {
-                    edges.add_stroke(number as u32, &stroke_coverage);
+                    edges.add_stroke(number as u32, stroke_coverage);
                 }
                 for (index, c) in stroke_coverage.covered(width) {
                     let total = &mut coverage[index];
@@ -341,20 +369,12 @@ impl DiffusionProblem {
                     *total = 1.0 - (1.0 - *total) * (1.0 - c);
                 }
             }
-            let vertices = &geometry.outline.vertices;
-            let points: Vec<(f64, f64)> = outline
+            let points: Vec<(f64, f64)> = raster
+                .outline
                 .iter()
                 .map(|&(x, y)| (x + offset.0, y + offset.1))
                 .collect();
-            let right: Vec<Option<[f32; 4]>> = vertices
-                .iter()
-                .map(|v| Some(v.inner.map(|c| c as f32)))
-                .collect();
-            let left: Vec<Option<[f32; 4]>> = vertices
-                .iter()
-                .map(|v| v.outer.map(|o| o.map(|c| c as f32)))
-                .collect();
-            constraints.draw_polyline(&points, &left, &right, true);
+            constraints.draw_polyline(&points, &raster.left, &raster.right, true);
         }
         Ok(DiffusionProblem {
             viewport,
@@ -463,6 +483,106 @@ impl DiffusionProblem {
     }
 }
 
+/// What one stroke adds to a diffusion problem, made from the stroke and the output size alone:
+/// its closed outline with each vertex's colours, its painted region and maybe its coverage.
+struct StrokeRaster {
+    /// The outline's vertices in output pixels (before the domain's offset), walked with the
+    /// stroke's interior on the right.
+    outline: Vec<(f64, f64)>,
+    /// Each vertex's colours: the inner one on the right, the outer one on the left (`None`:
+    /// free).
+    right: Vec<Option<[f32; 4]>>,
+    left: Vec<Option<[f32; 4]>>,
+    /// The painted region's polygons, canvas coordinates.
+    region: Vec<Vec<[f64; 2]>>,
+    /// Its coverage when kept for the next problem (`None`: made for each problem, then
+    /// dropped, as a one-shot render does); `Some(None)` covers no pixel.
+    coverage: Option<Option<Coverage>>,
+}
+
+impl StrokeRaster {
+    fn new(stroke: &Stroke, geometry: &GeometryOptions, viewport: &Viewport) -> StrokeRaster {
+        let geometry = StrokeGeometry::new(stroke, geometry);
+        let scale = viewport.scale;
+        let vertices = &geometry.outline.vertices;
+        StrokeRaster {
+            outline: vertices
+                .iter()
+                .map(|v| (v.position.x * scale, v.position.y * scale))
+                .collect(),
+            right: vertices
+                .iter()
+                .map(|v| Some(v.inner.map(|c| c as f32)))
+                .collect(),
+            left: vertices
+                .iter()
+                .map(|v| v.outer.map(|o| o.map(|c| c as f32)))
+                .collect(),
+            region: region_polygons(&geometry),
+            coverage: None,
+        }
+    }
+}
+
+/// The coverage masks a [`DiffusionSession`] keeps between problems, in bytes per picture
+/// pixel at most: beyond it (strokes many times the picture's size in all) the remaining
+/// strokes' coverage is made again for each problem, so the memory kept stays a small multiple
+/// of the picture's.
+const MAX_KEPT_COVERAGE: usize = 32;
+
+/// The [`StrokeRaster`]s of the problem a session built last, by stroke id, each with the
+/// stroke it was made from: a stroke equal to its record is not rasterised again, so an edit of
+/// one stroke of many rebuilds that stroke's geometry and coverage alone.
+#[derive(Default)]
+struct StrokeRasters {
+    /// The picture size and the tolerance they were made at.
+    made_for: Option<(Viewport, f64)>,
+    by_id: HashMap<String, (Stroke, Arc<StrokeRaster>)>,
+}
+
+impl StrokeRasters {
+    /// The rasters of `scene`'s drawn strokes, in drawing order: the kept ones where the stroke
+    /// is unchanged, new ones (kept for the next call) elsewhere. Strokes no longer in the
+    /// scene are forgotten.
+    fn rasters(
+        &mut self,
+        scene: &Scene,
+        geometry: &GeometryOptions,
+        viewport: &Viewport,
+        tolerance: f64,
+    ) -> Result<Vec<Arc<StrokeRaster>>, RenderError> {
+        if self.made_for != Some((*viewport, tolerance)) {
+            self.by_id.clear();
+            self.made_for = Some((*viewport, tolerance));
+        }
+        let budget = MAX_KEPT_COVERAGE * viewport.width as usize * viewport.height as usize;
+        let mut kept_bytes = 0;
+        let mut previous = std::mem::take(&mut self.by_id);
+        let mut rasters = Vec::new();
+        for stroke in drawn_strokes(scene) {
+            let raster = match previous.remove(&stroke.id) {
+                Some((was, raster)) if was == *stroke => raster,
+                _ => {
+                    let mut raster = StrokeRaster::new(stroke, geometry, viewport);
+                    let coverage = coverage_mask(&raster.region, viewport)?;
+                    let bytes = coverage.as_ref().map_or(0, Coverage::byte_len);
+                    if kept_bytes + bytes <= budget {
+                        raster.coverage = Some(coverage);
+                    }
+                    Arc::new(raster)
+                }
+            };
+            if let Some(Some(coverage)) = &raster.coverage {
+                kept_bytes += coverage.byte_len();
+            }
+            self.by_id
+                .insert(stroke.id.clone(), (stroke.clone(), Arc::clone(&raster)));
+            rasters.push(raster);
+        }
+        Ok(rasters)
+    }
+}
+
 /// Whether any colour the constraints would carry has alpha below 255.
 fn has_translucent_color(scene: &Scene) -> bool {
     scene.strokes.iter().flat_map(|s| &s.points).any(|p| {
@@ -479,11 +599,25 @@ fn has_translucent_color(scene: &Scene) -> bool {
 #[derive(Default)]
 pub struct DiffusionSession {
     resolver: Option<Resolver>,
+    /// The strokes of the last problem built, rasterised ([`DiffusionSession::problem`]).
+    rasters: StrokeRasters,
 }
 
 impl DiffusionSession {
     pub fn new() -> DiffusionSession {
         DiffusionSession::default()
+    }
+
+    /// The diffusion problem of `scene` ([`DiffusionProblem::new`]), rasterising again only the
+    /// strokes that changed since the last problem this session built: the others' outlines,
+    /// colours and coverage are kept (the coverage up to [`MAX_KEPT_COVERAGE`] bytes a
+    /// picture pixel).
+    pub fn problem(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<DiffusionProblem, RenderError> {
+        DiffusionProblem::new_from(scene, options, &mut self.rasters)
     }
 
     /// Forgets the previous solution (the next solve starts cold).
@@ -534,7 +668,7 @@ impl DiffusionSession {
         scene: &Scene,
         options: &RenderOptions,
     ) -> Result<(Image, DiffusionReport), RenderError> {
-        let problem = DiffusionProblem::new(scene, options)?;
+        let problem = self.problem(scene, options)?;
         let solution = self.solve(&problem, options)?;
         problem.finish(solution)
     }

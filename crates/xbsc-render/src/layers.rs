@@ -41,19 +41,22 @@ pub fn geometry_options(viewport: &Viewport, tolerance_px: f64) -> GeometryOptio
     GeometryOptions::tolerance(viewport.canvas_tolerance(tolerance_px))
 }
 
-/// Each stroke in drawing order with its geometry; hidden strokes are not drawn (their markings
-/// are, unless hidden too: `docs/FORMAT.md`).
+/// The strokes that are drawn, in drawing order: hidden strokes are not (their markings are,
+/// unless hidden too: `docs/FORMAT.md`).
+pub fn drawn_strokes(scene: &Scene) -> impl Iterator<Item = &Stroke> {
+    drawing_order(scene)
+        .into_iter()
+        .map(|index| &scene.strokes[index])
+        .filter(|stroke| !stroke.hidden)
+}
+
+/// Each stroke drawn ([`drawn_strokes`]) with its geometry.
 pub fn stroke_layers<'a>(
     scene: &'a Scene,
     options: &GeometryOptions,
 ) -> Vec<(&'a Stroke, StrokeGeometry)> {
-    drawing_order(scene)
-        .into_iter()
-        .filter(|&index| !scene.strokes[index].hidden)
-        .map(|index| {
-            let stroke = &scene.strokes[index];
-            (stroke, StrokeGeometry::new(stroke, options))
-        })
+    drawn_strokes(scene)
+        .map(|stroke| (stroke, StrokeGeometry::new(stroke, options)))
         .collect()
 }
 

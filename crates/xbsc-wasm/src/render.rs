@@ -100,8 +100,12 @@ impl DiffusionSession {
         }
         let options = self.options;
         if self.problem.is_none() {
-            self.problem =
-                Some(DiffusionProblem::new(&self.scene, &options).map_err(render_error)?);
+            // Only the strokes changed since the last problem are rasterised again.
+            self.problem = Some(
+                self.session
+                    .problem(&self.scene, &options)
+                    .map_err(render_error)?,
+            );
         }
         let Some(problem) = self.problem.as_ref() else {
             return Err(JsError::new("the diffusion problem could not be built"));

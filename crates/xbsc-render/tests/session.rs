@@ -1,0 +1,136 @@
+//! A [`DiffusionSession`] rasterises again only the strokes an edit changed: the problem it
+//! builds after any edit is the one a fresh build gives, constraints and picture alike.
+
+use std::path::Path;
+use xbsc::Scene;
+use xbsc_render::{DiffusionProblem, DiffusionSession, Image, RenderOptions};
+
+fn example(name: &str) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(format!("{name}.json"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    Scene::from_json_str(&text).unwrap()
+}
+
+/// The constraint image and the picture composed from one solution, for `problem`.
+fn outputs(problem: &DiffusionProblem, solved_by: &DiffusionProblem) -> (Image, Image) {
+    let solution = solved_by.solve(&RenderOptions::DEFAULT).unwrap();
+    (
+        problem.constraint_image().unwrap(),
+        problem.compose(solution.as_ref()).unwrap(),
+    )
+}
+
+/// `scene` through `session` and built afresh give the same problem.
+fn assert_same(session: &mut DiffusionSession, scene: &Scene, options: &RenderOptions, what: &str) {
+    let kept = session.problem(scene, options).unwrap();
+    let fresh = DiffusionProblem::new(scene, options).unwrap();
+    assert_eq!(kept.viewport(), fresh.viewport(), "{what}: the viewport");
+    let (kept_constraints, kept_picture) = outputs(&kept, &fresh);
+    let (fresh_constraints, fresh_picture) = outputs(&fresh, &fresh);
+    assert!(
+        kept_constraints == fresh_constraints,
+        "{what}: the constraints differ"
+    );
+    assert!(kept_picture == fresh_picture, "{what}: the pictures differ");
+}
+
+/// The middle control point of stroke `index` moved by (dx, dy).
+fn moved(scene: &Scene, index: usize, dx: f64, dy: f64) -> Scene {
+    let mut next = scene.clone();
+    let points = &mut next.strokes[index].points;
+    let middle = points.len() / 2;
+    points[middle].x += dx;
+    points[middle].y += dy;
+    next
+}
+
+#[test]
+fn a_session_rebuilds_the_problem_a_fresh_build_gives_after_every_edit() {
+    // The eye's diffusion covers the canvas (edge anti-aliasing), the apple's the strokes.
+    for name in ["eye", "apple"] {
+        let scene = example(name);
+        let options = RenderOptions::DEFAULT;
+        let mut session = DiffusionSession::new();
+        assert_same(&mut session, &scene, &options, &format!("{name}, first"));
+        let dragged = moved(&scene, 0, 14.0, -9.0);
+        assert_same(&mut session, &dragged, &options, &format!("{name}, a drag"));
+        let twice = moved(&dragged, scene.strokes.len() - 1, -6.0, 11.0);
+        assert_same(
+            &mut session,
+            &twice,
+            &options,
+            &format!("{name}, a second drag"),
+        );
+        let mut hidden = twice.clone();
+        hidden.strokes[1].hidden = true;
+        assert_same(
+            &mut session,
+            &hidden,
+            &options,
+            &format!("{name}, a hidden stroke"),
+        );
+        let mut reordered = twice.clone();
+        reordered.strokes.swap(0, 1);
+        assert_same(
+            &mut session,
+            &reordered,
+            &options,
+            &format!("{name}, reordered"),
+        );
+        let mut removed = twice.clone();
+        removed.strokes.remove(0);
+        assert_same(
+            &mut session,
+            &removed,
+            &options,
+            &format!("{name}, a stroke removed"),
+        );
+        let mut recoloured = removed.clone();
+        recoloured.strokes[0].points[0].color[0].r ^= 0x40;
+        assert_same(
+            &mut session,
+            &recoloured,
+            &options,
+            &format!("{name}, a colour changed"),
+        );
+        // Another output size and another tolerance make every stroke anew.
+        let half = options.with_scale(0.5);
+        assert_same(
+            &mut session,
+            &recoloured,
+            &half,
+            &format!("{name}, half the size"),
+        );
+        let coarse = half.with_tolerance(0.4);
+        assert_same(
+            &mut session,
+            &recoloured,
+            &coarse,
+            &format!("{name}, a coarser tolerance"),
+        );
+        // And back: the undo of every edit.
+        assert_same(&mut session, &scene, &options, &format!("{name}, undone"));
+    }
+}
+
+#[test]
+fn a_session_renders_what_a_one_shot_render_does_after_an_edit() {
+    let scene = example("apple");
+    let options = RenderOptions::DEFAULT.with_scale(0.5);
+    let mut session = DiffusionSession::new();
+    session.render(&scene, &options).unwrap();
+    let dragged = moved(&scene, 0, 10.0, 6.0);
+    let (picture, _) = session.render(&dragged, &options).unwrap();
+    let (once, _) = xbsc_render::render_once(&dragged, &options).unwrap();
+    // Solved warm or cold, every pixel within 0.5/255 of the exact solution: one apart at most.
+    let most = picture
+        .pixels()
+        .iter()
+        .zip(once.pixels())
+        .map(|(a, b)| a.abs_diff(*b))
+        .max()
+        .unwrap();
+    assert!(most <= 1, "{most}");
+}
