@@ -1,7 +1,8 @@
 /**
  * The diffused view's solver off the page's thread: a Web Worker with its own instance of the
  * core, answering `solve` requests with pictures (`DiffusionSolver`): the picture after the
- * first iteration, then, unless a newer request has come in meanwhile, the converged one. Only
+ * first iteration, then, unless a newer request has come in meanwhile, the converged one (a
+ * preview gets the first alone: the full resolution follows it once the pointer rests). Only
  * the newest request waiting is solved; the ones it replaced get no answer. So while the user
  * drags, each new scene shows after one iteration, and once the pointer rests the solve of the
  * last one runs to its end.
@@ -84,8 +85,11 @@ async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
   try {
     const run = s.start(request.scene, request.scale);
     const first = run.first();
-    send(first, first.converged);
-    if (first.converged) return;
+    // A preview is asked for while the user drags, and the full resolution follows once the
+    // pointer rests: its first picture is all it needs, and the worker is free for the next.
+    const done = first.converged || request.scale < 1;
+    send(first, done);
+    if (done) return;
     await yieldToMessages();
     if (generation !== at) return;
     if (waiting) {
