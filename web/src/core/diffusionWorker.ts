@@ -22,7 +22,39 @@ export type DiffusionReply =
 
 type Solve = Extract<DiffusionRequest, { type: "solve" }>;
 
-const solver = loadCore().then((core) => new DiffusionSolver(core));
+const solver = loadCore().then((core) => {
+  const s = new DiffusionSolver(core);
+  warmUp(s);
+  return s;
+});
+
+/**
+ * A few small solves before the first request: the browser compiles the solver's hot
+ * WebAssembly functions with its optimising tier only once they have run a while, and the first
+ * picture the user asks for should not wait for that.
+ */
+function warmUp(s: DiffusionSolver): void {
+  const scene: SceneDoc = {
+    format: "xbsc",
+    version: 1,
+    canvas: { width: 160, height: 120, background: "#ffffff" },
+    strokes: [
+      {
+        id: "warm-up",
+        degree: 3,
+        points: [20, 60, 100, 140].map((x, i) => ({ x, y: 40 + 12 * i, r: [10, 14], color: ["#ff0000", "#0000ff"] })),
+      },
+    ],
+  };
+  try {
+    for (let i = 0; i < 4; i++) {
+      scene.strokes[0]!.points[1]!.y += 3;
+      s.solve(structuredClone(scene), 1);
+    }
+  } finally {
+    s.free();
+  }
+}
 /** The newest request not yet started; a `free` bumps the generation, which ends a solve. */
 let waiting: Solve | null = null;
 let generation = 0;
