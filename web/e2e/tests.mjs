@@ -632,6 +632,7 @@ async function diffusedDrag(ctx, name, from) {
     addEventListener("pointerup", () => (window.__released = performance.now()), { once: true, capture: true });
   });
   await watchLongTasks(page);
+  const before = await scene(page);
   const started = Date.now();
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
@@ -644,6 +645,10 @@ async function diffusedDrag(ctx, name, from) {
   const dragMs = released - started;
   await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000, polling: "raf" });
   const settledMs = Date.now() - released;
+  const after = await scene(page);
+  const moved = after.strokes.flatMap((s, i) => s.points.map((p, k) => Math.hypot(p.x - before.strokes[i].points[k].x, p.y - before.strokes[i].points[k].y)));
+  console.log(`       the drag moved a control point by ${Math.max(...moved).toFixed(1)} px`);
+  assert.ok(Math.max(...moved) > 5, "the drag moved a control point");
   const diffused = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
   const d = (f) => diffused[Math.min(diffused.length - 1, Math.floor(f * diffused.length))].toFixed(1);
   console.log(`       frame times dragging a point of ${name} in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
@@ -652,14 +657,14 @@ async function diffusedDrag(ctx, name, from) {
   console.log(`       edit to its first diffused picture (${lat.length} edits, preview scale while dragging): median ${l(0.5)} ms, p95 ${l(0.95)} ms, max ${l(1)} ms`);
   // In the page: from the pointer's release to the first full-resolution picture on screen, and
   // to the converged one (the last), with the worker's time on each.
-  const after = await page.evaluate(() => {
+  const shown = await page.evaluate(() => {
     const full = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused" && p.scale === 1 && p.at >= window.__released);
     const of = (p) => ({ at: p.at - window.__released, solveMs: p.solveMs ?? NaN });
     return { first: of(full[0]), last: of(full.at(-1)) };
   });
   const solving = (p) => (Number.isNaN(p.solveMs) ? "" : ` (the worker's solve ${p.solveMs.toFixed(0)} ms)`);
   console.log(
-    `       release to the full-resolution diffused picture: first ${after.first.at.toFixed(0)} ms${solving(after.first)}, converged ${after.last.at.toFixed(0)} ms${solving(after.last)} in the page (${settledMs} ms seen by the test)`,
+    `       release to the full-resolution diffused picture: first ${shown.first.at.toFixed(0)} ms${solving(shown.first)}, converged ${shown.last.at.toFixed(0)} ms${solving(shown.last)} in the page (${settledMs} ms seen by the test)`,
   );
   console.log(`       longest main-thread task during the diffused drag: ${await longTasks(page)}`);
   await shot(ctx, `16-diffused-${name}-after-drag`);
