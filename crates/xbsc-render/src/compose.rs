@@ -39,12 +39,8 @@ impl Composition {
     /// Lays a straight-alpha colour (channels in `0..=1`) over pixel `index`, its alpha scaled
     /// by `coverage`: `dst = src × a + dst × (1 − a)`.
     pub fn blend_over(&mut self, index: usize, rgba: [f32; 4], coverage: f32) {
-        let alpha = (rgba[3] * coverage).clamp(0.0, 1.0);
         let dst = &mut self.data[index];
-        for c in 0..3 {
-            dst[c] = rgba[c] * alpha + dst[c] * (1.0 - alpha);
-        }
-        dst[3] = alpha + dst[3] * (1.0 - alpha);
+        *dst = over(*dst, rgba, coverage);
     }
 
     /// Replaces pixel `index` by a straight-alpha colour.
@@ -56,18 +52,35 @@ impl Composition {
     /// The picture as straight-alpha RGBA8.
     pub fn to_image(&self) -> Result<Image, RenderError> {
         let mut pixels = try_with_capacity(self.data.len() * 4, "the image pixels")?;
-        for p in &self.data {
-            let a = p[3];
-            let unpremultiply = |v: f32| if a > 0.0 { v / a } else { 0.0 };
-            pixels.extend_from_slice(&[
-                unit_to_u8(unpremultiply(p[0])),
-                unit_to_u8(unpremultiply(p[1])),
-                unit_to_u8(unpremultiply(p[2])),
-                unit_to_u8(a),
-            ]);
+        for &p in &self.data {
+            pixels.extend_from_slice(&straight_rgba8(p));
         }
         Image::from_rgba(self.width, self.height, pixels)
     }
+}
+
+/// A straight-alpha colour (channels in `0..=1`) laid over the premultiplied `dst`, its alpha
+/// scaled by `coverage`: `dst = src × a + dst × (1 − a)` (source-over).
+pub fn over(dst: [f32; 4], rgba: [f32; 4], coverage: f32) -> [f32; 4] {
+    let alpha = (rgba[3] * coverage).clamp(0.0, 1.0);
+    [
+        rgba[0] * alpha + dst[0] * (1.0 - alpha),
+        rgba[1] * alpha + dst[1] * (1.0 - alpha),
+        rgba[2] * alpha + dst[2] * (1.0 - alpha),
+        alpha + dst[3] * (1.0 - alpha),
+    ]
+}
+
+/// A premultiplied pixel as straight-alpha RGBA8.
+pub fn straight_rgba8(p: [f32; 4]) -> [u8; 4] {
+    let a = p[3];
+    let unpremultiply = |v: f32| if a > 0.0 { v / a } else { 0.0 };
+    [
+        unit_to_u8(unpremultiply(p[0])),
+        unit_to_u8(unpremultiply(p[1])),
+        unit_to_u8(unpremultiply(p[2])),
+        unit_to_u8(a),
+    ]
 }
 
 /// A colour's straight-alpha channels in `0..=1`.
@@ -75,7 +88,7 @@ pub fn unit_rgba(color: xbsc::Color) -> [f32; 4] {
     [color.r, color.g, color.b, color.a].map(|c| f32::from(c) / 255.0)
 }
 
-fn premultiply(color: xbsc::Color) -> [f32; 4] {
+pub fn premultiply(color: xbsc::Color) -> [f32; 4] {
     let [r, g, b, a] = unit_rgba(color);
     [r * a, g * a, b * a, a]
 }

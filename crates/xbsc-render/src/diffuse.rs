@@ -27,8 +27,8 @@
 //! (geometry and constraints), [`DiffusionProblem::solve`] or [`DiffusionSession::solve`] (the
 //! solver, once or from the previous solution), [`DiffusionProblem::compose`] (the picture).
 
-use crate::compose::{coverage_mask, Composition, Coverage};
-use crate::image::try_filled;
+use crate::compose::{coverage_mask, over, premultiply, straight_rgba8, Composition, Coverage};
+use crate::image::{try_filled, try_with_capacity};
 use crate::layers::{drawn_strokes, geometry_options, region_polygons};
 use crate::{Image, RenderError, RenderOptions, Viewport};
 use std::collections::HashMap;
@@ -432,9 +432,8 @@ impl DiffusionProblem {
     /// The picture from a solution of this problem; `None` (nothing fixed) gives the
     /// background alone.
     pub fn compose(&self, solution: Option<&Solution>) -> Result<Image, RenderError> {
-        let mut picture = Composition::new(&self.viewport, self.background)?;
         let Some(solution) = solution else {
-            return picture.to_image();
+            return Composition::new(&self.viewport, self.background)?.to_image();
         };
         let pixel_count = self.coverage.len();
         let channels = solution.channels;
@@ -465,21 +464,27 @@ impl DiffusionProblem {
                 .collect::<Vec<f32>>();
             &cropped[..]
         };
+        // One pass to the RGBA8 pixels: each is the background with the solution laid over
+        // it, as a `Composition` would blend and convert it, without its buffer of floats.
+        let background = premultiply(self.background);
+        let mut pixels = try_with_capacity(pixel_count * 4, "the image pixels")?;
         for index in 0..pixel_count {
-            let rgba = match &self.edges {
-                Some(edges) => edges.blend(values, channels, index),
-                None => pixel_rgba(values, channels, index),
-            };
-            let rgba = rgba.map(|v| v.clamp(0.0, 1.0));
             let cover = match self.extent {
                 DiffusionExtent::Canvas => 1.0,
                 DiffusionExtent::Strokes => self.coverage[index],
             };
-            if cover > 0.0 {
-                picture.blend_over(index, rgba, cover);
-            }
+            let pixel = if cover > 0.0 {
+                let rgba = match &self.edges {
+                    Some(edges) => edges.blend(values, channels, index),
+                    None => pixel_rgba(values, channels, index),
+                };
+                over(background, rgba.map(|v| v.clamp(0.0, 1.0)), cover)
+            } else {
+                background
+            };
+            pixels.extend_from_slice(&straight_rgba8(pixel));
         }
-        picture.to_image()
+        Image::from_rgba(self.viewport.width, self.viewport.height, pixels)
     }
 }
 
