@@ -533,7 +533,7 @@ test("draw with the Pen tool: pen events with pressure and tilt make a stroke; u
   assert.deepEqual(ctx.errors, []);
 });
 
-test("measure frame times while dragging a control point of the eye example", async (ctx) => {
+test("measure frame times while dragging a control point of the eye example, and in the diffused view of the eye and the apple", async (ctx) => {
   const { page } = ctx;
   const names = await page.getByLabel("Example gallery").locator("option").allTextContents();
   const pick = names.find((n) => /eye/i.test(n)) ?? names.find((n) => /apple/i.test(n)) ?? names[1];
@@ -566,13 +566,73 @@ test("measure frame times while dragging a control point of the eye example", as
   assert.ok(times.length > 10);
   await page.keyboard.press("Control+z");
 
-  // The same drag in the diffused view: each frame re-solves warm-started within its budget.
+  await diffusedDrag(ctx, pick, from);
+
+  // The same in the diffused view of the apple.
+  const apple = names.find((n) => /apple/i.test(n));
+  assert.ok(apple, "the gallery has the apple");
+  await page.getByLabel("Example gallery").selectOption(apple);
+  await page.waitForFunction(() => window.xbsc.editor.scene.strokes.some((s) => /apple|body/i.test(s.id)));
+  await waitFrames(page);
+  const mid = await page.evaluate(() => {
+    const s = window.xbsc.editor.scene.strokes[0];
+    window.xbsc.editor.select([s.id]);
+    return s.points[Math.floor(s.points.length / 2)];
+  });
+  await diffusedDrag(ctx, apple, await screenOf(page, mid.x, mid.y));
+});
+
+/** Watch the page's long tasks (PerformanceObserver "longtask": 50 ms or more) from now on. */
+async function watchLongTasks(page) {
+  await page.evaluate(() => {
+    window.__longTaskObserver?.disconnect();
+    window.__longTasks = [];
+    window.__longTaskObserver = new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    });
+    window.__longTaskObserver.observe({ type: "longtask" });
+  });
+}
+
+/** The long tasks seen since `watchLongTasks`, as a phrase. */
+async function longTasks(page) {
+  const tasks = await page.evaluate(() => {
+    window.__longTaskObserver.disconnect();
+    return window.__longTasks;
+  });
+  return tasks.length ? `${Math.max(...tasks).toFixed(0)} ms (${tasks.length} tasks of 50 ms or more)` : "under 50 ms (no long task)";
+}
+
+/**
+ * Switch to the diffused view (timing its first and its full-resolution picture), then drag the
+ * point at `from` 30 steps: the frame times, the edit-to-picture latencies, the time from the
+ * pointer's release to the converged full-resolution picture, and the longest main-thread task.
+ */
+async function diffusedDrag(ctx, name, from) {
+  const { page } = ctx;
+  await page.evaluate(() => (window.xbsc.stage.pictureLog.length = 0));
+  const clicked = await page.evaluate(() => performance.now());
   await page.getByLabel("Diffused view").check();
-  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000, polling: "raf" });
+  const switched = await page.evaluate((clicked) => {
+    const log = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused");
+    const full = log.find((p) => p.scale === 1);
+    const converged = log.at(-1);
+    return { first: log[0].at - clicked, scale: log[0].scale, solveMs: log[0].solveMs, full: full.at - clicked, converged: converged.at - clicked };
+  }, clicked);
+  const worker = switched.solveMs === undefined ? "" : ` (the worker's solve ${switched.solveMs.toFixed(0)} ms)`;
+  console.log(
+    `       switch to the diffused view of ${name}: first picture ${switched.first.toFixed(0)} ms${worker} (scale ${switched.scale.toFixed(2)}), full resolution ${switched.full.toFixed(0)} ms, converged ${switched.converged.toFixed(0)} ms`,
+  );
   await page.evaluate(() => {
     window.xbsc.stage.frameTimes.length = 0;
     window.xbsc.stage.diffusionLatencies.length = 0;
+    window.xbsc.stage.pictureLog.length = 0;
+    window.__released = 0;
+    addEventListener("pointerup", () => (window.__released = performance.now()), { once: true, capture: true });
   });
+  await watchLongTasks(page);
+  const before = await scene(page);
   const started = Date.now();
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
@@ -583,20 +643,34 @@ test("measure frame times while dragging a control point of the eye example", as
   await page.mouse.up();
   const released = Date.now();
   const dragMs = released - started;
+  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000, polling: "raf" });
+  const settledMs = Date.now() - released;
+  const after = await scene(page);
+  const moved = after.strokes.flatMap((s, i) => s.points.map((p, k) => Math.hypot(p.x - before.strokes[i].points[k].x, p.y - before.strokes[i].points[k].y)));
+  console.log(`       the drag moved a control point by ${Math.max(...moved).toFixed(1)} px`);
+  assert.ok(Math.max(...moved) > 5, "the drag moved a control point");
   const diffused = (await page.evaluate(() => [...window.xbsc.stage.frameTimes])).sort((a, b) => a - b);
   const d = (f) => diffused[Math.min(diffused.length - 1, Math.floor(f * diffused.length))].toFixed(1);
-  console.log(`       frame times dragging it in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
+  console.log(`       frame times dragging a point of ${name} in the diffused view (${diffused.length} frames in ${dragMs} ms): median ${d(0.5)} ms, p95 ${d(0.95)} ms, max ${d(1)} ms`);
   const lat = (await page.evaluate(() => [...window.xbsc.stage.diffusionLatencies])).sort((a, b) => a - b);
   const l = (f) => lat[Math.min(lat.length - 1, Math.floor(f * lat.length))].toFixed(1);
   console.log(`       edit to its first diffused picture (${lat.length} edits, preview scale while dragging): median ${l(0.5)} ms, p95 ${l(0.95)} ms, max ${l(1)} ms`);
-  await page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 30_000 });
-  // The full-resolution picture follows once the pointer has rested (the stage waits for that
-  // before leaving the preview scale), so this includes the rest period.
-  console.log(`       last change to the full-resolution diffused picture: ${Date.now() - released} ms`);
-  await shot(ctx, "16-diffused-eye-after-drag");
+  // In the page: from the pointer's release to the first full-resolution picture on screen, and
+  // to the converged one (the last), with the worker's time on each.
+  const shown = await page.evaluate(() => {
+    const full = window.xbsc.stage.pictureLog.filter((p) => p.mode === "diffused" && p.scale === 1 && p.at >= window.__released);
+    const of = (p) => ({ at: p.at - window.__released, solveMs: p.solveMs ?? NaN });
+    return { first: of(full[0]), last: of(full.at(-1)) };
+  });
+  const solving = (p) => (Number.isNaN(p.solveMs) ? "" : ` (the worker's solve ${p.solveMs.toFixed(0)} ms)`);
+  console.log(
+    `       release to the full-resolution diffused picture: first ${shown.first.at.toFixed(0)} ms${solving(shown.first)}, converged ${shown.last.at.toFixed(0)} ms${solving(shown.last)} in the page (${settledMs} ms seen by the test)`,
+  );
+  console.log(`       longest main-thread task during the diffused drag: ${await longTasks(page)}`);
+  await shot(ctx, `16-diffused-${name}-after-drag`);
   await page.getByLabel("Construction view").check();
   await page.keyboard.press("Control+z");
-});
+}
 
 const pressed = (page, name) => page.getByRole("button", { name, exact: true }).getAttribute("aria-pressed");
 const selection = (page) => page.evaluate(() => [...window.xbsc.editor.selection].sort());

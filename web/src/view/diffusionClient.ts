@@ -1,0 +1,57 @@
+/**
+ * The page's side of the diffused view's solver (`core/diffusionWorker.ts`): each request goes to
+ * the worker at once, which solves only the newest one waiting (a drag's intermediate scenes
+ * are skipped). Each picture comes back with the scene it shows and the caller's note of the
+ * request.
+ */
+import type { SceneDoc } from "../doc/scene";
+import type { DiffusionReply, DiffusionRequest } from "../core/diffusionWorker";
+
+export type DiffusionPictureReply = Extract<DiffusionReply, { type: "picture" }>;
+
+export class DiffusionClient<T> {
+  private readonly worker: Worker;
+  private nextId = 1;
+  /** The requests that may still be answered, by id. */
+  private readonly asked = new Map<number, { scene: SceneDoc; note: T }>();
+  /** Whether the worker may hold sessions (`release` frees them). */
+  private holding = false;
+  onPicture: (picture: DiffusionPictureReply, scene: SceneDoc, note: T) => void = () => {};
+  onError: (message: string) => void = () => {};
+
+  constructor() {
+    this.worker = new Worker(new URL("../core/diffusionWorker.ts", import.meta.url), { type: "module" });
+    this.worker.onmessage = (event: MessageEvent<DiffusionReply>) => this.received(event.data);
+    this.worker.onerror = (event) => this.onError(`The diffusion solver's worker failed: ${event.message}`);
+  }
+
+  /** Ask for the picture of `scene` at `scale`; it replaces every earlier request not yet started. */
+  request(scene: SceneDoc, scale: number, note: T): void {
+    const id = this.nextId++;
+    this.asked.set(id, { scene, note });
+    this.holding = true;
+    this.post({ type: "solve", id, scene, scale });
+  }
+
+  /** Forget every request (their answers are dropped) and free the worker's sessions. */
+  release(): void {
+    if (!this.holding) return;
+    this.holding = false;
+    this.asked.clear();
+    this.post({ type: "free" });
+  }
+
+  private received(reply: DiffusionReply): void {
+    const asked = this.asked.get(reply.id);
+    if (!asked) return;
+    // The worker answers in the order of the requests: the earlier ones will not be.
+    for (const id of this.asked.keys()) if (id < reply.id) this.asked.delete(id);
+    if (reply.type === "picture") this.onPicture(reply, asked.scene, asked.note);
+    if (reply.type === "error") this.onError(reply.message);
+    if (reply.type !== "picture" || reply.final) this.asked.delete(reply.id);
+  }
+
+  private post(message: DiffusionRequest): void {
+    this.worker.postMessage(message);
+  }
+}
