@@ -17,7 +17,7 @@ use crate::render::render_error;
 pub fn scene_at_time(scene_json: &str, time: f64) -> Result<String, JsError> {
     let scene = parse(scene_json)?;
     let frame = scene_at(&scene, time).map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(frame.scene.to_json_string())
+    Ok(frame.scene.to_json_compact())
 }
 
 /// The squash-and-stretch factor of each deformation track at `time`, in the order of those

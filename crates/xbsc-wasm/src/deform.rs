@@ -111,7 +111,7 @@ pub fn deform(scene_json: &str, request_json: &str) -> Result<String, JsError> {
         .collect();
     Ok(format!(
         "{{\"scene\":{},\"areas\":{}}}",
-        deformed.scene.to_json_string(),
+        deformed.scene.to_json_compact(),
         serde_json::Value::Array(areas)
     ))
 }
@@ -134,5 +134,5 @@ pub fn follow_parents(
     let names: Vec<&str> = ids.iter().map(String::as_str).collect();
     let followed = xbsc::deform::follow_parents(&before, &after, &names)
         .map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(followed.to_json_string())
+    Ok(followed.to_json_compact())
 }

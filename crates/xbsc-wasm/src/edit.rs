@@ -49,6 +49,6 @@ pub fn insert_point(
     Ok(Some(format!(
         "{{\"id\":{},\"index\":{inserted},\"t\":{t},\"scene\":{}}}",
         serde_json::Value::String(id),
-        scene.to_json_string()
+        scene.to_json_compact()
     )))
 }

@@ -28,11 +28,19 @@ pub use geometry::{
 };
 pub use render::{export_png, export_svg, render, scene_from_svg, DiffusionSession};
 
-/// Parse and validate a scene file; return it as the core writes it (canonical JSON).
+/// Parse and validate a scene file; return it as the core writes it (canonical JSON), on one
+/// line: it is for `JSON.parse`, and laying out the lines of ten thousand strokes costs time.
 ///
 /// Throws with every error found, one per line, each naming its place.
 #[wasm_bindgen(js_name = normalizeScene)]
 pub fn normalize_scene(json: &str) -> Result<String, JsError> {
+    Ok(parse(json)?.to_json_compact())
+}
+
+/// Parse and validate a scene; return the text of its file, pretty-printed as `xbsc` writes
+/// it (the editor's Save).
+#[wasm_bindgen(js_name = sceneText)]
+pub fn scene_text(json: &str) -> Result<String, JsError> {
     Ok(parse(json)?.to_json_string())
 }
 

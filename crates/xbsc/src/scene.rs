@@ -260,6 +260,12 @@ impl Scene {
         write::write_scene(self)
     }
 
+    /// The same JSON as [`Scene::to_json_string`] on one line (`{ "format": "xbsc", ... }`),
+    /// for a program to read: faster to write, and as fast to parse.
+    pub fn to_json_compact(&self) -> String {
+        write::write_scene_compact(self)
+    }
+
     /// Checks everything the format requires of a model that JSON cannot express by itself:
     /// ranges, point counts, ids and parents. For a model built or changed in code.
     pub fn validate(&self) -> Result<(), SceneErrors> {

@@ -144,6 +144,10 @@ proptest! {
         }
         // Writing is deterministic and a fixed point.
         prop_assert_eq!(back.to_json_string(), text);
+        // The one-line form reads back to the same scene.
+        let compact = scene.to_json_compact();
+        prop_assert_eq!(Scene::from_json_str(&compact).map_err(|e| TestCaseError::fail(format!("{e}\n{compact}")))?, scene);
+        prop_assert!(!compact.contains('\n'));
     }
 }
 

@@ -48,7 +48,7 @@ export const wasmCore: Core = {
   },
 
   sceneText(scene: SceneDoc): string {
-    return call(() => raw.normalizeScene(json(scene)));
+    return call(() => raw.sceneText(json(scene)));
   },
 
   geometry(scene: SceneDoc): StrokeGeometry[] {

@@ -183,26 +183,57 @@ fn parse_with_budget(text: &str, budget: usize) -> Result<Json, String> {
 /// fraction (`100`, not `100.0`), others in the shortest form that round-trips (ryu, via
 /// serde_json). Non-finite numbers have no JSON form and are written as `null`.
 pub(crate) fn format_number(value: f64, out: &mut String) {
+    use std::fmt::Write;
     // 2^53: every whole number below it is exactly an i64 and prints exactly.
     const EXACT_INTEGER_LIMIT: f64 = 9_007_199_254_740_992.0;
-    if !value.is_finite() {
-        out.push_str("null");
-    } else if value == 0.0 && value.is_sign_negative() {
+    // Written into `out` directly (a `String`'s `fmt::Write` cannot fail): a scene of ten
+    // thousand strokes has some three hundred thousand numbers.
+    if value == 0.0 && value.is_sign_negative() {
         out.push_str("-0.0");
     } else if value.fract() == 0.0 && value.abs() < EXACT_INTEGER_LIMIT {
-        out.push_str(&(value as i64).to_string());
+        let _ = write!(out, "{}", value as i64);
     } else {
-        out.push_str(&serde_json::to_string(&value).unwrap_or_else(|_| "null".to_owned()));
+        // serde_json's own form (the shortest that reads back), `None` when not finite.
+        match serde_json::Number::from_f64(value) {
+            Some(number) => {
+                let _ = write!(out, "{number}");
+            }
+            None => out.push_str("null"),
+        }
     }
 }
 
 fn format_string(value: &str, out: &mut String) {
+    // JSON escapes only `"`, `\` and the control characters; most strings (ids, colours) have none.
+    if !value.bytes().any(|b| b == b'"' || b == b'\\' || b < 0x20) {
+        out.push('"');
+        out.push_str(value);
+        out.push('"');
+        return;
+    }
     // Serialising a &str cannot fail; the fallback keeps this total anyway.
     out.push_str(&serde_json::to_string(value).unwrap_or_else(|_| "\"\"".to_owned()));
 }
 
 /// One line, with a space after `,` and `:` and inside braces: `{ "x": 1, "r": [2, 3] }`.
 pub(crate) fn write_compact(value: &Json, out: &mut String) {
+    compact_until(value, out, usize::MAX);
+}
+
+/// [`write_compact`] if the text is at most `room` bytes long; otherwise false, with `out` as
+/// it was. It stops as soon as the text is too long, so that asking of every container of a
+/// deep tree whether it fits on a line costs a line's worth of writing, not the whole subtree.
+fn write_compact_within(value: &Json, out: &mut String, room: usize) -> bool {
+    let start = out.len();
+    let fits = compact_until(value, out, start.saturating_add(room));
+    if !fits {
+        out.truncate(start);
+    }
+    fits
+}
+
+/// Writes `value` compactly, stopping (false) once `out` is longer than `end` bytes.
+fn compact_until(value: &Json, out: &mut String, end: usize) -> bool {
     match value {
         Json::Null => out.push_str("null"),
         Json::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
@@ -214,7 +245,9 @@ pub(crate) fn write_compact(value: &Json, out: &mut String) {
                 if i > 0 {
                     out.push_str(", ");
                 }
-                write_compact(item, out);
+                if !compact_until(item, out, end) {
+                    return false;
+                }
             }
             out.push(']');
         }
@@ -227,11 +260,14 @@ pub(crate) fn write_compact(value: &Json, out: &mut String) {
                 }
                 format_string(key, out);
                 out.push_str(": ");
-                write_compact(item, out);
+                if !compact_until(item, out, end) {
+                    return false;
+                }
             }
             out.push_str(" }");
         }
     }
+    out.len() <= end
 }
 
 /// Pretty-prints with two-space indentation, keeping any array or object on one line when it
@@ -245,17 +281,20 @@ const LINE_WIDTH: usize = 100;
 
 /// `indent`: the indentation of the line the value starts on; `column`: where on that line.
 fn write_pretty_at(value: &Json, indent: usize, column: usize, out: &mut String) {
-    let mut compact = String::new();
-    write_compact(value, &mut compact);
-    let is_empty_container = match value {
-        Json::Array(items) => items.is_empty(),
-        Json::Object(fields) => fields.is_empty(),
-        _ => true,
+    let has_items = match value {
+        Json::Array(items) => !items.is_empty(),
+        Json::Object(fields) => !fields.is_empty(),
+        _ => false,
     };
-    // Strictly less: room for the comma that may follow.
-    if is_empty_container || column + compact.len() < LINE_WIDTH {
-        out.push_str(&compact);
+    if !has_items {
+        write_compact(value, out);
         return;
+    }
+    // Strictly less than the line width: room for the comma that may follow.
+    if let Some(room) = (LINE_WIDTH - 1).checked_sub(column) {
+        if write_compact_within(value, out, room) {
+            return;
+        }
     }
     let inner = indent + 2;
     match value {
@@ -283,7 +322,7 @@ fn write_pretty_at(value: &Json, indent: usize, column: usize, out: &mut String)
             push_indent(indent, out);
             out.push('}');
         }
-        _ => out.push_str(&compact),
+        _ => write_compact(value, out),
     }
 }
 
@@ -347,6 +386,62 @@ mod tests {
         assert!(out.starts_with("{\n  \"k\": [\n    0,\n    1,\n"), "{out}");
         assert!(out.lines().all(|line| line.len() < LINE_WIDTH));
         assert_eq!(parse(&out).unwrap(), Json::Object(vec![("k".into(), long)]));
+    }
+
+    #[test]
+    fn a_container_that_does_not_fit_is_measured_only_as_far_as_the_line() {
+        let long = Json::Array((0..1000).map(|i| Json::Number(f64::from(i))).collect());
+        let mut out = String::from("kept");
+        assert!(!write_compact_within(&long, &mut out, 50));
+        assert_eq!(out, "kept");
+        assert!(write_compact_within(
+            &Json::Array(vec![Json::Null]),
+            &mut out,
+            6
+        ));
+        assert_eq!(out, "kept[null]");
+        assert!(!write_compact_within(
+            &Json::Array(vec![Json::Null]),
+            &mut out,
+            5
+        ));
+        assert_eq!(out, "kept[null]");
+    }
+
+    #[test]
+    fn nested_containers_break_only_where_they_do_not_fit() {
+        // A scene-like tree: the outer containers break, the points stay on one line each.
+        let point = |i: u32| {
+            Json::Object(vec![
+                ("x".into(), Json::Number(f64::from(i) + 0.5)),
+                (
+                    "color".into(),
+                    Json::Array(vec![Json::String("#a\"b".into()); 2]),
+                ),
+            ])
+        };
+        let stroke = |i: u32| {
+            Json::Object(vec![
+                ("id".into(), Json::String(format!("s{i}"))),
+                ("points".into(), Json::Array((0..4).map(point).collect())),
+            ])
+        };
+        let tree = Json::Object(vec![(
+            "strokes".into(),
+            Json::Array((0..3).map(stroke).collect()),
+        )]);
+        let mut out = String::new();
+        write_pretty(&tree, &mut out);
+        assert!(out.lines().all(|line| line.len() < LINE_WIDTH), "{out}");
+        assert!(
+            out.contains("\n        { \"x\": 0.5, \"color\": [\"#a\\\"b\", \"#a\\\"b\"] },\n"),
+            "{out}"
+        );
+        assert_eq!(parse(&out).unwrap(), tree);
+        let mut compact = String::new();
+        write_compact(&tree, &mut compact);
+        assert_eq!(parse(&compact).unwrap(), tree);
+        assert!(!compact.contains('\n'));
     }
 
     #[test]

@@ -16,6 +16,7 @@ use super::{
     MIN_FORMAT_VERSION,
 };
 use std::collections::HashSet;
+use std::fmt::{self, Display};
 
 pub(super) fn read_scene(text: &str) -> Result<Scene, SceneErrors> {
     if text.len() > MAX_FILE_BYTES {
@@ -91,6 +92,25 @@ pub(crate) fn index_path(path: &str, index: usize) -> String {
     format!("{path}[{index}]")
 }
 
+/// A place in the document (`strokes[3].points[1].x`), written out only when an error names it:
+/// a scene of ten thousand strokes has half a million places and, mostly, no error.
+#[derive(Clone, Copy)]
+pub(crate) enum Place<'a> {
+    /// The field `name` of the place `owner` (written as [`field_path`] writes it).
+    Field(&'a dyn Display, &'a str),
+    /// The item `index` of the array at the place `owner`.
+    Item(&'a dyn Display, usize),
+}
+
+impl Display for Place<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Place::Field(owner, name) => f.write_str(&field_path(&owner.to_string(), name)),
+            Place::Item(owner, index) => write!(f, "{owner}[{index}]"),
+        }
+    }
+}
+
 /// The fields of one JSON object, looked up by name (the first occurrence; later ones have been
 /// reported as duplicates).
 pub(crate) struct Object<'a> {
@@ -151,12 +171,18 @@ impl Reader {
             && !self.unchecked.contains(&error.path)
     }
 
-    pub(crate) fn fail(&mut self, path: &str, message: impl Into<String>) {
-        self.errors.push(SceneError::new(path, message));
-        self.replaced.insert(path.to_owned());
+    pub(crate) fn fail(&mut self, path: &(impl Display + ?Sized), message: impl Into<String>) {
+        let path = path.to_string();
+        self.errors.push(SceneError::new(path.as_str(), message));
+        self.replaced.insert(path);
     }
 
-    pub(crate) fn fail_expected(&mut self, path: &str, expected: &str, found: &Json) {
+    pub(crate) fn fail_expected(
+        &mut self,
+        path: &(impl Display + ?Sized),
+        expected: &str,
+        found: &Json,
+    ) {
         let found = match found {
             Json::Null => "null".to_owned(),
             Json::Array(_) | Json::Object(_) => found.kind().to_owned(),
@@ -169,7 +195,7 @@ impl Reader {
     pub(crate) fn object<'a>(
         &mut self,
         value: &'a Json,
-        path: &str,
+        path: &(impl Display + ?Sized),
         what: &str,
         known: &[&str],
     ) -> Option<Object<'a>> {
@@ -180,7 +206,8 @@ impl Reader {
         // Which known fields were seen: linear however many fields the object has.
         let mut seen = vec![false; known.len()];
         for (key, _) in fields {
-            let key_path = field_path(path, key);
+            // Written out only for an error: most objects have none.
+            let key_path = || Place::Field(&path, key);
             match known.iter().position(|name| name == key) {
                 None => {
                     let hint = match closest_name(key, known) {
@@ -188,7 +215,7 @@ impl Reader {
                         None => String::new(),
                     };
                     self.fail(
-                        &key_path,
+                        &key_path(),
                         format!(
                             "unknown field `{}` in {what}{hint}; expected one of: {}",
                             // Control characters escaped: a message is one line.
@@ -198,7 +225,10 @@ impl Reader {
                     );
                 }
                 Some(k) if seen[k] => {
-                    self.fail(&key_path, format!("field `{key}` is given more than once"));
+                    self.fail(
+                        &key_path(),
+                        format!("field `{key}` is given more than once"),
+                    );
                 }
                 Some(k) => seen[k] = true,
             }
@@ -209,13 +239,13 @@ impl Reader {
     pub(crate) fn required<'a>(
         &mut self,
         object: &Object<'a>,
-        path: &str,
+        path: &(impl Display + ?Sized),
         name: &str,
     ) -> Option<&'a Json> {
         let value = object.get(name);
         if value.is_none() {
             self.fail(
-                &field_path(path, name),
+                &Place::Field(&path, name),
                 format!("missing required field `{name}`"),
             );
         }
@@ -223,7 +253,7 @@ impl Reader {
     }
 
     /// A number, or 0 as a placeholder.
-    pub(crate) fn number(&mut self, value: &Json, path: &str) -> f64 {
+    pub(crate) fn number(&mut self, value: &Json, path: &(impl Display + ?Sized)) -> f64 {
         match value {
             Json::Number(n) => *n,
             _ => {
@@ -233,7 +263,11 @@ impl Reader {
         }
     }
 
-    pub(crate) fn string<'a>(&mut self, value: &'a Json, path: &str) -> Option<&'a str> {
+    pub(crate) fn string<'a>(
+        &mut self,
+        value: &'a Json,
+        path: &(impl Display + ?Sized),
+    ) -> Option<&'a str> {
         match value {
             Json::String(text) => Some(text),
             _ => {
@@ -244,7 +278,7 @@ impl Reader {
     }
 
     /// `true` or `false`; `false` as a placeholder.
-    fn boolean(&mut self, value: &Json, path: &str) -> bool {
+    fn boolean(&mut self, value: &Json, path: &(impl Display + ?Sized)) -> bool {
         match value {
             Json::Bool(b) => *b,
             _ => {
@@ -255,7 +289,7 @@ impl Reader {
     }
 
     /// A colour, or black as a placeholder.
-    pub(crate) fn color(&mut self, value: &Json, path: &str) -> Color {
+    pub(crate) fn color(&mut self, value: &Json, path: &(impl Display + ?Sized)) -> Color {
         let parsed = match value {
             Json::String(text) => Color::from_hex(text),
             _ => None,
@@ -270,13 +304,9 @@ impl Reader {
     pub(crate) fn name<T: Copy>(
         &mut self,
         value: &Json,
-        path: &str,
+        path: &(impl Display + ?Sized),
         options: &[(&str, T)],
     ) -> Option<T> {
-        let names: Vec<String> = options
-            .iter()
-            .map(|(name, _)| format!("\"{name}\""))
-            .collect();
         let found = match value {
             Json::String(text) => options
                 .iter()
@@ -285,6 +315,10 @@ impl Reader {
             _ => None,
         };
         if found.is_none() {
+            let names: Vec<String> = options
+                .iter()
+                .map(|(name, _)| format!("\"{name}\""))
+                .collect();
             self.fail_expected(path, &format!("one of {}", names.join(", ")), value);
         }
         found
@@ -294,15 +328,15 @@ impl Reader {
     pub(crate) fn pair<T: Clone>(
         &mut self,
         value: &Json,
-        path: &str,
+        path: &(impl Display + ?Sized),
         items: &str,
         placeholder: T,
-        mut item: impl FnMut(&mut Self, &Json, &str) -> T,
+        mut item: impl FnMut(&mut Self, &Json, &Place<'_>) -> T,
     ) -> [T; 2] {
         match value {
             Json::Array(values) if values.len() == 2 => [
-                item(self, &values[0], &index_path(path, 0)),
-                item(self, &values[1], &index_path(path, 1)),
+                item(self, &values[0], &Place::Item(&path, 0)),
+                item(self, &values[1], &Place::Item(&path, 1)),
             ],
             Json::Array(values) => {
                 let count = values.len();
@@ -376,7 +410,7 @@ impl Reader {
                     scene.strokes = items
                         .iter()
                         .enumerate()
-                        .map(|(i, item)| self.stroke(item, &index_path("strokes", i)))
+                        .map(|(i, item)| self.stroke(item, &Place::Item(&"strokes", i)))
                         .collect();
                 }
                 _ => self.fail_expected("strokes", "an array of strokes", strokes),
@@ -422,7 +456,7 @@ impl Reader {
         canvas
     }
 
-    fn stroke(&mut self, value: &Json, path: &str) -> Stroke {
+    fn stroke(&mut self, value: &Json, path: &Place<'_>) -> Stroke {
         let mut stroke = Stroke {
             id: String::new(),
             degree: DEFAULT_DEGREE,
@@ -442,7 +476,7 @@ impl Reader {
         };
         if let Some(id) = self.required(&object, path, "id") {
             stroke.id = self
-                .string(id, &field_path(path, "id"))
+                .string(id, &Place::Field(path, "id"))
                 .unwrap_or_default()
                 .to_owned();
         }
@@ -450,27 +484,28 @@ impl Reader {
             None | Some(Json::Null) => {}
             Some(parent) => {
                 stroke.parent = self
-                    .string(parent, &field_path(path, "parent"))
+                    .string(parent, &Place::Field(path, "parent"))
                     .map(str::to_owned)
             }
         }
         if let Some(hidden) = object.get("hidden") {
-            stroke.hidden = self.boolean(hidden, &field_path(path, "hidden"));
+            stroke.hidden = self.boolean(hidden, &Place::Field(path, "hidden"));
         }
         if let Some(locked) = object.get("locked") {
-            stroke.locked = self.boolean(locked, &field_path(path, "locked"));
+            stroke.locked = self.boolean(locked, &Place::Field(path, "locked"));
         }
         if let Some(degree) = object.get("degree") {
             let errors_before = self.errors.len();
-            stroke.degree = self.degree(degree, &field_path(path, "degree"));
+            stroke.degree = self.degree(degree, &Place::Field(path, "degree"));
             if self.errors.len() > errors_before {
-                self.unchecked.insert(field_path(path, "points"));
+                self.unchecked
+                    .insert(Place::Field(path, "points").to_string());
             }
         }
         if let Some(mode) = object.get("colorMode") {
             let options = [("linear", ColorMode::Linear), ("radial", ColorMode::Radial)];
             stroke.color_mode = self
-                .name(mode, &field_path(path, "colorMode"), &options)
+                .name(mode, &Place::Field(path, "colorMode"), &options)
                 .unwrap_or_default();
         }
         if let Some(mode) = object.get("outlineMode") {
@@ -479,14 +514,14 @@ impl Reader {
                 ("offset", OutlineMode::Offset),
             ];
             stroke.outline_mode = self
-                .name(mode, &field_path(path, "outlineMode"), &options)
+                .name(mode, &Place::Field(path, "outlineMode"), &options)
                 .unwrap_or_default();
         }
         if let Some(caps) = object.get("caps") {
-            stroke.caps = self.caps(caps, &field_path(path, "caps"));
+            stroke.caps = self.caps(caps, &Place::Field(path, "caps"));
         }
         if let Some(points) = self.required(&object, path, "points") {
-            let points_path = field_path(path, "points");
+            let points_path = Place::Field(path, "points");
             match points {
                 Json::Array(items) if items.len() > MAX_POINTS_PER_STROKE => {
                     self.fail(
@@ -499,13 +534,13 @@ impl Reader {
                         ),
                     );
                     // Without this the placeholder would also fail "needs at least N points".
-                    self.unchecked.insert(points_path.clone());
+                    self.unchecked.insert(points_path.to_string());
                 }
                 Json::Array(items) => {
                     stroke.points = items
                         .iter()
                         .enumerate()
-                        .map(|(i, item)| self.point(item, &index_path(&points_path, i)))
+                        .map(|(i, item)| self.point(item, &Place::Item(&points_path, i)))
                         .collect();
                 }
                 _ => self.fail_expected(&points_path, "an array of control points", points),
@@ -516,7 +551,7 @@ impl Reader {
 
     /// A whole number, checked against the range here only when it could not be a `usize`;
     /// the validator checks `MIN_DEGREE..=MAX_DEGREE`. The placeholder is the smallest degree.
-    fn degree(&mut self, value: &Json, path: &str) -> usize {
+    fn degree(&mut self, value: &Json, path: &Place<'_>) -> usize {
         match value {
             Json::Number(n) if n.fract() == 0.0 && (0.0..=1e9).contains(n) => *n as usize,
             Json::Number(n) => {
@@ -539,25 +574,25 @@ impl Reader {
         }
     }
 
-    fn caps(&mut self, value: &Json, path: &str) -> Caps {
+    fn caps(&mut self, value: &Json, path: &Place<'_>) -> Caps {
         let mut caps = Caps::default();
         let Some(object) = self.object(value, path, "the caps", CAPS_FIELDS) else {
             return caps;
         };
         if let Some(start) = object.get("start") {
-            caps.start = self.cap(start, &field_path(path, "start"));
+            caps.start = self.cap(start, &Place::Field(path, "start"));
         }
         if let Some(end) = object.get("end") {
-            caps.end = self.cap(end, &field_path(path, "end"));
+            caps.end = self.cap(end, &Place::Field(path, "end"));
         }
         caps
     }
 
-    fn cap(&mut self, value: &Json, path: &str) -> Cap {
+    fn cap(&mut self, value: &Json, path: &Place<'_>) -> Cap {
         let Some(object) = self.object(value, path, "a cap", CAP_FIELDS) else {
             return Cap::Round;
         };
-        let shape_path = field_path(path, "shape");
+        let shape_path = Place::Field(path, "shape");
         let shape = match self.required(&object, path, "shape") {
             Some(Json::String(name)) if CAP_SHAPES.contains(&name.as_str()) => name.as_str(),
             Some(Json::String(name)) => {
@@ -587,7 +622,7 @@ impl Reader {
         for (field, owner) in [("length", "point"), ("points", "custom")] {
             if shape != owner && object.get(field).is_some() {
                 self.fail(
-                    &field_path(path, field),
+                    &Place::Field(path, field),
                     format!("field `{field}` belongs to shape \"{owner}\", not to \"{shape}\""),
                 );
             }
@@ -596,13 +631,13 @@ impl Reader {
             "flat" => Cap::Flat,
             "point" => {
                 let length = match object.get("length") {
-                    Some(length) => self.number(length, &field_path(path, "length")),
+                    Some(length) => self.number(length, &Place::Field(path, "length")),
                     None => Cap::DEFAULT_POINT_LENGTH,
                 };
                 Cap::Point { length }
             }
             "custom" => {
-                let points_path = field_path(path, "points");
+                let points_path = Place::Field(path, "points");
                 let points = match self.required(&object, path, "points") {
                     Some(Json::Array(items)) => items
                         .iter()
@@ -610,7 +645,7 @@ impl Reader {
                         .map(|(i, item)| {
                             self.pair(
                                 item,
-                                &index_path(&points_path, i),
+                                &Place::Item(&points_path, i),
                                 "numbers [u, v]",
                                 0.0,
                                 |reader, v, p| reader.number(v, p),
@@ -629,21 +664,21 @@ impl Reader {
         }
     }
 
-    fn point(&mut self, value: &Json, path: &str) -> ControlPoint {
+    fn point(&mut self, value: &Json, path: &Place<'_>) -> ControlPoint {
         let mut point = placeholder_point();
         let Some(object) = self.object(value, path, "a control point", POINT_FIELDS) else {
             return point;
         };
         if let Some(x) = self.required(&object, path, "x") {
-            point.x = self.number(x, &field_path(path, "x"));
+            point.x = self.number(x, &Place::Field(path, "x"));
         }
         if let Some(y) = self.required(&object, path, "y") {
-            point.y = self.number(y, &field_path(path, "y"));
+            point.y = self.number(y, &Place::Field(path, "y"));
         }
         if let Some(r) = self.required(&object, path, "r") {
             point.r = self.pair(
                 r,
-                &field_path(path, "r"),
+                &Place::Field(path, "r"),
                 "radii (side 1, side 2)",
                 0.0,
                 |reader, v, p| reader.number(v, p),
@@ -652,7 +687,7 @@ impl Reader {
         if let Some(color) = self.required(&object, path, "color") {
             point.color = self.pair(
                 color,
-                &field_path(path, "color"),
+                &Place::Field(path, "color"),
                 "colours (side 1, side 2)",
                 Color::BLACK,
                 |reader, v, p| reader.color(v, p),
@@ -661,7 +696,7 @@ impl Reader {
         if let Some(outer) = object.get("outer") {
             point.outer = self.pair(
                 outer,
-                &field_path(path, "outer"),
+                &Place::Field(path, "outer"),
                 "colours or nulls (side 1, side 2)",
                 None,
                 |reader, v, p| match v {

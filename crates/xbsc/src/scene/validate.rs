@@ -9,6 +9,7 @@ use super::{
     MAX_POINTS_PER_STROKE, MAX_RADIUS, MAX_STROKES, MIN_DEGREE,
 };
 use std::collections::HashMap;
+use std::fmt::Display;
 
 /// Every error in the scene, in document order.
 pub(super) fn validate_scene(scene: &Scene) -> Vec<SceneError> {
@@ -21,7 +22,8 @@ pub(super) fn validate_scene(scene: &Scene) -> Vec<SceneError> {
         ));
     }
     for (i, stroke) in scene.strokes.iter().enumerate() {
-        check_stroke(stroke, &format!("strokes[{i}]"), &mut errors);
+        // Paths written out only for an error (`format_args!` is lazy): most strokes have none.
+        check_stroke(stroke, &format_args!("strokes[{i}]"), &mut errors);
     }
     check_ids_and_parents(&scene.strokes, &mut errors);
     if let Some(animation) = &scene.animation {
@@ -69,7 +71,11 @@ fn check_canvas(canvas: &Canvas, errors: &mut Vec<SceneError>) {
     }
 }
 
-pub(crate) fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneError>) {
+pub(crate) fn check_stroke(
+    stroke: &Stroke,
+    path: &(impl Display + ?Sized),
+    errors: &mut Vec<SceneError>,
+) {
     if stroke.id.is_empty() {
         errors.push(SceneError::new(
             format!("{path}.id"),
@@ -109,14 +115,18 @@ pub(crate) fn check_stroke(stroke: &Stroke, path: &str, errors: &mut Vec<SceneEr
             ),
         ));
     }
-    check_cap(&stroke.caps.start, &format!("{path}.caps.start"), errors);
-    check_cap(&stroke.caps.end, &format!("{path}.caps.end"), errors);
+    check_cap(
+        &stroke.caps.start,
+        &format_args!("{path}.caps.start"),
+        errors,
+    );
+    check_cap(&stroke.caps.end, &format_args!("{path}.caps.end"), errors);
     for (i, point) in stroke.points.iter().enumerate() {
-        check_point(point, &format!("{path}.points[{i}]"), errors);
+        check_point(point, &format_args!("{path}.points[{i}]"), errors);
     }
 }
 
-fn check_point(point: &ControlPoint, path: &str, errors: &mut Vec<SceneError>) {
+fn check_point(point: &ControlPoint, path: &(impl Display + ?Sized), errors: &mut Vec<SceneError>) {
     for (name, value) in [("x", point.x), ("y", point.y)] {
         if !(value.is_finite() && value.abs() <= MAX_COORDINATE) {
             errors.push(SceneError::new(
@@ -143,7 +153,7 @@ fn check_point(point: &ControlPoint, path: &str, errors: &mut Vec<SceneError>) {
     }
 }
 
-fn check_cap(cap: &Cap, path: &str, errors: &mut Vec<SceneError>) {
+fn check_cap(cap: &Cap, path: &(impl Display + ?Sized), errors: &mut Vec<SceneError>) {
     match cap {
         Cap::Round | Cap::Flat => {}
         Cap::Point { length } => {

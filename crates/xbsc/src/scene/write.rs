@@ -1,12 +1,26 @@
 //! Writing a scene as JSON, in the field order of `docs/FORMAT.md`, defaults left out.
 
-use super::json::{write_pretty, Json};
+use super::json::{write_compact, write_pretty, Json};
 use super::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene, Stroke,
     FORMAT_NAME, FORMAT_VERSION,
 };
 
 pub(super) fn write_scene(scene: &Scene) -> String {
+    let mut text = String::new();
+    write_pretty(&tree(scene), &mut text);
+    text
+}
+
+/// The scene on one line, for programs (the editor's `JSON.parse`): the same fields as
+/// [`write_scene`], without the work of laying out lines.
+pub(super) fn write_scene_compact(scene: &Scene) -> String {
+    let mut text = String::new();
+    write_compact(&tree(scene), &mut text);
+    text
+}
+
+fn tree(scene: &Scene) -> Json {
     let mut fields = vec![
         field("format", Json::String(FORMAT_NAME.to_owned())),
         field("version", Json::Number(f64::from(FORMAT_VERSION))),
@@ -22,10 +36,7 @@ pub(super) fn write_scene(scene: &Scene) -> String {
             crate::animation::write::animation(animation),
         ));
     }
-    let tree = Json::Object(fields);
-    let mut text = String::new();
-    write_pretty(&tree, &mut text);
-    text
+    Json::Object(fields)
 }
 
 /// One stroke as the scene writer writes it inside `strokes`, on its own.
