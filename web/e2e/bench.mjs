@@ -3,7 +3,8 @@
 // it asserts only that it could measure them (speed is never a pass/fail test here).
 //   frame time: from the input that changed the view to the frame drawn (stage.frameTimes)
 //   view switch: from the click to the first picture on screen, and to the full-resolution one
-//   Open / Save: from handing the file over to the drawn scene / from the click to the download
+//   Open / Save: from the file's handover (the input's change event) to the drawn scene / from
+//   the click to the download
 //   autosave: the longest main-thread task (PerformanceObserver "longtask") around an edit
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
@@ -55,24 +56,31 @@ async function resetFrames(page) {
 const frameTimes = (page) => page.evaluate(() => [...window.xbsc.stage.frameTimes]);
 
 /**
- * Open `file` through the file chooser: ms from handing it over to its first frame drawn, and
- * to the frame with every stroke's construction lines.
+ * Open `file` through the file chooser: ms from the file's handover (the input's change event)
+ * to its first frame drawn, and to the frame with every stroke's construction lines. Playwright
+ * hands a file over by decoding it in the page from base64, which takes a 10 MB file some
+ * seconds on this machine before the editor sees it: `handover` is that time, not the editor's.
  */
 async function openScene(page, file, n) {
   const text = await readFile(join(scenes, file));
   const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.getByLabel("Open scene file").click()]);
-  const started = await page.evaluate(() => performance.now());
+  const started = await page.evaluate(() => {
+    window.__handedOver = null;
+    document.getElementById("open-file").addEventListener("change", () => (window.__handedOver = performance.now()), { capture: true, once: true });
+    return performance.now();
+  });
   await chooser.setFiles({ name: file, mimeType: "application/json", buffer: text });
-  await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000 });
+  await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000, polling: 16 });
   await waitFrames(page, 1);
-  const first = (await page.evaluate(() => performance.now())) - started;
-  await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000 });
+  const handedOver = await page.evaluate(() => window.__handedOver);
+  const first = (await page.evaluate(() => performance.now())) - handedOver;
+  await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000, polling: 16 });
   await waitFrames(page, 1);
-  const all = (await page.evaluate(() => performance.now())) - started;
-  return { first, all };
+  const all = (await page.evaluate(() => performance.now())) - handedOver;
+  return { first, all, handover: handedOver - started };
 }
 
-const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms`;
+const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms (after playwright's handover of ${t.handover.toFixed(0)} ms)`;
 
 /** Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one. */
 async function switchView(page, label, mode) {

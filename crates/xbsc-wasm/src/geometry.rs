@@ -1,6 +1,7 @@
 //! Stroke geometry for the editor's construction view: skeleton, envelopes, caps, areas, and
 //! which stroke's painted region holds a point.
 
+use std::cell::OnceCell;
 use wasm_bindgen::prelude::*;
 use xbsc::{OutlinePart, Side, StrokeGeometry};
 
@@ -11,6 +12,8 @@ use crate::{end, envelope_polyline, flatten, geometry_options, parse, side};
 pub struct SceneGeometry {
     ids: Vec<String>,
     strokes: Vec<StrokeGeometry>,
+    /// `packed` and `packedOffsets`, made on the first call of either.
+    packed: OnceCell<(Vec<f64>, Vec<u32>)>,
 }
 
 /// Compute the geometry of every stroke of `scene_json`, polylines within `tolerance` px of the
@@ -26,10 +29,57 @@ pub fn scene_geometry(scene_json: &str, tolerance: f64) -> Result<SceneGeometry,
             .iter()
             .map(|s| StrokeGeometry::new(s, &options))
             .collect(),
+        packed: OnceCell::new(),
     })
 }
 
+/// The skeleton `c(t)` at the tessellation's stations, from the first control point's end.
+fn skeleton_points(g: &StrokeGeometry) -> Vec<f64> {
+    flatten(g.tessellation.stations.iter().map(|s| s.point))
+}
+
+/// A side's envelope from the start of the skeleton to its end.
+fn envelope_points(g: &StrokeGeometry, side: Side) -> Vec<f64> {
+    let mut points = envelope_polyline(g, side);
+    if side == Side::Two {
+        // The outline walks envelope 2 from the end back to the start.
+        let pairs: Vec<[f64; 2]> = points.chunks_exact(2).rev().map(|c| [c[0], c[1]]).collect();
+        points = pairs.concat();
+    }
+    points
+}
+
+/// A cap in outline order, including the two envelope end points it joins.
+fn cap_points(g: &StrokeGeometry, end: xbsc::End) -> Vec<f64> {
+    flatten(g.outline.part(OutlinePart::Cap(end)))
+}
+
+fn cap_frame_numbers(g: &StrokeGeometry, end: xbsc::End) -> [f64; 8] {
+    let f = g.tessellation.caps[usize::from(end == xbsc::End::End)]
+        .curve
+        .frame();
+    frame_numbers(&f)
+}
+
+/// The polylines each stroke has, in the order [`SceneGeometry::packed`] gives them.
+const POLYLINES_PER_STROKE: usize = 5;
+
 impl SceneGeometry {
+    fn packed_lines(&self) -> &(Vec<f64>, Vec<u32>) {
+        self.packed.get_or_init(|| {
+            let mut numbers = Vec::new();
+            let mut offsets = Vec::with_capacity(POLYLINES_PER_STROKE * self.strokes.len() + 1);
+            offsets.push(0);
+            for g in &self.strokes {
+                for line in polylines(g) {
+                    numbers.extend_from_slice(&line);
+                    offsets.push(numbers.len() as u32);
+                }
+            }
+            (numbers, offsets)
+        })
+    }
+
     fn get(&self, index: usize) -> Result<&StrokeGeometry, JsError> {
         self.strokes.get(index).ok_or_else(|| {
             JsError::new(&format!(
@@ -55,47 +105,55 @@ impl SceneGeometry {
 
     /// The skeleton `c(t)` at the tessellation's stations, from the first control point's end.
     pub fn skeleton(&self, index: usize) -> Result<Vec<f64>, JsError> {
-        Ok(flatten(
-            self.get(index)?
-                .tessellation
-                .stations
-                .iter()
-                .map(|s| s.point),
-        ))
+        Ok(skeleton_points(self.get(index)?))
     }
 
     /// The envelope of side 1 (`side` 0, on the left walking from start to end, y down) or of
     /// side 2 (`side` 1), from the start of the skeleton to its end.
     pub fn envelope(&self, index: usize, side_index: u32) -> Result<Vec<f64>, JsError> {
-        let g = self.get(index)?;
-        let side = side(side_index)?;
-        let mut points = envelope_polyline(g, side);
-        if side == Side::Two {
-            // The outline walks envelope 2 from the end back to the start.
-            let pairs: Vec<[f64; 2]> = points.chunks_exact(2).rev().map(|c| [c[0], c[1]]).collect();
-            points = pairs.concat();
-        }
-        Ok(points)
+        Ok(envelope_points(self.get(index)?, side(side_index)?))
     }
 
     /// The start cap (`end` 0) or the end cap (`end` 1), in outline order, including the two
     /// envelope end points it joins.
     pub fn cap(&self, index: usize, end_index: u32) -> Result<Vec<f64>, JsError> {
-        Ok(flatten(
-            self.get(index)?
-                .outline
-                .part(OutlinePart::Cap(end(end_index)?)),
-        ))
+        Ok(cap_points(self.get(index)?, end(end_index)?))
     }
 
     /// The local frame of the start cap (`end` 0) or the end cap (`end` 1), in which a custom
     /// cap's points are given: `[cx, cy, Ux, Uy, Vx, Vy, r1, r2]` (see [`xbsc::CapFrame`]).
     #[wasm_bindgen(js_name = capFrame)]
     pub fn cap_frame(&self, index: usize, end_index: u32) -> Result<Vec<f64>, JsError> {
-        let end = end(end_index)?;
-        let caps = &self.get(index)?.tessellation.caps;
-        let f = caps[usize::from(end == xbsc::End::End)].curve.frame();
-        Ok(frame_numbers(&f).to_vec())
+        Ok(cap_frame_numbers(self.get(index)?, end(end_index)?).to_vec())
+    }
+
+    /// Every stroke's polylines in one array, so that a scene of thousands of strokes crosses
+    /// in one copy instead of one call per line: for each stroke in scene order its skeleton,
+    /// envelope 1, envelope 2, start cap and end cap, as [`SceneGeometry::skeleton`],
+    /// [`SceneGeometry::envelope`] and [`SceneGeometry::cap`] give them. Polyline `k` of stroke
+    /// `i` is `packed[offsets[5 i + k] .. offsets[5 i + k + 1]]` (see `packedOffsets`).
+    pub fn packed(&self) -> Vec<f64> {
+        self.packed_lines().0.clone()
+    }
+
+    /// Where each polyline of [`SceneGeometry::packed`] starts, and where the last one ends: `5
+    /// count + 1` indices into it.
+    #[wasm_bindgen(js_name = packedOffsets)]
+    pub fn packed_offsets(&self) -> Vec<u32> {
+        self.packed_lines().1.clone()
+    }
+
+    /// Every stroke's two cap frames (as `capFrame` gives them, start then end), 16 numbers a
+    /// stroke, and its mesh area after them: 17 numbers a stroke.
+    #[wasm_bindgen(js_name = packedFrames)]
+    pub fn packed_frames(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(17 * self.strokes.len());
+        for g in &self.strokes {
+            out.extend_from_slice(&cap_frame_numbers(g, xbsc::End::Start));
+            out.extend_from_slice(&cap_frame_numbers(g, xbsc::End::End));
+            out.push(g.mesh_area());
+        }
+        out
     }
 
     /// The paper's triangle-sum area of the stroke, caps included, px².
@@ -109,6 +167,17 @@ impl SceneGeometry {
     pub fn painted_area(&self, index: usize) -> Result<f64, JsError> {
         Ok(self.get(index)?.painted_area())
     }
+}
+
+/// A stroke's polylines in the order of [`SceneGeometry::packed`].
+fn polylines(g: &StrokeGeometry) -> [Vec<f64>; POLYLINES_PER_STROKE] {
+    [
+        skeleton_points(g),
+        envelope_points(g, Side::One),
+        envelope_points(g, Side::Two),
+        cap_points(g, xbsc::End::Start),
+        cap_points(g, xbsc::End::End),
+    ]
 }
 
 fn frame_numbers(f: &xbsc::CapFrame) -> [f64; 8] {

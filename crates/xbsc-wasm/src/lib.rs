@@ -163,6 +163,38 @@ mod tests {
     }
 
     #[test]
+    fn the_packed_lines_are_each_strokes_lines_in_order() {
+        // Two strokes: the straight bar and the same bar shifted, with a pointed end cap.
+        let mut scene = Scene::from_json_str(STRAIGHT).unwrap();
+        let mut second = scene.strokes[0].clone();
+        second.id = "second".into();
+        second.caps.end = xbsc::Cap::Point { length: 2.0 };
+        for p in &mut second.points {
+            p.y += 50.0;
+        }
+        scene.strokes.push(second);
+        let g = scene_geometry(&scene.to_json_string(), 0.25).ok().unwrap();
+        let (lines, at, frames) = (g.packed(), g.packed_offsets(), g.packed_frames());
+        assert_eq!(at.len(), 5 * 2 + 1);
+        assert_eq!(*at.last().unwrap() as usize, lines.len());
+        assert_eq!(frames.len(), 17 * 2);
+        for i in 0..2 {
+            let line =
+                |k: usize| lines[at[5 * i + k] as usize..at[5 * i + k + 1] as usize].to_vec();
+            assert_eq!(line(0), g.skeleton(i).ok().unwrap());
+            assert_eq!(line(1), g.envelope(i, 0).ok().unwrap());
+            assert_eq!(line(2), g.envelope(i, 1).ok().unwrap());
+            assert_eq!(line(3), g.cap(i, 0).ok().unwrap());
+            assert_eq!(line(4), g.cap(i, 1).ok().unwrap());
+            let f = &frames[17 * i..17 * (i + 1)];
+            assert_eq!(f[..8], g.cap_frame(i, 0).ok().unwrap()[..]);
+            assert_eq!(f[8..16], g.cap_frame(i, 1).ok().unwrap()[..]);
+            assert_eq!(f[16], g.mesh_area(i).ok().unwrap());
+        }
+        assert_ne!(g.cap(0, 1).ok().unwrap(), g.cap(1, 1).ok().unwrap());
+    }
+
+    #[test]
     fn stroke_at_is_inside_only() {
         assert_eq!(
             stroke_at(STRAIGHT, 300.0, 205.0, 0.25)

@@ -54,15 +54,23 @@ export const wasmCore: Core = {
   geometry(scene: SceneDoc): StrokeGeometry[] {
     const g = call(() => raw.sceneGeometry(json(scene), OUTLINE_TOLERANCE_PX));
     try {
+      // All strokes' lines in three copies out of wasm, not nine calls a stroke: each line a
+      // view into the packed arrays (see SceneGeometry.packed).
+      const lines = g.packed();
+      const at = g.packedOffsets();
+      const frames = g.packedFrames();
+      const line = (k: number) => lines.subarray(at[k]!, at[k + 1]!);
       const out: StrokeGeometry[] = [];
       for (let i = 0; i < g.count(); i++) {
+        const k = 5 * i;
+        const f = 17 * i;
         out.push({
-          id: g.id(i),
-          skeleton: g.skeleton(i),
-          envelopes: [g.envelope(i, 0), g.envelope(i, 1)],
-          caps: [g.cap(i, 0), g.cap(i, 1)],
-          meshArea: g.meshArea(i),
-          capFrames: [g.capFrame(i, 0), g.capFrame(i, 1)],
+          id: scene.strokes[i]!.id,
+          skeleton: line(k),
+          envelopes: [line(k + 1), line(k + 2)],
+          caps: [line(k + 3), line(k + 4)],
+          meshArea: frames[f + 16]!,
+          capFrames: [frames.subarray(f, f + 8), frames.subarray(f + 8, f + 16)],
         });
       }
       return out;

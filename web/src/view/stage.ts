@@ -645,12 +645,18 @@ export class Stage {
       this.geometry.prefetch(scene, part);
       const slice: StrokePaths = { envelopes: [new Path2D(), new Path2D()], caps: new Path2D(), skeleton: new Path2D() };
       for (const stroke of part) {
-        const p = this.pathsOf(scene, stroke);
-        if (!p) continue;
-        slice.envelopes[0].addPath(p.envelopes[0]);
-        slice.envelopes[1].addPath(p.envelopes[1]);
-        slice.caps.addPath(p.caps);
-        slice.skeleton.addPath(p.skeleton);
+        // Straight into the merged paths: a stroke's own paths are made only once it is drawn
+        // by itself (selected), not for each of the ten thousand strokes of a scene opened.
+        const g = this.geometry.get(scene, stroke);
+        if (g instanceof Error) {
+          this.pathsOf(scene, stroke); // reports the error, once
+          continue;
+        }
+        polylinePath(g.envelopes[0], slice.envelopes[0]);
+        polylinePath(g.envelopes[1], slice.envelopes[1]);
+        polylinePath(g.caps[0], slice.caps);
+        polylinePath(g.caps[1], slice.caps);
+        polylinePath(g.skeleton, slice.skeleton);
       }
       merged.slices.push(slice);
       merged.done += part.length;

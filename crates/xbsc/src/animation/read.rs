@@ -145,7 +145,7 @@ impl Reader {
         if let Some(deform) = object.get("deform") {
             let deform_path = field_path(path, "deform");
             match deform {
-                Json::String(name) if DEFORMATIONS.contains(&name.as_str()) => {}
+                Json::String(name) if DEFORMATIONS.contains(&name.as_ref()) => {}
                 other => {
                     let hint = match other {
                         Json::String(name) => closest_name(name, DEFORMATIONS)
@@ -316,7 +316,7 @@ impl Reader {
         let names = property_names();
         let property_path = field_path(path, "property");
         let name = match self.required(object, path, "property") {
-            Some(Json::String(name)) if names.contains(&name.as_str()) => Some(name.as_str()),
+            Some(Json::String(name)) if names.contains(&name.as_ref()) => Some(name.as_ref()),
             Some(Json::String(name)) => {
                 let hint = closest_name(name, &names)
                     .map(|s| format!(" (did you mean \"{s}\"?)"))

@@ -5,16 +5,17 @@ use super::model::{Animation, DeformTrack, Key, Property, PropertyKeys, Property
 use crate::deform::{AreaKind, Axis, Method, SquashMode};
 use crate::envelope::Side;
 use crate::scene::json::Json;
+use std::borrow::Cow;
 
-fn field(name: &str, value: Json) -> (String, Json) {
-    (name.to_owned(), value)
+fn field<'a>(name: &'static str, value: Json<'a>) -> (Cow<'a, str>, Json<'a>) {
+    (Cow::Borrowed(name), value)
 }
 
-fn text(value: &str) -> Json {
-    Json::String(value.to_owned())
+fn text(value: &str) -> Json<'_> {
+    Json::String(value.into())
 }
 
-pub(crate) fn animation(animation: &Animation) -> Json {
+pub(crate) fn animation(animation: &Animation) -> Json<'_> {
     let mut fields = vec![
         field("fps", Json::Number(animation.fps)),
         field("duration", Json::Number(animation.duration)),
@@ -30,7 +31,7 @@ pub(crate) fn animation(animation: &Animation) -> Json {
     Json::Object(fields)
 }
 
-fn deform_track(track: &DeformTrack) -> Json {
+fn deform_track(track: &DeformTrack) -> Json<'_> {
     let strokes = track.strokes.iter().map(|id| text(id)).collect();
     let mut fields = vec![
         field("strokes", Json::Array(strokes)),
@@ -84,7 +85,7 @@ fn deform_track(track: &DeformTrack) -> Json {
     Json::Object(fields)
 }
 
-fn property_track(track: &PropertyTrack) -> Json {
+fn property_track(track: &PropertyTrack) -> Json<'_> {
     let mut fields = vec![field("stroke", text(&track.stroke))];
     if let Property::Point { index, .. } = track.property {
         fields.push(field("point", Json::Number(index as f64)));
@@ -92,13 +93,13 @@ fn property_track(track: &PropertyTrack) -> Json {
     fields.push(field("property", text(track.property.name())));
     let keys = match &track.keys {
         PropertyKeys::Number(list) => keys(list, |v| Json::Number(*v)),
-        PropertyKeys::Color(list) => keys(list, |c| Json::String(c.to_hex())),
+        PropertyKeys::Color(list) => keys(list, |c| Json::String(c.to_hex().into())),
     };
     fields.push(field("keys", keys));
     Json::Object(fields)
 }
 
-fn keys<T>(keys: &[Key<T>], value: impl Fn(&T) -> Json) -> Json {
+fn keys<T>(keys: &[Key<T>], value: impl Fn(&T) -> Json) -> Json<'_> {
     Json::Array(
         keys.iter()
             .map(|key| {
@@ -115,7 +116,7 @@ fn keys<T>(keys: &[Key<T>], value: impl Fn(&T) -> Json) -> Json {
     )
 }
 
-fn easing(easing: Easing) -> Json {
+fn easing(easing: Easing) -> Json<'static> {
     match (easing.name(), easing) {
         (Some(name), _) => text(name),
         (None, Easing::CubicBezier(numbers)) => {

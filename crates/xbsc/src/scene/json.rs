@@ -5,21 +5,25 @@
 use super::error::echo;
 use super::MAX_JSON_VALUES;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
+use std::borrow::Cow;
 use std::cell::Cell;
 use std::fmt;
 
+/// Strings and field names borrow from the text read where they can (those without escapes,
+/// nearly all), so that reading a scene of ten thousand strokes does not allocate a third of a
+/// million small strings.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) enum Json {
+pub(crate) enum Json<'a> {
     Null,
     Bool(bool),
     Number(f64),
-    String(String),
-    Array(Vec<Json>),
+    String(Cow<'a, str>),
+    Array(Vec<Json<'a>>),
     /// Fields in document order, duplicates kept.
-    Object(Vec<(String, Json)>),
+    Object(Vec<(Cow<'a, str>, Json<'a>)>),
 }
 
-impl Json {
+impl Json<'_> {
     /// What the value is, for messages: "a string", "an array", ...
     pub(crate) fn kind(&self) -> &'static str {
         match self {
@@ -71,9 +75,9 @@ struct Budgeted<'a> {
 }
 
 impl<'de> DeserializeSeed<'de> for Budgeted<'_> {
-    type Value = Json;
+    type Value = Json<'de>;
 
-    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Json, D::Error> {
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Json<'de>, D::Error> {
         match self.left.get().checked_sub(1) {
             Some(left) => self.left.set(left),
             None => {
@@ -93,45 +97,49 @@ struct JsonVisitor<'a> {
 }
 
 impl<'de> Visitor<'de> for JsonVisitor<'_> {
-    type Value = Json;
+    type Value = Json<'de>;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("any JSON value")
     }
 
-    fn visit_unit<E: de::Error>(self) -> Result<Json, E> {
+    fn visit_unit<E: de::Error>(self) -> Result<Json<'de>, E> {
         Ok(Json::Null)
     }
 
-    fn visit_none<E: de::Error>(self) -> Result<Json, E> {
+    fn visit_none<E: de::Error>(self) -> Result<Json<'de>, E> {
         Ok(Json::Null)
     }
 
-    fn visit_bool<E: de::Error>(self, value: bool) -> Result<Json, E> {
+    fn visit_bool<E: de::Error>(self, value: bool) -> Result<Json<'de>, E> {
         Ok(Json::Bool(value))
     }
 
-    fn visit_i64<E: de::Error>(self, value: i64) -> Result<Json, E> {
+    fn visit_i64<E: de::Error>(self, value: i64) -> Result<Json<'de>, E> {
         Ok(Json::Number(value as f64))
     }
 
-    fn visit_u64<E: de::Error>(self, value: u64) -> Result<Json, E> {
+    fn visit_u64<E: de::Error>(self, value: u64) -> Result<Json<'de>, E> {
         Ok(Json::Number(value as f64))
     }
 
-    fn visit_f64<E: de::Error>(self, value: f64) -> Result<Json, E> {
+    fn visit_f64<E: de::Error>(self, value: f64) -> Result<Json<'de>, E> {
         Ok(Json::Number(value))
     }
 
-    fn visit_str<E: de::Error>(self, value: &str) -> Result<Json, E> {
-        Ok(Json::String(value.to_owned()))
+    fn visit_borrowed_str<E: de::Error>(self, value: &'de str) -> Result<Json<'de>, E> {
+        Ok(Json::String(Cow::Borrowed(value)))
     }
 
-    fn visit_string<E: de::Error>(self, value: String) -> Result<Json, E> {
-        Ok(Json::String(value))
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Json<'de>, E> {
+        Ok(Json::String(Cow::Owned(value.to_owned())))
     }
 
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Json, A::Error> {
+    fn visit_string<E: de::Error>(self, value: String) -> Result<Json<'de>, E> {
+        Ok(Json::String(Cow::Owned(value)))
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Json<'de>, A::Error> {
         let mut items = Vec::new();
         while let Some(item) = seq.next_element_seed(self.budget)? {
             items.push(item);
@@ -139,9 +147,9 @@ impl<'de> Visitor<'de> for JsonVisitor<'_> {
         Ok(Json::Array(items))
     }
 
-    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Json, A::Error> {
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Json<'de>, A::Error> {
         let mut fields = Vec::new();
-        while let Some(key) = map.next_key::<String>()? {
+        while let Some(key) = map.next_key_seed(Key)? {
             let value = map.next_value_seed(self.budget)?;
             fields.push((key, value));
         }
@@ -149,13 +157,44 @@ impl<'de> Visitor<'de> for JsonVisitor<'_> {
     }
 }
 
+/// A field name, borrowed from the text where it has no escapes.
+struct Key;
+
+impl<'de> DeserializeSeed<'de> for Key {
+    type Value = Cow<'de, str>;
+
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Self::Value, D::Error> {
+        deserializer.deserialize_str(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Key {
+    type Value = Cow<'de, str>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a field name")
+    }
+
+    fn visit_borrowed_str<E: de::Error>(self, value: &'de str) -> Result<Self::Value, E> {
+        Ok(Cow::Borrowed(value))
+    }
+
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Self::Value, E> {
+        Ok(Cow::Owned(value.to_owned()))
+    }
+
+    fn visit_string<E: de::Error>(self, value: String) -> Result<Self::Value, E> {
+        Ok(Cow::Owned(value))
+    }
+}
+
 /// Parses JSON text, after a UTF-8 byte-order mark if there is one; on failure, a message
 /// naming the line and column. At most [`MAX_JSON_VALUES`] values are read.
-pub(crate) fn parse(text: &str) -> Result<Json, String> {
+pub(crate) fn parse(text: &str) -> Result<Json<'_>, String> {
     parse_with_budget(text, MAX_JSON_VALUES)
 }
 
-fn parse_with_budget(text: &str, budget: usize) -> Result<Json, String> {
+fn parse_with_budget(text: &str, budget: usize) -> Result<Json<'_>, String> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let (left, exceeded) = (Cell::new(budget), Cell::new(false));
     let mut deserializer = serde_json::Deserializer::from_str(text);
@@ -216,14 +255,14 @@ fn format_string(value: &str, out: &mut String) {
 }
 
 /// One line, with a space after `,` and `:` and inside braces: `{ "x": 1, "r": [2, 3] }`.
-pub(crate) fn write_compact(value: &Json, out: &mut String) {
+pub(crate) fn write_compact(value: &Json<'_>, out: &mut String) {
     compact_until(value, out, usize::MAX);
 }
 
 /// [`write_compact`] if the text is at most `room` bytes long; otherwise false, with `out` as
 /// it was. It stops as soon as the text is too long, so that asking of every container of a
 /// deep tree whether it fits on a line costs a line's worth of writing, not the whole subtree.
-fn write_compact_within(value: &Json, out: &mut String, room: usize) -> bool {
+fn write_compact_within(value: &Json<'_>, out: &mut String, room: usize) -> bool {
     let start = out.len();
     let fits = compact_until(value, out, start.saturating_add(room));
     if !fits {
@@ -233,7 +272,7 @@ fn write_compact_within(value: &Json, out: &mut String, room: usize) -> bool {
 }
 
 /// Writes `value` compactly, stopping (false) once `out` is longer than `end` bytes.
-fn compact_until(value: &Json, out: &mut String, end: usize) -> bool {
+fn compact_until(value: &Json<'_>, out: &mut String, end: usize) -> bool {
     match value {
         Json::Null => out.push_str("null"),
         Json::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
@@ -272,7 +311,7 @@ fn compact_until(value: &Json, out: &mut String, end: usize) -> bool {
 
 /// Pretty-prints with two-space indentation, keeping any array or object on one line when it
 /// fits in `LINE_WIDTH` columns, so that a control point or a pair of caps reads as one line.
-pub(crate) fn write_pretty(value: &Json, out: &mut String) {
+pub(crate) fn write_pretty(value: &Json<'_>, out: &mut String) {
     write_pretty_at(value, 0, 0, out);
     out.push('\n');
 }
@@ -280,7 +319,7 @@ pub(crate) fn write_pretty(value: &Json, out: &mut String) {
 const LINE_WIDTH: usize = 100;
 
 /// `indent`: the indentation of the line the value starts on; `column`: where on that line.
-fn write_pretty_at(value: &Json, indent: usize, column: usize, out: &mut String) {
+fn write_pretty_at(value: &Json<'_>, indent: usize, column: usize, out: &mut String) {
     let has_items = match value {
         Json::Array(items) => !items.is_empty(),
         Json::Object(fields) => !fields.is_empty(),
@@ -422,7 +461,7 @@ mod tests {
         };
         let stroke = |i: u32| {
             Json::Object(vec![
-                ("id".into(), Json::String(format!("s{i}"))),
+                ("id".into(), Json::String(format!("s{i}").into())),
                 ("points".into(), Json::Array((0..4).map(point).collect())),
             ])
         };
@@ -445,22 +484,40 @@ mod tests {
     }
 
     #[test]
+    fn plain_strings_are_borrowed_and_escaped_ones_decoded() {
+        let text = r#"{"plain": "abc", "a\"b": "c\nd\u00e9"}"#;
+        let Json::Object(fields) = parse(text).unwrap() else {
+            panic!("not an object")
+        };
+        assert!(matches!(&fields[0].0, Cow::Borrowed("plain")));
+        assert!(matches!(&fields[0].1, Json::String(Cow::Borrowed("abc"))));
+        assert_eq!(fields[1].0, "a\"b");
+        assert_eq!(fields[1].1, Json::String("c\nd\u{e9}".into()));
+    }
+
+    #[test]
     fn duplicate_fields_are_kept_in_order() {
         let tree = parse(r#"{"a": 1, "b": 2, "a": 3}"#).unwrap();
         let Json::Object(fields) = tree else {
             panic!("not an object")
         };
-        let keys: Vec<&str> = fields.iter().map(|(k, _)| k.as_str()).collect();
+        let keys: Vec<&str> = fields.iter().map(|(k, _)| k.as_ref()).collect();
         assert_eq!(keys, ["a", "b", "a"]);
     }
 
     #[test]
     fn excerpts_are_cut_short() {
-        let long = Json::String("x".repeat(1_000_000));
+        let long = Json::String("x".repeat(1_000_000).into());
         let excerpt = long.excerpt();
         assert_eq!(excerpt.chars().count(), 40);
         assert!(excerpt.ends_with('…'));
-        assert_eq!(Json::String("é".repeat(50)).excerpt().chars().count(), 40);
+        assert_eq!(
+            Json::String("é".repeat(50).into())
+                .excerpt()
+                .chars()
+                .count(),
+            40
+        );
     }
 
     #[test]

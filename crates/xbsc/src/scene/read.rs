@@ -15,6 +15,7 @@ use super::{
     FORMAT_VERSION, MAX_DEGREE, MAX_FILE_BYTES, MAX_POINTS_PER_STROKE, MAX_STROKES, MIN_DEGREE,
     MIN_FORMAT_VERSION,
 };
+use std::borrow::Cow;
 use std::collections::HashSet;
 use std::fmt::{self, Display};
 
@@ -114,11 +115,11 @@ impl Display for Place<'_> {
 /// The fields of one JSON object, looked up by name (the first occurrence; later ones have been
 /// reported as duplicates).
 pub(crate) struct Object<'a> {
-    fields: &'a [(String, Json)],
+    fields: &'a [(Cow<'a, str>, Json<'a>)],
 }
 
 impl<'a> Object<'a> {
-    pub(crate) fn get(&self, name: &str) -> Option<&'a Json> {
+    pub(crate) fn get(&self, name: &str) -> Option<&'a Json<'a>> {
         self.fields
             .iter()
             .find(|(key, _)| key == name)
@@ -194,7 +195,7 @@ impl Reader {
     /// Checks that `value` is an object whose fields are all in `known`, each given once.
     pub(crate) fn object<'a>(
         &mut self,
-        value: &'a Json,
+        value: &'a Json<'a>,
         path: &(impl Display + ?Sized),
         what: &str,
         known: &[&str],
@@ -241,7 +242,7 @@ impl Reader {
         object: &Object<'a>,
         path: &(impl Display + ?Sized),
         name: &str,
-    ) -> Option<&'a Json> {
+    ) -> Option<&'a Json<'a>> {
         let value = object.get(name);
         if value.is_none() {
             self.fail(
@@ -367,7 +368,7 @@ impl Reader {
             self.string(schema, "$schema");
         }
         if let Some(format) = self.required(&object, "", "format") {
-            if format != &Json::String(FORMAT_NAME.to_owned()) {
+            if format != &Json::String(FORMAT_NAME.into()) {
                 self.fail_expected(
                     "format",
                     &format!("\"{FORMAT_NAME}\" (this is not an XBSC scene file)"),
@@ -594,7 +595,7 @@ impl Reader {
         };
         let shape_path = Place::Field(path, "shape");
         let shape = match self.required(&object, path, "shape") {
-            Some(Json::String(name)) if CAP_SHAPES.contains(&name.as_str()) => name.as_str(),
+            Some(Json::String(name)) if CAP_SHAPES.contains(&name.as_ref()) => name.as_ref(),
             Some(Json::String(name)) => {
                 let hint = closest_name(name, CAP_SHAPES)
                     .map(|s| format!(" (did you mean \"{s}\"?)"))

@@ -5,6 +5,7 @@ use super::{
     Canvas, Cap, Caps, Color, ColorMode, ControlPoint, DiffusionExtent, OutlineMode, Scene, Stroke,
     FORMAT_NAME, FORMAT_VERSION,
 };
+use std::borrow::Cow;
 
 pub(super) fn write_scene(scene: &Scene) -> String {
     let mut text = String::new();
@@ -20,9 +21,9 @@ pub(super) fn write_scene_compact(scene: &Scene) -> String {
     text
 }
 
-fn tree(scene: &Scene) -> Json {
+fn tree(scene: &Scene) -> Json<'_> {
     let mut fields = vec![
-        field("format", Json::String(FORMAT_NAME.to_owned())),
+        field("format", Json::String(FORMAT_NAME.into())),
         field("version", Json::Number(f64::from(FORMAT_VERSION))),
         field("canvas", canvas(&scene.canvas)),
         field(
@@ -46,30 +47,30 @@ pub(super) fn write_stroke(value: &Stroke) -> String {
     text
 }
 
-fn field(name: &str, value: Json) -> (String, Json) {
-    (name.to_owned(), value)
+fn field<'a>(name: &'static str, value: Json<'a>) -> (Cow<'a, str>, Json<'a>) {
+    (Cow::Borrowed(name), value)
 }
 
-fn color(value: Color) -> Json {
-    Json::String(value.to_hex())
+fn color(value: Color) -> Json<'static> {
+    Json::String(value.to_hex().into())
 }
 
-fn canvas(canvas: &Canvas) -> Json {
+fn canvas(canvas: &Canvas) -> Json<'_> {
     let mut fields = vec![
         field("width", Json::Number(canvas.width)),
         field("height", Json::Number(canvas.height)),
         field("background", color(canvas.background)),
     ];
     if canvas.diffusion == DiffusionExtent::Canvas {
-        fields.push(field("diffusion", Json::String("canvas".to_owned())));
+        fields.push(field("diffusion", Json::String("canvas".into())));
     }
     Json::Object(fields)
 }
 
-fn stroke(stroke: &Stroke) -> Json {
-    let mut fields = vec![field("id", Json::String(stroke.id.clone()))];
+fn stroke(stroke: &Stroke) -> Json<'_> {
+    let mut fields = vec![field("id", Json::String(stroke.id.as_str().into()))];
     if let Some(parent) = &stroke.parent {
-        fields.push(field("parent", Json::String(parent.clone())));
+        fields.push(field("parent", Json::String(parent.as_str().into())));
     }
     // Written only when set, so a file without hidden or locked strokes stays as it was.
     if stroke.hidden {
@@ -81,10 +82,10 @@ fn stroke(stroke: &Stroke) -> Json {
     // Written even at its default: the point count only makes sense next to it.
     fields.push(field("degree", Json::Number(stroke.degree as f64)));
     if stroke.color_mode == ColorMode::Radial {
-        fields.push(field("colorMode", Json::String("radial".to_owned())));
+        fields.push(field("colorMode", Json::String("radial".into())));
     }
     if stroke.outline_mode == OutlineMode::Offset {
-        fields.push(field("outlineMode", Json::String("offset".to_owned())));
+        fields.push(field("outlineMode", Json::String("offset".into())));
     }
     if stroke.caps != Caps::default() {
         fields.push(field(
@@ -102,8 +103,8 @@ fn stroke(stroke: &Stroke) -> Json {
     Json::Object(fields)
 }
 
-fn cap(cap: &Cap) -> Json {
-    let mut fields = vec![field("shape", Json::String(cap.shape_name().to_owned()))];
+fn cap(cap: &Cap) -> Json<'_> {
+    let mut fields = vec![field("shape", Json::String(cap.shape_name().into()))];
     match cap {
         Cap::Round | Cap::Flat => {}
         Cap::Point { length } => {
@@ -122,7 +123,7 @@ fn cap(cap: &Cap) -> Json {
     Json::Object(fields)
 }
 
-fn point(point: &ControlPoint) -> Json {
+fn point(point: &ControlPoint) -> Json<'_> {
     let mut fields = vec![
         field("x", Json::Number(point.x)),
         field("y", Json::Number(point.y)),
