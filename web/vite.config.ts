@@ -6,6 +6,8 @@ export default defineConfig({
   base: "./",
   server: { fs: { allow: [".."] } },
   build: { target: "es2022" },
+  // The flat picture's worker (src/view/flatWorker.ts) imports the core as a module.
+  worker: { format: "es" },
   test: {
     include: ["test/**/*.test.ts"],
     environment: "node",

@@ -77,7 +77,7 @@ async function openScene(page, file, n) {
   await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000, polling: 16 });
   await waitFrames(page, 1);
   const all = (await page.evaluate(() => performance.now())) - handedOver;
-  return { first, all, handover: handedOver - started };
+  return { first, all, handover: handedOver - started, handedOver };
 }
 
 const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms (after playwright's handover of ${t.handover.toFixed(0)} ms)`;
@@ -166,12 +166,14 @@ async function observeLongTasks(page) {
   await page.evaluate(() => {
     window.__longTasks = [];
     new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+      for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
     }).observe({ type: "longtask" });
   });
 }
 
-const longest = async (page) => page.evaluate(() => Math.max(0, ...window.__longTasks.splice(0)));
+/** The longest main-thread task since the last call (of those that started at `since` or later). */
+const longest = async (page, since = -Infinity) =>
+  page.evaluate((since) => Math.max(0, ...window.__longTasks.splice(0).filter((t) => t.start >= since).map((t) => t.duration)), since);
 
 test("the editor loads", async (ctx) => {
   const { page, url } = ctx;
@@ -219,10 +221,17 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
 test("10,000 strokes: open, save, autosave and the longest task of an edit", async (ctx) => {
   const { page } = ctx;
   const open = await openScene(page, "random-10000.json", 10000);
-  const openTask = await longest(page);
-  report("open 10,000 strokes", `${opened(open)}; longest task ${openTask.toFixed(0)} ms`);
+  const openTask = await longest(page, open.handedOver);
+  report("open 10,000 strokes", `${opened(open)}; longest task after the handover ${openTask.toFixed(0)} ms`);
   await waitFrames(page, 3);
   await shot(ctx, "10000-construction");
+  // The first pointer move over the drawing asks the core's stroke index what is under it.
+  const h0 = await page.evaluate(() => performance.now());
+  const mid = await screenOf(page, 350, 350);
+  await page.mouse.move(mid.x, mid.y);
+  await page.waitForFunction(() => window.xbsc.editor.hovered !== undefined, null, { timeout: 60_000 });
+  await waitFrames(page, 2);
+  report("first hover after the open", `longest task ${(await longest(page, h0)).toFixed(0)} ms`);
   const t0 = Date.now();
   const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
   const saveMs = Date.now() - t0;

@@ -187,3 +187,25 @@ export function alphaOf(hex: Hex): number {
   const m = /^#[0-9a-fA-F]{6}([0-9a-fA-F]{2})$/.exec(hex);
   return m ? parseInt(m[1]!, 16) / 255 : 1;
 }
+
+/** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
+const strokeText = new WeakMap<StrokeDoc, string>();
+
+/**
+ * `JSON.stringify(scene)`, with each stroke's text kept from the last time: after an edit of one
+ * stroke of ten thousand, one stroke's JSON is written and the others' joined (the autosave, and
+ * the scene sent to the flat picture's worker).
+ */
+export function sceneJson(scene: SceneDoc): string {
+  const { strokes, ...rest } = scene;
+  const texts = strokes.map((s) => {
+    let t = strokeText.get(s);
+    if (t === undefined) {
+      t = JSON.stringify(s);
+      strokeText.set(s, t);
+    }
+    return t;
+  });
+  const head = JSON.stringify(rest);
+  return `${head.slice(0, -1)}${head.length > 2 ? "," : ""}"strokes":[${texts.join(",")}]}`;
+}

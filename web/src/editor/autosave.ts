@@ -4,7 +4,7 @@
  */
 import { messageOf } from "../util/errors";
 import type { Drawing, Editor, PointAttributes, ViewMode } from "./editor";
-import type { SceneDoc, StrokeDoc } from "../doc/scene";
+import { sceneJson, type SceneDoc } from "../doc/scene";
 
 export const AUTOSAVE_KEY = "xbsc.editor.autosave";
 
@@ -38,26 +38,12 @@ export function snapshot(editor: Editor): Saved {
   return { version: 1, drawing: editor.document, lastAttributes: editor.lastAttributes, view: editor.view };
 }
 
-/** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
-const strokeText = new WeakMap<StrokeDoc, string>();
-
 /**
- * `JSON.stringify(saved)`, with each stroke's text kept from the last time: a save after an edit
- * of one stroke of ten thousand writes one stroke's JSON and joins the others'.
+ * `JSON.stringify(saved)`, with each stroke's text kept from the last time (`sceneJson`): a save
+ * after an edit of one stroke of ten thousand writes one stroke's JSON and joins the others'.
  */
 export function serialize(saved: Saved): string {
-  const { strokes, ...rest } = saved.drawing.scene;
-  const texts = strokes.map((s) => {
-    let t = strokeText.get(s);
-    if (t === undefined) {
-      t = JSON.stringify(s);
-      strokeText.set(s, t);
-    }
-    return t;
-  });
-  const head = JSON.stringify(rest);
-  const scene = `${head.slice(0, -1)}${head.length > 2 ? "," : ""}"strokes":[${texts.join(",")}]}`;
-  const drawing = `{"scene":${scene},"pending":${JSON.stringify(saved.drawing.pending)}}`;
+  const drawing = `{"scene":${sceneJson(saved.drawing.scene)},"pending":${JSON.stringify(saved.drawing.pending)}}`;
   return `{"version":${saved.version},"drawing":${drawing},"lastAttributes":${JSON.stringify(saved.lastAttributes)},"view":${JSON.stringify(saved.view)}}`;
 }
 

@@ -5,13 +5,14 @@
  * two radius circles). All curves come from the core through the geometry cache.
  */
 import type { Editor, PointAttributes } from "../editor/editor";
-import type { PointDoc, SceneDoc, StrokeDoc } from "../doc/scene";
+import { sceneJson, type PointDoc, type SceneDoc, type StrokeDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "../core/types";
 import { GeometryCache } from "./geometryCache";
 import { pixelRect, regionScene, replacedStrokes, type Box } from "./regions";
 import { messageOf } from "../util/errors";
 import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
+import type { FlatDone, FlatJob } from "./flatWorker";
 
 export const ENVELOPE_COLORS = ["#00e676", "#b040ff"] as const;
 export const SKELETON_COLOR = "#ffffff";
@@ -67,6 +68,12 @@ const DIFFUSION_BUDGET_MS = 12;
 const PREVIEW_PIXELS = 240 * 240;
 const SETTLE_MS = 250;
 
+/** The scale of the flat and diffused previews of `scene`: about `PREVIEW_PIXELS` output pixels. */
+function previewScale(scene: SceneDoc): number {
+  const { width, height } = scene.canvas;
+  return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
+}
+
 export class Stage {
   readonly geometry: GeometryCache;
   background: BackgroundImage | null = null;
@@ -90,6 +97,16 @@ export class Stage {
   /** The flat picture, and the scene and scale it shows (kept across view switches). */
   private readonly flatPicture: HTMLCanvasElement;
   private flatShown: { scene: SceneDoc; scale: number } | null = null;
+  /** The flat preview the worker makes ahead of a switch (see `prepareFlat`); null: none asked. */
+  private flatAhead: {
+    id: number;
+    scene: SceneDoc;
+    scale: number;
+    picture: { pixels: Uint8ClampedArray; width: number; height: number } | null;
+    failed: boolean;
+  } | null = null;
+  /** undefined: not started yet; null: no worker (none in this browser, or it failed). */
+  private flatWorker: Worker | null | undefined = undefined;
   private readonly boxes = new WeakMap<StrokeDoc, Box | null>();
   private pictureMode: string | null = null;
   private lastRevision = -1;
@@ -164,8 +181,48 @@ export class Stage {
     // preview scale: once it ends, or the pointer rests, the full-resolution picture follows.
     const editing = this.editor.inGesture && performance.now() - this.lastChange < SETTLE_MS;
     if (!editing && this.previewing !== this.editor.view) return 1;
-    const { width, height } = this.editor.visibleScene.canvas;
-    return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
+    return previewScale(this.editor.visibleScene);
+  }
+
+  /**
+   * While the construction view rests, the worker makes the flat preview of the scene, so that a
+   * switch to the flat view shows a picture in its first frames (the core's render of a thousand
+   * strokes takes a few hundred ms). Once per scene, not during an edit: the settle timer draws
+   * again once the edits stop.
+   */
+  private prepareFlat(scene: SceneDoc): void {
+    if (this.flatShown?.scene === scene || this.flatAhead?.scene === scene) return;
+    if (this.editor.inGesture || performance.now() - this.lastChange < SETTLE_MS) return;
+    const worker = this.flatWorkerOf();
+    if (!worker) return;
+    const job: FlatJob = { id: (this.flatAhead?.id ?? 0) + 1, sceneJson: sceneJson(scene), scale: previewScale(scene) };
+    this.flatAhead = { id: job.id, scene, scale: job.scale, picture: null, failed: false };
+    worker.postMessage(job);
+  }
+
+  private flatWorkerOf(): Worker | null {
+    if (this.flatWorker !== undefined) return this.flatWorker;
+    try {
+      const worker = new Worker(new URL("./flatWorker.ts", import.meta.url), { type: "module" });
+      worker.onmessage = (e: MessageEvent<FlatDone>) => {
+        const ahead = this.flatAhead;
+        if (!ahead || ahead.id !== e.data.id) return; // for a scene since replaced
+        if ("error" in e.data) ahead.failed = true; // the main thread's render reports it
+        else ahead.picture = { pixels: e.data.pixels, width: e.data.width, height: e.data.height };
+        if (this.editor.view === "flat") this.invalidate();
+      };
+      worker.onerror = () => {
+        // Without the worker the flat view renders on the main thread, as it always can.
+        this.flatWorker?.terminate();
+        this.flatWorker = null;
+        if (this.flatAhead) this.flatAhead.failed = true;
+        this.invalidate();
+      };
+      this.flatWorker = worker;
+    } catch {
+      this.flatWorker = null;
+    }
+    return this.flatWorker;
   }
 
   /** Whether the diffused picture on screen was solved for the current scene (maybe not converged). */
@@ -352,6 +409,19 @@ export class Stage {
       if (shown.scale === 1 && this.previewing === "flat") this.previewing = null;
       return true;
     }
+    const ahead = this.flatAhead;
+    if (this.previewing === "flat" && ahead?.scene === scene && !ahead.failed) {
+      // The worker's preview: on screen once it comes (the canvas stays empty until then), the
+      // full-resolution picture on the next frame.
+      if (!ahead.picture) return false;
+      this.putPicture(ahead.picture.pixels, ahead.picture.width, ahead.picture.height, this.flatPicture);
+      this.flatShown = { scene, scale: ahead.scale };
+      this.logPicture("flat", ahead.scale);
+      this.pictureMode = "flat";
+      this.previewing = null;
+      this.invalidate();
+      return true;
+    }
     try {
       if (shown && shown.scale === 1 && this.renderFlatRegion(shown.scene, scene)) {
         this.pictureMode = "flat";
@@ -416,6 +486,7 @@ export class Stage {
     // only when one of them changes, or once the camera rests after a zoom or a pan beyond the
     // layer's margin. Each stroke's paths are built once per record (records are immutable).
     if (view === "construction") {
+      this.prepareFlat(scene);
       const active = this.activeStrokes();
       this.drawLayer(scene, scene.strokes.filter((s) => !active.has(s.id)), dpr);
       ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x, dpr * y);
