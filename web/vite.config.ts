@@ -6,8 +6,8 @@ export default defineConfig({
   base: "./",
   server: { fs: { allow: [".."] } },
   build: { target: "es2022" },
-  // The diffused view's solver runs in a module worker (src/core/diffusionWorker.ts), which
-  // imports the core like the page does.
+  // Two module workers import the core like the page does: the diffused view's solver
+  // (src/core/diffusionWorker.ts) and the flat picture's (src/view/flatWorker.ts).
   worker: { format: "es" },
   test: {
     include: ["test/**/*.test.ts"],

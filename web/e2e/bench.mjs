@@ -3,7 +3,8 @@
 // it asserts only that it could measure them (speed is never a pass/fail test here).
 //   frame time: from the input that changed the view to the frame drawn (stage.frameTimes)
 //   view switch: from the click to the first picture on screen, and to the full-resolution one
-//   Open / Save: from handing the file over to the drawn scene / from the click to the download
+//   Open / Save: from the file's handover (the input's change event) to the drawn scene / from
+//   the click to the download
 //   autosave: the longest main-thread task (PerformanceObserver "longtask") around an edit
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
@@ -55,24 +56,31 @@ async function resetFrames(page) {
 const frameTimes = (page) => page.evaluate(() => [...window.xbsc.stage.frameTimes]);
 
 /**
- * Open `file` through the file chooser: ms from handing it over to its first frame drawn, and
- * to the frame with every stroke's construction lines.
+ * Open `file` through the file chooser: ms from the file's handover (the input's change event)
+ * to its first frame drawn, and to the frame with every stroke's construction lines. Playwright
+ * hands a file over by decoding it in the page from base64, which takes a 10 MB file some
+ * seconds on this machine before the editor sees it: `handover` is that time, not the editor's.
  */
 async function openScene(page, file, n) {
   const text = await readFile(join(scenes, file));
   const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.getByLabel("Open scene file").click()]);
-  const started = await page.evaluate(() => performance.now());
+  const started = await page.evaluate(() => {
+    window.__handedOver = null;
+    document.getElementById("open-file").addEventListener("change", () => (window.__handedOver = performance.now()), { capture: true, once: true });
+    return performance.now();
+  });
   await chooser.setFiles({ name: file, mimeType: "application/json", buffer: text });
-  await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000 });
+  await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000, polling: 16 });
   await waitFrames(page, 1);
-  const first = (await page.evaluate(() => performance.now())) - started;
-  await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000 });
+  const handedOver = await page.evaluate(() => window.__handedOver);
+  const first = (await page.evaluate(() => performance.now())) - handedOver;
+  await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000, polling: 16 });
   await waitFrames(page, 1);
-  const all = (await page.evaluate(() => performance.now())) - started;
-  return { first, all };
+  const all = (await page.evaluate(() => performance.now())) - handedOver;
+  return { first, all, handover: handedOver - started, handedOver };
 }
 
-const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms`;
+const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms (after playwright's handover of ${t.handover.toFixed(0)} ms)`;
 
 /** Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one. */
 async function switchView(page, label, mode) {
@@ -158,12 +166,14 @@ async function observeLongTasks(page) {
   await page.evaluate(() => {
     window.__longTasks = [];
     new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+      for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
     }).observe({ type: "longtask" });
   });
 }
 
-const longest = async (page) => page.evaluate(() => Math.max(0, ...window.__longTasks.splice(0)));
+/** The longest main-thread task since the last call (of those that started at `since` or later). */
+const longest = async (page, since = -Infinity) =>
+  page.evaluate((since) => Math.max(0, ...window.__longTasks.splice(0).filter((t) => t.start >= since).map((t) => t.duration)), since);
 
 test("the editor loads", async (ctx) => {
   const { page, url } = ctx;
@@ -211,10 +221,17 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
 test("10,000 strokes: open, save, autosave and the longest task of an edit", async (ctx) => {
   const { page } = ctx;
   const open = await openScene(page, "random-10000.json", 10000);
-  const openTask = await longest(page);
-  report("open 10,000 strokes", `${opened(open)}; longest task ${openTask.toFixed(0)} ms`);
+  const openTask = await longest(page, open.handedOver);
+  report("open 10,000 strokes", `${opened(open)}; longest task after the handover ${openTask.toFixed(0)} ms`);
   await waitFrames(page, 3);
   await shot(ctx, "10000-construction");
+  // The first pointer move over the drawing asks the core's stroke index what is under it.
+  const h0 = await page.evaluate(() => performance.now());
+  const mid = await screenOf(page, 350, 350);
+  await page.mouse.move(mid.x, mid.y);
+  await page.waitForFunction(() => window.xbsc.editor.hovered !== undefined, null, { timeout: 60_000 });
+  await waitFrames(page, 2);
+  report("first hover after the open", `longest task ${(await longest(page, h0)).toFixed(0)} ms`);
   const t0 = Date.now();
   const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
   const saveMs = Date.now() - t0;

@@ -28,11 +28,19 @@ pub use geometry::{
 };
 pub use render::{export_png, export_svg, render, scene_from_svg, DiffusionSession};
 
-/// Parse and validate a scene file; return it as the core writes it (canonical JSON).
+/// Parse and validate a scene file; return it as the core writes it (canonical JSON), on one
+/// line: it is for `JSON.parse`, and laying out the lines of ten thousand strokes costs time.
 ///
 /// Throws with every error found, one per line, each naming its place.
 #[wasm_bindgen(js_name = normalizeScene)]
 pub fn normalize_scene(json: &str) -> Result<String, JsError> {
+    Ok(parse(json)?.to_json_compact())
+}
+
+/// Parse and validate a scene; return the text of its file, pretty-printed as `xbsc` writes
+/// it (the editor's Save).
+#[wasm_bindgen(js_name = sceneText)]
+pub fn scene_text(json: &str) -> Result<String, JsError> {
     Ok(parse(json)?.to_json_string())
 }
 
@@ -152,6 +160,38 @@ mod tests {
         }
         let exact = 2.0 * 15.0 * 400.0 + std::f64::consts::PI * 15.0 * 15.0;
         assert!((g.mesh_area(0).ok().unwrap() - exact).abs() / exact < 1e-3);
+    }
+
+    #[test]
+    fn the_packed_lines_are_each_strokes_lines_in_order() {
+        // Two strokes: the straight bar and the same bar shifted, with a pointed end cap.
+        let mut scene = Scene::from_json_str(STRAIGHT).unwrap();
+        let mut second = scene.strokes[0].clone();
+        second.id = "second".into();
+        second.caps.end = xbsc::Cap::Point { length: 2.0 };
+        for p in &mut second.points {
+            p.y += 50.0;
+        }
+        scene.strokes.push(second);
+        let g = scene_geometry(&scene.to_json_string(), 0.25).ok().unwrap();
+        let (lines, at, frames) = (g.packed(), g.packed_offsets(), g.packed_frames());
+        assert_eq!(at.len(), 5 * 2 + 1);
+        assert_eq!(*at.last().unwrap() as usize, lines.len());
+        assert_eq!(frames.len(), 17 * 2);
+        for i in 0..2 {
+            let line =
+                |k: usize| lines[at[5 * i + k] as usize..at[5 * i + k + 1] as usize].to_vec();
+            assert_eq!(line(0), g.skeleton(i).ok().unwrap());
+            assert_eq!(line(1), g.envelope(i, 0).ok().unwrap());
+            assert_eq!(line(2), g.envelope(i, 1).ok().unwrap());
+            assert_eq!(line(3), g.cap(i, 0).ok().unwrap());
+            assert_eq!(line(4), g.cap(i, 1).ok().unwrap());
+            let f = &frames[17 * i..17 * (i + 1)];
+            assert_eq!(f[..8], g.cap_frame(i, 0).ok().unwrap()[..]);
+            assert_eq!(f[8..16], g.cap_frame(i, 1).ok().unwrap()[..]);
+            assert_eq!(f[16], g.mesh_area(i).ok().unwrap());
+        }
+        assert_ne!(g.cap(0, 1).ok().unwrap(), g.cap(1, 1).ok().unwrap());
     }
 
     #[test]
