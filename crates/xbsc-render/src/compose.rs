@@ -39,12 +39,29 @@ impl Composition {
     /// Lays a straight-alpha colour (channels in `0..=1`) over pixel `index`, its alpha scaled
     /// by `coverage`: `dst = src × a + dst × (1 − a)`.
     pub fn blend_over(&mut self, index: usize, rgba: [f32; 4], coverage: f32) {
-        let alpha = (rgba[3] * coverage).clamp(0.0, 1.0);
+        self.blend_alpha(
+            index,
+            [rgba[0], rgba[1], rgba[2]],
+            blend_alpha(rgba[3], coverage),
+        );
+    }
+
+    /// [`Composition::blend_over`] with the alpha already scaled by the coverage
+    /// ([`blend_alpha`]): `dst = rgb × alpha + dst × (1 − alpha)`. With `alpha == 1` the result
+    /// is `rgb` exactly, whatever was there (every value is finite).
+    pub fn blend_alpha(&mut self, index: usize, rgb: [f32; 3], alpha: f32) {
         let dst = &mut self.data[index];
         for c in 0..3 {
-            dst[c] = rgba[c] * alpha + dst[c] * (1.0 - alpha);
+            dst[c] = rgb[c] * alpha + dst[c] * (1.0 - alpha);
         }
         dst[3] = alpha + dst[3] * (1.0 - alpha);
+    }
+
+    /// [`Composition::blend_alpha`] with alpha 1, without reading the pixel: `rgb × 1 + dst × 0`
+    /// is `rgb + 0` (which turns a `-0` into `+0`) for every finite non-negative `dst`, and the
+    /// picture holds no other values. Saves a memory read where the pixel is not in the cache.
+    pub fn lay_opaque(&mut self, index: usize, rgb: [f32; 3]) {
+        self.data[index] = [rgb[0] + 0.0, rgb[1] + 0.0, rgb[2] + 0.0, 1.0];
     }
 
     /// Replaces pixel `index` by a straight-alpha colour.
@@ -68,6 +85,12 @@ impl Composition {
         }
         Image::from_rgba(self.width, self.height, pixels)
     }
+}
+
+/// The alpha [`Composition::blend_over`] lays a colour of alpha `alpha` with: scaled by the
+/// pixel's coverage, clamped into `0..=1`.
+pub fn blend_alpha(alpha: f32, coverage: f32) -> f32 {
+    (alpha * coverage).clamp(0.0, 1.0)
 }
 
 /// A colour's straight-alpha channels in `0..=1`.
@@ -109,6 +132,22 @@ impl Coverage {
             (Some(mx), Some(my)) if mx < width && my < height => self.mask.data()[my * width + mx],
             _ => 0,
         }
+    }
+
+    /// The number of pixels in the rectangle.
+    pub fn pixel_count(&self) -> usize {
+        self.mask.width() as usize * self.mask.height() as usize
+    }
+
+    /// The rows of the rectangle: `(y, x0, coverage of pixels x0, x0 + 1, ...)` in output
+    /// pixels, top to bottom.
+    pub fn rows(&self) -> impl Iterator<Item = (usize, usize, &[u8])> + '_ {
+        let width = self.mask.width() as usize;
+        self.mask
+            .data()
+            .chunks_exact(width)
+            .enumerate()
+            .map(move |(my, row)| (my + self.y0, self.x0, row))
     }
 
     /// Every covered pixel as `(output index, coverage)`, row by row, for an output
@@ -313,5 +352,27 @@ mod tests {
             clear.to_image().unwrap().pixel(0, 0),
             Some([255, 0, 0, 128])
         );
+    }
+
+    /// Laying an opaque colour without reading the pixel gives the blend's bits, over any
+    /// picture and for a colour with a negative zero.
+    #[test]
+    fn lay_opaque_is_a_blend_of_alpha_one() {
+        for background in [
+            xbsc::Color::rgba(0, 0, 0, 0),
+            xbsc::Color::rgb(13, 200, 255),
+        ] {
+            let mut blended = Composition::new(&viewport(2, 1, 1.0), background).unwrap();
+            blended.blend_over(1, [0.3, 0.9, 0.1, 0.7], 0.4);
+            let mut laid = blended.clone();
+            for rgb in [[0.25, 1.0, 0.0], [-0.0, 0.5, 1.0 / 3.0]] {
+                for index in 0..2 {
+                    blended.blend_alpha(index, rgb, 1.0);
+                    laid.lay_opaque(index, rgb);
+                    let bits = |p: &Composition| p.data[index].map(f32::to_bits);
+                    assert_eq!(bits(&blended), bits(&laid), "{rgb:?} at {index}");
+                }
+            }
+        }
     }
 }

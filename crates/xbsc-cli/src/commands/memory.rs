@@ -3,7 +3,9 @@
 //! is refused with the figure instead of being killed, or aborting, half-way.
 //!
 //! The bytes a pixel costs were measured: the peak resident size (`/usr/bin/time -v`) of
-//! `xbsc render --width W` at W = 1024, 2048 and 4096 grows by 21 bytes a pixel in flat mode;
+//! `xbsc render --width W` from W = 2048 to 4096 grows by 20 to 21 bytes a pixel in flat mode
+//! on the examples and on 1,000 small strokes, 28 with a canvas-wide stroke under them (the
+//! buffers at their largest add up to 32);
 //! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 65 bytes a
 //! pixel on one thread, and 19 more for each further thread; of `xbsc render` in diffuse mode
 //! by 13 bytes a picture pixel more than that. The constants round up. See
@@ -11,9 +13,10 @@
 
 use super::CliError;
 
-/// Bytes a pixel of the output costs a flat or outline render at its peak (the pixmap, the
-/// coverage and the PNG encoder's copy).
-pub const FLAT_BYTES_PER_PIXEL: u64 = 22;
+/// Bytes a pixel of the output costs a flat or outline render at its peak: the picture (16),
+/// the pixels' states (1), the recorded blends (at most 5), and the largest stroke's mesh
+/// attributes (9) and coverage (1) where that stroke covers the whole picture.
+pub const FLAT_BYTES_PER_PIXEL: u64 = 32;
 /// Bytes a pixel of the picture costs a diffuse render besides the solve (the coverage and
 /// edge rasters, the composed image and the PNG encoder's copy).
 pub const DIFFUSE_PICTURE_BYTES_PER_PIXEL: u64 = 16;
