@@ -35,6 +35,7 @@ use crate::image::{try_filled, try_with_capacity};
 use crate::layers::{drawing_order, geometry_options, region_polygons};
 use crate::raster::{AttributeBuffer, Clip};
 use crate::{Image, RenderError, RenderOptions, Viewport};
+use std::ops::ControlFlow;
 use xbsc::{GeometryOptions, Scene, Stroke, StrokeGeometry};
 
 /// How far, in pixels, an anti-aliased edge pixel looks for a pixel with mesh coordinates.
@@ -79,26 +80,32 @@ fn render_flat_recording(
     // Where each recorded stroke's blends end, top stroke first.
     let mut ends = Vec::new();
     let mut direct = order.len();
-    while let Some(&stroke) = direct.checked_sub(1).and_then(|i| order.get(i)) {
-        let layer = painter.layer(stroke)?;
+    let top_down = order.iter().rev().copied().collect();
+    each_layer(top_down, &painter.builder(), |stroke, layer| {
         if let Some(layer) = layer {
             if let Some(visible) = painter.find_visible(stroke, &layer) {
                 if recorded.len() + visible.most_recorded > recorded.capacity() {
-                    break;
+                    return Ok(ControlFlow::Break(()));
                 }
                 painter.paint(stroke, &layer, &mut picture, Some(&mut recorded))?;
                 ends.push(recorded.len());
             }
         }
         direct -= 1;
-    }
-    for &stroke in &order[..direct] {
-        if let Some(layer) = painter.layer(stroke)? {
-            if painter.find_visible(stroke, &layer).is_some() {
-                painter.paint(stroke, &layer, &mut picture, None)?;
+        Ok(ControlFlow::Continue(()))
+    })?;
+    each_layer(
+        order[..direct].to_vec(),
+        &painter.builder(),
+        |stroke, layer| {
+            if let Some(layer) = layer {
+                if painter.find_visible(stroke, &layer).is_some() {
+                    painter.paint(stroke, &layer, &mut picture, None)?;
+                }
             }
-        }
-    }
+            Ok(ControlFlow::Continue(()))
+        },
+    )?;
     drop(painter);
     let mut end = recorded.len();
     for &start in ends.iter().rev().skip(1).chain([&0]) {
@@ -109,6 +116,66 @@ fn render_flat_recording(
     }
     drop(recorded);
     picture.to_image()
+}
+
+/// How many strokes' layers the helper thread of [`each_layer`] may build ahead.
+const LOOKAHEAD: usize = 32;
+
+/// Hands `visit` each of `strokes` in order with its layer ([`LayerBuilder::layer`]), until it
+/// breaks. With more than one thread allowed (`--threads`, `RAYON_NUM_THREADS`: rayon's
+/// count; one in WebAssembly), the layers (geometry, painted region and coverage, about a third of a flat render)
+/// are built on a second thread while `visit` paints: the same layers, the same picture.
+fn each_layer<'s>(
+    strokes: Vec<&'s Stroke>,
+    builder: &LayerBuilder,
+    mut visit: impl FnMut(&'s Stroke, Option<Layer>) -> Result<ControlFlow<()>, RenderError>,
+) -> Result<(), RenderError> {
+    // No threads in WebAssembly.
+    let threads = if cfg!(target_arch = "wasm32") {
+        1
+    } else {
+        rayon::current_num_threads()
+    };
+    if threads < 2 || strokes.len() < 2 {
+        for stroke in strokes {
+            if visit(stroke, builder.layer(stroke)?)?.is_break() {
+                break;
+            }
+        }
+        return Ok(());
+    }
+    std::thread::scope(|scope| {
+        let (sender, receiver) = std::sync::mpsc::sync_channel(LOOKAHEAD);
+        scope.spawn(move || {
+            for stroke in strokes {
+                // The receiver is gone once `visit` breaks or fails: stop.
+                if sender.send((stroke, builder.layer(stroke))).is_err() {
+                    break;
+                }
+            }
+        });
+        for (stroke, layer) in receiver {
+            if visit(stroke, layer?)?.is_break() {
+                break;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// What a stroke's [`Layer`] is built with.
+struct LayerBuilder {
+    viewport: Viewport,
+    geometry: GeometryOptions,
+}
+
+impl LayerBuilder {
+    /// The stroke's geometry and coverage; `None` when it covers no pixel of the picture.
+    fn layer(&self, stroke: &Stroke) -> Result<Option<Layer>, RenderError> {
+        let geometry = StrokeGeometry::new(stroke, &self.geometry);
+        let coverage = coverage_mask(&region_polygons(&geometry), &self.viewport)?;
+        Ok(coverage.map(|coverage| Layer { geometry, coverage }))
+    }
 }
 
 /// One source-over blend of a stroke's colour onto a pixel (see [`Composition::blend_alpha`]).
@@ -171,11 +238,12 @@ impl Painter {
         })
     }
 
-    /// The stroke's geometry and coverage; `None` when it covers no pixel of the picture.
-    fn layer(&self, stroke: &Stroke) -> Result<Option<Layer>, RenderError> {
-        let geometry = StrokeGeometry::new(stroke, &self.geometry);
-        let coverage = coverage_mask(&region_polygons(&geometry), &self.viewport)?;
-        Ok(coverage.map(|coverage| Layer { geometry, coverage }))
+    /// What the strokes' layers are built with.
+    fn builder(&self) -> LayerBuilder {
+        LayerBuilder {
+            viewport: self.viewport,
+            geometry: self.geometry,
+        }
     }
 
     /// Finds the stroke's pixels to colour, those it covers that are not sealed, for
