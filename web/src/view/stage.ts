@@ -67,6 +67,14 @@ const DIFFUSION_BUDGET_MS = 12;
  */
 const PREVIEW_PIXELS = 240 * 240;
 const SETTLE_MS = 250;
+/** How long the drawing rests before the worker makes its flat preview (see `prepareFlat`), ms. */
+const PREPARE_REST_MS = 1000;
+/**
+ * The most strokes the worker renders ahead: a preview of 2,500 takes a core about a second;
+ * of ten thousand, several, which on a busy two-core machine slowed the Save and the autosave
+ * that followed an open by half (they run on the main thread while the worker holds a core).
+ */
+const PREPARE_MAX_STROKES = 2500;
 
 /** The scale of the flat and diffused previews of `scene`: about `PREVIEW_PIXELS` output pixels. */
 function previewScale(scene: SceneDoc): number {
@@ -107,6 +115,7 @@ export class Stage {
   } | null = null;
   /** undefined: not started yet; null: no worker (none in this browser, or it failed). */
   private flatWorker: Worker | null | undefined = undefined;
+  private prepareTimer: ReturnType<typeof setTimeout> | null = null;
   private readonly boxes = new WeakMap<StrokeDoc, Box | null>();
   private pictureMode: string | null = null;
   private lastRevision = -1;
@@ -187,15 +196,29 @@ export class Stage {
   /**
    * While the construction view rests, the worker makes the flat preview of the scene, so that a
    * switch to the flat view shows a picture in its first frames (the core's render of a thousand
-   * strokes takes a few hundred ms). Once per scene, not during an edit: the settle timer draws
-   * again once the edits stop.
+   * strokes takes a few hundred ms). Once per scene, one render at a time (the latest scene
+   * next), and only once the drawing has rested `PREPARE_REST_MS` with all its lines drawn, so
+   * that it does not compete with opening a file or with the edits that follow one another; not
+   * for more than `PREPARE_MAX_STROKES` strokes.
    */
   private prepareFlat(scene: SceneDoc): void {
-    if (this.flatShown?.scene === scene || this.flatAhead?.scene === scene) return;
-    if (this.editor.inGesture || performance.now() - this.lastChange < SETTLE_MS) return;
+    const ahead = this.flatAhead;
+    if (this.flatShown?.scene === scene || ahead?.scene === scene) return;
+    if (ahead && !ahead.picture && !ahead.failed) return; // the worker is busy: asked again when done
+    if (!this.linesComplete || scene.strokes.length > PREPARE_MAX_STROKES) return; // drawn again until the lines are
+    const rest = PREPARE_REST_MS - (performance.now() - this.lastChange);
+    if (this.editor.inGesture || rest > 0) {
+      if (!this.prepareTimer) {
+        this.prepareTimer = setTimeout(() => {
+          this.prepareTimer = null;
+          this.invalidate();
+        }, Math.max(rest, SETTLE_MS) + 10);
+      }
+      return;
+    }
     const worker = this.flatWorkerOf();
     if (!worker) return;
-    const job: FlatJob = { id: (this.flatAhead?.id ?? 0) + 1, sceneJson: sceneJson(scene), scale: previewScale(scene) };
+    const job: FlatJob = { id: (ahead?.id ?? 0) + 1, sceneJson: sceneJson(scene), scale: previewScale(scene) };
     this.flatAhead = { id: job.id, scene, scale: job.scale, picture: null, failed: false };
     worker.postMessage(job);
   }
@@ -209,7 +232,8 @@ export class Stage {
         if (!ahead || ahead.id !== e.data.id) return; // for a scene since replaced
         if ("error" in e.data) ahead.failed = true; // the main thread's render reports it
         else ahead.picture = { pixels: e.data.pixels, width: e.data.width, height: e.data.height };
-        if (this.editor.view === "flat") this.invalidate();
+        // The flat view shows it; the construction view may have a newer scene to send.
+        this.invalidate();
       };
       worker.onerror = () => {
         // Without the worker the flat view renders on the main thread, as it always can.
