@@ -8,7 +8,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::time::Instant;
-use xbsc_diffuse::{solve, Constraints, SolveOptions};
+use xbsc_diffuse::{solve_owned, Constraints, SolveOptions};
 
 const RGBA: &str = "(H, W, 4)";
 
@@ -131,7 +131,7 @@ pub fn diffuse<'py>(
     };
     let (solution, ms) = py.detach(|| {
         let start = Instant::now();
-        let solution = solve(&problem, &options, None);
+        let solution = solve_owned(problem, &options, None);
         (solution, start.elapsed().as_secs_f64() * 1e3)
     });
     let solution = solution.map_err(|e| diffuse_error(py, e.to_string()))?;

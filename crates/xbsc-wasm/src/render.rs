@@ -165,5 +165,5 @@ impl DiffusionSession {
 pub fn scene_from_svg(svg: &str) -> Result<String, JsError> {
     Ok(xbsc_render::scene_from_svg(svg)
         .map_err(render_error)?
-        .to_json_string())
+        .to_json_compact())
 }
