@@ -131,6 +131,18 @@ impl StrokeGeometry {
             .map(|triangle| triangle.map(|index| self.mesh.position(index)))
     }
 
+    /// The bounding box of the mesh's triangles of non-zero area, which is that of the painted
+    /// region (their union) without building it; `None` when no triangle has an area.
+    pub fn mesh_bounds(&self) -> Option<kurbo::Rect> {
+        self.mesh
+            .triangles
+            .iter()
+            .filter(|&&triangle| self.mesh.signed_double_area(triangle) != 0.0)
+            .flat_map(|triangle| triangle.map(|index| self.mesh.position(index)))
+            .map(|p| kurbo::Rect::from_points(p, p))
+            .reduce(|a, b| a.union(b))
+    }
+
     /// The paper's triangle-sum area (see the module docs), in square pixels.
     pub fn mesh_area(&self) -> f64 {
         self.mesh.area()

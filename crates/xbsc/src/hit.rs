@@ -7,6 +7,7 @@
 //! ([`StrokeGeometry::region_path`]: outer boundaries +1, holes −1) about it is not zero. Hidden
 //! strokes are not drawn, so they are not indexed.
 
+use std::cell::OnceCell;
 use std::collections::HashMap;
 
 use kurbo::{BezPath, Point, Rect, Shape};
@@ -17,34 +18,39 @@ use crate::{GeometryOptions, Scene, Stroke, StrokeGeometry};
 
 type Boxed = GeomWithData<Rectangle<[f64; 2]>, usize>;
 
-/// One stroke's painted region and its bounding box (`None`: nothing painted, or hidden).
+/// One stroke, the bounding box of its painted region (`None`: nothing painted, or hidden) and
+/// the region itself, built on the first query that needs it: the region is a boolean union of
+/// the mesh's triangles and costs as much again as the geometry, while a point query reaches the
+/// regions of only the few strokes whose boxes hold the point. The box is the mesh's: a union
+/// of triangles has the bounding box of its triangles.
 #[derive(Clone)]
 struct Entry {
     stroke: Stroke,
-    region: BezPath,
     bounds: Option<Rect>,
+    region: OnceCell<BezPath>,
 }
 
 impl Entry {
     fn new(stroke: &Stroke, options: &GeometryOptions) -> Entry {
-        if stroke.hidden {
-            return Entry {
-                stroke: stroke.clone(),
-                region: BezPath::new(),
-                bounds: None,
-            };
-        }
-        let region = StrokeGeometry::new(stroke, options).region_path();
-        let bounds = (!region.elements().is_empty()).then(|| region.bounding_box());
+        let bounds = if stroke.hidden {
+            None
+        } else {
+            StrokeGeometry::new(stroke, options).mesh_bounds()
+        };
         Entry {
             stroke: stroke.clone(),
-            region,
             bounds: bounds.filter(|b| b.is_finite()),
+            region: OnceCell::new(),
         }
     }
 
-    fn holds(&self, p: Point) -> bool {
-        self.bounds.is_some_and(|b| b.contains(p)) && self.region.winding(p) != 0
+    fn holds(&self, p: Point, options: &GeometryOptions) -> bool {
+        self.bounds.is_some_and(|b| b.contains(p))
+            && self
+                .region
+                .get_or_init(|| StrokeGeometry::new(&self.stroke, options).region_path())
+                .winding(p)
+                != 0
     }
 }
 
@@ -148,7 +154,7 @@ impl HitIndex {
             .tree
             .locate_all_at_point(&[p.x, p.y])
             .map(|boxed| boxed.data)
-            .filter(|&i| self.entries[i].holds(p))
+            .filter(|&i| self.entries[i].holds(p, &self.options))
             .collect();
         hits.sort_unstable();
         hits
@@ -171,7 +177,7 @@ impl HitIndex {
     /// index to.
     pub fn strokes_at_by_scan(&self, p: Point) -> Vec<usize> {
         (0..self.entries.len())
-            .filter(|&i| self.entries[i].holds(p))
+            .filter(|&i| self.entries[i].holds(p, &self.options))
             .collect()
     }
 
