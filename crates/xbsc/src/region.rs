@@ -33,6 +33,20 @@
 //! crossing pairs over the tree's 127 operations, 14 ms). The work is then bounded by the
 //! boundaries' size rather than by the square of the slivers' count.
 //!
+//! Degenerate pieces: where a radius is zero the two envelopes meet on the skeleton, and a
+//! stretched stroke gives strip quads and runs whose vertices all lie on one line, contours of
+//! zero area (up to f64 rounding, about 1e-20 of the squared extent) hundreds of pixels long.
+//! On the 64-bit grid they are slivers a few grid steps wide that every neighbouring edge
+//! crosses at a tiny angle; each rounded crossing tilts the pieces a little and makes new
+//! crossings, and one operation of 150 vertices came out with 65,000 after 5 s (fuzz/slow,
+//! `deform-timeout-689935b4c400`). Such contours cover nothing, so contours of area below
+//! [`NEGLIGIBLE_AREA`] of the squared extent are left out, in the input and in the output of
+//! every operation of the tree (where the union leaves slivers of the grid's width). Leaving
+//! out a contour changes the union's area by at most its area; the sum left out is kept, and
+//! where it exceeds [`MAX_NEGLIGIBLE_SHARE`] of the area found (a stroke that is all slivers)
+//! the union is taken again with nothing left out. The area is then the same to about 1e-16
+//! of itself on the slow inputs, found in well under a millisecond.
+//!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
 //! which then equals the mesh area. This skips the boolean operation, the common case for the
@@ -85,7 +99,14 @@ impl Region {
     }
 
     fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let contours: Vec<Vec<Point>> = union_tree(&union_input(mesh, outline, slack), &mut |_| {})
+        let input = union_input(mesh, outline, slack);
+        let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
+        let mut union = union_tree(&input, negligible, &mut |_| {});
+        if union.left_out > MAX_NEGLIGIBLE_SHARE * union.area().abs() {
+            union = union_tree(&input, 0.0, &mut |_| {});
+        }
+        let contours: Vec<Vec<Point>> = union
+            .contours
             .into_iter()
             .map(|c| c.into_iter().map(|[x, y]| Point::new(x, y)).collect())
             .collect();
@@ -138,20 +159,86 @@ type Contour = Vec<[f64; 2]>;
 /// The most contours handed to one boolean operation at the leaves of [`union_tree`].
 const UNION_LEAF: usize = 8;
 
+/// Contours of area below this fraction of the squared extent of the mesh are left out of the
+/// union (see the module docs): far above the f64 and grid rounding of a degenerate contour
+/// (1e-20 and 1e-37 of it), far below anything a stroke covers (a 1e-7 px wide sliver the
+/// length of the extent).
+const NEGLIGIBLE_AREA: f64 = 1e-14;
+
+/// The most area the negligible contours left out may add up to, as a fraction of the
+/// union's: beyond it the union is taken again with none left out. Far below the 1e-9 the
+/// exact deformation solver works to.
+const MAX_NEGLIGIBLE_SHARE: f64 = 1e-12;
+
+/// The contours of a union, and the total area of the negligible contours left out of it.
+struct Union {
+    contours: Vec<Contour>,
+    left_out: f64,
+}
+
+impl Union {
+    fn area(&self) -> f64 {
+        self.contours.iter().map(|c| contour_area(c)).sum()
+    }
+}
+
+fn contour_area(contour: &[[f64; 2]]) -> f64 {
+    shoelace(contour.iter().map(|&[x, y]| Point::new(x, y)))
+}
+
 /// The non-zero union of `contours` (each with a winding number never negative) as a tree of
 /// boolean operations: up to [`UNION_LEAF`] contours at once, else the union of the unions of
 /// the two halves (see the module docs for why). Outer contours keep the input's turn and
 /// holes turn the other way, so each half's result is again a set of contours whose windings
-/// are 1 inside and 0 outside, and their sum is non-zero exactly on the union. `operation` sees
-/// each operation's input: the tests count its work.
-fn union_tree(contours: &[Contour], operation: &mut dyn FnMut(&[Contour])) -> Vec<Contour> {
-    if contours.len() <= UNION_LEAF {
-        return non_zero_union(contours, operation);
+/// are 1 inside and 0 outside, and their sum is non-zero exactly on the union. Contours of
+/// area below `negligible`, in the input and in each operation's output, are left out
+/// (0 leaves out none). `operation` sees each operation's input: the tests count its work.
+fn union_tree(
+    contours: &[Contour],
+    negligible: f64,
+    operation: &mut dyn FnMut(&[Contour]),
+) -> Union {
+    let mut union = Union {
+        contours: Vec::new(),
+        left_out: 0.0,
+    };
+    union.contours = union.tree(contours, negligible, operation);
+    union
+}
+
+impl Union {
+    fn tree(
+        &mut self,
+        contours: &[Contour],
+        negligible: f64,
+        operation: &mut dyn FnMut(&[Contour]),
+    ) -> Vec<Contour> {
+        let input = if contours.len() <= UNION_LEAF {
+            self.keep(contours.to_vec(), negligible)
+        } else {
+            let (first, second) = contours.split_at(contours.len() / 2);
+            let mut halves = self.tree(first, negligible, operation);
+            halves.extend(self.tree(second, negligible, operation));
+            halves
+        };
+        let output = non_zero_union(&input, operation);
+        self.keep(output, negligible)
     }
-    let (first, second) = contours.split_at(contours.len() / 2);
-    let mut halves = union_tree(first, operation);
-    halves.extend(union_tree(second, operation));
-    non_zero_union(&halves, operation)
+
+    /// `contours` less those of area below `negligible`, whose area is added to `left_out`.
+    /// Every contour handled has a winding never negative, so it covers at most its area.
+    fn keep(&mut self, contours: Vec<Contour>, negligible: f64) -> Vec<Contour> {
+        let mut kept = Vec::with_capacity(contours.len());
+        for contour in contours {
+            let area = contour_area(&contour).abs();
+            if area < negligible {
+                self.left_out += area;
+            } else {
+                kept.push(contour);
+            }
+        }
+        kept
+    }
 }
 
 /// The contours of the non-zero union of `contours`, by `i_overlay` on its 64-bit integer
@@ -175,6 +262,11 @@ fn outline_points(mesh: &Mesh) -> Vec<Point> {
 /// Twice the signed area below which a triangle counts as inverted: rounding noise on
 /// zero-area triangles (zero radii, repeated points) must not leave the fast path.
 fn inversion_slack(mesh: &Mesh) -> f64 {
+    1e-12 * extent(mesh).powi(2)
+}
+
+/// The diagonal of the mesh's bounding box; 0 for an empty or non-finite mesh.
+fn extent(mesh: &Mesh) -> f64 {
     let mut min = Point::new(f64::INFINITY, f64::INFINITY);
     let mut max = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
     for v in &mesh.vertices {
@@ -183,7 +275,7 @@ fn inversion_slack(mesh: &Mesh) -> f64 {
     }
     let extent = (max - min).hypot();
     if extent.is_finite() {
-        1e-12 * extent * extent
+        extent
     } else {
         0.0
     }
@@ -642,7 +734,7 @@ mod tests {
             "the input must be a heavy fold: {all_at_once} crossings, {vertices} vertices"
         );
         let (mut operations, mut crossings) = (0, 0);
-        let union = union_tree(&input, &mut |contours| {
+        let union = union_tree(&input, 0.0, &mut |contours| {
             operations += 1;
             crossings += crossing_pairs(contours);
         });
@@ -650,7 +742,7 @@ mod tests {
             crossings <= 4 * vertices,
             "{crossings} crossings over {operations} operations for {vertices} vertices"
         );
-        union.iter().map(|c| area(c)).sum::<f64>().abs()
+        union.area().abs()
     }
 
     // Slow inputs of the `geometry` and `deform` fuzz targets (0.5 to 1.2 s each for the union
@@ -686,6 +778,68 @@ mod tests {
     fn fuzz_slow_deform_09a29e8b109c_union_work_is_bounded() {
         assert_union_work_is_bounded(
             r##"{"id":"s0","degree":3,"outlineMode":"offset","points":[{"x":16,"y":16,"r":[77861,53893],"color":["#6bded5fe","#5d0526"]},{"x":176,"y":256,"r":[12,4],"color":["#555556de","#de6b0e"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]},{"x":-96,"y":-1000000,"r":[0,0],"color":["#000000","#000000"]}]}"##,
+        );
+    }
+
+    /// Asserts that the union of `stroke`'s mesh at the deformation's tolerance (0.1 px) leaves
+    /// out its degenerate contours, that no operation of the tree is handed more vertices than
+    /// the whole input holds (where the degenerate slivers blew one operation up from 150 to
+    /// 65,000 vertices), and that the area is `reference`, the union with nothing left out
+    /// (computed before the change, in 1 to 10 s), to 1e-12 of itself.
+    fn assert_degenerate_contours_are_left_out(stroke: &str, reference: f64) {
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{stroke}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let geometry = crate::StrokeGeometry::new(&scene.strokes[0], &Default::default());
+        let mesh = &geometry.mesh;
+        let input = union_input(mesh, &outline_points(mesh), inversion_slack(mesh));
+        let vertices: usize = input.iter().map(Vec::len).sum();
+        let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
+        let degenerate = input
+            .iter()
+            .filter(|c| contour_area(c).abs() < negligible)
+            .count();
+        assert!(degenerate > 0, "the input must hold a degenerate contour");
+        let mut largest = 0;
+        let union = union_tree(&input, negligible, &mut |contours| {
+            largest = largest.max(contours.iter().map(Vec::len).sum::<usize>());
+        });
+        assert!(
+            largest <= vertices,
+            "an operation was handed {largest} vertices, the input holds {vertices}"
+        );
+        let area = Region::new(mesh).area;
+        assert!(
+            union.left_out <= MAX_NEGLIGIBLE_SHARE * area,
+            "{}",
+            union.left_out
+        );
+        assert!(
+            (area - reference).abs() <= 1e-12 * reference,
+            "{area} vs {reference}"
+        );
+    }
+
+    /// `deform-de802ce56adf` (an 11-point stroke folding back along itself, stretched 84.76
+    /// times along y, exact, the first radius locked: 2.9 s in a release build): the slowest of
+    /// its trial shapes, whose union took 3.9 s.
+    #[test]
+    fn fuzz_slow_deform_de802ce56adf_degenerate_contours_are_left_out() {
+        assert_degenerate_contours_are_left_out(
+            r##"{"id":"s0","degree":4,"outlineMode":"offset","points":[{"x":0.9438414346389806,"y":6780.8,"r":[13,0.17670706433486225],"color":["#0d0d0d","#0d0d0d"]},{"x":0.9438414346389806,"y":6780.8,"r":[0.17670706433486225,0.17670706433486225],"color":["#0d0d0d","#0d0d0d"]},{"x":1.1326097215667768,"y":8136.960000000001,"r":[0,0.004594383672706418],"color":["#0d0d0d","#0d0d0d"],"outer":[null,"#c8c8c8c8"]},{"x":-1.1326097215667768,"y":-8136.960000000001,"r":[0.516528341901905,0.516528341901905],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#c8c8c8c8"]},{"x":-1.1326097215667768,"y":-8136.960000000001,"r":[0.5165283419019051,0.5165283419019051],"color":["#c87ac8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#0d0d0d"]},{"x":0.9438414346389806,"y":6780.8,"r":[0.17670706433486225,0.17670706433486225],"color":["#0dc8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#c8c8c8c8"]},{"x":-1.1326097215667768,"y":-8136.960000000001,"r":[0.5165283419019051,0.5165283419019051],"color":["#c8c8c8c8","#c8c8c8"]},{"x":0.9438414346389806,"y":6780.8,"r":[0.17670706433486225,0.17670706433486225],"color":["#0d0d0d","#0d0d0d"]},{"x":0.9438414346389806,"y":6780.8,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":0.9438414346389806,"y":6780.8,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":0.9438414346389806,"y":6780.8,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]}]}"##,
+            10272.723514457795,
+        );
+    }
+
+    /// `deform-timeout-689935b4c400` (the same stroke stretched 33.56 times along x, annealed 14
+    /// iterations: 28 s in a release build, over 120 s in the fuzz build): its final shape, one
+    /// of whose unions took 5 s and gave 65,471 vertices from 150.
+    #[test]
+    fn fuzz_slow_deform_timeout_689935b4c400_degenerate_contours_are_left_out() {
+        assert_degenerate_contours_are_left_out(
+            r##"{"id":"s0","degree":4,"outlineMode":"offset","points":[{"x":2684.8,"y":2.3837902264600714,"r":[13,0.5136109832946476],"color":["#929292","#00620d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.5148995463327088,1.4881121289077892],"color":["#c8c8c8c8","#c80d0d"]},{"x":3221.76,"y":2.860548271752086,"r":[0,0.013347581594771347],"color":["#0d0d0d","#0d0d0d"],"outer":[null,"#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.4558533402508202,1.511848153582962],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.474120764354538,1.5481236208005706],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.49554048527539873,0.5121109036196673],"color":["#0d0d0d","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[2.2988884525073523,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]}]}"##,
+            11793.59518589834,
         );
     }
 
