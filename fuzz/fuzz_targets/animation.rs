@@ -9,7 +9,7 @@ use arbitrary::{Arbitrary, Result, Unstructured};
 use libfuzzer_sys::fuzz_target;
 use xbsc::animation::{
     scene_at, Animation, CapEnd, DeformTrack, Easing, Key, PointField, Property, PropertyKeys,
-    PropertyTrack, Timeline, Track,
+    PropertyTrack, Timeline, Track, SEED_LIMIT,
 };
 use xbsc::deform::{AnnealOptions, Axis, Method, SquashMode};
 use xbsc::{Cap, Color, Scene};
@@ -126,7 +126,8 @@ fn deform_track(u: &mut Unstructured, scene: &Scene, duration: f64) -> Result<De
         track.method = Method::Anneal(
             AnnealOptions::default()
                 .with_iterations(1 + usize::from(u.int_in_range(0u8..=20)?))
-                .with_seed(u.arbitrary()?),
+                // Below 2^53, the seeds a file holds (a larger one is refused by validate).
+                .with_seed(u.arbitrary::<u64>()? % SEED_LIMIT),
         );
     }
     Ok(track)

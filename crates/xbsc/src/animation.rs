@@ -41,3 +41,6 @@ pub const MAX_DURATION: f64 = 3600.0;
 pub const MAX_TRACKS: usize = 10_000;
 /// The most keys a track may have.
 pub const MAX_KEYS_PER_TRACK: usize = 10_000;
+/// An annealing track's seed is below this, 2^53: every whole number below it is exact in a
+/// JSON number, so the file keeps the seed it was given.
+pub const SEED_LIMIT: u64 = 1 << 53;

@@ -473,3 +473,29 @@ fn an_overshoot_out_of_range_is_an_error_naming_the_time_and_field() {
     );
     assert!(scene_at(&scene, f64::NAN).is_err());
 }
+
+/// Found by the `animation` fuzz target (crash-a2ff0fdd): an annealing track built in code with
+/// a seed of 9.4e18 passed `Scene::validate`, but its file did not read back (the reader takes
+/// seeds below 2^53, the whole numbers a JSON number holds exactly). The validator now refuses
+/// it, naming the field; the largest seed allowed writes and reads back equal.
+#[test]
+fn fuzz_animation_a2ff0fdd_a_seed_a_file_cannot_hold_is_refused_by_validate() {
+    let mut scene = read(&bounce(json!({ "method": "anneal", "seed": 7 })));
+    let set_seed = |scene: &mut Scene, seed: u64| {
+        let Some(Track::Deform(track)) = scene.animation.as_mut().unwrap().tracks.first_mut()
+        else {
+            panic!("the bounce is a deformation track");
+        };
+        track.method = Method::Anneal(AnnealOptions::default().with_seed(seed));
+    };
+    set_seed(&mut scene, 9_370_350_542_929_015_000);
+    let errors = scene.validate().unwrap_err();
+    assert_eq!(
+        errors.errors()[0].to_string(),
+        "animation.tracks[0].seed: seed must be a whole number from 0 to 2^53, got 9370350542929015000"
+    );
+    set_seed(&mut scene, xbsc::animation::SEED_LIMIT - 1);
+    assert!(scene.validate().is_ok());
+    let again = Scene::from_json_str(&scene.to_json_string()).unwrap();
+    assert_eq!(again, scene);
+}

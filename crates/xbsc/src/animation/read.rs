@@ -9,7 +9,7 @@ use super::model::{
     Animation, CapEnd, DeformTrack, Key, PointField, PointFix, Property, PropertyKeys,
     PropertyTrack, RadiusLock, Track,
 };
-use super::{MAX_KEYS_PER_TRACK, MAX_TRACKS};
+use super::{MAX_KEYS_PER_TRACK, MAX_TRACKS, SEED_LIMIT};
 use crate::deform::{AnnealOptions, AreaKind, Axis, Method, SquashMode};
 use crate::envelope::Side;
 use crate::scene::json::Json;
@@ -238,9 +238,8 @@ impl Reader {
                 "rate" => settings.rate = self.number(value, &value_path),
                 _ => {
                     let number = self.number(value, &value_path);
-                    // 2^53: every whole number below it is exact in a JSON number.
-                    if !(number.fract() == 0.0 && (0.0..9_007_199_254_740_992.0).contains(&number))
-                    {
+                    // 2^53 (SEED_LIMIT): every whole number below it is exact in a JSON number.
+                    if !(number.fract() == 0.0 && (0.0..SEED_LIMIT as f64).contains(&number)) {
                         if !self.replaced.contains(&value_path) {
                             self.fail(
                                 &value_path,

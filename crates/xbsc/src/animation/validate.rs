@@ -8,7 +8,7 @@ use super::model::{
     Animation, CapEnd, DeformTrack, Key, PointField, Property, PropertyKeys, PropertyTrack, Track,
 };
 use super::timing::whole_frames;
-use super::{MAX_DURATION, MAX_FPS, MAX_KEYS_PER_TRACK, MAX_TRACKS};
+use super::{MAX_DURATION, MAX_FPS, MAX_KEYS_PER_TRACK, MAX_TRACKS, SEED_LIMIT};
 use crate::deform::anneal::MAX_ITERATIONS;
 use crate::deform::{Axis, Method};
 use crate::scene::read::too_many;
@@ -151,6 +151,17 @@ fn check_deform_track(
                 format!(
                     "iterations must be from 1 to {MAX_ITERATIONS}, got {}",
                     options.iterations
+                ),
+            ));
+        }
+        // The reader refuses such a seed; a model built in code must not hold one that its
+        // file would lose (found by the `animation` fuzz target: crash-a2ff0fdd).
+        if options.seed >= SEED_LIMIT {
+            errors.push(SceneError::new(
+                format!("{path}.seed"),
+                format!(
+                    "seed must be a whole number from 0 to 2^53, got {}",
+                    options.seed
                 ),
             ));
         }
