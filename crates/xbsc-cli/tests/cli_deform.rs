@@ -466,3 +466,56 @@ fn a_deformation_too_large_for_the_memory_is_refused_before_the_work_with_the_fi
     ]);
     assert!(run.status.success(), "{}", stderr(&run));
 }
+
+#[test]
+fn geometry_and_render_of_a_self_crossing_stroke_are_refused_before_the_work_with_the_figure() {
+    // The same star as above: 4.5 GB for the painted-region union in geometry and render too,
+    // where before only deform and animate estimated it.
+    let scratch = Scratch::new("memory-render");
+    let input = scratch.path("star.json");
+    std::fs::write(&input, star_scene(3000)).unwrap();
+    let png = scratch.path("star.png");
+    let crossings = xbsc::region::control_polygon_crossings(&scene(&input).strokes[0]);
+    for (args, what) in [
+        (vec!["geometry", &input], "the geometry needs about 4."),
+        (
+            vec!["render", &input, "-o", &png, "--mode", "flat"],
+            "a 1000x1000 flat render needs about 4.",
+        ),
+        (
+            vec!["render", &input, "-o", &png],
+            "a 1000x1000 diffuse render needs about 4.",
+        ),
+    ] {
+        let mut args = args.clone();
+        args.extend(["--max-memory", "1G"]);
+        let run = xbsc(&args);
+        assert_eq!(run.status.code(), Some(1), "{args:?}");
+        let message = stderr(&run);
+        assert!(
+            message.starts_with(&format!("xbsc {}: ", args[0])),
+            "{message}"
+        );
+        assert!(message.contains(what), "{message}");
+        assert!(
+            message.contains(&format!(
+                "stroke \"star\" whose control polygon crosses itself {crossings} times, at 1100 bytes a crossing"
+            )),
+            "{message}"
+        );
+        assert!(message.contains("--max-memory 5G"), "{message}");
+        assert!(stdout(&run).is_empty() && !Path::new(&png).exists());
+    }
+    // The outline view computes no region, so the crossings do not count.
+    let run = xbsc(&[
+        "render",
+        &input,
+        "-o",
+        &png,
+        "--mode",
+        "outline",
+        "--max-memory",
+        "1G",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+}

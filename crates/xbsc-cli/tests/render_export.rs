@@ -296,4 +296,32 @@ fn the_memory_estimate_counts_the_domain_grown_beyond_the_canvas() {
     assert!(!dir.join("big.png").exists());
     let output = xbsc(&args, &dir);
     assert!(output.status.success(), "{}", stderr(&output));
+    // export and animate solve the same grown domain, and count it the same way.
+    let limits = ["--max-memory", "200M"];
+    for args in [
+        vec!["export", "big.json", "-o", "big.svg"],
+        vec![
+            "animate",
+            "big.json",
+            "-o",
+            "frames",
+            "--mode",
+            "diffuse",
+            "--squash-to",
+            "0.9",
+            "--frames",
+            "2",
+            "--all",
+        ],
+    ] {
+        let mut limited = args.clone();
+        limited.extend(limits);
+        assert_fails(&dir, &limited, "diffuse render, solved on a");
+        assert_fails(
+            &dir,
+            &limited,
+            "pixel domain solved), more than the 200 MiB allowed",
+        );
+    }
+    assert!(!dir.join("big.svg").exists() && !dir.join("frames").exists());
 }

@@ -522,8 +522,22 @@ impl DiffusionSession {
         mode: crate::RenderMode,
         options: &RenderOptions,
     ) -> Result<Image, RenderError> {
+        self.render_frame_within(scene, mode, options, |_| Ok(()))
+    }
+
+    /// [`DiffusionSession::render_frame`], a diffuse frame's domain first admitted by `admit`
+    /// (see [`DiffusionProblem::new_within`]).
+    pub fn render_frame_within(
+        &mut self,
+        scene: &Scene,
+        mode: crate::RenderMode,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+    ) -> Result<Image, RenderError> {
         match mode {
-            crate::RenderMode::Diffuse => self.render(scene, options).map(|(image, _)| image),
+            crate::RenderMode::Diffuse => self
+                .render_within(scene, options, admit)
+                .map(|(image, _)| image),
             _ => crate::render_rgba(scene, mode, options),
         }
     }
@@ -534,7 +548,17 @@ impl DiffusionSession {
         scene: &Scene,
         options: &RenderOptions,
     ) -> Result<(Image, DiffusionReport), RenderError> {
-        let problem = DiffusionProblem::new(scene, options)?;
+        self.render_within(scene, options, |_| Ok(()))
+    }
+
+    /// [`DiffusionSession::render`], the domain first admitted by `admit`.
+    pub fn render_within(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+    ) -> Result<(Image, DiffusionReport), RenderError> {
+        let problem = DiffusionProblem::new_within(scene, options, admit)?;
         let solution = self.solve(&problem, options)?;
         problem.finish(solution)
     }
@@ -546,7 +570,17 @@ pub fn render_once(
     scene: &Scene,
     options: &RenderOptions,
 ) -> Result<(Image, DiffusionReport), RenderError> {
-    let problem = DiffusionProblem::new(scene, options)?;
+    render_once_within(scene, options, |_| Ok(()))
+}
+
+/// [`render_once`], the domain first admitted by `admit` (see
+/// [`DiffusionProblem::new_within`]).
+pub fn render_once_within(
+    scene: &Scene,
+    options: &RenderOptions,
+    admit: impl FnOnce(DomainSize) -> Result<(), String>,
+) -> Result<(Image, DiffusionReport), RenderError> {
+    let problem = DiffusionProblem::new_within(scene, options, admit)?;
     let solution = problem.solve(options)?;
     problem.finish(solution)
 }

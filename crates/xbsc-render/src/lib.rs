@@ -19,7 +19,10 @@ pub mod sequence;
 pub mod svg_read;
 pub mod svg_write;
 
-pub use diffuse::{render_once, DiffusionProblem, DiffusionReport, DiffusionSession, DomainSize};
+pub use diffuse::{
+    render_once, render_once_within, DiffusionProblem, DiffusionReport, DiffusionSession,
+    DomainSize,
+};
 pub use error::RenderError;
 pub use image::Image;
 pub use options::{OutputSize, RenderMode, RenderOptions, Viewport};

@@ -9,7 +9,7 @@
 use super::deform::{check_deform_memory, ModeArg, SolveArgs};
 use super::memory::MemoryArgs;
 use super::output::{self, Outputs};
-use super::render::check_memory;
+use super::render::{admit_domain, check_memory, painted_crossings};
 use super::{files, CliError};
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -244,7 +244,6 @@ fn animate(args: Args) -> Result<(), CliError> {
     }
     let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, render_options.size)
         .map_err(|e| CliError::new(format!("{}: {e}", args.scene.display())))?;
-    check_memory(&args.memory, &viewport, mode)?;
     // The deformation tracks' memory, as xbsc deform estimates it: every stroke a track
     // deforms, its painted-region union the costliest.
     let deformed: Vec<&str> = animation
@@ -267,6 +266,9 @@ fn animate(args: Args) -> Result<(), CliError> {
         };
         check_deform_memory(&args.memory, &scene, deformed, area)?;
     }
+    // The frames' render after their deformation (computed first, below).
+    let union = painted_crossings(&scene, mode);
+    check_memory(&args.memory, &viewport, mode, union.as_ref())?;
     let pixels = u64::from(viewport.width) * u64::from(viewport.height);
     let total = pixels.saturating_mul(timeline.count as u64);
     if total > MAX_SEQUENCE_PIXELS {
@@ -305,9 +307,11 @@ fn animate(args: Args) -> Result<(), CliError> {
         |k: usize| move |e: xbsc_render::RenderError| CliError::new(format!("frame {k}: {e}"));
     // The diffuse mode warm-starts each frame's solve from the previous frame's picture.
     let mut session = DiffusionSession::new();
+    // Each diffuse frame's grown domain is admitted as `render` admits it.
+    let admit = admit_domain(&args.memory, &viewport, union.as_ref());
     let mut render = |k: usize, scene: &Scene| {
         session
-            .render_frame(scene, mode, &render_options)
+            .render_frame_within(scene, mode, &render_options, &admit)
             .map_err(render_fail(k))
     };
     let count = timeline.count;

@@ -1,6 +1,6 @@
 //! `xbsc deform`: squash or stretch strokes, keeping each stroke's area; markings follow.
 
-use super::memory::{self, MemoryArgs};
+use super::memory::{self, MemoryArgs, SelfCrossings};
 use super::output::{self, Outputs};
 use super::{files, CliError};
 use std::path::PathBuf;
@@ -332,44 +332,37 @@ impl SolveArgs {
 }
 
 /// Refuses, before the work, a deformation of the strokes `solved` of `scene` estimated to need
-/// more memory than allowed ([`memory::deform_estimate`]): the scene's control points, and for
-/// the painted area the union of the solved stroke whose control polygon crosses itself most.
-/// `xbsc deform` and the deformation tracks of `xbsc animate` both go through it.
+/// more memory than allowed ([`memory::scene_estimate`]): the scene's control points, and for
+/// the painted area the union of the solved stroke whose control polygon crosses itself most
+/// ([`SelfCrossings`], as `render` and `geometry` count it). `xbsc deform` and the deformation
+/// tracks of `xbsc animate` both go through it.
 pub fn check_deform_memory<'a>(
     memory: &MemoryArgs,
-    scene: &xbsc::Scene,
+    scene: &'a xbsc::Scene,
     solved: impl IntoIterator<Item = &'a str>,
     area: AreaKind,
 ) -> Result<(), CliError> {
     let points: u64 = scene.strokes.iter().map(|s| s.points.len() as u64).sum();
-    let worst: Option<(&str, u64)> = match area {
+    let union = match area {
         AreaKind::Painted => {
             let solved: std::collections::HashSet<&str> = solved.into_iter().collect();
-            scene
-                .strokes
-                .iter()
-                .filter(|s| solved.contains(s.id.as_str()))
-                .map(|s| (s.id.as_str(), xbsc::region::control_polygon_crossings(s)))
-                .max_by_key(|&(_, crossings)| crossings)
+            SelfCrossings::worst(
+                scene
+                    .strokes
+                    .iter()
+                    .filter(|s| solved.contains(s.id.as_str())),
+            )
         }
         AreaKind::Mesh => None,
     };
-    let crossings = worst.map_or(0, |(_, c)| c);
-    let mut how = format!(
-        "{points} control points at {} bytes each",
-        memory::DEFORM_BYTES_PER_POINT
-    );
-    if let Some((id, crossings)) = worst.filter(|&(_, c)| c > 0) {
-        how += &format!(
-            ", and stroke \"{id}\" whose control polygon crosses itself {crossings} times, at {} \
-             bytes a crossing in the painted region's union",
-            memory::DEFORM_BYTES_PER_CROSSING
-        );
-    }
-    memory.check_bytes(
+    memory.check_with_union(
         "the deformation",
-        memory::deform_estimate(points, crossings),
-        &how,
+        memory::scene_estimate(points),
+        format!(
+            "{points} control points at {} bytes each",
+            memory::DEFORM_BYTES_PER_POINT
+        ),
+        union.as_ref(),
         "deform fewer strokes (or keep the mesh area, --area mesh, which needs no union)",
     )
 }

@@ -54,6 +54,7 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
         pixels,
         3,
         args.threads.count(),
+        None,
     )?;
     let image = read_constraint_image(&args.input, &bytes)?;
     drop(bytes);

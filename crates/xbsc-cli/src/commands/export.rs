@@ -3,7 +3,7 @@
 
 use super::memory::MemoryArgs;
 use super::output::Outputs;
-use super::render::{check_memory, output_size, read_scene};
+use super::render::{admit_domain, check_memory, output_size, painted_crossings, read_scene};
 use super::CliError;
 use std::path::PathBuf;
 use xbsc_render::{RenderMode, RenderOptions, Viewport};
@@ -40,8 +40,15 @@ fn export_file(args: Args) -> Result<(), CliError> {
         |e: xbsc_render::RenderError| CliError::new(format!("{}: {e}", args.scene.display()));
     let viewport =
         Viewport::new(scene.canvas.width, scene.canvas.height, options.size).map_err(fail)?;
-    check_memory(&args.memory, &viewport, RenderMode::Diffuse)?;
-    let svg = xbsc_render::export_svg(&scene, &options)
-        .map_err(|e| CliError::new(format!("{}: {e}", args.scene.display())))?;
+    let union = painted_crossings(&scene, RenderMode::Diffuse);
+    check_memory(&args.memory, &viewport, RenderMode::Diffuse, union.as_ref())?;
+    // The diffused image as `render` makes it, its grown domain admitted the same way.
+    let (diffused, _) = xbsc_render::render_once_within(
+        &scene,
+        &options,
+        admit_domain(&args.memory, &viewport, union.as_ref()),
+    )
+    .map_err(fail)?;
+    let svg = xbsc_render::export_svg_with_image(&scene, &options, &diffused).map_err(fail)?;
     outputs.write_all(&[Some(svg.as_bytes())])
 }

@@ -12,6 +12,7 @@
 //! walked in order (see `xbsc::Outline`). `area.mesh`: the paper's triangle-sum area;
 //! `area.region`: the painted area, every covered point counted once. Canvas pixels throughout.
 
+use super::memory::{self, MemoryArgs, SelfCrossings};
 use super::{files, output, CliError};
 use std::path::PathBuf;
 use xbsc::geometry::{DEFAULT_SAMPLES, MAX_SAMPLES};
@@ -28,6 +29,8 @@ pub struct Args {
     /// The largest distance, in canvas pixels, between the outline polyline and the exact curve.
     #[arg(long, default_value_t = GeometryOptions::DEFAULT.tolerance, value_name = "PX")]
     pub tolerance: f64,
+    #[command(flatten)]
+    pub memory: MemoryArgs,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -44,6 +47,21 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     let scene = files::read_scene_json(&args.scene, "geometry")?;
+    // Each stroke's painted area is a union, whose memory grows with the self-crossings: the
+    // estimate `deform` and `render` make, before the work.
+    let points: u64 = scene.strokes.iter().map(|s| s.points.len() as u64).sum();
+    args.memory
+        .check_with_union(
+            "the geometry",
+            memory::scene_estimate(points),
+            format!(
+                "{points} control points at {} bytes each",
+                memory::DEFORM_BYTES_PER_POINT
+            ),
+            SelfCrossings::worst(&scene.strokes).as_ref(),
+            "list fewer strokes",
+        )
+        .map_err(|e| e.prefixed("xbsc geometry: "))?;
     let options = GeometryOptions::tolerance(args.tolerance);
     let mut out = String::from("{\"strokes\":[");
     for (i, stroke) in scene.strokes.iter().enumerate() {

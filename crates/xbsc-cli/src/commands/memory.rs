@@ -52,14 +52,46 @@ pub struct MemoryArgs {
 
 impl MemoryArgs {
     /// Refuses a run of `pixels` output pixels at `bytes_per_pixel` (`what` says what it is,
-    /// such as "a 8192x8192 diffuse render") when it exceeds the allowance.
-    pub fn check(&self, what: &str, pixels: u64, bytes_per_pixel: u64) -> Result<(), CliError> {
-        self.check_bytes(
+    /// such as "a 8192x8192 flat render") whose painted regions cost `union` more, when it
+    /// exceeds the allowance.
+    pub fn check(
+        &self,
+        what: &str,
+        pixels: u64,
+        bytes_per_pixel: u64,
+        union: Option<&SelfCrossings>,
+    ) -> Result<(), CliError> {
+        self.check_with_union(
             what,
             estimate(pixels, bytes_per_pixel),
-            &format!("{bytes_per_pixel} bytes a pixel"),
+            format!("{bytes_per_pixel} bytes a pixel"),
+            union,
             "render smaller",
         )
+    }
+
+    /// [`MemoryArgs::check_bytes`] with the cost of `union`, the most self-crossing stroke's
+    /// painted-region union, added to `needed` and named in the message.
+    pub fn check_with_union(
+        &self,
+        what: &str,
+        needed: u64,
+        how: String,
+        union: Option<&SelfCrossings>,
+        instead: &str,
+    ) -> Result<(), CliError> {
+        match union {
+            None => self.check_bytes(what, needed, &how, instead),
+            Some(union) => self.check_bytes(
+                what,
+                needed.saturating_add(union.bytes()),
+                &format!("{how}, and {}", union.describe()),
+                &format!(
+                    "{instead}, or give stroke \"{}\" fewer crossings",
+                    union.stroke
+                ),
+            ),
+        }
     }
 
     /// Refuses a run estimated at `needed` bytes (`how` says how the figure was made, `instead`
@@ -97,6 +129,7 @@ impl MemoryArgs {
         domain: u64,
         channels: usize,
         threads: usize,
+        union: Option<&SelfCrossings>,
     ) -> Result<(), CliError> {
         let solve = solve_bytes_per_pixel(channels, threads);
         let needed = estimate(picture, DIFFUSE_PICTURE_BYTES_PER_PIXEL)
@@ -109,7 +142,7 @@ impl MemoryArgs {
                  {domain}-pixel domain solved"
             )
         };
-        self.check_bytes(what, needed, &how, "render smaller")
+        self.check_with_union(what, needed, how, union, "render smaller")
     }
 }
 
@@ -131,17 +164,54 @@ pub const DEFORM_STROKE_BYTES: u64 = 96 << 20;
 /// Bytes a self-crossing of a stroke's control polygon
 /// ([`xbsc::region::control_polygon_crossings`]) costs the painted-region union: measured
 /// 1.02 KB on stars of 300, 600 and 1,000 points (44,000 to 500,000 crossings, 50 to 508 MB),
-/// of degree 1 and 3, 4 and 40 px wide.
-pub const DEFORM_BYTES_PER_CROSSING: u64 = 1100;
+/// of degree 1 and 3, 4 and 40 px wide, in `xbsc deform`; `xbsc geometry` and a flat
+/// `xbsc render` of the 3,000-point star (4.5 million crossings) peaked at 4.5 GB.
+pub const UNION_BYTES_PER_CROSSING: u64 = 1100;
 
-/// The estimated peak of deforming a scene of `points` control points whose most
-/// self-crossing solved stroke crosses its control polygon `crossings` times (0 for the mesh
-/// area, which needs no union).
-pub fn deform_estimate(points: u64, crossings: u64) -> u64 {
+/// The stroke whose control polygon crosses itself most among those whose painted region a
+/// run computes, and how many times: the term of the union's memory that grows with the square
+/// of the control points. Every subcommand that computes painted regions (`deform`, `animate`,
+/// `render`, `export`, `geometry`) counts it so.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SelfCrossings<'a> {
+    pub stroke: &'a str,
+    pub count: u64,
+}
+
+impl<'a> SelfCrossings<'a> {
+    /// The most self-crossing of `strokes`; `None` when none crosses itself.
+    pub fn worst(strokes: impl IntoIterator<Item = &'a xbsc::Stroke>) -> Option<SelfCrossings<'a>> {
+        strokes
+            .into_iter()
+            .map(|s| SelfCrossings {
+                stroke: s.id.as_str(),
+                count: xbsc::region::control_polygon_crossings(s),
+            })
+            .filter(|c| c.count > 0)
+            .max_by_key(|c| c.count)
+    }
+
+    /// What the crossings cost the union, bytes.
+    pub fn bytes(&self) -> u64 {
+        self.count.saturating_mul(UNION_BYTES_PER_CROSSING)
+    }
+
+    pub fn describe(&self) -> String {
+        format!(
+            "stroke \"{}\" whose control polygon crosses itself {} times, at {UNION_BYTES_PER_CROSSING} bytes a crossing in the painted region's union",
+            self.stroke, self.count
+        )
+    }
+}
+
+/// The estimated peak of a run that holds a scene of `points` control points and the geometry
+/// of one stroke at a time, besides the painted-region union's crossings ([`SelfCrossings`]):
+/// `xbsc deform` (the scene, the plan's copy, the deformed copy) and `xbsc geometry` (the scene
+/// and its listing).
+pub fn scene_estimate(points: u64) -> u64 {
     BASE_BYTES
         .saturating_add(points.saturating_mul(DEFORM_BYTES_PER_POINT))
         .saturating_add(DEFORM_STROKE_BYTES)
-        .saturating_add(crossings.saturating_mul(DEFORM_BYTES_PER_CROSSING))
 }
 
 /// Half the physical memory (`MemTotal` of `/proc/meminfo`), or [`FALLBACK_LIMIT`] where it
@@ -256,7 +326,7 @@ mod tests {
         let pixels = 8192 * 8192;
         // 16 + 46 + 3 * 8 = 86 bytes a pixel on one thread: 5.4 GiB with the 64 MiB base.
         let error = args
-            .check_diffuse("a 8192x8192 diffuse render", pixels, pixels, 3, 1)
+            .check_diffuse("a 8192x8192 diffuse render", pixels, pixels, 3, 1, None)
             .unwrap_err()
             .to_string();
         assert!(
@@ -269,7 +339,7 @@ mod tests {
         );
         assert!(error.contains("--max-memory 6G"), "{error}");
         assert!(args
-            .check_diffuse("a small render", 100 * 100, 100 * 100, 4, 4)
+            .check_diffuse("a small render", 100 * 100, 100 * 100, 4, 4, None)
             .is_ok());
     }
 
@@ -286,10 +356,10 @@ mod tests {
         // 1000 x 1000 pictures: fine alone, refused once the domain is 16 times larger.
         let picture = 1000 * 1000;
         assert!(args
-            .check_diffuse("a render", picture, picture, 3, 1)
+            .check_diffuse("a render", picture, picture, 3, 1, None)
             .is_ok());
         let error = args
-            .check_diffuse("a render", picture, 16 * picture, 3, 1)
+            .check_diffuse("a render", picture, 16 * picture, 3, 1, None)
             .unwrap_err()
             .to_string();
         assert!(
@@ -301,26 +371,73 @@ mod tests {
     #[test]
     fn a_deformation_is_estimated_from_its_points_and_self_crossings() {
         let base = BASE_BYTES + DEFORM_STROKE_BYTES;
-        assert_eq!(deform_estimate(0, 0), base);
-        assert_eq!(
-            deform_estimate(10, 1000),
-            base + 10 * DEFORM_BYTES_PER_POINT + 1000 * DEFORM_BYTES_PER_CROSSING
-        );
-        assert_eq!(deform_estimate(u64::MAX, u64::MAX), u64::MAX);
+        assert_eq!(scene_estimate(0), base);
+        assert_eq!(scene_estimate(10), base + 10 * DEFORM_BYTES_PER_POINT);
+        assert_eq!(scene_estimate(u64::MAX), u64::MAX);
         let args = MemoryArgs {
             max_memory: Some("1G".to_owned()),
         };
         // A star of 3,000 points crosses itself about 4.5 million times: about 4.8 GiB.
+        let star = SelfCrossings {
+            stroke: "s",
+            count: 4_500_000,
+        };
+        assert_eq!(star.bytes(), 4_500_000 * UNION_BYTES_PER_CROSSING);
         let error = args
-            .check_bytes(
+            .check_with_union(
                 "deforming stroke \"s\"",
-                deform_estimate(3000, 4_500_000),
-                "its control polygon crosses itself 4500000 times",
-                "deform fewer crossings",
+                scene_estimate(3000),
+                "3000 control points".to_owned(),
+                Some(&star),
+                "deform fewer strokes",
             )
             .unwrap_err()
             .to_string();
         assert!(error.contains("needs about 4.8 GiB"), "{error}");
+        assert!(
+            error.contains("stroke \"s\" whose control polygon crosses itself 4500000 times"),
+            "{error}"
+        );
         assert!(error.contains("--max-memory 5G"), "{error}");
+        // The same crossings cost a render as much, on top of its pixels.
+        let error = args
+            .check(
+                "a 100x100 flat render",
+                100 * 100,
+                FLAT_BYTES_PER_PIXEL,
+                Some(&star),
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("needs about 4.7 GiB (22 bytes a pixel, and stroke"),
+            "{error}"
+        );
+        assert!(args
+            .check(
+                "a 100x100 flat render",
+                100 * 100,
+                FLAT_BYTES_PER_PIXEL,
+                None
+            )
+            .is_ok());
+    }
+
+    #[test]
+    fn the_worst_self_crossing_stroke_is_found() {
+        let scene = xbsc::Scene::from_json_str(
+            r##"{"format":"xbsc","version":1,"canvas":{"width":10,"height":10},"strokes":[
+            {"id":"line","degree":1,"points":[{"x":0,"y":0,"r":[1,1],"color":["#000000","#000000"]},{"x":5,"y":5,"r":[1,1],"color":["#000000","#000000"]}]},
+            {"id":"bow","degree":1,"points":[{"x":0,"y":0,"r":[1,1],"color":["#000000","#000000"]},{"x":10,"y":10,"r":[1,1],"color":["#000000","#000000"]},{"x":10,"y":0,"r":[1,1],"color":["#000000","#000000"]},{"x":0,"y":10,"r":[1,1],"color":["#000000","#000000"]}]}]}"##,
+        )
+        .unwrap();
+        assert_eq!(
+            SelfCrossings::worst(&scene.strokes),
+            Some(SelfCrossings {
+                stroke: "bow",
+                count: 1
+            })
+        );
+        assert_eq!(SelfCrossings::worst(&scene.strokes[..1]), None);
     }
 }

@@ -2,14 +2,15 @@
 //! diffusion-curve XML file (Orzan et al.), to a PNG.
 
 use super::files::{self, Format};
-use super::memory::{self, MemoryArgs};
+use super::memory::{self, MemoryArgs, SelfCrossings};
 use super::output::{self, Outputs};
 use super::threads::ThreadArgs;
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use xbsc_render::{
-    orzan, DiffusionProblem, Image, OutputSize, RenderError, RenderMode, RenderOptions, Viewport,
+    orzan, DiffusionProblem, DomainSize, Image, OutputSize, RenderError, RenderMode, RenderOptions,
+    Viewport,
 };
 
 #[derive(clap::Args)]
@@ -101,15 +102,16 @@ fn render_file(args: Args) -> Result<(), CliError> {
         // Checks the size before anything is allocated.
         let viewport =
             Viewport::new(curves.image_width, curves.image_height, options.size).map_err(fail)?;
-        check_memory(&args.memory, &viewport, mode)?;
+        check_memory(&args.memory, &viewport, mode, None)?;
         render_diffusion_curves(&curves, &viewport, &options, args.constraints.is_some())
             .map_err(fail)?
     } else {
         let scene = scene_from_text(&args.scene, &text, format, "render", READS)?;
         let viewport =
             Viewport::new(scene.canvas.width, scene.canvas.height, options.size).map_err(fail)?;
-        check_memory(&args.memory, &viewport, mode)?;
-        render(&scene, mode, &options, &args.memory).map_err(fail)?
+        let union = painted_crossings(&scene, mode);
+        check_memory(&args.memory, &viewport, mode, union.as_ref())?;
+        render(&scene, mode, &options, &args.memory, union.as_ref()).map_err(fail)?
     };
 
     let image = output.image.encode_png().map_err(fail)?;
@@ -154,6 +156,7 @@ fn render(
     mode: RenderMode,
     options: &RenderOptions,
     memory: &MemoryArgs,
+    union: Option<&SelfCrossings>,
 ) -> Result<Output, RenderError> {
     if mode != RenderMode::Diffuse {
         let image = xbsc_render::render_rgba(scene, mode, options)?;
@@ -169,18 +172,8 @@ fn render(
     // The stages separately, to time the solve alone. The domain solved is known once the
     // geometry is, before the solver's memory is taken.
     let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
-    let picture = u64::from(viewport.width) * u64::from(viewport.height);
-    let problem = DiffusionProblem::new_within(scene, options, |domain| {
-        let what = format!(
-            "a {}x{} diffuse render, solved on a {}x{} domain",
-            viewport.width, viewport.height, domain.width, domain.height
-        );
-        let pixels = u64::from(domain.width) * u64::from(domain.height);
-        let threads = rayon::current_num_threads();
-        memory
-            .check_diffuse(&what, picture, pixels, domain.channels, threads)
-            .map_err(|e| e.to_string())
-    })?;
+    let problem =
+        DiffusionProblem::new_within(scene, options, admit_domain(memory, &viewport, union))?;
     let started = Instant::now();
     let solution = problem.solve(options)?;
     let solver_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -194,14 +187,16 @@ fn render(
     })
 }
 
-/// Refuses a render of `viewport` in `mode` that would need more memory than allowed. A diffuse
-/// render is counted as if its solve covered the picture alone, in RGB: what it needs at the
-/// least, checked before anything is read further; [`render`] checks the domain solved once
+/// Refuses a render of `viewport` in `mode` that would need more memory than allowed, its
+/// painted regions' unions costing `union` more ([`painted_crossings`]). A diffuse render is
+/// counted as if its solve covered the picture alone, in RGB: what it needs at the least,
+/// checked before anything is read further; [`admit_domain`] checks the domain solved once
 /// the geometry gives it.
 pub fn check_memory(
     memory: &MemoryArgs,
     viewport: &Viewport,
     mode: RenderMode,
+    union: Option<&SelfCrossings>,
 ) -> Result<(), CliError> {
     let what = format!(
         "a {}x{} {} render",
@@ -211,10 +206,47 @@ pub fn check_memory(
     );
     let pixels = u64::from(viewport.width) * u64::from(viewport.height);
     match mode {
-        RenderMode::Diffuse => {
-            memory.check_diffuse(&what, pixels, pixels, 3, rayon::current_num_threads())
-        }
-        _ => memory.check(&what, pixels, memory::FLAT_BYTES_PER_PIXEL),
+        RenderMode::Diffuse => memory.check_diffuse(
+            &what,
+            pixels,
+            pixels,
+            3,
+            rayon::current_num_threads(),
+            union,
+        ),
+        _ => memory.check(&what, pixels, memory::FLAT_BYTES_PER_PIXEL, union),
+    }
+}
+
+/// The most self-crossing of the strokes whose painted region a render in `mode` computes:
+/// the strokes drawn, in flat and diffuse mode (the outline view draws no region).
+pub fn painted_crossings(scene: &xbsc::Scene, mode: RenderMode) -> Option<SelfCrossings<'_>> {
+    match mode {
+        RenderMode::Outline => None,
+        _ => SelfCrossings::worst(scene.strokes.iter().filter(|s| !s.hidden)),
+    }
+}
+
+/// The admission of a diffuse render's solved domain, once the geometry gives it (the picture
+/// grown to cover the outlines; see `DiffusionProblem::new_within`): refused, with the figure,
+/// when the picture's buffers, the domain's solve and `union` need more than allowed. `render`,
+/// `export` and each frame of `animate` go through it.
+pub fn admit_domain<'a>(
+    memory: &'a MemoryArgs,
+    viewport: &'a Viewport,
+    union: Option<&'a SelfCrossings<'a>>,
+) -> impl Fn(DomainSize) -> Result<(), String> + 'a {
+    move |domain| {
+        let what = format!(
+            "a {}x{} diffuse render, solved on a {}x{} domain",
+            viewport.width, viewport.height, domain.width, domain.height
+        );
+        let picture = u64::from(viewport.width) * u64::from(viewport.height);
+        let pixels = u64::from(domain.width) * u64::from(domain.height);
+        let threads = rayon::current_num_threads();
+        memory
+            .check_diffuse(&what, picture, pixels, domain.channels, threads, union)
+            .map_err(|e| e.to_string())
     }
 }
 
