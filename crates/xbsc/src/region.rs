@@ -313,15 +313,9 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             .collect()
     });
     // Mixed quads (a fold: the radial segments cross) go in as separate triangles, long thin
-    // overlapping slivers whose arrangement costs the boolean union quadratically. Past
-    // MAX_MIXED_QUADS, consecutive mixed quads are merged `step` at a time into one coarser quad:
-    // the region then is that of a coarser mesh in the folds only.
-    let mixed = turns
-        .iter()
-        .flatten()
-        .filter(|&&t| t == Turn::Mixed)
-        .count();
-    let step = mixed.div_ceil(MAX_MIXED_QUADS).max(1);
+    // overlapping slivers; the union tree keeps their cost near linear. They used to be merged
+    // into coarser quads past 256 of them, which covered more than the triangles do: 4e-4 of
+    // the area on a fold of 1,404 mixed quads (`a_long_fold_is_the_union_of_its_triangles`).
     let mut contours: Vec<Vec<[f64; 2]>> = Vec::new();
     for (side, turns) in turns.iter().enumerate() {
         let mut start = 0;
@@ -338,9 +332,8 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
                     contours.push(boundary);
                 }
                 Turn::Mixed => {
-                    for i in (start..end).step_by(step) {
-                        let quad = mesh.strip_quad_between(side, i, (i + step).min(end));
-                        contours.extend(quad.into_iter().map(oriented));
+                    for i in start..end {
+                        contours.extend(mesh.strip_quad(side, i).into_iter().map(oriented));
                     }
                 }
             }
@@ -392,9 +385,6 @@ enum Turn {
     Negative,
     Mixed,
 }
-
-/// The most mixed strip quads handed to the boolean union as they are (see `union_input`).
-const MAX_MIXED_QUADS: usize = 256;
 
 /// The boundary of strip quads `start..end` (stations `start..=end`) of `side`, oriented like
 /// the triangles it holds.
@@ -840,6 +830,63 @@ mod tests {
         assert_degenerate_contours_are_left_out(
             r##"{"id":"s0","degree":4,"outlineMode":"offset","points":[{"x":2684.8,"y":2.3837902264600714,"r":[13,0.5136109832946476],"color":["#929292","#00620d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.5148995463327088,1.4881121289077892],"color":["#c8c8c8c8","#c80d0d"]},{"x":3221.76,"y":2.860548271752086,"r":[0,0.013347581594771347],"color":["#0d0d0d","#0d0d0d"],"outer":[null,"#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.4558533402508202,1.511848153582962],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.474120764354538,1.5481236208005706],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.49554048527539873,0.5121109036196673],"color":["#0d0d0d","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[2.2988884525073523,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]}]}"##,
             11793.59518589834,
+        );
+    }
+
+    /// A tight arc whose side-1 radius (2,000 px) is far beyond its curvature radius, at a
+    /// 0.001 px tolerance: 1,404 strip quads whose triangles turn both ways. The painted region
+    /// is the union of the mesh's triangles, each on its own: at most the mesh area, and the
+    /// same area as a union of every triangle taken separately (when quads past 256 were merged
+    /// into coarser ones, the region covered 4.2e-4 more than the triangles do).
+    #[test]
+    fn a_long_fold_is_the_union_of_its_triangles() {
+        let point = |x: f64, y: f64| {
+            format!(r##"{{"x":{x},"y":{y},"r":[2000,5],"color":["#000000","#000000"]}}"##)
+        };
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{{"id":"s","degree":2,"points":[{},{},{}]}}]}}"#,
+            point(0.0, 0.0),
+            point(100.0, 200.0),
+            point(200.0, 0.0)
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let geometry = crate::StrokeGeometry::new(
+            &scene.strokes[0],
+            &crate::GeometryOptions::tolerance(0.001),
+        );
+        let mesh = &geometry.mesh;
+        let slack = inversion_slack(mesh);
+        let mixed = (0..mesh.station_count() - 1)
+            .filter(|&i| {
+                let a = mesh.strip_quad(0, i).map(|t| mesh.signed_double_area(t));
+                a.iter().any(|&x| x > slack) && a.iter().any(|&x| x < -slack)
+            })
+            .count();
+        assert!(mixed > 1000, "the fold must be long: {mixed} mixed quads");
+        let triangles: Vec<Contour> = mesh
+            .triangles
+            .iter()
+            .map(|&t| {
+                let mut points: Vec<[f64; 2]> = t
+                    .iter()
+                    .map(|&i| [mesh.position(i).x, mesh.position(i).y])
+                    .collect();
+                if mesh.signed_double_area(t) < 0.0 {
+                    points.reverse();
+                }
+                points
+            })
+            .collect();
+        let every_triangle = union_tree(&triangles, 0.0, &mut |_| {}).area().abs();
+        let painted = geometry.painted_area();
+        assert!(
+            painted <= geometry.mesh_area(),
+            "{painted} {}",
+            geometry.mesh_area()
+        );
+        assert!(
+            (painted - every_triangle).abs() <= 1e-12 * every_triangle,
+            "{painted} vs {every_triangle}"
         );
     }
 
