@@ -301,16 +301,6 @@ impl DiffusionProblem {
         DiffusionProblem::build(scene, options, admit, None)
     }
 
-    /// [`DiffusionProblem::new`], rasterising again only the strokes that differ from those
-    /// `rasters` holds (from the problem built before), and keeping the new ones there.
-    fn new_from(
-        scene: &Scene,
-        options: &RenderOptions,
-        rasters: &mut StrokeRasters,
-    ) -> Result<DiffusionProblem, RenderError> {
-        DiffusionProblem::build(scene, options, |_| Ok(()), Some(rasters))
-    }
-
     fn build(
         scene: &Scene,
         options: &RenderOptions,
@@ -622,7 +612,18 @@ impl DiffusionSession {
         scene: &Scene,
         options: &RenderOptions,
     ) -> Result<DiffusionProblem, RenderError> {
-        DiffusionProblem::new_from(scene, options, &mut self.rasters)
+        self.problem_within(scene, options, |_| Ok(()))
+    }
+
+    /// [`DiffusionSession::problem`], the domain first admitted by `admit` (see
+    /// [`DiffusionProblem::new_within`]).
+    pub fn problem_within(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+    ) -> Result<DiffusionProblem, RenderError> {
+        DiffusionProblem::build(scene, options, admit, Some(&mut self.rasters))
     }
 
     /// Forgets the previous solution (the next solve starts cold).
@@ -661,8 +662,22 @@ impl DiffusionSession {
         mode: crate::RenderMode,
         options: &RenderOptions,
     ) -> Result<Image, RenderError> {
+        self.render_frame_within(scene, mode, options, |_| Ok(()))
+    }
+
+    /// [`DiffusionSession::render_frame`], a diffuse frame's domain first admitted by `admit`
+    /// (see [`DiffusionProblem::new_within`]).
+    pub fn render_frame_within(
+        &mut self,
+        scene: &Scene,
+        mode: crate::RenderMode,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+    ) -> Result<Image, RenderError> {
         match mode {
-            crate::RenderMode::Diffuse => self.render(scene, options).map(|(image, _)| image),
+            crate::RenderMode::Diffuse => self
+                .render_within(scene, options, admit)
+                .map(|(image, _)| image),
             _ => crate::render_rgba(scene, mode, options),
         }
     }
@@ -673,7 +688,17 @@ impl DiffusionSession {
         scene: &Scene,
         options: &RenderOptions,
     ) -> Result<(Image, DiffusionReport), RenderError> {
-        let problem = self.problem(scene, options)?;
+        self.render_within(scene, options, |_| Ok(()))
+    }
+
+    /// [`DiffusionSession::render`], the domain first admitted by `admit`.
+    pub fn render_within(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+    ) -> Result<(Image, DiffusionReport), RenderError> {
+        let problem = self.problem_within(scene, options, admit)?;
         let solution = self.solve(&problem, options)?;
         problem.finish(solution)
     }
@@ -685,7 +710,17 @@ pub fn render_once(
     scene: &Scene,
     options: &RenderOptions,
 ) -> Result<(Image, DiffusionReport), RenderError> {
-    let problem = DiffusionProblem::new(scene, options)?;
+    render_once_within(scene, options, |_| Ok(()))
+}
+
+/// [`render_once`], the domain first admitted by `admit` (see
+/// [`DiffusionProblem::new_within`]).
+pub fn render_once_within(
+    scene: &Scene,
+    options: &RenderOptions,
+    admit: impl FnOnce(DomainSize) -> Result<(), String>,
+) -> Result<(Image, DiffusionReport), RenderError> {
+    let problem = DiffusionProblem::new_within(scene, options, admit)?;
     let solution = problem.solve(options)?;
     problem.finish(solution)
 }
