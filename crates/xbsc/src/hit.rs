@@ -244,6 +244,40 @@ mod tests {
         assert_eq!(index.bounds(1), None);
     }
 
+    /// The index boxes strokes by their mesh's triangles without building the painted region;
+    /// the region's own box must be the same, for a straight stroke and for one that folds
+    /// (radii far larger than its bends, where the union removes most of the triangles' edges).
+    #[test]
+    fn the_mesh_box_is_the_painted_regions_box() {
+        let mut folded = stroke(
+            vec![
+                point(300.0, 200.0, [80.0, 5.0]),
+                point(320.0, 260.0, [120.0, 90.0]),
+                point(290.0, 230.0, [60.0, 150.0]),
+                point(340.0, 190.0, [5.0, 70.0]),
+            ],
+            3,
+        );
+        folded.id = "folded".to_owned();
+        for s in [straight("straight", 200.0, 30.0), folded] {
+            let geometry = StrokeGeometry::new(&s, &GeometryOptions::DEFAULT);
+            let mesh = geometry.mesh_bounds().expect("a stroke with an area");
+            let region = geometry.region_path().bounding_box();
+            for (a, b) in [
+                (mesh.x0, region.x0),
+                (mesh.y0, region.y0),
+                (mesh.x1, region.x1),
+                (mesh.y1, region.y1),
+            ] {
+                assert!(
+                    (a - b).abs() < 1e-6,
+                    "{}: mesh {mesh:?}, region {region:?}",
+                    s.id
+                );
+            }
+        }
+    }
+
     #[test]
     fn an_update_rebuilds_only_the_changed_strokes() {
         let mut s = scene(vec![
