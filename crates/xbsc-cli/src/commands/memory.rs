@@ -413,7 +413,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            error.contains("needs about 4.7 GiB (22 bytes a pixel, and stroke"),
+            error.contains(&format!(
+                "needs about 4.7 GiB ({FLAT_BYTES_PER_PIXEL} bytes a pixel, and stroke"
+            )),
             "{error}"
         );
         assert!(args
