@@ -114,11 +114,12 @@ impl Solver {
     /// 4-neighbours `q` inside the grid (zero flux through the border), fixed pixels holding
     /// their values. `warm_start` (`width * height * channels` values, e.g. the previous
     /// solution) is the initial guess at the free pixels; without it the iteration starts from 0.
-    /// Either way [`Method::Multigrid`] first adds the solution of the first coarse level's
-    /// problem for the initial residual (nested iteration), then iterates. With the default
-    /// tolerance the ladybug scene takes 2 iterations at 700 x 700 and at 2048 x 2048. A warm
-    /// start saves little, since the change an edit makes needs about as large a reduction
-    /// (relative to the whole right-hand side) as the nested start leaves from 0;
+    /// [`Method::Multigrid`] first adds the solution of the first coarse level's problem for
+    /// the initial residual (nested iteration), unless a warm start's residual is already
+    /// below what that leaves of a cold one (a tenth of `||b||`), then iterates. With the
+    /// default tolerance the ladybug scene takes 2 iterations at 700 x 700 and at
+    /// 2048 x 2048. The stopping test is relative to `||b||`, whatever the start, so a warm
+    /// start after a small edit needs a smaller reduction than a cold one;
     /// [`crate::Resolver::resolve`] saves more, by solving only the regions the edit touches.
     ///
     /// The system is symmetric positive definite as soon as one pixel is fixed: every 4-connected
@@ -363,9 +364,13 @@ impl ChannelSpace {
             }
             (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
         }
-        // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start and for
-        // the change a warm start leaves alike.
-        if options.method == Method::Multigrid && residual_norms[0] > target {
+        // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start, and for
+        // a warm start still far from the answer. A warm start after a small edit begins
+        // below what the nested start leaves of a cold one: its residual sits along the
+        // changed curves, where the coarse level sees little of it, and the coarse solve
+        // would cost more than a conjugate-gradient step and gain less.
+        let far = residual_norms[0] > NESTED_START_REACH * b_norms[0];
+        if options.method == Method::Multigrid && residual_norms[0] > target && far {
             hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, &mut self.u);
             (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
         }
@@ -525,6 +530,13 @@ fn ratio(numerator: f64, denominator: f64) -> f32 {
 fn converged<const L: usize>(norms: &[f64; L], thresholds: &[f64; L]) -> bool {
     norms.iter().zip(thresholds).all(|(n, t)| n <= t)
 }
+
+/// What the nested start leaves of a cold start's residual, about: `||b - A u|| / ||b||` after
+/// it was 0.07 to 0.09 on the channels of the editor's eye. A warm start whose residual is
+/// already below this share of `||b||` starts the iteration from it directly (measured on the
+/// eye after a drag: the coarse solve took 10-15 ms a channel, more than a conjugate-gradient
+/// step, and took the residual from 0.88 to 0.55 only, about 1.5% of `||b||` to 1%).
+const NESTED_START_REACH: f64 = 0.1;
 
 /// The unit roundoff of `f32`, `2^-24`.
 const F32_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;

@@ -459,3 +459,50 @@ fn resolving_after_an_unconverged_solve_solves_the_whole_grid() {
     let difference = max_difference(&after.values, direct.values.iter().map(|&v| f64::from(v)));
     assert!(difference < f64::from(HALF_LEVEL), "{difference}");
 }
+
+#[test]
+fn resolving_after_a_small_edit_in_one_big_region_takes_fewer_iterations_than_a_cold_solve() {
+    // Rings on a background that is one free region over most of the grid, as the editor's
+    // eye: a short curve on it, given a slightly other colour, touches that region, so the
+    // whole grid is solved again, from the previous solution. Its residual starts at about
+    // 2% of ||b||, as the eye's after a drag.
+    let (width, height) = (240, 160);
+    let curve = |constraints: &mut Constraints, yellow: f32| {
+        constraints.draw_polyline(
+            &[(160.0, 20.0), (170.0, 24.0)],
+            &[Some([1.0, yellow, 0.0, 1.0]); 2],
+            &[Some([0.0, 0.6, 0.2, 1.0]); 2],
+            false,
+        );
+    };
+    let mut first = Constraints::new(width, height, 3).unwrap();
+    for (x, y, radius) in [
+        (45.0, 45.0, 30.0),
+        (45.0, 120.0, 30.0),
+        (120.0, 45.0, 30.0),
+        (120.0, 120.0, 30.0),
+        (195.0, 120.0, 30.0),
+        (215.0, 40.0, 15.0),
+    ] {
+        ring(&mut first, (x, y), radius);
+    }
+    let mut edited = first.clone();
+    curve(&mut first, 1.0);
+    curve(&mut edited, 0.95);
+
+    let options = SolveOptions::DEFAULT;
+    let mut resolver = Resolver::new(width, height, 3).unwrap();
+    assert!(resolver.resolve(&first, &options).unwrap().stats.converged);
+    let warm = resolver.resolve(&edited, &options).unwrap();
+    let cold = solve(&edited, &options, None).unwrap();
+    assert!(warm.stats.converged, "{:?}", warm.stats);
+    assert!(
+        warm.stats.iterations < cold.stats.iterations,
+        "warm {:?} cold {:?}",
+        warm.stats,
+        cold.stats
+    );
+    let direct = solve_direct(&edited).unwrap();
+    let difference = max_difference(&warm.values, direct.values.iter().map(|&v| f64::from(v)));
+    assert!(difference < f64::from(HALF_LEVEL), "{difference}");
+}
