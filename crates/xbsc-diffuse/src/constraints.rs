@@ -29,6 +29,37 @@ pub struct Constraints {
     fixed_count: usize,
 }
 
+/// A rectangle of pixels, `x0..=x1` by `y0..=y1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelBox {
+    pub x0: u32,
+    pub y0: u32,
+    pub x1: u32,
+    pub y1: u32,
+}
+
+impl PixelBox {
+    /// Whether pixel `(x, y)` is in the box.
+    pub fn contains(&self, (x, y): (u32, u32)) -> bool {
+        (self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y)
+    }
+
+    /// Whether the two boxes share a pixel.
+    pub fn meets(&self, other: &PixelBox) -> bool {
+        self.x0 <= other.x1 && other.x0 <= self.x1 && self.y0 <= other.y1 && other.y0 <= self.y1
+    }
+
+    /// The smallest box holding both.
+    pub fn union(&self, other: &PixelBox) -> PixelBox {
+        PixelBox {
+            x0: self.x0.min(other.x0),
+            y0: self.y0.min(other.y0),
+            x1: self.x1.max(other.x1),
+            y1: self.y1.max(other.y1),
+        }
+    }
+}
+
 /// A polyline vertex after cleaning: finite position and its two optional side colours.
 #[derive(Clone, Copy)]
 struct Vertex {
@@ -239,6 +270,27 @@ impl Constraints {
         right: &[Option<[f32; 4]>],
         closed: bool,
     ) {
+        let all = PixelBox {
+            x0: 0,
+            y0: 0,
+            x1: self.grid.width() - 1,
+            y1: self.grid.height() - 1,
+        };
+        self.draw_polyline_within(points, left, right, closed, all);
+    }
+
+    /// [`Constraints::draw_polyline`] writing only the pixels of `within`: each of them ends as
+    /// the whole polyline's drawing leaves it, so a caller that redraws an edited part of a
+    /// problem (the pixels of the box made free, then every curve that reaches the box drawn
+    /// again in order) gets the problem a fresh drawing gives, to the bit.
+    pub fn draw_polyline_within(
+        &mut self,
+        points: &[(f64, f64)],
+        left: &[Option<[f32; 4]>],
+        right: &[Option<[f32; 4]>],
+        closed: bool,
+        within: PixelBox,
+    ) {
         let mut vertices: Vec<Vertex> = Vec::with_capacity(points.len());
         for (k, &position) in points.iter().enumerate() {
             if !(position.0.is_finite() && position.1.is_finite()) {
@@ -303,10 +355,9 @@ impl Constraints {
             self.draw_segment(
                 &start,
                 &end,
-                tangents[segment],
-                tangents[end_index],
-                open_start,
-                open_end,
+                (tangents[segment], tangents[end_index]),
+                (open_start, open_end),
+                within,
             );
         }
     }
@@ -315,10 +366,9 @@ impl Constraints {
         &mut self,
         start: &Vertex,
         end: &Vertex,
-        start_tangent: (f64, f64),
-        end_tangent: (f64, f64),
-        open_start: bool,
-        open_end: bool,
+        (start_tangent, end_tangent): ((f64, f64), (f64, f64)),
+        (open_start, open_end): (bool, bool),
+        within: PixelBox,
     ) {
         let left_colours = (start.left, end.left);
         let right_colours = (start.right, end.right);
@@ -335,10 +385,16 @@ impl Constraints {
         let width = f64::from(self.grid.width());
         let height = f64::from(self.grid.height());
         // Pixel i has its centre at i + 0.5: the centres within [lo, hi] are ceil(lo - 0.5)..=floor(hi - 0.5).
-        let x_first = (a.0.min(b.0) - r - 0.5).ceil().max(0.0);
-        let x_last = (a.0.max(b.0) + r - 0.5).floor().min(width - 1.0);
-        let y_first = (a.1.min(b.1) - r - 0.5).ceil().max(0.0);
-        let y_last = (a.1.max(b.1) + r - 0.5).floor().min(height - 1.0);
+        let x_first = (a.0.min(b.0) - r - 0.5).ceil().max(f64::from(within.x0));
+        let x_last = (a.0.max(b.0) + r - 0.5)
+            .floor()
+            .min(width - 1.0)
+            .min(f64::from(within.x1));
+        let y_first = (a.1.min(b.1) - r - 0.5).ceil().max(f64::from(within.y0));
+        let y_last = (a.1.max(b.1) + r - 0.5)
+            .floor()
+            .min(height - 1.0)
+            .min(f64::from(within.y1));
         if x_first > x_last || y_first > y_last {
             return;
         }

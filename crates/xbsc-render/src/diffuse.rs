@@ -34,7 +34,7 @@ use crate::{Image, RenderError, RenderOptions, Viewport};
 use std::collections::HashMap;
 use std::sync::Arc;
 use xbsc::{DiffusionExtent, GeometryOptions, Scene, Stroke, StrokeGeometry};
-use xbsc_diffuse::{Constraints, Resolver, Solution, SolveStats};
+use xbsc_diffuse::{Constraints, PixelBox, Resolver, Solution, SolveStats, BAND_HALF_WIDTH};
 
 /// How much larger than the picture the solved domain may be, in pixels: the domain grows to
 /// cover the strokes' outlines where they leave the picture, up to this many times the
@@ -71,6 +71,7 @@ pub struct DiffusionProblem {
 /// stroke's coverage of the pixel. The two sides of the edge are the edge stroke's pixels and
 /// the others; a neighbour owned by a third stroke (drawn later, over the edge's surroundings)
 /// is on neither side and is left out.
+#[derive(Clone)]
 struct EdgeCoverage {
     width: usize,
     /// The topmost stroke covering each pixel's centre, [`NO_STROKE`] where none does.
@@ -156,6 +157,37 @@ impl Domain {
         }
     }
 
+    /// All of its pixels.
+    fn all(&self) -> PixelBox {
+        PixelBox {
+            x0: 0,
+            y0: 0,
+            x1: self.width - 1,
+            y1: self.height - 1,
+        }
+    }
+
+    /// The pixels of `reach` (picture pixels, see [`StrokeRaster::reach`]) in the domain;
+    /// `None` when it misses the domain.
+    fn clip(&self, reach: Reach) -> Option<PixelBox> {
+        let (x0, y0, x1, y1) = reach;
+        let (left, top) = (i64::from(self.left), i64::from(self.top));
+        let (x0, x1) = (
+            (x0 + left).max(0),
+            (x1 + left).min(i64::from(self.width) - 1),
+        );
+        let (y0, y1) = (
+            (y0 + top).max(0),
+            (y1 + top).min(i64::from(self.height) - 1),
+        );
+        (x0 <= x1 && y0 <= y1).then_some(PixelBox {
+            x0: x0 as u32,
+            y0: y0 as u32,
+            x1: x1 as u32,
+            y1: y1 as u32,
+        })
+    }
+
     /// The domain pixel of picture pixel `index` (row by row in a picture `width` wide).
     fn pixel(&self, index: usize, width: usize) -> (u32, u32) {
         (
@@ -177,9 +209,9 @@ impl EdgeCoverage {
     }
 
     /// Records stroke number `stroke`, laid over the ones before, `coverage` its coverage per
-    /// pixel (0..=255).
-    fn add_stroke(&mut self, stroke: u32, coverage: &Coverage) {
-        for (index, c) in coverage.covered(self.width) {
+    /// pixel (0..=255), at the pixels `keep` admits.
+    fn add_stroke(&mut self, stroke: u32, coverage: &Coverage, keep: impl Fn(usize) -> bool) {
+        for (index, c) in coverage.covered(self.width).filter(|&(i, _)| keep(i)) {
             if c >= 128 {
                 self.owner[index] = stroke;
             }
@@ -193,6 +225,13 @@ impl EdgeCoverage {
                 }
             }
         }
+    }
+
+    /// Pixel `index` as before any stroke was recorded.
+    fn clear(&mut self, index: usize) {
+        self.owner[index] = NO_STROKE;
+        self.edge[index] = NO_STROKE;
+        self.coverage[index] = 0;
     }
 
     /// The straight-alpha colour at `index` with the outline crossing it anti-aliased:
@@ -321,13 +360,11 @@ impl DiffusionProblem {
         let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
         let channels = if has_translucent_color(scene) { 4 } else { 3 };
         let pixel_count = viewport.width as usize * viewport.height as usize;
-        let mut coverage = try_filled(pixel_count, 0.0f32, "the coverage raster")?;
         let width = viewport.width as usize;
-        let mut edges = (scene.canvas.diffusion == DiffusionExtent::Canvas)
-            .then(|| EdgeCoverage::new(width, viewport.height as usize))
-            .transpose()?;
+        let extent = scene.canvas.diffusion;
         let geometry = geometry_options(&viewport, options.tolerance);
-        let rasters = match kept {
+        let mut kept = kept;
+        let rasters = match &mut kept {
             Some(kept) => kept.rasters(scene, &geometry, &viewport, options.tolerance)?,
             None => drawn_strokes(scene)
                 .map(|stroke| Arc::new(StrokeRaster::new(stroke, &geometry, &viewport)))
@@ -340,9 +377,64 @@ impl DiffusionProblem {
             channels,
         })
         .map_err(RenderError::Memory)?;
-        let mut constraints = Constraints::new(domain.width, domain.height, channels)?;
+        let shape = (domain, channels, extent);
+        let last = kept.as_mut().and_then(|kept| kept.last.take());
+        // After an edit of a few strokes, the last problem with the pixels those strokes reach
+        // (before and after) drawn again; otherwise a fresh drawing.
+        let reuse = last.and_then(|last| {
+            let changed = last.changed(shape, &rasters)?;
+            Some((last, changed))
+        });
+        let (mut constraints, mut coverage, mut edges, redrawn) = match reuse {
+            Some((last, changed)) => {
+                let LastProblem {
+                    mut constraints,
+                    mut coverage,
+                    mut edges,
+                    ..
+                } = last;
+                if let Some(within) = changed {
+                    for y in within.y0..=within.y1 {
+                        for x in within.x0..=within.x1 {
+                            constraints.set_free(x, y);
+                            let (px, py) =
+                                (x.wrapping_sub(domain.left), y.wrapping_sub(domain.top));
+                            if px < viewport.width && py < viewport.height {
+                                let index = py as usize * width + px as usize;
+                                coverage[index] = 0.0;
+                                if let Some(edges) = &mut edges {
+                                    edges.clear(index);
+                                }
+                            }
+                        }
+                    }
+                }
+                (constraints, coverage, edges, changed)
+            }
+            None => (
+                Constraints::new(domain.width, domain.height, channels)?,
+                try_filled(pixel_count, 0.0f32, "the coverage raster")?,
+                (extent == DiffusionExtent::Canvas)
+                    .then(|| EdgeCoverage::new(width, viewport.height as usize))
+                    .transpose()?,
+                Some(domain.all()),
+            ),
+        };
         let offset = (f64::from(domain.left), f64::from(domain.top));
-        for (number, raster) in rasters.iter().enumerate() {
+        // Every stroke that reaches the pixels drawn again, in drawing order, at those pixels.
+        let strokes = match redrawn {
+            Some(_) => &rasters[..],
+            None => &[],
+        };
+        let within = redrawn.unwrap_or(domain.all());
+        let in_box = |index: usize| within.contains(domain.pixel(index, width));
+        for (number, raster) in strokes.iter().enumerate() {
+            let reaches = raster
+                .reach
+                .is_none_or(|reach| domain.clip(reach).is_some_and(|reach| reach.meets(&within)));
+            if !reaches {
+                continue;
+            }
             // A kept coverage, or one made for this problem alone (see `MAX_KEPT_COVERAGE`).
             let made;
             let stroke_coverage = match &raster.coverage {
@@ -354,9 +446,9 @@ impl DiffusionProblem {
             };
             if let Some(stroke_coverage) = stroke_coverage {
                 if let Some(edges) = &mut edges {
-                    edges.add_stroke(number as u32, stroke_coverage);
+                    edges.add_stroke(number as u32, stroke_coverage, in_box);
                 }
-                for (index, c) in stroke_coverage.covered(width) {
+                for (index, c) in stroke_coverage.covered(width).filter(|&(i, _)| in_box(i)) {
                     let total = &mut coverage[index];
                     // Painting order: this stroke covers the curves drawn before it, so their
                     // pixels whose centre it covers (coverage at least one half) are freed.
@@ -374,7 +466,20 @@ impl DiffusionProblem {
                 .iter()
                 .map(|&(x, y)| (x + offset.0, y + offset.1))
                 .collect();
-            constraints.draw_polyline(&points, &raster.left, &raster.right, true);
+            constraints.draw_polyline_within(&points, &raster.left, &raster.right, true, within);
+        }
+        if let Some(kept) = kept {
+            kept.last = Some(LastProblem {
+                shape,
+                rasters: rasters.clone(),
+                constraints: constraints.clone(),
+                coverage: {
+                    let mut copy = try_with_capacity(coverage.len(), "the kept coverage raster")?;
+                    copy.extend_from_slice(&coverage);
+                    copy
+                },
+                edges: edges.clone(),
+            });
         }
         Ok(DiffusionProblem {
             viewport,
@@ -382,7 +487,7 @@ impl DiffusionProblem {
             constraints,
             coverage,
             background: scene.canvas.background,
-            extent: scene.canvas.diffusion,
+            extent,
             edges,
         })
     }
@@ -503,6 +608,75 @@ struct StrokeRaster {
     /// Its coverage when kept for the next problem (`None`: made for each problem, then
     /// dropped, as a one-shot render does); `Some(None)` covers no pixel.
     coverage: Option<Option<Coverage>>,
+    /// With a kept coverage, the picture pixels (beyond the picture too) that the stroke can
+    /// change in a problem: its coverage's and its outline's band; `None` when not known.
+    reach: Option<Reach>,
+}
+
+/// A box of picture pixels `(x0, y0, x1, y1)`, inclusive, which may reach beyond the picture;
+/// empty when `x0 > x1` or `y0 > y1`.
+type Reach = (i64, i64, i64, i64);
+
+/// The pixels `outline` (picture pixels) and `coverage` can change: every pixel within the
+/// constraints' band of a vertex's box (with a pixel to spare), and the coverage's pixels.
+fn reach_of(outline: &[(f64, f64)], coverage: Option<&Coverage>) -> Reach {
+    let r = BAND_HALF_WIDTH + 1.0;
+    let mut reach = match coverage.and_then(Coverage::bounds) {
+        Some((x0, y0, x1, y1)) => (x0 as i64, y0 as i64, x1 as i64 - 1, y1 as i64 - 1),
+        None => (i64::MAX, i64::MAX, i64::MIN, i64::MIN),
+    };
+    for &(x, y) in outline
+        .iter()
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+    {
+        reach = (
+            reach.0.min((x - r).floor() as i64),
+            reach.1.min((y - r).floor() as i64),
+            reach.2.max((x + r).ceil() as i64),
+            reach.3.max((y + r).ceil() as i64),
+        );
+    }
+    reach
+}
+
+/// What a [`DiffusionSession`] keeps of the problem it built last, to draw again only what an
+/// edit changes: its shape, its strokes' rasters in drawing order, and what they drew.
+struct LastProblem {
+    shape: (Domain, usize, DiffusionExtent),
+    rasters: Vec<Arc<StrokeRaster>>,
+    constraints: Constraints,
+    coverage: Vec<f32>,
+    edges: Option<EdgeCoverage>,
+}
+
+impl LastProblem {
+    /// The domain pixels to draw again for `rasters` (in drawing order) in a problem of
+    /// `shape`: those that the strokes which differ from the last problem's at the same place
+    /// reach, before and after (`None` inside: nothing changed). `None` when the last problem
+    /// is no start: another shape, strokes added, removed or reordered, or a changed stroke
+    /// whose reach is not known.
+    fn changed(
+        &self,
+        shape: (Domain, usize, DiffusionExtent),
+        rasters: &[Arc<StrokeRaster>],
+    ) -> Option<Option<PixelBox>> {
+        if self.shape != shape || self.rasters.len() != rasters.len() {
+            return None;
+        }
+        let domain = shape.0;
+        let mut dirty: Option<PixelBox> = None;
+        for (was, is) in self.rasters.iter().zip(rasters) {
+            if Arc::ptr_eq(was, is) {
+                continue;
+            }
+            for raster in [was, is] {
+                if let Some(reach) = domain.clip(raster.reach?) {
+                    dirty = Some(dirty.map_or(reach, |dirty| dirty.union(&reach)));
+                }
+            }
+        }
+        Some(dirty)
+    }
 }
 
 impl StrokeRaster {
@@ -525,6 +699,7 @@ impl StrokeRaster {
                 .collect(),
             region: region_polygons(&geometry),
             coverage: None,
+            reach: None,
         }
     }
 }
@@ -543,6 +718,8 @@ struct StrokeRasters {
     /// The picture size and the tolerance they were made at.
     made_for: Option<(Viewport, f64)>,
     by_id: HashMap<String, (Stroke, Arc<StrokeRaster>)>,
+    /// The problem built last (about 21 bytes a pixel for RGB, 30 with canvas diffusion).
+    last: Option<LastProblem>,
 }
 
 impl StrokeRasters {
@@ -558,6 +735,7 @@ impl StrokeRasters {
     ) -> Result<Vec<Arc<StrokeRaster>>, RenderError> {
         if self.made_for != Some((*viewport, tolerance)) {
             self.by_id.clear();
+            self.last = None;
             self.made_for = Some((*viewport, tolerance));
         }
         let budget = MAX_KEPT_COVERAGE * viewport.width as usize * viewport.height as usize;
@@ -572,6 +750,7 @@ impl StrokeRasters {
                     let coverage = coverage_mask(&raster.region, viewport)?;
                     let bytes = coverage.as_ref().map_or(0, Coverage::byte_len);
                     if kept_bytes + bytes <= budget {
+                        raster.reach = Some(reach_of(&raster.outline, coverage.as_ref()));
                         raster.coverage = Some(coverage);
                     }
                     Arc::new(raster)

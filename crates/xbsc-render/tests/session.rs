@@ -1,6 +1,9 @@
 //! A [`DiffusionSession`] rasterises again only the strokes an edit changed: the problem it
 //! builds after any edit is the one a fresh build gives, constraints and picture alike.
 
+#[path = "../benches/support/random_scene.rs"]
+mod random_scene;
+
 use std::path::Path;
 use xbsc::Scene;
 use xbsc_render::{DiffusionProblem, DiffusionSession, Image, RenderOptions};
@@ -27,6 +30,17 @@ fn assert_same(session: &mut DiffusionSession, scene: &Scene, options: &RenderOp
     let kept = session.problem(scene, options).unwrap();
     let fresh = DiffusionProblem::new(scene, options).unwrap();
     assert_eq!(kept.viewport(), fresh.viewport(), "{what}: the viewport");
+    // The constraints to the bit (an edit draws again only the pixels it reaches).
+    let (k, f) = (kept.constraints(), fresh.constraints());
+    assert_eq!(k.grid(), f.grid(), "{what}: the grid");
+    assert!(k.fixed_mask() == f.fixed_mask(), "{what}: the fixed pixels");
+    assert_eq!(k.fixed_count(), f.fixed_count(), "{what}: the fixed count");
+    let same_values = k
+        .values()
+        .iter()
+        .zip(f.values())
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    assert!(same_values, "{what}: the fixed values");
     let (kept_constraints, kept_picture) = outputs(&kept, &fresh);
     let (fresh_constraints, fresh_picture) = outputs(&fresh, &fresh);
     assert!(
@@ -133,4 +147,24 @@ fn a_session_renders_what_a_one_shot_render_does_after_an_edit() {
         .max()
         .unwrap();
     assert!(most <= 1, "{most}");
+}
+
+#[test]
+fn dragging_one_stroke_of_a_thousand_gives_the_problem_a_fresh_build_gives() {
+    let scene = random_scene::random_scene(1000, 7);
+    let options = RenderOptions::DEFAULT;
+    let mut session = DiffusionSession::new();
+    assert_same(&mut session, &scene, &options, "1,000 strokes, first");
+    let mut dragged = scene.clone();
+    for (step, index) in [3usize, 3, 500, 999].into_iter().enumerate() {
+        dragged = moved(&dragged, index, 7.0, -4.0);
+        assert_same(
+            &mut session,
+            &dragged,
+            &options,
+            &format!("1,000 strokes, drag {step} of stroke {index}"),
+        );
+    }
+    // Unchanged: the last problem again.
+    assert_same(&mut session, &dragged, &options, "1,000 strokes, unchanged");
 }
