@@ -172,13 +172,14 @@ impl Domain {
     fn clip(&self, reach: Reach) -> Option<PixelBox> {
         let (x0, y0, x1, y1) = reach;
         let (left, top) = (i64::from(self.left), i64::from(self.top));
+        // Saturating: an empty reach is (MAX, MAX, MIN, MIN), and a far vertex's is near them.
         let (x0, x1) = (
-            (x0 + left).max(0),
-            (x1 + left).min(i64::from(self.width) - 1),
+            x0.saturating_add(left).max(0),
+            x1.saturating_add(left).min(i64::from(self.width) - 1),
         );
         let (y0, y1) = (
-            (y0 + top).max(0),
-            (y1 + top).min(i64::from(self.height) - 1),
+            y0.saturating_add(top).max(0),
+            y1.saturating_add(top).min(i64::from(self.height) - 1),
         );
         (x0 <= x1 && y0 <= y1).then_some(PixelBox {
             x0: x0 as u32,

@@ -167,4 +167,8 @@ fn dragging_one_stroke_of_a_thousand_gives_the_problem_a_fresh_build_gives() {
     }
     // Unchanged: the last problem again.
     assert_same(&mut session, &dragged, &options, "1,000 strokes, unchanged");
+    // Dragged far off the canvas, and back.
+    let far = moved(&dragged, 10, 5000.0, -3000.0);
+    assert_same(&mut session, &far, &options, "1,000 strokes, far off");
+    assert_same(&mut session, &dragged, &options, "1,000 strokes, back");
 }
