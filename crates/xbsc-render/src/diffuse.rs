@@ -653,8 +653,9 @@ struct LastProblem {
 impl LastProblem {
     /// The domain pixels to draw again for `rasters` (in drawing order) in a problem of
     /// `shape`: those that the strokes which differ from the last problem's at the same place
-    /// reach, before and after (`None` inside: nothing changed). `None` when the last problem
-    /// is no start: another shape, strokes added, removed or reordered, or a changed stroke
+    /// reach, before and after (`None` inside: nothing changed; strokes that swap places
+    /// count as changed at both). `None` when the last problem is no start: another shape,
+    /// strokes added or removed (every later one would change place), or a changed stroke
     /// whose reach is not known.
     fn changed(
         &self,
