@@ -120,16 +120,12 @@ impl Resolver {
             grid.channels(),
         );
         let changed = changed_pixels(last, constraints, channels);
-        let touched = touched_regions(constraints, &changed, width, height)?;
         let pixel_count = width * height;
-        if let Some((x0, y0, x1, y1)) = touched.bounds {
-            let area = (x1 + 1 - x0) * (y1 + 1 - y0);
-            if area as f64 > MAX_REGION_SHARE * pixel_count as f64 {
-                return self
-                    .solver
-                    .solve(constraints, options, Some(&last.solution));
-            }
-        }
+        let Some(touched) = touched_regions(constraints, &changed, width, height)? else {
+            return self
+                .solver
+                .solve(constraints, options, Some(&last.solution));
+        };
 
         let mut values = Vec::new();
         refill(&mut values, &last.solution)?;
@@ -225,13 +221,17 @@ fn changed_pixels(last: &LastSolve, constraints: &Constraints, channels: usize) 
     changed
 }
 
-/// The free regions of `constraints` that contain or border a changed pixel, by flood fill.
+/// The free regions of `constraints` that contain or border a changed pixel, by flood fill;
+/// `None` as soon as their bounding box holds more than [`MAX_REGION_SHARE`] of the grid (the
+/// whole grid is solved then, and the rest of the fill would be wasted: the editor's eye has
+/// one background region over most of its pixels, which every drag touches).
 fn touched_regions(
     constraints: &Constraints,
     changed: &[usize],
     width: usize,
     height: usize,
-) -> Result<Touched, DiffuseError> {
+) -> Result<Option<Touched>, DiffuseError> {
+    let most = MAX_REGION_SHARE * (width * height) as f64;
     let fixed = constraints.fixed_mask();
     let mut member = try_filled(width * height, 0u8)?;
     let mut stack: Vec<usize> = Vec::new();
@@ -259,10 +259,19 @@ fn touched_regions(
     let mut bounds: Option<(usize, usize, usize, usize)> = None;
     while let Some(index) = stack.pop() {
         let (x, y) = (index % width, index / width);
-        bounds = Some(match bounds {
+        let (x0, y0, x1, y1) = match bounds {
             None => (x, y, x, y),
             Some((x0, y0, x1, y1)) => (x0.min(x), y0.min(y), x1.max(x), y1.max(y)),
-        });
+        };
+        // The box with its fixed border, as below.
+        let (bx, by) = (
+            (x1 + 1).min(width - 1) + 1 - x0.saturating_sub(1),
+            (y1 + 1).min(height - 1) + 1 - y0.saturating_sub(1),
+        );
+        if (bx * by) as f64 > most {
+            return Ok(None);
+        }
+        bounds = Some((x0, y0, x1, y1));
         for neighbour in neighbours(index).into_iter().flatten() {
             visit(neighbour, &mut member, &mut stack);
         }
@@ -276,5 +285,5 @@ fn touched_regions(
             (y1 + 1).min(height - 1),
         )
     });
-    Ok(Touched { member, bounds })
+    Ok(Some(Touched { member, bounds }))
 }
