@@ -1,6 +1,6 @@
 //! The fixed pixels of a diffusion problem, and the rasteriser that puts curve colours on them.
 
-use crate::grid::{try_filled, Grid};
+use crate::grid::{try_copy, try_filled, Grid};
 use crate::DiffuseError;
 
 /// How far from a curve a pixel centre may lie and still take the curve's colour, in pixels.
@@ -151,6 +151,25 @@ impl Constraints {
 
     pub fn channels(&self) -> usize {
         self.grid.channels()
+    }
+
+    /// A copy, or [`DiffuseError::OutOfMemory`] where `clone` would abort: a session that keeps
+    /// the last problem's constraints copies a whole picture's worth of them.
+    pub fn try_clone(&self) -> Result<Constraints, DiffuseError> {
+        let copy = |values: &[f32]| -> Result<Vec<f32>, DiffuseError> {
+            let mut vector = Vec::new();
+            try_copy(&mut vector, values)?;
+            Ok(vector)
+        };
+        let mut fixed = Vec::new();
+        try_copy(&mut fixed, &self.fixed)?;
+        Ok(Constraints {
+            grid: self.grid,
+            fixed,
+            values: copy(&self.values)?,
+            claim_distance: copy(&self.claim_distance)?,
+            fixed_count: self.fixed_count,
+        })
     }
 
     /// The number of fixed pixels.
@@ -500,7 +519,40 @@ pub(crate) fn unit_to_u8(value: f32) -> u8 {
 
 #[cfg(test)]
 mod tests {
-    use super::unit_to_u8;
+    use super::{unit_to_u8, Constraints};
+
+    /// A fallible copy holds what the original holds: the fixed pixels, their values, the
+    /// count, and the curve claims a later curve is drawn against.
+    #[test]
+    fn a_fallible_copy_is_the_original() {
+        let mut original = Constraints::new(5, 4, 3).unwrap();
+        original.set_fixed(1, 2, &[0.25, 0.5, 1.0]);
+        original.draw_polyline(
+            &[(0.0, 0.5), (4.5, 3.5)],
+            &[Some([1.0, 0.0, 0.0, 1.0]); 2],
+            &[Some([0.0, 0.0, 1.0, 1.0]); 2],
+            true,
+        );
+        let copy = original.try_clone().unwrap();
+        assert_eq!(copy.fixed_count(), original.fixed_count());
+        assert!(copy.fixed_count() > 1);
+        assert_eq!(copy.values(), original.values());
+        for (x, y) in (0..5).flat_map(|x| (0..4).map(move |y| (x, y))) {
+            assert_eq!(copy.is_fixed(x, y), original.is_fixed(x, y), "({x}, {y})");
+        }
+        // The claims came along: a second curve is judged against the first curve's distances.
+        let mut a = original.clone();
+        let mut b = copy;
+        for c in [&mut a, &mut b] {
+            c.draw_polyline(
+                &[(0.0, 3.0), (4.5, 0.0)],
+                &[Some([0.0, 1.0, 0.0, 1.0]); 2],
+                &[Some([0.0, 1.0, 0.0, 1.0]); 2],
+                true,
+            );
+        }
+        assert_eq!(a.values(), b.values());
+    }
 
     /// The reference: `f32::round`, halves away from zero.
     fn rounded(value: f32) -> u8 {

@@ -463,7 +463,7 @@ impl DiffusionProblem {
             kept.last = Some(LastProblem {
                 shape,
                 rasters: rasters.clone(),
-                constraints: constraints.clone(),
+                constraints: constraints.try_clone()?,
                 coverage: {
                     let mut copy = try_with_capacity(coverage.len(), "the kept coverage raster")?;
                     copy.extend_from_slice(&coverage);
