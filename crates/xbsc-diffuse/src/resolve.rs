@@ -13,7 +13,7 @@
 //! regions span most of the grid, `resolve` solves the whole grid, warm-started.
 
 use crate::constraints::Constraints;
-use crate::grid::{try_filled, Grid};
+use crate::grid::{try_copy, try_filled, Grid};
 use crate::problem::{validate, Solution, SolveOptions, SolveStats};
 use crate::solve::Solver;
 use crate::DiffuseError;
@@ -94,9 +94,9 @@ impl Resolver {
         };
         // Into the last buffers when they fit: fresh ones of this size cost page faults.
         let mut kept = last.unwrap_or_default();
-        refill(&mut kept.fixed, constraints.fixed_mask())?;
-        refill(&mut kept.values, constraints.values())?;
-        refill(&mut kept.solution, &solution.values)?;
+        try_copy(&mut kept.fixed, constraints.fixed_mask())?;
+        try_copy(&mut kept.values, constraints.values())?;
+        try_copy(&mut kept.solution, &solution.values)?;
         kept.stats = Some(solution.stats);
         self.last = Some(kept);
         Ok(solution)
@@ -128,7 +128,7 @@ impl Resolver {
         };
 
         let mut values = Vec::new();
-        refill(&mut values, &last.solution)?;
+        try_copy(&mut values, &last.solution)?;
         let fixed = constraints.fixed_mask();
         let fixed_values = constraints.values();
         for &index in &changed {
@@ -190,22 +190,6 @@ impl Resolver {
             stats,
         })
     }
-}
-
-/// `target = source`, in place when the lengths agree.
-fn refill<T: Copy>(target: &mut Vec<T>, source: &[T]) -> Result<(), DiffuseError> {
-    if target.len() != source.len() {
-        *target = Vec::new();
-        target
-            .try_reserve_exact(source.len())
-            .map_err(|_| DiffuseError::OutOfMemory {
-                bytes: std::mem::size_of_val(source),
-            })?;
-        target.extend_from_slice(source);
-    } else {
-        target.copy_from_slice(source);
-    }
-    Ok(())
 }
 
 /// The pixels whose constraint changed: fixed or freed, or fixed at another value.
