@@ -9,33 +9,9 @@
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
 import { test, assert } from "./harness.mjs";
+import { screenOf, shot, waitFrames } from "./page.mjs";
 
 const scenes = process.env.BENCH_SCENES;
-const shot = (ctx, name) => ctx.page.screenshot({ path: join(ctx.shots, `${name}.png`) });
-
-async function waitFrames(page, n = 2) {
-  await page.evaluate(
-    (n) =>
-      new Promise((done) => {
-        let left = n;
-        const tick = () => (--left <= 0 ? done() : requestAnimationFrame(tick));
-        requestAnimationFrame(tick);
-      }),
-    n,
-  );
-}
-
-async function screenOf(page, x, y) {
-  return page.evaluate(
-    ([x, y]) => {
-      const { editor } = window.xbsc;
-      const rect = document.getElementById("stage").getBoundingClientRect();
-      const { zoom, x: ox, y: oy } = editor.camera;
-      return { x: rect.left + x * zoom + ox, y: rect.top + y * zoom + oy };
-    },
-    [x, y],
-  );
-}
 
 function stats(values) {
   const v = [...values].sort((a, b) => a - b);
@@ -104,13 +80,13 @@ async function zoom(page) {
   const c = await page.evaluate(() => window.xbsc.editor.scene.canvas);
   const at = await screenOf(page, c.width / 2, c.height / 2);
   await page.mouse.move(at.x, at.y);
-  await waitFrames(page);
+  await waitFrames(page, 2);
   await resetFrames(page);
   for (let i = 0; i < 30; i++) {
     await page.mouse.wheel(0, i < 15 ? -100 : 100);
     await waitFrames(page, 1);
   }
-  await waitFrames(page);
+  await waitFrames(page, 2);
   return stats(await frameTimes(page));
 }
 
@@ -119,7 +95,7 @@ async function pan(page) {
   const c = await page.evaluate(() => window.xbsc.editor.scene.canvas);
   const at = await screenOf(page, c.width / 2, c.height / 2);
   await page.mouse.move(at.x, at.y);
-  await waitFrames(page);
+  await waitFrames(page, 2);
   await resetFrames(page);
   await page.mouse.down({ button: "middle" });
   for (let i = 1; i <= 30; i++) {
@@ -127,7 +103,7 @@ async function pan(page) {
     await waitFrames(page, 1);
   }
   await page.mouse.up({ button: "middle" });
-  await waitFrames(page);
+  await waitFrames(page, 2);
   return stats(await frameTimes(page));
 }
 
@@ -147,7 +123,7 @@ async function dragPoint(page) {
   });
   const at = await screenOf(page, p.x, p.y);
   await page.mouse.move(at.x, at.y);
-  await waitFrames(page);
+  await waitFrames(page, 2);
   await resetFrames(page);
   await page.mouse.down();
   for (let i = 1; i <= 30; i++) {
@@ -155,7 +131,7 @@ async function dragPoint(page) {
     await waitFrames(page, 1);
   }
   await page.mouse.up();
-  await waitFrames(page);
+  await waitFrames(page, 2);
   const times = stats(await frameTimes(page));
   await page.keyboard.press("Control+z");
   await page.evaluate(() => window.xbsc.editor.select([]));

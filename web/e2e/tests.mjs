@@ -1,36 +1,10 @@
 // The end-to-end scenarios, in order; they share one page, so later ones build on earlier ones.
-import { join } from "node:path";
 import { readFile } from "node:fs/promises";
 import { test, assert } from "./harness.mjs";
-
-/** Page position (CSS px) of a canvas point, from the editor's camera. */
-async function screenOf(page, x, y) {
-  return page.evaluate(
-    ([x, y]) => {
-      const { editor } = window.xbsc;
-      const rect = document.getElementById("stage").getBoundingClientRect();
-      const { zoom, x: ox, y: oy } = editor.camera;
-      return { x: rect.left + x * zoom + ox, y: rect.top + y * zoom + oy };
-    },
-    [x, y],
-  );
-}
+import { screenOf, shot, waitFrames } from "./page.mjs";
 
 const scene = (page) => page.evaluate(() => window.xbsc.editor.scene);
 const status = (page) => page.locator("#status").textContent();
-const shot = (ctx, name) => ctx.page.screenshot({ path: join(ctx.shots, `${name}.png`) });
-
-async function waitFrames(page, n = 3) {
-  await page.evaluate(
-    (n) =>
-      new Promise((done) => {
-        let left = n;
-        const tick = () => (--left <= 0 ? done() : requestAnimationFrame(tick));
-        requestAnimationFrame(tick);
-      }),
-    n,
-  );
-}
 
 /** A small PNG made by the browser itself: a radial gradient, an eye-ish thing to trace. */
 async function makePng(page) {
