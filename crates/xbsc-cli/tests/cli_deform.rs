@@ -226,6 +226,50 @@ fn an_impossible_target_exits_1_and_names_the_stroke() {
     assert!(!Path::new(&out).exists());
 }
 
+/// The classic squash divides the radii by the stretch across the axis: past the format's
+/// limit the error names the stroke, the point and the side.
+#[test]
+fn a_squash_that_would_stretch_a_radius_past_the_limit_names_the_point() {
+    let scratch = Scratch::new("radius-limit");
+    let out = scratch.path("never.json");
+    let run = xbsc(&["deform", VASE, "-o", &out, "--all", "--squash", "1e-9"]);
+    assert_eq!(run.status.code(), Some(1));
+    let errors = stderr(&run);
+    assert!(
+        errors.contains("stroke \"vase\", control point ")
+            && errors.contains("radius on side ")
+            && errors.contains("beyond the format's limit of 100000 "),
+        "{errors}"
+    );
+    assert!(!Path::new(&out).exists());
+}
+
+/// A stroke id is the file's text: a message quotes it cut, however long it is.
+#[test]
+fn an_error_about_a_stroke_with_a_huge_id_quotes_the_id_cut() {
+    let scratch = Scratch::new("huge-id");
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/fig03-four-points.json"
+    );
+    let mut scene: Value =
+        serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    scene["strokes"][0]["id"] = Value::String("v".repeat(1 << 20));
+    let input = scratch.path("huge-id.json");
+    std::fs::write(&input, scene.to_string()).unwrap();
+    let out = scratch.path("never.json");
+    // A squash this strong moves the points past the format's coordinate limit.
+    let run = xbsc(&["deform", &input, "-o", &out, "--all", "--squash", "1e-9"]);
+    assert_eq!(run.status.code(), Some(1));
+    let errors = stderr(&run);
+    assert!(errors.len() < 1000, "{} bytes of errors", errors.len());
+    assert!(
+        errors.contains("stroke \"vvvv") && errors.contains("…\", control point 0"),
+        "{errors}"
+    );
+    assert!(!Path::new(&out).exists());
+}
+
 #[test]
 fn a_missing_scene_file_is_named() {
     let run = xbsc(&[

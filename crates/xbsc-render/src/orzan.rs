@@ -124,8 +124,9 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
             fail(
                 node,
                 format!(
-                    "<{}> attribute {name}=\"{text}\" is not a number",
-                    node.tag_name().name()
+                    "<{}> attribute {name}=\"{}\" is not a number",
+                    node.tag_name().name(),
+                    xbsc::scene::echo(text)
                 ),
             )
         })?;
@@ -135,8 +136,9 @@ pub fn parse(xml: &str) -> Result<DiffusionCurves, OrzanError> {
             Err(fail(
                 node,
                 format!(
-                    "<{}> attribute {name}=\"{text}\" is not finite",
-                    node.tag_name().name()
+                    "<{}> attribute {name}=\"{}\" is not finite",
+                    node.tag_name().name(),
+                    xbsc::scene::echo(text)
                 ),
             ))
         }

@@ -317,4 +317,15 @@ fn malformed_files_are_errors_naming_the_line() {
             .contains("outside 0..255")
     );
     assert!(orzan::parse("").is_err());
+    // An attribute's text is quoted cut, however long it is.
+    let huge = "x".repeat(1 << 20);
+    let message = orzan::parse(&ONE_CURVE.replace(r#"B="255" />"#, &format!(r#"B="{huge}" />"#)))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.len() < 500 && message.contains("xxxx…\" is not a number"),
+        "{} bytes: {}",
+        message.len(),
+        &message[..message.len().min(300)]
+    );
 }

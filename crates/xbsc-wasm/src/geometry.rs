@@ -313,7 +313,7 @@ impl StrokeIndex {
             let Some(&i) = place.get(stroke.id.as_str()) else {
                 return Err(JsError::new(&format!(
                     "strokes[{k}].id: the index holds no stroke \"{}\"",
-                    stroke.id
+                    xbsc::scene::echo(&stroke.id)
                 )));
             };
             stroke.parent = self.scene.strokes[i].parent.clone();

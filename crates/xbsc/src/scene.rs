@@ -12,7 +12,7 @@ pub(crate) mod read;
 pub(crate) mod validate;
 mod write;
 
-pub use error::{SceneError, SceneErrors};
+pub use error::{echo, SceneError, SceneErrors};
 
 /// The value of the `format` field of every scene file.
 pub const FORMAT_NAME: &str = "xbsc";

@@ -91,7 +91,7 @@ impl MemoryArgs {
                 &format!("{how}, and {}", union.describe()),
                 &format!(
                     "{instead}, or give stroke \"{}\" fewer crossings",
-                    union.stroke
+                    xbsc::scene::echo(union.stroke)
                 ),
             ),
         }
@@ -202,7 +202,8 @@ impl<'a> SelfCrossings<'a> {
     pub fn describe(&self) -> String {
         format!(
             "stroke \"{}\" whose control polygon crosses itself {} times, at {UNION_BYTES_PER_CROSSING} bytes a crossing in the painted region's union",
-            self.stroke, self.count
+            xbsc::scene::echo(self.stroke),
+            self.count
         )
     }
 }

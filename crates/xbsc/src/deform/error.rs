@@ -3,6 +3,8 @@
 
 use std::fmt;
 
+use crate::scene::echo;
+
 /// Why a stroke's area cannot be brought back to its target.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Unreachable {
@@ -50,6 +52,14 @@ pub enum DeformError {
         index: usize,
         value: f64,
     },
+    /// The classic squash would divide a radius of a control point beyond the format's
+    /// maximum (the shape stretches across the axis, and the radii with it). `side` is 1 or 2.
+    RadiusOutOfRange {
+        stroke: String,
+        index: usize,
+        side: usize,
+        value: f64,
+    },
     /// The target area cannot be met under the constraints.
     TargetUnreachable {
         stroke: String,
@@ -61,15 +71,17 @@ pub enum DeformError {
 impl fmt::Display for DeformError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            DeformError::UnknownStroke { id } => write!(f, "no stroke with id \"{id}\""),
+            DeformError::UnknownStroke { id } => write!(f, "no stroke with id \"{}\"", echo(id)),
             DeformError::PointOutOfRange { stroke, index, count } => write!(
                 f,
-                "stroke \"{stroke}\": control point {index} does not exist (it has {count}, numbered from 0)"
+                "stroke \"{}\": control point {index} does not exist (it has {count}, numbered from 0)",
+                echo(stroke)
             ),
             DeformError::ConstraintOnUnsolvedStroke { stroke } => write!(
                 f,
-                "stroke \"{stroke}\" has a lock or a fixed point but is not being deformed \
-                 (not selected, or a marking that follows its parent)"
+                "stroke \"{}\" has a lock or a fixed point but is not being deformed \
+                 (not selected, or a marking that follows its parent)",
+                echo(stroke)
             ),
             DeformError::EmptySelection => f.write_str("no stroke to deform"),
             DeformError::InvalidParameter { name, value, expected } => {
@@ -78,12 +90,25 @@ impl fmt::Display for DeformError {
             DeformError::InvalidScene { message } => write!(f, "invalid scene: {message}"),
             DeformError::CoordinateOutOfRange { stroke, index, value } => write!(
                 f,
-                "stroke \"{stroke}\", control point {index}: the deformation would move it to \
+                "stroke \"{}\", control point {index}: the deformation would move it to \
                  coordinate {value}, beyond the format's limit of {}",
+                echo(stroke),
                 crate::scene::MAX_COORDINATE
             ),
+            DeformError::RadiusOutOfRange { stroke, index, side, value } => write!(
+                f,
+                "stroke \"{}\", control point {index}: the classic squash would make its radius \
+                 on side {side} {value} px, beyond the format's limit of {} (a squash this strong \
+                 stretches the shape as much across the axis)",
+                echo(stroke),
+                crate::scene::MAX_RADIUS
+            ),
             DeformError::TargetUnreachable { stroke, target, reason } => {
-                write!(f, "stroke \"{stroke}\": cannot restore the area {target} px²: ")?;
+                write!(
+                    f,
+                    "stroke \"{}\": cannot restore the area {target} px²: ",
+                    echo(stroke)
+                )?;
                 match reason {
                     Unreachable::EveryRadiusLocked => f.write_str("every radius is locked"),
                     Unreachable::FreeRadiiAllZero => {

@@ -100,7 +100,7 @@ impl StrokeReport {
         (self.anneal.is_none() && self.relative_error > tolerance).then(|| {
             format!(
                 "stroke \"{}\": the area was restored only to a relative error of {:.1e} (the exact method aims at {tolerance:.0e}): the measured area jumps across the target, where the outline's sampling or an envelope's fallback changes",
-                self.stroke, self.relative_error
+                crate::scene::echo(&self.stroke), self.relative_error
             )
         })
     }

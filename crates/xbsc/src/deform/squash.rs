@@ -219,10 +219,11 @@ pub fn squash_shape(
                     }
                     let r = point.r[side] / stretch;
                     if !(r.is_finite() && r <= MAX_RADIUS) {
-                        return Err(DeformError::InvalidParameter {
-                            name: "radius after the classic squash",
+                        return Err(DeformError::RadiusOutOfRange {
+                            stroke: stroke.id.clone(),
+                            index,
+                            side: side + 1,
                             value: r,
-                            expected: "at most the format's maximum radius",
                         });
                     }
                     point.r[side] = r;

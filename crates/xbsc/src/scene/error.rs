@@ -4,8 +4,9 @@ use super::{MAX_ECHO_CHARS, MAX_REPORTED_ERRORS};
 use std::fmt;
 
 /// `text` as a message may echo it: at most [`MAX_ECHO_CHARS`] characters, the last of a longer
-/// text replaced by `…`.
-pub(crate) fn echo(text: &str) -> String {
+/// text replaced by `…`. Every message that quotes a value from a file (a stroke's id, a field
+/// name) quotes it through this, so a hostile file cannot make an error message of megabytes.
+pub fn echo(text: &str) -> String {
     match text.char_indices().nth(MAX_ECHO_CHARS) {
         None => text.to_owned(),
         Some(_) => {
