@@ -25,8 +25,11 @@ wasm:
 examples: cli
 	bash scripts/render-gallery.sh
 
+# The fuzz workspace is left out of the main one (see fuzz/Cargo.toml), so `cargo fmt --all`
+# does not reach it; rustfmt checks its sources directly.
 rust-checks:
 	$(CARGO) fmt --all --check
+	rustfmt --check --edition 2021 fuzz/fuzz_targets/*.rs fuzz/src/*.rs
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 
 rust-test:

@@ -64,11 +64,14 @@ fn keys<T>(
 fn property_track(u: &mut Unstructured, scene: &Scene, duration: f64) -> Result<PropertyTrack> {
     let stroke = &scene.strokes[u.choose_index(scene.strokes.len())?];
     let pointed = |cap: &Cap| matches!(cap, Cap::Point { .. });
-    let ends: Vec<CapEnd> = [(CapEnd::Start, &stroke.caps.start), (CapEnd::End, &stroke.caps.end)]
-        .into_iter()
-        .filter(|(_, cap)| pointed(cap))
-        .map(|(end, _)| end)
-        .collect();
+    let ends: Vec<CapEnd> = [
+        (CapEnd::Start, &stroke.caps.start),
+        (CapEnd::End, &stroke.caps.end),
+    ]
+    .into_iter()
+    .filter(|(_, cap)| pointed(cap))
+    .map(|(end, _)| end)
+    .collect();
     if !ends.is_empty() && u.ratio(1u8, 6)? {
         let end = ends[u.choose_index(ends.len())?];
         return Ok(PropertyTrack {
@@ -112,7 +115,9 @@ fn deform_track(u: &mut Unstructured, scene: &Scene, duration: f64) -> Result<De
     }
     let mut track = DeformTrack::new(
         strokes,
-        keys(u, duration, |u| Ok(f64::from(u.int_in_range(5u16..=400)?) / 100.0))?,
+        keys(u, duration, |u| {
+            Ok(f64::from(u.int_in_range(5u16..=400)?) / 100.0)
+        })?,
     );
     track.axis = match u.int_in_range(0u8..=2)? {
         0 => Axis::X,
