@@ -6,11 +6,13 @@
 //!
 //! `cargo bench -p xbsc-render --bench scale -- --warm-up-time 1 --measurement-time 3`
 
+#[path = "support/best_of.rs"]
+mod best_of;
 #[path = "support/random_scene.rs"]
 mod random_scene;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use xbsc_render::layers::{geometry_options, stroke_layers};
 use xbsc_render::{render_rgba, RenderMode, RenderOptions, Viewport};
 
@@ -52,16 +54,7 @@ fn scale(c: &mut Criterion) {
     group.finish();
 
     // The per-stroke summary, from a best-of-five timing of each stage outside criterion.
-    let best = |f: &dyn Fn()| -> Duration {
-        (0..5)
-            .map(|_| {
-                let start = Instant::now();
-                f();
-                start.elapsed()
-            })
-            .min()
-            .unwrap_or_default()
-    };
+    let best = best_of::best_of_five;
     let stages: [(&str, &Stage); 3] = [
         ("geometry", &|scene| drop(stroke_layers(scene, &geometry))),
         ("flat", &|scene| {

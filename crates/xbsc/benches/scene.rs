@@ -5,12 +5,14 @@
 //!
 //! `cargo bench -p xbsc --bench scene -- --warm-up-time 1 --measurement-time 3`
 
+#[path = "../../xbsc-render/benches/support/best_of.rs"]
+mod best_of;
 #[path = "../../xbsc-render/benches/support/random_scene.rs"]
 mod random_scene;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use xbsc::Scene;
 
 const COUNTS: [usize; 4] = [10, 100, 1_000, 10_000];
@@ -37,16 +39,7 @@ fn scene_io(c: &mut Criterion) {
     }
     group.finish();
 
-    let best = |f: &dyn Fn()| -> Duration {
-        (0..5)
-            .map(|_| {
-                let start = Instant::now();
-                f();
-                start.elapsed()
-            })
-            .min()
-            .unwrap_or_default()
-    };
+    let best = best_of::best_of_five;
     println!("\nper stroke (best of 5):");
     for (n, text) in &texts {
         let scene = Scene::from_json_str(text).expect("reads");
