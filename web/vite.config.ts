@@ -13,5 +13,9 @@ export default defineConfig({
     include: ["test/**/*.test.ts"],
     environment: "node",
     setupFiles: ["test/setup.ts"],
+    // Some tests run real solves through the wasm core (a diffused view's drags and undo, about
+    // 1 s each on an idle machine). Vitest's default of 5 s failed them on a machine busy with
+    // builds; a test that truly hangs still fails.
+    testTimeout: 60_000,
   },
 });
