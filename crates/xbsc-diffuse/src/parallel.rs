@@ -26,3 +26,17 @@ pub(crate) fn for_each_mut<T: Send>(items: &mut [T], work: impl Fn(&mut T) + Syn
     }
     items.iter_mut().for_each(work);
 }
+
+/// `(a(), b())`, side by side where there are threads.
+pub(crate) fn join<A: Send, B: Send>(
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        if threads() > 1 {
+            return rayon::join(a, b);
+        }
+    }
+    (a(), b())
+}

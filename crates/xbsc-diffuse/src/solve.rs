@@ -7,12 +7,15 @@
 //! convergence. What a channel computes depends on nothing but its own data, so the result is
 //! the same to the bit however many channels run at the same time: on native builds, as many
 //! as rayon's pool has threads (`RAYON_NUM_THREADS`, or a pool the caller installs), each
-//! with vectors of its own; in WebAssembly one.
+//! with vectors of its own; in WebAssembly one. A round with fewer channels than threads (the
+//! third of RGB on two) still uses them all: the passes over the larger levels run in two
+//! bands of rows side by side, with the same result to the bit (see
+//! `multigrid::passes::Rows`).
 
 use crate::constraints::Constraints;
 use crate::grid::{try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
-use crate::multigrid::{Hierarchy, Workspace};
+use crate::multigrid::{Hierarchy, Scratch, Workspace};
 use crate::parallel::threads;
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::simd::wide;
@@ -46,8 +49,8 @@ struct ChannelSpace {
     r: Vec<f32>,
     z: Vec<f32>,
     p: Vec<f32>,
-    /// One row, for the products of [`Hierarchy::update_direction`].
-    row: Vec<f32>,
+    /// For the passes over the pixels outside the cycle.
+    scratch: Scratch,
     cycle: Workspace,
 }
 
@@ -200,6 +203,7 @@ impl Solver {
                 warm_start,
                 target,
                 free_pixels,
+                bands: round.len() < threads(),
             };
             let solved = for_each_space(spaces, first, |space, channel| {
                 space.solve(&problem, channel)
@@ -307,6 +311,8 @@ struct ChannelProblem<'a> {
     /// `||b||` (or the rounding floor, should that be larger).
     target: f64,
     free_pixels: usize,
+    /// Whether the passes run in bands: when the round leaves threads free.
+    bands: bool,
 }
 
 impl ChannelSpace {
@@ -318,7 +324,7 @@ impl ChannelSpace {
     ) -> Result<ChannelOutcome, DiffuseError> {
         let hierarchy = problem.hierarchy;
         let layout = hierarchy.fine.layout;
-        let (span, cells) = (layout.span, layout.len(1));
+        let cells = layout.len(1);
         for buffer in [&mut self.u, &mut self.r, &mut self.z, &mut self.p] {
             // Every kernel writes all interior cells and none of the padding, which stays 0:
             // a buffer of the right size is reused as it is.
@@ -326,16 +332,14 @@ impl ChannelSpace {
                 try_refill(buffer, cells, 0.0)?;
             }
         }
-        if self.row.len() != span {
-            try_refill(&mut self.row, span, 0.0)?;
-        }
-        self.cycle.fit(hierarchy, 1)?;
+        self.scratch.fit(&layout, 1, problem.bands)?;
+        self.cycle.fit(hierarchy, 1, problem.bands)?;
         let fine = &hierarchy.fine;
         // u = f, the fixed values (`Constraints` keeps 0 at the free pixels): then
         // r = b - A u = b.
         let channels = problem.channels;
         layout.scatter_channel(problem.values, channels, channel, &mut self.u);
-        let (b_norms, _) = fine.negated_product::<1>(&self.u, &mut self.r);
+        let (b_norms, _) = fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
 
         let mut outcome = ChannelOutcome {
             converged: true,
@@ -362,7 +366,8 @@ impl ChannelSpace {
             for (u, &w) in self.u.iter_mut().zip(&self.z) {
                 *u += w;
             }
-            (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
+            (residual_norms, u_norms) =
+                fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
         }
         // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start, and for
         // a warm start still far from the answer. A warm start after a small edit begins
@@ -372,7 +377,8 @@ impl ChannelSpace {
         let far = residual_norms[0] > NESTED_START_REACH * b_norms[0];
         if options.method == Method::Multigrid && residual_norms[0] > target && far {
             hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, &mut self.u);
-            (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
+            (residual_norms, u_norms) =
+                fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
         }
         loop {
             let floor = rounding_floor(&u_norms, &b_norms);
@@ -389,7 +395,8 @@ impl ChannelSpace {
                 Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
                 Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left)?,
             };
-            (residual_norms, u_norms) = fine.negated_product::<1>(&self.u, &mut self.r);
+            (residual_norms, u_norms) =
+                fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
         }
     }
 
@@ -406,14 +413,14 @@ impl ChannelSpace {
             r,
             z,
             p,
-            row,
+            scratch,
             cycle,
             ..
         } = self;
         let mut rz = hierarchy.precondition::<1>(cycle, r, z);
         let mut beta = None;
         for iteration in 1..=max_iterations {
-            let pq = hierarchy.fine.update_direction::<1>(z, beta, p, row);
+            let pq = hierarchy.fine.update_direction::<1>(z, beta, p, scratch);
             let alpha = [ratio(rz[0], pq[0])];
             // u += alpha p, r -= alpha A p, and the cycle's first half on the new r.
             let r_norm_squared = hierarchy.update_and_smooth::<1>(cycle, alpha, p, u, r, z);

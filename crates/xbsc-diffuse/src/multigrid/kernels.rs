@@ -2,7 +2,7 @@
 //! the loops the compiler vectorises.
 
 use super::operator::Operator;
-use crate::layout::{row_dot, Layout};
+use crate::layout::Layout;
 use crate::simd::wide;
 
 /// The weights towards the four neighbours in one colour row's kernel: all 1 at the pixels
@@ -279,12 +279,14 @@ impl Operator {
     }
 
     /// Gauss-Seidel on the cells of colour `colour` of padded row `yp`, all channels:
-    /// `x_p = (b_p + sum_q w_pq x_q) / d_p`.
+    /// `x_p = (b_p + sum_q w_pq x_q) / d_p`. `x` and `b` are the slots of the vectors from
+    /// `base` on.
     #[inline(always)]
     pub(super) fn relax_row<const N: usize>(
         &self,
         x: &mut [f32],
         b: &[f32],
+        base: usize,
         yp: usize,
         colour: usize,
     ) {
@@ -293,9 +295,9 @@ impl Operator {
         let inverse = self.inverse_row(yp, colour);
         let weights = self.stored_weights(yp, colour);
         for k in 0..N {
-            let start = layout.row(N, yp, colour, k);
-            let (target, [above, same, below]) =
-                split_rows(x, start, span, self.around_rows(N, yp, colour, k));
+            let start = layout.row(N, yp, colour, k) - base;
+            let others = self.around_rows(N, yp, colour, k).map(|row| row - base);
+            let (target, [above, same, below]) = split_rows(x, start, span, others);
             let neighbours = Around { above, same, below }.cells(n, shift);
             let b = &b[start..start + span];
             match weights {
@@ -316,13 +318,20 @@ impl Operator {
     }
 
     /// The red half-sweep of padded row `yp` from `x = 0`: `x = b / d` at the red cells (the
-    /// black cells are all overwritten by the black half-sweep that follows).
+    /// black cells are all overwritten by the black half-sweep that follows). `x` and `b` are
+    /// the slots of the vectors from `base` on.
     #[inline(always)]
-    pub(super) fn relax_row_from_zero<const N: usize>(&self, x: &mut [f32], b: &[f32], yp: usize) {
+    pub(super) fn relax_row_from_zero<const N: usize>(
+        &self,
+        x: &mut [f32],
+        b: &[f32],
+        base: usize,
+        yp: usize,
+    ) {
         let n = self.layout.lanes();
         let inverse = self.inverse_row(yp, 0);
         for k in 0..N {
-            let start = self.layout.row(N, yp, 0, k) + 1;
+            let start = self.layout.row(N, yp, 0, k) + 1 - base;
             let (target, b) = (&mut x[start..start + n], &b[start..start + n]);
             match inverse {
                 Inverse::Stored(inverse) => {
@@ -348,12 +357,13 @@ impl Operator {
     }
 
     /// Channel `k` of colour row `(yp, colour)` of `b - A x` (`MODE`) or of `A x`, into
-    /// `out` (`span` slots; the cells from slot 1 on are written, nothing else).
+    /// `out` (`span` slots; the cells from slot 1 on are written, nothing else). `[x, b]` are
+    /// the slots of the vectors from `base` on.
     #[inline(always)]
     pub(super) fn residual_row<const N: usize, const MODE: u8>(
         &self,
-        x: &[f32],
-        b: &[f32],
+        [x, b]: [&[f32]; 2],
+        base: usize,
         yp: usize,
         colour: usize,
         k: usize,
@@ -364,9 +374,9 @@ impl Operator {
         let diagonal = self.diagonal_row(yp, colour);
         let [above, same, below] = self
             .around_rows(N, yp, colour, k)
-            .map(|start| &x[start..start + span]);
+            .map(|start| &x[start - base..start - base + span]);
         let neighbours = Around { above, same, below }.cells(n, shift);
-        let start = layout.row(N, yp, colour, k);
+        let start = layout.row(N, yp, colour, k) - base;
         let (x_row, b_row) = (&x[start..start + span], &b[start..start + span]);
         match self.stored_weights(yp, colour) {
             None => {
@@ -423,8 +433,8 @@ impl Operator {
                 for k in 0..N {
                     let start = self.layout.row(N, yp, colour, k);
                     self.residual_row::<N, MODE>(
-                        x,
-                        x,
+                        [x, x],
+                        0,
                         yp,
                         colour,
                         k,
@@ -446,21 +456,7 @@ impl Operator {
         .0
     }
 
-    /// `out = -A x` at the unknowns, the values of `x` off the unknowns (fixed pixels) taken as
-    /// neighbours; returns the per-channel `||out||_2`, and `||x||_2` over the unknowns on the
-    /// way. With `x` holding the fixed values at the fixed pixels, `out` is the residual
-    /// `b - A x` of the unknowns (see [`crate::Solver`]).
-    pub(crate) fn negated_product<const N: usize>(
-        &self,
-        x: &[f32],
-        out: &mut [f32],
-    ) -> ([f64; N], [f64; N]) {
-        wide(
-            #[inline(always)]
-            || self.residual_rows::<N, NEGATED_PRODUCT>(x, x, out),
-        )
-    }
-
+    #[cfg(test)]
     #[inline(always)]
     fn residual_rows<const N: usize, const MODE: u8>(
         &self,
@@ -476,8 +472,8 @@ impl Operator {
                 for k in 0..N {
                     let start = self.layout.row(N, yp, colour, k);
                     let row = &mut r[start..start + span];
-                    self.residual_row::<N, MODE>(x, b, yp, colour, k, row);
-                    squares[k] += f64::from(row_dot(row, row));
+                    self.residual_row::<N, MODE>([x, b], 0, yp, colour, k, row);
+                    squares[k] += f64::from(crate::layout::row_dot(row, row));
                     let x_row = &x[start..start + span];
                     x_squares[k] += f64::from(unknowns_square(x_row, diagonal));
                 }

@@ -70,6 +70,18 @@
 //! gradients' update of the solution and the residual rides along the first pass
 //! ([`Hierarchy::update_and_smooth`]). Each pass runs through [`crate::simd::wide`], compiled
 //! for AVX2 where the processor has it.
+//!
+//! ## Bands
+//!
+//! A fused pass is a wavefront: its step `i` applies stage `s` (a half-sweep, the update, the
+//! residual) to row `i - s`, and a stage reads the rows beside its own as the stage before
+//! left them. When a solve leaves a thread free (the third channel of RGB on two), each
+//! pass over a level of at least `passes::BAND_MIN_ROWS` rows runs as two bands of rows side
+//! by side and then the seam between them: each band's edge moves one row away from the seam a stage, so a band reads nothing
+//! the other writes, and the seam, done last, finds every row it reads at the stage it needs
+//! ([`passes::Rows`]). Every cell is computed from the same values as in one wavefront, and
+//! the sums a pass returns are kept a colour row each and added in row order: the result is
+//! the same to the bit whether the bands run on one thread or two.
 
 mod coarsest;
 mod galerkin;
@@ -86,8 +98,9 @@ use crate::DiffuseError;
 use coarsest::{CoarsestFactor, CoarsestSolve};
 use galerkin::{coarsen, Finer};
 pub(crate) use operator::Operator;
+pub(crate) use passes::Scratch;
 use passes::{Restriction, Sweeps, Update};
-use transfer::restrict_all;
+use transfer::{restrict_all, Interpolation};
 
 /// The factor on the coarse-grid correction (see the module documentation). Below 2, so the
 /// cycle stays a positive definite preconditioner; 1.6 gave the fewest iterations.
@@ -115,8 +128,8 @@ const COARSEST_CELLS: usize = 64;
 struct LevelVectors {
     x: Vec<f32>,
     b: Vec<f32>,
-    /// `N + 1` rows of `span` slots, for the transfers and the products.
-    scratch: Vec<f32>,
+    /// For the transfers and the passes.
+    scratch: Scratch,
 }
 
 /// The finest level (the pixels) and the coarse levels' operators, and the factor of the
@@ -134,19 +147,21 @@ pub(crate) struct Hierarchy {
 #[derive(Default)]
 pub(crate) struct Workspace {
     levels: Vec<LevelVectors>,
-    /// `N + 1` rows of the finest level's `span` slots, for the transfers and the products.
-    fine_scratch: Vec<f32>,
+    /// The finest level's scratch, for the transfers and the passes.
+    fine_scratch: Scratch,
     /// The coarsest level's right-hand side and solution.
     rhs: Vec<[f64; 4]>,
 }
 
 impl Workspace {
-    /// Sizes the vectors for `hierarchy` and `channels` channels, reusing those it has. Every
-    /// kernel writes all the cells it reads before it reads them, and leaves the padding at 0.
+    /// Sizes the vectors for `hierarchy` and `channels` channels, reusing those it has, the
+    /// passes in bands with `bands` (see [`Scratch::fit`]). Every kernel writes all the cells
+    /// it reads before it reads them, and leaves the padding at 0.
     pub(crate) fn fit(
         &mut self,
         hierarchy: &Hierarchy,
         channels: usize,
+        bands: bool,
     ) -> Result<(), DiffuseError> {
         self.levels.truncate(hierarchy.levels.len());
         while self.levels.len() < hierarchy.levels.len() {
@@ -158,15 +173,10 @@ impl Workspace {
                 try_refill(&mut vectors.x, len, 0.0)?;
                 try_refill(&mut vectors.b, len, 0.0)?;
             }
-            let scratch = (channels + 1) * op.layout.span;
-            if vectors.scratch.len() != scratch {
-                try_refill(&mut vectors.scratch, scratch, 0.0)?;
-            }
+            vectors.scratch.fit(&op.layout, channels, bands)?;
         }
-        let scratch = (channels + 1) * hierarchy.fine.layout.span;
-        if self.fine_scratch.len() != scratch {
-            try_refill(&mut self.fine_scratch, scratch, 0.0)?;
-        }
+        self.fine_scratch
+            .fit(&hierarchy.fine.layout, channels, bands)?;
         try_refill(&mut self.rhs, hierarchy.coarsest.cells.len(), [0.0; 4])
     }
 }
@@ -265,20 +275,10 @@ impl Hierarchy {
             }
             _ => {
                 // No coarse level: the cycle is the exact solve, all in `finish_cycle`.
-                let mut squares = [0.0; N];
-                if let Some(mut update) = update {
-                    let span = fine.layout.span;
-                    for yp in 1..=fine.layout.height {
-                        fine.update_row::<N>(
-                            yp,
-                            &mut update,
-                            r,
-                            &mut scratch[..span],
-                            &mut squares,
-                        );
-                    }
+                match update {
+                    Some(update) => fine.update::<N>(r, update, scratch),
+                    None => [0.0; N],
                 }
-                squares
             }
         }
     }
@@ -307,8 +307,11 @@ impl Hierarchy {
             return channel_dots::<N>(fine.layout.span, r, z);
         }
         visit_coarser::<N>(&self.levels, levels, &mut coarsest);
-        let (next, next_x) = (&self.levels[0].layout, &levels[0].x);
-        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, fine_scratch, next, next_x)
+        let next = Interpolation {
+            layout: &self.levels[0].layout,
+            x: &levels[0].x,
+        };
+        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, fine_scratch, next)
     }
 
     /// Nested iteration, the start of a solve: `u += P x_1` at the unknowns, `x_1` an
@@ -341,7 +344,7 @@ impl Hierarchy {
             r,
             &first.layout,
             &mut vectors[0].b,
-            fine_scratch,
+            fine_scratch.rows(),
         );
         // The right-hand side on every coarser level.
         for depth in 1..self.levels.len() {
@@ -352,7 +355,7 @@ impl Hierarchy {
                 &finer.b,
                 &self.levels[depth].layout,
                 &mut coarser.b,
-                &mut finer.scratch,
+                finer.scratch.rows(),
             );
         }
         let mut coarsest = CoarsestSolve {
@@ -371,15 +374,12 @@ impl Hierarchy {
             let (level, below) = (&mut upper[index], &lower[0]);
             let (op, below_op) = (&self.levels[index], &self.levels[index + 1]);
             level.x.fill(0.0);
+            let below = Interpolation {
+                layout: &below_op.layout,
+                x: &below.x,
+            };
             for yp in 1..=op.layout.height {
-                op.add_correction::<N>(
-                    &mut level.x,
-                    yp,
-                    1.0,
-                    &mut level.scratch,
-                    &below_op.layout,
-                    &below.x,
-                );
+                op.add_correction::<N>(&mut level.x, 0, yp, 1.0, level.scratch.rows(), below);
             }
             let cycles = if index == 0 { NESTED_CYCLES } else { 1 };
             for _ in 0..cycles {
@@ -391,8 +391,12 @@ impl Hierarchy {
                 );
             }
         }
+        let first = Interpolation {
+            layout: &first.layout,
+            x: &vectors[0].x,
+        };
         for yp in 1..=fine.layout.height {
-            fine.add_correction::<N>(u, yp, 1.0, fine_scratch, &first.layout, &vectors[0].x);
+            fine.add_correction::<N>(u, 0, yp, 1.0, fine_scratch.rows(), first);
         }
     }
 }
@@ -437,5 +441,9 @@ fn cycle<const N: usize>(
     };
     op.smooth_and_restrict::<N>(b, x, sweeps, scratch, coarse, None);
     visit_coarser::<N>(&ops[1..], coarser, coarsest);
-    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, &next.layout, &coarser[0].x);
+    let next = Interpolation {
+        layout: &next.layout,
+        x: &coarser[0].x,
+    };
+    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, next);
 }

@@ -137,7 +137,7 @@ fn the_nested_iteration_leaves_a_residual_orthogonal_to_the_coarse_space() {
     let b = random_vector::<3>(&hierarchy.fine, &mut rng);
     let mut u = vec![0.0; hierarchy.fine.layout.len(3)];
     let mut workspace = Workspace::default();
-    workspace.fit(&hierarchy, 3).unwrap();
+    workspace.fit(&hierarchy, 3, false).unwrap();
     hierarchy.add_coarse_solution::<3>(&mut workspace, &b, &mut u);
     let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0]);
     let (fl, cl) = (fine.layout, coarse.layout);
@@ -178,10 +178,10 @@ fn a_red_black_sweep_leaves_no_residual_at_the_black_cells() {
     let b = random_vector::<3>(fine, &mut rng);
     let mut x = vec![0.0; layout.len(3)];
     for yp in 1..=layout.height {
-        fine.relax_row_from_zero::<3>(&mut x, &b, yp);
+        fine.relax_row_from_zero::<3>(&mut x, &b, 0, yp);
     }
     for yp in 1..=layout.height {
-        fine.relax_row::<3>(&mut x, &b, yp, 1);
+        fine.relax_row::<3>(&mut x, &b, 0, yp, 1);
     }
     let mut r = vec![0.0; layout.len(3)];
     fine.residual::<3>(&x, &b, &mut r);
@@ -210,7 +210,7 @@ fn a_preconditioner_cycle_is_symmetric() {
     let len = hierarchy.fine.layout.len(3);
     let (mut z1, mut z2) = (vec![0.0; len], vec![0.0; len]);
     let mut workspace = Workspace::default();
-    workspace.fit(&hierarchy, 3).unwrap();
+    workspace.fit(&hierarchy, 3, false).unwrap();
     hierarchy.precondition::<3>(&mut workspace, &mut b1, &mut z1);
     hierarchy.precondition::<3>(&mut workspace, &mut b2, &mut z2);
     let span = hierarchy.fine.layout.span;
@@ -260,6 +260,97 @@ fn the_pixels_inverse_diagonal_is_exactly_one_over_d() {
                     "{width}x{height} ({x}, {y})"
                 );
             }
+        }
+    }
+}
+
+thread_local! {
+    /// The rows from which this thread's passes run in bands (see `passes::band_min_rows`).
+    pub(super) static BAND_MIN_ROWS: std::cell::Cell<usize> =
+        const { std::cell::Cell::new(super::passes::BAND_MIN_ROWS) };
+}
+
+/// The bits of every vector and sum the fused passes give on a level of `height` rows, from
+/// the same random inputs, with the passes in bands from `band_rows` rows on.
+fn pass_outputs<const N: usize>(height: usize, band_rows: usize) -> Vec<Vec<u32>> {
+    use super::passes::{Restriction, Sweeps, Update};
+    use super::transfer::Interpolation;
+    BAND_MIN_ROWS.with(|rows| rows.set(band_rows));
+    let hierarchy = hierarchy::<N>(61, height, 12);
+    let (fine, next) = (&hierarchy.fine, &hierarchy.levels[0]);
+    let mut rng = Lcg(13);
+    let mut vector = |op: &Operator| random_vector::<N>(op, &mut rng);
+    let (mut b, mut x, mut u, p) = (vector(fine), vector(fine), vector(fine), vector(fine));
+    let (z, coarse_x) = (vector(fine), vector(next));
+    let mut coarse_b = vec![0.0; next.layout.len(N)];
+    let mut scratch = Scratch::default();
+    scratch.fit(&fine.layout, N, true).unwrap();
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let sum_bits = |sums: &[f64]| {
+        sums.iter()
+            .map(|s| s.to_bits() as u32 ^ (s.to_bits() >> 32) as u32)
+            .collect::<Vec<_>>()
+    };
+    let mut outputs = Vec::new();
+    for (count, zero_start, update) in [(2, true, true), (1, false, false), (2, false, true)] {
+        let sweeps = Sweeps { count, zero_start };
+        let coarse = Restriction {
+            layout: &next.layout,
+            b: &mut coarse_b,
+        };
+        let alpha = std::array::from_fn(|k| 0.3 + 0.1 * k as f32);
+        let update = update.then_some(Update {
+            alpha,
+            p: &p,
+            u: &mut u,
+        });
+        let squares =
+            fine.smooth_and_restrict::<N>(&mut b, &mut x, sweeps, &mut scratch, coarse, update);
+        outputs.extend([
+            bits(&b),
+            bits(&x),
+            bits(&u),
+            bits(&coarse_b),
+            sum_bits(&squares),
+        ]);
+    }
+    for sweeps in [1, 2] {
+        let coarse = Interpolation {
+            layout: &next.layout,
+            x: &coarse_x,
+        };
+        let dots = fine.correct_and_smooth::<N>(&b, &mut x, sweeps, &mut scratch, coarse);
+        outputs.extend([bits(&x), sum_bits(&dots)]);
+    }
+    let mut direction = vec![0.0; fine.layout.len(N)];
+    for beta in [None, Some(std::array::from_fn(|k| 0.7 - 0.2 * k as f32))] {
+        let dots = fine.update_direction::<N>(&z, beta, &mut direction, &mut scratch);
+        outputs.extend([bits(&direction), sum_bits(&dots)]);
+    }
+    let (norms, x_norms) = fine.negated_product::<N>(&x, &mut b, &mut scratch);
+    outputs.extend([bits(&b), sum_bits(&norms), sum_bits(&x_norms)]);
+    BAND_MIN_ROWS.with(|rows| rows.set(super::passes::BAND_MIN_ROWS));
+    outputs
+}
+
+#[test]
+fn a_pass_in_two_bands_gives_the_bits_of_one_in_a_single_part() {
+    // Heights odd and even, the seam at either parity of the blocks' rows; one channel and
+    // three. The bands run side by side where the pool has threads.
+    for height in [40, 41, 57, 70] {
+        let single = pass_outputs::<1>(height, usize::MAX);
+        let banded = pass_outputs::<1>(height, 0);
+        for (i, (a, b)) in single.iter().zip(&banded).enumerate() {
+            assert!(a == b, "height {height}, output {i} differs in bands");
+        }
+        assert!(single.iter().flatten().any(|&bits| bits != 0));
+        let single = pass_outputs::<3>(height, usize::MAX);
+        let banded = pass_outputs::<3>(height, 0);
+        for (i, (a, b)) in single.iter().zip(&banded).enumerate() {
+            assert!(
+                a == b,
+                "height {height}, three channels, output {i} differs in bands"
+            );
         }
     }
 }

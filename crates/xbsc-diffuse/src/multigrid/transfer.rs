@@ -4,32 +4,40 @@
 use super::operator::Operator;
 use crate::layout::Layout;
 
+/// What a level interpolates: the next coarser level's layout and solution.
+#[derive(Clone, Copy)]
+pub(super) struct Interpolation<'a> {
+    pub(super) layout: &'a Layout,
+    pub(super) x: &'a [f32],
+}
+
 impl Operator {
-    /// `x += s P coarse_x` on the unknowns of padded row `yp`. `scratch` holds `N` rows of
-    /// `span` slots; the coarse row is put in x order there at the first fine row of a block,
-    /// and reused at the second, so the rows must come in order.
+    /// `x += s P coarse.x` on the unknowns of padded row `yp`, `x` the slots of the vector
+    /// from `base` on. `scratch` holds `N` rows of `span` slots; the coarse row is put in x
+    /// order there at the first fine row of a block, and reused at the second, so the rows
+    /// must come in order, from the first of a block.
     #[inline(always)]
     pub(super) fn add_correction<const N: usize>(
         &self,
         x: &mut [f32],
+        base: usize,
         yp: usize,
         scale: f32,
         scratch: &mut [f32],
-        coarse: &Layout,
-        coarse_x: &[f32],
+        coarse: Interpolation,
     ) {
         let span = self.layout.span;
         if (yp - 1).is_multiple_of(2) {
             let coarse_yp = (yp - 1) / 2 + 1;
             for (k, out) in scratch.chunks_exact_mut(span).take(N).enumerate() {
-                coarse_row_in_order::<N>(coarse, coarse_x, coarse_yp, k, out);
+                coarse_row_in_order::<N>(coarse.layout, coarse.x, coarse_yp, k, out);
             }
         }
         for (k, in_order) in scratch.chunks_exact(span).take(N).enumerate() {
             for colour in 0..2 {
                 let n = self.layout.lanes();
                 let diagonal = &self.diagonal_row(yp, colour)[1..1 + n];
-                let start = self.layout.row(N, yp, colour, k) + 1;
+                let start = self.layout.row(N, yp, colour, k) + 1 - base;
                 let target = &mut x[start..start + n];
                 let corrections = &in_order[..n];
                 for j in 0..n {
@@ -45,13 +53,15 @@ impl Operator {
     }
 }
 
-/// Adds channel `k` of the restriction of padded fine row `fine_yp` to `coarse_b`: `values` in
-/// x order (coarse cell `cx` at `cx`, one value per cell of the coarse row), the fine row's
-/// contribution to the blocks; the first fine row of a block sets them, the second adds.
+/// Adds channel `k` of the restriction of padded fine row `fine_yp` to `coarse_b` (the slots
+/// of the coarse vector from `base` on): `values` in x order (coarse cell `cx` at `cx`, one
+/// value per cell of the coarse row), the fine row's contribution to the blocks; the first
+/// fine row of a block sets them, the second adds.
 #[inline(always)]
 pub(super) fn restrict_row<const N: usize>(
     coarse: &Layout,
     coarse_b: &mut [f32],
+    base: usize,
     values: &[f32],
     fine_yp: usize,
     k: usize,
@@ -63,8 +73,8 @@ pub(super) fn restrict_row<const N: usize>(
     // Even x belongs to the colour row with shift 0, odd x to the other.
     let even_colour = Layout::shift(coarse_yp, 0);
     let (red, black) = (
-        coarse.row(N, coarse_yp, 0, k) + 1,
-        coarse.row(N, coarse_yp, 1, k) + 1,
+        coarse.row(N, coarse_yp, 0, k) + 1 - base,
+        coarse.row(N, coarse_yp, 1, k) + 1 - base,
     );
     let (red_row, black_row) = coarse_b.split_at_mut(black);
     let (red_row, black_row) = (&mut red_row[red..], &mut black_row[..width / 2 + 1]);
@@ -146,7 +156,7 @@ pub(super) fn restrict_all<const N: usize>(
                     *sum += value;
                 }
             }
-            restrict_row::<N>(coarse, coarse_b, sums, yp, k);
+            restrict_row::<N>(coarse, coarse_b, 0, sums, yp, k);
         }
     }
 }
