@@ -7,7 +7,8 @@ use crate::DiffuseError;
 /// one channel's vectors, 19; see [`crate::Solver`]), so the largest grid needs about 2.8 GB;
 /// [`crate::solve`] keeps the constraints besides the solution, 13 bytes a pixel more (17 for
 /// constraints drawn from curves), and each further thread solving a channel of its own adds
-/// 19 bytes a pixel.
+/// 19 bytes a pixel, on grids of at most [`crate::SIDE_BY_SIDE_MAX_PIXELS`] pixels (larger
+/// ones solve one channel at a time on all the threads).
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// The size of a diffusion problem: `width` x `height` pixels, `channels` interleaved `f32`

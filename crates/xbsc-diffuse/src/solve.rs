@@ -7,9 +7,10 @@
 //! convergence. What a channel computes depends on nothing but its own data, so the result is
 //! the same to the bit however many channels run at the same time: on native builds, as many
 //! as rayon's pool has threads (`RAYON_NUM_THREADS`, or a pool the caller installs), each
-//! with vectors of its own; in WebAssembly one. A round with fewer channels than threads (the
-//! third of RGB on two) still uses them all: the passes over the larger levels run in two
-//! bands of rows side by side, with the same result to the bit (see
+//! with vectors of its own, up to [`SIDE_BY_SIDE_MAX_PIXELS`] pixels, one beyond; in
+//! WebAssembly one. A round with fewer channels than threads (the third of RGB on two, or
+//! every channel of a large grid) still uses them all: the passes over the larger levels run
+//! in two bands of rows side by side, with the same result to the bit (see
 //! `multigrid::passes::Rows`).
 
 use crate::constraints::Constraints;
@@ -26,7 +27,8 @@ use std::borrow::Cow;
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
 /// pixel count: about 29 bytes a pixel on one thread (the hierarchy, 10: the pixels'
 /// diagonal, 4, and the coarse levels' planes; one channel's vectors, 19), 19 more for each
-/// further thread (see [`crate::MAX_PIXELS`]).
+/// further thread on a grid of at most [`SIDE_BY_SIDE_MAX_PIXELS`] pixels (see
+/// [`channels_side_by_side`] and [`crate::MAX_PIXELS`]).
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
@@ -52,6 +54,25 @@ struct ChannelSpace {
     /// For the passes over the pixels outside the cycle.
     scratch: Scratch,
     cycle: Workspace,
+}
+
+/// The most pixels on which a solve works on several channels side by side. Beyond, it solves
+/// one channel at a time, each on all the threads (the passes in bands of rows): a further
+/// channel's vectors cost 19 bytes a pixel, and on a large grid the bands are nearly as fast
+/// (at 4096 x 4096 on two threads, measured 1.80 s against 1.75 s side by side; at 2048 x 2048
+/// 390 ms against 343 ms, so that size keeps the channels side by side).
+pub const SIDE_BY_SIDE_MAX_PIXELS: u64 = 1 << 22;
+
+/// How many of `channels` channels a solve of a grid of `pixels` pixels works on at the same
+/// time, on `threads` threads, each with vectors of its own: one a thread, up to
+/// [`SIDE_BY_SIDE_MAX_PIXELS`] pixels; one beyond. What memory estimates need; the result is
+/// the same to the bit whatever it is.
+pub fn channels_side_by_side(pixels: u64, channels: usize, threads: usize) -> usize {
+    if pixels > SIDE_BY_SIDE_MAX_PIXELS {
+        1
+    } else {
+        threads.clamp(1, channels.max(1))
+    }
 }
 
 /// What the solve of one channel did.
@@ -185,8 +206,9 @@ impl Solver {
         // The hierarchy holds what the channels need of the flags.
         drop(fixed);
         let target = f64::from(options.tolerance) * b_norm;
-        // As many channels at a time as there are threads, each with its own vectors.
-        let at_once = threads().clamp(1, channels);
+        // As many channels at a time as there are threads, each with its own vectors, on a
+        // grid small enough.
+        let at_once = channels_side_by_side(grid.pixel_count() as u64, channels, threads());
         while self.spaces.len() < at_once {
             self.spaces.push(ChannelSpace::default());
         }

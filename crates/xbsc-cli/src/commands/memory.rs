@@ -7,7 +7,8 @@
 //! on the examples and on 1,000 small strokes, 28 with a canvas-wide stroke under them (the
 //! buffers at their largest add up to 32);
 //! of `xbsc diffuse` on constraint images of 2048 x 2048 and 4096 x 4096 (RGB) by 65 bytes a
-//! pixel on one thread, and 19 more for each further thread; of `xbsc render` in diffuse mode
+//! pixel on one thread, and 19 more for each further thread solving a channel of its own
+//! (only up to [`xbsc_diffuse::SIDE_BY_SIDE_MAX_PIXELS`]); of `xbsc render` in diffuse mode
 //! by 13 bytes a picture pixel more than that. The constants round up. See
 //! `docs/FORMAT.md`, "Limits".
 
@@ -27,14 +28,16 @@ pub const SOLVE_BYTES_PER_PIXEL: u64 = 46;
 /// Bytes a pixel of the solved domain costs per colour channel: its value in the constraints
 /// and in the solution.
 pub const SOLVE_BYTES_PER_CHANNEL: u64 = 8;
-/// Bytes a pixel of the solved domain costs for each thread beyond the first (each solves a
-/// channel of its own, with vectors of its own).
+/// Bytes a pixel of the solved domain costs for each thread beyond the first that solves a
+/// channel of its own, with vectors of its own.
 pub const SOLVE_BYTES_PER_THREAD: u64 = 20;
 
-/// Bytes a pixel of the solved domain costs a solve of `channels` channels on `threads`
-/// threads (no more threads work than there are channels).
-pub fn solve_bytes_per_pixel(channels: usize, threads: usize) -> u64 {
-    let working = threads.clamp(1, channels.max(1)) as u64;
+/// Bytes a pixel of a solved domain of `pixels` pixels costs a solve of `channels` channels on
+/// `threads` threads: no more threads solve a channel of their own than there are channels,
+/// and none beyond the first on a domain larger than
+/// [`xbsc_diffuse::SIDE_BY_SIDE_MAX_PIXELS`] ([`xbsc_diffuse::channels_side_by_side`]).
+pub fn solve_bytes_per_pixel(pixels: u64, channels: usize, threads: usize) -> u64 {
+    let working = xbsc_diffuse::channels_side_by_side(pixels, channels, threads) as u64;
     SOLVE_BYTES_PER_PIXEL
         + SOLVE_BYTES_PER_CHANNEL * channels as u64
         + SOLVE_BYTES_PER_THREAD * (working - 1)
@@ -134,7 +137,7 @@ impl MemoryArgs {
         threads: usize,
         union: Option<&SelfCrossings>,
     ) -> Result<(), CliError> {
-        let solve = solve_bytes_per_pixel(channels, threads);
+        let solve = solve_bytes_per_pixel(domain, channels, threads);
         let needed = estimate(picture, DIFFUSE_PICTURE_BYTES_PER_PIXEL)
             .saturating_add(domain.saturating_mul(solve));
         let how = if domain == picture {
@@ -348,11 +351,15 @@ mod tests {
 
     #[test]
     fn the_estimate_counts_the_grown_domain_and_the_threads() {
-        assert_eq!(solve_bytes_per_pixel(3, 1), 70);
+        let small = 2048 * 2048;
+        assert_eq!(solve_bytes_per_pixel(small, 3, 1), 70);
         // A thread per channel at most.
-        assert_eq!(solve_bytes_per_pixel(3, 2), 90);
-        assert_eq!(solve_bytes_per_pixel(3, 16), 110);
-        assert_eq!(solve_bytes_per_pixel(4, 16), 138);
+        assert_eq!(solve_bytes_per_pixel(small, 3, 2), 90);
+        assert_eq!(solve_bytes_per_pixel(small, 3, 16), 110);
+        assert_eq!(solve_bytes_per_pixel(small, 4, 16), 138);
+        // Beyond 2048 x 2048, one channel at a time on all threads.
+        assert_eq!(solve_bytes_per_pixel(small + 1, 3, 2), 70);
+        assert_eq!(solve_bytes_per_pixel(8192 * 8192, 4, 16), 78);
         let args = MemoryArgs {
             max_memory: Some("1G".to_owned()),
         };
