@@ -262,6 +262,56 @@ test("flat and diffused views; the diffused view updates while editing", async (
   await page.getByLabel("Construction view").check();
 });
 
+test("drags in the flat view: after two drags and an undo the picture is the core's full render, pixel for pixel", async (ctx) => {
+  const { page } = ctx;
+  await page.getByLabel("Flat colours view").check();
+  await waitFrames(page, 2);
+  await page.evaluate(() => window.xbsc.editor.select([window.xbsc.editor.scene.strokes[0].id]));
+  await waitFrames(page, 2);
+  const before = (await scene(page)).strokes[0].points[1];
+  for (const [dx, dy] of [[25, -18], [-40, 30]]) {
+    const at = (await scene(page)).strokes[0].points[1];
+    const from = await screenOf(page, at.x, at.y);
+    await page.mouse.move(from.x, from.y);
+    await page.mouse.down();
+    for (let i = 1; i <= 6; i++) {
+      await page.mouse.move(from.x + (dx * i) / 6, from.y + (dy * i) / 6);
+      await waitFrames(page, 1);
+    }
+    await page.mouse.up();
+    await waitFrames(page, 2);
+    const to = (await scene(page)).strokes[0].points[1];
+    assert.ok(Math.hypot(to.x - at.x, to.y - at.y) > 5, `the drag moved the point: ${JSON.stringify(at)} -> ${JSON.stringify(to)}`);
+    // Its frames after the first went through the core's flat edit session.
+    assert.ok(await page.evaluate(() => window.xbsc.stage.flatEdit !== null), "a flat edit session was made");
+  }
+  await page.keyboard.press("Control+z");
+  const compare = () =>
+    page.evaluate(() => {
+      const { stage, core, editor } = window.xbsc;
+      const canvas = stage.flatPicture;
+      const shown = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+      const full = core.render(editor.visibleScene, "flat", 1);
+      let differ = 0;
+      for (let i = 0; i < shown.length; i++) if (shown[i] !== full.pixels[i]) differ++;
+      return { differ, size: [canvas.width, canvas.height, full.width, full.height], current: stage.flatShown?.scene === editor.visibleScene && stage.flatShown.scale === 1 };
+    });
+  await page.waitForFunction(() => window.xbsc.stage.flatShown?.scene === window.xbsc.editor.visibleScene && window.xbsc.stage.flatShown.scale === 1, null, { timeout: 20_000 });
+  await waitFrames(page, 2);
+  await shot(ctx, "08b-flat-after-drags-and-undo");
+  const after = await compare();
+  assert.ok(after.current, "the flat picture shown is of the current scene at full resolution");
+  assert.deepEqual(after.size.slice(0, 2), after.size.slice(2), "the picture has the canvas size");
+  assert.equal(after.differ, 0, "channels that differ from the core's full render");
+  assert.deepEqual(ctx.errors, []);
+  // The first drag undone too: the later scenarios find the drawing as it was.
+  await page.keyboard.press("Control+z");
+  const restored = (await scene(page)).strokes[0].points[1];
+  assert.ok(Math.hypot(restored.x - before.x, restored.y - before.y) < 1e-9, "two undos restore the point");
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  await page.getByLabel("Construction view").check();
+});
+
 test("squash a stroke: its area is kept", async (ctx) => {
   const { page } = ctx;
   await page.evaluate(() => window.xbsc.editor.select(["s1"]));

@@ -12,7 +12,7 @@ import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/do
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
 import { GeometryCache } from "../src/view/geometryCache";
-import { pixelRect, regionScene, replacedStrokes } from "../src/view/regions";
+import { pixelRect, regionStrokes, replacedStrokes } from "../src/view/regions";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -304,7 +304,7 @@ describe("whole-stroke and point editing through the core", () => {
     expect([...t.editor.selection]).toEqual([at]);
   });
 
-  it("a flat region render gives the full render's pixels in its rectangle", () => {
+  it("a flat window render gives the full render's pixels in its rectangle, to the bit", () => {
     // Three strokes, one a marking of the first; the middle one moves down by 12 px.
     const base = straight(20);
     const bar = base.strokes[0]!;
@@ -329,12 +329,13 @@ describe("whole-stroke and point editing through the core", () => {
     };
     const rect = pixelRect([boxOf(before)(before.strokes[2]!)!, boxOf(after)(moved)!], 2, 700, 400)!;
     expect(rect.y).toBeLessThan(225 - 12);
-    const sub = regionScene(after, rect, boxOf(after));
+    const strokes = regionStrokes(after, rect, boxOf(after));
     // The wide stroke a meets the rectangle, so its marking m comes along (a family stays whole).
-    expect(sub.strokes.map((s) => s.id)).toEqual(["m", "a", "b"]);
+    expect(strokes.map((s) => s.id)).toEqual(["m", "a", "b"]);
     const full = core.render(after, "flat", 1);
-    const part = core.render(sub, "flat", 1);
+    const part = core.renderFlatWindow({ ...after, strokes }, rect);
     expect([part.width, part.height]).toEqual([rect.width, rect.height]);
+    expect(part.pixels.length).toBe(rect.width * rect.height * 4);
     let worst = 0;
     for (let y = 0; y < rect.height; y++) {
       for (let x = 0; x < rect.width; x++) {
@@ -345,7 +346,7 @@ describe("whole-stroke and point editing through the core", () => {
         }
       }
     }
-    expect(worst).toBeLessThanOrEqual(1);
+    expect(worst).toBe(0);
     // And outside the rectangle nothing changed between before and after.
     const old = core.render(before, "flat", 1);
     for (let y = 0; y < 400; y += 3) {
@@ -359,6 +360,56 @@ describe("whole-stroke and point editing through the core", () => {
     expect(replacedStrokes(before, { ...after, strokes: [...after.strokes].reverse() })).toBeNull();
     expect(replacedStrokes(before, { ...after, strokes: after.strokes.slice(1) })).toBeNull();
     expect(replacedStrokes(before, { ...after, canvas: { ...after.canvas, width: 600 } })).toBeNull();
+  });
+
+  it("a flat edit session gives the full render's pixels through a drag, a second drag and an undo", () => {
+    const bar = straight(10).strokes[0]!;
+    // A fan of crossing strokes, one translucent and one a marking of the dragged one.
+    const strokes = Array.from({ length: 12 }, (_, k) => ({
+      ...structuredClone(bar),
+      id: `f${k}`,
+      points: bar.points.map((p, i) => ({
+        ...p,
+        x: 150 + 30 * k + 25 * i * Math.cos(k),
+        y: 80 + 60 * i * Math.sin(1 + k / 3) + 10 * k,
+        r: [6 + (k % 4) * 3, 4 + (i % 3) * 4] as [number, number],
+        color: [`#${((k * 37 + 17) % 256).toString(16).padStart(2, "0")}60c0${k === 5 ? "80" : ""}`, "#f0a020"] as [string, string],
+      })),
+    }));
+    strokes[8]!.parent = "f3";
+    const start: SceneDoc = { ...straight(10), strokes };
+    const window = { x: 100, y: 40, width: 420, height: 330 };
+    const edit = core.flatEdit(start, ["f3"], window);
+    const move = (scene: SceneDoc, dx: number, dy: number): SceneDoc => ({
+      ...scene,
+      strokes: scene.strokes.map((s) => (s.id === "f3" ? { ...s, points: s.points.map((p, i) => (i === 2 ? { ...p, x: p.x + dx, y: p.y + dy } : p)) } : s)),
+    });
+    let scene = start;
+    const versions = [move(start, 14, -9), move(move(start, 14, -9), 30, 22), start];
+    for (const [step, next] of versions.entries()) {
+      scene = next;
+      const rect = { x: 180, y: 90 + 10 * step, width: 150, height: 160 };
+      const picture = edit.render(scene.strokes.filter((s) => s.id === "f3"), rect);
+      const r = picture.rect;
+      expect(r.x <= rect.x && r.y <= rect.y && r.x + r.width >= rect.x + rect.width && r.y + r.height >= rect.y + rect.height).toBe(true);
+      const full = core.render(scene, "flat", 1);
+      let differ = 0;
+      let painted = 0;
+      for (let y = 0; y < r.height; y++) {
+        for (let x = 0; x < r.width; x++) {
+          for (let c = 0; c < 4; c++) {
+            const u = full.pixels[((r.y + y) * full.width + r.x + x) * 4 + c]!;
+            if (u !== picture.pixels[(y * r.width + x) * 4 + c]) differ++;
+            if (c === 0 && u !== 255) painted++;
+          }
+        }
+      }
+      expect(differ, `step ${step}`).toBe(0);
+      expect(painted).toBeGreaterThan(1000);
+    }
+    // A stroke the session was not made to change is refused, by name.
+    expect(() => edit.render([start.strokes[4]!], { x: 100, y: 40, width: 10, height: 10 })).toThrow(/f4/);
+    edit.free();
   });
 
   it("the geometry cache fetches many strokes in one call of the core, the same geometry as one by one", () => {

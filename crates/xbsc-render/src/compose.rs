@@ -20,12 +20,32 @@ impl Composition {
     /// A picture filled with one straight-alpha colour; the size has been checked by the
     /// [`Viewport`], and the pixels are allocated fallibly.
     pub fn new(viewport: &Viewport, background: xbsc::Color) -> Result<Composition, RenderError> {
-        let count = viewport.width as usize * viewport.height as usize;
+        Composition::filled(viewport.width, viewport.height, background)
+    }
+
+    /// A picture of `width × height` pixels filled with one straight-alpha colour (a window of
+    /// a checked viewport), allocated fallibly.
+    pub fn filled(
+        width: u32,
+        height: u32,
+        background: xbsc::Color,
+    ) -> Result<Composition, RenderError> {
+        let count = width as usize * height as usize;
         Ok(Composition {
-            width: viewport.width,
-            height: viewport.height,
+            width,
+            height,
             data: try_filled(count, premultiply(background), "the picture")?,
         })
+    }
+
+    /// The premultiplied value of pixel `index`.
+    pub fn pixel(&self, index: usize) -> [f32; 4] {
+        self.data[index]
+    }
+
+    /// Replaces pixel `index` by a premultiplied value (one [`Composition::pixel`] gave).
+    pub fn set_premultiplied(&mut self, index: usize, value: [f32; 4]) {
+        self.data[index] = value;
     }
 
     pub fn width(&self) -> u32 {

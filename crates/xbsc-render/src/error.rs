@@ -26,6 +26,9 @@ pub enum RenderError {
     /// The caller's memory allowance refused the solve (the message gives the estimate and
     /// the limit; see [`crate::DiffusionProblem::new_within`]).
     Memory(String),
+    /// A flat edit session ([`crate::flat::FlatEdit`]) was asked for what it was not made for
+    /// (the message names the stroke or the pixels).
+    Edit(String),
 }
 
 impl fmt::Display for RenderError {
@@ -41,6 +44,7 @@ impl fmt::Display for RenderError {
             RenderError::Diffusion(error) => write!(f, "diffusion: {error}"),
             RenderError::Options(message) => write!(f, "render options: {message}"),
             RenderError::Memory(message) => f.write_str(message),
+            RenderError::Edit(message) => write!(f, "flat edit: {message}"),
         }
     }
 }
@@ -52,7 +56,7 @@ impl std::error::Error for RenderError {
             RenderError::Scene(errors) => Some(errors),
             RenderError::Diffusion(error) => Some(error),
             RenderError::Size(_) | RenderError::Png(_) | RenderError::Svg(_) => None,
-            RenderError::Options(_) | RenderError::Memory(_) => None,
+            RenderError::Options(_) | RenderError::Memory(_) | RenderError::Edit(_) => None,
         }
     }
 }

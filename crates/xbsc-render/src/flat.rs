@@ -45,77 +45,246 @@ const EDGE_SEARCH_RADIUS: usize = 2;
 /// memory is `20 × RECORD_PER_PIXEL` bytes a pixel at most.
 pub const RECORD_PER_PIXEL: f64 = 0.25;
 
+/// A rectangle of output pixels: the columns `x..x + width` of the rows `y..y + height`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelWindow {
+    pub x: usize,
+    pub y: usize,
+    pub width: usize,
+    pub height: usize,
+}
+
+impl PixelWindow {
+    /// Every pixel of the output.
+    pub fn whole(viewport: &Viewport) -> PixelWindow {
+        PixelWindow {
+            x: 0,
+            y: 0,
+            width: viewport.width as usize,
+            height: viewport.height as usize,
+        }
+    }
+
+    pub fn right(&self) -> usize {
+        self.x + self.width
+    }
+
+    pub fn bottom(&self) -> usize {
+        self.y + self.height
+    }
+
+    pub fn pixel_count(&self) -> usize {
+        self.width * self.height
+    }
+
+    /// Whether every pixel of `other` is one of these.
+    pub fn contains(&self, other: &PixelWindow) -> bool {
+        other.x >= self.x
+            && other.y >= self.y
+            && other.right() <= self.right()
+            && other.bottom() <= self.bottom()
+    }
+
+    /// An error unless the window holds a pixel and lies within the output.
+    pub(crate) fn check(&self, viewport: &Viewport) -> Result<(), RenderError> {
+        if self.width == 0 || self.height == 0 || !PixelWindow::whole(viewport).contains(self) {
+            return Err(RenderError::Size(format!(
+                "the window of {}x{} pixels at ({}, {}) is empty or leaves the {}x{} picture",
+                self.width, self.height, self.x, self.y, viewport.width, viewport.height
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// Fills every stroke over the canvas background.
 pub fn render_flat(
     scene: &Scene,
     viewport: &Viewport,
     options: &RenderOptions,
 ) -> Result<Image, RenderError> {
-    let pixels = viewport.width as usize * viewport.height as usize;
+    render_flat_window(scene, viewport, options, PixelWindow::whole(viewport))
+}
+
+/// The pixels `window` of [`render_flat`]'s picture, to the bit, at a cost that follows the
+/// window and the strokes that reach it.
+pub fn render_flat_window(
+    scene: &Scene,
+    viewport: &Viewport,
+    options: &RenderOptions,
+    window: PixelWindow,
+) -> Result<Image, RenderError> {
+    window.check(viewport)?;
     render_flat_recording(
         scene,
         viewport,
         options,
-        (pixels as f64 * RECORD_PER_PIXEL) as usize,
+        window,
+        (window.pixel_count() as f64 * RECORD_PER_PIXEL) as usize,
     )
 }
 
-/// [`render_flat`] with room for `record` blends (0: the plain painter's algorithm).
+/// [`render_flat_window`] with room for `record` blends (0: the plain painter's algorithm).
 fn render_flat_recording(
     scene: &Scene,
     viewport: &Viewport,
     options: &RenderOptions,
+    window: PixelWindow,
     record: usize,
 ) -> Result<Image, RenderError> {
-    let mut picture = Composition::new(viewport, scene.canvas.background)?;
-    let mut painter = Painter::new(viewport, geometry_options(viewport, options.tolerance))?;
-    let order: Vec<&Stroke> = drawing_order(scene)
+    let mut picture = Composition::filled(
+        window.width as u32,
+        window.height as u32,
+        scene.canvas.background,
+    )?;
+    let mut painter = Painter::new(
+        viewport,
+        window,
+        geometry_options(viewport, options.tolerance),
+    )?;
+    let order: Vec<usize> = drawing_order(scene)
         .into_iter()
-        .map(|index| &scene.strokes[index])
-        .filter(|stroke| !stroke.hidden)
+        .filter(|&index| !scene.strokes[index].hidden)
         .collect();
+    let mut layers = Built {
+        scene,
+        builder: painter.builder(),
+    };
+    paint_strokes(
+        scene,
+        order,
+        &mut layers,
+        &mut painter,
+        &mut picture,
+        record,
+    )?;
+    drop(painter);
+    picture.to_image()
+}
 
-    // From the top down, while the record has room: the strokes `order[..direct]` are left.
+/// Paints the strokes `order` (indices into `scene.strokes`, the bottom one first) onto
+/// `picture` as the painter's algorithm does, over the painter's window, with room for `record`
+/// blends: from the top down while the record has room, then the strokes left directly, bottom
+/// up, then the record bottom up. Pixels the painter's state holds [`SEALED`] already are left
+/// as they are (something laid later covers them).
+pub(crate) fn paint_strokes(
+    scene: &Scene,
+    order: Vec<usize>,
+    layers: &mut dyn Layers,
+    painter: &mut Painter,
+    picture: &mut Composition,
+    record: usize,
+) -> Result<(), RenderError> {
     let mut recorded = try_with_capacity::<Blend>(record, "the recorded blends")?;
     // Where each recorded stroke's blends end, top stroke first.
     let mut ends = Vec::new();
-    let mut direct = order.len();
     let top_down = order.iter().rev().copied().collect();
-    each_layer(top_down, &painter.builder(), |stroke, layer| {
+    let limit = recorded.capacity();
+    let visited = record_top_down(
+        scene,
+        top_down,
+        layers,
+        painter,
+        picture,
+        (&mut recorded, &mut ends),
+        Some(limit),
+    )?;
+    // The strokes `order[..direct]` are left.
+    let direct = order.len() - visited;
+    layers.each(order[..direct].to_vec(), &mut |index, layer| {
         if let Some(layer) = layer {
-            if let Some(visible) = painter.find_visible(stroke, &layer) {
-                if recorded.len() + visible.most_recorded > recorded.capacity() {
+            let stroke = &scene.strokes[index];
+            if painter.find_visible(stroke, layer).is_some() {
+                painter.paint(stroke, layer, picture, None)?;
+            }
+        }
+        Ok(ControlFlow::Continue(()))
+    })?;
+    apply_bottom_up(&recorded, &ends, |blend| {
+        picture.blend_alpha(blend.index as usize, blend.rgb, blend.alpha);
+    });
+    Ok(())
+}
+
+/// Paints `top_down` (the top stroke first) onto `picture` with a record: each blend of
+/// alpha 1 on a [`FREE`] pixel laid, every other one pushed onto `record.0`, where each stroke's
+/// blends end pushed onto `record.1`. Stops before a stroke whose blends might not fit in
+/// `limit` blends (`None`: no limit). Returns how many strokes it went through.
+pub(crate) fn record_top_down(
+    scene: &Scene,
+    top_down: Vec<usize>,
+    layers: &mut dyn Layers,
+    painter: &mut Painter,
+    picture: &mut Composition,
+    record: (&mut Vec<Blend>, &mut Vec<usize>),
+    limit: Option<usize>,
+) -> Result<usize, RenderError> {
+    let (recorded, ends) = record;
+    let mut visited = 0;
+    layers.each(top_down, &mut |index, layer| {
+        if let Some(layer) = layer {
+            let stroke = &scene.strokes[index];
+            if let Some(visible) = painter.find_visible(stroke, layer) {
+                if limit.is_some_and(|limit| recorded.len() + visible.most_recorded > limit) {
                     return Ok(ControlFlow::Break(()));
                 }
-                painter.paint(stroke, &layer, &mut picture, Some(&mut recorded))?;
+                painter.paint(stroke, layer, picture, Some(recorded))?;
                 ends.push(recorded.len());
             }
         }
-        direct -= 1;
+        visited += 1;
         Ok(ControlFlow::Continue(()))
     })?;
-    each_layer(
-        order[..direct].to_vec(),
-        &painter.builder(),
-        |stroke, layer| {
-            if let Some(layer) = layer {
-                if painter.find_visible(stroke, &layer).is_some() {
-                    painter.paint(stroke, &layer, &mut picture, None)?;
-                }
-            }
-            Ok(ControlFlow::Continue(()))
-        },
-    )?;
-    drop(painter);
+    Ok(visited)
+}
+
+/// Hands `apply` the blends `record_top_down` recorded, the bottom stroke's first: the order
+/// the painter's algorithm lays them in.
+pub(crate) fn apply_bottom_up(recorded: &[Blend], ends: &[usize], mut apply: impl FnMut(&Blend)) {
     let mut end = recorded.len();
     for &start in ends.iter().rev().skip(1).chain([&0]) {
         for blend in &recorded[start..end] {
-            picture.blend_alpha(blend.index as usize, blend.rgb, blend.alpha);
+            apply(blend);
         }
         end = start;
     }
-    drop(recorded);
-    picture.to_image()
+}
+
+/// What a painting pass does with each stroke (its index in the scene) and its layer.
+pub(crate) type Visit<'v> =
+    dyn FnMut(usize, Option<&Layer>) -> Result<ControlFlow<()>, RenderError> + 'v;
+
+/// Where a painting pass gets the strokes' layers from.
+pub(crate) trait Layers {
+    /// Hands `visit` each stroke of `strokes` (indices into the scene) in order with its layer
+    /// (`None`: it covers nothing), until it breaks.
+    fn each(&mut self, strokes: Vec<usize>, visit: &mut Visit) -> Result<(), RenderError>;
+}
+
+/// Layers built as they are painted ([`each_layer`]) and dropped after.
+struct Built<'s> {
+    scene: &'s Scene,
+    builder: LayerBuilder,
+}
+
+impl Layers for Built<'_> {
+    fn each(&mut self, strokes: Vec<usize>, visit: &mut Visit) -> Result<(), RenderError> {
+        each_layer(self.scene, strokes, &self.builder, visit)
+    }
+}
+
+/// Layers built before, one a stroke of the scene.
+pub(crate) struct Kept<'a>(pub &'a [Option<Layer>]);
+
+impl Layers for Kept<'_> {
+    fn each(&mut self, strokes: Vec<usize>, visit: &mut Visit) -> Result<(), RenderError> {
+        for index in strokes {
+            if visit(index, self.0[index].as_ref())?.is_break() {
+                break;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// How many strokes' layers the helper thread of [`each_layer`] may build ahead.
@@ -125,10 +294,11 @@ const LOOKAHEAD: usize = 32;
 /// breaks. With more than one thread allowed (`--threads`, `RAYON_NUM_THREADS`: rayon's
 /// count; one in WebAssembly), the layers (geometry, painted region and coverage, about a third of a flat render)
 /// are built on a second thread while `visit` paints: the same layers, the same picture.
-fn each_layer<'s>(
-    strokes: Vec<&'s Stroke>,
+fn each_layer(
+    scene: &Scene,
+    strokes: Vec<usize>,
     builder: &LayerBuilder,
-    mut visit: impl FnMut(&'s Stroke, Option<Layer>) -> Result<ControlFlow<()>, RenderError>,
+    visit: &mut Visit,
 ) -> Result<(), RenderError> {
     // No threads in WebAssembly.
     let threads = if cfg!(target_arch = "wasm32") {
@@ -137,8 +307,9 @@ fn each_layer<'s>(
         rayon::current_num_threads()
     };
     if threads < 2 || strokes.len() < 2 {
-        for stroke in strokes {
-            if visit(stroke, builder.layer(stroke)?)?.is_break() {
+        for index in strokes {
+            let layer = builder.layer(&scene.strokes[index])?;
+            if visit(index, layer.as_ref())?.is_break() {
                 break;
             }
         }
@@ -147,15 +318,18 @@ fn each_layer<'s>(
     std::thread::scope(|scope| {
         let (sender, receiver) = std::sync::mpsc::sync_channel(LOOKAHEAD);
         scope.spawn(move || {
-            for stroke in strokes {
+            for index in strokes {
                 // The receiver is gone once `visit` breaks or fails: stop.
-                if sender.send((stroke, builder.layer(stroke))).is_err() {
+                if sender
+                    .send((index, builder.layer(&scene.strokes[index])))
+                    .is_err()
+                {
                     break;
                 }
             }
         });
-        for (stroke, layer) in receiver {
-            if visit(stroke, layer?)?.is_break() {
+        for (index, layer) in receiver {
+            if visit(index, layer?.as_ref())?.is_break() {
                 break;
             }
         }
@@ -164,32 +338,45 @@ fn each_layer<'s>(
 }
 
 /// What a stroke's [`Layer`] is built with.
-struct LayerBuilder {
+#[derive(Clone, Copy)]
+pub(crate) struct LayerBuilder {
     viewport: Viewport,
-    geometry: GeometryOptions,
+    pub(crate) geometry: GeometryOptions,
 }
 
 impl LayerBuilder {
+    pub(crate) fn new(viewport: &Viewport, options: &RenderOptions) -> LayerBuilder {
+        LayerBuilder {
+            viewport: *viewport,
+            geometry: geometry_options(viewport, options.tolerance),
+        }
+    }
+
+    pub(crate) fn viewport(&self) -> Viewport {
+        self.viewport
+    }
+
     /// The stroke's geometry and coverage; `None` when it covers no pixel of the picture.
-    fn layer(&self, stroke: &Stroke) -> Result<Option<Layer>, RenderError> {
+    pub(crate) fn layer(&self, stroke: &Stroke) -> Result<Option<Layer>, RenderError> {
         let geometry = StrokeGeometry::new(stroke, &self.geometry);
         let coverage = coverage_mask(&region_polygons(&geometry), &self.viewport)?;
         Ok(coverage.map(|coverage| Layer { geometry, coverage }))
     }
 }
 
-/// One source-over blend of a stroke's colour onto a pixel (see [`Composition::blend_alpha`]).
+/// One source-over blend of a stroke's colour onto a pixel of the window (see
+/// [`Composition::blend_alpha`]).
 #[derive(Clone, Copy, Debug)]
-struct Blend {
-    index: u32,
-    rgb: [f32; 3],
-    alpha: f32,
+pub(crate) struct Blend {
+    pub(crate) index: u32,
+    pub(crate) rgb: [f32; 3],
+    pub(crate) alpha: f32,
 }
 
 /// One stroke's geometry and coverage.
-struct Layer {
+pub(crate) struct Layer {
     geometry: StrokeGeometry,
-    coverage: Coverage,
+    pub(crate) coverage: Coverage,
 }
 
 /// What [`Painter::find_visible`] found of a stroke.
@@ -199,21 +386,24 @@ struct Visible {
 }
 
 /// A pixel that no stroke above has laid a blend on.
-const FREE: u8 = 0;
+pub(crate) const FREE: u8 = 0;
 /// A pixel that strokes above have laid blends on, none of alpha 1.
 const COVERED: u8 = 1;
 /// A pixel that a stroke above has laid with alpha 1: what is below never shows.
-const SEALED: u8 = 2;
+pub(crate) const SEALED: u8 = 2;
 
-/// What strokes are painted with: the mesh attribute raster and each pixel's state.
-struct Painter {
+/// What strokes are painted with over a window of the output: the mesh attribute raster and
+/// each pixel's state.
+pub(crate) struct Painter {
     width: usize,
     height: usize,
+    window: PixelWindow,
     viewport: Viewport,
     geometry: GeometryOptions,
     attributes: AttributeBuffer,
-    /// [`FREE`], [`COVERED`] or [`SEALED`] a pixel, from the strokes painted top down.
-    state: Vec<u8>,
+    /// [`FREE`], [`COVERED`] or [`SEALED`] a pixel of the window, from the strokes painted top
+    /// down.
+    pub(crate) state: Vec<u8>,
     /// The stroke's first row to colour, and each row's columns to colour from there on
     /// (end-exclusive, empty rows `(usize::MAX, 0)`), from [`Painter::find_visible`].
     top: usize,
@@ -223,15 +413,19 @@ struct Painter {
 }
 
 impl Painter {
-    fn new(viewport: &Viewport, geometry: GeometryOptions) -> Result<Painter, RenderError> {
-        let count = viewport.width as usize * viewport.height as usize;
+    pub(crate) fn new(
+        viewport: &Viewport,
+        window: PixelWindow,
+        geometry: GeometryOptions,
+    ) -> Result<Painter, RenderError> {
         Ok(Painter {
             width: viewport.width as usize,
             height: viewport.height as usize,
+            window,
             viewport: *viewport,
             geometry,
             attributes: AttributeBuffer::new(0, 0)?,
-            state: try_filled(count, FREE, "the sealed pixels")?,
+            state: try_filled(window.pixel_count(), FREE, "the sealed pixels")?,
             top: 0,
             visible: Vec::new(),
             clip: Vec::new(),
@@ -246,10 +440,10 @@ impl Painter {
         }
     }
 
-    /// Finds the stroke's pixels to colour, those it covers that are not sealed, for
-    /// [`Painter::paint`]; `None` when there are none.
+    /// Finds the stroke's pixels in the window to colour, those it covers that are not sealed,
+    /// for [`Painter::paint`]; `None` when there are none.
     fn find_visible(&mut self, stroke: &Stroke, layer: &Layer) -> Option<Visible> {
-        let width = self.width;
+        let window = self.window;
         // A translucent control point may make any pixel translucent.
         let opaque = stroke
             .points
@@ -259,17 +453,27 @@ impl Painter {
         let mut top = None;
         let mut most_recorded = 0;
         for (y, x0, row) in layer.coverage.rows() {
-            let state = &self.state[y * width + x0..][..row.len()];
+            if y < window.y || y >= window.bottom() {
+                continue;
+            }
+            let first = x0.max(window.x);
+            let end = (x0 + row.len()).min(window.right());
             let mut span: Option<(usize, usize)> = None;
-            for (i, (&cover, &state)) in row.iter().zip(state).enumerate() {
-                if cover == 0 || state == SEALED {
-                    continue;
+            if first < end {
+                let row = &row[first - x0..end - x0];
+                let start = (y - window.y) * window.width + (first - window.x);
+                let state = &self.state[start..][..row.len()];
+                for (i, (&cover, &state)) in row.iter().zip(state).enumerate() {
+                    if cover == 0 || state == SEALED {
+                        continue;
+                    }
+                    // Only a blend of alpha below 1, or one over blends from above, is recorded.
+                    if !opaque || cover < 255 || state == COVERED {
+                        most_recorded += 1;
+                    }
+                    let x = first + i;
+                    span = Some(span.map_or((x, x + 1), |(from, _)| (from, x + 1)));
                 }
-                // Only a blend of alpha below 1, or one over blends from above, is recorded.
-                if !opaque || cover < 255 || state == COVERED {
-                    most_recorded += 1;
-                }
-                span = Some(span.map_or((x0 + i, x0 + i + 1), |(first, _)| (first, x0 + i + 1)));
             }
             match span {
                 Some(span) => {
@@ -287,10 +491,10 @@ impl Painter {
         Some(Visible { most_recorded })
     }
 
-    /// Colours the pixels [`Painter::find_visible`] found. Straight onto the picture without
-    /// `record`; with it, from the top down: a blend of alpha 1 on a [`FREE`] pixel goes onto
-    /// the picture (still the background there, and what is below will not show), every other
-    /// blend into `record`, and the pixels' states follow.
+    /// Colours the pixels [`Painter::find_visible`] found. Straight onto the picture (the
+    /// window's pixels) without `record`; with it, from the top down: a blend of alpha 1 on a
+    /// [`FREE`] pixel goes onto the picture (still the background there, and what is below
+    /// will not show), every other blend into `record`, and the pixels' states follow.
     fn paint(
         &mut self,
         stroke: &Stroke,
@@ -299,10 +503,12 @@ impl Painter {
         mut record: Option<&mut Vec<Blend>>,
     ) -> Result<(), RenderError> {
         let width = self.width;
+        let window = self.window;
         let (y0, y1) = (self.top, self.top + self.visible.len());
         // The mesh only where those pixels, or the neighbours an edge pixel takes its
         // attributes from, lie: each row's span widened by the search radius, and merged with
-        // the spans of the rows within the radius above and below.
+        // the spans of the rows within the radius above and below. Those neighbours may lie
+        // outside the window: the raster reaches them as the whole picture's does.
         let reach = EDGE_SEARCH_RADIUS;
         let clip_top = y0.saturating_sub(reach);
         let clip_bottom = (y1 + reach).min(self.height);
@@ -348,9 +554,10 @@ impl Painter {
             let Some(&(first, end)) = y.checked_sub(y0).and_then(|i| self.visible.get(i)) else {
                 continue;
             };
+            let row_start = (y - window.y) * window.width;
             for x in first..end {
                 let cover = row[x - row_x0];
-                let index = y * width + x;
+                let index = row_start + (x - window.x);
                 let state = self.state[index];
                 if cover == 0 || state == SEALED {
                     continue;
@@ -395,7 +602,7 @@ impl Painter {
 /// The scale benchmarks' scenes, for the tests.
 #[cfg(test)]
 #[path = "../benches/support/random_scene.rs"]
-mod random_scene;
+pub(crate) mod random_scene;
 
 #[cfg(test)]
 mod tests {
@@ -435,7 +642,8 @@ mod tests {
             OutputSize::Scale(scale),
         )
         .unwrap();
-        render_flat_recording(scene, &viewport, &options, record).unwrap()
+        let window = PixelWindow::whole(&viewport);
+        render_flat_recording(scene, &viewport, &options, window, record).unwrap()
     }
 
     /// Skipping the hidden pixels changes nothing: the picture equals the plain painter's
@@ -457,6 +665,73 @@ mod tests {
             let pixels = plain.pixels().chunks_exact(4);
             let painted = pixels.filter(|p| p != &[255; 4]).count();
             assert!(painted > plain.pixels().len() / 4 / 20, "{painted} painted");
+        }
+    }
+
+    /// A window of the picture is those pixels of the whole picture, to the bit, with the
+    /// record roomy or full; a window that leaves the picture or holds nothing is an error.
+    #[test]
+    fn a_window_is_the_same_pixels_as_the_whole_picture() {
+        let scene = mixed_scene(200, 5);
+        let options = RenderOptions::DEFAULT;
+        let viewport = Viewport::new(700.0, 700.0, OutputSize::Scale(0.8)).unwrap();
+        let whole = render(&scene, 0.8, 2_000_000);
+        for window in [
+            PixelWindow {
+                x: 0,
+                y: 0,
+                width: 560,
+                height: 560,
+            },
+            PixelWindow {
+                x: 131,
+                y: 77,
+                width: 90,
+                height: 203,
+            },
+            PixelWindow {
+                x: 555,
+                y: 559,
+                width: 5,
+                height: 1,
+            },
+        ] {
+            for record in [2_000_000, 50, 0] {
+                let part =
+                    render_flat_recording(&scene, &viewport, &options, window, record).unwrap();
+                assert_eq!(
+                    (part.width() as usize, part.height() as usize),
+                    (window.width, window.height)
+                );
+                for y in 0..window.height {
+                    let row = &part.pixels()[y * window.width * 4..][..window.width * 4];
+                    let from = ((window.y + y) * 560 + window.x) * 4;
+                    assert!(
+                        row == &whole.pixels()[from..from + window.width * 4],
+                        "{window:?} row {y}"
+                    );
+                }
+            }
+        }
+        for bad in [
+            PixelWindow {
+                x: 500,
+                y: 0,
+                width: 61,
+                height: 10,
+            },
+            PixelWindow {
+                x: 0,
+                y: 0,
+                width: 0,
+                height: 10,
+            },
+        ] {
+            let error = render_flat_window(&scene, &viewport, &options, bad).unwrap_err();
+            assert!(
+                error.to_string().contains("leaves the 560x560 picture"),
+                "{error}"
+            );
         }
     }
 }

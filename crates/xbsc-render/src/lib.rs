@@ -8,6 +8,7 @@ pub mod compose;
 pub mod diffuse;
 mod error;
 pub mod flat;
+pub mod flat_edit;
 pub mod image;
 pub mod layers;
 pub mod options;

@@ -4,6 +4,7 @@
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::Clamped;
 use xbsc::Scene;
+use xbsc_render::flat::PixelWindow;
 use xbsc_render::{DiffusionProblem, Image, RenderMode, RenderOptions};
 
 use crate::parse;
@@ -28,6 +29,30 @@ fn picture(scene_json: &str, mode_name: &str, scale: f64) -> Result<Image, JsErr
 #[wasm_bindgen]
 pub fn render(scene_json: &str, mode: &str, scale: f64) -> Result<Clamped<Vec<u8>>, JsError> {
     Ok(Clamped(picture(scene_json, mode, scale)?.into_pixels()))
+}
+
+/// The pixels `width × height` at `(x, y)` of the scene's flat picture at `scale` output pixels
+/// per canvas pixel, to the bit (the editor re-renders the part an edit touched): RGBA8,
+/// straight alpha, row-major.
+#[wasm_bindgen(js_name = renderFlatWindow)]
+pub fn render_flat_window(
+    scene_json: &str,
+    scale: f64,
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+) -> Result<Clamped<Vec<u8>>, JsError> {
+    let scene = parse(scene_json)?;
+    let options = RenderOptions::DEFAULT.with_scale(scale);
+    options.check().map_err(render_error)?;
+    let viewport =
+        xbsc_render::Viewport::new(scene.canvas.width, scene.canvas.height, options.size)
+            .map_err(render_error)?;
+    let window = pixel_window(x, y, width, height);
+    let image = xbsc_render::flat::render_flat_window(&scene, &viewport, &options, window)
+        .map_err(render_error)?;
+    Ok(Clamped(image.into_pixels()))
 }
 
 /// The scene rendered in `mode` at one pixel per canvas pixel, as PNG file bytes (what the
@@ -166,4 +191,89 @@ pub fn scene_from_svg(svg: &str) -> Result<String, JsError> {
     Ok(xbsc_render::scene_from_svg(svg)
         .map_err(render_error)?
         .to_json_compact())
+}
+
+/// The flat picture while a few strokes change again and again (the editor's drag of a
+/// point): the strokes below and above them are kept tile by tile
+/// ([`xbsc_render::flat_edit`]), so that each new version costs the changed strokes only.
+/// Free it when the edit is over.
+#[wasm_bindgen]
+pub struct FlatEdit {
+    edit: xbsc_render::flat_edit::FlatEdit,
+    last: PixelWindow,
+}
+
+#[wasm_bindgen]
+impl FlatEdit {
+    /// A session for the strokes of `scene_json` (those that reach the window: the others are
+    /// taken to lay nothing there) over the output pixels `width × height` at `(x, y)`, at
+    /// `scale` output pixels per canvas pixel; the strokes named `changed` will change.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        scene_json: &str,
+        changed: Vec<String>,
+        scale: f64,
+        x: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+    ) -> Result<FlatEdit, JsError> {
+        let window = pixel_window(x, y, width, height);
+        let options = RenderOptions::DEFAULT.with_scale(scale);
+        let edit =
+            xbsc_render::flat_edit::FlatEdit::new(parse(scene_json)?, &changed, &options, window)
+                .map_err(render_error)?;
+        Ok(FlatEdit { edit, last: window })
+    }
+
+    /// Put the new versions of changed strokes in place (`changed_json`: a scene holding them,
+    /// each with its parent) and return the picture of the whole tiles that meet the pixels
+    /// `width × height` at `(x, y)`, which must lie in the session's window: RGBA8, straight
+    /// alpha; where it lies and its size are `x`, `y`, `width` and `height` after the call.
+    pub fn render(
+        &mut self,
+        changed_json: &str,
+        x: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+    ) -> Result<Clamped<Vec<u8>>, JsError> {
+        let changed = parse(changed_json)?;
+        let (out, image) = self
+            .edit
+            .render(changed.strokes, pixel_window(x, y, width, height))
+            .map_err(render_error)?;
+        self.last = out;
+        Ok(Clamped(image.into_pixels()))
+    }
+
+    /// The left column of the last picture (the session's window before the first).
+    #[wasm_bindgen(getter)]
+    pub fn x(&self) -> u32 {
+        self.last.x as u32
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn y(&self) -> u32 {
+        self.last.y as u32
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> u32 {
+        self.last.width as u32
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn height(&self) -> u32 {
+        self.last.height as u32
+    }
+}
+
+fn pixel_window(x: u32, y: u32, width: u32, height: u32) -> PixelWindow {
+    PixelWindow {
+        x: x as usize,
+        y: y as usize,
+        width: width as usize,
+        height: height as usize,
+    }
 }

@@ -142,6 +142,29 @@ export interface FitResult {
   stats: FitStats;
 }
 
+/** A rectangle of whole output pixels. */
+export interface PixelRect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+/**
+ * The flat picture while a few strokes change again and again (the core's `FlatEdit`: what the
+ * strokes below and above them lay is kept tile by tile). Free it when the edit is over.
+ */
+export interface FlatEditView {
+  /** The window it was made for (output pixels). */
+  readonly window: PixelRect;
+  /**
+   * Put the new versions of changed strokes in place and give the picture of the whole tiles
+   * that meet `rect` (which lies in the window): where it lies, and its RGBA pixels.
+   */
+  render(strokes: readonly StrokeDoc[], rect: PixelRect): { rect: PixelRect; pixels: Uint8ClampedArray };
+  free(): void;
+}
+
 export interface Core {
   /** The format's rules (degree range, fewest points per degree, bounds, defaults). */
   formatRules(): FormatRules;
@@ -179,6 +202,14 @@ export interface Core {
   previewStroke(samples: Float64Array, request: FitRequest): StrokeDoc;
   /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;
+  /** The pixels `rect` of the scene's flat picture at one output pixel per canvas pixel, to the bit. */
+  renderFlatWindow(scene: SceneDoc, rect: PixelRect): Picture;
+  /**
+   * A flat edit session at one output pixel per canvas pixel over `window`, for `scene`'s
+   * strokes (those that reach the window; the others are taken to lay nothing there), the
+   * strokes `changed` about to change.
+   */
+  flatEdit(scene: SceneDoc, changed: readonly string[], window: PixelRect): FlatEditView;
   /** A live diffused view at `scale` output pixels per canvas pixel; free it when done. */
   diffusion(scene: SceneDoc, scale: number): DiffusionView;
   svg(scene: SceneDoc): string;

@@ -9,7 +9,7 @@
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import { setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
 import { replacedStrokes } from "../doc/edit";
-import type { Core, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
+import type { Core, FlatEditView, PixelRect, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
@@ -175,6 +175,25 @@ export const wasmCore: Core = {
     // The core rounds each scaled side to the nearest pixel.
     const height = Math.round(scene.canvas.height * scale);
     return { pixels, width: pixels.length / 4 / height, height };
+  },
+
+  renderFlatWindow(scene: SceneDoc, rect: PixelRect): Picture {
+    const pixels = call(() => raw.renderFlatWindow(json(scene), 1, rect.x, rect.y, rect.width, rect.height));
+    return { pixels, width: rect.width, height: rect.height };
+  },
+
+  flatEdit(scene: SceneDoc, changed: readonly string[], window: PixelRect): FlatEditView {
+    // Without the animation: its tracks may name strokes left out.
+    const { animation: _animation, ...still } = scene;
+    const session = call(() => new raw.FlatEdit(json(still), [...changed], 1, window.x, window.y, window.width, window.height));
+    return {
+      window: { ...window },
+      render(strokes, rect) {
+        const pixels = call(() => session.render(json({ ...still, strokes: [...strokes] }), rect.x, rect.y, rect.width, rect.height));
+        return { rect: { x: session.x, y: session.y, width: session.width, height: session.height }, pixels };
+      },
+      free: () => session.free(),
+    };
   },
 
   diffusion(scene: SceneDoc, scale: number): DiffusionView {

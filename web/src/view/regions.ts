@@ -1,21 +1,15 @@
 /**
  * Re-rendering only the part of a picture an edit touched. A flat picture is the strokes painted
  * in order over the background; the pixels of a rectangle depend only on the strokes whose painted
- * region meets it. So the rectangle's pixels are the core's render of a scene holding just those
- * strokes, in the same order, moved so that the rectangle's corner is the origin, on a canvas of
- * the rectangle's size (a whole-pixel move keeps every pixel's sample positions).
+ * region meets it. So the rectangle's pixels are the core's render of that window
+ * (`Core.renderFlatWindow`, the same pixels to the bit) of a scene holding just those strokes, in
+ * the same order.
  */
 import type { SceneDoc, StrokeDoc } from "../doc/scene";
+import type { PixelRect } from "../core/types";
 
 export { replacedStrokes } from "../doc/edit";
-
-/** A rectangle of whole canvas pixels. */
-export interface PixelRect {
-  x: number;
-  y: number;
-  width: number;
-  height: number;
-}
+export type { PixelRect };
 
 export interface Box {
   minX: number;
@@ -46,12 +40,11 @@ export function pixelRect(boxes: readonly Box[], margin: number, width: number, 
 }
 
 /**
- * The scene whose render is `rect` of `scene`'s: the strokes whose box (`boxOf`, null for a
- * stroke that paints nothing) meets the rectangle, each with its whole family of markings and
- * parents (the core paints a marking right after its parent, so a family is kept whole to keep
- * the order), in scene order, moved by −(rect.x, rect.y), on a canvas of the rectangle's size.
+ * The strokes of `scene` whose box (`boxOf`, null for a stroke that paints nothing) meets the
+ * rectangle, each with its whole family of markings and parents (the core paints a marking
+ * right after its parent, so a family is kept whole to keep the order), in scene order.
  */
-export function regionScene(scene: SceneDoc, rect: PixelRect, boxOf: (s: StrokeDoc) => Box | null): SceneDoc {
+export function regionStrokes(scene: SceneDoc, rect: PixelRect, boxOf: (s: StrokeDoc) => Box | null): StrokeDoc[] {
   const meets = (b: Box) => b.maxX >= rect.x && b.minX <= rect.x + rect.width && b.maxY >= rect.y && b.minY <= rect.y + rect.height;
   const byId = new Map(scene.strokes.map((s) => [s.id, s]));
   const rootOf = (s: StrokeDoc): string => {
@@ -70,8 +63,10 @@ export function regionScene(scene: SceneDoc, rect: PixelRect, boxOf: (s: StrokeD
     const b = boxOf(s);
     if (b !== null && meets(b)) roots.add(rootOf(s));
   }
-  const strokes = scene.strokes
-    .filter((s) => roots.has(rootOf(s)))
-    .map((s) => ({ ...s, points: s.points.map((p) => ({ ...p, x: p.x - rect.x, y: p.y - rect.y })) }));
-  return { ...scene, canvas: { ...scene.canvas, width: rect.width, height: rect.height }, strokes };
+  return scene.strokes.filter((s) => roots.has(rootOf(s)));
+}
+
+/** Whether every pixel of `inner` is one of `outer`'s. */
+export function rectContains(outer: PixelRect, inner: PixelRect): boolean {
+  return inner.x >= outer.x && inner.y >= outer.y && inner.x + inner.width <= outer.x + outer.width && inner.y + inner.height <= outer.y + outer.height;
 }

@@ -6,10 +6,10 @@
  */
 import type { Editor, PointAttributes } from "../editor/editor";
 import { sceneJson, type PointDoc, type SceneDoc, type StrokeDoc } from "../doc/scene";
-import type { Core } from "../core/types";
+import type { Core, FlatEditView } from "../core/types";
 import { DiffusionClient, type DiffusionPictureReply } from "./diffusionClient";
 import { GeometryCache } from "./geometryCache";
-import { pixelRect, regionScene, replacedStrokes, type Box } from "./regions";
+import { pixelRect, rectContains, regionStrokes, replacedStrokes, type Box, type PixelRect } from "./regions";
 import { messageOf } from "../util/errors";
 import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
@@ -74,6 +74,11 @@ const PREPARE_REST_MS = 1000;
  * that followed an open by half (they run on the main thread while the worker holds a core).
  */
 const PREPARE_MAX_STROKES = 2500;
+/**
+ * How far, in canvas pixels, the window of a flat edit session reaches beyond the rectangle of
+ * the edit that made it: a drag moves within it without a new session.
+ */
+const FLAT_EDIT_MARGIN = 64;
 
 /** The scale of the flat and diffused previews of `scene`: about `PREVIEW_PIXELS` output pixels. */
 function previewScale(scene: SceneDoc): number {
@@ -116,6 +121,14 @@ export class Stage {
   private flatWorker: Worker | null | undefined = undefined;
   private prepareTimer: ReturnType<typeof setTimeout> | null = null;
   private readonly boxes = new WeakMap<StrokeDoc, Box | null>();
+  /**
+   * While the same strokes change again and again (a drag in the flat view), the core's session
+   * that keeps what the other strokes lay around them: `base` the scene it was made for, `ids`
+   * the strokes it lets change (see `renderFlatRegion`).
+   */
+  private flatEdit: { view: FlatEditView; base: SceneDoc; ids: Set<string> } | null = null;
+  /** The strokes the last flat region render changed (a second edit of the same ones starts a session). */
+  private lastFlatEdit: string[] | null = null;
   private pictureMode: string | null = null;
   private lastRevision = -1;
   private reportedError: Error | null = null;
@@ -404,16 +417,57 @@ export class Stage {
     const rect = pixelRect(boxes, 2, width, height);
     if (rect && rect.width * rect.height > (width * height) / 2) return false;
     if (rect) {
-      this.geometry.prefetch(after, after.strokes);
-      const sub = regionScene(after, rect, (s) => this.boxOf(after, s));
-      const picture = this.core.render(sub, "flat", 1);
       const ctx = this.flatPicture.getContext("2d");
       if (!ctx) return false;
-      ctx.putImageData(new ImageData(new Uint8ClampedArray(picture.pixels), rect.width, rect.height), rect.x, rect.y);
+      this.geometry.prefetch(after, after.strokes);
+      const edit = this.flatEditFor(after, pairs.map(([, b]) => b.id), rect);
+      if (edit) {
+        // The core keeps what the other strokes lay: only the changed ones are painted.
+        const picture = edit.view.render(after.strokes.filter((s) => edit.ids.has(s.id)), rect);
+        const r = picture.rect;
+        ctx.putImageData(new ImageData(new Uint8ClampedArray(picture.pixels), r.width, r.height), r.x, r.y);
+      } else {
+        const strokes = regionStrokes(after, rect, (s) => this.boxOf(after, s));
+        const picture = this.core.renderFlatWindow({ ...after, strokes }, rect);
+        ctx.putImageData(new ImageData(new Uint8ClampedArray(picture.pixels), rect.width, rect.height), rect.x, rect.y);
+      }
     }
     this.flatShown = { scene: after, scale: 1 };
     this.logPicture("flat", 1);
     return true;
+  }
+
+  /**
+   * The flat edit session for an edit of the strokes `ids` into `after` that touches `rect`:
+   * the one kept while the strokes that change are among its own and the rectangle lies in its
+   * window; else, when the same strokes changed in the edit before (a drag's second frame), a
+   * new one over the rectangle and a margin around it; else none (a one-off edit renders its
+   * rectangle alone, which costs less).
+   */
+  private flatEditFor(after: SceneDoc, ids: readonly string[], rect: PixelRect): { view: FlatEditView; base: SceneDoc; ids: Set<string> } | null {
+    const kept = this.flatEdit;
+    if (kept) {
+      const since = replacedStrokes(kept.base, after);
+      if (since && since.every(([a, b]) => kept.ids.has(b.id) && a.parent === b.parent) && rectContains(kept.view.window, rect)) return kept;
+      kept.view.free();
+      this.flatEdit = null;
+    }
+    const last = this.lastFlatEdit;
+    const again = last !== null && last.length === ids.length && last.every((id, i) => id === ids[i]);
+    this.lastFlatEdit = [...ids];
+    if (!again) return null;
+    const { width, height } = after.canvas;
+    const box = { minX: rect.x, minY: rect.y, maxX: rect.x + rect.width, maxY: rect.y + rect.height };
+    const window = pixelRect([box], FLAT_EDIT_MARGIN, width, height);
+    if (!window) return null;
+    const boxOf = (s: StrokeDoc) => this.boxOf(after, s);
+    const strokes = regionStrokes(after, window, boxOf);
+    const present = new Set(strokes.map((s) => s.id));
+    // A changed stroke that reaches none of the window's pixels is not the session's.
+    const own = ids.filter((id) => present.has(id));
+    if (own.length === 0) return null;
+    this.flatEdit = { view: this.core.flatEdit({ ...after, strokes }, own, window), base: after, ids: new Set(own) };
+    return this.flatEdit;
   }
 
   private ensureFlatPicture(): boolean {
