@@ -2,7 +2,8 @@
 // 1,000 and 10,000 random strokes (scripts/random-scene.sh N 1) in Chromium. It prints figures;
 // it asserts only that it could measure them (speed is never a pass/fail test here).
 //   frame time: from the input that changed the view to the frame drawn (stage.frameTimes)
-//   view switch: from the click to the first picture on screen, and to the full-resolution one
+//   view switch: from the click to the first picture on screen, and to the full-resolution one,
+//   and the longest main-thread task meanwhile
 //   Open / Save: from the file's handover (the input's change event) to the drawn scene / from
 //   the click to the download
 //   autosave: the longest main-thread task (PerformanceObserver "longtask") around an edit
@@ -56,6 +57,9 @@ async function openScene(page, file, n) {
   return { first, all, handover: handedOver - started, handedOver };
 }
 
+/** The longest task, as PerformanceObserver sees them: only tasks over 50 ms are reported. */
+const taskText = (ms) => (ms > 0 ? `longest task ${ms.toFixed(0)} ms` : "no main-thread task over 50 ms");
+
 const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms (after playwright's handover of ${t.handover.toFixed(0)} ms)`;
 
 /** Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one. */
@@ -72,7 +76,8 @@ async function switchView(page, label, mode) {
   const first = log.find((p) => p.mode === mode);
   const full = log.find((p) => p.mode === mode && p.scale === 1);
   const settled = (await page.evaluate(() => performance.now())) - t0;
-  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled };
+  await waitFrames(page, 2);
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0) };
 }
 
 /** 30 wheel steps in and out about the canvas centre: the frame times. */
@@ -175,7 +180,7 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
   await shot(ctx, "1000-construction-after-drag");
 
   const flat = await switchView(page, "Flat colours view", "flat");
-  report("switch to flat", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms`);
+  report("switch to flat", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms; ${taskText(flat.longestTask)}`);
   await shot(ctx, "1000-flat");
   report("zoom, flat view", fmt(await zoom(page)));
   await page.keyboard.press("Shift+!");
@@ -185,7 +190,7 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
   const diffused = await switchView(page, "Diffused view", "diffused");
   report(
     "switch to diffused",
-    `first picture ${diffused.first.toFixed(0)} ms (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms, converged ${diffused.settled.toFixed(0)} ms`,
+    `first picture ${diffused.first.toFixed(0)} ms (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms, converged ${diffused.settled.toFixed(0)} ms; ${taskText(diffused.longestTask)}`,
   );
   await shot(ctx, "1000-diffused");
   report("drag a point, diffused view", fmt(await dragPoint(page)));

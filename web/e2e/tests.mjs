@@ -264,7 +264,18 @@ test("flat and diffused views; the diffused view updates while editing", async (
 
 test("drags in the flat view: after two drags and an undo the picture is the core's full render, pixel for pixel", async (ctx) => {
   const { page } = ctx;
+  // Whole flat pictures come from the worker: the page's core renders none of them.
+  await page.evaluate(() => {
+    const { core } = window.xbsc;
+    window.__wholeRenders = 0;
+    window.__render = core.render;
+    core.render = (...args) => (window.__wholeRenders++, window.__render.apply(core, args));
+  });
+  await page.getByLabel("Construction view").check();
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  await waitFrames(page, 2);
   await page.getByLabel("Flat colours view").check();
+  await page.waitForFunction(() => window.xbsc.stage.flatShown?.scene === window.xbsc.editor.visibleScene && window.xbsc.stage.flatShown.scale === 1, null, { timeout: 20_000 });
   await waitFrames(page, 2);
   await page.evaluate(() => window.xbsc.editor.select([window.xbsc.editor.scene.strokes[0].id]));
   await waitFrames(page, 2);
@@ -286,6 +297,9 @@ test("drags in the flat view: after two drags and an undo the picture is the cor
     assert.ok(await page.evaluate(() => window.xbsc.stage.flatEdit !== null), "a flat edit session was made");
   }
   await page.keyboard.press("Control+z");
+  await page.waitForFunction(() => window.xbsc.stage.flatShown?.scene === window.xbsc.editor.visibleScene && window.xbsc.stage.flatShown.scale === 1, null, { timeout: 20_000 });
+  assert.equal(await page.evaluate(() => window.__wholeRenders), 0, "whole flat renders on the page's thread");
+  await page.evaluate(() => (window.xbsc.core.render = window.__render));
   const compare = () =>
     page.evaluate(() => {
       const { stage, core, editor } = window.xbsc;

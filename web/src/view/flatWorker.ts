@@ -1,8 +1,9 @@
 /**
- * The flat picture made off the main thread, ahead of a switch to the flat view: while the
- * construction view rests, the stage sends the scene here (`Stage.prepareFlat`), and a switch
- * then shows this preview at once instead of waiting on the core's render (a few hundred ms
- * for a thousand strokes). The same core, loaded a second time in this worker.
+ * Whole flat pictures, made off the main thread: the stage sends every render of the whole
+ * scene here (a preview ahead of a switch while the construction view rests, `Stage.prepareFlat`;
+ * on a switch the preview and then the full resolution; after an edit no region render can
+ * follow), so that the page never waits on the core's render (a few hundred ms for a thousand
+ * strokes). The same core, loaded a second time in this worker.
  */
 import { loadCore } from "../core/wasm";
 import type { SceneDoc } from "../doc/scene";

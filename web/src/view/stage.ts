@@ -109,14 +109,17 @@ export class Stage {
   /** The flat picture, and the scene and scale it shows (kept across view switches). */
   private readonly flatPicture: HTMLCanvasElement;
   private flatShown: { scene: SceneDoc; scale: number } | null = null;
-  /** The flat preview the worker makes ahead of a switch (see `prepareFlat`); null: none asked. */
-  private flatAhead: {
-    id: number;
-    scene: SceneDoc;
-    scale: number;
-    picture: { pixels: Uint8ClampedArray; width: number; height: number } | null;
-    failed: boolean;
-  } | null = null;
+  /**
+   * Whole flat pictures come from the worker (`flatWorker.ts`), so that no render of the whole
+   * scene blocks the page: the job in flight, the jobs to send after it (the latest scene's
+   * only), and the last picture it made, until it goes on screen.
+   */
+  private flatJob: { id: number; scene: SceneDoc; scale: number } | null = null;
+  private flatQueue: Array<{ scene: SceneDoc; scale: number }> = [];
+  private flatReady: { scene: SceneDoc; scale: number; pixels: Uint8ClampedArray; width: number; height: number } | null = null;
+  /** The scene whose whole render failed (reported once; not asked again). */
+  private flatFailed: SceneDoc | null = null;
+  private flatJobs = 0;
   /** undefined: not started yet; null: no worker (none in this browser, or it failed). */
   private flatWorker: Worker | null | undefined = undefined;
   private prepareTimer: ReturnType<typeof setTimeout> | null = null;
@@ -219,9 +222,8 @@ export class Stage {
    * for more than `PREPARE_MAX_STROKES` strokes.
    */
   private prepareFlat(scene: SceneDoc): void {
-    const ahead = this.flatAhead;
-    if (this.flatShown?.scene === scene || ahead?.scene === scene) return;
-    if (ahead && !ahead.picture && !ahead.failed) return; // the worker is busy: asked again when done
+    if (this.flatShown?.scene === scene || this.flatReady?.scene === scene || this.flatJob?.scene === scene) return;
+    if (this.flatJob) return; // the worker is busy: asked again when done
     if (!this.linesComplete || scene.strokes.length > PREPARE_MAX_STROKES) return; // drawn again until the lines are
     const rest = PREPARE_REST_MS - (performance.now() - this.lastChange);
     if (this.editor.inGesture || rest > 0) {
@@ -233,10 +235,34 @@ export class Stage {
       }
       return;
     }
+    this.requestFlat(scene, [previewScale(scene)]);
+  }
+
+  /**
+   * Ask the worker for `scene`'s whole flat picture at each of `scales` in turn (a preview
+   * first, then the full resolution): one job at a time, and only the latest scene's wait. False
+   * when there is no worker (then the caller renders on this thread).
+   */
+  private requestFlat(scene: SceneDoc, scales: number[]): boolean {
     const worker = this.flatWorkerOf();
-    if (!worker) return;
-    const job: FlatJob = { id: (ahead?.id ?? 0) + 1, sceneJson: sceneJson(scene), scale: previewScale(scene) };
-    this.flatAhead = { id: job.id, scene, scale: job.scale, picture: null, failed: false };
+    if (!worker) return false;
+    if (this.flatFailed === scene) return true;
+    const job = this.flatJob;
+    const asked = (scale: number) => (job?.scene === scene && job.scale === scale) || this.flatQueue.some((q) => q.scene === scene && q.scale === scale);
+    const fresh = scales.filter((scale) => !asked(scale));
+    if (fresh.length === 0) return true;
+    this.flatQueue = [...this.flatQueue.filter((q) => q.scene === scene), ...fresh.map((scale) => ({ scene, scale }))];
+    this.sendFlat();
+    return true;
+  }
+
+  private sendFlat(): void {
+    const worker = this.flatWorker;
+    if (this.flatJob || !worker) return;
+    const next = this.flatQueue.shift();
+    if (!next) return;
+    const job: FlatJob = { id: ++this.flatJobs, sceneJson: sceneJson(next.scene), scale: next.scale };
+    this.flatJob = { id: job.id, scene: next.scene, scale: next.scale };
     worker.postMessage(job);
   }
 
@@ -245,10 +271,17 @@ export class Stage {
     try {
       const worker = new Worker(new URL("./flatWorker.ts", import.meta.url), { type: "module" });
       worker.onmessage = (e: MessageEvent<FlatDone>) => {
-        const ahead = this.flatAhead;
-        if (!ahead || ahead.id !== e.data.id) return; // for a scene since replaced
-        if ("error" in e.data) ahead.failed = true; // the main thread's render reports it
-        else ahead.picture = { pixels: e.data.pixels, width: e.data.width, height: e.data.height };
+        const job = this.flatJob;
+        if (!job || job.id !== e.data.id) return;
+        this.flatJob = null;
+        if ("error" in e.data) {
+          this.flatFailed = job.scene;
+          this.flatQueue = this.flatQueue.filter((q) => q.scene !== job.scene);
+          this.onError(e.data.error);
+        } else {
+          this.flatReady = { scene: job.scene, scale: job.scale, pixels: e.data.pixels, width: e.data.width, height: e.data.height };
+        }
+        this.sendFlat();
         // The flat view shows it; the construction view may have a newer scene to send.
         this.invalidate();
       };
@@ -256,7 +289,8 @@ export class Stage {
         // Without the worker the flat view renders on the main thread, as it always can.
         this.flatWorker?.terminate();
         this.flatWorker = null;
-        if (this.flatAhead) this.flatAhead.failed = true;
+        this.flatJob = null;
+        this.flatQueue = [];
         this.invalidate();
       };
       this.flatWorker = worker;
@@ -470,32 +504,44 @@ export class Stage {
     return this.flatEdit;
   }
 
+  /**
+   * The flat picture of the current scene, or the nearest one there is: a picture the worker
+   * finished goes on screen, an edit of some strokes re-renders only the pixels they touch, and
+   * anything else asks the worker for the whole picture (a preview first on a switch to the
+   * view), showing the last picture meanwhile. Only without a worker does this thread render the
+   * whole scene. False while there is no picture at all yet.
+   */
   private ensureFlatPicture(): boolean {
     const editor = this.editor;
     const scene = editor.visibleScene;
-    const shown = this.flatShown;
-    if (shown && shown.scene === scene && (shown.scale === 1 || shown.scale === this.pictureScale())) {
-      if (shown.scale === 1 && this.previewing === "flat") this.previewing = null;
-      return true;
-    }
-    const ahead = this.flatAhead;
-    if (this.previewing === "flat" && ahead?.scene === scene && !ahead.failed) {
-      // The worker's preview: on screen once it comes (the canvas stays empty until then), the
-      // full-resolution picture on the next frame.
-      if (!ahead.picture) return false;
-      this.putPicture(ahead.picture.pixels, ahead.picture.width, ahead.picture.height, this.flatPicture);
-      this.flatShown = { scene, scale: ahead.scale };
-      this.logPicture("flat", ahead.scale);
-      this.pictureMode = "flat";
-      this.previewing = null;
-      this.invalidate();
-      return true;
+    let shown = this.flatShown;
+    const ready = this.flatReady;
+    if (ready) {
+      this.flatReady = null;
+      // Unless the picture on screen is the current scene's at full resolution already.
+      if (!(shown && shown.scene === scene && shown.scale === 1) && !(shown && shown.scale === 1 && ready.scale < 1)) {
+        this.putPicture(ready.pixels, ready.width, ready.height, this.flatPicture);
+        shown = this.flatShown = { scene: ready.scene, scale: ready.scale };
+        this.logPicture("flat", ready.scale);
+      }
     }
     try {
+      if (shown && shown.scene === scene && (shown.scale === 1 || shown.scale === this.pictureScale())) {
+        if (shown.scale === 1 && this.previewing === "flat") this.previewing = null;
+        else if (shown.scale < 1) this.requestFlat(scene, [1]);
+        this.pictureMode = "flat";
+        return true;
+      }
       if (shown && shown.scale === 1 && this.renderFlatRegion(shown.scene, scene)) {
         this.pictureMode = "flat";
         if (this.previewing === "flat") this.previewing = null;
         return true;
+      }
+      // A switch shows a preview first, unless some picture of this scene is on screen already.
+      const preview = this.previewing === "flat" && shown?.scene !== scene ? [previewScale(scene)] : [];
+      if (this.requestFlat(scene, [...preview.filter((p) => p < 1), 1])) {
+        if (shown) this.pictureMode = "flat";
+        return shown !== null;
       }
       const scale = this.pictureScale();
       const picture = this.core.render(scene, "flat", scale);
