@@ -51,9 +51,16 @@ describe("the diffused view's solver", () => {
       try {
         const scene = example(name);
         const preview = Math.sqrt((240 * 240) / (scene.canvas.width * scene.canvas.height));
-        const first = solver.solve(scene, 1);
+        // Cold: the picture after the first iteration is shown while the solve goes on: full
+        // size, not converged, and already close to the converged one.
+        const early: DiffusionPicture[] = [];
+        const first = solver.solve(scene, 1, (p) => early.push(p));
         expect(first.converged).toBe(true);
         expect([first.width, first.height]).toEqual([scene.canvas.width, scene.canvas.height]);
+        expect(early.length).toBe(1);
+        expect([early[0]!.width, early[0]!.height, early[0]!.converged]).toEqual([first.width, first.height, false]);
+        // (2/255 at most on the eye, 1/255 on the apple.)
+        expect(largestDifference(early[0]!.pixels, first.pixels)).toBeLessThanOrEqual(8);
         // The first drag: previews while it moves, the full resolution once it ends.
         const steps = [dragged(scene, 0, 6, -4), dragged(scene, 0, 12, -8), dragged(scene, 0, 20, -12)];
         for (const step of steps) {
@@ -62,17 +69,13 @@ describe("the diffused view's solver", () => {
           expect([p.width, p.height]).toEqual([Math.round(scene.canvas.width * preview), Math.round(scene.canvas.height * preview)]);
         }
         const once = steps[2]!;
-        const early: DiffusionPicture[] = [];
-        const afterFirst = solver.solve(once, 1, (p) => early.push(p));
+        // Warm: the converged picture alone.
+        const warmEarly: DiffusionPicture[] = [];
+        const afterFirst = solver.solve(once, 1, (p) => warmEarly.push(p));
         expect(afterFirst.converged).toBe(true);
+        expect(warmEarly.length).toBe(0);
         const reference = cold(once);
         expect(largestDifference(afterFirst.pixels, reference)).toBeLessThanOrEqual(1);
-        // The picture after the first iteration, shown while the solve goes on: full size, not
-        // converged, and already close to the converged one.
-        expect(early.length).toBe(1);
-        expect([early[0]!.width, early[0]!.height, early[0]!.converged]).toEqual([first.width, first.height, false]);
-        // (16/255 at most on the eye, 1/255 on the apple.)
-        expect(largestDifference(early[0]!.pixels, reference)).toBeLessThanOrEqual(24);
         // The picture did change where the drag went.
         expect(largestDifference(afterFirst.pixels, first.pixels)).toBeGreaterThan(16);
         // A second drag, of another stroke, from there.
@@ -90,6 +93,34 @@ describe("the diffused view's solver", () => {
       }
     });
   }
+
+  it("a scene solved ahead (the worker's preparation) is solved when it is asked for, at both scales", () => {
+    const solver = new DiffusionSolver(core);
+    try {
+      const scene = example("apple");
+      const preview = Math.sqrt((240 * 240) / (scene.canvas.width * scene.canvas.height));
+      for (const scale of [preview, 1]) {
+        const run = solver.start(scene, scale);
+        expect(run.warm).toBe(false);
+        expect(run.advance() || run.settle()).toBe(true);
+      }
+      // The switch: each scale's first picture is the converged one, of a session already warm.
+      for (const scale of [preview, 1]) {
+        const run = solver.start(structuredClone(scene), scale);
+        expect(run.warm).toBe(true);
+        const picture = run.first();
+        expect(picture.converged).toBe(true);
+        expect(largestDifference(picture.pixels, core.render(scene, "diffuse", scale).pixels)).toBeLessThanOrEqual(1);
+      }
+      // An edit after the preparation is solved from there.
+      const edited = dragged(scene, 0, 10, -6);
+      const after = solver.solve(edited, 1);
+      expect(after.converged).toBe(true);
+      expect(largestDifference(after.pixels, cold(edited))).toBeLessThanOrEqual(1);
+    } finally {
+      solver.free();
+    }
+  });
 
   it("a new canvas size starts a session of that size; a scene that cannot be solved throws and the next one solves", () => {
     const solver = new DiffusionSolver(core);

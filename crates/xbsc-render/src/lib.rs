@@ -28,6 +28,8 @@ pub use image::Image;
 pub use options::{OutputSize, RenderMode, RenderOptions, Viewport};
 pub use svg_read::scene_from_svg;
 pub use svg_write::{export_animated_svg, export_svg, export_svg_with_image};
+/// What [`DiffusionSession::solve`] and [`DiffusionProblem::solve`] return.
+pub use xbsc_diffuse::Solution;
 
 use xbsc::Scene;
 

@@ -56,6 +56,9 @@ pub struct DiffusionSession {
     options: RenderOptions,
     /// Built on the first step after a change: the constraints of the current scene.
     problem: Option<DiffusionProblem>,
+    /// The last step's solution (`None` inside: nothing was fixed), `None` before the first.
+    solution: Option<Option<xbsc_render::Solution>>,
+    /// Its picture, composed on the first [`DiffusionSession::pixels`] after the step.
     image: Option<Image>,
     converged: bool,
 }
@@ -77,25 +80,32 @@ impl DiffusionSession {
             scene,
             options,
             problem: None,
+            solution: None,
             image: None,
             converged: false,
         })
     }
 
     /// Replace the scene. The next step solves its problem warm-started from the current
-    /// solution (a new canvas size starts cold).
+    /// solution (a new canvas size starts cold). The scene it has already (a switch back to
+    /// the view, or a solve made ahead of one) keeps its problem, solution and picture.
     pub fn update(&mut self, scene_json: &str) -> Result<(), JsError> {
-        self.scene = parse(scene_json)?;
+        let scene = parse(scene_json)?;
+        if scene == self.scene {
+            return Ok(());
+        }
+        self.scene = scene;
         self.problem = None;
         self.converged = false;
         Ok(())
     }
 
     /// Run at most `max_iterations` iterations of the solver (at least one; each a
-    /// conjugate-gradient step preconditioned by one multigrid W-cycle) and compose the
-    /// picture; true once the solver has reached its tolerance for the current scene.
+    /// conjugate-gradient step preconditioned by one multigrid W-cycle); true once the solver
+    /// has reached its tolerance for the current scene. The picture is composed by the next
+    /// [`DiffusionSession::pixels`].
     pub fn step(&mut self, max_iterations: u32) -> Result<bool, JsError> {
-        if self.converged && self.image.is_some() {
+        if self.converged && self.solution.is_some() {
             return Ok(true);
         }
         let options = self.options;
@@ -120,13 +130,19 @@ impl DiffusionSession {
             .solve(problem, &step_options)
             .map_err(render_error)?;
         self.converged = solution.as_ref().is_none_or(|s| s.stats.converged);
-        self.image = Some(problem.compose(solution.as_ref()).map_err(render_error)?);
+        self.solution = Some(solution);
+        self.image = None;
         Ok(self.converged)
     }
 
-    /// The current picture, RGBA8 `width × height × 4` (the background alone before the first
-    /// step).
-    pub fn pixels(&self) -> Result<Clamped<Vec<u8>>, JsError> {
+    /// The picture of the last step, RGBA8 `width × height × 4` (the background alone before
+    /// the first step).
+    pub fn pixels(&mut self) -> Result<Clamped<Vec<u8>>, JsError> {
+        if self.image.is_none() {
+            if let (Some(problem), Some(solution)) = (&self.problem, &self.solution) {
+                self.image = Some(problem.compose(solution.as_ref()).map_err(render_error)?);
+            }
+        }
         match &self.image {
             Some(image) => Ok(Clamped(image.pixels().to_vec())),
             None => {

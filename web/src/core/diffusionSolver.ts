@@ -52,21 +52,26 @@ export class DiffusionSolver {
       view = undefined;
       this.views.delete(role);
     }
+    const warm = view !== undefined;
     if (view) {
       view.update(scene);
     } else {
       view = this.core.diffusion(scene, scale);
       this.views.set(role, view);
     }
-    return new DiffusionRun(view, scale);
+    return new DiffusionRun(view, scale, warm);
   }
 
   /**
    * The whole solve of `scene` at `scale` (see `start`); `progress` gets the first picture when
-   * it has not converged.
+   * the solve starts cold and that picture has not converged. A warm solve (the session had
+   * solved a scene of this size before: an edit) goes to its end at once: it re-solves only
+   * what changed, from the last solution, and a picture after its first iteration would cost
+   * it a restart (the solver's hierarchy built again) and a picture more.
    */
   solve(scene: SceneDoc, scale: number, progress: (picture: DiffusionPicture) => void = () => {}): DiffusionPicture {
     const run = this.start(scene, scale);
+    if (run.warm) return run.rest();
     const first = run.first();
     if (first.converged) return first;
     progress(first);
@@ -85,6 +90,8 @@ export class DiffusionRun {
   constructor(
     private readonly view: DiffusionView,
     private readonly scale: number,
+    /** Whether the session had solved a scene of this size before (see `DiffusionSolver.solve`). */
+    readonly warm: boolean,
   ) {}
 
   first(): DiffusionPicture {
@@ -92,9 +99,21 @@ export class DiffusionRun {
   }
 
   rest(): DiffusionPicture {
+    return this.picture(this.settle());
+  }
+
+  /**
+   * `first` and `rest` without their pictures, for a solve made ahead of its showing (the
+   * worker's `prepare`): the problem built and one iteration; whether it converged.
+   */
+  advance(): boolean {
+    return this.view.iterate(FIRST_ITERATIONS);
+  }
+
+  settle(): boolean {
     let converged = false;
     for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = this.view.iterate(ITERATIONS_PER_CALL);
-    return this.picture(converged);
+    return converged;
   }
 
   private picture(converged: boolean): DiffusionPicture {

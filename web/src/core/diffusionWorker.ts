@@ -1,17 +1,28 @@
 /**
  * The diffused view's solver off the page's thread: a Web Worker with its own instance of the
- * core, answering `solve` requests with pictures (`DiffusionSolver`): the picture after the
- * first iteration, then, unless a newer request has come in meanwhile, the converged one (a
- * preview gets the first alone: the full resolution follows it once the pointer rests). Only
- * the newest request waiting is solved; the ones it replaced get no answer. So while the user
- * drags, each new scene shows after one iteration, and once the pointer rests the solve of the
- * last one runs to its end.
+ * core, answering `solve` requests with pictures (`DiffusionSolver`). A cold solve sends the
+ * picture after its first iteration, then, unless a newer request has come in meanwhile, the
+ * converged one; a warm one (an edit re-solved from the last solution) sends the converged
+ * picture alone; a preview gets its first picture alone (the full resolution follows it once
+ * the pointer rests). A request with a `preview` scale (the switch to the view) sends that
+ * preview's first picture before the full resolution. Only the newest request waiting is
+ * solved; the ones it replaced get no answer. So while the user drags, each new scene shows
+ * after one iteration, and once the pointer rests the solve of the last one runs to its end.
+ *
+ * While the page shows another view it sends `prepare` once the drawing rests: the worker then
+ * solves the scene at the preview scale and at full resolution, without pictures, whenever no
+ * request waits (between its parts, a request comes first and the rest of the preparation is
+ * left), so that a switch to the view finds both solved: its pictures need only be composed.
  */
 import { loadCore } from "./wasm";
 import { DiffusionSolver, type DiffusionPicture } from "./diffusionSolver";
 import type { SceneDoc } from "../doc/scene";
 
-export type DiffusionRequest = { type: "solve"; id: number; scene: SceneDoc; scale: number } | { type: "free" };
+export type DiffusionRequest =
+  /** `preview`: a scale below `scale` whose first picture is sent first. */
+  | { type: "solve"; id: number; scene: SceneDoc; scale: number; preview?: number }
+  /** Solve `scene` at `preview` and at full resolution ahead of a switch to the view. */
+  | { type: "prepare"; scene: SceneDoc; preview: number };
 
 export type DiffusionReply =
   /** `final`: the last picture of request `id` (converged, or given up). */
@@ -21,6 +32,7 @@ export type DiffusionReply =
   | { type: "error"; id: number; message: string };
 
 type Solve = Extract<DiffusionRequest, { type: "solve" }>;
+type Prepare = Extract<DiffusionRequest, { type: "prepare" }>;
 
 const solver = loadCore().then((core) => {
   const s = new DiffusionSolver(core);
@@ -55,21 +67,16 @@ function warmUp(s: DiffusionSolver): void {
     s.free();
   }
 }
-/** The newest request not yet started; a `free` bumps the generation, which ends a solve. */
+/** The newest request not yet started. */
 let waiting: Solve | null = null;
-let generation = 0;
+/** The newest preparation not yet started (done when no request waits). */
+let ahead: Prepare | null = null;
 let pumping = false;
 
 self.onmessage = (event: MessageEvent<DiffusionRequest>) => {
   const request = event.data;
-  if (request.type === "free") {
-    waiting = null;
-    generation++;
-    // Between two parts of a solve at most (messages come in while this thread yields).
-    void solver.then((s) => s.free(), () => {});
-    return;
-  }
-  waiting = request;
+  if (request.type === "prepare") ahead = request;
+  else waiting = request;
   void pump();
 };
 
@@ -97,10 +104,16 @@ async function pump(): Promise<void> {
       waiting = null;
       return;
     }
-    while (waiting) {
-      const request = waiting;
-      waiting = null;
-      await solve(s, request);
+    while (waiting || ahead) {
+      if (waiting) {
+        const request = waiting;
+        waiting = null;
+        await solve(s, request);
+      } else if (ahead) {
+        const request = ahead;
+        ahead = null;
+        await prepare(s, request);
+      }
       await yieldToMessages();
     }
   } finally {
@@ -110,29 +123,65 @@ async function pump(): Promise<void> {
 
 async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
   const started = performance.now();
-  const at = generation;
   // With the time the worker spent on the request so far (for the e2e measurement).
   const send = (picture: DiffusionPicture, final: boolean) =>
     reply({ type: "picture", id: request.id, final, solveMs: performance.now() - started, ...picture }, [picture.pixels.buffer as ArrayBuffer]);
+  /** After a picture: whether to leave the request (a newer one waits). */
+  const superseded = async (): Promise<boolean> => {
+    await yieldToMessages();
+    if (!waiting) return false;
+    reply({ type: "dropped", id: request.id });
+    return true;
+  };
   try {
+    if (request.preview !== undefined && request.preview < request.scale) {
+      send(s.start(request.scene, request.preview).first(), false);
+      if (await superseded()) return;
+    }
     const run = s.start(request.scene, request.scale);
+    if (run.warm) {
+      // A warm solve re-solves only what changed: its converged picture comes about as soon
+      // as a first one would (see `DiffusionSolver.solve`). A preview is asked for while the
+      // user drags, and the full resolution follows once the pointer rests: its first picture
+      // is all it needs, and the worker is free for the next.
+      send(request.scale < 1 ? run.first() : run.rest(), true);
+      return;
+    }
     const first = run.first();
-    // A preview is asked for while the user drags, and the full resolution follows once the
-    // pointer rests: its first picture is all it needs, and the worker is free for the next.
     const done = first.converged || request.scale < 1;
     send(first, done);
     if (done) return;
-    await yieldToMessages();
-    if (generation !== at) return;
-    if (waiting) {
-      reply({ type: "dropped", id: request.id });
-      return;
-    }
+    if (await superseded()) return;
     send(run.rest(), true);
   } catch (e) {
     // A failed solve may leave a session half-updated: the next request starts afresh.
     s.free();
     reply({ type: "error", id: request.id, message: e instanceof Error ? e.message : String(e) });
+  }
+}
+
+/**
+ * Solve `request.scene` at the preview scale, then at full resolution, each to its end, with a
+ * yield to the messages between parts: a request that came in meanwhile, or a newer
+ * preparation, leaves the rest (the sessions keep what was done, and the next solve goes on
+ * from it). Errors are dropped: the request that shows the scene reports them.
+ */
+async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
+  const left = async (): Promise<boolean> => {
+    await yieldToMessages();
+    return waiting !== null || ahead !== null;
+  };
+  try {
+    for (const scale of new Set([request.preview, 1])) {
+      const run = s.start(request.scene, scale);
+      if (!run.advance()) {
+        if (await left()) return;
+        run.settle();
+      }
+      if (await left()) return;
+    }
+  } catch {
+    s.free();
   }
 }
 

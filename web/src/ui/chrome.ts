@@ -27,7 +27,7 @@ export function mountChrome(editor: Editor, stage: Stage, fit: () => void): void
   redo.addEventListener("click", () => editor.redo());
   for (const radio of views) radio.addEventListener("change", () => radio.checked && editor.setView(radio.value as ViewMode));
   editor.subscribe(() => {
-    if (editor.view !== "diffused") stage.releaseDiffusion();
+    if (editor.view !== "diffused") stage.leaveDiffusion();
   });
   allHandles.addEventListener("change", () => editor.setAllHandles(allHandles.checked));
   byId("fit").addEventListener("click", fit);

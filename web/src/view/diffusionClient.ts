@@ -14,8 +14,6 @@ export class DiffusionClient<T> {
   private nextId = 1;
   /** The requests that may still be answered, by id. */
   private readonly asked = new Map<number, { scene: SceneDoc; note: T }>();
-  /** Whether the worker may hold sessions (`release` frees them). */
-  private holding = false;
   onPicture: (picture: DiffusionPictureReply, scene: SceneDoc, note: T) => void = () => {};
   onError: (message: string) => void = () => {};
 
@@ -25,20 +23,27 @@ export class DiffusionClient<T> {
     this.worker.onerror = (event) => this.onError(`The diffusion solver's worker failed: ${event.message}`);
   }
 
-  /** Ask for the picture of `scene` at `scale`; it replaces every earlier request not yet started. */
-  request(scene: SceneDoc, scale: number, note: T): void {
+  /**
+   * Ask for the picture of `scene` at `scale`, after a first picture at `preview` when given; it
+   * replaces every earlier request not yet started.
+   */
+  request(scene: SceneDoc, scale: number, note: T, preview?: number): void {
     const id = this.nextId++;
     this.asked.set(id, { scene, note });
-    this.holding = true;
-    this.post({ type: "solve", id, scene, scale });
+    this.post({ type: "solve", id, scene, scale, ...(preview === undefined ? {} : { preview }) });
   }
 
-  /** Forget every request (their answers are dropped) and free the worker's sessions. */
-  release(): void {
-    if (!this.holding) return;
-    this.holding = false;
+  /**
+   * Have the worker solve `scene` at `preview` and at full resolution while no request waits, so
+   * that a later request for it is answered at once (no picture comes back for this).
+   */
+  prepare(scene: SceneDoc, preview: number): void {
+    this.post({ type: "prepare", scene, preview });
+  }
+
+  /** Forget every request: their answers are dropped (the worker keeps its sessions, warm). */
+  forget(): void {
     this.asked.clear();
-    this.post({ type: "free" });
   }
 
   private received(reply: DiffusionReply): void {

@@ -131,6 +131,8 @@ export class Stage {
   /** The last diffused picture asked for, and the one on screen (with whether it converged). */
   private diffusionAsked: { scene: SceneDoc; scale: number } | null = null;
   private diffusionShown: { scene: SceneDoc; scale: number; converged: boolean } | null = null;
+  /** The scene last sent to the worker to solve ahead of a switch (see `prepareDiffusion`). */
+  private diffusionPrepared: SceneDoc | null = null;
   /** The view last drawn, and the view whose first picture is still a preview (see `pictureScale`). */
   private lastView: string | null = null;
   private previewing: string | null = null;
@@ -210,21 +212,42 @@ export class Stage {
     if (this.flatShown?.scene === scene || ahead?.scene === scene) return;
     if (ahead && !ahead.picture && !ahead.failed) return; // the worker is busy: asked again when done
     if (!this.linesComplete || scene.strokes.length > PREPARE_MAX_STROKES) return; // drawn again until the lines are
-    const rest = PREPARE_REST_MS - (performance.now() - this.lastChange);
-    if (this.editor.inGesture || rest > 0) {
-      if (!this.prepareTimer) {
-        this.prepareTimer = setTimeout(() => {
-          this.prepareTimer = null;
-          this.invalidate();
-        }, Math.max(rest, SETTLE_MS) + 10);
-      }
-      return;
-    }
+    if (!this.rested()) return;
     const worker = this.flatWorkerOf();
     if (!worker) return;
     const job: FlatJob = { id: (ahead?.id ?? 0) + 1, sceneJson: sceneJson(scene), scale: previewScale(scene) };
     this.flatAhead = { id: job.id, scene, scale: job.scale, picture: null, failed: false };
     worker.postMessage(job);
+  }
+
+  /**
+   * Whether the drawing has rested `PREPARE_REST_MS` (no gesture, no change); if not, the stage
+   * is drawn again once it may have.
+   */
+  private rested(): boolean {
+    const rest = PREPARE_REST_MS - (performance.now() - this.lastChange);
+    if (!this.editor.inGesture && rest <= 0) return true;
+    if (!this.prepareTimer) {
+      this.prepareTimer = setTimeout(() => {
+        this.prepareTimer = null;
+        this.invalidate();
+      }, Math.max(rest, SETTLE_MS) + 10);
+    }
+    return false;
+  }
+
+  /**
+   * While the construction or the flat view rests, the diffusion worker solves the scene at the
+   * preview scale and at full resolution (see `diffusionWorker.ts`), so that a switch to the
+   * diffused view shows a picture in its first frames: a cold solve of a thousand strokes
+   * rasterises every stroke first, a few hundred ms. The same conditions as `prepareFlat`.
+   */
+  private prepareDiffusion(scene: SceneDoc): void {
+    if (this.diffusionPrepared === scene) return;
+    if (!this.linesComplete || scene.strokes.length > PREPARE_MAX_STROKES) return;
+    if (!this.rested()) return;
+    this.diffusionPrepared = scene;
+    this.diffusion.prepare(scene, previewScale(scene));
   }
 
   private flatWorkerOf(): Worker | null {
@@ -306,11 +329,12 @@ export class Stage {
     const scene = this.editor.visibleScene;
     let scale = this.pictureScale();
     const note = { revision: this.editor.revision, changedAt: this.lastChange };
+    let preview: number | undefined;
     if (this.previewing === "diffused") {
-      // The switch to the view: the preview first and the full resolution right behind it (the
-      // worker leaves the preview after its first picture for the newer request).
+      // The switch to the view: the preview's first picture, then the full resolution, in one
+      // request (prepared ahead, both are solved already: see `prepareDiffusion`).
       this.previewing = null;
-      if (scale < 1) this.diffusion.request(scene, scale, note);
+      if (scale < 1) preview = scale;
       scale = 1;
     }
     const asked = this.diffusionAsked;
@@ -319,7 +343,7 @@ export class Stage {
     // A converged full-resolution picture of this scene needs no preview.
     if (shown && shown.scene === scene && shown.scale === 1 && shown.converged) return;
     this.diffusionAsked = { scene, scale };
-    this.diffusion.request(scene, scale, note);
+    this.diffusion.request(scene, scale, note, preview);
   }
 
   /** A picture from the solver: on screen it goes, and the full resolution follows a preview. */
@@ -337,9 +361,13 @@ export class Stage {
     this.invalidate();
   }
 
-  /** Drop the solver's sessions (their memory is the canvas size times a few floats). */
-  releaseDiffusion(): void {
-    this.diffusion.release();
+  /**
+   * The diffused view is left: its pictures still to come are dropped. The worker keeps its
+   * sessions (a few floats a pixel, and each stroke's rasters), warm for the preparation of the
+   * next switch and for the switch itself.
+   */
+  leaveDiffusion(): void {
+    this.diffusion.forget();
     this.diffusionAsked = null;
     this.diffusionShown = null;
   }
@@ -500,6 +528,7 @@ export class Stage {
     // the others are one merged path per colour, drawn into a bitmap layer that is redrawn
     // only when one of them changes, or once the camera rests after a zoom or a pan beyond the
     // layer's margin. Each stroke's paths are built once per record (records are immutable).
+    if (view !== "diffused") this.prepareDiffusion(scene);
     if (view === "construction") {
       this.prepareFlat(scene);
       const active = this.activeStrokes();
