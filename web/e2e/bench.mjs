@@ -72,8 +72,11 @@ async function switchView(page, label, mode) {
   const first = log.find((p) => p.mode === mode);
   const full = log.find((p) => p.mode === mode && p.scale === 1);
   const settled = (await page.evaluate(() => performance.now())) - t0;
-  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled };
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, firstSolveMs: first.solveMs, fullSolveMs: full.solveMs };
 }
+
+/** The worker's own time on a picture (from its request's arrival), where it reports one. */
+const worker = (ms) => (ms === undefined ? "" : ` (the worker's ${ms.toFixed(0)} ms)`);
 
 /** 30 wheel steps in and out about the canvas centre: the frame times. */
 async function zoom(page) {
@@ -185,7 +188,7 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
   const diffused = await switchView(page, "Diffused view", "diffused");
   report(
     "switch to diffused",
-    `first picture ${diffused.first.toFixed(0)} ms (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms, converged ${diffused.settled.toFixed(0)} ms`,
+    `first picture ${diffused.first.toFixed(0)} ms${worker(diffused.firstSolveMs)} (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms${worker(diffused.fullSolveMs)}, converged ${diffused.settled.toFixed(0)} ms`,
   );
   await shot(ctx, "1000-diffused");
   report("drag a point, diffused view", fmt(await dragPoint(page)));

@@ -116,6 +116,11 @@ export class DiffusionRun {
     return converged;
   }
 
+  /** Compose the picture now (the core keeps it for the next `first` or `rest` of this scene). */
+  compose(): void {
+    this.view.pixels();
+  }
+
   private picture(converged: boolean): DiffusionPicture {
     const { view } = this;
     return { pixels: view.pixels(), width: view.width, height: view.height, scale: this.scale, converged };

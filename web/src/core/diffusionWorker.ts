@@ -178,6 +178,7 @@ async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
         if (await left()) return;
         run.settle();
       }
+      run.compose();
       if (await left()) return;
     }
   } catch {

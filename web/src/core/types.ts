@@ -88,15 +88,18 @@ export interface Picture {
 }
 
 export interface DiffusionView {
-  /** Replace the scene; the solver keeps its current image as the starting guess. */
+  /**
+   * Replace the scene; the solver keeps its current image as the starting guess. The scene it
+   * has already keeps its solve and picture.
+   */
   update(scene: SceneDoc): void;
   /**
    * Run at most `maxIterations` solver iterations (each a conjugate-gradient step preconditioned
-   * by one multigrid W-cycle) and compose the picture; true once converged. The first call after
-   * an update re-solves only the free regions the change touches, when the last solve converged.
+   * by one multigrid W-cycle); true once converged. The first call after an update re-solves
+   * only the free regions the change touches, when the last solve converged.
    */
   iterate(maxIterations: number): boolean;
-  /** RGBA pixels, width × height × 4. */
+  /** RGBA pixels of the last iteration's solution, width × height × 4 (composed on the first call after it). */
   pixels(): Uint8ClampedArray;
   readonly width: number;
   readonly height: number;

@@ -178,13 +178,19 @@ export const wasmCore: Core = {
   },
 
   diffusion(scene: SceneDoc, scale: number): DiffusionView {
-    const session = call(() => new raw.DiffusionSession(json(scene), scale));
+    let text = json(scene);
+    const session = call(() => new raw.DiffusionSession(text, scale));
     return {
       width: session.width(),
       height: session.height(),
       scale,
       update(next: SceneDoc) {
-        call(() => session.update(json(next)));
+        // The scene it has (a switch to the view after its solve ahead) keeps its solve; the
+        // text compared saves the core's parse of it, some ms for a thousand strokes.
+        const nextText = json(next);
+        if (nextText === text) return;
+        call(() => session.update(nextText));
+        text = nextText;
       },
       iterate(maxIterations: number): boolean {
         return call(() => session.step(maxIterations));
