@@ -58,10 +58,18 @@ async function openScene(page, file, n) {
 
 const opened = (t) => `first frame ${t.first.toFixed(0)} ms, all lines ${t.all.toFixed(0)} ms (after playwright's handover of ${t.handover.toFixed(0)} ms)`;
 
-/** Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one. */
+/**
+ * Ms from the click on `label` to the first picture of `mode`, and to the full-resolution one;
+ * `pressed`: from the click's pointerdown in the page (playwright's own checks before it take
+ * tens of ms, more on a busy machine).
+ */
 async function switchView(page, label, mode) {
   await resetFrames(page);
-  const t0 = await page.evaluate(() => performance.now());
+  const t0 = await page.evaluate(() => {
+    window.__pressed = null;
+    document.addEventListener("pointerdown", () => (window.__pressed = performance.now()), { capture: true, once: true });
+    return performance.now();
+  });
   await page.getByLabel(label).check();
   await page.waitForFunction(
     (mode) => window.xbsc.stage.pictureLog.some((p) => p.mode === mode && p.scale === 1) && (mode !== "diffused" || window.xbsc.stage.diffusionSettled),
@@ -72,8 +80,12 @@ async function switchView(page, label, mode) {
   const first = log.find((p) => p.mode === mode);
   const full = log.find((p) => p.mode === mode && p.scale === 1);
   const settled = (await page.evaluate(() => performance.now())) - t0;
-  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, firstSolveMs: first.solveMs, fullSolveMs: full.solveMs };
+  const pressed = (await page.evaluate(() => window.__pressed)) - t0;
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed };
 }
+
+/** The same from the click's pointerdown in the page. */
+const fromPress = (t) => `; from the pointerdown ${t.pressed.toFixed(0)} ms in: first ${(t.first - t.pressed).toFixed(0)} ms, full ${(t.full - t.pressed).toFixed(0)} ms`;
 
 /** The worker's own time on a picture (from its request's arrival), where it reports one. */
 const worker = (ms) => (ms === undefined ? "" : ` (the worker's ${ms.toFixed(0)} ms)`);
@@ -178,7 +190,7 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
   await shot(ctx, "1000-construction-after-drag");
 
   const flat = await switchView(page, "Flat colours view", "flat");
-  report("switch to flat", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms`);
+  report("switch to flat", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms${fromPress(flat)}`);
   await shot(ctx, "1000-flat");
   report("zoom, flat view", fmt(await zoom(page)));
   await page.keyboard.press("Shift+!");
@@ -188,7 +200,7 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
   const diffused = await switchView(page, "Diffused view", "diffused");
   report(
     "switch to diffused",
-    `first picture ${diffused.first.toFixed(0)} ms${worker(diffused.firstSolveMs)} (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms${worker(diffused.fullSolveMs)}, converged ${diffused.settled.toFixed(0)} ms`,
+    `first picture ${diffused.first.toFixed(0)} ms${worker(diffused.firstSolveMs)} (scale ${diffused.firstScale.toFixed(2)}), full resolution ${diffused.full.toFixed(0)} ms${worker(diffused.fullSolveMs)}, converged ${diffused.settled.toFixed(0)} ms${fromPress(diffused)}`,
   );
   await shot(ctx, "1000-diffused");
   report("drag a point, diffused view", fmt(await dragPoint(page)));

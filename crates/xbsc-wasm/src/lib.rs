@@ -140,6 +140,50 @@ mod tests {
           {"x":366.6666666666667,"y":200,"r":[15,15],"color":["#ff0000","#0000ff"]},
           {"x":500,"y":200,"r":[15,15],"color":["#ff0000","#0000ff"]}]}]}"##;
 
+    /// The largest difference of a channel between two RGBA8 pictures of one size.
+    fn largest_difference(a: &[u8], b: &[u8]) -> u8 {
+        assert_eq!(a.len(), b.len());
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0)
+    }
+
+    #[test]
+    fn the_diffusion_sessions_picture_is_of_its_last_step_through_updates() {
+        let mut session = render::DiffusionSession::new(STRAIGHT, 0.5).ok().unwrap();
+        assert_eq!((session.width(), session.height()), (350, 200));
+        // The background alone before the first step.
+        let blank = session.pixels().ok().unwrap().0;
+        assert!(blank.chunks(4).all(|p| p == [255, 255, 255, 255]));
+        let solve = |session: &mut render::DiffusionSession| {
+            let mut steps = 0;
+            while !session.step(1).ok().unwrap() {
+                steps += 1;
+                assert!(steps < 20, "the session does not converge");
+            }
+            session.pixels().ok().unwrap().0
+        };
+        let straight = solve(&mut session);
+        let once = render::render(STRAIGHT, "diffuse", 0.5).ok().unwrap().0;
+        // Both within 0.5/255 of the exact solution.
+        assert!(largest_difference(&straight, &once) <= 1);
+        // The same scene again: the same picture.
+        session.update(STRAIGHT).ok().unwrap();
+        assert_eq!(solve(&mut session), straight);
+        // Another scene: its picture, not the last one.
+        let moved = STRAIGHT.replace(r#""y":200,"r":[15,15]"#, r#""y":260,"r":[15,15]"#);
+        session.update(&moved).ok().unwrap();
+        let after = solve(&mut session);
+        assert!(largest_difference(&after, &straight) > 100);
+        let moved_once = render::render(&moved, "diffuse", 0.5).ok().unwrap().0;
+        assert!(largest_difference(&after, &moved_once) <= 1);
+        // And back.
+        session.update(STRAIGHT).ok().unwrap();
+        assert!(largest_difference(&solve(&mut session), &once) <= 1);
+    }
+
     #[test]
     fn normalize_is_idempotent() {
         let once = normalize_scene(STRAIGHT).ok().unwrap();
