@@ -117,6 +117,15 @@ describe("the diffused view's solver", () => {
       const after = solver.solve(edited, 1);
       expect(after.converged).toBe(true);
       expect(largestDifference(after.pixels, cold(edited))).toBeLessThanOrEqual(1);
+      // Another drawing of the same size (other strokes) is no edit: its first picture shows.
+      const other = structuredClone(edited);
+      other.strokes = other.strokes.map((s) => ({ ...s, id: `${s.id}-other` }));
+      other.strokes.reverse();
+      const early: DiffusionPicture[] = [];
+      const otherPicture = solver.solve(other, 1, (p) => early.push(p));
+      expect(early.length).toBe(1);
+      expect(otherPicture.converged).toBe(true);
+      expect(largestDifference(otherPicture.pixels, cold(other))).toBeLessThanOrEqual(1);
     } finally {
       solver.free();
     }

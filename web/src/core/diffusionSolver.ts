@@ -35,6 +35,8 @@ export interface DiffusionPicture {
 export class DiffusionSolver {
   /** By role: the full-resolution session and the preview one (any scale below 1). */
   private readonly views = new Map<"full" | "preview", DiffusionView>();
+  /** By role: the ids of the strokes of the scene the session has, in order (see `start`). */
+  private readonly strokes = new Map<"full" | "preview", string>();
 
   constructor(private readonly core: Core) {}
 
@@ -52,22 +54,26 @@ export class DiffusionSolver {
       view = undefined;
       this.views.delete(role);
     }
-    const warm = view !== undefined;
+    // An edit of the scene the session has: the same strokes, some of them changed. (Another
+    // drawing is solved warm too, but its problem is built afresh: a first picture helps.)
+    const ids = JSON.stringify(scene.strokes.map((s) => s.id));
+    const warm = view !== undefined && this.strokes.get(role) === ids;
     if (view) {
       view.update(scene);
     } else {
       view = this.core.diffusion(scene, scale);
       this.views.set(role, view);
     }
+    this.strokes.set(role, ids);
     return new DiffusionRun(view, scale, warm);
   }
 
   /**
    * The whole solve of `scene` at `scale` (see `start`); `progress` gets the first picture when
-   * the solve starts cold and that picture has not converged. A warm solve (the session had
-   * solved a scene of this size before: an edit) goes to its end at once: it re-solves only
-   * what changed, from the last solution, and a picture after its first iteration would cost
-   * it a restart (the solver's hierarchy built again) and a picture more.
+   * the solve is cold and that picture has not converged. A warm solve (an edit of the scene
+   * the session solved last at this size: the same strokes) goes to its end at once: it
+   * re-solves only what changed, from the last solution, and a picture after its first
+   * iteration would cost it a restart (the solver's hierarchy built again) and a picture more.
    */
   solve(scene: SceneDoc, scale: number, progress: (picture: DiffusionPicture) => void = () => {}): DiffusionPicture {
     const run = this.start(scene, scale);
@@ -82,6 +88,7 @@ export class DiffusionSolver {
   free(): void {
     for (const view of this.views.values()) view.free();
     this.views.clear();
+    this.strokes.clear();
   }
 }
 
@@ -90,7 +97,7 @@ export class DiffusionRun {
   constructor(
     private readonly view: DiffusionView,
     private readonly scale: number,
-    /** Whether the session had solved a scene of this size before (see `DiffusionSolver.solve`). */
+    /** Whether this is an edit of the scene the session had (see `DiffusionSolver.solve`). */
     readonly warm: boolean,
   ) {}
 
