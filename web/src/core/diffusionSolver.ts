@@ -35,6 +35,8 @@ export interface DiffusionPicture {
 export class DiffusionSolver {
   /** By role: the full-resolution session and the preview one (any scale below 1). */
   private readonly views = new Map<"full" | "preview", DiffusionView>();
+  /** By role: the ids of the strokes of the scene the session has, in order (see `start`). */
+  private readonly strokes = new Map<"full" | "preview", string>();
 
   constructor(private readonly core: Core) {}
 
@@ -52,21 +54,30 @@ export class DiffusionSolver {
       view = undefined;
       this.views.delete(role);
     }
+    // An edit of the scene the session has: the same strokes, some of them changed. (Another
+    // drawing is solved warm too, but its problem is built afresh: a first picture helps.)
+    const ids = JSON.stringify(scene.strokes.map((s) => s.id));
+    const warm = view !== undefined && this.strokes.get(role) === ids;
     if (view) {
       view.update(scene);
     } else {
       view = this.core.diffusion(scene, scale);
       this.views.set(role, view);
     }
-    return new DiffusionRun(view, scale);
+    this.strokes.set(role, ids);
+    return new DiffusionRun(view, scale, warm);
   }
 
   /**
    * The whole solve of `scene` at `scale` (see `start`); `progress` gets the first picture when
-   * it has not converged.
+   * the solve is cold and that picture has not converged. A warm solve (an edit of the scene
+   * the session solved last at this size: the same strokes) goes to its end at once: it
+   * re-solves only what changed, from the last solution, and a picture after its first
+   * iteration would cost it a restart (the solver's hierarchy built again) and a picture more.
    */
   solve(scene: SceneDoc, scale: number, progress: (picture: DiffusionPicture) => void = () => {}): DiffusionPicture {
     const run = this.start(scene, scale);
+    if (run.warm) return run.rest();
     const first = run.first();
     if (first.converged) return first;
     progress(first);
@@ -77,6 +88,7 @@ export class DiffusionSolver {
   free(): void {
     for (const view of this.views.values()) view.free();
     this.views.clear();
+    this.strokes.clear();
   }
 }
 
@@ -85,6 +97,8 @@ export class DiffusionRun {
   constructor(
     private readonly view: DiffusionView,
     private readonly scale: number,
+    /** Whether this is an edit of the scene the session had (see `DiffusionSolver.solve`). */
+    readonly warm: boolean,
   ) {}
 
   first(): DiffusionPicture {
@@ -92,9 +106,26 @@ export class DiffusionRun {
   }
 
   rest(): DiffusionPicture {
+    return this.picture(this.settle());
+  }
+
+  /**
+   * `first` and `rest` without their pictures, for a solve made ahead of its showing (the
+   * worker's `prepare`): the problem built and one iteration; whether it converged.
+   */
+  advance(): boolean {
+    return this.view.iterate(FIRST_ITERATIONS);
+  }
+
+  settle(): boolean {
     let converged = false;
     for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = this.view.iterate(ITERATIONS_PER_CALL);
-    return this.picture(converged);
+    return converged;
+  }
+
+  /** Compose the picture now (the core keeps it for the next `first` or `rest` of this scene). */
+  compose(): void {
+    this.view.pixels();
   }
 
   private picture(converged: boolean): DiffusionPicture {
