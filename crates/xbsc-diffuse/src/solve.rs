@@ -17,7 +17,7 @@ use crate::constraints::Constraints;
 use crate::grid::{try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Scratch, Workspace};
-use crate::parallel::threads;
+use crate::parallel::{join, threads};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::simd::wide;
 use crate::DiffuseError;
@@ -197,12 +197,16 @@ impl Solver {
     ) -> Result<SolveStats, DiffuseError> {
         let grid = self.grid;
         let channels = grid.channels();
-        self.hierarchy
-            .build(grid.width() as usize, grid.height() as usize, &fixed)?;
+        // The right-hand side's norm on the way, on a second thread where there is one.
+        let (width, height) = (grid.width() as usize, grid.height() as usize);
+        let hierarchy = &mut self.hierarchy;
+        let (built, b_norms) = join(
+            || hierarchy.build(width, height, &fixed),
+            || rhs_norms(grid, &fixed, values),
+        );
+        built?;
         let free_pixels = grid.pixel_count() - fixed_count;
-        let b_norm = rhs_norms(grid, &fixed, values)
-            .into_iter()
-            .fold(0.0f64, f64::max);
+        let b_norm = b_norms.into_iter().fold(0.0f64, f64::max);
         // The hierarchy holds what the channels need of the flags.
         drop(fixed);
         let target = f64::from(options.tolerance) * b_norm;
