@@ -100,7 +100,7 @@ use galerkin::{coarsen, Finer};
 pub(crate) use operator::Operator;
 pub(crate) use passes::Scratch;
 use passes::{Restriction, Sweeps, Update};
-use transfer::{restrict_all, Interpolation};
+use transfer::Interpolation;
 
 /// The factor on the coarse-grid correction (see the module documentation). Below 2, so the
 /// cycle stays a positive definite preconditioner; 1.6 gave the fewest iterations.
@@ -339,24 +339,20 @@ impl Hierarchy {
         let Some(first) = self.levels.first() else {
             return;
         };
-        restrict_all::<N>(
-            &fine.layout,
-            r,
-            &first.layout,
-            &mut vectors[0].b,
-            fine_scratch.rows(),
-        );
+        let coarse = Restriction {
+            layout: &first.layout,
+            b: &mut vectors[0].b,
+        };
+        fine.restrict::<N>(r, coarse, fine_scratch);
         // The right-hand side on every coarser level.
         for depth in 1..self.levels.len() {
             let (finer, coarser) = vectors.split_at_mut(depth);
             let (finer, coarser) = (&mut finer[depth - 1], &mut coarser[0]);
-            restrict_all::<N>(
-                &self.levels[depth - 1].layout,
-                &finer.b,
-                &self.levels[depth].layout,
-                &mut coarser.b,
-                finer.scratch.rows(),
-            );
+            let coarse = Restriction {
+                layout: &self.levels[depth].layout,
+                b: &mut coarser.b,
+            };
+            self.levels[depth - 1].restrict::<N>(&finer.b, coarse, &mut finer.scratch);
         }
         let mut coarsest = CoarsestSolve {
             cells: &self.coarsest.cells,
@@ -378,9 +374,7 @@ impl Hierarchy {
                 layout: &below_op.layout,
                 x: &below.x,
             };
-            for yp in 1..=op.layout.height {
-                op.add_correction::<N>(&mut level.x, 0, yp, 1.0, level.scratch.rows(), below);
-            }
+            op.interpolate::<N>(&mut level.x, 1.0, below, &mut level.scratch);
             let cycles = if index == 0 { NESTED_CYCLES } else { 1 };
             for _ in 0..cycles {
                 cycle::<N>(
@@ -395,9 +389,7 @@ impl Hierarchy {
             layout: &first.layout,
             x: &vectors[0].x,
         };
-        for yp in 1..=fine.layout.height {
-            fine.add_correction::<N>(u, 0, yp, 1.0, fine_scratch.rows(), first);
-        }
+        fine.interpolate::<N>(u, 1.0, first, fine_scratch);
     }
 }
 

@@ -4,7 +4,7 @@
 
 use super::kernels::{PRODUCT, RESIDUAL};
 use super::operator::Operator;
-use super::transfer::{restrict_row, Interpolation};
+use super::transfer::{restrict_fine_row, restrict_row, Interpolation};
 use super::COARSE_CORRECTION_SCALE;
 use crate::grid::try_refill;
 use crate::layout::{row_dot, Layout};
@@ -126,12 +126,6 @@ impl Scratch {
             try_refill(&mut self.sums, sums, 0.0)?;
         }
         Ok(())
-    }
-
-    /// The first band's rows (the whole pass's, in one part).
-    pub(super) fn rows(&mut self) -> &mut [f32] {
-        let half = self.rows.len() / 2;
-        &mut self.rows[..half]
     }
 }
 
@@ -548,6 +542,59 @@ impl Operator {
                 }
             },
         );
+    }
+
+    /// `coarse.b = P^T r`, the sums of `r` over the blocks, in parts ([`Rows`]).
+    pub(super) fn restrict<const N: usize>(
+        &self,
+        r: &[f32],
+        coarse: Restriction,
+        scratch: &mut Scratch,
+    ) {
+        let (fine, layout) = (&self.layout, coarse.layout);
+        let vectors = [&mut [][..], &mut [], &mut []];
+        in_parts::<N>(
+            fine,
+            0,
+            vectors,
+            Some((layout, coarse.b)),
+            scratch,
+            |part| {
+                let Part {
+                    rows,
+                    coarse_b,
+                    coarse_base,
+                    scratch,
+                    ..
+                } = part;
+                rows.each(0, fine.height, |_, yp| {
+                    restrict_fine_row::<N>(fine, r, layout, coarse_b, coarse_base, scratch, yp);
+                });
+            },
+        );
+    }
+
+    /// `x += scale P coarse.x` on the unknowns of every row, in parts ([`Rows`]).
+    pub(super) fn interpolate<const N: usize>(
+        &self,
+        x: &mut [f32],
+        scale: f32,
+        coarse: Interpolation,
+        scratch: &mut Scratch,
+    ) {
+        let vectors = [x, &mut [], &mut []];
+        in_parts::<N>(&self.layout, 0, vectors, None, scratch, |part| {
+            let Part {
+                rows,
+                base,
+                x,
+                scratch,
+                ..
+            } = part;
+            rows.each(0, self.layout.height, |_, yp| {
+                self.add_correction::<N>(x, base, yp, scale, scratch, coarse);
+            });
+        });
     }
 
     /// The conjugate gradients' update alone, `u += alpha p`, `r -= alpha A p`, in one part;

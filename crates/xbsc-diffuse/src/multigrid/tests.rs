@@ -329,6 +329,17 @@ fn pass_outputs<const N: usize>(height: usize, band_rows: usize) -> Vec<Vec<u32>
     }
     let (norms, x_norms) = fine.negated_product::<N>(&x, &mut b, &mut scratch);
     outputs.extend([bits(&b), sum_bits(&norms), sum_bits(&x_norms)]);
+    let coarse = Restriction {
+        layout: &next.layout,
+        b: &mut coarse_b,
+    };
+    fine.restrict::<N>(&b, coarse, &mut scratch);
+    let coarse = Interpolation {
+        layout: &next.layout,
+        x: &coarse_x,
+    };
+    fine.interpolate::<N>(&mut x, 1.6, coarse, &mut scratch);
+    outputs.extend([bits(&coarse_b), bits(&x)]);
     BAND_MIN_ROWS.with(|rows| rows.set(super::passes::BAND_MIN_ROWS));
     outputs
 }

@@ -136,27 +136,30 @@ pub(super) fn coarse_row_in_order<const N: usize>(
     }
 }
 
-/// `coarse_b = P^T r`: the sums of `r` over the blocks.
-pub(super) fn restrict_all<const N: usize>(
+/// Adds the restriction of padded fine row `yp` of `r` (on the level `fine`) to `coarse_b`
+/// (the slots of the coarse vector from `base` on), by [`restrict_row`]; `scratch` holds a
+/// coarse row.
+#[inline(always)]
+pub(super) fn restrict_fine_row<const N: usize>(
     fine: &Layout,
     r: &[f32],
     coarse: &Layout,
     coarse_b: &mut [f32],
+    base: usize,
     scratch: &mut [f32],
+    yp: usize,
 ) {
-    for yp in 1..=fine.height {
-        for k in 0..N {
-            // Both colours of the fine row, in block order: slot j of each is block j.
-            let sums = &mut scratch[..coarse.width];
-            sums.fill(0.0);
-            for colour in 0..2 {
-                let n = fine.count(yp, colour);
-                let start = fine.row(N, yp, colour, k) + 1;
-                for (sum, &value) in sums.iter_mut().zip(&r[start..start + n]) {
-                    *sum += value;
-                }
+    for k in 0..N {
+        // Both colours of the fine row, in block order: slot j of each is block j.
+        let sums = &mut scratch[..coarse.width];
+        sums.fill(0.0);
+        for colour in 0..2 {
+            let n = fine.count(yp, colour);
+            let start = fine.row(N, yp, colour, k) + 1;
+            for (sum, &value) in sums.iter_mut().zip(&r[start..start + n]) {
+                *sum += value;
             }
-            restrict_row::<N>(coarse, coarse_b, 0, sums, yp, k);
         }
+        restrict_row::<N>(coarse, coarse_b, base, sums, yp, k);
     }
 }
