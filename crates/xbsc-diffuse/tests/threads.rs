@@ -133,3 +133,36 @@ fn the_fixed_pixels_keep_their_values_to_the_bit() {
         assert_eq!(got, expected, "{what}");
     }
 }
+
+#[test]
+fn the_passes_in_bands_give_the_one_thread_result_on_narrow_and_odd_grids() {
+    // On two threads the third channel's passes run in bands of rows on levels of 128 rows
+    // or more; on one thread none do. Grids one to a few pixels wide, heights odd and even
+    // about the bands' threshold, fixed pixels scattered.
+    let options = SolveOptions::DEFAULT;
+    for (width, height) in [
+        (1, 300),
+        (2, 129),
+        (7, 128),
+        (33, 257),
+        (130, 131),
+        (5, 1000),
+    ] {
+        let mut constraints = Constraints::new(width, height, 3).unwrap();
+        let mut state = 0x9e37_79b9_u32 ^ width ^ (height << 8);
+        for y in 0..height {
+            for x in 0..width {
+                state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                if state >> 28 == 0 {
+                    let value = (state >> 8) as f32 / (1u32 << 24) as f32;
+                    constraints.set_fixed(x, y, &[value, 1.0 - value, 0.5 * value]);
+                }
+            }
+        }
+        constraints.set_fixed(0, 0, &[1.0, 0.0, 0.25]);
+        let one = on_threads(1, || solve(&constraints, &options, None).unwrap());
+        let two = on_threads(2, || solve(&constraints, &options, None).unwrap());
+        assert!(one.stats.converged, "{width}x{height}: {:?}", one.stats);
+        assert_bit_identical(&one, &two, &format!("{width}x{height}"));
+    }
+}
