@@ -121,6 +121,57 @@ describe("geometry for the construction view", () => {
     }
   });
 
+  it("the stroke index read in slices (prepare) answers as one read at once, and update finishes a partial read", () => {
+    const base = straight(6);
+    // 600 overlapping strokes (slices of 250), a marking drawn over its parent.
+    const strokes = Array.from({ length: 600 }, (_, k) => ({
+      ...structuredClone(base.strokes[0]!),
+      id: `s${k}`,
+      points: base.strokes[0]!.points.map((p, i) => ({ ...p, x: p.x + ((k * 7) % 90), y: 30 + ((k * 13) % 340) + 4 * i })),
+    }));
+    strokes[10]!.parent = "s500";
+    const scene = { ...base, strokes };
+    const whole = core.strokeIndex();
+    const sliced = core.strokeIndex();
+    const partly = core.strokeIndex();
+    try {
+      whole.update(scene);
+      // One slice a call: the time runs out after the first.
+      const oneSlice = () => {
+        let calls = 0;
+        return () => (calls++ === 0 ? 1 : 0);
+      };
+      let calls = 0;
+      while (!sliced.prepare(scene, oneSlice())) calls++;
+      expect(calls).toBeGreaterThanOrEqual(2);
+      sliced.update(scene); // nothing left to do
+      expect(partly.prepare(scene, oneSlice())).toBe(false);
+      partly.update(scene);
+      for (let x = 90; x < 700; x += 37) {
+        for (let y = 20; y < 400; y += 23) {
+          const want = whole.strokeAt(x, y);
+          expect(sliced.strokeAt(x, y)).toBe(want);
+          expect(partly.strokeAt(x, y)).toBe(want);
+        }
+      }
+      const on10 = scene.strokes[10]!.points[1]!;
+      expect(sliced.strokeAt(on10.x, on10.y)).toBe(whole.strokeAt(on10.x, on10.y));
+      const band = { minX: 0, minY: 100, maxX: 700, maxY: 300 };
+      expect(sliced.strokesWithin(band)).toEqual(whole.strokesWithin(band));
+      expect(sliced.bounds()).toEqual(whole.bounds());
+      // An edit of one stroke after a sliced read is prepared at once (update replaces it).
+      const next = { ...scene, strokes: scene.strokes.map((s, k) => (k === 7 ? { ...s, points: s.points.map((p) => ({ ...p, y: p.y + 9 })) } : s)) };
+      expect(sliced.prepare(next, () => 0)).toBe(true);
+      sliced.update(next);
+      whole.update(next);
+      expect(sliced.strokesWithin(band)).toEqual(whole.strokesWithin(band));
+    } finally {
+      whole.free();
+      sliced.free();
+      partly.free();
+    }
+  });
+
   it("sceneText is the core's scene file: what normalizeScene reads, and read back the same", () => {
     const scene = straight(30);
     const text = core.sceneText(scene);

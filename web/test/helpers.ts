@@ -19,6 +19,8 @@ export function scanIndex(core: Pick<EditorCore, "strokeAt" | "strokeBounds">): 
   let scene: SceneDoc | null = null;
   return {
     update: (next) => void (scene = next),
+    // Reading a scene costs the scan nothing: `update` does it.
+    prepare: () => true,
     strokeAt: (x, y) => (scene && scene.strokes.length > 0 ? core.strokeAt(scene, x, y) : null),
     strokesWithin: (band) =>
       (scene && scene.strokes.length > 0 ? core.strokeBounds(scene) : [])

@@ -408,43 +408,19 @@ fn meets(a: &PixelWindow, b: &PixelWindow) -> bool {
     a.x < b.right() && b.x < a.right() && a.y < b.bottom() && b.y < a.bottom()
 }
 
-/// Output pixels that hold every pixel the stroke can cover, from its control points alone
-/// (`None`: none of the picture's). The skeleton lies in the convex hull of the control points
-/// and its radius is a convex blend of theirs (B-splines), every outline point (envelope, round
-/// or flat cap, joint, dot) lies at that radius from a skeleton point, a pointed cap's tip
-/// `length` end radii beyond the end, and a custom cap is a clamped B-spline in its control
-/// points' hull, `hypot(u, v)` end radii from the end at most; the coverage takes one pixel
-/// more each side for the anti-aliased edge (two here).
+/// Output pixels that hold every pixel the stroke can cover ([`xbsc::hit::reach`] in output
+/// pixels; the coverage takes one pixel more each side for the anti-aliased edge, two here);
+/// `None`: none of the picture's.
 fn reach(stroke: &Stroke, viewport: &Viewport) -> Option<PixelWindow> {
-    use xbsc::Cap;
-    if stroke.hidden || stroke.points.is_empty() {
-        return None;
-    }
-    let radius = stroke.points.iter().flat_map(|p| p.r).fold(0.0, f64::max);
-    let extent = |cap: &Cap| match cap {
-        Cap::Round | Cap::Flat => 1.0,
-        Cap::Point { length } => 1.0 + length.abs(),
-        Cap::Custom { points } => points.iter().map(|[u, v]| u.hypot(*v)).fold(1.0, f64::max),
-    };
-    let grow = radius * extent(&stroke.caps.start).max(extent(&stroke.caps.end));
-    let (mut x0, mut y0, mut x1, mut y1) = (
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for p in &stroke.points {
-        (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
-    }
+    let box_ = xbsc::hit::reach(stroke)?;
     let scale = viewport.scale;
     let to_pixels = |low: f64, high: f64, size: u32| -> Option<(usize, usize)> {
-        let first = ((low - grow) * scale - 2.0).floor().max(0.0);
-        let end = ((high + grow) * scale + 2.0).ceil().min(f64::from(size));
-        // Not finite or nothing within the picture: no pixel (NaN fails the comparison).
+        let first = (low * scale - 2.0).floor().max(0.0);
+        let end = (high * scale + 2.0).ceil().min(f64::from(size));
         (first < end).then_some((first as usize, end as usize))
     };
-    let (left, right) = to_pixels(x0, x1, viewport.width)?;
-    let (top, bottom) = to_pixels(y0, y1, viewport.height)?;
+    let (left, right) = to_pixels(box_.x0, box_.x1, viewport.width)?;
+    let (top, bottom) = to_pixels(box_.y0, box_.y1, viewport.height)?;
     Some(PixelWindow {
         x: left,
         y: top,

@@ -237,6 +237,8 @@ pub struct StrokeIndex {
     ids: Vec<String>,
     /// Each stroke's place in the paint order (a marking after its parent).
     rank: Vec<usize>,
+    /// The strokes of a scene given in slices (`append`), until `adopt` follows it.
+    pending: Vec<xbsc::Stroke>,
 }
 
 impl StrokeIndex {
@@ -284,6 +286,7 @@ impl StrokeIndex {
             },
             ids: Vec::new(),
             rank: Vec::new(),
+            pending: Vec::new(),
         };
         index.name(&scene);
         index.scene = scene;
@@ -293,6 +296,42 @@ impl StrokeIndex {
     /// Follow a new version of the scene; returns how many strokes were rebuilt.
     pub fn update(&mut self, scene_json: &str) -> Result<usize, JsError> {
         Ok(self.follow(parse(scene_json)?))
+    }
+
+    /// The next strokes of a scene to follow, given a slice at a time so that no one call
+    /// holds the page for long (reading ten thousand strokes takes the core some hundred ms):
+    /// `slice_json` is a scene holding them, without their `parent`s (a parent may be in another
+    /// slice; `adopt` gives them). Queries answer for the scene followed before until `adopt`.
+    /// Returns how many strokes are waiting.
+    pub fn append(&mut self, slice_json: &str) -> Result<usize, JsError> {
+        let slice = parse(slice_json)?;
+        // The canvas plays no part in the queries; kept for the scene `adopt` makes.
+        self.scene.canvas = slice.canvas;
+        self.pending.extend(slice.strokes);
+        Ok(self.pending.len())
+    }
+
+    /// Follow the scene of the strokes given by `append`, each with its parent (`parents`: one
+    /// id a stroke, `""` for none); returns how many strokes were rebuilt. An error when the
+    /// counts differ.
+    pub fn adopt(&mut self, parents: Vec<String>) -> Result<usize, JsError> {
+        if parents.len() != self.pending.len() {
+            let (given, waiting) = (parents.len(), self.pending.len());
+            self.pending.clear();
+            return Err(JsError::new(&format!(
+                "{given} parents for the {waiting} strokes appended"
+            )));
+        }
+        let mut strokes = std::mem::take(&mut self.pending);
+        for (stroke, parent) in strokes.iter_mut().zip(parents) {
+            stroke.parent = (!parent.is_empty()).then_some(parent);
+        }
+        let scene = xbsc::Scene {
+            canvas: self.scene.canvas.clone(),
+            strokes,
+            animation: None,
+        };
+        Ok(self.follow(scene))
     }
 
     /// Follow an edit that replaced some strokes and kept the others, their order and every

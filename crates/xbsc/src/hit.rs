@@ -1,7 +1,8 @@
-//! Which strokes are where: an R-tree ([`rstar`]) over the bounding boxes of the strokes'
-//! painted regions, so that a click or a rubber band examines only the strokes whose boxes it
-//! meets, not every stroke of the scene. The editor keeps one index and updates it after each
-//! edit; an update rebuilds the geometry of the changed strokes only.
+//! Which strokes are where: an R-tree ([`rstar`]) over boxes that surely hold the strokes'
+//! painted regions ([`reach`], from the control points alone), so that a click or a rubber band
+//! examines only the strokes whose boxes it meets, not every stroke of the scene. The editor
+//! keeps one index and updates it after each edit. No geometry is built until a query reaches a
+//! stroke: then its painted region and that region's exact bounding box, once.
 //!
 //! A point is inside a stroke when the non-zero winding number of the stroke's painted region
 //! ([`StrokeGeometry::region_path`]: outer boundaries +1, holes −1) about it is not zero. Hidden
@@ -18,40 +19,80 @@ use crate::{GeometryOptions, Scene, Stroke, StrokeGeometry};
 
 type Boxed = GeomWithData<Rectangle<[f64; 2]>, usize>;
 
-/// One stroke, the bounding box of its painted region (`None`: nothing painted, or hidden) and
-/// the region itself, built on the first query that needs it: the region is a boolean union of
-/// the mesh's triangles and costs as much again as the geometry, while a point query reaches the
-/// regions of only the few strokes whose boxes hold the point. The box is the mesh's: a union
-/// of triangles has the bounding box of its triangles.
+/// One stroke, a box its painted region surely lies in ([`reach`], from the control points
+/// alone), and its painted region with the region's exact bounding box (the mesh's: a union of
+/// triangles has the bounding box of its triangles), built on the first query that needs them:
+/// the geometry costs a scene of ten thousand strokes a few hundred milliseconds, while a point
+/// query reaches the regions of only the few strokes whose boxes hold the point.
 #[derive(Clone)]
 struct Entry {
     stroke: Stroke,
-    bounds: Option<Rect>,
-    region: OnceCell<BezPath>,
+    reach: Option<Rect>,
+    exact: OnceCell<(Option<Rect>, BezPath)>,
 }
 
 impl Entry {
-    fn new(stroke: &Stroke, options: &GeometryOptions) -> Entry {
-        let bounds = if stroke.hidden {
-            None
-        } else {
-            StrokeGeometry::new(stroke, options).mesh_bounds()
-        };
+    fn new(stroke: &Stroke) -> Entry {
         Entry {
             stroke: stroke.clone(),
-            bounds: bounds.filter(|b| b.is_finite()),
-            region: OnceCell::new(),
+            reach: reach(stroke),
+            exact: OnceCell::new(),
         }
     }
 
-    fn holds(&self, p: Point, options: &GeometryOptions) -> bool {
-        self.bounds.is_some_and(|b| b.contains(p))
-            && self
-                .region
-                .get_or_init(|| StrokeGeometry::new(&self.stroke, options).region_path())
-                .winding(p)
-                != 0
+    fn exact(&self, options: &GeometryOptions) -> &(Option<Rect>, BezPath) {
+        self.exact.get_or_init(|| {
+            let geometry = StrokeGeometry::new(&self.stroke, options);
+            let bounds = geometry.mesh_bounds().filter(|b| b.is_finite());
+            (bounds, geometry.region_path())
+        })
     }
+
+    /// The exact bounding box of the painted region (`None`: nothing painted, or hidden).
+    fn bounds(&self, options: &GeometryOptions) -> Option<Rect> {
+        self.reach?;
+        self.exact(options).0
+    }
+
+    fn holds(&self, p: Point, options: &GeometryOptions) -> bool {
+        self.reach.is_some_and(|b| b.contains(p))
+            && self.bounds(options).is_some_and(|b| b.contains(p))
+            && self.exact(options).1.winding(p) != 0
+    }
+}
+
+/// A box, in canvas units, that holds everything `stroke` can paint, from its control points,
+/// radii and caps alone (no geometry); `None` for a hidden stroke or one without points. The
+/// skeleton lies in the convex hull of the control points and its radius is a convex blend of
+/// theirs (both B-splines on the same basis); every outline point (an envelope, a round or
+/// flat cap, a joint, a dot) lies at that radius from a skeleton point; a pointed cap's tip
+/// lies `length` end radii beyond the end; a custom cap is a clamped B-spline in its control
+/// points' hull, each `hypot(u, v)` end radii from the end at most. So the hull grown by the
+/// largest radius times the largest of those factors holds the outline, and the painted region
+/// (a union of mesh triangles between the skeleton and the outline) with it.
+pub fn reach(stroke: &Stroke) -> Option<Rect> {
+    use crate::Cap;
+    if stroke.hidden || stroke.points.is_empty() {
+        return None;
+    }
+    let radius = stroke.points.iter().flat_map(|p| p.r).fold(0.0, f64::max);
+    let extent = |cap: &Cap| match cap {
+        Cap::Round | Cap::Flat => 1.0,
+        Cap::Point { length } => 1.0 + length.abs(),
+        Cap::Custom { points } => points.iter().map(|[u, v]| u.hypot(*v)).fold(1.0, f64::max),
+    };
+    let grow = radius * extent(&stroke.caps.start).max(extent(&stroke.caps.end));
+    let hull = stroke.points.iter().fold(
+        Rect::new(
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |b, p| Rect::new(b.x0.min(p.x), b.y0.min(p.y), b.x1.max(p.x), b.y1.max(p.y)),
+    );
+    let out = hull.inflate(grow, grow);
+    out.is_finite().then_some(out)
 }
 
 /// The painted regions of a scene's strokes behind an R-tree of their bounding boxes. Strokes
@@ -90,7 +131,7 @@ impl HitIndex {
                 Some(entry) if entry.stroke == *stroke => entry,
                 _ => {
                     built += 1;
-                    Entry::new(stroke, &self.options)
+                    Entry::new(stroke)
                 }
             })
             .collect();
@@ -106,7 +147,7 @@ impl HitIndex {
         for (i, stroke) in changes {
             if let Some(entry) = self.entries.get_mut(*i) {
                 if entry.stroke != *stroke {
-                    *entry = Entry::new(stroke, &self.options);
+                    *entry = Entry::new(stroke);
                     built += 1;
                 }
             }
@@ -122,7 +163,7 @@ impl HitIndex {
                 .iter()
                 .enumerate()
                 .filter_map(|(i, entry)| {
-                    let b = entry.bounds?;
+                    let b = entry.reach?;
                     Some(Boxed::new(
                         Rectangle::from_corners([b.x0, b.y0], [b.x1, b.y1]),
                         i,
@@ -145,7 +186,7 @@ impl HitIndex {
     /// The bounding box of stroke `index`'s painted region; `None` when it paints nothing, is
     /// hidden or out of range.
     pub fn bounds(&self, index: usize) -> Option<Rect> {
-        self.entries.get(index)?.bounds
+        self.entries.get(index)?.bounds(&self.options)
     }
 
     /// The strokes whose painted region holds `p`, in scene order.
@@ -164,10 +205,16 @@ impl HitIndex {
     /// scene order.
     pub fn strokes_within(&self, band: Rect) -> Vec<usize> {
         let envelope = AABB::from_corners([band.x0, band.y0], [band.x1, band.y1]);
+        // A stroke inside the band has its reach meeting it; its exact box decides.
         let mut hits: Vec<usize> = self
             .tree
-            .locate_in_envelope(&envelope)
+            .locate_in_envelope_intersecting(&envelope)
             .map(|boxed| boxed.data)
+            .filter(|&i| {
+                self.entries[i].bounds(&self.options).is_some_and(|b| {
+                    b.x0 >= band.x0 && b.x1 <= band.x1 && b.y0 >= band.y0 && b.y1 <= band.y1
+                })
+            })
             .collect();
         hits.sort_unstable();
         hits
@@ -185,7 +232,7 @@ impl HitIndex {
     pub fn strokes_within_by_scan(&self, band: Rect) -> Vec<usize> {
         (0..self.entries.len())
             .filter(|&i| {
-                self.entries[i].bounds.is_some_and(|b| {
+                self.entries[i].bounds(&self.options).is_some_and(|b| {
                     b.x0 >= band.x0 && b.x1 <= band.x1 && b.y0 >= band.y0 && b.y1 <= band.y1
                 })
             })
@@ -296,5 +343,58 @@ mod tests {
             index.strokes_at(Point::new(400.0, 200.0)),
             index.strokes_at_by_scan(Point::new(400.0, 200.0))
         );
+    }
+
+    /// The reach holds the painted region's box, whatever the caps, for a dot and for a
+    /// stroke that folds; a hidden stroke has none.
+    #[test]
+    fn the_reach_holds_the_painted_region() {
+        use crate::Cap;
+        let folded = stroke(
+            vec![
+                point(300.0, 200.0, [80.0, 5.0]),
+                point(320.0, 260.0, [120.0, 90.0]),
+                point(290.0, 230.0, [60.0, 150.0]),
+                point(340.0, 190.0, [5.0, 70.0]),
+            ],
+            3,
+        );
+        let dot = stroke(vec![point(50.0, 60.0, [7.0, 12.0]); 3], 2);
+        let caps = [
+            Cap::Round,
+            Cap::Flat,
+            Cap::Point { length: 2.5 },
+            Cap::Custom {
+                points: vec![[1.5, 0.8], [2.2, -1.4]],
+            },
+            Cap::Custom {
+                points: vec![[0.3, 2.0]],
+            },
+        ];
+        let mut checked = 0;
+        for base in [straight("s", 200.0, 30.0), folded, dot] {
+            for (k, cap) in caps.iter().enumerate() {
+                let mut s = base.clone();
+                s.caps.end = cap.clone();
+                s.caps.start = caps[(k + 2) % caps.len()].clone();
+                let reach = reach(&s).expect("a visible stroke has a reach");
+                let region = StrokeGeometry::new(&s, &GeometryOptions::DEFAULT)
+                    .region_path()
+                    .bounding_box();
+                assert!(
+                    reach.x0 <= region.x0
+                        && reach.y0 <= region.y0
+                        && reach.x1 >= region.x1
+                        && reach.y1 >= region.y1,
+                    "caps {:?}: region {region:?} beyond {reach:?}",
+                    s.caps
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 15);
+        let mut hidden = straight("h", 100.0, 5.0);
+        hidden.hidden = true;
+        assert_eq!(reach(&hidden), None);
     }
 }

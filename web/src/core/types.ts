@@ -33,6 +33,12 @@ export interface StrokeBounds {
  */
 export interface StrokeIndexView {
   update(scene: SceneDoc): void;
+  /**
+   * Work toward following `scene` while `timeLeft()` (ms) is positive, a slice of strokes at a
+   * time: true once no more such work is needed (the index follows the scene, or `update` will
+   * bring it there cheaply); `update` finishes what is left.
+   */
+  prepare(scene: SceneDoc, timeLeft: () => number): boolean;
   /** The topmost stroke (in paint order) whose painted region holds (x, y), or null. */
   strokeAt(x: number, y: number): string | null;
   /** The strokes whose painted bounding box lies wholly inside the band, in scene order. */

@@ -14,6 +14,9 @@ import type { Core, FlatEditView, PixelRect, StrokeIndexView, FitRequest, FitRes
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
 
+/** Strokes a slice of the stroke index's reading of a scene (see `StrokeIndexView.prepare`). */
+const INDEX_SLICE = 250;
+
 /** Load the module: in the browser from its URL, in Node (tests) from the file's bytes. */
 export async function loadCore(source?: BufferSource): Promise<Core> {
   if (source) raw.initSync({ module: source });
@@ -97,12 +100,46 @@ export const wasmCore: Core = {
     let index: raw.StrokeIndex | null = null;
     let last: SceneDoc | null = null;
     let ids: string[] = [];
+    /** A scene being read in slices (`prepare`): how many of its strokes the core has. */
+    let building: { scene: SceneDoc; done: number } | null = null;
+    // An edit of a few strokes sends only those (their parents stay as they were).
+    const replacement = (scene: SceneDoc) => {
+      const replaced = index && last ? replacedStrokes(last, scene) : null;
+      const same = replaced !== null && replaced.every(([a, b]) => a.parent === b.parent);
+      return index && same && replaced.length <= scene.strokes.length / 4 ? replaced : null;
+    };
+    const follow = (scene: SceneDoc) => {
+      last = scene;
+      ids = scene.strokes.map((s) => s.id);
+    };
+    const appendSlice = (b: { scene: SceneDoc; done: number }) => {
+      const { animation: _animation, ...still } = b.scene;
+      const part = b.scene.strokes.slice(b.done, b.done + INDEX_SLICE).map(({ parent: _parent, ...alone }) => alone);
+      call(() => index!.append(json({ ...still, strokes: part })));
+      b.done += part.length;
+    };
+    const adopt = (b: { scene: SceneDoc; done: number }) => {
+      call(() => index!.adopt(b.scene.strokes.map((s) => s.parent ?? "")));
+      building = null;
+      follow(b.scene);
+    };
     return {
       update(scene: SceneDoc) {
-        // An edit of a few strokes sends only those (their parents stay as they were).
-        const replaced = index && last ? replacedStrokes(last, scene) : null;
-        const same = replaced !== null && replaced.every(([a, b]) => a.parent === b.parent);
-        if (index && same && replaced.length <= scene.strokes.length / 4) {
+        if (scene === last) return;
+        if (building?.scene === scene) {
+          while (building.done < scene.strokes.length) appendSlice(building);
+          adopt(building);
+          return;
+        }
+        if (building) {
+          // Another scene was being read: what was appended is dropped by a full update.
+          building = null;
+          index?.free();
+          index = null;
+          last = null;
+        }
+        const replaced = replacement(scene);
+        if (replaced) {
           const changed = replaced.map(([, s]) => {
             const { parent: _kept, ...alone } = s;
             return alone;
@@ -113,8 +150,24 @@ export const wasmCore: Core = {
           if (index) call(() => index!.update(text));
           else index = call(() => new raw.StrokeIndex(text, OUTLINE_TOLERANCE_PX));
         }
-        last = scene;
-        ids = scene.strokes.map((s) => s.id);
+        follow(scene);
+      },
+      prepare(scene: SceneDoc, timeLeft: () => number): boolean {
+        if (scene === last || (building === null && replacement(scene))) return true;
+        if (building?.scene !== scene) {
+          const { animation: _animation, ...still } = scene;
+          // A fresh index, empty until the slices are adopted (queries until then read
+          // the scene followed before, through `update`).
+          index?.free();
+          index = call(() => new raw.StrokeIndex(json({ ...still, strokes: [] }), OUTLINE_TOLERANCE_PX));
+          last = null;
+          building = { scene, done: 0 };
+        }
+        const b = building;
+        while (b.done < scene.strokes.length && timeLeft() > 0) appendSlice(b);
+        if (b.done < scene.strokes.length || timeLeft() <= 0) return false;
+        adopt(b);
+        return true;
       },
       strokeAt: (x, y) => index?.strokeAt(x, y) ?? null,
       strokesWithin: (b) => index?.strokesWithin(b.minX, b.minY, b.maxX, b.maxY) ?? [],

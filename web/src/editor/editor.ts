@@ -170,6 +170,8 @@ export class Editor {
   private hitMemo: { scene: SceneDoc; out: SceneDoc } | null = null;
   /** The core's spatial index over `reachableScene`, and the scene it was last updated to. */
   private index: { view: StrokeIndexView; scene: SceneDoc | null } | null = null;
+  /** Whether an idle callback of `prepareIndexSoon` is waiting. */
+  private indexIdle = false;
   /** Radii kept during deformation. */
   lockedRadii: readonly RadiusRef[] = [];
   /** Control points kept in place during deformation. */
@@ -1135,6 +1137,38 @@ export class Editor {
 
   private emit(): void {
     for (const listener of this.listeners) listener();
+    this.prepareIndexSoon();
+  }
+
+  /**
+   * Bring the core's stroke index toward the scene in idle time, a slice of strokes at a time
+   * (reading the ten thousand strokes of a scene just opened takes the core some hundred ms), so
+   * that the first hover over it does not wait for that; `strokeIndex()` finishes what is left.
+   */
+  private prepareIndexSoon(): void {
+    if (!this.core || this.indexIdle) return;
+    if (this.index?.scene === this.reachableScene) return;
+    const idle: (run: (deadline: { timeRemaining(): number }) => void) => unknown =
+      typeof requestIdleCallback === "function" ? (run) => requestIdleCallback(run) : (run) => setTimeout(() => run({ timeRemaining: () => 8 }), 30);
+    this.indexIdle = true;
+    idle((deadline) => {
+      this.indexIdle = false;
+      const core = this.core;
+      if (!core) return;
+      const scene = this.reachableScene;
+      this.index ??= { view: core.strokeIndex(), scene: null };
+      if (this.index.scene === scene) return;
+      // The view may leave the scene it followed: the next query asks it (`update` knows).
+      this.index.scene = null;
+      let done: boolean;
+      try {
+        done = this.index.view.prepare(scene, () => deadline.timeRemaining());
+      } catch (e) {
+        this.say(messageOf(e), true);
+        return;
+      }
+      if (!done) this.prepareIndexSoon();
+    });
   }
 }
 
