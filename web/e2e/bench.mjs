@@ -260,4 +260,10 @@ test("10,000 strokes: open, save, autosave and the longest task of an edit", asy
   await page.reload();
   await page.waitForFunction(() => window.xbsc?.editor.scene.strokes.length === 10000, null, { timeout: 60_000 });
   report("reload: the autosave restores 10,000 strokes", `${Date.now() - r0} ms to the restored scene`);
+  await observeLongTasks(page);
+  await waitFrames(page, 3);
+  const flat = await switchView(page, "Flat colours view", "flat");
+  report("switch to flat, 10,000 strokes", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms; ${taskText(flat.longestTask)}`);
+  await shot(ctx, "10000-flat");
+  await page.getByLabel("Construction view").check();
 });
