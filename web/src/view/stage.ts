@@ -120,6 +120,8 @@ export class Stage {
   /** The scene whose whole render failed (reported once; not asked again). */
   private flatFailed: SceneDoc | null = null;
   private flatJobs = 0;
+  /** The text of the scene last sent to the worker. */
+  private flatText: { scene: SceneDoc; text: string } | null = null;
   /** undefined: not started yet; null: no worker (none in this browser, or it failed). */
   private flatWorker: Worker | null | undefined = undefined;
   private prepareTimer: ReturnType<typeof setTimeout> | null = null;
@@ -261,7 +263,11 @@ export class Stage {
     if (this.flatJob || !worker) return;
     const next = this.flatQueue.shift();
     if (!next) return;
-    const job: FlatJob = { id: ++this.flatJobs, sceneJson: sceneJson(next.scene), scale: next.scale };
+    // The preview and the full resolution of one scene share its text (ten thousand strokes
+    // take some 50 ms to write).
+    const text = this.flatText?.scene === next.scene ? this.flatText.text : sceneJson(next.scene);
+    this.flatText = { scene: next.scene, text };
+    const job: FlatJob = { id: ++this.flatJobs, sceneJson: text, scale: next.scale };
     this.flatJob = { id: job.id, scene: next.scene, scale: next.scale };
     worker.postMessage(job);
   }
