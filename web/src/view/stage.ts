@@ -524,8 +524,11 @@ export class Stage {
     const ready = this.flatReady;
     if (ready) {
       this.flatReady = null;
-      // Unless the picture on screen is the current scene's at full resolution already.
-      if (!(shown && shown.scene === scene && shown.scale === 1) && !(shown && shown.scale === 1 && ready.scale < 1)) {
+      // Unless the picture on screen is the current scene's at that resolution or finer, or a
+      // full-resolution one that a preview of another scene than the current would replace.
+      const finer = shown !== null && shown.scene === scene && shown.scale >= ready.scale;
+      const staler = shown !== null && shown.scale === 1 && ready.scale < 1 && ready.scene !== scene;
+      if (!finer && !staler) {
         this.putPicture(ready.pixels, ready.width, ready.height, this.flatPicture);
         shown = this.flatShown = { scene: ready.scene, scale: ready.scale };
         this.logPicture("flat", ready.scale);
