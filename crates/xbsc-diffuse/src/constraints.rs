@@ -505,10 +505,11 @@ fn unit(v: (f64, f64)) -> (f64, f64) {
 }
 
 /// `0..=1` to `0..=255`, rounded (halves up); NaN maps to 0. The rounding is spelled out
-/// (`round` is a library call on the baseline x86-64 target, which keeps a loop over an image
-/// from vectorising): `x - trunc(x)` is exact for `0 <= x <= 255`.
+/// (`round` is a library call on the baseline x86-64 target and in WebAssembly, which keeps a
+/// loop over an image from vectorising): `x - trunc(x)` is exact for `0 <= x <= 255`. The
+/// renderer's pictures are made with it too.
 #[inline]
-pub(crate) fn unit_to_u8(value: f32) -> u8 {
+pub fn unit_to_u8(value: f32) -> u8 {
     if value.is_nan() {
         return 0;
     }

@@ -30,7 +30,7 @@ mod resolve;
 mod simd;
 mod solve;
 
-pub use constraints::{Constraints, PixelBox, BAND_HALF_WIDTH};
+pub use constraints::{unit_to_u8, Constraints, PixelBox, BAND_HALF_WIDTH};
 pub use direct::solve_direct;
 pub use error::DiffuseError;
 pub use grid::{Grid, MAX_PIXELS};

@@ -126,9 +126,9 @@ pub fn premultiply(color: xbsc::Color) -> [f32; 4] {
     [r * a, g * a, b * a, a]
 }
 
-pub fn unit_to_u8(value: f32) -> u8 {
-    (value * 255.0).round().clamp(0.0, 255.0) as u8
-}
+/// A channel in `0..=1` as a byte, rounded: the solver's conversion, so that a picture and a
+/// constraint image round alike.
+pub use xbsc_diffuse::unit_to_u8;
 
 /// A stroke's anti-aliased coverage, kept only over the pixel rectangle its path can touch, so
 /// that the per-stroke cost of a render follows the stroke's size, not the canvas's.
