@@ -105,8 +105,13 @@ pub fn blend_alpha(alpha: f32, coverage: f32) -> f32 {
 }
 
 /// A premultiplied pixel as straight-alpha RGBA8.
+#[inline]
 pub fn straight_rgba8(p: [f32; 4]) -> [u8; 4] {
     let a = p[3];
+    if a == 1.0 {
+        // Opaque, as most pixels are: a division by 1 would change nothing.
+        return [unit_to_u8(p[0]), unit_to_u8(p[1]), unit_to_u8(p[2]), 255];
+    }
     let unpremultiply = |v: f32| if a > 0.0 { v / a } else { 0.0 };
     [
         unit_to_u8(unpremultiply(p[0])),
