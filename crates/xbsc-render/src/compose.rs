@@ -125,8 +125,13 @@ pub fn blend_alpha(alpha: f32, coverage: f32) -> f32 {
 }
 
 /// A premultiplied pixel as straight-alpha RGBA8.
+#[inline]
 pub fn straight_rgba8(p: [f32; 4]) -> [u8; 4] {
     let a = p[3];
+    if a == 1.0 {
+        // Opaque, as most pixels are: a division by 1 would change nothing.
+        return [unit_to_u8(p[0]), unit_to_u8(p[1]), unit_to_u8(p[2]), 255];
+    }
     let unpremultiply = |v: f32| if a > 0.0 { v / a } else { 0.0 };
     [
         unit_to_u8(unpremultiply(p[0])),
@@ -146,9 +151,9 @@ pub fn premultiply(color: xbsc::Color) -> [f32; 4] {
     [r * a, g * a, b * a, a]
 }
 
-pub fn unit_to_u8(value: f32) -> u8 {
-    (value * 255.0).round().clamp(0.0, 255.0) as u8
-}
+/// A channel in `0..=1` as a byte, rounded: the solver's conversion, so that a picture and a
+/// constraint image round alike.
+pub use xbsc_diffuse::unit_to_u8;
 
 /// A stroke's anti-aliased coverage, kept only over the pixel rectangle its path can touch, so
 /// that the per-stroke cost of a render follows the stroke's size, not the canvas's.
