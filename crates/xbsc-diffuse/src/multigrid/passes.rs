@@ -190,73 +190,65 @@ fn in_parts<const N: usize>(
         None => (None, &mut [][..]),
     };
     let seam = scratch.bands.then(|| Rows::seam(layout.height, stages));
-    let Some(m) = seam.flatten() else {
-        return part(Part {
-            rows: Rows::All,
-            base: 0,
-            x,
-            b,
-            u,
-            coarse_b,
-            coarse_base: 0,
-            scratch: rows,
-            sums,
-            other_sums,
-        });
-    };
-    {
-        let cut = layout.grid_row(N, m);
-        // An empty vector (one the pass does not use) in two empty parts.
-        fn split(v: &mut [f32], cut: usize) -> (&mut [f32], &mut [f32]) {
-            let at = cut.min(v.len());
-            v.split_at_mut(at)
-        }
-        let ((x0, x1), (b0, b1), (u0, u1)) = (
-            split(&mut *x, cut),
-            split(&mut *b, cut),
-            split(&mut *u, cut),
-        );
-        // The coarse rows of the blocks above and below the seam's restriction.
-        let (c0, c1, coarse_base) = match coarse_layout {
-            Some(coarse) => {
-                let upper_end = coarse.grid_row(N, (m - 1 - stages) / 2 + 1);
-                let lower_start = coarse.grid_row(N, (m + stages) / 2 + 1);
-                let (upper, rest) = coarse_b.split_at_mut(upper_end);
-                (upper, &mut rest[lower_start - upper_end..], lower_start)
+    // Without a seam the pass runs over all rows at once; with one, the bands above and below
+    // it side by side, then the seam's rows.
+    let rows_left = match seam.flatten() {
+        None => Rows::All,
+        Some(m) => {
+            let cut = layout.grid_row(N, m);
+            // An empty vector (one the pass does not use) in two empty parts.
+            fn split(v: &mut [f32], cut: usize) -> (&mut [f32], &mut [f32]) {
+                let at = cut.min(v.len());
+                v.split_at_mut(at)
             }
-            None => (&mut [][..], &mut [][..], 0),
-        };
-        let sum_cut = cut / span;
-        let (s0, s1) = sums.split_at_mut(sum_cut);
-        let (t0, t1) = other_sums.split_at_mut(sum_cut);
-        let upper = Part {
-            rows: Rows::Above(m),
-            base: 0,
-            x: x0,
-            b: b0,
-            u: u0,
-            coarse_b: c0,
-            coarse_base: 0,
-            scratch: &mut *rows,
-            sums: s0,
-            other_sums: t0,
-        };
-        let lower = Part {
-            rows: Rows::Below(m),
-            base: cut,
-            x: x1,
-            b: b1,
-            u: u1,
-            coarse_b: c1,
-            coarse_base,
-            scratch: other_rows,
-            sums: s1,
-            other_sums: t1,
-        };
-        join(|| part(upper), || part(lower));
-    }
+            let ((x0, x1), (b0, b1), (u0, u1)) = (
+                split(&mut *x, cut),
+                split(&mut *b, cut),
+                split(&mut *u, cut),
+            );
+            // The coarse rows of the blocks above and below the seam's restriction.
+            let (c0, c1, coarse_base) = match coarse_layout {
+                Some(coarse) => {
+                    let upper_end = coarse.grid_row(N, (m - 1 - stages) / 2 + 1);
+                    let lower_start = coarse.grid_row(N, (m + stages) / 2 + 1);
+                    let (upper, rest) = coarse_b.split_at_mut(upper_end);
+                    (upper, &mut rest[lower_start - upper_end..], lower_start)
+                }
+                None => (&mut [][..], &mut [][..], 0),
+            };
+            let sum_cut = cut / span;
+            let (s0, s1) = sums.split_at_mut(sum_cut);
+            let (t0, t1) = other_sums.split_at_mut(sum_cut);
+            let upper = Part {
+                rows: Rows::Above(m),
+                base: 0,
+                x: x0,
+                b: b0,
+                u: u0,
+                coarse_b: c0,
+                coarse_base: 0,
+                scratch: &mut *rows,
+                sums: s0,
+                other_sums: t0,
+            };
+            let lower = Part {
+                rows: Rows::Below(m),
+                base: cut,
+                x: x1,
+                b: b1,
+                u: u1,
+                coarse_b: c1,
+                coarse_base,
+                scratch: other_rows,
+                sums: s1,
+                other_sums: t1,
+            };
+            join(|| part(upper), || part(lower));
+            Rows::Seam(m)
+        }
+    };
     part(Part {
-        rows: Rows::Seam(m),
+        rows: rows_left,
         base: 0,
         x,
         b,
