@@ -26,7 +26,8 @@ pub enum DiffuseError {
     },
     /// A warm-start value is NaN or infinite.
     NonFiniteWarmStart { x: u32, y: u32, channel: usize },
-    /// A constraint image does not match its stated size.
+    /// An RGBA image (the constraints' own, or the buffer a picture is written to) does not
+    /// match its stated size.
     ImageSize {
         width: u32,
         height: u32,
@@ -99,7 +100,7 @@ impl fmt::Display for DiffuseError {
                 bytes,
             } => write!(
                 f,
-                "constraint image of {width}x{height} RGBA pixels needs {} bytes, got {bytes}",
+                "an RGBA image of {width}x{height} pixels needs {} bytes, got {bytes}",
                 u64::from(*width) * u64::from(*height) * 4
             ),
             DiffuseError::GridMismatch {

@@ -108,31 +108,28 @@ impl Layout {
         }
     }
 
-    /// Row `y` (unpadded) of the one-channel vector `x` into channel `channel` of `values`
-    /// (`channels` interleaved per cell) at the cells where the plane `keep` is positive (the
-    /// unknowns, by the diagonal): the inverse of [`Layout::scatter_channel`], a row at a time.
-    pub(crate) fn gather_channel_row(
+    /// Row `y` (unpadded) of the one-channel vector `x` into a row of interleaved cells,
+    /// `stride` values each, `cells` starting at the first cell's value of the channel:
+    /// `put(value, i, slot, unknown)` for the cell `i` of the row, its slot of `x`, and whether
+    /// it is an unknown (where the plane `keep` is positive: the diagonal). The inverse of
+    /// [`Layout::scatter_channel`], a row at a time.
+    pub(crate) fn gather_channel_row<T>(
         &self,
         x: &[f32],
         keep: &[f32],
         y: usize,
-        channels: usize,
-        channel: usize,
-        values: &mut [f32],
+        stride: usize,
+        cells: &mut [T],
+        put: impl Fn(&mut T, usize, f32, bool),
     ) {
         let yp = y + 1;
         for colour in 0..2 {
             let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
             let start = self.row(1, yp, colour, 0) + 1;
-            let cells = values
-                .iter_mut()
-                .skip(shift * channels + channel)
-                .step_by(2 * channels);
+            let cells = cells.iter_mut().skip(shift * stride).step_by(2 * stride);
             let slots = x[start..start + n].iter().zip(&keep[start..start + n]);
-            for (value, (&slot, &keep)) in cells.zip(slots) {
-                if keep > 0.0 {
-                    *value = slot;
-                }
+            for (j, (value, (&slot, &keep))) in cells.zip(slots).enumerate() {
+                put(value, 2 * j + shift, slot, keep > 0.0);
             }
         }
     }

@@ -36,4 +36,7 @@ pub use error::DiffuseError;
 pub use grid::{Grid, MAX_PIXELS};
 pub use problem::{Method, Solution, SolveOptions, SolveStats};
 pub use resolve::Resolver;
-pub use solve::{channels_side_by_side, solve, solve_owned, Solver, SIDE_BY_SIDE_MAX_PIXELS};
+pub use solve::{
+    channels_side_by_side, solve, solve_owned, solve_owned_to_rgba8, Solver,
+    SIDE_BY_SIDE_MAX_PIXELS,
+};

@@ -13,7 +13,7 @@
 //! in two bands of rows side by side, with the same result to the bit (see
 //! `multigrid::passes::Rows`).
 
-use crate::constraints::Constraints;
+use crate::constraints::{unit_to_u8, Constraints};
 use crate::grid::{try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Scratch, Workspace};
@@ -113,8 +113,64 @@ pub fn solve_owned(
     let fixed_count = constraints.fixed_count();
     let (fixed, mut values) = constraints.into_parts();
     let fixed = Cow::Owned(fixed);
-    let stats = solver.solve_values(fixed, fixed_count, &mut values, options, warm_start)?;
+    let stats = solver.solve_values(
+        fixed,
+        fixed_count,
+        &mut values,
+        options,
+        warm_start,
+        Output::Values,
+    )?;
     Ok(solver.solution(values, stats))
+}
+
+/// [`solve_owned`] with the picture written into `rgba` as [`Solution::to_rgba8`] makes it
+/// (`width x height x 4` bytes, whatever they held before), the same bytes to the bit, in
+/// place of the solution's values: a one-shot run that decoded the constraints from an image
+/// can hand back that image's buffer, whose memory is in place already. The values of the
+/// free pixels are then never written, and no picture is allocated: at 2048 x 2048 that
+/// spares the first touch of 16 bytes a pixel, 67 MB (see `Output`).
+///
+/// Errors: those of [`solve`], and [`DiffuseError::ImageSize`] for a buffer of another size.
+pub fn solve_owned_to_rgba8(
+    constraints: Constraints,
+    options: &SolveOptions,
+    rgba: &mut [u8],
+) -> Result<SolveStats, DiffuseError> {
+    let grid = constraints.grid();
+    if rgba.len() as u64 != grid.pixel_count() as u64 * 4 {
+        return Err(DiffuseError::ImageSize {
+            width: grid.width(),
+            height: grid.height(),
+            bytes: rgba.len(),
+        });
+    }
+    let mut solver = Solver::new(grid.width(), grid.height(), grid.channels())?;
+    validate(grid, &constraints, options, None)?;
+    let fixed_count = constraints.fixed_count();
+    let (fixed, mut values) = constraints.into_parts();
+    let output = Output::Rgba8(rgba);
+    solver.solve_values(
+        Cow::Owned(fixed),
+        fixed_count,
+        &mut values,
+        options,
+        None,
+        output,
+    )
+}
+
+/// Where a solve puts the solution of each round of channels.
+enum Output<'a> {
+    /// Over the values of the free pixels.
+    Values,
+    /// As opaque 8-bit RGBA, the first three channels (see [`Solution::to_rgba8`]): the fixed
+    /// pixels' bytes from their values, the free pixels' from the solution. A buffer of
+    /// values is written only where the constraints set it (it is allocated zeroed, so the
+    /// pages of the free pixels stay the system's zero page), and gathering into it would be
+    /// the first write to most of its pages: on this machine about 2.5 us a 4 KB page, 50 ms
+    /// of a 360 ms solve at 2048 x 2048.
+    Rgba8(&'a mut [u8]),
 }
 
 impl Solver {
@@ -169,6 +225,7 @@ impl Solver {
             &mut values,
             options,
             warm_start,
+            Output::Values,
         )?;
         Ok(self.solution(values, stats))
     }
@@ -186,7 +243,7 @@ impl Solver {
     /// The solve of validated inputs: `fixed` the fixed-pixel flags (`fixed_count` of them
     /// set; flags of its own are dropped once the hierarchy is built), `values` the fixed
     /// values at the fixed pixels and 0 elsewhere, as [`Constraints::values`] holds them,
-    /// overwritten with the solution at the free pixels.
+    /// overwritten with the solution at the free pixels, or the picture written to `output`.
     fn solve_values(
         &mut self,
         fixed: Cow<[bool]>,
@@ -194,6 +251,7 @@ impl Solver {
         values: &mut [f32],
         options: &SolveOptions,
         warm_start: Option<&[f32]>,
+        mut output: Output,
     ) -> Result<SolveStats, DiffuseError> {
         let grid = self.grid;
         let channels = grid.channels();
@@ -237,7 +295,11 @@ impl Solver {
             for (outcome, result) in outcomes[round.clone()].iter_mut().zip(solved) {
                 *outcome = result?;
             }
-            gather_channels(&self.hierarchy, &self.spaces[..round.len()], round, values);
+            let spaces = &self.spaces[..round.len()];
+            match &mut output {
+                Output::Values => gather_channels(&self.hierarchy, spaces, round, values),
+                Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, values, rgba),
+            }
         }
         let outcomes = &outcomes[..channels];
         let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
@@ -285,8 +347,7 @@ where
 }
 
 /// The channels `channels` of `values` (`grid.channels()` interleaved per pixel) at the free
-/// pixels from the `u` of `spaces`, one space per channel; by rows, on several threads where
-/// there are. The fixed pixels keep their values.
+/// pixels from the `u` of `spaces`, one space per channel. The fixed pixels keep their values.
 fn gather_channels(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
@@ -295,34 +356,74 @@ fn gather_channels(
 ) {
     let layout = hierarchy.fine.layout;
     let stride = values.len() / (layout.width * layout.height);
-    let gather_row = |(y, row): (usize, &mut [f32])| {
+    for_each_row(values, layout.width * stride, |y, row| {
         for (space, channel) in spaces.iter().zip(channels.clone()) {
-            layout.gather_channel_row(
-                &space.u,
-                hierarchy.fine.diagonal_plane(),
-                y,
-                stride,
-                channel,
-                row,
-            );
+            let keep = hierarchy.fine.diagonal_plane();
+            let put = |value: &mut f32, _, slot, unknown| {
+                if unknown {
+                    *value = slot;
+                }
+            };
+            layout.gather_channel_row(&space.u, keep, y, stride, &mut row[channel..], put);
         }
-    };
-    let row_len = layout.width * stride;
+    });
+}
+
+/// The channels `channels` (those of the first three) of the opaque RGBA picture `rgba`: the
+/// fixed pixels' bytes from `values` (`grid.channels()` interleaved per pixel), the free
+/// pixels' from the `u` of `spaces`, one space per channel, rounded by [`unit_to_u8`] as
+/// [`Solution::to_rgba8`] rounds; alpha 255 with the first channel.
+fn gather_rgba8(
+    hierarchy: &Hierarchy,
+    spaces: &[ChannelSpace],
+    channels: std::ops::Range<usize>,
+    values: &[f32],
+    rgba: &mut [u8],
+) {
+    let layout = hierarchy.fine.layout;
+    let stride = values.len() / (layout.width * layout.height);
+    let row_values = layout.width * stride;
+    for_each_row(rgba, layout.width * 4, |y, row| {
+        let source = &values[y * row_values..(y + 1) * row_values];
+        for (space, channel) in spaces.iter().zip(channels.clone()) {
+            if channel >= 3 {
+                continue;
+            }
+            let keep = hierarchy.fine.diagonal_plane();
+            let put = |byte: &mut u8, x: usize, slot, unknown| {
+                *byte = unit_to_u8(if unknown {
+                    slot
+                } else {
+                    source[x * stride + channel]
+                });
+            };
+            layout.gather_channel_row(&space.u, keep, y, 4, &mut row[channel..], put);
+            if channel == 0 {
+                row.iter_mut()
+                    .skip(3)
+                    .step_by(4)
+                    .for_each(|alpha| *alpha = 255);
+            }
+        }
+    });
+}
+
+/// `write(y, row)` for every row `y` of `out`, rows of `row_len`, by rows on several
+/// threads where there are.
+fn for_each_row<T: Send>(out: &mut [T], row_len: usize, write: impl Fn(usize, &mut [T]) + Sync) {
     #[cfg(not(target_arch = "wasm32"))]
     {
         use rayon::prelude::*;
         if threads() > 1 {
-            values
-                .par_chunks_exact_mut(row_len)
+            out.par_chunks_exact_mut(row_len)
                 .enumerate()
-                .for_each(gather_row);
+                .for_each(|(y, row)| write(y, row));
             return;
         }
     }
-    values
-        .chunks_exact_mut(row_len)
+    out.chunks_exact_mut(row_len)
         .enumerate()
-        .for_each(gather_row);
+        .for_each(|(y, row)| write(y, row));
 }
 
 /// What every channel's solve shares.

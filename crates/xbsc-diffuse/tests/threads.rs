@@ -2,7 +2,10 @@
 //! solved by itself, whichever thread runs it. Native builds only (WebAssembly has one thread).
 #![cfg(not(target_arch = "wasm32"))]
 
-use xbsc_diffuse::{solve, solve_owned, Constraints, Resolver, Solution, SolveOptions};
+use xbsc_diffuse::{
+    solve, solve_owned, solve_owned_to_rgba8, Constraints, DiffuseError, Resolver, Solution,
+    SolveOptions,
+};
 
 /// The ladybug diffusion-curve scene's constraint image at 700 x 700 (the benchmark's).
 fn lady_bug() -> Constraints {
@@ -56,6 +59,38 @@ fn assert_bit_identical(one: &Solution, many: &Solution, what: &str) {
         .filter(|(a, b)| a.to_bits() != b.to_bits())
         .count();
     assert_eq!(differing, 0, "{what}: {differing} values differ");
+}
+
+#[test]
+fn the_one_shot_picture_is_the_solution_as_rgba8_on_any_thread_count() {
+    let options = SolveOptions::DEFAULT;
+    for (name, constraints) in [("lady_bug RGB", lady_bug()), ("rings RGBA", rgba_rings())] {
+        let expected = on_threads(1, || solve(&constraints, &options, None).unwrap());
+        let picture = expected.to_rgba8().unwrap();
+        for threads in [1, 2, 3] {
+            // Whatever the buffer held before: here bytes that are neither 0 nor 255.
+            let mut rgba = vec![77u8; picture.len()];
+            let stats = on_threads(threads, || {
+                solve_owned_to_rgba8(constraints.clone(), &options, &mut rgba).unwrap()
+            });
+            assert_eq!(
+                stats, expected.stats,
+                "{name}, {threads} threads: the stats"
+            );
+            let differing = rgba.iter().zip(&picture).filter(|(a, b)| a != b).count();
+            assert_eq!(
+                differing, 0,
+                "{name}, {threads} threads: {differing} bytes differ"
+            );
+        }
+    }
+    // A buffer of another size is refused, naming the sizes.
+    let mut short = vec![0u8; 301 * 203 * 4 - 1];
+    let error = solve_owned_to_rgba8(rgba_rings(), &options, &mut short).unwrap_err();
+    assert!(
+        matches!(error, DiffuseError::ImageSize { width: 301, height: 203, bytes } if bytes == 301 * 203 * 4 - 1),
+        "{error:?}"
+    );
 }
 
 #[test]

@@ -10,7 +10,7 @@ use super::threads::ThreadArgs;
 use super::CliError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use xbsc_diffuse::{solve_owned, Constraints, SolveOptions};
+use xbsc_diffuse::{solve_owned_to_rgba8, Constraints, SolveOptions};
 use xbsc_render::Image;
 
 #[derive(clap::Args)]
@@ -61,9 +61,6 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
     let (width, height) = (image.width(), image.height());
     let constraints = Constraints::from_rgba8(width, height, image.pixels())
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
-    // The constraints hold all the image says (a fixed pixel's bytes come back from its value
-    // exactly: (b / 255) * 255 rounds to b): the image's memory is not kept through the solve.
-    drop(image);
     if constraints.fixed_count() == 0 {
         return Err(CliError::new(format!(
             "{}: no fixed pixel: nothing to diffuse (fixed pixels are those with alpha 255)",
@@ -71,24 +68,19 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
         )));
     }
     let options = SolveOptions::DEFAULT.with_tolerance(args.tolerance);
+    // The picture is written over the constraint image, whose memory is in place already; the
+    // solution's values are never written (see `solve_owned_to_rgba8`).
+    let mut pixels = image.into_pixels();
     let start = Instant::now();
-    // The solution is written over the constraints' values: one buffer of values, not two.
-    let solution = solve_owned(constraints, &options, None)
+    let stats = solve_owned_to_rgba8(constraints, &options, &mut pixels)
         .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
 
-    // Every pixel from the solution, which holds the fixed pixels' values exactly.
-    let pixels = solution.to_rgba8().map_err(|_| {
-        CliError::new(format!(
-            "out of memory: cannot allocate the {width}x{height} output image"
-        ))
-    })?;
     let png = Image::from_rgba(width, height, pixels)
         .and_then(|image| image.encode_png())
         .map_err(|e| CliError::new(format!("encoding {}: {e}", args.output.display())))?;
     outputs.write_all(&[Some(&png)])?;
 
-    let stats = solution.stats;
     if !stats.converged {
         output::print_error_line(&format!(
             "warning: the solver stopped after {} iterations at relative residual {:.2e}, above the tolerance {:.1e}",
