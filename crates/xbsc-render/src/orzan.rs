@@ -298,13 +298,13 @@ impl DiffusionCurves {
         options: &SolveOptions,
     ) -> Result<(Image, SolveStats), RenderError> {
         let constraints = self.constraints(width)?;
-        // Solved over the constraints' own values (their curve claims are dropped first).
-        let solution = xbsc_diffuse::solve_owned(constraints, options, None)?;
-        let pixels = solution.to_rgba8()?;
-        Ok((
-            Image::from_rgba(solution.width, solution.height, pixels)?,
-            solution.stats,
-        ))
+        let (width, height) = (constraints.width(), constraints.height());
+        let mut pixels =
+            crate::image::try_filled(constraints.grid().pixel_count() * 4, 0u8, "the picture")?;
+        // Solved over the constraints' own values (their curve claims are dropped first), the
+        // picture written straight into its bytes.
+        let stats = xbsc_diffuse::solve_owned_to_rgba8(constraints, options, &mut pixels)?;
+        Ok((Image::from_rgba(width, height, pixels)?, stats))
     }
 }
 
