@@ -12,7 +12,7 @@ import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/do
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
 import { GeometryCache } from "../src/view/geometryCache";
-import { pixelRect, regionStrokes, replacedStrokes } from "../src/view/regions";
+import { flatRegion, pixelRect, regionStrokes, replacedStrokes, type Box, type PixelRect } from "../src/view/regions";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -411,6 +411,106 @@ describe("whole-stroke and point editing through the core", () => {
     expect(replacedStrokes(before, { ...after, strokes: [...after.strokes].reverse() })).toBeNull();
     expect(replacedStrokes(before, { ...after, strokes: after.strokes.slice(1) })).toBeNull();
     expect(replacedStrokes(before, { ...after, canvas: { ...after.canvas, width: 600 } })).toBeNull();
+  });
+
+  it("region updates of the flat picture through a pen stroke, a marking, a delete, two undos and a redo equal the full render", () => {
+    // A marking m0 before its parent q in the file: the core draws q at m0's place, under the
+    // strokes w0..w3 that cross it; deleting m0 moves q back above them, outside m0's box.
+    const bar = straight(10).strokes[0]!;
+    const make = (id: string, x0: number, y0: number, dx: number, dy: number, r: number, color: string, parent?: string) => {
+      const s: SceneDoc["strokes"][number] = { ...structuredClone(bar), id, points: [0, 1, 2, 3].map((i) => ({ x: x0 + (dx * i) / 3, y: y0 + (dy * i) / 3, r: [r, r] as [number, number], color: [color, "#20c040"] as [string, string] })) };
+      if (parent) s.parent = parent;
+      return s;
+    };
+    const scene: SceneDoc = {
+      ...straight(10),
+      strokes: [
+        make("m0", 420, 195, 60, 0, 4, "#ffff00", "q"),
+        ...[0, 1, 2, 3].map((k) => make(`w${k}`, 200 + 70 * k, 120, 20, 160, 9, `#${(40 + 50 * k).toString(16)}30a0`)),
+        make("q", 150, 200, 400, 10, 22, "#e04010"),
+        make("far", 460, 330, 240, 0, 12, "#3050f0"),
+        make("top", 60, 60, 200, 20, 12, "#10a0a0c0"),
+      ],
+    };
+    const t = new TestEditor(core, scene).use("pen");
+    const geometry = new GeometryCache(core);
+    const boxOf = (doc: SceneDoc, s: SceneDoc["strokes"][number]): Box | null | Error => {
+      const g = geometry.get(doc, s);
+      if (g instanceof Error) return g;
+      const b = { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+      for (const line of [...g.envelopes, ...g.caps]) {
+        for (let i = 0; i + 1 < line.length; i += 2) {
+          b.minX = Math.min(b.minX, line[i]!);
+          b.maxX = Math.max(b.maxX, line[i]!);
+          b.minY = Math.min(b.minY, line[i + 1]!);
+          b.maxY = Math.max(b.maxY, line[i + 1]!);
+        }
+      }
+      return b.minX <= b.maxX ? b : null;
+    };
+    // The picture as the stage keeps it: a whole render once, then only the regions patched.
+    let shown = t.editor.visibleScene;
+    const picture = new Uint8ClampedArray(core.render(shown, "flat", 1).pixels);
+    const rects: Record<string, PixelRect | null> = {};
+    const update = (what: string) => {
+      const next = t.editor.visibleScene;
+      const region = flatRegion(shown, next, boxOf);
+      expect(region, what).not.toBeNull();
+      const rect = region!.rect;
+      rects[what] = rect;
+      if (rect) {
+        const strokes = regionStrokes(next, rect, (s) => boxOf(next, s) as Box | null);
+        const part = core.renderFlatWindow({ ...next, strokes }, rect);
+        for (let y = 0; y < rect.height; y++) picture.set(part.pixels.subarray(y * rect.width * 4, (y + 1) * rect.width * 4), ((rect.y + y) * 700 + rect.x) * 4);
+      }
+      shown = next;
+      const full = core.render(next, "flat", 1).pixels;
+      let differ = 0;
+      for (let i = 0; i < full.length; i++) if (full[i] !== picture[i]) differ++;
+      expect(differ, `channels that differ from the full render after ${what}`).toBe(0);
+    };
+    // 1. A pen stroke across w0..w2 and q, the picture updated at every sample as the stage's frames do.
+    const path = Array.from({ length: 40 }, (_, i) => ({ x: 180 + 6 * i, y: 150 + 40 * Math.sin(i / 6), pressure: 0.5, tiltX: 0, tiltY: 0, time: 8 * i }));
+    const pen = (p: (typeof path)[number]) => ({ pointerType: "pen" as const, pointerId: 1, pressure: p.pressure, tiltX: 0, tiltY: 0, time: p.time });
+    t.pointerDown(path[0]!.x, path[0]!.y, pen(path[0]!));
+    update("the pen's first sample");
+    for (const p of path.slice(1)) {
+      t.pointerMove(p.x, p.y, { ...pen(p), coalesced: [p] });
+      update(`the pen at ${p.x}`);
+    }
+    t.pointerUp(path[39]!.x, path[39]!.y, pen(path[39]!));
+    update("the pen stroke");
+    expect(t.editor.scene.strokes).toHaveLength(9);
+    // 2. Four points inside "far": a marking of it.
+    t.use("points");
+    // (Clear of far's control points and radius circles: the click would grab them.)
+    [490, 510, 580, 660].forEach((x, i) => t.place(x, 326 + (i % 2) * 8, { r: [3, 3] }));
+    t.rightClick();
+    expect(t.editor.scene.strokes.at(-1)?.parent).toBe("far");
+    update("the marking");
+    // 3. Delete m0: q's place in the drawing order moves, so its whole box is re-rendered.
+    t.editor.select(["m0"]);
+    expect(t.editor.deleteSelection()).toBe(true);
+    update("the delete");
+    const q = boxOf(scene, scene.strokes.find((s) => s.id === "q")!) as Box;
+    const del = rects["the delete"]!;
+    expect(del.x <= q.minX && del.x + del.width >= q.maxX && del.y <= q.minY && del.y + del.height >= q.maxY).toBe(true);
+    // 4-6. Undo, undo, redo: each a region of the picture.
+    expect(t.editor.undo()).toBe(true);
+    update("the first undo");
+    expect(t.editor.scene.strokes.map((s) => s.id)).toContain("m0");
+    expect(t.editor.undo()).toBe(true);
+    update("the second undo");
+    expect(t.editor.scene.strokes).toHaveLength(9);
+    expect(t.editor.redo()).toBe(true);
+    update("the redo");
+    expect(t.editor.scene.strokes).toHaveLength(10);
+    for (const [what, rect] of Object.entries(rects)) expect(rect === null || rect.width * rect.height < 700 * 400, what).toBe(true);
+    // A reorder of kept strokes is not a region edit; nor is a rectangle of more than half the canvas.
+    const now = t.editor.visibleScene;
+    expect(flatRegion(now, { ...now, strokes: [...now.strokes].reverse() }, boxOf)).toBeNull();
+    const huge = { ...now, strokes: [...now.strokes, make("huge", 20, 200, 660, 0, 150, "#000000")] };
+    expect(flatRegion(now, huge, boxOf)).toBeNull();
   });
 
   it("a flat edit session gives the full render's pixels through a drag, a second drag and an undo", () => {

@@ -208,19 +208,54 @@ export function transformStrokes(scene: SceneDoc, ids: Iterable<string>, t: BoxT
 }
 
 /**
+ * What an edit did to the strokes, from `before` to `after`: the strokes kept under their ids
+ * whose records differ, as [before, after] pairs in order; the strokes added (`after`'s whose
+ * ids `before` lacks) and removed (`before`'s whose ids `after` lacks), each in its scene's order.
+ * Null when the canvas changed, the kept strokes are in another order, or a scene repeats an id:
+ * then the whole picture changes.
+ */
+export interface StrokeDiff {
+  replaced: Array<[StrokeDoc, StrokeDoc]>;
+  added: StrokeDoc[];
+  removed: StrokeDoc[];
+}
+
+export function strokeDiff(before: SceneDoc, after: SceneDoc): StrokeDiff | null {
+  if (before.canvas !== after.canvas && JSON.stringify(before.canvas) !== JSON.stringify(after.canvas)) return null;
+  const a = before.strokes;
+  const b = after.strokes;
+  const replaced: Array<[StrokeDoc, StrokeDoc]> = [];
+  // The usual edit keeps every id in its place: no maps for ten thousand strokes.
+  if (a.length === b.length && a.every((s, i) => s.id === b[i]!.id)) {
+    for (let i = 0; i < b.length; i++) if (a[i] !== b[i]) replaced.push([a[i]!, b[i]!]);
+    return { replaced, added: [], removed: [] };
+  }
+  const indexBefore = new Map(a.map((s, i) => [s.id, i]));
+  if (indexBefore.size !== a.length) return null;
+  const idsAfter = new Set<string>();
+  const added: StrokeDoc[] = [];
+  let lastKept = -1;
+  for (const s of b) {
+    if (idsAfter.has(s.id)) return null;
+    idsAfter.add(s.id);
+    const i = indexBefore.get(s.id);
+    if (i === undefined) {
+      added.push(s);
+      continue;
+    }
+    if (i < lastKept) return null;
+    lastKept = i;
+    if (a[i] !== s) replaced.push([a[i]!, s]);
+  }
+  return { replaced, added, removed: a.filter((s) => !idsAfter.has(s.id)) };
+}
+
+/**
  * The strokes `after` holds in place of `before`'s (same ids in the same order, the canvas the
  * same), as [before, after] pairs; null when strokes were added, removed or reordered, or the
- * canvas changed: then the whole picture changes.
+ * canvas changed (`strokeDiff` with nothing added or removed).
  */
 export function replacedStrokes(before: SceneDoc, after: SceneDoc): Array<[StrokeDoc, StrokeDoc]> | null {
-  if (before.canvas !== after.canvas && JSON.stringify(before.canvas) !== JSON.stringify(after.canvas)) return null;
-  if (before.strokes.length !== after.strokes.length) return null;
-  const out: Array<[StrokeDoc, StrokeDoc]> = [];
-  for (let i = 0; i < after.strokes.length; i++) {
-    const a = before.strokes[i]!;
-    const b = after.strokes[i]!;
-    if (a.id !== b.id) return null;
-    if (a !== b) out.push([a, b]);
-  }
-  return out;
+  const diff = strokeDiff(before, after);
+  return diff && diff.added.length === 0 && diff.removed.length === 0 ? diff.replaced : null;
 }

@@ -7,9 +7,10 @@
  */
 import type { SceneDoc, StrokeDoc } from "../doc/scene";
 import type { PixelRect } from "../core/types";
+import { strokeDiff, type StrokeDiff } from "../doc/edit";
 
-export { replacedStrokes } from "../doc/edit";
-export type { PixelRect };
+export { replacedStrokes, strokeDiff } from "../doc/edit";
+export type { PixelRect, StrokeDiff };
 
 export interface Box {
   minX: number;
@@ -40,14 +41,12 @@ export function pixelRect(boxes: readonly Box[], margin: number, width: number, 
 }
 
 /**
- * The strokes of `scene` whose box (`boxOf`, null for a stroke that paints nothing) meets the
- * rectangle, each with its whole family of markings and parents (the core paints a marking
- * right after its parent, so a family is kept whole to keep the order), in scene order.
+ * Each stroke's family in `scene`, named by the id of its topmost parent (a missing parent or
+ * a cycle ends the climb, as the core's drawing order does).
  */
-export function regionStrokes(scene: SceneDoc, rect: PixelRect, boxOf: (s: StrokeDoc) => Box | null): StrokeDoc[] {
-  const meets = (b: Box) => b.maxX >= rect.x && b.minX <= rect.x + rect.width && b.maxY >= rect.y && b.minY <= rect.y + rect.height;
+function familyOf(scene: SceneDoc): (s: StrokeDoc) => string {
   const byId = new Map(scene.strokes.map((s) => [s.id, s]));
-  const rootOf = (s: StrokeDoc): string => {
+  return (s) => {
     const seen = new Set<string>();
     let r = s;
     while (r.parent !== undefined && !seen.has(r.id)) {
@@ -58,12 +57,71 @@ export function regionStrokes(scene: SceneDoc, rect: PixelRect, boxOf: (s: Strok
     }
     return r.id;
   };
-  const roots = new Set<string>();
-  for (const s of scene.strokes) {
-    const b = boxOf(s);
-    if (b !== null && meets(b)) roots.add(rootOf(s));
-  }
+}
+
+/** The strokes of `scene` in the families of `members`, in scene order. */
+function families(scene: SceneDoc, members: readonly StrokeDoc[]): StrokeDoc[] {
+  if (members.length === 0 || !scene.strokes.some((s) => s.parent !== undefined)) return [...members];
+  const rootOf = familyOf(scene);
+  const roots = new Set(members.map(rootOf));
   return scene.strokes.filter((s) => roots.has(rootOf(s)));
+}
+
+/**
+ * The strokes of `scene` whose box (`boxOf`, null for a stroke that paints nothing) meets the
+ * rectangle, each with its whole family of markings and parents (the core draws a parent
+ * before its markings, moving it up to its first marking, so a family is kept whole to keep the
+ * order), in scene order.
+ */
+export function regionStrokes(scene: SceneDoc, rect: PixelRect, boxOf: (s: StrokeDoc) => Box | null): StrokeDoc[] {
+  const meets = (b: Box) => b.maxX >= rect.x && b.minX <= rect.x + rect.width && b.maxY >= rect.y && b.minY <= rect.y + rect.height;
+  return families(
+    scene,
+    scene.strokes.filter((s) => {
+      const b = boxOf(s);
+      return b !== null && meets(b);
+    }),
+  );
+}
+
+/**
+ * The rectangle of the flat picture that an edit from `before` to `after` changes, with what
+ * the edit did (`strokeDiff`): the box of every stroke added, removed or replaced, before and
+ * after, grown by the pixel anti-aliasing reaches (null when none paints). Where the edit changes
+ * a family (a stroke added, removed or given another parent), the family's boxes in both scenes
+ * count too: the core draws a parent before its first marking, so the family's place in the
+ * drawing order may move. Outside the rectangle the two pictures are the same to the bit; inside
+ * it the picture is `after`'s `regionStrokes` rendered in that window.
+ *
+ * Null when only a whole render will do: the canvas changed, the kept strokes were reordered,
+ * a stroke's geometry failed (`boxOf` gives an Error), or the rectangle covers more than half
+ * of the canvas (a whole render in the worker costs less than one that size on the page).
+ */
+export function flatRegion(
+  before: SceneDoc,
+  after: SceneDoc,
+  boxOf: (scene: SceneDoc, s: StrokeDoc) => Box | null | Error,
+): { diff: StrokeDiff; rect: PixelRect | null } | null {
+  const diff = strokeDiff(before, after);
+  if (!diff) return null;
+  const reparented = diff.replaced.filter(([a, b]) => a.parent !== b.parent);
+  const changed: Array<[SceneDoc, StrokeDoc[]]> = [
+    [before, [...diff.replaced.map(([a]) => a), ...families(before, [...diff.removed, ...reparented.map(([a]) => a)])]],
+    [after, [...diff.replaced.map(([, b]) => b), ...families(after, [...diff.added, ...reparented.map(([, b]) => b)])]],
+  ];
+  const boxes: Box[] = [];
+  for (const [scene, strokes] of changed) {
+    for (const s of strokes) {
+      const box = boxOf(scene, s);
+      if (box instanceof Error) return null;
+      if (box) boxes.push(box);
+    }
+  }
+  const { width, height } = after.canvas;
+  // Anti-aliasing reaches a pixel beyond an outline.
+  const rect = pixelRect(boxes, 2, width, height);
+  if (rect && rect.width * rect.height > (width * height) / 2) return null;
+  return { diff, rect };
 }
 
 /** Whether every pixel of `inner` is one of `outer`'s. */

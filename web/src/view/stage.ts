@@ -9,7 +9,7 @@ import { sceneJson, type PointDoc, type SceneDoc, type StrokeDoc } from "../doc/
 import type { Core, FlatEditView } from "../core/types";
 import { DiffusionClient, type DiffusionPictureReply } from "./diffusionClient";
 import { GeometryCache } from "./geometryCache";
-import { pixelRect, rectContains, regionStrokes, replacedStrokes, type Box, type PixelRect } from "./regions";
+import { flatRegion, pixelRect, rectContains, regionStrokes, replacedStrokes, type Box, type PixelRect } from "./regions";
 import { messageOf } from "../util/errors";
 import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
@@ -463,32 +463,24 @@ export class Stage {
   }
 
   /**
-   * After an edit that replaced some strokes of the full-resolution flat picture's scene, render
-   * only the rectangle they touch (before and after; `regions.ts`) and put it in place. False
-   * when that does not apply (strokes added, removed or reordered, a geometry error, or a
-   * rectangle of more than half the canvas): then the whole picture is rendered.
+   * After an edit that added, removed or replaced some strokes of the full-resolution flat
+   * picture's scene, render only the rectangle they touch (before and after; `flatRegion`) and
+   * put it in place. False when that does not apply (the kept strokes reordered, a geometry
+   * error, or a rectangle of more than half the canvas): then the whole picture is rendered.
    */
   private renderFlatRegion(before: SceneDoc, after: SceneDoc): boolean {
-    const pairs = replacedStrokes(before, after);
-    if (!pairs) return false;
-    const boxes: Box[] = [];
-    for (const [a, b] of pairs) {
-      for (const [scene, s] of [[before, a], [after, b]] as const) {
-        const g = this.geometry.get(scene, s);
-        if (g instanceof Error) return false;
-        const box = this.boxOf(scene, s);
-        if (box) boxes.push(box);
-      }
-    }
-    const { width, height } = after.canvas;
-    // Anti-aliasing reaches a pixel beyond an outline.
-    const rect = pixelRect(boxes, 2, width, height);
-    if (rect && rect.width * rect.height > (width * height) / 2) return false;
+    const region = flatRegion(before, after, (scene, s) => {
+      const g = this.geometry.get(scene, s);
+      return g instanceof Error ? g : this.boxOf(scene, s);
+    });
+    if (!region) return false;
+    const { diff, rect } = region;
     if (rect) {
       const ctx = this.flatPicture.getContext("2d");
       if (!ctx) return false;
       this.geometry.prefetch(after, after.strokes);
-      const edit = this.flatEditFor(after, pairs.map(([, b]) => b.id), rect);
+      const ids = [...diff.replaced.map(([, b]) => b.id), ...diff.added.map((s) => s.id)];
+      const edit = diff.added.length === 0 && diff.removed.length === 0 ? this.flatEditFor(after, ids, rect) : this.noFlatEdit(ids);
       if (edit) {
         // The core keeps what the other strokes lay: only the changed ones are painted.
         const picture = edit.view.render(after.strokes.filter((s) => edit.ids.has(s.id)), rect);
@@ -503,6 +495,18 @@ export class Stage {
     this.flatShown = { scene: after, scale: 1 };
     this.logPicture("flat", 1);
     return true;
+  }
+
+  /**
+   * An edit that added or removed strokes renders its rectangle alone: the session kept (made
+   * for the strokes before) goes, and the strokes it changed are remembered, so that the next
+   * edit of the same ones (the Pen's next sample of the stroke it added) starts a session.
+   */
+  private noFlatEdit(ids: readonly string[]): null {
+    this.flatEdit?.view.free();
+    this.flatEdit = null;
+    this.lastFlatEdit = [...ids];
+    return null;
   }
 
   /**
