@@ -12,11 +12,7 @@ if [ ! -f "$PKG/xbsc_wasm.js" ]; then
   echo "e2e-bench: web/pkg is missing; run scripts/build-wasm.sh first" >&2
   exit 1
 fi
-mkdir -p "$ROOT/out/bench"
-for n in 1000 10000; do
-  scene="$ROOT/out/bench/random-$n.json"
-  [ -s "$scene" ] || bash "$ROOT/scripts/random-scene.sh" "$n" 1 > "$scene"
-done
+generated_scenes 1000 10000
 cd "$WEB"
 npm run --silent build -- --logLevel warn
 CHROMIUM="$CHROMIUM" BENCH_SCENES="$ROOT/out/bench" E2E_SCREENSHOTS="$ROOT/out/bench/screenshots" node e2e/run.mjs bench

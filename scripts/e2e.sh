@@ -2,7 +2,8 @@
 # End-to-end tests of the editor: build the app (web/dist), serve it with `vite preview` on a
 # free local port and drive it in Debian's Chromium (/usr/bin/chromium) with playwright-core.
 # Needs web/pkg (scripts/build-wasm.sh) and the web tools (scripts/ensure-web-tools.sh).
-# Screenshots: out/screenshots/ (the run prints the folder).
+# Screenshots: out/screenshots/ (the run prints the folder). The Pen scenario in the flat view
+# draws on the generated 1,000-stroke scene (out/bench/random-1000.json, made once).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib-web.sh"
 
@@ -14,6 +15,7 @@ if [ ! -x "$CHROMIUM" ]; then
   echo "e2e: $CHROMIUM is missing; run scripts/ensure-web-tools.sh" >&2
   exit 1
 fi
+generated_scenes 1000
 cd "$WEB"
 npm run --silent build -- --logLevel warn
-CHROMIUM="$CHROMIUM" node e2e/run.mjs
+CHROMIUM="$CHROMIUM" BENCH_SCENES="$ROOT/out/bench" node e2e/run.mjs

@@ -9,3 +9,14 @@ CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
 pinned_wasm_bindgen_version() {
   awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' "$ROOT/Cargo.lock"
 }
+
+# The generated scenes of N random strokes (scripts/random-scene.sh, seed 1) in out/bench/, made
+# once: `generated_scenes 1000 10000`.
+generated_scenes() {
+  mkdir -p "$ROOT/out/bench"
+  local n scene
+  for n in "$@"; do
+    scene="$ROOT/out/bench/random-$n.json"
+    [ -s "$scene" ] || bash "$ROOT/scripts/random-scene.sh" "$n" 1 > "$scene"
+  done
+}

@@ -7,10 +7,12 @@
 //   Open / Save: from the file's handover (the input's change event) to the drawn scene / from
 //   the click to the download
 //   autosave: the longest main-thread task (PerformanceObserver "longtask") around an edit
+//   pen stroke: from the pointerup that finishes a Pen stroke in the flat view to the frame
+//   that puts the picture with it on the canvas (stage.pictureLog)
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
 import { test, assert } from "./harness.mjs";
-import { screenOf, shot, waitFrames } from "./page.mjs";
+import { flatPictureCurrent, openScene, penStroke, screenOf, shot, waitFrames } from "./page.mjs";
 
 const scenes = process.env.BENCH_SCENES;
 
@@ -20,6 +22,7 @@ function stats(values) {
   return { n: v.length, median: q(0.5), p95: q(0.95), max: v.at(-1) };
 }
 
+const fmtMs = (s) => `median ${s.median.toFixed(0)} ms, max ${s.max.toFixed(0)} ms (${s.n})`;
 const fmt = (s) => `median ${s.median.toFixed(1)} ms, p95 ${s.p95.toFixed(1)} ms, max ${s.max.toFixed(1)} ms (${s.n} frames)`;
 const report = (what, text) => console.log(`       ${what.padEnd(44)} ${text}`);
 
@@ -32,30 +35,7 @@ async function resetFrames(page) {
 
 const frameTimes = (page) => page.evaluate(() => [...window.xbsc.stage.frameTimes]);
 
-/**
- * Open `file` through the file chooser: ms from the file's handover (the input's change event)
- * to its first frame drawn, and to the frame with every stroke's construction lines. Playwright
- * hands a file over by decoding it in the page from base64, which takes a 10 MB file some
- * seconds on this machine before the editor sees it: `handover` is that time, not the editor's.
- */
-async function openScene(page, file, n) {
-  const text = await readFile(join(scenes, file));
-  const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.getByLabel("Open scene file").click()]);
-  const started = await page.evaluate(() => {
-    window.__handedOver = null;
-    document.getElementById("open-file").addEventListener("change", () => (window.__handedOver = performance.now()), { capture: true, once: true });
-    return performance.now();
-  });
-  await chooser.setFiles({ name: file, mimeType: "application/json", buffer: text });
-  await page.waitForFunction((n) => window.xbsc.editor.scene.strokes.length === n, n, { timeout: 60_000, polling: 16 });
-  await waitFrames(page, 1);
-  const handedOver = await page.evaluate(() => window.__handedOver);
-  const first = (await page.evaluate(() => performance.now())) - handedOver;
-  await page.waitForFunction(() => window.xbsc.stage.linesComplete !== false, null, { timeout: 60_000, polling: 16 });
-  await waitFrames(page, 1);
-  const all = (await page.evaluate(() => performance.now())) - handedOver;
-  return { first, all, handover: handedOver - started, handedOver };
-}
+const openFile = (page, file, n) => openScene(page, join(scenes, file), n);
 
 /** The longest task, as PerformanceObserver sees them: only tasks over 50 ms are reported. */
 const taskText = (ms) => (ms > 0 ? `longest task ${ms.toFixed(0)} ms` : "no main-thread task over 50 ms");
@@ -182,7 +162,7 @@ test("the editor loads", async (ctx) => {
 
 test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) => {
   const { page } = ctx;
-  report("open 1,000 strokes", opened(await openScene(page, "random-1000.json", 1000)));
+  report("open 1,000 strokes", opened(await openFile(page, "random-1000.json", 1000)));
   await waitFrames(page, 3);
   await shot(ctx, "1000-construction");
   report("zoom, construction view", fmt(await zoom(page)));
@@ -214,9 +194,39 @@ test("1,000 strokes: open, zoom, pan, drag a point, switch views", async (ctx) =
   await longest(page);
 });
 
+test("1,000 strokes: Pen strokes in the flat view, from the pointerup to the stroke's picture", async (ctx) => {
+  const { page } = ctx;
+  await openFile(page, "random-1000.json", 1000);
+  await page.getByLabel("Flat colours view").check();
+  await flatPictureCurrent(page);
+  await page.getByRole("button", { name: "Pen", exact: true }).click();
+  const latencies = [];
+  const jobs = () => page.evaluate(() => window.xbsc.stage.flatJobs);
+  const asked = await jobs();
+  for (let k = 0; k < 7; k++) {
+    // A wave of 200 px, 60 samples over 20 frames, at another place each time; then undone.
+    const x0 = 80 + 60 * k;
+    const y0 = 120 + 70 * k;
+    const up = await penStroke(page, Array.from({ length: 60 }, (_, i) => [x0 + (200 * i) / 59, y0 + 25 * Math.sin(i / 6)]));
+    latencies.push((await flatPictureCurrent(page)) - up);
+    assert.equal(await page.evaluate(() => window.xbsc.editor.scene.strokes.length), 1001);
+    if (k === 0) {
+      await waitFrames(page, 2);
+      await shot(ctx, "1000-flat-pen-stroke");
+    }
+    await page.keyboard.press("Control+z");
+    await flatPictureCurrent(page);
+  }
+  report("pen stroke, flat view (pointerup to picture)", `${fmtMs(stats(latencies))}: ${latencies.map((t) => t.toFixed(0)).join(", ")} ms; ${(await jobs()) - asked} whole pictures asked of the worker`);
+  await page.getByRole("button", { name: "Select", exact: true }).click();
+  await page.getByLabel("Construction view").check();
+  await waitFrames(page, 3);
+  await longest(page);
+});
+
 test("10,000 strokes: open, save, autosave and the longest task of an edit", async (ctx) => {
   const { page } = ctx;
-  const open = await openScene(page, "random-10000.json", 10000);
+  const open = await openFile(page, "random-10000.json", 10000);
   const openTask = await longest(page, open.handedOver);
   report("open 10,000 strokes", `${opened(open)}; longest task after the handover ${openTask.toFixed(0)} ms`);
   await waitFrames(page, 3);

@@ -1,7 +1,8 @@
 // The end-to-end scenarios, in order; they share one page, so later ones build on earlier ones.
 import { readFile } from "node:fs/promises";
+import { join } from "node:path";
 import { test, assert } from "./harness.mjs";
-import { screenOf, shot, waitFrames } from "./page.mjs";
+import { flatDiffer, flatPictureCurrent, openScene, penStroke, screenOf, shot, waitFrames } from "./page.mjs";
 
 const scene = (page) => page.evaluate(() => window.xbsc.editor.scene);
 const status = (page) => page.locator("#status").textContent();
@@ -1300,4 +1301,39 @@ test("timeline: open the bouncing vase, play, scrub, add a key, change its easin
   assert.ok(video.length > 1000, `a WebM of ${video.length} bytes`);
   assert.match(await status(page), /Exported WebM: \d+ frames/);
   assert.deepEqual(ctx.errors, []);
+});
+
+test("the Pen in the flat view of the 1,000-stroke scene: the stroke, its undo and redo re-render only their region, the core's full render pixel for pixel", async (ctx) => {
+  const { page } = ctx;
+  const scenes = process.env.BENCH_SCENES;
+  assert.ok(scenes, "BENCH_SCENES names the folder of the generated scenes (scripts/e2e.sh makes them)");
+  await openScene(page, join(scenes, "random-1000.json"), 1000);
+  await page.getByLabel("Flat colours view").check();
+  await flatPictureCurrent(page);
+  await page.waitForFunction(() => window.xbsc.stage.flatJob === null && window.xbsc.stage.flatQueue.length === 0);
+  // Every whole flat picture is a job for the worker: none may be asked for from here on.
+  const jobs = () => page.evaluate(() => window.xbsc.stage.flatJobs);
+  const asked = await jobs();
+  await page.getByRole("button", { name: "Pen", exact: true }).click();
+  const path = Array.from({ length: 60 }, (_, i) => [250 + (200 * i) / 59, 320 + 25 * Math.sin(i / 6)]);
+  const up = await penStroke(page, path);
+  const shownAt = await flatPictureCurrent(page);
+  assert.equal((await scene(page)).strokes.length, 1001, "the pen drew a stroke");
+  console.log(`       the pen stroke's picture ${(shownAt - up).toFixed(0)} ms after its pointerup`);
+  assert.equal(await jobs(), asked, "whole flat pictures asked of the worker while drawing");
+  assert.equal(await flatDiffer(page), 0, "channels that differ from the core's full render after the stroke");
+  await waitFrames(page, 2);
+  await shot(ctx, "34-pen-stroke-flat-1000");
+  for (const [key, n] of [["Control+z", 1000], ["Control+Shift+z", 1001]]) {
+    await page.keyboard.press(key);
+    await flatPictureCurrent(page);
+    assert.equal((await scene(page)).strokes.length, n, key);
+    assert.equal(await jobs(), asked, `whole flat pictures asked of the worker after ${key}`);
+    assert.equal(await flatDiffer(page), 0, `channels that differ from the core's full render after ${key}`);
+  }
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  await waitFrames(page, 2);
+  await shot(ctx, "35-pen-stroke-flat-1000-unselected");
+  assert.deepEqual(ctx.errors, []);
+  await page.getByLabel("Construction view").check();
 });
