@@ -10,6 +10,7 @@ import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
+import { INDEX_IDLE_MS } from "../src/editor/editor";
 import { SquashSession } from "../src/editor/squash";
 import { GeometryCache } from "../src/view/geometryCache";
 import { flatRegion, pixelRect, regionStrokes, replacedStrokes, type Box, type PixelRect } from "../src/view/regions";
@@ -121,9 +122,47 @@ describe("geometry for the construction view", () => {
     }
   });
 
+  it("the editor reads a scene into its stroke index in idle time, not while the page's frames are busy, INDEX_IDLE_MS at a time", async () => {
+    const base = straight(6);
+    const strokes = Array.from({ length: 2000 }, (_, k) => ({
+      ...structuredClone(base.strokes[0]!),
+      id: `s${k}`,
+      points: base.strokes[0]!.points.map((p, i) => ({ ...p, x: p.x + ((k * 7) % 90), y: 30 + ((k * 13) % 340) + 4 * i })),
+    }));
+    const calls: Array<{ given: number; done: boolean }> = [];
+    const view = core.strokeIndex();
+    const counted = {
+      ...view,
+      prepare(scene: SceneDoc, timeLeft: () => number) {
+        const given = timeLeft();
+        const done = view.prepare(scene, timeLeft);
+        calls.push({ given, done });
+        return done;
+      },
+    };
+    const t = new TestEditor({ ...core, strokeIndex: () => counted });
+    let busy = true;
+    t.editor.framesBusy = () => busy;
+    t.editor.loadScene({ ...base, strokes });
+    const rest = (ms: number) => new Promise((done) => setTimeout(done, ms));
+    await rest(200);
+    expect(calls).toEqual([]);
+    busy = false;
+    for (let waited = 0; !calls.at(-1)?.done && waited < 20_000; waited += 50) await rest(50);
+    expect(calls.at(-1)?.done).toBe(true);
+    // No idle period is given more than INDEX_IDLE_MS (the browser's last up to 50 ms).
+    expect(Math.max(...calls.map((c) => c.given))).toBeLessThanOrEqual(INDEX_IDLE_MS);
+    // And the index answers as a whole read does.
+    const whole = core.strokeIndex();
+    whole.update(t.editor.scene);
+    for (let x = 90; x < 700; x += 53) for (let y = 20; y < 400; y += 31) expect(t.editor.strokeAt(x, y)).toBe(whole.strokeAt(x, y));
+    whole.free();
+    view.free();
+  });
+
   it("the stroke index read in slices (prepare) answers as one read at once, and update finishes a partial read", () => {
     const base = straight(6);
-    // 600 overlapping strokes (slices of 250), a marking drawn over its parent.
+    // 600 overlapping strokes (slices of 50), a marking drawn over its parent.
     const strokes = Array.from({ length: 600 }, (_, k) => ({
       ...structuredClone(base.strokes[0]!),
       id: `s${k}`,

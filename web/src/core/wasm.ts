@@ -14,8 +14,11 @@ import type { Core, FlatEditView, PixelRect, StrokeIndexView, FitRequest, FitRes
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
 export const OUTLINE_TOLERANCE_PX = 0.25;
 
-/** Strokes a slice of the stroke index's reading of a scene (see `StrokeIndexView.prepare`). */
-const INDEX_SLICE = 250;
+/**
+ * Strokes a slice of the stroke index's reading of a scene (see `StrokeIndexView.prepare`):
+ * about 2 ms of this machine's time, so that the last slice runs little past the time given.
+ */
+const INDEX_SLICE = 50;
 
 /** Load the module: in the browser from its URL, in Node (tests) from the file's bytes. */
 export async function loadCore(source?: BufferSource): Promise<Core> {
@@ -164,7 +167,13 @@ export const wasmCore: Core = {
           building = { scene, done: 0 };
         }
         const b = building;
-        while (b.done < scene.strokes.length && timeLeft() > 0) appendSlice(b);
+        // Another slice only while the time left holds one as long as the last one took.
+        let sliceMs = 0;
+        while (b.done < scene.strokes.length && timeLeft() > sliceMs) {
+          const started = performance.now();
+          appendSlice(b);
+          sliceMs = performance.now() - started;
+        }
         if (b.done < scene.strokes.length || timeLeft() <= 0) return false;
         adopt(b);
         return true;

@@ -118,6 +118,12 @@ export const RECENT_COLORS = 10;
 /** How far a duplicate lands from its original, canvas pixels down and right. */
 export const DUPLICATE_OFFSET = 10;
 export const MAX_ZOOM = 40;
+/**
+ * The longest the stroke index's reading of a scene runs at a time in idle time, ms (see
+ * `prepareIndexSoon`): ten thousand strokes take the core some 450 ms, read over many idle
+ * periods, none of which holds up a frame or an input by more than this and a slice.
+ */
+export const INDEX_IDLE_MS = 8;
 
 export const DEFAULT_ATTRIBUTES: PointAttributes = {
   r: [20, 20],
@@ -172,6 +178,12 @@ export class Editor {
   private index: { view: StrokeIndexView; scene: SceneDoc | null } | null = null;
   /** Whether an idle callback of `prepareIndexSoon` is waiting. */
   private indexIdle = false;
+  /**
+   * Whether the page is drawing something a slice a frame (the stage's construction lines of a
+   * scene just opened): the index's reading in idle time waits until it is done, so that its
+   * slices take none of those frames' time.
+   */
+  framesBusy: () => boolean = () => false;
   /** Radii kept during deformation. */
   lockedRadii: readonly RadiusRef[] = [];
   /** Control points kept in place during deformation. */
@@ -1155,14 +1167,21 @@ export class Editor {
       this.indexIdle = false;
       const core = this.core;
       if (!core) return;
+      if (this.framesBusy()) {
+        this.prepareIndexSoon();
+        return;
+      }
       const scene = this.reachableScene;
       this.index ??= { view: core.strokeIndex(), scene: null };
       if (this.index.scene === scene) return;
       // The view may leave the scene it followed: the next query asks it (`update` knows).
       this.index.scene = null;
+      // At most INDEX_IDLE_MS at a time: the browser's idle periods last up to 50 ms, and a
+      // frame, a timer or an input that comes meanwhile waits for the slices to end.
+      const end = performance.now() + INDEX_IDLE_MS;
       let done: boolean;
       try {
-        done = this.index.view.prepare(scene, () => deadline.timeRemaining());
+        done = this.index.view.prepare(scene, () => Math.min(deadline.timeRemaining(), end - performance.now()));
       } catch (e) {
         this.say(messageOf(e), true);
         return;

@@ -172,6 +172,8 @@ export class Stage {
     this.picture = document.createElement("canvas");
     this.flatPicture = document.createElement("canvas");
     this.geometry = editor.geometry ?? new GeometryCache(core);
+    // The construction lines of a scene just opened take frames of their own first.
+    editor.framesBusy = () => !this.linesComplete;
     this.diffusion.onPicture = (picture, scene, note) => this.showDiffusion(picture, scene, note);
     this.diffusion.onError = (message) => this.onError(message);
     editor.subscribe(() => {
