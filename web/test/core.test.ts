@@ -10,7 +10,6 @@ import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/doc/scene";
 import { TestEditor, FIG8_POINTS } from "./helpers";
-import { INDEX_IDLE_MS } from "../src/editor/editor";
 import { SquashSession } from "../src/editor/squash";
 import { GeometryCache } from "../src/view/geometryCache";
 import { flatRegion, pixelRect, regionStrokes, replacedStrokes, type Box, type PixelRect } from "../src/view/regions";
@@ -122,21 +121,20 @@ describe("geometry for the construction view", () => {
     }
   });
 
-  it("the editor reads a scene into its stroke index in idle time, not while the page's frames are busy, INDEX_IDLE_MS at a time", async () => {
+  it("the editor reads a scene into its stroke index in idle time, not while the page's frames are busy", async () => {
     const base = straight(6);
     const strokes = Array.from({ length: 2000 }, (_, k) => ({
       ...structuredClone(base.strokes[0]!),
       id: `s${k}`,
       points: base.strokes[0]!.points.map((p, i) => ({ ...p, x: p.x + ((k * 7) % 90), y: 30 + ((k * 13) % 340) + 4 * i })),
     }));
-    const calls: Array<{ given: number; done: boolean }> = [];
+    const calls: Array<{ done: boolean }> = [];
     const view = core.strokeIndex();
     const counted = {
       ...view,
       prepare(scene: SceneDoc, timeLeft: () => number) {
-        const given = timeLeft();
         const done = view.prepare(scene, timeLeft);
-        calls.push({ given, done });
+        calls.push({ done });
         return done;
       },
     };
@@ -150,8 +148,6 @@ describe("geometry for the construction view", () => {
     busy = false;
     for (let waited = 0; !calls.at(-1)?.done && waited < 20_000; waited += 50) await rest(50);
     expect(calls.at(-1)?.done).toBe(true);
-    // No idle period is given more than INDEX_IDLE_MS (the browser's last up to 50 ms).
-    expect(Math.max(...calls.map((c) => c.given))).toBeLessThanOrEqual(INDEX_IDLE_MS);
     // And the index answers as a whole read does.
     const whole = core.strokeIndex();
     whole.update(t.editor.scene);

@@ -118,12 +118,6 @@ export const RECENT_COLORS = 10;
 /** How far a duplicate lands from its original, canvas pixels down and right. */
 export const DUPLICATE_OFFSET = 10;
 export const MAX_ZOOM = 40;
-/**
- * The longest the stroke index's reading of a scene runs at a time in idle time, ms (see
- * `prepareIndexSoon`): ten thousand strokes take the core some 450 ms, read over many idle
- * periods, none of which holds up a frame or an input by more than this and a slice.
- */
-export const INDEX_IDLE_MS = 8;
 
 export const DEFAULT_ATTRIBUTES: PointAttributes = {
   r: [20, 20],
@@ -1176,12 +1170,9 @@ export class Editor {
       if (this.index.scene === scene) return;
       // The view may leave the scene it followed: the next query asks it (`update` knows).
       this.index.scene = null;
-      // At most INDEX_IDLE_MS at a time: the browser's idle periods last up to 50 ms, and a
-      // frame, a timer or an input that comes meanwhile waits for the slices to end.
-      const end = performance.now() + INDEX_IDLE_MS;
       let done: boolean;
       try {
-        done = this.index.view.prepare(scene, () => Math.min(deadline.timeRemaining(), end - performance.now()));
+        done = this.index.view.prepare(scene, () => deadline.timeRemaining());
       } catch (e) {
         this.say(messageOf(e), true);
         return;
