@@ -87,7 +87,7 @@ describe("autosave", () => {
     expect(serialize(snapshot(empty.editor))).toBe(JSON.stringify(snapshot(empty.editor)));
   });
 
-  it("keeps the drawing once it rests, once per drag, and when the page goes away", () => {
+  it("keeps the drawing once it rests, once per drag, not while the stage's frames are busy, and when the page goes away", () => {
     vi.useFakeTimers();
     try {
       const t = new TestEditor();
@@ -111,9 +111,18 @@ describe("autosave", () => {
       vi.advanceTimersByTime(AUTOSAVE_DELAY_MS + 1);
       expect(writes).toBe(2);
       expect(JSON.parse(store.getItem(AUTOSAVE_KEY)!).drawing.scene.strokes[0].points[0].x).toBe(119);
+      // While the stage draws a slice a frame, the save waits for it to end.
+      let busy = true;
+      t.editor.framesBusy = () => busy;
+      t.editor.movePoint({ stroke: "s1", index: 0 }, 7, 7);
+      vi.advanceTimersByTime(3 * (AUTOSAVE_DELAY_MS + 1));
+      expect(writes).toBe(2);
+      busy = false;
+      vi.advanceTimersByTime(AUTOSAVE_DELAY_MS + 1);
+      expect(writes).toBe(3);
       t.editor.movePoint({ stroke: "s1", index: 0 }, 5, 5);
       handlers.pagehide!();
-      expect(writes).toBe(3);
+      expect(writes).toBe(4);
     } finally {
       vi.useRealTimers();
     }

@@ -157,7 +157,9 @@ export function keep(
   const flush = () => {
     timer = null;
     if (editor.documentRevision === savedRevision) return;
-    if (editor.inGesture) {
+    // Not in a drag, nor while the stage draws a slice a frame (the lines of a scene just
+    // opened): writing ten thousand strokes takes some 50-90 ms that those frames would wait for.
+    if (editor.inGesture || editor.framesBusy()) {
       timer = page.setTimeout(flush, AUTOSAVE_DELAY_MS);
       return;
     }

@@ -174,8 +174,8 @@ export class Editor {
   private indexIdle = false;
   /**
    * Whether the page is drawing something a slice a frame (the stage's construction lines of a
-   * scene just opened): the index's reading in idle time waits until it is done, so that its
-   * slices take none of those frames' time.
+   * scene just opened): the index's reading in idle time and the autosave wait until it is
+   * done, so that they take none of those frames' time.
    */
   framesBusy: () => boolean = () => false;
   /** Radii kept during deformation. */
