@@ -16,7 +16,7 @@ export const OUTLINE_TOLERANCE_PX = 0.25;
 
 /**
  * Strokes a slice of the stroke index's reading of a scene (see `StrokeIndexView.prepare`):
- * about 2 ms of this machine's time, so that the last slice runs little past the time given.
+ * some 2 ms of the core's in Chromium here, so that the last slice runs little past the time given.
  */
 const INDEX_SLICE = 50;
 

@@ -95,7 +95,7 @@ export function regionStrokes(scene: SceneDoc, rect: PixelRect, boxOf: (s: Strok
  *
  * Null when only a whole render will do: the canvas changed, the kept strokes were reordered,
  * a stroke's geometry failed (`boxOf` gives an Error), or the rectangle covers more than half
- * of the canvas (a whole render in the worker costs less than one that size on the page).
+ * of the canvas (the worker renders the whole picture then, off the page's thread).
  */
 export function flatRegion(
   before: SceneDoc,
