@@ -16,7 +16,8 @@ export const OUTLINE_TOLERANCE_PX = 0.25;
 
 /**
  * Strokes a slice of the stroke index's reading of a scene (see `StrokeIndexView.prepare`):
- * some 2 ms of the core's in Chromium here, so that the last slice runs little past the time given.
+ * some 2 ms of the core's in Chromium here, so that the last slice runs little past the time
+ * given.
  */
 const INDEX_SLICE = 50;
 
