@@ -172,6 +172,12 @@ export class Editor {
   private index: { view: StrokeIndexView; scene: SceneDoc | null } | null = null;
   /** Whether an idle callback of `prepareIndexSoon` is waiting. */
   private indexIdle = false;
+  /**
+   * Whether the page is drawing something a slice a frame (the stage's construction lines of a
+   * scene just opened): the index's reading in idle time and the autosave wait until it is
+   * done, so that they take none of those frames' time.
+   */
+  framesBusy: () => boolean = () => false;
   /** Radii kept during deformation. */
   lockedRadii: readonly RadiusRef[] = [];
   /** Control points kept in place during deformation. */
@@ -1155,6 +1161,10 @@ export class Editor {
       this.indexIdle = false;
       const core = this.core;
       if (!core) return;
+      if (this.framesBusy()) {
+        this.prepareIndexSoon();
+        return;
+      }
       const scene = this.reachableScene;
       this.index ??= { view: core.strokeIndex(), scene: null };
       if (this.index.scene === scene) return;
