@@ -4,4 +4,7 @@
 #   scripts/random-scene.sh N [SEED] > scene.json
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exec cargo run --quiet --release --locked -p xbsc-render --example random_scene -- "$@"
+# The test profile, which `make test` has built xbsc-render in already (its e2e run draws on the
+# 1,000-stroke scene): no release copy of the world for a generator. The scene is the same
+# bytes in either profile.
+exec cargo run --quiet --profile test --locked -p xbsc-render --example random_scene -- "$@"
