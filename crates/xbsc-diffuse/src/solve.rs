@@ -107,20 +107,8 @@ pub fn solve_owned(
     options: &SolveOptions,
     warm_start: Option<&[f32]>,
 ) -> Result<Solution, DiffuseError> {
-    let grid = constraints.grid();
-    let mut solver = Solver::new(grid.width(), grid.height(), grid.channels())?;
-    validate(grid, &constraints, options, warm_start)?;
-    let fixed_count = constraints.fixed_count();
-    let (fixed, mut values) = constraints.into_parts();
-    let fixed = Cow::Owned(fixed);
-    let stats = solver.solve_values(
-        fixed,
-        fixed_count,
-        &mut values,
-        options,
-        warm_start,
-        Output::Values,
-    )?;
+    let (solver, values, stats) =
+        solve_owned_into(constraints, options, warm_start, Output::Values)?;
     Ok(solver.solution(values, stats))
 }
 
@@ -145,19 +133,27 @@ pub fn solve_owned_to_rgba8(
             bytes: rgba.len(),
         });
     }
+    let (_, _, stats) = solve_owned_into(constraints, options, None, Output::Rgba8(rgba))?;
+    Ok(stats)
+}
+
+/// The one-shot solve over the constraints' own values, the solution put in `output`: the
+/// solver and the values it leaves, for [`Solver::solution`].
+fn solve_owned_into(
+    constraints: Constraints,
+    options: &SolveOptions,
+    warm_start: Option<&[f32]>,
+    output: Output,
+) -> Result<(Solver, Vec<f32>, SolveStats), DiffuseError> {
+    let grid = constraints.grid();
     let mut solver = Solver::new(grid.width(), grid.height(), grid.channels())?;
-    validate(grid, &constraints, options, None)?;
+    validate(grid, &constraints, options, warm_start)?;
     let fixed_count = constraints.fixed_count();
     let (fixed, mut values) = constraints.into_parts();
-    let output = Output::Rgba8(rgba);
-    solver.solve_values(
-        Cow::Owned(fixed),
-        fixed_count,
-        &mut values,
-        options,
-        None,
-        output,
-    )
+    let fixed = Cow::Owned(fixed);
+    let stats =
+        solver.solve_values(fixed, fixed_count, &mut values, options, warm_start, output)?;
+    Ok((solver, values, stats))
 }
 
 /// Where a solve puts the solution of each round of channels.
@@ -168,8 +164,9 @@ enum Output<'a> {
     /// pixels' bytes from their values, the free pixels' from the solution. A buffer of
     /// values is written only where the constraints set it (it is allocated zeroed, so the
     /// pages of the free pixels stay the system's zero page), and gathering into it would be
-    /// the first write to most of its pages: on this machine about 2.5 us a 4 KB page, 50 ms
-    /// of a 360 ms solve at 2048 x 2048.
+    /// the first write to most of its pages, while the other threads run: measured on a
+    /// 2-core virtual machine at about 2.5 us a 4 KB page, 50 ms of a 360 ms solve at
+    /// 2048 x 2048.
     Rgba8(&'a mut [u8]),
 }
 
