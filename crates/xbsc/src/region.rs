@@ -47,6 +47,12 @@
 //! the union is taken again with nothing left out. The area is then the same to about 1e-16
 //! of itself on the slow inputs, found in well under a millisecond.
 //!
+//! Rate: [`Region::area_and_rate`] gives, with the area, its first-order change as the mesh's
+//! vertices move (a stroke with slightly other radii, sampled at the same parameters), from
+//! the flux of the vertices' motion through the region's boundary ([`area_rate`]), at the cost
+//! of one matching of boundary edges to input edges (about 5 % of the union): what the exact
+//! deformation solver's Newton steps take, where a second union would double the cost.
+//!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
 //! which then equals the mesh area. This skips the boolean operation, the common case for the
@@ -79,13 +85,13 @@ impl Region {
                 area,
             };
         }
-        Region::from_union(mesh, &outline, slack)
+        Region::from_union(mesh, slack)
     }
 
     /// The painted region of `mesh`, always through the boolean union (no fast path): the
     /// reference the fast path is tested against.
     pub fn union(mesh: &Mesh) -> Region {
-        Region::from_union(mesh, &outline_points(mesh), inversion_slack(mesh))
+        Region::from_union(mesh, inversion_slack(mesh))
     }
 
     /// Only the area, skipping the contour copy: the same value as `Region::new(mesh).area`.
@@ -95,11 +101,57 @@ impl Region {
         if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&outline) {
             return shoelace(outline.iter().copied());
         }
-        Region::from_union(mesh, &outline, slack).area
+        Region::from_union(mesh, slack).area
     }
 
-    fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let input = union_input(mesh, outline, slack);
+    /// The area, as [`Region::area_of`], and its first-order change when every vertex of
+    /// `mesh` moves to its place in `moved`, a mesh of the same samples
+    /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)); see
+    /// [`area_rate`]. `None` for the change where the two meshes have other triangles or
+    /// where a boundary edge of the region lies on no edge of the union's input.
+    pub fn area_and_rate(mesh: &Mesh, moved: &Mesh) -> (f64, Option<f64>) {
+        let alike =
+            mesh.triangles == moved.triangles && mesh.vertices.len() == moved.vertices.len();
+        let outline = mesh.outline_indices();
+        let slack = inversion_slack(mesh);
+        let points: Vec<Point> = outline.iter().map(|&i| mesh.position(i)).collect();
+        if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&points) {
+            let area = shoelace(points.iter().copied());
+            // The region is the outline itself: the rate is that of its shoelace area.
+            let rate = alike.then(|| {
+                let velocity = |i: u32| moved.position(i) - mesh.position(i);
+                (0..outline.len())
+                    .map(|k| {
+                        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+                        (0.5 * (velocity(a) + velocity(b)))
+                            .cross(mesh.position(b) - mesh.position(a))
+                    })
+                    .sum::<f64>()
+            });
+            return (area, rate);
+        }
+        let region = Region::from_union(mesh, slack);
+        let rate = if alike {
+            let signed: f64 = region
+                .contours
+                .iter()
+                .map(|c| shoelace(c.iter().copied()))
+                .sum();
+            area_rate(mesh, moved, &union_indices(mesh, slack), &region.contours).map(|rate| {
+                if signed < 0.0 {
+                    -rate
+                } else {
+                    rate
+                }
+            })
+        } else {
+            None
+        };
+        (region.area, rate)
+    }
+
+    fn from_union(mesh: &Mesh, slack: f64) -> Region {
+        let input = union_input(mesh, slack);
         let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
         let mut union = union_tree(&input, negligible, &mut |_| {});
         if union.left_out > MAX_NEGLIGIBLE_SHARE * union.area().abs() {
@@ -121,6 +173,90 @@ impl Region {
             area: area.abs(),
         }
     }
+}
+
+/// The first-order change of the area of `region` (the union of the contours `input`, given
+/// as vertex indices of `mesh`) when each vertex of `mesh` moves to its place in `moved`.
+///
+/// The area's first variation is the flux of the boundary's velocity through the boundary:
+/// `δA = Σ ∫ v × dx` over the region's edges, with `×` the 2-D cross product of the
+/// shoelace formula (`A = ½ Σ xₖ × xₖ₊₁`). Every edge of the union lies on an edge `p q` of its
+/// input, which moves linearly between the velocities of `p` and `q`, so an edge `a b` at
+/// parameters `u_a`, `u_b` along `p q` contributes `½ (v(u_a) + v(u_b)) × (b − a)`; the motion of
+/// the crossing points along the edges adds nothing. This holds while the union keeps its
+/// combinatorics, so the rate is exact to first order for a small motion. Each region edge is
+/// matched to an input edge it lies on (both ends within 1e-9 of the extent of the line, inside
+/// the edge's span) through a uniform grid; `None` where some edge matches none.
+fn area_rate(mesh: &Mesh, moved: &Mesh, input: &[Vec<u32>], region: &[Vec<Point>]) -> Option<f64> {
+    let edges: Vec<(u32, u32)> = input
+        .iter()
+        .flat_map(|c| (0..c.len()).map(move |k| (c[k], c[(k + 1) % c.len()])))
+        .filter(|&(p, q)| mesh.position(p) != mesh.position(q))
+        .collect();
+    let size = extent(mesh);
+    if edges.is_empty() || size <= 0.0 {
+        return None;
+    }
+    let epsilon = 1e-9 * size;
+    let (mut low, mut high) = (
+        Point::new(f64::INFINITY, f64::INFINITY),
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for v in &mesh.vertices {
+        low = Point::new(low.x.min(v.position.x), low.y.min(v.position.y));
+        high = Point::new(high.x.max(v.position.x), high.y.max(v.position.y));
+    }
+    let cells = ((edges.len() as f64).sqrt().ceil() as usize).clamp(1, 64);
+    let width = ((high.x - low.x).max(high.y - low.y) / cells as f64).max(f64::MIN_POSITIVE);
+    let cell = |x: f64, low: f64| (((x - low) / width).floor().max(0.0) as usize).min(cells - 1);
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cells * cells];
+    for (e, &(p, q)) in edges.iter().enumerate() {
+        let (p, q) = (mesh.position(p), mesh.position(q));
+        let (x0, x1) = (
+            cell(p.x.min(q.x) - epsilon, low.x),
+            cell(p.x.max(q.x) + epsilon, low.x),
+        );
+        let (y0, y1) = (
+            cell(p.y.min(q.y) - epsilon, low.y),
+            cell(p.y.max(q.y) + epsilon, low.y),
+        );
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                grid[y * cells + x].push(e);
+            }
+        }
+    }
+    let velocity = |i: u32| moved.position(i) - mesh.position(i);
+    let mut rate = 0.0;
+    for contour in region {
+        for k in 0..contour.len() {
+            let (a, b) = (contour[k], contour[(k + 1) % contour.len()]);
+            if a == b {
+                continue;
+            }
+            let middle = a.midpoint(b);
+            let candidates = &grid[cell(middle.y, low.y) * cells + cell(middle.x, low.x)];
+            let on = candidates.iter().find_map(|&e| {
+                let (p, q) = edges[e];
+                let (origin, d) = (mesh.position(p), mesh.position(q) - mesh.position(p));
+                let length = d.hypot();
+                let (u, w) = (
+                    (a - origin).dot(d) / (length * length),
+                    (b - origin).dot(d) / (length * length),
+                );
+                let close = d.cross(a - origin).abs() <= epsilon * length
+                    && d.cross(b - origin).abs() <= epsilon * length;
+                let slack = epsilon / length;
+                let inside = |u: f64| (-slack..=1.0 + slack).contains(&u);
+                (close && inside(u) && inside(w)).then_some((p, q, u, w))
+            });
+            let (p, q, u, w) = on?;
+            let (vp, vq) = (velocity(p), velocity(q));
+            let along = |u: f64| vp + (vq - vp) * u;
+            rate += (0.5 * (along(u) + along(w))).cross(b - a);
+        }
+    }
+    Some(rate)
 }
 
 /// The crossings of the control polygon of `stroke` with itself: pairs of segments, not
@@ -282,16 +418,28 @@ fn extent(mesh: &Mesh) -> f64 {
 }
 
 /// Contours whose non-zero union is the union of the mesh triangles (see the module docs).
-fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>> {
-    let xy = |i: u32| {
-        let p = mesh.position(i);
-        [p.x, p.y]
-    };
+fn union_input(mesh: &Mesh, slack: f64) -> Vec<Contour> {
+    union_indices(mesh, slack)
+        .iter()
+        .map(|contour| {
+            contour
+                .iter()
+                .map(|&i| {
+                    let p = mesh.position(i);
+                    [p.x, p.y]
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The contours of [`union_input`] as mesh vertex indices.
+fn union_indices(mesh: &Mesh, slack: f64) -> Vec<Vec<u32>> {
     if !mesh.has_inverted_triangle(slack) {
-        return vec![outline.iter().map(|p| [p.x, p.y]).collect()];
+        return vec![mesh.outline_indices()];
     }
     let oriented = |triangle: [u32; 3]| {
-        let mut points = triangle.map(xy).to_vec();
+        let mut points = triangle.to_vec();
         if mesh.signed_double_area(triangle) < 0.0 {
             points.reverse();
         }
@@ -316,7 +464,7 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
     // overlapping slivers; the union tree keeps their cost near linear. They used to be merged
     // into coarser quads past 256 of them, which covered more than the triangles do: 4e-4 of
     // the area on a fold of 1,404 mixed quads (`a_long_fold_is_the_union_of_its_triangles`).
-    let mut contours: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut contours: Vec<Vec<u32>> = Vec::new();
     for (side, turns) in turns.iter().enumerate() {
         let mut start = 0;
         while start < turns.len() {
@@ -324,8 +472,7 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             let end = start + turns[start..].iter().take_while(|&&t| t == turn).count();
             match turn {
                 Turn::Positive | Turn::Negative => {
-                    let mut boundary: Vec<[f64; 2]> =
-                        strip_run(side, start, end, n).into_iter().map(xy).collect();
+                    let mut boundary = strip_run(side, start, end, n);
                     if turn == Turn::Negative {
                         boundary.reverse();
                     }
@@ -346,7 +493,6 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             contours.push(
                 std::iter::once(apex)
                     .chain(boundary.iter().copied())
-                    .map(xy)
                     .collect(),
             );
         } else {
@@ -363,9 +509,8 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             while start < positive.len() {
                 let turn = positive[start];
                 let end = start + positive[start..].iter().take_while(|&&p| p == turn).count();
-                let mut polygon: Vec<[f64; 2]> = std::iter::once(apex)
+                let mut polygon: Vec<u32> = std::iter::once(apex)
                     .chain(boundary[start..=end].iter().copied())
-                    .map(xy)
                     .collect();
                 if !turn {
                     polygon.reverse();
@@ -709,7 +854,7 @@ mod tests {
         let geometry =
             crate::StrokeGeometry::new(&scene.strokes[0], &crate::GeometryOptions::tolerance(0.25));
         let mesh = &geometry.mesh;
-        union_input(mesh, &outline_points(mesh), inversion_slack(mesh))
+        union_input(mesh, inversion_slack(mesh))
     }
 
     /// The crossing pairs the tree's operations meet, and its area. Asserts the bound: at most
@@ -783,7 +928,7 @@ mod tests {
         let scene = crate::Scene::from_json_str(&scene).unwrap();
         let geometry = crate::StrokeGeometry::new(&scene.strokes[0], &Default::default());
         let mesh = &geometry.mesh;
-        let input = union_input(mesh, &outline_points(mesh), inversion_slack(mesh));
+        let input = union_input(mesh, inversion_slack(mesh));
         let vertices: usize = input.iter().map(Vec::len).sum();
         let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
         let degenerate = input
@@ -831,6 +976,68 @@ mod tests {
             r##"{"id":"s0","degree":4,"outlineMode":"offset","points":[{"x":2684.8,"y":2.3837902264600714,"r":[13,0.5136109832946476],"color":["#929292","#00620d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.5148995463327088,1.4881121289077892],"color":["#c8c8c8c8","#c80d0d"]},{"x":3221.76,"y":2.860548271752086,"r":[0,0.013347581594771347],"color":["#0d0d0d","#0d0d0d"],"outer":[null,"#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.4558533402508202,1.511848153582962],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.474120764354538,1.5481236208005706],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.49554048527539873,0.5121109036196673],"color":["#0d0d0d","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[2.2988884525073523,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]}]}"##,
             11793.59518589834,
         );
+    }
+
+    /// The squashed apple's body half (a fold: side 1's envelope folds over itself) with all
+    /// radii times `factor`.
+    fn folded_apple_body(factor: f64) -> crate::Stroke {
+        let text = include_str!("../../../examples/apple.json");
+        let scene = crate::Scene::from_json_str(text).unwrap();
+        let pivot = crate::deform::control_point_centre(scene.strokes.iter()).unwrap();
+        let squash = crate::deform::Squash::new(0.6);
+        let mut stroke = scene.strokes[0].clone();
+        let direction = squash.check().unwrap();
+        crate::deform::squash_shape(&mut stroke, pivot, direction, &squash, &Default::default())
+            .unwrap();
+        for point in &mut stroke.points {
+            point.r = point.r.map(|r| r * factor);
+        }
+        stroke
+    }
+
+    /// The rate of the painted area is its derivative: on the folded apple body (the union
+    /// path) and on a stroke that folds nowhere (the outline's fast path), the rate toward
+    /// radii 1e-7 larger (the exact solver's step) matches the central difference of the
+    /// painted area over radius factors 1e-6 apart (the samples unchanged), to 1e-6 of itself
+    /// (the vertices' motion is linear only to first order: 5e-6 off toward radii 1e-6
+    /// larger), and the area is the painted area.
+    #[test]
+    fn the_area_rate_is_the_derivative_of_the_painted_area() {
+        let plain = crate::test_support::stroke(
+            [(0.0, 0.0), (60.0, 80.0), (120.0, -40.0), (200.0, 30.0)]
+                .iter()
+                .map(|&(x, y)| crate::test_support::point(x, y, [8.0, 5.0]))
+                .collect(),
+            3,
+        );
+        let scaled = |stroke: &crate::Stroke, factor: f64| {
+            let mut stroke = stroke.clone();
+            for point in &mut stroke.points {
+                point.r = point.r.map(|r| r * factor);
+            }
+            stroke
+        };
+        let tolerance = crate::GeometryOptions::DEFAULT.tolerance;
+        for (stroke, folded) in [(folded_apple_body(0.915), true), (plain, false)] {
+            let mesh = crate::StrokeGeometry::new(&stroke, &Default::default()).mesh;
+            assert_eq!(mesh.has_inverted_triangle(inversion_slack(&mesh)), folded);
+            let (area, rate) =
+                crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.0 + 1e-7), tolerance);
+            assert_eq!(area, crate::painted_area(&stroke, tolerance));
+            let rate = rate.expect("the same samples") / 1e-7;
+            let h = 1e-6;
+            let difference = (crate::painted_area(&scaled(&stroke, 1.0 + h), tolerance)
+                - crate::painted_area(&scaled(&stroke, 1.0 - h), tolerance))
+                / (2.0 * h);
+            assert!(
+                (rate - difference).abs() <= 1e-6 * difference.abs(),
+                "rate {rate} vs difference {difference}"
+            );
+        }
+        // Other samples give no rate.
+        let stroke = folded_apple_body(0.915);
+        let (_, rate) = crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.2), tolerance);
+        assert_eq!(rate, None);
     }
 
     /// A tight arc whose side-1 radius (2,000 px) is far beyond its curvature radius, at a

@@ -129,6 +129,24 @@ impl Tessellation {
     }
 }
 
+impl Tessellation {
+    /// Whether `other` samples at the same parameters: the same stations' `t` and the same cap
+    /// parameters, so that its mesh has the same triangles and its vertices are this one's
+    /// moved (a stroke with other radii, sampled the same way).
+    pub fn same_samples(&self, other: &Tessellation) -> bool {
+        self.stations
+            .iter()
+            .map(|s| s.t)
+            .eq(other.stations.iter().map(|s| s.t))
+            && self.caps.iter().zip(&other.caps).all(|(a, b)| {
+                a.points
+                    .iter()
+                    .map(|p| p.0)
+                    .eq(b.points.iter().map(|p| p.0))
+            })
+    }
+}
+
 /// NaN and non-positive tolerances become the default; tiny ones are raised to
 /// [`MIN_TOLERANCE`].
 pub fn sanitize_tolerance(tolerance: f64) -> f64 {

@@ -48,6 +48,16 @@ impl AreaMeasure {
         }
     }
 
+    /// The area of `stroke`, px², and its first-order change toward `moved` (the same stroke
+    /// with other radii), where both are sampled at the same parameters
+    /// ([`crate::painted_area_and_rate`], [`crate::mesh_area_and_rate`]).
+    pub fn measure_with_rate(&self, stroke: &Stroke, moved: &Stroke) -> (f64, Option<f64>) {
+        match self.kind {
+            AreaKind::Painted => crate::painted_area_and_rate(stroke, moved, self.tolerance),
+            AreaKind::Mesh => crate::mesh_area_and_rate(stroke, moved, self.tolerance),
+        }
+    }
+
     pub fn check(&self) -> Result<(), super::DeformError> {
         if self.tolerance.is_finite() && self.tolerance > 0.0 {
             Ok(())

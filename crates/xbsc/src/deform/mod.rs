@@ -46,7 +46,9 @@ pub use anneal::{restore_area_anneal_with, AnnealOptions, AnnealOutcome};
 pub use area::{AreaKind, AreaMeasure};
 pub use constraints::{RadiusRef, SceneConstraints, StrokeConstraints};
 pub use error::{DeformError, Unreachable};
-pub use exact::{restore_area_exact_with, ExactOptions, ExactOutcome};
+pub use exact::{
+    restore_area_exact_with, restore_area_exact_with_rate, ExactOptions, ExactOutcome,
+};
 pub use group::{deform_scene, DeformPlan, Deformed, Selection};
 pub use markings::{follow_parents, FrameUnit, MarkingBinding, PointBinding};
 pub use restore::{restore_area, squash_stroke, DeformOptions, Method, StatValue, StrokeReport};

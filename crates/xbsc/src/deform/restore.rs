@@ -3,7 +3,7 @@
 use super::anneal::{restore_area_anneal_with, AnnealOptions, AnnealOutcome};
 use super::area::AreaMeasure;
 use super::constraints::StrokeConstraints;
-use super::exact::{restore_area_exact_with, ExactOptions};
+use super::exact::{restore_area_exact_with_rate, ExactOptions};
 use super::squash::{control_point_centre, squash_shape, Squash};
 use super::DeformError;
 use crate::scene::Stroke;
@@ -120,7 +120,8 @@ pub fn restore_area(
     let area = |s: &Stroke| options.area.measure(s);
     let (area_after, iterations, anneal) = match &options.method {
         Method::Exact(exact) => {
-            let outcome = restore_area_exact_with(stroke, &free, target, exact, area)?;
+            let area = |s: &Stroke, moved: &Stroke| options.area.measure_with_rate(s, moved);
+            let outcome = restore_area_exact_with_rate(stroke, &free, target, exact, area)?;
             (outcome.area, outcome.evaluations, None)
         }
         Method::Anneal(settings) => {
