@@ -31,7 +31,10 @@
 //! stroke) first, then the unions of halves, so each operation sees only the boundaries of two
 //! smaller unions and a crossing hidden inside one is gone before the next level (about 5,400
 //! crossing pairs over the tree's 127 operations, 14 ms). The work is then bounded by the
-//! boundaries' size rather than by the square of the slivers' count.
+//! boundaries' size rather than by the square of the slivers' count. Most slivers of a fold lie
+//! inside what the rest of the stroke paints; those that surely do (with a margin) are left
+//! out before the tree ([`union_covering`]), which changes no area and saves most of the
+//! crossings.
 //!
 //! Degenerate pieces: where a radius is zero the two envelopes meet on the skeleton, and a
 //! stretched stroke gives strip quads and runs whose vertices all lie on one line, contours of
@@ -64,6 +67,7 @@ use kurbo::Point;
 
 use crate::mesh::Mesh;
 use crate::outline::shoelace;
+use crate::tessellation::segment_distance;
 
 /// The painted region as closed contours (outer boundaries with positive shoelace area, holes
 /// negative, like the outline), and its area.
@@ -152,11 +156,8 @@ impl Region {
 
     fn from_union(mesh: &Mesh, slack: f64) -> Region {
         let input = union_input(mesh, slack);
-        let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
-        let mut union = union_tree(&input, negligible, &mut |_| {});
-        if union.left_out > MAX_NEGLIGIBLE_SHARE * union.area().abs() {
-            union = union_tree(&input, 0.0, &mut |_| {});
-        }
+        let size = extent(mesh);
+        let union = union_covering(&input, NEGLIGIBLE_AREA * size.powi(2), 1e-9 * size);
         let contours: Vec<Vec<Point>> = union
             .contours
             .into_iter()
@@ -320,6 +321,165 @@ impl Union {
 
 fn contour_area(contour: &[[f64; 2]]) -> f64 {
     shoelace(contour.iter().map(|&[x, y]| Point::new(x, y)))
+}
+
+/// The union of `input` by [`union_tree`], with the negligible contours left out unless they
+/// add up to more than [`MAX_NEGLIGIBLE_SHARE`] of it (see the module docs).
+fn union_of(input: &[Contour], negligible: f64) -> Union {
+    let union = union_tree(input, negligible, &mut |_| {});
+    if union.left_out > MAX_NEGLIGIBLE_SHARE * union.area().abs() {
+        return union_tree(input, 0.0, &mut |_| {});
+    }
+    union
+}
+
+/// The union of `input`, without the triangles that the union of its polygons (the contours of
+/// more than three vertices: strip runs and cap fans) covers already.
+///
+/// Where a strip folds, its mixed quads go in as separate triangles, long slivers that cross
+/// each other hundreds of times, and nearly all of them lie inside the region the rest of the
+/// stroke paints (on the apple's squashed body halves, 101 of 106 add no edge to the region's
+/// boundary, and the test below leaves out 65, those clear of the boundary by the margin;
+/// the union then takes 0.50 ms in place of 0.92). The union of the polygons
+/// comes first; a triangle whose corners lie inside it and whose edges pass no boundary edge
+/// of it closer than `margin` (nor around a whole boundary contour) lies inside it, so it
+/// leaves the union unchanged and is left out; the rest are united with the polygons' union.
+/// The margin (1e-9 of the stroke's extent) is far above the rounding of the tests and of the
+/// union's grid, so a triangle is left out only where it lies inside by that much; where the
+/// polygons' boundary is too large for the tests to pay, every triangle goes in.
+fn union_covering(input: &[Contour], negligible: f64, margin: f64) -> Union {
+    let (triangles, polygons): (Vec<&Contour>, Vec<&Contour>) =
+        input.iter().partition(|contour| contour.len() == 3);
+    if triangles.len() < 2 || polygons.is_empty() {
+        return union_of(input, negligible);
+    }
+    let polygons: Vec<Contour> = polygons.into_iter().cloned().collect();
+    let base = union_of(&polygons, negligible);
+    let cover = Cover::new(&base.contours, margin);
+    let affordable = triangles.len() * cover.edges.len() <= MAX_COVER_TESTS;
+    let mut rest = base.contours.clone();
+    rest.extend(
+        triangles
+            .into_iter()
+            .filter(|triangle| !(affordable && cover.covers(triangle)))
+            .cloned(),
+    );
+    if rest.len() == base.contours.len() {
+        return base;
+    }
+    let mut union = union_of(&rest, negligible);
+    union.left_out += base.left_out;
+    union
+}
+
+/// The most triangle-edge pairs [`union_covering`] tests (about a millisecond).
+const MAX_COVER_TESTS: usize = 1 << 20;
+
+/// The boundary of a union, for testing which triangles it covers.
+struct Cover {
+    /// Every edge of every contour, with its bounding box grown by the margin.
+    edges: Vec<(Point, Point, kurbo::Rect)>,
+    /// One vertex of each contour.
+    firsts: Vec<Point>,
+    bounds: kurbo::Rect,
+    margin: f64,
+}
+
+impl Cover {
+    fn new(contours: &[Contour], margin: f64) -> Cover {
+        let point = |[x, y]: [f64; 2]| Point::new(x, y);
+        let mut edges = Vec::new();
+        let mut bounds: Option<kurbo::Rect> = None;
+        for contour in contours {
+            for k in 0..contour.len() {
+                let (a, b) = (point(contour[k]), point(contour[(k + 1) % contour.len()]));
+                let rect = kurbo::Rect::from_points(a, b).inflate(margin, margin);
+                bounds = Some(bounds.map_or(rect, |bounds| bounds.union(rect)));
+                edges.push((a, b, rect));
+            }
+        }
+        Cover {
+            edges,
+            firsts: contours
+                .iter()
+                .filter_map(|c| c.first().copied().map(point))
+                .collect(),
+            bounds: bounds.unwrap_or(kurbo::Rect::ZERO),
+            margin,
+        }
+    }
+
+    /// Whether the union surely covers `triangle`: its corners inside (non-zero winding), no
+    /// boundary edge within the margin of its edges, and no boundary contour inside it.
+    fn covers(&self, triangle: &[[f64; 2]]) -> bool {
+        let corners: Vec<Point> = triangle.iter().map(|&[x, y]| Point::new(x, y)).collect();
+        let rect = corners
+            .iter()
+            .fold(kurbo::Rect::from_points(corners[0], corners[0]), |r, &p| {
+                r.union_pt(p)
+            });
+        let inside = |r: kurbo::Rect| {
+            r.x0 >= self.bounds.x0
+                && r.y0 >= self.bounds.y0
+                && r.x1 <= self.bounds.x1
+                && r.y1 <= self.bounds.y1
+        };
+        if !rect.is_finite() || !inside(rect) {
+            return false;
+        }
+        if !corners.iter().all(|&p| self.winding(p) != 0) {
+            return false;
+        }
+        for k in 0..3 {
+            let (p, q) = (corners[k], corners[(k + 1) % 3]);
+            let side = kurbo::Rect::from_points(p, q);
+            for &(a, b, grown) in &self.edges {
+                if !overlaps(grown, side) {
+                    continue;
+                }
+                // Segments that do not cross are as far apart as the nearest end of either
+                // from the other (NaN counts as near).
+                let apart = [
+                    segment_distance(a, p, q),
+                    segment_distance(b, p, q),
+                    segment_distance(p, a, b),
+                    segment_distance(q, a, b),
+                ]
+                .iter()
+                .all(|&d| d > self.margin);
+                if segments_meet(p, q, a, b) || !apart {
+                    return false;
+                }
+            }
+        }
+        // The boundary is clear of the triangle's edges, so each contour lies wholly inside or
+        // wholly outside it.
+        let turn = orient(corners[0], corners[1], corners[2]);
+        !self
+            .firsts
+            .iter()
+            .any(|&v| (0..3).all(|k| orient(corners[k], corners[(k + 1) % 3], v) * turn > 0.0))
+    }
+
+    /// The winding number of the boundary about `p` (D. Sunday's crossing count).
+    fn winding(&self, p: Point) -> i64 {
+        let mut winding = 0;
+        for &(a, b, _) in &self.edges {
+            if a.y <= p.y {
+                if b.y > p.y && orient(a, b, p) > 0.0 {
+                    winding += 1;
+                }
+            } else if b.y <= p.y && orient(a, b, p) < 0.0 {
+                winding -= 1;
+            }
+        }
+        winding
+    }
+}
+
+/// Whether two closed boxes share a point.
+fn overlaps(a: kurbo::Rect, b: kurbo::Rect) -> bool {
+    a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1
 }
 
 /// The non-zero union of `contours` (each with a winding number never negative) as a tree of
@@ -1038,6 +1198,81 @@ mod tests {
         let stroke = folded_apple_body(0.915);
         let (_, rate) = crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.2), tolerance);
         assert_eq!(rate, None);
+    }
+
+    /// The union that leaves out covered triangles and the union of every contour, for the
+    /// mesh of `stroke` at `tolerance`: (their areas, the triangles left out, the triangles).
+    fn covering_against_full(stroke: &crate::Stroke, tolerance: f64) -> (f64, f64, usize, usize) {
+        let mesh =
+            crate::StrokeGeometry::new(stroke, &crate::GeometryOptions::tolerance(tolerance)).mesh;
+        let input = union_input(&mesh, inversion_slack(&mesh));
+        let size = extent(&mesh);
+        let negligible = NEGLIGIBLE_AREA * size.powi(2);
+        let full = union_of(&input, negligible).area().abs();
+        let covering = union_covering(&input, negligible, 1e-9 * size);
+        let triangles: Vec<&Contour> = input.iter().filter(|c| c.len() == 3).collect();
+        let polygons: Vec<Contour> = input.iter().filter(|c| c.len() != 3).cloned().collect();
+        let left_out = if polygons.is_empty() {
+            0
+        } else {
+            let base = union_of(&polygons, negligible);
+            let cover = Cover::new(&base.contours, 1e-9 * size);
+            triangles.iter().filter(|t| cover.covers(t)).count()
+        };
+        (covering.area().abs(), full, left_out, triangles.len())
+    }
+
+    /// On the squashed apple's folded body half, at and near the exact solver's factors,
+    /// leaving out the triangles the strip runs and caps cover (over half of them: 65 of the
+    /// 106 at the solution) keeps the area of the union of every contour to 1e-12 of itself.
+    #[test]
+    fn leaving_out_covered_triangles_keeps_the_apple_body_area() {
+        for factor in [1.0, 0.9152, 0.915271, 0.8] {
+            let (covering, full, left_out, triangles) =
+                covering_against_full(&folded_apple_body(factor), 0.1);
+            assert!(
+                (covering - full).abs() <= 1e-12 * full,
+                "factor {factor}: {covering} vs {full}"
+            );
+            assert!(
+                2 * left_out >= triangles && triangles >= 70,
+                "factor {factor}: {left_out} of {triangles} triangles left out"
+            );
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 48, ..Default::default() })]
+
+        /// On random strokes whose radii fold their envelopes (side 1's radius up to twice the
+        /// span of the control points), leaving out the covered triangles (most of them on
+        /// most of these strokes, none on a few) keeps the area of the union of every contour
+        /// to 1e-12 of itself.
+        #[test]
+        fn leaving_out_covered_triangles_keeps_the_area(
+            points in proptest::collection::vec(
+                (0.0..200.0f64, 0.0..200.0f64, 0.0..400.0f64, 0.0..60.0f64),
+                3..7,
+            ),
+            degree in 2usize..=3,
+            offset in proptest::prelude::any::<bool>(),
+        ) {
+            let mut stroke = crate::test_support::stroke(
+                points
+                    .iter()
+                    .map(|&(x, y, r1, r2)| crate::test_support::point(x, y, [r1, r2]))
+                    .collect(),
+                degree,
+            );
+            if offset {
+                stroke.outline_mode = crate::scene::OutlineMode::Offset;
+            }
+            let (covering, full, _, _) = covering_against_full(&stroke, 0.25);
+            proptest::prop_assert!(
+                (covering - full).abs() <= 1e-12 * full.max(1.0),
+                "{} vs {}", covering, full
+            );
+        }
     }
 
     /// A tight arc whose side-1 radius (2,000 px) is far beyond its curvature radius, at a
