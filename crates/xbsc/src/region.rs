@@ -372,7 +372,9 @@ fn union_covering(input: &[Contour], negligible: f64, margin: f64) -> Union {
     union
 }
 
-/// The most triangle-edge pairs [`union_covering`] tests (about a millisecond).
+/// The most triangle and boundary-edge pairs [`union_covering`] tests: each pair a few
+/// comparisons, a few milliseconds in all, where the union of that many slivers takes far
+/// longer.
 const MAX_COVER_TESTS: usize = 1 << 20;
 
 /// The boundary of a union, for testing which triangles it covers.
