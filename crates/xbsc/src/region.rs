@@ -210,23 +210,36 @@ fn area_rate(mesh: &Mesh, moved: &Mesh, input: &[Vec<u32>], region: &[Vec<Point>
     let cells = ((edges.len() as f64).sqrt().ceil() as usize).clamp(1, 64);
     let width = ((high.x - low.x).max(high.y - low.y) / cells as f64).max(f64::MIN_POSITIVE);
     let cell = |x: f64, low: f64| (((x - low) / width).floor().max(0.0) as usize).min(cells - 1);
+    let span = |e: &(u32, u32)| {
+        let (p, q) = (mesh.position(e.0), mesh.position(e.1));
+        let x = cell(p.x.min(q.x) - epsilon, low.x)..=cell(p.x.max(q.x) + epsilon, low.x);
+        let y = cell(p.y.min(q.y) - epsilon, low.y)..=cell(p.y.max(q.y) + epsilon, low.y);
+        (x, y)
+    };
+    // Long slivers meet many cells, and every edge of the region may meet them all: past a
+    // budget of cell entries and of matching tests (each a few multiplications), no rate,
+    // and the solver interpolates instead.
+    let budget = 16 * edges.len() + (1 << 16);
+    let entries: usize = edges
+        .iter()
+        .map(|e| {
+            let (x, y) = span(e);
+            x.count() * y.count()
+        })
+        .sum();
+    if entries > budget {
+        return None;
+    }
     let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cells * cells];
-    for (e, &(p, q)) in edges.iter().enumerate() {
-        let (p, q) = (mesh.position(p), mesh.position(q));
-        let (x0, x1) = (
-            cell(p.x.min(q.x) - epsilon, low.x),
-            cell(p.x.max(q.x) + epsilon, low.x),
-        );
-        let (y0, y1) = (
-            cell(p.y.min(q.y) - epsilon, low.y),
-            cell(p.y.max(q.y) + epsilon, low.y),
-        );
-        for y in y0..=y1 {
-            for x in x0..=x1 {
+    for (e, edge) in edges.iter().enumerate() {
+        let (xs, ys) = span(edge);
+        for y in ys {
+            for x in xs.clone() {
                 grid[y * cells + x].push(e);
             }
         }
     }
+    let mut tests = 0usize;
     let velocity = |i: u32| moved.position(i) - mesh.position(i);
     let mut rate = 0.0;
     for contour in region {
@@ -237,6 +250,10 @@ fn area_rate(mesh: &Mesh, moved: &Mesh, input: &[Vec<u32>], region: &[Vec<Point>
             }
             let middle = a.midpoint(b);
             let candidates = &grid[cell(middle.y, low.y) * cells + cell(middle.x, low.x)];
+            tests += candidates.len();
+            if tests > 4 * budget {
+                return None;
+            }
             let on = candidates.iter().find_map(|&e| {
                 let (p, q) = edges[e];
                 let (origin, d) = (mesh.position(p), mesh.position(q) - mesh.position(p));
@@ -1200,6 +1217,25 @@ mod tests {
         let stroke = folded_apple_body(0.915);
         let (_, rate) = crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.2), tolerance);
         assert_eq!(rate, None);
+    }
+
+    /// On a slow folded stroke of the geometry fuzz target (radii tens of thousands of times
+    /// its length: every sliver crosses the whole extent), the area with the rate is the area
+    /// alone, and the rate, where the matching stays within its budget, is finite.
+    #[test]
+    fn the_rate_of_heavy_folds_is_bounded_and_the_area_unchanged() {
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{FUZZ_SLOW_GEOMETRY_EF8E3745AB04}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let stroke = &scene.strokes[0];
+        let mut moved = stroke.clone();
+        for point in &mut moved.points {
+            point.r = point.r.map(|r| r * (1.0 + 1e-7));
+        }
+        let (area, rate) = crate::painted_area_and_rate(stroke, &moved, 0.25);
+        assert_eq!(area, crate::painted_area(stroke, 0.25));
+        assert!(rate.is_none_or(f64::is_finite), "{rate:?}");
     }
 
     /// The union that leaves out covered triangles and the union of every contour, for the
