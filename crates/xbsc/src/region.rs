@@ -33,7 +33,7 @@
 //! crossing pairs over the tree's 127 operations, 14 ms). The work is then bounded by the
 //! boundaries' size rather than by the square of the slivers' count. Most slivers of a fold lie
 //! inside what the rest of the stroke paints; those that surely do (with a margin) are left
-//! out before the tree ([`union_covering`]), which changes no area and saves most of the
+//! out before the tree (`union_covering`), which changes no area and saves most of the
 //! crossings.
 //!
 //! Degenerate pieces: where a radius is zero the two envelopes meet on the skeleton, and a
@@ -52,7 +52,7 @@
 //!
 //! Rate: [`Region::area_and_rate`] gives, with the area, its first-order change as the mesh's
 //! vertices move (a stroke with slightly other radii, sampled at the same parameters), from
-//! the flux of the vertices' motion through the region's boundary ([`area_rate`]), at the cost
+//! the flux of the vertices' motion through the region's boundary (`area_rate`), at the cost
 //! of one matching of boundary edges to input edges (about 5 % of the union): what the exact
 //! deformation solver's Newton steps take, where a second union would double the cost.
 //!
@@ -110,8 +110,9 @@ impl Region {
 
     /// The area, as [`Region::area_of`], and its first-order change when every vertex of
     /// `mesh` moves to its place in `moved`, a mesh of the same samples
-    /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)); see
-    /// [`area_rate`]. `None` for the change where the two meshes have other triangles or
+    /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)), by the
+    /// flux of the vertices' motion through the region's boundary (see the module docs). `None`
+    /// for the change where the two meshes have other triangles or
     /// where a boundary edge of the region lies on no edge of the union's input.
     pub fn area_and_rate(mesh: &Mesh, moved: &Mesh) -> (f64, Option<f64>) {
         let alike =

@@ -12,7 +12,7 @@
 //! The painted and mesh areas give their rate `A'(s)` with each evaluation
 //! ([`AreaMeasure::measure_with_rate`](super::AreaMeasure::measure_with_rate): the motion of
 //! the samples as the radii grow, through the region's boundary), and each step is then the
-//! Newton step of the latest evaluation in log-log form ([`newton_step`]). The measured area
+//! Newton step of the latest evaluation in log-log form (`newton_step`). The measured area
 //! is only piecewise smooth in `s`: the adaptive tessellation changes its samples every 1e-3
 //! or so of the factor on a folded stroke, and the painted area jumps by up to 1e-3 of itself
 //! there (the union of a fold's slivers depends on where they are). A rate is the slope of the
