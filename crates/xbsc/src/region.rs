@@ -112,8 +112,9 @@ impl Region {
     /// `mesh` moves to its place in `moved`, a mesh of the same samples
     /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)), by the
     /// flux of the vertices' motion through the region's boundary (see the module docs). `None`
-    /// for the change where the two meshes have other triangles or
-    /// where a boundary edge of the region lies on no edge of the union's input.
+    /// for the change where the two meshes have other triangles, where a boundary edge of the
+    /// region lies on no edge of the union's input, or where matching the edges would pass its
+    /// budget (slivers across the whole stroke).
     pub fn area_and_rate(mesh: &Mesh, moved: &Mesh) -> (f64, Option<f64>) {
         let alike =
             mesh.triangles == moved.triangles && mesh.vertices.len() == moved.vertices.len();
@@ -188,7 +189,8 @@ impl Region {
 /// the crossing points along the edges adds nothing. This holds while the union keeps its
 /// combinatorics, so the rate is exact to first order for a small motion. Each region edge is
 /// matched to an input edge it lies on (both ends within 1e-9 of the extent of the line, inside
-/// the edge's span) through a uniform grid; `None` where some edge matches none.
+/// the edge's span) through a uniform grid; `None` where some edge matches none, or where the
+/// grid's entries or the matching's tests pass their budget.
 fn area_rate(mesh: &Mesh, moved: &Mesh, input: &[Vec<u32>], region: &[Vec<Point>]) -> Option<f64> {
     let edges: Vec<(u32, u32)> = input
         .iter()
