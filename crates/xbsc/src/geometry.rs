@@ -200,39 +200,26 @@ pub fn painted_area(stroke: &Stroke, tolerance: f64) -> f64 {
     Region::area_of(&Mesh::new(&tessellation))
 }
 
-/// The painted area of `stroke` at `tolerance` pixels, as [`painted_area`], and its first-order
-/// change toward `moved` (the same stroke with other radii): the change of the painted area of
-/// `stroke`'s samples as they move to where the same parameters lie on `moved`
-/// ([`Region::area_and_rate`]). `None` for the change where the two are sampled at different
-/// parameters. The exact deformation solver steps by it.
+/// The painted area of `stroke` at `tolerance` pixels, as [`painted_area`], and, where it
+/// takes the boolean union, its first-order change toward `moved` (the same stroke with other
+/// radii): the change of the painted area of `stroke`'s samples as they move to where the same
+/// parameters lie on `moved` ([`Region::area_and_rate`]). `None` for the change on the fast
+/// path and where the two are sampled at different parameters. The exact deformation solver
+/// steps by it.
 pub fn painted_area_and_rate(
     stroke: &Stroke,
     moved: &Stroke,
     tolerance: f64,
 ) -> (f64, Option<f64>) {
-    match meshes(stroke, moved, tolerance) {
-        (mesh, Some(other)) => Region::area_and_rate(&mesh, &other),
-        (mesh, None) => (Region::area_of(&mesh), None),
-    }
-}
-
-/// The mesh area of `stroke` at `tolerance` pixels, as [`mesh_area`], and its change toward
-/// `moved`, as [`painted_area_and_rate`] (here a plain difference).
-pub fn mesh_area_and_rate(stroke: &Stroke, moved: &Stroke, tolerance: f64) -> (f64, Option<f64>) {
-    let (mesh, other) = meshes(stroke, moved, tolerance);
-    let area = mesh.area();
-    (area, other.map(|other| other.area() - area))
-}
-
-/// The mesh of `stroke`, and that of `moved` where it is sampled at the same parameters.
-fn meshes(stroke: &Stroke, moved: &Stroke, tolerance: f64) -> (Mesh, Option<Mesh>) {
     let tessellate = |stroke: &Stroke| {
         let skeleton = Skeleton::new(stroke);
         Tessellation::new(&skeleton, tolerance, skeleton.outline_mode())
     };
-    let (samples, other) = (tessellate(stroke), tessellate(moved));
-    let other = samples.same_samples(&other).then(|| Mesh::new(&other));
-    (Mesh::new(&samples), other)
+    let samples = tessellate(stroke);
+    Region::area_and_rate(&Mesh::new(&samples), || {
+        let other = tessellate(moved);
+        samples.same_samples(&other).then(|| Mesh::new(&other))
+    })
 }
 
 /// The paper's triangle-sum area of `stroke` at `tolerance` pixels.

@@ -60,8 +60,7 @@ pub use closest::{closest_point, ClosestPoint, Feature, FeatureSamples};
 pub use envelope::{CrossSection, Side, MAX_RADIUS_SLOPE};
 pub use fit::{fit_stroke, Fit, FitError, FitOptions, FitStats, PressureMode, Sample};
 pub use geometry::{
-    mesh_area, mesh_area_and_rate, painted_area, painted_area_and_rate, GeometryOptions,
-    StrokeGeometry,
+    mesh_area, painted_area, painted_area_and_rate, GeometryOptions, StrokeGeometry,
 };
 pub use hit::HitIndex;
 pub use insert::insert_point;

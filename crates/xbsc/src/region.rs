@@ -108,51 +108,36 @@ impl Region {
         Region::from_union(mesh, slack).area
     }
 
-    /// The area, as [`Region::area_of`], and its first-order change when every vertex of
-    /// `mesh` moves to its place in `moved`, a mesh of the same samples
-    /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)), by the
-    /// flux of the vertices' motion through the region's boundary (see the module docs). `None`
-    /// for the change where the two meshes have other triangles, where a boundary edge of the
-    /// region lies on no edge of the union's input, or where matching the edges would pass its
-    /// budget (slivers across the whole stroke).
-    pub fn area_and_rate(mesh: &Mesh, moved: &Mesh) -> (f64, Option<f64>) {
-        let alike =
-            mesh.triangles == moved.triangles && mesh.vertices.len() == moved.vertices.len();
-        let outline = mesh.outline_indices();
+    /// The area, as [`Region::area_of`], and, where the region takes the boolean union, its
+    /// first-order change when every vertex of `mesh` moves to its place in the mesh `moved`
+    /// gives: a mesh of the same samples
+    /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)), or
+    /// none. The change is the flux of the vertices' motion through the region's boundary (see
+    /// the module docs). On the fast path there is no change and `moved` is not called: the
+    /// area is then a cheap shoelace, and the exact solver interpolates. `None` for the change
+    /// also where the meshes have other triangles, where a boundary edge of the region lies on
+    /// no edge of the union's input, or where matching the edges would pass its budget
+    /// (slivers across the whole stroke).
+    pub fn area_and_rate(mesh: &Mesh, moved: impl FnOnce() -> Option<Mesh>) -> (f64, Option<f64>) {
+        let outline = outline_points(mesh);
         let slack = inversion_slack(mesh);
-        let points: Vec<Point> = outline.iter().map(|&i| mesh.position(i)).collect();
-        if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&points) {
-            let area = shoelace(points.iter().copied());
-            // The region is the outline itself: the rate is that of its shoelace area.
-            let rate = alike.then(|| {
-                let velocity = |i: u32| moved.position(i) - mesh.position(i);
-                (0..outline.len())
-                    .map(|k| {
-                        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
-                        (0.5 * (velocity(a) + velocity(b)))
-                            .cross(mesh.position(b) - mesh.position(a))
-                    })
-                    .sum::<f64>()
-            });
-            return (area, rate);
+        if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&outline) {
+            return (shoelace(outline.iter().copied()), None);
         }
         let region = Region::from_union(mesh, slack);
-        let rate = if alike {
-            let signed: f64 = region
-                .contours
-                .iter()
-                .map(|c| shoelace(c.iter().copied()))
-                .sum();
-            area_rate(mesh, moved, &union_indices(mesh, slack), &region.contours).map(|rate| {
-                if signed < 0.0 {
-                    -rate
-                } else {
-                    rate
-                }
+        let rate = moved()
+            .filter(|moved| {
+                mesh.triangles == moved.triangles && mesh.vertices.len() == moved.vertices.len()
             })
-        } else {
-            None
-        };
+            .and_then(|moved| {
+                let signed: f64 = region
+                    .contours
+                    .iter()
+                    .map(|c| shoelace(c.iter().copied()))
+                    .sum();
+                let rate = area_rate(mesh, &moved, &union_indices(mesh, slack), &region.contours)?;
+                Some(if signed < 0.0 { -rate } else { rate })
+            });
         (region.area, rate)
     }
 
@@ -434,28 +419,37 @@ impl Cover {
     /// Whether the union surely covers `triangle`: its corners inside (non-zero winding), no
     /// boundary edge within the margin of its edges, and no boundary contour inside it.
     fn covers(&self, triangle: &[[f64; 2]]) -> bool {
-        let corners: Vec<Point> = triangle.iter().map(|&[x, y]| Point::new(x, y)).collect();
-        let rect = corners
-            .iter()
-            .fold(kurbo::Rect::from_points(corners[0], corners[0]), |r, &p| {
-                r.union_pt(p)
-            });
-        let inside = |r: kurbo::Rect| {
-            r.x0 >= self.bounds.x0
-                && r.y0 >= self.bounds.y0
-                && r.x1 <= self.bounds.x1
-                && r.y1 <= self.bounds.y1
-        };
-        if !rect.is_finite() || !inside(rect) {
+        let corners: [Point; 3] =
+            std::array::from_fn(|k| Point::new(triangle[k][0], triangle[k][1]));
+        let rect = kurbo::Rect::from_points(corners[0], corners[1]).union_pt(corners[2]);
+        let inside = rect.x0 >= self.bounds.x0
+            && rect.y0 >= self.bounds.y0
+            && rect.x1 <= self.bounds.x1
+            && rect.y1 <= self.bounds.y1;
+        if !rect.is_finite() || !inside {
             return false;
         }
-        if !corners.iter().all(|&p| self.winding(p) != 0) {
-            return false;
-        }
-        for k in 0..3 {
+        let sides: [(Point, Point, kurbo::Rect); 3] = std::array::from_fn(|k| {
             let (p, q) = (corners[k], corners[(k + 1) % 3]);
-            let side = kurbo::Rect::from_points(p, q);
-            for &(a, b, grown) in &self.edges {
+            (p, q, kurbo::Rect::from_points(p, q))
+        });
+        // One pass over the boundary: the corners' winding numbers (D. Sunday's crossing
+        // count), and each edge near a side tested against it.
+        let mut windings = [0i64; 3];
+        for &(a, b, grown) in &self.edges {
+            for (winding, &p) in windings.iter_mut().zip(&corners) {
+                if a.y <= p.y {
+                    if b.y > p.y && orient(a, b, p) > 0.0 {
+                        *winding += 1;
+                    }
+                } else if b.y <= p.y && orient(a, b, p) < 0.0 {
+                    *winding -= 1;
+                }
+            }
+            if !overlaps(grown, rect) {
+                continue;
+            }
+            for &(p, q, side) in &sides {
                 if !overlaps(grown, side) {
                     continue;
                 }
@@ -474,6 +468,9 @@ impl Cover {
                 }
             }
         }
+        if windings.contains(&0) {
+            return false;
+        }
         // The boundary is clear of the triangle's edges, so each contour lies wholly inside or
         // wholly outside it.
         let turn = orient(corners[0], corners[1], corners[2]);
@@ -481,21 +478,6 @@ impl Cover {
             .firsts
             .iter()
             .any(|&v| (0..3).all(|k| orient(corners[k], corners[(k + 1) % 3], v) * turn > 0.0))
-    }
-
-    /// The winding number of the boundary about `p` (D. Sunday's crossing count).
-    fn winding(&self, p: Point) -> i64 {
-        let mut winding = 0;
-        for &(a, b, _) in &self.edges {
-            if a.y <= p.y {
-                if b.y > p.y && orient(a, b, p) > 0.0 {
-                    winding += 1;
-                }
-            } else if b.y <= p.y && orient(a, b, p) < 0.0 {
-                winding -= 1;
-            }
-        }
-        winding
     }
 }
 
@@ -1177,8 +1159,9 @@ mod tests {
         stroke
     }
 
-    /// The rate of the painted area is its derivative: on the folded apple body (the union
-    /// path) and on a stroke that folds nowhere (the outline's fast path), the rate toward
+    /// The rate of the painted area is its derivative: on the folded apple body at two radius
+    /// factors (the union path; a stroke that folds nowhere takes the fast path, which gives
+    /// the area alone), the rate toward
     /// radii 1e-7 larger (the exact solver's step) matches the central difference of the
     /// painted area over radius factors 1e-6 apart (the samples unchanged), to 1e-6 of itself
     /// (the vertices' motion is linear only to first order: 5e-6 off toward radii 1e-6
@@ -1200,9 +1183,13 @@ mod tests {
             stroke
         };
         let tolerance = crate::GeometryOptions::DEFAULT.tolerance;
-        for (stroke, folded) in [(folded_apple_body(0.915), true), (plain, false)] {
+        // The fast path gives the area alone.
+        let (area, rate) =
+            crate::painted_area_and_rate(&plain, &scaled(&plain, 1.0 + 1e-7), tolerance);
+        assert_eq!((area, rate), (crate::painted_area(&plain, tolerance), None));
+        for stroke in [folded_apple_body(0.915), folded_apple_body(1.0)] {
             let mesh = crate::StrokeGeometry::new(&stroke, &Default::default()).mesh;
-            assert_eq!(mesh.has_inverted_triangle(inversion_slack(&mesh)), folded);
+            assert!(mesh.has_inverted_triangle(inversion_slack(&mesh)));
             let (area, rate) =
                 crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.0 + 1e-7), tolerance);
             assert_eq!(area, crate::painted_area(&stroke, tolerance));

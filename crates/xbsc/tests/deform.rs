@@ -731,8 +731,9 @@ fn the_skeleton_mode_is_unchanged_from_before_the_classic_mode() {
 /// The apple's folded body halves take the painted region's boolean union on every area
 /// evaluation, so the exact solver's evaluation count is its cost: a squash to 0.6 of the whole
 /// apple (the `deform/exact, apple` benchmark) meets the 1e-9 tolerance in at most 5
-/// evaluations per stroke and 19 in all, by Newton steps on the area's rate (inverse quadratic
-/// interpolation alone took 7 on each body half, 28 in all; the earlier regula falsi 9 and 35).
+/// evaluations on each body half, by Newton steps on the area's rate (inverse quadratic
+/// interpolation alone took 7; the earlier regula falsi 9), at most 6 on each other stroke
+/// (whose area is a cheap shoelace, interpolated) and 23 in all (before: 28 and 35).
 #[test]
 fn the_apple_squash_needs_few_area_evaluations() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/apple.json");
@@ -749,15 +750,20 @@ fn the_apple_squash_needs_few_area_evaluations() {
     let mut total = 0;
     for report in &deformed.reports {
         assert!(report.relative_error <= 1e-9, "{report:?}");
+        let most = if report.stroke.starts_with("body") {
+            5
+        } else {
+            6
+        };
         assert!(
-            report.iterations <= 5,
+            report.iterations <= most,
             "{}: {} area evaluations",
             report.stroke,
             report.iterations
         );
         total += report.iterations;
     }
-    assert!(total <= 19, "{total} area evaluations in all");
+    assert!(total <= 23, "{total} area evaluations in all");
 }
 
 /// A plan keeps each stroke's target area between applies; a later apply with another area

@@ -49,12 +49,14 @@ impl AreaMeasure {
     }
 
     /// The area of `stroke`, px², and its first-order change toward `moved` (the same stroke
-    /// with other radii), where both are sampled at the same parameters
-    /// ([`crate::painted_area_and_rate`], [`crate::mesh_area_and_rate`]).
+    /// with other radii) where it is worth its cost: the painted area where it takes the
+    /// boolean union and both are sampled at the same parameters
+    /// ([`crate::painted_area_and_rate`]). The mesh area and the painted area's fast path are
+    /// cheap sums that the solver interpolates instead.
     pub fn measure_with_rate(&self, stroke: &Stroke, moved: &Stroke) -> (f64, Option<f64>) {
         match self.kind {
             AreaKind::Painted => crate::painted_area_and_rate(stroke, moved, self.tolerance),
-            AreaKind::Mesh => crate::mesh_area_and_rate(stroke, moved, self.tolerance),
+            AreaKind::Mesh => (self.measure(stroke), None),
         }
     }
 

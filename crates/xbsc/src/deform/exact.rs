@@ -9,7 +9,7 @@
 //! `A(0) <= target <= A(s_max)`, where `s_max` puts the largest free radius at
 //! [`MAX_RADIUS`]; outside that range the error says which end fails.
 //!
-//! The painted and mesh areas give their rate `A'(s)` with each evaluation
+//! The painted area gives its rate `A'(s)` with each evaluation that takes the boolean union
 //! ([`AreaMeasure::measure_with_rate`](super::AreaMeasure::measure_with_rate): the motion of
 //! the samples as the radii grow, through the region's boundary), and each step is then the
 //! Newton step of the latest evaluation in log-log form (`newton_step`). The measured area
@@ -24,8 +24,9 @@
 //! without Derivatives", 1973, ch. 4). Either step is kept inside the bracket once the sign
 //! has changed, with a bisection whenever a step fails to halve the best |A − target|, so it
 //! takes at most about twice the steps of bisection. On the apple's strokes squashed to 0.6
-//! this takes 3 area evaluations on the small strokes and 5 on each folded body half (each
-//! evaluation a boolean union), against 4 to 6 and 7 by interpolation alone.
+//! this takes 5 area evaluations on each folded body half (each a boolean union) against 7 by
+//! interpolation alone, and 3 on the stem (a small fold); the leaf and the highlight, whose
+//! area is a cheap shoelace without a rate, take 6 and 4 by interpolation.
 //!
 //! The tolerance is met whenever the area is continuous in `s`. The measured area can jump
 //! where the adaptive tessellation adds a sample (the painted-region union itself is smooth to
