@@ -459,7 +459,8 @@ mod tests {
         assert_eq!(s, before);
     }
 
-    /// The model area's rate toward `moved`: it is linear in each radius.
+    /// The model area and its change toward `moved` (a difference over the solver's step of
+    /// 1e-7 of the factor: first order to within 1e-7 of itself).
     fn model_rate(stroke: &Stroke, moved: &Stroke) -> (f64, Option<f64>) {
         let area = model_area(stroke);
         (area, Some(model_area(moved) - area))
