@@ -31,7 +31,10 @@
 //! stroke) first, then the unions of halves, so each operation sees only the boundaries of two
 //! smaller unions and a crossing hidden inside one is gone before the next level (about 5,400
 //! crossing pairs over the tree's 127 operations, 14 ms). The work is then bounded by the
-//! boundaries' size rather than by the square of the slivers' count.
+//! boundaries' size rather than by the square of the slivers' count. Most slivers of a fold lie
+//! inside what the rest of the stroke paints; those that surely do (with a margin) are left
+//! out before the tree (`union_covering`), which changes no area and saves most of the
+//! crossings.
 //!
 //! Degenerate pieces: where a radius is zero the two envelopes meet on the skeleton, and a
 //! stretched stroke gives strip quads and runs whose vertices all lie on one line, contours of
@@ -47,6 +50,12 @@
 //! the union is taken again with nothing left out. The area is then the same to about 1e-16
 //! of itself on the slow inputs, found in well under a millisecond.
 //!
+//! Rate: [`Region::area_and_rate`] gives, with the area, its first-order change as the mesh's
+//! vertices move (a stroke with slightly other radii, sampled at the same parameters), from
+//! the flux of the vertices' motion through the region's boundary (`area_rate`), at the cost
+//! of one matching of boundary edges to input edges (about 5 % of the union): what the exact
+//! deformation solver's Newton steps take, where a second union would double the cost.
+//!
 //! Fast path: when no triangle is inverted and the outline is a simple polygon, its winding is
 //! exactly one inside, so the region is the outline itself and its area is the shoelace area,
 //! which then equals the mesh area. This skips the boolean operation, the common case for the
@@ -58,6 +67,7 @@ use kurbo::Point;
 
 use crate::mesh::Mesh;
 use crate::outline::shoelace;
+use crate::tessellation::segment_distance;
 
 /// The painted region as closed contours (outer boundaries with positive shoelace area, holes
 /// negative, like the outline), and its area.
@@ -79,13 +89,13 @@ impl Region {
                 area,
             };
         }
-        Region::from_union(mesh, &outline, slack)
+        Region::from_union(mesh, slack)
     }
 
     /// The painted region of `mesh`, always through the boolean union (no fast path): the
     /// reference the fast path is tested against.
     pub fn union(mesh: &Mesh) -> Region {
-        Region::from_union(mesh, &outline_points(mesh), inversion_slack(mesh))
+        Region::from_union(mesh, inversion_slack(mesh))
     }
 
     /// Only the area, skipping the contour copy: the same value as `Region::new(mesh).area`.
@@ -95,16 +105,46 @@ impl Region {
         if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&outline) {
             return shoelace(outline.iter().copied());
         }
-        Region::from_union(mesh, &outline, slack).area
+        Region::from_union(mesh, slack).area
     }
 
-    fn from_union(mesh: &Mesh, outline: &[Point], slack: f64) -> Region {
-        let input = union_input(mesh, outline, slack);
-        let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
-        let mut union = union_tree(&input, negligible, &mut |_| {});
-        if union.left_out > MAX_NEGLIGIBLE_SHARE * union.area().abs() {
-            union = union_tree(&input, 0.0, &mut |_| {});
+    /// The area, as [`Region::area_of`], and, where the region takes the boolean union, its
+    /// first-order change when every vertex of `mesh` moves to its place in the mesh `moved`
+    /// gives: a mesh of the same samples
+    /// ([`Tessellation::same_samples`](crate::tessellation::Tessellation::same_samples)), or
+    /// none. The change is the flux of the vertices' motion through the region's boundary (see
+    /// the module docs). On the fast path there is no change and `moved` is not called: the
+    /// area is then a cheap shoelace, and the exact solver interpolates. `None` for the change
+    /// also where the meshes have other triangles, where a boundary edge of the region lies on
+    /// no edge of the union's input, or where matching the edges would pass its budget
+    /// (slivers across the whole stroke).
+    pub fn area_and_rate(mesh: &Mesh, moved: impl FnOnce() -> Option<Mesh>) -> (f64, Option<f64>) {
+        let outline = outline_points(mesh);
+        let slack = inversion_slack(mesh);
+        if !mesh.has_inverted_triangle(slack) && is_simple_polygon(&outline) {
+            return (shoelace(outline.iter().copied()), None);
         }
+        let region = Region::from_union(mesh, slack);
+        let rate = moved()
+            .filter(|moved| {
+                mesh.triangles == moved.triangles && mesh.vertices.len() == moved.vertices.len()
+            })
+            .and_then(|moved| {
+                let signed: f64 = region
+                    .contours
+                    .iter()
+                    .map(|c| shoelace(c.iter().copied()))
+                    .sum();
+                let rate = area_rate(mesh, &moved, &union_indices(mesh, slack), &region.contours)?;
+                Some(if signed < 0.0 { -rate } else { rate })
+            });
+        (region.area, rate)
+    }
+
+    fn from_union(mesh: &Mesh, slack: f64) -> Region {
+        let input = union_input(mesh, slack);
+        let size = extent(mesh);
+        let union = union_covering(&input, NEGLIGIBLE_AREA * size.powi(2), 1e-9 * size);
         let contours: Vec<Vec<Point>> = union
             .contours
             .into_iter()
@@ -121,6 +161,108 @@ impl Region {
             area: area.abs(),
         }
     }
+}
+
+/// The first-order change of the area of `region` (the union of the contours `input`, given
+/// as vertex indices of `mesh`) when each vertex of `mesh` moves to its place in `moved`.
+///
+/// The area's first variation is the flux of the boundary's velocity through the boundary:
+/// `δA = Σ ∫ v × dx` over the region's edges, with `×` the 2-D cross product of the
+/// shoelace formula (`A = ½ Σ xₖ × xₖ₊₁`). Every edge of the union lies on an edge `p q` of its
+/// input, which moves linearly between the velocities of `p` and `q`, so an edge `a b` at
+/// parameters `u_a`, `u_b` along `p q` contributes `½ (v(u_a) + v(u_b)) × (b − a)`; the motion of
+/// the crossing points along the edges adds nothing. This holds while the union keeps its
+/// combinatorics, so the rate is exact to first order for a small motion. Each region edge is
+/// matched to an input edge it lies on (both ends within 1e-9 of the extent of the line, inside
+/// the edge's span) through a uniform grid; `None` where some edge matches none, or where the
+/// grid's entries or the matching's tests pass their budget.
+fn area_rate(mesh: &Mesh, moved: &Mesh, input: &[Vec<u32>], region: &[Vec<Point>]) -> Option<f64> {
+    let edges: Vec<(u32, u32)> = input
+        .iter()
+        .flat_map(|c| (0..c.len()).map(move |k| (c[k], c[(k + 1) % c.len()])))
+        .filter(|&(p, q)| mesh.position(p) != mesh.position(q))
+        .collect();
+    let size = extent(mesh);
+    if edges.is_empty() || size <= 0.0 {
+        return None;
+    }
+    let epsilon = 1e-9 * size;
+    let (mut low, mut high) = (
+        Point::new(f64::INFINITY, f64::INFINITY),
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for v in &mesh.vertices {
+        low = Point::new(low.x.min(v.position.x), low.y.min(v.position.y));
+        high = Point::new(high.x.max(v.position.x), high.y.max(v.position.y));
+    }
+    let cells = ((edges.len() as f64).sqrt().ceil() as usize).clamp(1, 64);
+    let width = ((high.x - low.x).max(high.y - low.y) / cells as f64).max(f64::MIN_POSITIVE);
+    let cell = |x: f64, low: f64| (((x - low) / width).floor().max(0.0) as usize).min(cells - 1);
+    let span = |e: &(u32, u32)| {
+        let (p, q) = (mesh.position(e.0), mesh.position(e.1));
+        let x = cell(p.x.min(q.x) - epsilon, low.x)..=cell(p.x.max(q.x) + epsilon, low.x);
+        let y = cell(p.y.min(q.y) - epsilon, low.y)..=cell(p.y.max(q.y) + epsilon, low.y);
+        (x, y)
+    };
+    // Long slivers meet many cells, and every edge of the region may meet them all: past a
+    // budget of cell entries and of matching tests (each a few multiplications), no rate,
+    // and the solver interpolates instead.
+    let budget = 16 * edges.len() + (1 << 16);
+    let entries: usize = edges
+        .iter()
+        .map(|e| {
+            let (x, y) = span(e);
+            x.count() * y.count()
+        })
+        .sum();
+    if entries > budget {
+        return None;
+    }
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); cells * cells];
+    for (e, edge) in edges.iter().enumerate() {
+        let (xs, ys) = span(edge);
+        for y in ys {
+            for x in xs.clone() {
+                grid[y * cells + x].push(e);
+            }
+        }
+    }
+    let mut tests = 0usize;
+    let velocity = |i: u32| moved.position(i) - mesh.position(i);
+    let mut rate = 0.0;
+    for contour in region {
+        for k in 0..contour.len() {
+            let (a, b) = (contour[k], contour[(k + 1) % contour.len()]);
+            if a == b {
+                continue;
+            }
+            let middle = a.midpoint(b);
+            let candidates = &grid[cell(middle.y, low.y) * cells + cell(middle.x, low.x)];
+            tests += candidates.len();
+            if tests > 4 * budget {
+                return None;
+            }
+            let on = candidates.iter().find_map(|&e| {
+                let (p, q) = edges[e];
+                let (origin, d) = (mesh.position(p), mesh.position(q) - mesh.position(p));
+                let length = d.hypot();
+                let (u, w) = (
+                    (a - origin).dot(d) / (length * length),
+                    (b - origin).dot(d) / (length * length),
+                );
+                let close = d.cross(a - origin).abs() <= epsilon * length
+                    && d.cross(b - origin).abs() <= epsilon * length;
+                let slack = epsilon / length;
+                let inside = |u: f64| (-slack..=1.0 + slack).contains(&u);
+                (close && inside(u) && inside(w)).then_some((p, q, u, w))
+            });
+            let (p, q, u, w) = on?;
+            let (vp, vq) = (velocity(p), velocity(q));
+            let along = |u: f64| vp + (vq - vp) * u;
+            rate += (0.5 * (along(u) + along(w))).cross(b - a);
+        }
+    }
+    Some(rate)
 }
 
 /// The crossings of the control polygon of `stroke` with itself: pairs of segments, not
@@ -184,6 +326,164 @@ impl Union {
 
 fn contour_area(contour: &[[f64; 2]]) -> f64 {
     shoelace(contour.iter().map(|&[x, y]| Point::new(x, y)))
+}
+
+/// The union of `input` by [`union_tree`], with the negligible contours left out unless they
+/// add up to more than [`MAX_NEGLIGIBLE_SHARE`] of it (see the module docs).
+fn union_of(input: &[Contour], negligible: f64) -> Union {
+    let union = union_tree(input, negligible, &mut |_| {});
+    if union.left_out > MAX_NEGLIGIBLE_SHARE * union.area().abs() {
+        return union_tree(input, 0.0, &mut |_| {});
+    }
+    union
+}
+
+/// The union of `input`, without the triangles that the union of its polygons (the contours of
+/// more than three vertices: strip runs and cap fans) covers already.
+///
+/// Where a strip folds, its mixed quads go in as separate triangles, long slivers that cross
+/// each other hundreds of times, and nearly all of them lie inside the region the rest of the
+/// stroke paints (on the apple's squashed body halves, 101 of 106 add no edge to the region's
+/// boundary, and the test below leaves out 65, those clear of the boundary by the margin;
+/// the union then takes 0.50 ms in place of 0.92). The union of the polygons
+/// comes first; a triangle whose corners lie inside it and whose edges pass no boundary edge
+/// of it closer than `margin` (nor around a whole boundary contour) lies inside it, so it
+/// leaves the union unchanged and is left out; the rest are united with the polygons' union.
+/// The margin (1e-9 of the stroke's extent) is far above the rounding of the tests and of the
+/// union's grid, so a triangle is left out only where it lies inside by that much; where the
+/// polygons' boundary is too large for the tests to pay, every triangle goes in.
+fn union_covering(input: &[Contour], negligible: f64, margin: f64) -> Union {
+    let (triangles, polygons): (Vec<&Contour>, Vec<&Contour>) =
+        input.iter().partition(|contour| contour.len() == 3);
+    if triangles.len() < 2 || polygons.is_empty() {
+        return union_of(input, negligible);
+    }
+    let polygons: Vec<Contour> = polygons.into_iter().cloned().collect();
+    let base = union_of(&polygons, negligible);
+    let cover = Cover::new(&base.contours, margin);
+    let affordable = triangles.len() * cover.edges.len() <= MAX_COVER_TESTS;
+    let mut rest = base.contours.clone();
+    rest.extend(
+        triangles
+            .into_iter()
+            .filter(|triangle| !(affordable && cover.covers(triangle)))
+            .cloned(),
+    );
+    if rest.len() == base.contours.len() {
+        return base;
+    }
+    let mut union = union_of(&rest, negligible);
+    union.left_out += base.left_out;
+    union
+}
+
+/// The most triangle and boundary-edge pairs [`union_covering`] tests: each pair a few
+/// comparisons, a few milliseconds in all, where the union of that many slivers takes far
+/// longer.
+const MAX_COVER_TESTS: usize = 1 << 20;
+
+/// The boundary of a union, for testing which triangles it covers.
+struct Cover {
+    /// Every edge of every contour, with its bounding box grown by the margin.
+    edges: Vec<(Point, Point, kurbo::Rect)>,
+    /// One vertex of each contour.
+    firsts: Vec<Point>,
+    bounds: kurbo::Rect,
+    margin: f64,
+}
+
+impl Cover {
+    fn new(contours: &[Contour], margin: f64) -> Cover {
+        let point = |[x, y]: [f64; 2]| Point::new(x, y);
+        let mut edges = Vec::new();
+        let mut bounds: Option<kurbo::Rect> = None;
+        for contour in contours {
+            for k in 0..contour.len() {
+                let (a, b) = (point(contour[k]), point(contour[(k + 1) % contour.len()]));
+                let rect = kurbo::Rect::from_points(a, b).inflate(margin, margin);
+                bounds = Some(bounds.map_or(rect, |bounds| bounds.union(rect)));
+                edges.push((a, b, rect));
+            }
+        }
+        Cover {
+            edges,
+            firsts: contours
+                .iter()
+                .filter_map(|c| c.first().copied().map(point))
+                .collect(),
+            bounds: bounds.unwrap_or(kurbo::Rect::ZERO),
+            margin,
+        }
+    }
+
+    /// Whether the union surely covers `triangle`: its corners inside (non-zero winding), no
+    /// boundary edge within the margin of its edges, and no boundary contour inside it.
+    fn covers(&self, triangle: &[[f64; 2]]) -> bool {
+        let corners: [Point; 3] =
+            std::array::from_fn(|k| Point::new(triangle[k][0], triangle[k][1]));
+        let rect = kurbo::Rect::from_points(corners[0], corners[1]).union_pt(corners[2]);
+        let inside = rect.x0 >= self.bounds.x0
+            && rect.y0 >= self.bounds.y0
+            && rect.x1 <= self.bounds.x1
+            && rect.y1 <= self.bounds.y1;
+        if !rect.is_finite() || !inside {
+            return false;
+        }
+        let sides: [(Point, Point, kurbo::Rect); 3] = std::array::from_fn(|k| {
+            let (p, q) = (corners[k], corners[(k + 1) % 3]);
+            (p, q, kurbo::Rect::from_points(p, q))
+        });
+        // One pass over the boundary: the corners' winding numbers (D. Sunday's crossing
+        // count), and each edge near a side tested against it.
+        let mut windings = [0i64; 3];
+        for &(a, b, grown) in &self.edges {
+            for (winding, &p) in windings.iter_mut().zip(&corners) {
+                if a.y <= p.y {
+                    if b.y > p.y && orient(a, b, p) > 0.0 {
+                        *winding += 1;
+                    }
+                } else if b.y <= p.y && orient(a, b, p) < 0.0 {
+                    *winding -= 1;
+                }
+            }
+            if !overlaps(grown, rect) {
+                continue;
+            }
+            for &(p, q, side) in &sides {
+                if !overlaps(grown, side) {
+                    continue;
+                }
+                // Segments that do not cross are as far apart as the nearest end of either
+                // from the other (NaN counts as near).
+                let apart = [
+                    segment_distance(a, p, q),
+                    segment_distance(b, p, q),
+                    segment_distance(p, a, b),
+                    segment_distance(q, a, b),
+                ]
+                .iter()
+                .all(|&d| d > self.margin);
+                if segments_meet(p, q, a, b) || !apart {
+                    return false;
+                }
+            }
+        }
+        if windings.contains(&0) {
+            return false;
+        }
+        // The boundary is clear of the triangle's edges, so each contour lies wholly inside or
+        // wholly outside it.
+        let turn = orient(corners[0], corners[1], corners[2]);
+        !self
+            .firsts
+            .iter()
+            .any(|&v| (0..3).all(|k| orient(corners[k], corners[(k + 1) % 3], v) * turn > 0.0))
+    }
+}
+
+/// Whether two closed boxes share a point.
+fn overlaps(a: kurbo::Rect, b: kurbo::Rect) -> bool {
+    a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1
 }
 
 /// The non-zero union of `contours` (each with a winding number never negative) as a tree of
@@ -282,16 +582,28 @@ fn extent(mesh: &Mesh) -> f64 {
 }
 
 /// Contours whose non-zero union is the union of the mesh triangles (see the module docs).
-fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>> {
-    let xy = |i: u32| {
-        let p = mesh.position(i);
-        [p.x, p.y]
-    };
+fn union_input(mesh: &Mesh, slack: f64) -> Vec<Contour> {
+    union_indices(mesh, slack)
+        .iter()
+        .map(|contour| {
+            contour
+                .iter()
+                .map(|&i| {
+                    let p = mesh.position(i);
+                    [p.x, p.y]
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The contours of [`union_input`] as mesh vertex indices.
+fn union_indices(mesh: &Mesh, slack: f64) -> Vec<Vec<u32>> {
     if !mesh.has_inverted_triangle(slack) {
-        return vec![outline.iter().map(|p| [p.x, p.y]).collect()];
+        return vec![mesh.outline_indices()];
     }
     let oriented = |triangle: [u32; 3]| {
-        let mut points = triangle.map(xy).to_vec();
+        let mut points = triangle.to_vec();
         if mesh.signed_double_area(triangle) < 0.0 {
             points.reverse();
         }
@@ -316,7 +628,7 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
     // overlapping slivers; the union tree keeps their cost near linear. They used to be merged
     // into coarser quads past 256 of them, which covered more than the triangles do: 4e-4 of
     // the area on a fold of 1,404 mixed quads (`a_long_fold_is_the_union_of_its_triangles`).
-    let mut contours: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut contours: Vec<Vec<u32>> = Vec::new();
     for (side, turns) in turns.iter().enumerate() {
         let mut start = 0;
         while start < turns.len() {
@@ -324,8 +636,7 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             let end = start + turns[start..].iter().take_while(|&&t| t == turn).count();
             match turn {
                 Turn::Positive | Turn::Negative => {
-                    let mut boundary: Vec<[f64; 2]> =
-                        strip_run(side, start, end, n).into_iter().map(xy).collect();
+                    let mut boundary = strip_run(side, start, end, n);
                     if turn == Turn::Negative {
                         boundary.reverse();
                     }
@@ -346,7 +657,6 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             contours.push(
                 std::iter::once(apex)
                     .chain(boundary.iter().copied())
-                    .map(xy)
                     .collect(),
             );
         } else {
@@ -363,9 +673,8 @@ fn union_input(mesh: &Mesh, outline: &[Point], slack: f64) -> Vec<Vec<[f64; 2]>>
             while start < positive.len() {
                 let turn = positive[start];
                 let end = start + positive[start..].iter().take_while(|&&p| p == turn).count();
-                let mut polygon: Vec<[f64; 2]> = std::iter::once(apex)
+                let mut polygon: Vec<u32> = std::iter::once(apex)
                     .chain(boundary[start..=end].iter().copied())
-                    .map(xy)
                     .collect();
                 if !turn {
                     polygon.reverse();
@@ -709,7 +1018,7 @@ mod tests {
         let geometry =
             crate::StrokeGeometry::new(&scene.strokes[0], &crate::GeometryOptions::tolerance(0.25));
         let mesh = &geometry.mesh;
-        union_input(mesh, &outline_points(mesh), inversion_slack(mesh))
+        union_input(mesh, inversion_slack(mesh))
     }
 
     /// The crossing pairs the tree's operations meet, and its area. Asserts the bound: at most
@@ -783,7 +1092,7 @@ mod tests {
         let scene = crate::Scene::from_json_str(&scene).unwrap();
         let geometry = crate::StrokeGeometry::new(&scene.strokes[0], &Default::default());
         let mesh = &geometry.mesh;
-        let input = union_input(mesh, &outline_points(mesh), inversion_slack(mesh));
+        let input = union_input(mesh, inversion_slack(mesh));
         let vertices: usize = input.iter().map(Vec::len).sum();
         let negligible = NEGLIGIBLE_AREA * extent(mesh).powi(2);
         let degenerate = input
@@ -831,6 +1140,167 @@ mod tests {
             r##"{"id":"s0","degree":4,"outlineMode":"offset","points":[{"x":2684.8,"y":2.3837902264600714,"r":[13,0.5136109832946476],"color":["#929292","#00620d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.5148995463327088,1.4881121289077892],"color":["#c8c8c8c8","#c80d0d"]},{"x":3221.76,"y":2.860548271752086,"r":[0,0.013347581594771347],"color":["#0d0d0d","#0d0d0d"],"outer":[null,"#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.4558533402508202,1.511848153582962],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#c8c8c8c8"]},{"x":-3221.76,"y":-2.860548271752086,"r":[1.474120764354538,1.5481236208005706],"color":["#c8c8c8c8","#c8c8c8c8"],"outer":["#c8c8c8c8","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[0.49554048527539873,0.5121109036196673],"color":["#0d0d0d","#0d0d0d"]},{"x":2684.8,"y":2.3837902264600714,"r":[2.2988884525073523,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]},{"x":2684.8,"y":2.3837902264600714,"r":[0,0],"color":["#000000","#000000"],"outer":["#000000","#000000"]}]}"##,
             11793.59518589834,
         );
+    }
+
+    /// The squashed apple's body half (a fold: side 1's envelope folds over itself) with all
+    /// radii times `factor`.
+    fn folded_apple_body(factor: f64) -> crate::Stroke {
+        let text = include_str!("../../../examples/apple.json");
+        let scene = crate::Scene::from_json_str(text).unwrap();
+        let pivot = crate::deform::control_point_centre(scene.strokes.iter()).unwrap();
+        let squash = crate::deform::Squash::new(0.6);
+        let mut stroke = scene.strokes[0].clone();
+        let direction = squash.check().unwrap();
+        crate::deform::squash_shape(&mut stroke, pivot, direction, &squash, &Default::default())
+            .unwrap();
+        for point in &mut stroke.points {
+            point.r = point.r.map(|r| r * factor);
+        }
+        stroke
+    }
+
+    /// The rate of the painted area is its derivative: on the folded apple body at two radius
+    /// factors (the union path; a stroke that folds nowhere takes the fast path, which gives
+    /// the area alone), the rate toward
+    /// radii 1e-7 larger (the exact solver's step) matches the central difference of the
+    /// painted area over radius factors 1e-6 apart (the samples unchanged), to 1e-6 of itself
+    /// (the vertices' motion is linear only to first order: 5e-6 off toward radii 1e-6
+    /// larger), and the area is the painted area.
+    #[test]
+    fn the_area_rate_is_the_derivative_of_the_painted_area() {
+        let plain = crate::test_support::stroke(
+            [(0.0, 0.0), (60.0, 80.0), (120.0, -40.0), (200.0, 30.0)]
+                .iter()
+                .map(|&(x, y)| crate::test_support::point(x, y, [8.0, 5.0]))
+                .collect(),
+            3,
+        );
+        let scaled = |stroke: &crate::Stroke, factor: f64| {
+            let mut stroke = stroke.clone();
+            for point in &mut stroke.points {
+                point.r = point.r.map(|r| r * factor);
+            }
+            stroke
+        };
+        let tolerance = crate::GeometryOptions::DEFAULT.tolerance;
+        // The fast path gives the area alone.
+        let (area, rate) =
+            crate::painted_area_and_rate(&plain, &scaled(&plain, 1.0 + 1e-7), tolerance);
+        assert_eq!((area, rate), (crate::painted_area(&plain, tolerance), None));
+        for stroke in [folded_apple_body(0.915), folded_apple_body(1.0)] {
+            let mesh = crate::StrokeGeometry::new(&stroke, &Default::default()).mesh;
+            assert!(mesh.has_inverted_triangle(inversion_slack(&mesh)));
+            let (area, rate) =
+                crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.0 + 1e-7), tolerance);
+            assert_eq!(area, crate::painted_area(&stroke, tolerance));
+            let rate = rate.expect("the same samples") / 1e-7;
+            let h = 1e-6;
+            let difference = (crate::painted_area(&scaled(&stroke, 1.0 + h), tolerance)
+                - crate::painted_area(&scaled(&stroke, 1.0 - h), tolerance))
+                / (2.0 * h);
+            assert!(
+                (rate - difference).abs() <= 1e-6 * difference.abs(),
+                "rate {rate} vs difference {difference}"
+            );
+        }
+        // Other samples give no rate.
+        let stroke = folded_apple_body(0.915);
+        let (_, rate) = crate::painted_area_and_rate(&stroke, &scaled(&stroke, 1.2), tolerance);
+        assert_eq!(rate, None);
+    }
+
+    /// On a slow folded stroke of the geometry fuzz target (radii tens of thousands of times
+    /// its length: every sliver crosses the whole extent), the area with the rate is the area
+    /// alone, and the rate, where the matching stays within its budget, is finite.
+    #[test]
+    fn the_rate_of_heavy_folds_is_bounded_and_the_area_unchanged() {
+        let scene = format!(
+            r#"{{"format":"xbsc","version":1,"canvas":{{"width":1,"height":1}},"strokes":[{FUZZ_SLOW_GEOMETRY_EF8E3745AB04}]}}"#
+        );
+        let scene = crate::Scene::from_json_str(&scene).unwrap();
+        let stroke = &scene.strokes[0];
+        let mut moved = stroke.clone();
+        for point in &mut moved.points {
+            point.r = point.r.map(|r| r * (1.0 + 1e-7));
+        }
+        let (area, rate) = crate::painted_area_and_rate(stroke, &moved, 0.25);
+        assert_eq!(area, crate::painted_area(stroke, 0.25));
+        assert!(rate.is_none_or(f64::is_finite), "{rate:?}");
+    }
+
+    /// The union that leaves out covered triangles and the union of every contour, for the
+    /// mesh of `stroke` at `tolerance`: (their areas, the triangles left out, the triangles).
+    fn covering_against_full(stroke: &crate::Stroke, tolerance: f64) -> (f64, f64, usize, usize) {
+        let mesh =
+            crate::StrokeGeometry::new(stroke, &crate::GeometryOptions::tolerance(tolerance)).mesh;
+        let input = union_input(&mesh, inversion_slack(&mesh));
+        let size = extent(&mesh);
+        let negligible = NEGLIGIBLE_AREA * size.powi(2);
+        let full = union_of(&input, negligible).area().abs();
+        let covering = union_covering(&input, negligible, 1e-9 * size);
+        let triangles: Vec<&Contour> = input.iter().filter(|c| c.len() == 3).collect();
+        let polygons: Vec<Contour> = input.iter().filter(|c| c.len() != 3).cloned().collect();
+        let left_out = if polygons.is_empty() {
+            0
+        } else {
+            let base = union_of(&polygons, negligible);
+            let cover = Cover::new(&base.contours, 1e-9 * size);
+            triangles.iter().filter(|t| cover.covers(t)).count()
+        };
+        (covering.area().abs(), full, left_out, triangles.len())
+    }
+
+    /// On the squashed apple's folded body half, at and near the exact solver's factors,
+    /// leaving out the triangles the strip runs and caps cover (over half of them: 65 of the
+    /// 106 at the solution) keeps the area of the union of every contour to 1e-12 of itself.
+    #[test]
+    fn leaving_out_covered_triangles_keeps_the_apple_body_area() {
+        for factor in [1.0, 0.9152, 0.915271, 0.8] {
+            let (covering, full, left_out, triangles) =
+                covering_against_full(&folded_apple_body(factor), 0.1);
+            assert!(
+                (covering - full).abs() <= 1e-12 * full,
+                "factor {factor}: {covering} vs {full}"
+            );
+            assert!(
+                2 * left_out >= triangles && triangles >= 70,
+                "factor {factor}: {left_out} of {triangles} triangles left out"
+            );
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 48, ..Default::default() })]
+
+        /// On random strokes whose radii fold their envelopes (side 1's radius up to twice the
+        /// span of the control points), leaving out the covered triangles (most of them on
+        /// most of these strokes, none on a few) keeps the area of the union of every contour
+        /// to 1e-12 of itself.
+        #[test]
+        fn leaving_out_covered_triangles_keeps_the_area(
+            points in proptest::collection::vec(
+                (0.0..200.0f64, 0.0..200.0f64, 0.0..400.0f64, 0.0..60.0f64),
+                3..7,
+            ),
+            degree in 2usize..=3,
+            offset in proptest::prelude::any::<bool>(),
+        ) {
+            let mut stroke = crate::test_support::stroke(
+                points
+                    .iter()
+                    .map(|&(x, y, r1, r2)| crate::test_support::point(x, y, [r1, r2]))
+                    .collect(),
+                degree,
+            );
+            if offset {
+                stroke.outline_mode = crate::scene::OutlineMode::Offset;
+            }
+            let (covering, full, _, _) = covering_against_full(&stroke, 0.25);
+            proptest::prop_assert!(
+                (covering - full).abs() <= 1e-12 * full.max(1.0),
+                "{} vs {}", covering, full
+            );
+        }
     }
 
     /// A tight arc whose side-1 radius (2,000 px) is far beyond its curvature radius, at a
