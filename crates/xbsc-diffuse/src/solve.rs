@@ -56,12 +56,14 @@ struct ChannelSpace {
     cycle: Workspace,
 }
 
-/// The most pixels on which a solve works on several channels side by side. Beyond, it solves
-/// one channel at a time, each on all the threads (the passes in bands of rows): a further
-/// channel's vectors cost 19 bytes a pixel, and on a large grid the bands are nearly as fast
-/// (at 4096 x 4096 on two threads, measured 1.80 s against 1.75 s side by side; at 2048 x 2048
-/// 390 ms against 343 ms, so that size keeps the channels side by side).
-pub const SIDE_BY_SIDE_MAX_PIXELS: u64 = 1 << 22;
+/// The most pixels on which a solve works on several channels side by side (about
+/// 1448 x 1448). Beyond, it solves one channel at a time, each on all the threads (the passes
+/// in bands of rows): a further channel's vectors cost 19 bytes a pixel, and on a large grid
+/// the bands are nearly as fast. Measured on two threads, one-shot `xbsc diffuse` of the
+/// ladybug: at 4096 x 4096 1.80 s against 1.75 s side by side; at 2048 x 2048 265 ms against
+/// 255 ms (best of 6; medians 280 and 263), with a peak of 171 MB against 251 MB, so that size
+/// takes the memory; at 700 x 700 34 ms against 29, where 10 MB are not worth it.
+pub const SIDE_BY_SIDE_MAX_PIXELS: u64 = 1 << 21;
 
 /// How many of `channels` channels a solve of a grid of `pixels` pixels works on at the same
 /// time, on `threads` threads, each with vectors of its own: one a thread, up to

@@ -352,14 +352,15 @@ mod tests {
 
     #[test]
     fn the_estimate_counts_the_grown_domain_and_the_threads() {
-        let small = 2048 * 2048;
+        let small = xbsc_diffuse::SIDE_BY_SIDE_MAX_PIXELS;
         assert_eq!(solve_bytes_per_pixel(small, 3, 1), 70);
         // A thread per channel at most.
         assert_eq!(solve_bytes_per_pixel(small, 3, 2), 90);
         assert_eq!(solve_bytes_per_pixel(small, 3, 16), 110);
         assert_eq!(solve_bytes_per_pixel(small, 4, 16), 138);
-        // Beyond 2048 x 2048, one channel at a time on all threads.
+        // Beyond (about 1448 x 1448), one channel at a time on all threads.
         assert_eq!(solve_bytes_per_pixel(small + 1, 3, 2), 70);
+        assert_eq!(solve_bytes_per_pixel(2048 * 2048, 3, 2), 70);
         assert_eq!(solve_bytes_per_pixel(8192 * 8192, 4, 16), 78);
         let args = MemoryArgs {
             max_memory: Some("1G".to_owned()),
