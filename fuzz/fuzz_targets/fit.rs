@@ -41,6 +41,7 @@ fuzz_target!(|input: FuzzSamples| {
                         diffusion: DiffusionExtent::Strokes,
                     },
                     strokes: vec![stroke.clone()],
+                    animation: None,
                 };
                 assert!(scene.validate().is_ok(), "{stroke:?}");
             }
