@@ -348,7 +348,8 @@ fn union_of(input: &[Contour], negligible: f64) -> Union {
 /// the union then takes 0.50 ms in place of 0.92). The union of the polygons
 /// comes first; a triangle whose corners lie inside it and whose edges pass no boundary edge
 /// of it closer than `margin` (nor around a whole boundary contour) lies inside it, so it
-/// leaves the union unchanged and is left out; the rest are united with the polygons' union.
+/// leaves the union unchanged and is left out; the rest are united with the polygons' union
+/// (with the polygons themselves where that union has holes).
 /// The margin (1e-9 of the stroke's extent) is far above the rounding of the tests and of the
 /// union's grid, so a triangle is left out only where it lies inside by that much; where the
 /// polygons' boundary is too large for the tests to pay, every triangle goes in.
@@ -362,16 +363,26 @@ fn union_covering(input: &[Contour], negligible: f64, margin: f64) -> Union {
     let base = union_of(&polygons, negligible);
     let cover = Cover::new(&base.contours, margin);
     let affordable = triangles.len() * cover.edges.len() <= MAX_COVER_TESTS;
-    let mut rest = base.contours.clone();
-    rest.extend(
-        triangles
-            .into_iter()
-            .filter(|triangle| !(affordable && cover.covers(triangle)))
-            .cloned(),
-    );
-    if rest.len() == base.contours.len() {
+    let uncovered: Vec<Contour> = triangles
+        .into_iter()
+        .filter(|triangle| !(affordable && cover.covers(triangle)))
+        .cloned()
+        .collect();
+    if uncovered.is_empty() {
         return base;
     }
+    // Each contour goes into the union as a shape of its own, so the polygons' union can stand
+    // for them only without holes: a hole (a contour turning the other way) would be filled,
+    // as where a stroke closes a loop around a large empty middle.
+    let total = base.area();
+    let has_holes = base.contours.iter().any(|c| contour_area(c) * total < 0.0);
+    if has_holes {
+        let mut rest = polygons;
+        rest.extend(uncovered);
+        return union_of(&rest, negligible);
+    }
+    let mut rest = base.contours;
+    rest.extend(uncovered);
     let mut union = union_of(&rest, negligible);
     union.left_out += base.left_out;
     union
@@ -1267,6 +1278,47 @@ mod tests {
                 "factor {factor}: {left_out} of {triangles} triangles left out"
             );
         }
+    }
+
+    /// A stroke of the geometry fuzz target whose skeleton closes a loop a million pixels long
+    /// around an empty middle: the polygons' union has a hole, which leaving out the covered
+    /// triangles once filled (a painted area of 1.15e10 against a mesh area of 6.3e7). The
+    /// area is the union of every contour's, to 1e-10 (3.4e-11 apart: at this extent the
+    /// union's grid rounds the crossings the left-out triangles would add; still far below the
+    /// 1e-9 the exact solver works to), and at most the mesh area.
+    #[test]
+    fn fuzz_geometry_loop_around_a_hole_keeps_its_hole() {
+        use crate::test_support::point;
+        let mut stroke = crate::test_support::stroke(
+            vec![
+                point(48.0, 48.0, [62.0, 62.0]),
+                point(48.0, 48.0, [33.0, 62.0]),
+                point(48.0, -128.0, [0.0, 0.0]),
+                point(-128.0, -999857.0, [62.0, 62.0]),
+                point(52688.0, 52688.0, [0.0, 0.0]),
+                point(48.0, 48.0, [62.0, 62.0]),
+                point(48.0, 48.0, [0.0, 0.0]),
+                point(48.0, 48.0, [0.946, 0.946]),
+            ],
+            4,
+        );
+        let tip = crate::scene::Cap::Point { length: 69.63 };
+        stroke.caps = crate::scene::Caps {
+            start: tip.clone(),
+            end: tip,
+        };
+        let (covering, full, _, _) = covering_against_full(&stroke, 0.25);
+        assert!(
+            (covering - full).abs() <= 1e-10 * full,
+            "{covering} vs {full}"
+        );
+        let geometry =
+            crate::StrokeGeometry::new(&stroke, &crate::GeometryOptions::tolerance(0.25));
+        let (mesh, painted) = (geometry.mesh_area(), geometry.painted_area());
+        assert!(
+            painted <= mesh * (1.0 + 1e-9),
+            "painted {painted} above the mesh's {mesh}"
+        );
     }
 
     proptest::proptest! {
