@@ -12,6 +12,7 @@ import { capOfShape, minimumPoints, parseRadius, type SceneDoc } from "../src/do
 import { TestEditor, FIG8_POINTS } from "./helpers";
 import { SquashSession } from "../src/editor/squash";
 import { GeometryCache } from "../src/view/geometryCache";
+import { polylineBox } from "../src/util/box";
 import { flatRegion, pixelRect, regionStrokes, replacedStrokes, type Box, type PixelRect } from "../src/view/regions";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
@@ -471,17 +472,7 @@ describe("whole-stroke and point editing through the core", () => {
     const geometry = new GeometryCache(core);
     const boxOf = (doc: SceneDoc, s: SceneDoc["strokes"][number]): Box | null | Error => {
       const g = geometry.get(doc, s);
-      if (g instanceof Error) return g;
-      const b = { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
-      for (const line of [...g.envelopes, ...g.caps]) {
-        for (let i = 0; i + 1 < line.length; i += 2) {
-          b.minX = Math.min(b.minX, line[i]!);
-          b.maxX = Math.max(b.maxX, line[i]!);
-          b.minY = Math.min(b.minY, line[i + 1]!);
-          b.maxY = Math.max(b.maxY, line[i + 1]!);
-        }
-      }
-      return b.minX <= b.maxX ? b : null;
+      return g instanceof Error ? g : polylineBox([...g.envelopes, ...g.caps]);
     };
     // The picture as the stage keeps it: a whole render once, then only the regions patched.
     let shown = t.editor.visibleScene;

@@ -355,9 +355,9 @@ fn gather_channels(
 ) {
     let layout = hierarchy.fine.layout;
     let stride = values.len() / (layout.width * layout.height);
+    let keep = hierarchy.fine.diagonal_plane();
     for_each_row(values, layout.width * stride, |y, row| {
         for (space, channel) in spaces.iter().zip(channels.clone()) {
-            let keep = hierarchy.fine.diagonal_plane();
             let put = |value: &mut f32, _, slot, unknown| {
                 if unknown {
                     *value = slot;
@@ -382,13 +382,13 @@ fn gather_rgba8(
     let layout = hierarchy.fine.layout;
     let stride = values.len() / (layout.width * layout.height);
     let row_values = layout.width * stride;
+    let keep = hierarchy.fine.diagonal_plane();
     for_each_row(rgba, layout.width * 4, |y, row| {
         let source = &values[y * row_values..(y + 1) * row_values];
         for (space, channel) in spaces.iter().zip(channels.clone()) {
             if channel >= 3 {
                 continue;
             }
-            let keep = hierarchy.fine.diagonal_plane();
             let put = |byte: &mut u8, x: usize, slot, unknown| {
                 *byte = unit_to_u8(if unknown {
                     slot

@@ -9,6 +9,7 @@
 import init, * as raw from "../../pkg/xbsc_wasm.js";
 import { setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
 import { replacedStrokes } from "../doc/edit";
+import { polylineBox } from "../util/box";
 import type { Core, FlatEditView, PixelRect, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
 /** Outline tolerance in canvas pixels: the largest distance between a polyline and its curve. */
@@ -198,18 +199,9 @@ export const wasmCore: Core = {
   },
 
   strokeBounds(scene: SceneDoc): StrokeBounds[] {
-    return wasmCore.geometry(scene).map((g) => {
-      const b = { id: g.id, minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
-      for (const line of [...g.envelopes, ...g.caps]) {
-        for (let i = 0; i + 1 < line.length; i += 2) {
-          b.minX = Math.min(b.minX, line[i]!);
-          b.maxX = Math.max(b.maxX, line[i]!);
-          b.minY = Math.min(b.minY, line[i + 1]!);
-          b.maxY = Math.max(b.maxY, line[i + 1]!);
-        }
-      }
-      return b;
-    });
+    // A stroke that paints nothing keeps the empty box (infinite bounds), as before.
+    const empty = { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
+    return wasmCore.geometry(scene).map((g) => ({ id: g.id, ...(polylineBox([...g.envelopes, ...g.caps]) ?? empty) }));
   },
 
   deform(scene: SceneDoc, request: DeformRequest): DeformResult {

@@ -8,16 +8,12 @@
 import type { SceneDoc, StrokeDoc } from "../doc/scene";
 import type { PixelRect } from "../core/types";
 import { strokeDiff, type StrokeDiff } from "../doc/edit";
+import type { Box } from "../util/box";
 
 export { replacedStrokes, strokeDiff } from "../doc/edit";
 export type { PixelRect, StrokeDiff };
 
-export interface Box {
-  minX: number;
-  minY: number;
-  maxX: number;
-  maxY: number;
-}
+export type { Box };
 
 /** The whole pixels covering `boxes` grown by `margin` px, within the canvas; null if empty. */
 export function pixelRect(boxes: readonly Box[], margin: number, width: number, height: number): PixelRect | null {

@@ -11,6 +11,7 @@ import { DiffusionClient, type DiffusionPictureReply } from "./diffusionClient";
 import { GeometryCache } from "./geometryCache";
 import { flatRegion, pixelRect, rectContains, regionStrokes, replacedStrokes, type Box, type PixelRect } from "./regions";
 import { messageOf } from "../util/errors";
+import { polylineBox } from "../util/box";
 import { CAP_HANDLE_PX, handlesShown } from "../editor/hit";
 import { CORNER_HANDLE_PX, handlePositions } from "../editor/transformHandles";
 import type { FlatDone, FlatJob } from "./flatWorker";
@@ -448,18 +449,7 @@ export class Stage {
     if (known !== undefined) return known;
     const g = this.geometry.get(scene, stroke);
     let box: Box | null = null;
-    if (!(g instanceof Error)) {
-      const b = { minX: Infinity, minY: Infinity, maxX: -Infinity, maxY: -Infinity };
-      for (const line of [g.envelopes[0], g.envelopes[1], g.caps[0], g.caps[1]]) {
-        for (let i = 0; i + 1 < line.length; i += 2) {
-          b.minX = Math.min(b.minX, line[i]!);
-          b.maxX = Math.max(b.maxX, line[i]!);
-          b.minY = Math.min(b.minY, line[i + 1]!);
-          b.maxY = Math.max(b.maxY, line[i + 1]!);
-        }
-      }
-      if (b.minX <= b.maxX) box = b;
-    }
+    if (!(g instanceof Error)) box = polylineBox([...g.envelopes, ...g.caps]);
     this.boxes.set(stroke, box);
     return box;
   }
