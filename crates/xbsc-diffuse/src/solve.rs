@@ -518,7 +518,9 @@ impl ChannelSpace {
             }
             let left = options.max_iterations - iterations;
             iterations += match options.method {
-                Method::Multigrid => self.conjugate_gradients(hierarchy, &thresholds, left),
+                Method::Multigrid => {
+                    self.conjugate_gradients(hierarchy, residual_norms, &thresholds, left)
+                }
                 Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left)?,
             };
             (residual_norms, u_norms) =
@@ -526,11 +528,20 @@ impl ChannelSpace {
         }
     }
 
-    /// Preconditioned conjugate gradients from `u` with `r = b - A u` not yet small enough;
-    /// returns the iteration count (at least 1).
+    /// Preconditioned conjugate gradients from `u` with `r = b - A u` (of norm `r_norms`) not
+    /// yet small enough; returns the iteration count (at least 1). The caller checks the true
+    /// residual after.
+    ///
+    /// The last step updates `u` alone. Which step is the last is foreseen from the dots of
+    /// `A p` that the direction's pass computes: the recurrence's residual after the step is
+    /// `||r - alpha A p||^2 = r . r - 2 alpha r . A p + alpha^2 A p . A p`. A step that
+    /// reaches the thresholds (or the iteration limit) needs neither the new residual nor the
+    /// cycle's first half on it, which [`Hierarchy::update_and_smooth`] would compute: the
+    /// heaviest pass over the pixels, saved once a solve.
     fn conjugate_gradients(
         &mut self,
         hierarchy: &Hierarchy,
+        r_norms: [f64; 1],
         thresholds: &[f64; 1],
         max_iterations: usize,
     ) -> usize {
@@ -543,20 +554,27 @@ impl ChannelSpace {
             cycle,
             ..
         } = self;
+        let mut rr = r_norms.map(|n| n * n);
         let mut rz = hierarchy.precondition::<1>(cycle, r, z);
         let mut beta = None;
         for iteration in 1..=max_iterations {
-            let pq = hierarchy.fine.update_direction::<1>(z, beta, p, scratch);
-            let alpha = [ratio(rz[0], pq[0])];
+            let direction = hierarchy.fine.update_direction::<1>(z, beta, p, r, scratch);
+            let alpha = [ratio(rz[0], direction.p_ap[0])];
+            let a = f64::from(alpha[0]);
+            let foreseen = rr[0] - 2.0 * a * direction.r_ap[0] + a * a * direction.ap_ap[0];
+            if converged(&[foreseen.max(0.0).sqrt()], thresholds) || iteration == max_iterations {
+                hierarchy.fine.add_scaled::<1>(u, alpha, p);
+                return iteration;
+            }
             // u += alpha p, r -= alpha A p, and the cycle's first half on the new r.
             let r_norm_squared = hierarchy.update_and_smooth::<1>(cycle, alpha, p, u, r, z);
-            if converged(&r_norm_squared.map(f64::sqrt), thresholds) || iteration == max_iterations
-            {
+            if converged(&r_norm_squared.map(f64::sqrt), thresholds) {
                 return iteration;
             }
             let rz_new = hierarchy.finish_cycle::<1>(cycle, r, z);
             beta = Some([ratio(rz_new[0], rz[0])]);
             rz = rz_new;
+            rr = r_norm_squared;
         }
         max_iterations
     }

@@ -95,13 +95,17 @@ impl Rows {
     }
 }
 
+/// How many sums a pass keeps per colour row: `p . A p`, `r . A p` and `A p . A p` in
+/// [`Operator::update_direction`].
+const SUM_ARRAYS: usize = 3;
+
 /// A pass's scratch for one level: rows for the kernels, for each of the two bands, and
 /// the per-colour-row sums of its products.
 #[derive(Default)]
 pub(crate) struct Scratch {
     /// Two halves of `N + 1` rows of `span` slots, one for each band.
     rows: Vec<f32>,
-    /// Two arrays of one sum per colour row of a vector (`2 N (height + 2)`).
+    /// [`SUM_ARRAYS`] arrays of one sum per colour row of a vector (`2 N (height + 2)` each).
     sums: Vec<f32>,
     /// Whether the passes run in bands ([`Rows`]), on levels high enough.
     bands: bool,
@@ -121,11 +125,17 @@ impl Scratch {
         if self.rows.len() != rows {
             try_refill(&mut self.rows, rows, 0.0)?;
         }
-        let sums = 2 * layout.len(channels) / layout.span;
+        let sums = SUM_ARRAYS * layout.len(channels) / layout.span;
         if self.sums.len() != sums {
             try_refill(&mut self.sums, sums, 0.0)?;
         }
         Ok(())
+    }
+
+    /// The sums array `index` of the last pass.
+    fn sums(&self, index: usize) -> &[f32] {
+        let len = self.sums.len() / SUM_ARRAYS;
+        &self.sums[index * len..(index + 1) * len]
     }
 }
 
@@ -162,10 +172,8 @@ struct Part<'a> {
     coarse_b: &'a mut [f32],
     coarse_base: usize,
     scratch: &'a mut [f32],
-    /// The sums of the colour rows from `base / span` on.
-    sums: &'a mut [f32],
-    /// A second array of sums, for [`Operator::negated_product`].
-    other_sums: &'a mut [f32],
+    /// The [`SUM_ARRAYS`] arrays of sums of the colour rows, each from `base / span` on.
+    sums: [&'a mut [f32]; SUM_ARRAYS],
 }
 
 /// The vectors of a pass in their three parts ([`Rows`]): the two bands, each with its own
@@ -181,8 +189,10 @@ fn in_parts<const N: usize>(
     part: impl Fn(Part) + Sync,
 ) {
     let span = layout.span;
-    let half = scratch.sums.len() / 2;
-    let (sums, other_sums) = scratch.sums.split_at_mut(half);
+    let len = scratch.sums.len() / SUM_ARRAYS;
+    let mut arrays = scratch.sums.chunks_exact_mut(len);
+    let mut sums: [&mut [f32]; SUM_ARRAYS] =
+        std::array::from_fn(|_| arrays.next().expect("SUM_ARRAYS arrays"));
     let half = scratch.rows.len() / 2;
     let (rows, other_rows) = scratch.rows.split_at_mut(half);
     let (coarse_layout, coarse_b) = match coarse {
@@ -217,8 +227,7 @@ fn in_parts<const N: usize>(
                 None => (&mut [][..], &mut [][..], 0),
             };
             let sum_cut = cut / span;
-            let (s0, s1) = sums.split_at_mut(sum_cut);
-            let (t0, t1) = other_sums.split_at_mut(sum_cut);
+            let [(s0, s1), (t0, t1), (v0, v1)] = sums.each_mut().map(|s| s.split_at_mut(sum_cut));
             let upper = Part {
                 rows: Rows::Above(m),
                 base: 0,
@@ -228,8 +237,7 @@ fn in_parts<const N: usize>(
                 coarse_b: c0,
                 coarse_base: 0,
                 scratch: &mut *rows,
-                sums: s0,
-                other_sums: t0,
+                sums: [s0, t0, v0],
             };
             let lower = Part {
                 rows: Rows::Below(m),
@@ -240,8 +248,7 @@ fn in_parts<const N: usize>(
                 coarse_b: c1,
                 coarse_base,
                 scratch: other_rows,
-                sums: s1,
-                other_sums: t1,
+                sums: [s1, t1, v1],
             };
             join(|| part(upper), || part(lower));
             Rows::Seam(m)
@@ -257,7 +264,6 @@ fn in_parts<const N: usize>(
         coarse_base: 0,
         scratch: rows,
         sums,
-        other_sums,
     });
 }
 
@@ -306,7 +312,7 @@ impl Operator {
             },
         );
         match alpha {
-            Some(_) => channel_sums::<N>(&self.layout, &scratch.sums),
+            Some(_) => channel_sums::<N>(&self.layout, scratch.sums(0)),
             None => [0.0; N],
         }
     }
@@ -329,7 +335,7 @@ impl Operator {
             coarse_b,
             coarse_base,
             scratch,
-            sums,
+            sums: [sums, ..],
             ..
         } = part;
         let span = self.layout.span;
@@ -406,7 +412,7 @@ impl Operator {
                 )
             },
         );
-        channel_sums::<N>(&self.layout, &scratch.sums)
+        channel_sums::<N>(&self.layout, scratch.sums(0))
     }
 
     #[inline(always)]
@@ -422,7 +428,7 @@ impl Operator {
             base,
             x,
             scratch,
-            sums,
+            sums: [sums, ..],
             ..
         } = part;
         let span = self.layout.span;
@@ -457,17 +463,18 @@ impl Operator {
         );
     }
 
-    /// `p = z + beta p` (`p = z` without `beta`); returns the per-channel `p . A p`. One
-    /// pass: row i of `p` is updated, then row i - 1 of `A p` computed (into a scratch row)
-    /// for the product; `A p` is not kept, [`Hierarchy::update_and_smooth`] computes it again
-    /// rather than read it from memory.
+    /// `p = z + beta p` (`p = z` without `beta`); returns the per-channel dots of `A p` with
+    /// `p`, with the residual `r` and with itself. One pass: row i of `p` is updated, then
+    /// row i - 1 of `A p` computed (into a scratch row) for the dots; `A p` is not kept,
+    /// [`Hierarchy::update_and_smooth`] computes it again rather than read it from memory.
     pub(crate) fn update_direction<const N: usize>(
         &self,
         z: &[f32],
         beta: Option<[f32; N]>,
         p: &mut [f32],
+        r: &[f32],
         scratch: &mut Scratch,
-    ) -> [f64; N] {
+    ) -> Direction<N> {
         in_parts::<N>(
             &self.layout,
             1,
@@ -477,21 +484,29 @@ impl Operator {
             |part| {
                 wide(
                     #[inline(always)]
-                    || self.update_direction_part::<N>(part, z, beta),
+                    || self.update_direction_part::<N>(part, z, beta, r),
                 )
             },
         );
-        channel_sums::<N>(&self.layout, &scratch.sums)
+        let [p_ap, r_ap, ap_ap] =
+            [0, 1, 2].map(|i| channel_sums::<N>(&self.layout, scratch.sums(i)));
+        Direction { p_ap, r_ap, ap_ap }
     }
 
     #[inline(always)]
-    fn update_direction_part<const N: usize>(&self, part: Part, z: &[f32], beta: Option<[f32; N]>) {
+    fn update_direction_part<const N: usize>(
+        &self,
+        part: Part,
+        z: &[f32],
+        beta: Option<[f32; N]>,
+        r: &[f32],
+    ) {
         let Part {
             rows,
             base,
             x: p,
             scratch,
-            sums,
+            sums: [p_ap, r_ap, ap_ap],
             ..
         } = part;
         let span = self.layout.span;
@@ -523,13 +538,38 @@ impl Operator {
                     }
                     return;
                 }
+                let cells = 1..1 + self.layout.lanes();
                 for colour in 0..2 {
                     for k in 0..N {
-                        let start = self.layout.row(N, yp, colour, k) - base;
+                        let at = self.layout.row(N, yp, colour, k);
+                        let start = at - base;
                         self.residual_row::<N, PRODUCT>([p, p], base, yp, colour, k, product);
-                        let cells = 1..1 + self.layout.lanes();
+                        let ap = &product[cells.clone()];
                         let p_row = &p[start..start + span];
-                        sums[start / span] = row_dot(&p_row[cells.clone()], &product[cells]);
+                        let r_row = &r[at..at + span];
+                        p_ap[start / span] = row_dot(&p_row[cells.clone()], ap);
+                        r_ap[start / span] = row_dot(&r_row[cells.clone()], ap);
+                        ap_ap[start / span] = row_dot(ap, ap);
+                    }
+                }
+            },
+        );
+    }
+
+    /// `u += alpha p`, the conjugate gradients' last step (see [`Operator::update_row`]).
+    pub(crate) fn add_scaled<const N: usize>(&self, u: &mut [f32], alpha: [f32; N], p: &[f32]) {
+        let span = self.layout.span;
+        wide(
+            #[inline(always)]
+            || {
+                for (m, (u_row, p_row)) in u
+                    .chunks_exact_mut(span)
+                    .zip(p.chunks_exact(span))
+                    .enumerate()
+                {
+                    let alpha = alpha[m % N];
+                    for (ui, &pi) in u_row.iter_mut().zip(p_row) {
+                        *ui += alpha * pi;
                     }
                 }
             },
@@ -668,10 +708,9 @@ impl Operator {
                 )
             },
         );
-        let (squares, x_squares) = scratch.sums.split_at(scratch.sums.len() / 2);
         (
-            channel_sums::<N>(&self.layout, squares).map(f64::sqrt),
-            channel_sums::<N>(&self.layout, x_squares).map(f64::sqrt),
+            channel_sums::<N>(&self.layout, scratch.sums(0)).map(f64::sqrt),
+            channel_sums::<N>(&self.layout, scratch.sums(1)).map(f64::sqrt),
         )
     }
 
@@ -682,8 +721,7 @@ impl Operator {
             rows,
             base,
             x: out,
-            sums,
-            other_sums,
+            sums: [sums, other_sums, _],
             ..
         } = part;
         let span = self.layout.span;
@@ -706,6 +744,15 @@ impl Operator {
             },
         );
     }
+}
+
+/// What [`Operator::update_direction`] returns, per channel: `p . A p` for the step length,
+/// and `r . A p` and `A p . A p`, with which the conjugate gradients foresee the residual after
+/// the step, `||r - alpha A p||^2 = r . r - 2 alpha r . A p + alpha^2 A p . A p`.
+pub(crate) struct Direction<const N: usize> {
+    pub(crate) p_ap: [f64; N],
+    pub(crate) r_ap: [f64; N],
+    pub(crate) ap_ap: [f64; N],
 }
 
 /// The conjugate gradients' update of one row: `alpha` and `p` (all of it), and `u`, the

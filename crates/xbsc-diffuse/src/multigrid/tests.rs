@@ -324,8 +324,13 @@ fn pass_outputs<const N: usize>(height: usize, band_rows: usize) -> Vec<Vec<u32>
     }
     let mut direction = vec![0.0; fine.layout.len(N)];
     for beta in [None, Some(std::array::from_fn(|k| 0.7 - 0.2 * k as f32))] {
-        let dots = fine.update_direction::<N>(&z, beta, &mut direction, &mut scratch);
-        outputs.extend([bits(&direction), sum_bits(&dots)]);
+        let dots = fine.update_direction::<N>(&z, beta, &mut direction, &b, &mut scratch);
+        outputs.extend([
+            bits(&direction),
+            sum_bits(&dots.p_ap),
+            sum_bits(&dots.r_ap),
+            sum_bits(&dots.ap_ap),
+        ]);
     }
     let (norms, x_norms) = fine.negated_product::<N>(&x, &mut b, &mut scratch);
     outputs.extend([bits(&b), sum_bits(&norms), sum_bits(&x_norms)]);
@@ -362,6 +367,47 @@ fn a_pass_in_two_bands_gives_the_bits_of_one_in_a_single_part() {
                 a == b,
                 "height {height}, three channels, output {i} differs in bands"
             );
+        }
+    }
+}
+
+#[test]
+fn the_foreseen_residual_is_the_one_the_update_leaves() {
+    // `r . r - 2 alpha r . A p + alpha^2 A p . A p` from the direction's dots against
+    // `||r - alpha A p||^2` from the update itself, for steps of several lengths.
+    for (width, height) in [(61, 47), (200, 130)] {
+        let hierarchy = hierarchy::<2>(width, height, 21);
+        let fine = &hierarchy.fine;
+        let mut rng = Lcg(22);
+        let r = random_vector::<2>(fine, &mut rng);
+        let z = random_vector::<2>(fine, &mut rng);
+        let mut scratch = Scratch::default();
+        scratch.fit(&fine.layout, 2, false).unwrap();
+        let mut p = vec![0.0; fine.layout.len(2)];
+        let dots = fine.update_direction::<2>(&z, None, &mut p, &r, &mut scratch);
+        let rr = crate::layout::channel_dots::<2>(fine.layout.span, &r, &r);
+        for alpha in [[0.1, 0.7], [0.5, 0.05], [1.3, 0.9]] {
+            let (mut r_after, mut u) = (r.clone(), vec![0.0; r.len()]);
+            let update = passes::Update {
+                alpha,
+                p: &p,
+                u: &mut u,
+            };
+            let squares = fine.update::<2>(&mut r_after, update, &mut scratch);
+            for k in 0..2 {
+                let a = f64::from(alpha[k]);
+                let foreseen = rr[k] - 2.0 * a * dots.r_ap[k] + a * a * dots.ap_ap[k];
+                let relative = (foreseen - squares[k]).abs() / squares[k];
+                assert!(
+                    relative < 1e-4,
+                    "{width}x{height}, channel {k}, alpha {a}: foreseen {foreseen}, update {}",
+                    squares[k]
+                );
+            }
+            // The last step's update of `u` alone is the update's.
+            let mut u_alone = vec![0.0; r.len()];
+            fine.add_scaled::<2>(&mut u_alone, alpha, &p);
+            assert_eq!(u_alone, u);
         }
     }
 }
