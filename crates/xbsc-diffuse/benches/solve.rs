@@ -1,6 +1,6 @@
 //! Solve times: the ladybug diffusion-curve scene (its constraint image, made by the XML reader
 //! in `xbsc-render` and checked there to be current) at 700 x 700 and 2048 x 2048, RGB, on one
-//! thread, cold, and after a small edit cold and warm-started; one-shot solves (a fresh solver,
+//! thread, cold (also on every core), and after a small edit cold and warm-started; one-shot solves (a fresh solver,
 //! as `xbsc diffuse` runs) of the ladybug and the zephyr scenes on one and on two threads; and,
 //! once, BiCGSTAB, the XBSC paper's method, at the same tolerance, with the ratio of the two.
 //!
@@ -72,6 +72,11 @@ fn bench_size(c: &mut Criterion, file: &str, label: &str) {
     group.sample_size(10);
     group.bench_function("multigrid cold (reused solver)", |b| {
         b.iter(|| black_box(one_thread(|| solver.solve(&constraints, &options, None)).unwrap()))
+    });
+    // The same on every core (rayon's global pool: RAYON_NUM_THREADS, or one per core), as
+    // the CLI and the renderer run.
+    group.bench_function("multigrid cold (reused solver, every core)", |b| {
+        b.iter(|| black_box(solver.solve(&constraints, &options, None).unwrap()))
     });
     group.bench_function("multigrid cold (fresh solver)", |b| {
         b.iter(|| {
