@@ -96,13 +96,12 @@ impl Layout {
             for colour in 0..2 {
                 let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
                 let start = self.row(1, yp, colour, 0) + 1;
-                // `skip`, not a slice: a row one cell wide has no cell at shift 1.
-                let cells = source
-                    .iter()
-                    .skip(shift * channels + channel)
-                    .step_by(2 * channels);
-                for (slot, &value) in x[start..start + n].iter_mut().zip(cells) {
-                    *slot = value;
+                // The cells of this colour, two apart; `get`, not a slice: a row one cell wide
+                // has no cell at shift 1.
+                let first = source.get(shift * channels + channel..).unwrap_or_default();
+                let cells = first.chunks(2 * channels);
+                for (slot, cell) in x[start..start + n].iter_mut().zip(cells) {
+                    *slot = cell[0];
                 }
             }
         }
@@ -111,12 +110,13 @@ impl Layout {
     /// Row `y` (unpadded) of the one-channel vector `x` into a row of interleaved cells,
     /// `stride` values each, `cells` starting at the first cell's value of the channel:
     /// `put(value, i, slot, unknown)` for the cell `i` of the row, its slot of `x`, and whether
-    /// it is an unknown (where the plane `keep` is positive: the diagonal). The inverse of
-    /// [`Layout::scatter_channel`], a row at a time.
+    /// it is an unknown (where the plane `keep` is positive: the diagonal; always, without
+    /// `keep`, which then is not read). The inverse of [`Layout::scatter_channel`], a row at a
+    /// time.
     pub(crate) fn gather_channel_row<T>(
         &self,
         x: &[f32],
-        keep: &[f32],
+        keep: Option<&[f32]>,
         y: usize,
         stride: usize,
         cells: &mut [T],
@@ -126,10 +126,22 @@ impl Layout {
         for colour in 0..2 {
             let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
             let start = self.row(1, yp, colour, 0) + 1;
-            let cells = cells.iter_mut().skip(shift * stride).step_by(2 * stride);
-            let slots = x[start..start + n].iter().zip(&keep[start..start + n]);
-            for (j, (value, (&slot, &keep))) in cells.zip(slots).enumerate() {
-                put(value, 2 * j + shift, slot, keep > 0.0);
+            // The cells of this colour, two apart (`get`, as in `scatter_channel`).
+            let first = cells.get_mut(shift * stride..).unwrap_or_default();
+            let cells = first.chunks_mut(2 * stride).zip(&x[start..start + n]);
+            match keep {
+                Some(keep) => {
+                    for (j, ((cell, &slot), &keep)) in
+                        cells.zip(&keep[start..start + n]).enumerate()
+                    {
+                        put(&mut cell[0], 2 * j + shift, slot, keep > 0.0);
+                    }
+                }
+                None => {
+                    for (j, (cell, &slot)) in cells.enumerate() {
+                        put(&mut cell[0], 2 * j + shift, slot, true);
+                    }
+                }
             }
         }
     }

@@ -297,7 +297,7 @@ impl Solver {
             let spaces = &self.spaces[..round.len()];
             match &mut output {
                 Output::Values => gather_channels(&self.hierarchy, spaces, round, values),
-                Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, values, rgba),
+                Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, rgba),
             }
         }
         let outcomes = &outcomes[..channels];
@@ -363,40 +363,31 @@ fn gather_channels(
                     *value = slot;
                 }
             };
+            let keep = Some(keep);
             layout.gather_channel_row(&space.u, keep, y, stride, &mut row[channel..], put);
         }
     });
 }
 
-/// The channels `channels` (those of the first three) of the opaque RGBA picture `rgba`: the
-/// fixed pixels' bytes from `values` (`grid.channels()` interleaved per pixel), the free
-/// pixels' from the `u` of `spaces`, one space per channel, rounded by [`unit_to_u8`] as
-/// [`Solution::to_rgba8`] rounds; alpha 255 with the first channel.
+/// The channels `channels` (those of the first three) of the opaque RGBA picture `rgba` from
+/// the `u` of `spaces`, one space per channel, rounded by [`unit_to_u8`] as
+/// [`Solution::to_rgba8`] rounds; alpha 255 with the first channel. At the fixed pixels `u`
+/// holds their values (it starts as them, and every update is 0 off the unknowns), so every
+/// pixel's byte comes from `u`, and neither the values nor which pixels are fixed are read.
 fn gather_rgba8(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
     channels: std::ops::Range<usize>,
-    values: &[f32],
     rgba: &mut [u8],
 ) {
     let layout = hierarchy.fine.layout;
-    let stride = values.len() / (layout.width * layout.height);
-    let row_values = layout.width * stride;
-    let keep = hierarchy.fine.diagonal_plane();
     for_each_row(rgba, layout.width * 4, |y, row| {
-        let source = &values[y * row_values..(y + 1) * row_values];
         for (space, channel) in spaces.iter().zip(channels.clone()) {
             if channel >= 3 {
                 continue;
             }
-            let put = |byte: &mut u8, x: usize, slot, unknown| {
-                *byte = unit_to_u8(if unknown {
-                    slot
-                } else {
-                    source[x * stride + channel]
-                });
-            };
-            layout.gather_channel_row(&space.u, keep, y, 4, &mut row[channel..], put);
+            let put = |byte: &mut u8, _, slot, _| *byte = unit_to_u8(slot);
+            layout.gather_channel_row(&space.u, None, y, 4, &mut row[channel..], put);
             if channel == 0 {
                 row.iter_mut()
                     .skip(3)
