@@ -40,3 +40,19 @@ pub(crate) fn join<A: Send, B: Send>(
     }
     (a(), b())
 }
+
+/// `work()` on a thread of rayon's pool, where there are threads. A join from a thread of the
+/// pool pushes its second half where the pool's other threads take it and runs the first at
+/// once; from any other thread (the program's main thread) each join is queued into the pool
+/// as a whole, and the caller sleeps until a pool thread has run it, a wake-up more each way.
+/// A solve joins a few hundred times (the passes in bands, the hierarchy's levels); from the
+/// main thread, the third channel of RGB in bands on two threads took as long as on one.
+pub(crate) fn on_pool<R: Send>(work: impl FnOnce() -> R + Send) -> R {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        if threads() > 1 && rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| work());
+        }
+    }
+    work()
+}

@@ -17,7 +17,7 @@ use crate::constraints::{unit_to_u8, Constraints};
 use crate::grid::{try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Scratch, Workspace};
-use crate::parallel::{join, threads};
+use crate::parallel::{join, on_pool, threads};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::simd::wide;
 use crate::DiffuseError;
@@ -243,7 +243,21 @@ impl Solver {
     /// set; flags of its own are dropped once the hierarchy is built), `values` the fixed
     /// values at the fixed pixels and 0 elsewhere, as [`Constraints::values`] holds them,
     /// overwritten with the solution at the free pixels, or the picture written to `output`.
+    /// On a thread of rayon's pool (see [`on_pool`]).
     fn solve_values(
+        &mut self,
+        fixed: Cow<[bool]>,
+        fixed_count: usize,
+        values: &mut [f32],
+        options: &SolveOptions,
+        warm_start: Option<&[f32]>,
+        output: Output,
+    ) -> Result<SolveStats, DiffuseError> {
+        on_pool(|| self.solve_values_here(fixed, fixed_count, values, options, warm_start, output))
+    }
+
+    /// [`Solver::solve_values`] on the calling thread.
+    fn solve_values_here(
         &mut self,
         fixed: Cow<[bool]>,
         fixed_count: usize,
