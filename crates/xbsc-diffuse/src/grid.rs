@@ -113,6 +113,20 @@ unsafe impl Element for [f64; 4] {
     }
 }
 
+/// Writes 0 to one value of every 4 KB page of `buffer`: the first write to a page of a zeroed
+/// allocation is what makes the system give it memory (a page fault), so that this puts the
+/// cost where the caller wants it (see [`crate::Solver::prepare`]). For the solver's planes
+/// and vectors, which are 0 off their cells, and whose cells a solve writes before it reads
+/// them. Volatile, so that the compiler, which knows a zeroed allocation is 0, keeps the
+/// writes.
+pub(crate) fn touch_pages(buffer: &mut [f32]) {
+    const PAGE_VALUES: usize = 4096 / std::mem::size_of::<f32>();
+    for page in buffer.chunks_mut(PAGE_VALUES) {
+        // SAFETY: `page[0]` is a valid, aligned `f32` of a slice borrowed mutably.
+        unsafe { std::ptr::write_volatile(&mut page[0], 0.0) };
+    }
+}
+
 /// A vector of `len` elements all equal to `value`, or [`DiffuseError::OutOfMemory`] instead
 /// of an abort.
 pub(crate) fn try_filled<T: Element>(len: usize, value: T) -> Result<Vec<T>, DiffuseError> {

@@ -14,14 +14,15 @@
 //! `multigrid::passes::Rows`).
 
 use crate::constraints::{unit_to_u8, Constraints};
-use crate::grid::{try_copy, try_filled, try_refill, Grid};
+use crate::grid::{touch_pages, try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Scratch, Workspace};
-use crate::parallel::{join, on_pool, threads};
+use crate::parallel::{for_each_mut, join, on_pool, threads};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::simd::wide;
 use crate::DiffuseError;
 use std::borrow::Cow;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
@@ -109,8 +110,10 @@ pub fn solve_owned(
     options: &SolveOptions,
     warm_start: Option<&[f32]>,
 ) -> Result<Solution, DiffuseError> {
-    let (solver, values, stats) =
-        solve_owned_into(constraints, options, warm_start, Output::Values)?;
+    let grid = constraints.grid();
+    let mut solver = Solver::new(grid.width(), grid.height(), grid.channels())?;
+    let (values, stats) =
+        solver.solve_owned_into(constraints, options, warm_start, Output::Values)?;
     Ok(solver.solution(values, stats))
 }
 
@@ -128,34 +131,11 @@ pub fn solve_owned_to_rgba8(
     rgba: &mut [u8],
 ) -> Result<SolveStats, DiffuseError> {
     let grid = constraints.grid();
-    if rgba.len() as u64 != grid.pixel_count() as u64 * 4 {
-        return Err(DiffuseError::ImageSize {
-            width: grid.width(),
-            height: grid.height(),
-            bytes: rgba.len(),
-        });
-    }
-    let (_, _, stats) = solve_owned_into(constraints, options, None, Output::Rgba8(rgba))?;
-    Ok(stats)
-}
-
-/// The one-shot solve over the constraints' own values, the solution put in `output`: the
-/// solver and the values it leaves, for [`Solver::solution`].
-fn solve_owned_into(
-    constraints: Constraints,
-    options: &SolveOptions,
-    warm_start: Option<&[f32]>,
-    output: Output,
-) -> Result<(Solver, Vec<f32>, SolveStats), DiffuseError> {
-    let grid = constraints.grid();
-    let mut solver = Solver::new(grid.width(), grid.height(), grid.channels())?;
-    validate(grid, &constraints, options, warm_start)?;
-    let fixed_count = constraints.fixed_count();
-    let (fixed, mut values) = constraints.into_parts();
-    let fixed = Cow::Owned(fixed);
-    let stats =
-        solver.solve_values(fixed, fixed_count, &mut values, options, warm_start, output)?;
-    Ok((solver, values, stats))
+    Solver::new(grid.width(), grid.height(), grid.channels())?.solve_owned_to_rgba8(
+        constraints,
+        options,
+        rgba,
+    )
 }
 
 /// Where a solve puts the solution of each round of channels.
@@ -185,6 +165,88 @@ impl Solver {
 
     pub fn grid(&self) -> Grid {
         self.grid
+    }
+
+    /// [`solve_owned_to_rgba8`] with this solver, whose grid the constraints must have: one
+    /// made ready by [`Solver::prepare`], or reused.
+    pub fn solve_owned_to_rgba8(
+        &mut self,
+        constraints: Constraints,
+        options: &SolveOptions,
+        rgba: &mut [u8],
+    ) -> Result<SolveStats, DiffuseError> {
+        let grid = constraints.grid();
+        if rgba.len() as u64 != grid.pixel_count() as u64 * 4 {
+            return Err(DiffuseError::ImageSize {
+                width: grid.width(),
+                height: grid.height(),
+                bytes: rgba.len(),
+            });
+        }
+        let (_, stats) = self.solve_owned_into(constraints, options, None, Output::Rgba8(rgba))?;
+        Ok(stats)
+    }
+
+    /// The solve over the constraints' own values, the solution put in `output`; returns the
+    /// values it leaves, for [`Solver::solution`].
+    fn solve_owned_into(
+        &mut self,
+        constraints: Constraints,
+        options: &SolveOptions,
+        warm_start: Option<&[f32]>,
+        output: Output,
+    ) -> Result<(Vec<f32>, SolveStats), DiffuseError> {
+        validate(self.grid, &constraints, options, warm_start)?;
+        let fixed_count = constraints.fixed_count();
+        let (fixed, mut values) = constraints.into_parts();
+        let fixed = Cow::Owned(fixed);
+        let stats =
+            self.solve_values(fixed, fixed_count, &mut values, options, warm_start, output)?;
+        Ok((values, stats))
+    }
+
+    /// Allocates what a solve of this solver's grid needs, and has the system give it memory
+    /// (see [`crate::grid::touch_pages`]): the levels' planes and the vectors of the channels
+    /// solved at the same time on rayon's pool ([`channels_side_by_side`]). A fresh buffer's first write to each 4 KB page costs a
+    /// page fault; a solve that follows finds these in memory, as a solver reused across
+    /// solves does. A one-shot run calls it on a thread that would otherwise wait, as the CLI
+    /// does while it decodes the constraint image: measured at 700 x 700 on two threads, the
+    /// faults took about 4.5 ms of a 29 ms solve. Once `stop` is set, the rest of the memory
+    /// is left for the solve (the CLI stops when the image fails to decode, rather than fill
+    /// gigabytes for nothing).
+    pub fn prepare(&mut self, stop: Option<&AtomicBool>) -> Result<(), DiffuseError> {
+        let (width, height) = (self.grid.width() as usize, self.grid.height() as usize);
+        self.hierarchy.resize(width, height)?;
+        self.channel_spaces();
+        for space in &mut self.spaces {
+            space.fit(&self.hierarchy, false)?;
+        }
+        // In pieces that rayon's threads share: one that finishes its own work (the CLI's
+        // decoding) takes the rest.
+        const PIECE_VALUES: usize = 1 << 16;
+        let buffers = self.hierarchy.planes_mut();
+        let buffers = buffers.chain(self.spaces.iter_mut().flat_map(ChannelSpace::vectors_mut));
+        let mut pieces: Vec<&mut [f32]> =
+            buffers.flat_map(|b| b.chunks_mut(PIECE_VALUES)).collect();
+        let stopped = || stop.is_some_and(|stop| stop.load(Ordering::Relaxed));
+        for_each_mut(&mut pieces, |piece| {
+            if !stopped() {
+                touch_pages(piece);
+            }
+        });
+        Ok(())
+    }
+
+    /// As many channel spaces as a solve works on channels at the same time; returns that
+    /// count.
+    fn channel_spaces(&mut self) -> usize {
+        let grid = self.grid;
+        let at_once = channels_side_by_side(grid.pixel_count() as u64, grid.channels(), threads());
+        while self.spaces.len() < at_once {
+            self.spaces.push(ChannelSpace::default());
+        }
+        self.spaces.truncate(at_once);
+        at_once
     }
 
     /// Solves the Laplace equation on the free pixels of `constraints`, channel by channel.
@@ -283,11 +345,7 @@ impl Solver {
         let target = f64::from(options.tolerance) * b_norm;
         // As many channels at a time as there are threads, each with its own vectors, on a
         // grid small enough.
-        let at_once = channels_side_by_side(grid.pixel_count() as u64, channels, threads());
-        while self.spaces.len() < at_once {
-            self.spaces.push(ChannelSpace::default());
-        }
-        self.spaces.truncate(at_once);
+        let at_once = self.channel_spaces();
         let mut outcomes = [ChannelOutcome::default(); 4];
         for first in (0..channels).step_by(at_once) {
             let round = first..channels.min(first + at_once);
@@ -447,13 +505,9 @@ struct ChannelProblem<'a> {
 }
 
 impl ChannelSpace {
-    /// Solves channel `channel` of `problem` into `u`.
-    fn solve(
-        &mut self,
-        problem: &ChannelProblem,
-        channel: usize,
-    ) -> Result<ChannelOutcome, DiffuseError> {
-        let hierarchy = problem.hierarchy;
+    /// Sizes the vectors for `hierarchy`, reusing those of the right size, the passes in bands
+    /// with `bands`.
+    fn fit(&mut self, hierarchy: &Hierarchy, bands: bool) -> Result<(), DiffuseError> {
         let layout = hierarchy.fine.layout;
         let cells = layout.len(1);
         for buffer in [&mut self.u, &mut self.r, &mut self.z, &mut self.p] {
@@ -463,8 +517,25 @@ impl ChannelSpace {
                 try_refill(buffer, cells, 0.0)?;
             }
         }
-        self.scratch.fit(&layout, 1, problem.bands)?;
-        self.cycle.fit(hierarchy, 1, problem.bands)?;
+        self.scratch.fit(&layout, 1, bands)?;
+        self.cycle.fit(hierarchy, 1, bands)
+    }
+
+    /// The vectors, the coarse levels' included (for [`Solver::prepare`]).
+    fn vectors_mut(&mut self) -> impl Iterator<Item = &mut [f32]> {
+        let fine = [&mut self.u[..], &mut self.r, &mut self.z, &mut self.p];
+        fine.into_iter().chain(self.cycle.vectors_mut())
+    }
+
+    /// Solves channel `channel` of `problem` into `u`.
+    fn solve(
+        &mut self,
+        problem: &ChannelProblem,
+        channel: usize,
+    ) -> Result<ChannelOutcome, DiffuseError> {
+        let hierarchy = problem.hierarchy;
+        let layout = hierarchy.fine.layout;
+        self.fit(hierarchy, problem.bands)?;
         let fine = &hierarchy.fine;
         // u = f, the fixed values (`Constraints` keeps 0 at the free pixels): then
         // r = b - A u = b.

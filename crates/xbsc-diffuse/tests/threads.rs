@@ -4,7 +4,7 @@
 
 use xbsc_diffuse::{
     solve, solve_owned, solve_owned_to_rgba8, Constraints, DiffuseError, Resolver, Solution,
-    SolveOptions,
+    SolveOptions, Solver,
 };
 
 /// The ladybug diffusion-curve scene's constraint image at 700 x 700 (the benchmark's).
@@ -91,6 +91,52 @@ fn the_one_shot_picture_is_the_solution_as_rgba8_on_any_thread_count() {
         matches!(error, DiffuseError::ImageSize { width: 301, height: 203, bytes } if bytes == 301 * 203 * 4 - 1),
         "{error:?}"
     );
+}
+
+#[test]
+fn a_prepared_solver_gives_the_fresh_solvers_picture_solve_after_solve() {
+    // Prepare, solve; prepare again over the buffers the solve left (their pages written to 0
+    // once more), solve other constraints of the same grid; prepare stopped at once, solve:
+    // each picture the one-shot picture of its constraints, on one thread and on two.
+    let options = SolveOptions::DEFAULT;
+    let lady_bug = lady_bug();
+    let mut edited = lady_bug.clone();
+    edited.set_fixed(350, 350, &[0.9, 0.1, 0.5]);
+    let picture = |constraints: &Constraints| {
+        let mut rgba = vec![0u8; constraints.grid().pixel_count() * 4];
+        solve_owned_to_rgba8(constraints.clone(), &options, &mut rgba).unwrap();
+        rgba
+    };
+    let (first, second) = (picture(&lady_bug), picture(&edited));
+    let stop = std::sync::atomic::AtomicBool::new(true);
+    for threads in [1, 2] {
+        on_threads(threads, || {
+            let mut solver = Solver::new(700, 700, 3).unwrap();
+            for (step, constraints, expected, stop) in [
+                ("first", &lady_bug, &first, None),
+                ("second", &edited, &second, None),
+                ("stopped", &lady_bug, &first, Some(&stop)),
+            ] {
+                solver.prepare(stop).unwrap();
+                let mut rgba = vec![77u8; expected.len()];
+                solver
+                    .solve_owned_to_rgba8(constraints.clone(), &options, &mut rgba)
+                    .unwrap();
+                let differing = rgba.iter().zip(expected).filter(|(a, b)| a != b).count();
+                assert_eq!(
+                    differing, 0,
+                    "{threads} threads, {step} solve: {differing} bytes differ"
+                );
+            }
+        });
+    }
+    // The constraints of another grid are refused.
+    let mut solver = Solver::new(699, 700, 3).unwrap();
+    solver.prepare(None).unwrap();
+    let mut rgba = vec![0u8; 700 * 700 * 4];
+    assert!(solver
+        .solve_owned_to_rgba8(lady_bug, &options, &mut rgba)
+        .is_err());
 }
 
 #[test]

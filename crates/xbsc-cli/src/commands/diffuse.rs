@@ -9,8 +9,9 @@ use super::output::{self, Outputs};
 use super::threads::ThreadArgs;
 use super::CliError;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
-use xbsc_diffuse::{solve_owned_to_rgba8, Constraints, SolveOptions};
+use xbsc_diffuse::{Constraints, SolveOptions, Solver};
 use xbsc_render::Image;
 
 #[derive(clap::Args)]
@@ -56,11 +57,32 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
         args.threads.count(),
         None,
     )?;
-    let image = read_constraint_image(&args.input, &bytes)?;
+    let in_input =
+        |e: xbsc_diffuse::DiffuseError| CliError::new(format!("{}: {e}", args.input.display()));
+    // While this thread decodes the image, another makes the solver's memory ready for the
+    // size the header gives (see `Solver::prepare`), so that the solve pays no page faults;
+    // a file that fails to decode stops it.
+    let mut solver = Solver::new(width, height, 3).ok();
+    let failed = AtomicBool::new(false);
+    let (decoded, prepared) = rayon::join(
+        || {
+            let decoded = read_constraints(&args.input, &bytes);
+            failed.store(decoded.is_err(), Ordering::Relaxed);
+            decoded
+        },
+        || solver.as_mut().map(|solver| solver.prepare(Some(&failed))),
+    );
+    let (image, constraints) = decoded?;
     drop(bytes);
     let (width, height) = (image.width(), image.height());
-    let constraints = Constraints::from_rgba8(width, height, image.pixels())
-        .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
+    let mut solver = match solver {
+        Some(solver) if solver.grid() == constraints.grid() => {
+            prepared.transpose().map_err(in_input)?;
+            solver
+        }
+        // A decoder that disagrees with the header: the solver of the image decoded.
+        _ => Solver::new(width, height, 3).map_err(in_input)?,
+    };
     if constraints.fixed_count() == 0 {
         return Err(CliError::new(format!(
             "{}: no fixed pixel: nothing to diffuse (fixed pixels are those with alpha 255)",
@@ -72,8 +94,9 @@ fn diffuse_file(args: Args) -> Result<(), CliError> {
     // solution's values are never written (see `solve_owned_to_rgba8`).
     let mut pixels = image.into_pixels();
     let start = Instant::now();
-    let stats = solve_owned_to_rgba8(constraints, &options, &mut pixels)
-        .map_err(|e| CliError::new(format!("{}: {e}", args.input.display())))?;
+    let stats = solver
+        .solve_owned_to_rgba8(constraints, &options, &mut pixels)
+        .map_err(in_input)?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
 
     let png = Image::from_rgba(width, height, pixels)
@@ -117,6 +140,14 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 
 /// Decodes `bytes` as an 8-bit RGBA PNG; any other kind of file or PNG is an error saying what
 /// it is.
+/// The constraint image and its constraints.
+fn read_constraints(path: &Path, bytes: &[u8]) -> Result<(Image, Constraints), CliError> {
+    let image = read_constraint_image(path, bytes)?;
+    let constraints = Constraints::from_rgba8(image.width(), image.height(), image.pixels())
+        .map_err(|e| CliError::new(format!("{}: {e}", path.display())))?;
+    Ok((image, constraints))
+}
+
 fn read_constraint_image(path: &Path, bytes: &[u8]) -> Result<Image, CliError> {
     let fail = |message: String| CliError::new(format!("{}: {message}", path.display()));
     const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];

@@ -179,6 +179,13 @@ impl Workspace {
             .fit(&hierarchy.fine.layout, channels, bands)?;
         try_refill(&mut self.rhs, hierarchy.coarsest.cells.len(), [0.0; 4])
     }
+
+    /// The coarse levels' vectors (for [`crate::Solver::prepare`]).
+    pub(crate) fn vectors_mut(&mut self) -> impl Iterator<Item = &mut [f32]> {
+        self.levels
+            .iter_mut()
+            .flat_map(|vectors| [&mut vectors.x[..], &mut vectors.b[..]])
+    }
 }
 
 impl Hierarchy {
@@ -187,14 +194,9 @@ impl Hierarchy {
         1 + self.levels.len()
     }
 
-    /// Builds all levels for a `width` x `height` grid whose pixel `(x, y)` is fixed where
-    /// `fixed[y * width + x]`, the others being the unknowns. Reuses the buffers it has.
-    pub(crate) fn build(
-        &mut self,
-        width: usize,
-        height: usize,
-        fixed: &[bool],
-    ) -> Result<(), DiffuseError> {
+    /// Sizes the levels' planes for a `width` x `height` grid, reusing those of the right size
+    /// (see [`Operator::resize`]).
+    pub(crate) fn resize(&mut self, width: usize, height: usize) -> Result<(), DiffuseError> {
         let mut sizes = Vec::new();
         let (mut w, mut h) = (width, height);
         while w * h > COARSEST_CELLS && !(w == 1 && h == 1) {
@@ -208,7 +210,26 @@ impl Hierarchy {
         for (op, &(w, h)) in self.levels.iter_mut().zip(&sizes) {
             op.resize(w, h, true)?;
         }
-        self.fine.resize(width, height, false)?;
+        self.fine.resize(width, height, false)
+    }
+
+    /// Every level's planes (for [`crate::Solver::prepare`]), which [`Hierarchy::build`]
+    /// writes in full.
+    pub(crate) fn planes_mut(&mut self) -> impl Iterator<Item = &mut [f32]> {
+        std::iter::once(&mut self.fine)
+            .chain(&mut self.levels)
+            .flat_map(Operator::planes_mut)
+    }
+
+    /// Builds all levels for a `width` x `height` grid whose pixel `(x, y)` is fixed where
+    /// `fixed[y * width + x]`, the others being the unknowns. Reuses the buffers it has.
+    pub(crate) fn build(
+        &mut self,
+        width: usize,
+        height: usize,
+        fixed: &[bool],
+    ) -> Result<(), DiffuseError> {
+        self.resize(width, height)?;
         let pixels = &mut self.fine;
         match self.levels.first_mut() {
             Some(first) => coarsen(Finer::Pixels { fixed, pixels }, first),

@@ -136,6 +136,11 @@ impl Operator {
         }
     }
 
+    /// The planes (for [`crate::Solver::prepare`]).
+    pub(super) fn planes_mut(&mut self) -> [&mut [f32]; 3] {
+        [&mut self.diagonal, &mut self.inverse, &mut self.weights]
+    }
+
     /// The diagonal plane: positive exactly at the unknowns.
     pub(crate) fn diagonal_plane(&self) -> &[f32] {
         &self.diagonal
