@@ -56,17 +56,19 @@ async function switchView(page, label, mode) {
   });
   await page.getByLabel(label).check();
   await page.waitForFunction(
-    (mode) => window.xbsc.stage.pictureLog.some((p) => p.mode === mode && p.scale === 1) && (mode !== "diffused" || window.xbsc.stage.diffusionSettled),
+    (mode) => window.xbsc.stage.pictureLog.some((p) => p.mode === mode && p.scale === 1 && p.scene === window.xbsc.editor.visibleScene) && (mode !== "diffused" || window.xbsc.stage.diffusionSettled),
     mode,
     { timeout: 120_000 },
   );
-  const log = await page.evaluate(() => window.xbsc.stage.pictureLog);
+  // Only the pictures of the scene on screen count (not one of the scene before an Open).
+  const log = await page.evaluate(() => window.xbsc.stage.pictureLog.filter((p) => p.scene === window.xbsc.editor.visibleScene).map(({ scene: _scene, ...p }) => p));
+  const others = await page.evaluate((mode) => window.xbsc.stage.pictureLog.filter((p) => p.mode === mode && p.scene !== window.xbsc.editor.visibleScene).length, mode);
   const first = log.find((p) => p.mode === mode);
   const full = log.find((p) => p.mode === mode && p.scale === 1);
   const settled = (await page.evaluate(() => performance.now())) - t0;
   const pressed = (await page.evaluate(() => window.__pressed)) - t0;
   await waitFrames(page, 2);
-  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0), firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed };
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0), firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed, others };
 }
 
 /** The same from the click's pointerdown in the page. */
@@ -150,6 +152,33 @@ async function observeLongTasks(page) {
 /** The longest main-thread task since the last call (of those that started at `since` or later). */
 const longest = async (page, since = -Infinity) =>
   page.evaluate((since) => Math.max(0, ...window.__longTasks.splice(0).filter((t) => t.start >= since).map((t) => t.duration)), since);
+
+/**
+ * A cold switch: a fresh page (its own browser context: no autosave, no worker that has seen the
+ * scene) opens `file` and switches to `label`'s view as soon as the drawing is on screen, before
+ * it has rested once (so nothing was prepared ahead). From the click, and from its pointerdown,
+ * to the first picture and the full one, with the longest main-thread task from the click on.
+ */
+async function coldSwitch(ctx, file, n, label, mode) {
+  const context = await ctx.page.context().browser().newContext({ viewport: { width: 1280, height: 860 }, acceptDownloads: true });
+  try {
+    const page = await context.newPage();
+    await page.goto(ctx.url);
+    await page.waitForSelector("body[data-ready=true]", { timeout: 20_000 });
+    // The page at rest after its start (as a user's, before the file is picked).
+    await page.waitForTimeout(1500);
+    await observeLongTasks(page);
+    const open = await openFile(page, file, n);
+    const t = await switchView(page, label, mode);
+    const sinceOpen = (await page.evaluate(() => window.__pressed)) - open.handedOver;
+    await shot({ ...ctx, page }, `${n}-cold-${mode}`);
+    return { ...t, sinceOpen, open };
+  } finally {
+    await context.close();
+  }
+}
+
+const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
 
 test("the editor loads", async (ctx) => {
   const { page, url } = ctx;
@@ -291,4 +320,14 @@ test("10,000 strokes: open, save, autosave and the longest task of an edit", asy
   report("switch to flat, 10,000 strokes", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms; ${taskText(flat.longestTask)}`);
   await shot(ctx, "10000-flat");
   await page.getByLabel("Construction view").check();
+});
+
+test("cold switches: open a scene and switch at once, before it has rested", async (ctx) => {
+  for (const [file, n] of [
+    ["random-1000.json", 1000],
+    ["random-10000.json", 10000],
+  ]) {
+    report(`cold switch to flat, ${n} strokes`, coldText(await coldSwitch(ctx, file, n, "Flat colours view", "flat")));
+    report(`cold switch to diffused, ${n} strokes`, coldText(await coldSwitch(ctx, file, n, "Diffused view", "diffused")));
+  }
 });

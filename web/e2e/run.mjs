@@ -2,6 +2,7 @@
 // driven in Debian's Chromium through playwright-core (no browser download).
 //   node e2e/run.mjs            (after `npm run build`; scripts/e2e.sh does both)
 //   node e2e/run.mjs bench      the scale measurement instead (scripts/e2e-bench.sh)
+//   E2E_DIST=dir                serve the build in dir instead of web/dist (a baseline's)
 // Screenshots go to out/screenshots/ at the repository root (or E2E_SCREENSHOTS).
 import { spawn } from "node:child_process";
 import { mkdirSync, readdirSync, rmSync } from "node:fs";
@@ -58,7 +59,9 @@ async function main() {
   const port = await freePort();
   const url = `http://127.0.0.1:${port}/`;
   const vite = join(web, "node_modules", "vite", "bin", "vite.js");
-  const server = spawn(process.execPath, [vite, "preview", "--host", "127.0.0.1", "--port", String(port), "--strictPort", "--bypass-lock"], {
+  // E2E_DIST: another build of the app to serve (a baseline's, measured beside this one).
+  const dist = process.env.E2E_DIST ? ["--outDir", resolve(process.env.E2E_DIST)] : [];
+  const server = spawn(process.execPath, [vite, "preview", "--host", "127.0.0.1", "--port", String(port), "--strictPort", "--bypass-lock", ...dist], {
     cwd: web,
     stdio: ["ignore", "pipe", "pipe"],
   });

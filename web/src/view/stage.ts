@@ -94,8 +94,11 @@ export class Stage {
   readonly frameTimes: number[] = [];
   /** For each edit the diffused view showed: ms from the edit to its first diffused picture. */
   readonly diffusionLatencies: number[] = [];
-  /** When each flat or diffused picture went on screen, and at what scale (the e2e measurement). */
-  readonly pictureLog: Array<{ mode: "flat" | "diffused"; scale: number; at: number; solveMs?: number }> = [];
+  /**
+   * When each flat or diffused picture went on screen, of which scene and at what scale (the e2e
+   * measurement).
+   */
+  readonly pictureLog: Array<{ mode: "flat" | "diffused"; scene: SceneDoc; scale: number; at: number; solveMs?: number }> = [];
 
   private readonly ctx: CanvasRenderingContext2D;
   private readonly paths = new WeakMap<StrokeDoc, StrokePaths | null>();
@@ -408,7 +411,7 @@ export class Stage {
     this.putPicture(picture.pixels, picture.width, picture.height);
     this.diffusionShown = { scene, scale: picture.scale, converged: picture.converged };
     this.pictureMode = "diffused";
-    this.logPicture("diffused", picture.scale, picture.solveMs);
+    this.logPicture("diffused", scene, picture.scale, picture.solveMs);
     if (note.revision !== this.shownRevision) {
       this.shownRevision = note.revision;
       this.diffusionLatencies.push(performance.now() - note.changedAt);
@@ -428,8 +431,8 @@ export class Stage {
     this.diffusionShown = null;
   }
 
-  private logPicture(mode: "flat" | "diffused", scale: number, solveMs?: number): void {
-    this.pictureLog.push({ mode, scale, at: performance.now(), ...(solveMs === undefined ? {} : { solveMs }) });
+  private logPicture(mode: "flat" | "diffused", scene: SceneDoc, scale: number, solveMs?: number): void {
+    this.pictureLog.push({ mode, scene, scale, at: performance.now(), ...(solveMs === undefined ? {} : { solveMs }) });
     if (this.pictureLog.length > 600) this.pictureLog.shift();
   }
 
@@ -485,7 +488,7 @@ export class Stage {
       }
     }
     this.flatShown = { scene: after, scale: 1 };
-    this.logPicture("flat", 1);
+    this.logPicture("flat", after, 1);
     return true;
   }
 
@@ -555,7 +558,7 @@ export class Stage {
       if (!finer && !staler) {
         this.putPicture(ready.pixels, ready.width, ready.height, this.flatPicture);
         shown = this.flatShown = { scene: ready.scene, scale: ready.scale };
-        this.logPicture("flat", ready.scale);
+        this.logPicture("flat", ready.scene, ready.scale);
       }
     }
     try {
@@ -580,7 +583,7 @@ export class Stage {
       const picture = this.core.render(scene, "flat", scale);
       this.putPicture(picture.pixels, picture.width, picture.height, this.flatPicture);
       this.flatShown = { scene, scale };
-      this.logPicture("flat", scale);
+      this.logPicture("flat", scene, scale);
       this.pictureMode = "flat";
       if (this.previewing === "flat") {
         // The first picture after the switch is on screen: the full-resolution one next frame.
