@@ -51,7 +51,18 @@ async function switchView(page, label, mode) {
   await resetFrames(page);
   const t0 = await page.evaluate(() => {
     window.__pressed = null;
-    document.addEventListener("pointerdown", () => (window.__pressed = performance.now()), { capture: true, once: true });
+    window.__atPress = null;
+    document.addEventListener(
+      "pointerdown",
+      () => {
+        window.__pressed = performance.now();
+        // What the flat picture's worker had of the scene at the press (the stage's own fields).
+        const { stage, editor } = window.xbsc;
+        const scene = editor.visibleScene;
+        window.__atPress = stage.flatReady?.scene === scene || stage.flatShown?.scene === scene ? "made" : stage.flatJob?.scene === scene ? "being made" : "not asked";
+      },
+      { capture: true, once: true },
+    );
     return performance.now();
   });
   await page.getByLabel(label).check();
@@ -67,8 +78,9 @@ async function switchView(page, label, mode) {
   const full = log.find((p) => p.mode === mode && p.scale === 1);
   const settled = (await page.evaluate(() => performance.now())) - t0;
   const pressed = (await page.evaluate(() => window.__pressed)) - t0;
+  const flatAtPress = await page.evaluate(() => window.__atPress);
   await waitFrames(page, 2);
-  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0), firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed, others };
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0), firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed, others, flatAtPress };
 }
 
 /** The same from the click's pointerdown in the page. */
@@ -178,7 +190,7 @@ async function coldSwitch(ctx, file, n, label, mode) {
   }
 }
 
-const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
+const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover${t.flatAtPress ? ` (the flat preview ${t.flatAtPress} then)` : ""}; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
 
 test("the editor loads", async (ctx) => {
   const { page, url } = ctx;

@@ -1,6 +1,7 @@
 // The end-to-end scenarios, in order; they share one page, so later ones build on earlier ones.
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
+import { fileURLToPath } from "node:url";
 import { test, assert } from "./harness.mjs";
 import { flatDiffer, flatPictureCurrent, openScene, penStroke, screenOf, shot, waitFrames } from "./page.mjs";
 
@@ -1334,6 +1335,69 @@ test("the Pen in the flat view of the 1,000-stroke scene: the stroke, its undo a
   await page.evaluate(() => window.xbsc.editor.select([]));
   await waitFrames(page, 2);
   await shot(ctx, "35-pen-stroke-flat-1000-unselected");
+  assert.deepEqual(ctx.errors, []);
+  await page.getByLabel("Construction view").check();
+});
+
+test("an Open and at once a switch to Flat: the first picture is the opened scene's, the core's render at its scale pixel for pixel, then the full one", async (ctx) => {
+  const { page } = ctx;
+  const scenes = process.env.BENCH_SCENES;
+  assert.ok(scenes, "BENCH_SCENES names the folder of the generated scenes (scripts/e2e.sh makes them)");
+  // A flat picture of another drawing first: it must not stand in for the one opened next.
+  const apple = fileURLToPath(new URL("../../examples/apple.json", import.meta.url));
+  await openScene(page, apple, JSON.parse(await readFile(apple, "utf8")).strokes.length);
+  await page.getByLabel("Flat colours view").check();
+  await flatPictureCurrent(page);
+  await page.getByLabel("Construction view").check();
+  // Each flat picture as it goes on screen (the stage's log wrapped): its scale, whether it is
+  // the current scene's, and its pixels.
+  await page.evaluate(() => {
+    const { stage, editor } = window.xbsc;
+    window.__flatShown = [];
+    const log = stage.logPicture;
+    const draw = stage.draw;
+    window.__staleFrames = 0;
+    window.__unwrap = () => {
+      stage.logPicture = log;
+      stage.draw = draw;
+    };
+    // A frame of the flat view that drew a flat picture of another scene than the current one.
+    stage.draw = function () {
+      draw.call(this);
+      if (editor.view === "flat" && stage.pictureMode === "flat" && stage.flatShown?.scene !== editor.visibleScene) window.__staleFrames++;
+    };
+    stage.logPicture = function (mode, shown, scale, ...rest) {
+      if (mode === "flat") {
+        const c = stage.flatPicture;
+        const pixels = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+        window.__flatShown.push({ scale, current: shown === editor.visibleScene, width: c.width, height: c.height, pixels });
+      }
+      return log.call(this, mode, shown, scale, ...rest);
+    };
+  });
+  await openScene(page, join(scenes, "random-1000.json"), 1000);
+  await page.getByLabel("Flat colours view").check();
+  await flatPictureCurrent(page);
+  const stale = await page.evaluate(() => window.__staleFrames);
+  const shown = await page.evaluate(() => {
+    window.__unwrap();
+    const { core, editor } = window.xbsc;
+    return window.__flatShown.map(({ scale, current, width, height, pixels }) => {
+      const made = core.render(editor.visibleScene, "flat", scale);
+      let differ = made.width === width && made.height === height ? 0 : Infinity;
+      for (let i = 0; differ !== Infinity && i < pixels.length; i++) if (pixels[i] !== made.pixels[i]) differ++;
+      return { scale, current, width, height, differ };
+    });
+  });
+  console.log(`       flat pictures after the Open: ${shown.map((p) => `${p.width}×${p.height} (scale ${p.scale.toFixed(2)})`).join(", ")}`);
+  assert.equal(stale, 0, "frames that showed the flat picture of the drawing before the Open");
+  assert.ok(shown.length >= 2, "a first picture, then the full one");
+  assert.ok(shown[0].scale < 1, `the first picture is a preview (scale ${shown[0].scale})`);
+  assert.equal(shown.at(-1).scale, 1, "the last picture is the full resolution");
+  for (const p of shown) {
+    assert.ok(p.current, "every picture shown is the opened scene's");
+    assert.equal(p.differ, 0, `channels of the ${p.width}×${p.height} picture that differ from the core's render at scale ${p.scale}`);
+  }
   assert.deepEqual(ctx.errors, []);
   await page.getByLabel("Construction view").check();
 });

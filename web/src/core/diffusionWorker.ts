@@ -16,6 +16,7 @@
  */
 import { loadCore } from "./wasm";
 import { DiffusionSolver, type DiffusionPicture } from "./diffusionSolver";
+import { warmUpScene } from "./warmUp";
 import type { SceneDoc } from "../doc/scene";
 
 export type DiffusionRequest =
@@ -41,25 +42,14 @@ const solver = loadCore().then((core) => {
 });
 
 /**
- * A few small solves before the first request: the browser compiles the solver's hot
- * WebAssembly functions with its optimising tier only once they have run a while, and the first
- * picture the user asks for should not wait for that.
+ * A few small solves before the first request (see `warmUpScene`): scenes of their own, whose
+ * problems are built afresh, and edits of the last, re-solved warm.
  */
 function warmUp(s: DiffusionSolver): void {
-  const scene: SceneDoc = {
-    format: "xbsc",
-    version: 1,
-    canvas: { width: 160, height: 120, background: "#ffffff" },
-    strokes: [
-      {
-        id: "warm-up",
-        degree: 3,
-        points: [20, 60, 100, 140].map((x, i) => ({ x, y: 40 + 12 * i, r: [10, 14], color: ["#ff0000", "#0000ff"] })),
-      },
-    ],
-  };
   try {
-    for (let i = 0; i < 4; i++) {
+    for (let seed = 0; seed < 3; seed++) s.solve(warmUpScene(12, seed, 160, 120), 1);
+    const scene = warmUpScene(12, 3, 160, 120);
+    for (let edit = 0; edit < 3; edit++) {
       scene.strokes[0]!.points[1]!.y += 3;
       s.solve(structuredClone(scene), 1);
     }

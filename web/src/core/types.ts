@@ -211,6 +211,12 @@ export interface Core {
   previewStroke(samples: Float64Array, request: FitRequest): StrokeDoc;
   /** The scene's picture at `scale` output pixels per canvas pixel (sides rounded). */
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture;
+  /**
+   * `render` of a scene given as its JSON text (`sceneJson`), whose canvas is `height` px tall:
+   * what the flat picture's worker is sent, handed to the core without being parsed and written
+   * again on the way.
+   */
+  renderJson(sceneJson: string, height: number, mode: RenderMode, scale: number): Picture;
   /** The pixels `rect` of the scene's flat picture at one output pixel per canvas pixel, to the bit. */
   renderFlatWindow(scene: SceneDoc, rect: PixelRect): Picture;
   /**

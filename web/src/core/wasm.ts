@@ -7,7 +7,7 @@
  * session until its owner calls `free()`.
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
-import { setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
+import { rememberSceneJson, setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
 import { replacedStrokes } from "../doc/edit";
 import { polylineBox } from "../util/box";
 import type { Core, FlatEditView, PixelRect, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
@@ -52,7 +52,10 @@ export const wasmCore: Core = {
   },
 
   normalizeScene(text: string): SceneDoc {
-    return JSON.parse(call(() => raw.normalizeScene(text))) as SceneDoc;
+    const normal = call(() => raw.normalizeScene(text));
+    const scene = JSON.parse(normal) as SceneDoc;
+    rememberSceneJson(scene, normal);
+    return scene;
   },
 
   sceneText(scene: SceneDoc): string {
@@ -226,9 +229,13 @@ export const wasmCore: Core = {
   },
 
   render(scene: SceneDoc, mode: RenderMode, scale: number): Picture {
-    const pixels = call(() => raw.render(json(scene), mode, scale));
+    return wasmCore.renderJson(json(scene), scene.canvas.height, mode, scale);
+  },
+
+  renderJson(sceneJson: string, canvasHeight: number, mode: RenderMode, scale: number): Picture {
+    const pixels = call(() => raw.render(sceneJson, mode, scale));
     // The core rounds each scaled side to the nearest pixel.
-    const height = Math.round(scene.canvas.height * scale);
+    const height = Math.round(canvasHeight * scale);
     return { pixels, width: pixels.length / 4 / height, height };
   },
 

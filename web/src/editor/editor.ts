@@ -188,6 +188,13 @@ export class Editor {
   revision = 0;
   /** Counts the changes of what is saved (not a new time on the timeline); autosave keys on it. */
   documentRevision = 0;
+  /**
+   * Counts the drawings opened (a file, a new drawing, the start-up's restore): the views drop
+   * the pictures they made of the drawing before.
+   */
+  openings = 0;
+  /** The `documentRevision` the last opening left (see `justOpened`). */
+  private openedRevision = -1;
 
   constructor(
     readonly core: EditorCore | null = null,
@@ -724,6 +731,20 @@ export class Editor {
     this.selection = new Set();
     this.lockedRadii = [];
     this.fixedPoints = [];
+    this.opened();
+  }
+
+  /**
+   * Whether the drawing is as the last opening left it (nothing edited since): the views then
+   * prepare its pictures at once, without waiting for the drawing to rest.
+   */
+  get justOpened(): boolean {
+    return this.documentRevision === this.openedRevision;
+  }
+
+  private opened(): void {
+    this.openings++;
+    this.openedRevision = this.documentRevision + 1;
     this.changed();
   }
 
@@ -737,7 +758,7 @@ export class Editor {
   restore(drawing: Drawing): void {
     this.history.reset(drawing);
     this.selection = new Set();
-    this.changed();
+    this.opened();
   }
 
   /**

@@ -70,9 +70,10 @@ const SETTLE_MS = 250;
 /** How long the drawing rests before the worker makes its flat preview (see `prepareFlat`), ms. */
 const PREPARE_REST_MS = 1000;
 /**
- * The most strokes the worker renders ahead: a preview of 2,500 takes a core about a second;
- * of ten thousand, several, which on a busy two-core machine slowed the Save and the autosave
- * that followed an open by half (they run on the main thread while the worker holds a core).
+ * The most strokes the workers prepare ahead once an edited drawing rests: a preview of 2,500
+ * takes a core about a second; of ten thousand, several, which on a busy two-core machine
+ * slowed the Save and the autosave that followed by half (they run on the main thread while a
+ * worker holds a core). A drawing just opened is prepared whatever its size (see `prepareFlat`).
  */
 const PREPARE_MAX_STROKES = 2500;
 /**
@@ -83,8 +84,30 @@ const FLAT_EDIT_MARGIN = 64;
 
 /** The scale of the flat and diffused previews of `scene`: about `PREVIEW_PIXELS` output pixels. */
 function previewScale(scene: SceneDoc): number {
+  return scaleFor(scene, PREVIEW_PIXELS);
+}
+
+function scaleFor(scene: SceneDoc, pixels: number): number {
   const { width, height } = scene.canvas;
-  return Math.min(1, Math.sqrt(PREVIEW_PIXELS / (width * height)));
+  return Math.min(1, Math.sqrt(pixels / (width * height)));
+}
+
+/** The fewest output pixels of a first flat picture (see `firstFlatScale`): 100². */
+const FIRST_PIXELS_MIN = 100 * 100;
+/** The most strokes whose first flat picture has the preview's pixels (see `firstFlatScale`). */
+const FIRST_PICTURE_STROKES = 500;
+
+/**
+ * The scale of the first flat picture after a switch, and of the one prepared ahead of it: the
+ * preview's up to `FIRST_PICTURE_STROKES` strokes, and for more a coarser one, its pixels fewer
+ * in proportion (at least `FIRST_PIXELS_MIN`). It is what a switch right after an Open waits
+ * for: the core's render of a thousand strokes takes some 85 ms at the preview's scale (0.34 on
+ * a 700² canvas) and 56 ms at 0.2, of ten thousand 720, 530 and 380 ms at 0.34, 0.2 and 0.1 (in
+ * Node.js on an idle core; most of it per stroke at any scale).
+ */
+function firstFlatScale(scene: SceneDoc): number {
+  const share = Math.min(1, FIRST_PICTURE_STROKES / Math.max(1, scene.strokes.length));
+  return scaleFor(scene, Math.max(FIRST_PIXELS_MIN, PREVIEW_PIXELS * share));
 }
 
 export class Stage {
@@ -118,9 +141,14 @@ export class Stage {
    * scene blocks the page: the job in flight, the jobs to send after it (the latest scene's
    * only), and the last picture it made, until it goes on screen.
    */
-  private flatJob: { id: number; scene: SceneDoc; scale: number } | null = null;
+  private flatJob: { id: number; scene: SceneDoc; scale: number; opening: number } | null = null;
   private flatQueue: Array<{ scene: SceneDoc; scale: number }> = [];
   private flatReady: { scene: SceneDoc; scale: number; pixels: Uint8ClampedArray; width: number; height: number } | null = null;
+  /**
+   * The editor's `openings` the pictures kept are of: a picture of the drawing before an Open is
+   * never shown, not even while the new one's is made.
+   */
+  private opening = -1;
   /** The scene whose whole render failed (reported once; not asked again). */
   private flatFailed: SceneDoc | null = null;
   private flatJobs = 0;
@@ -176,6 +204,8 @@ export class Stage {
     this.picture = document.createElement("canvas");
     this.flatPicture = document.createElement("canvas");
     this.geometry = editor.geometry ?? new GeometryCache(core);
+    // Made now, so that its core has loaded and warmed up by the first picture asked of it.
+    this.flatWorkerOf();
     // The construction lines of a scene just opened take frames of their own first.
     editor.framesBusy = () => !this.linesComplete;
     this.diffusion.onPicture = (picture, scene, note) => this.showDiffusion(picture, scene, note);
@@ -234,9 +264,23 @@ export class Stage {
   private prepareFlat(scene: SceneDoc): void {
     if (this.flatShown?.scene === scene || this.flatReady?.scene === scene || this.flatJob?.scene === scene) return;
     if (this.flatJob) return; // the worker is busy: asked again when done
-    if (!this.linesComplete || scene.strokes.length > PREPARE_MAX_STROKES) return; // drawn again until the lines are
-    if (!this.rested()) return;
-    this.requestFlat(scene, [previewScale(scene)]);
+    if (!this.mayPrepare(scene)) return;
+    this.requestFlat(scene, [firstFlatScale(scene)]);
+  }
+
+  /**
+   * Whether the workers may prepare `scene`'s pictures now: once its construction lines are
+   * drawn (the Open's own work: workers started with its first frame slowed that frame of a
+   * thousand strokes by a half to a whole on a busy two-core machine, and the lines of ten
+   * thousand by half), at once for a drawing just opened, whatever its size (a switch that
+   * follows the Open finds the preview made, or being made), else once the drawing has rested,
+   * up to `PREPARE_MAX_STROKES` strokes.
+   */
+  private mayPrepare(scene: SceneDoc): boolean {
+    // Drawn again until the lines are.
+    if (!this.linesComplete) return false;
+    if (this.editor.justOpened && !this.editor.inGesture) return true;
+    return scene.strokes.length <= PREPARE_MAX_STROKES && this.rested();
   }
 
   /**
@@ -266,8 +310,8 @@ export class Stage {
     // take some 50 ms to write).
     const text = this.flatText?.scene === next.scene ? this.flatText.text : sceneJson(next.scene);
     this.flatText = { scene: next.scene, text };
-    const job: FlatJob = { id: ++this.flatJobs, sceneJson: text, scale: next.scale };
-    this.flatJob = { id: job.id, scene: next.scene, scale: next.scale };
+    const job: FlatJob = { id: ++this.flatJobs, sceneJson: text, height: next.scene.canvas.height, scale: next.scale };
+    this.flatJob = { id: job.id, scene: next.scene, scale: next.scale, opening: this.opening };
     worker.postMessage(job);
   }
 
@@ -295,8 +339,12 @@ export class Stage {
    */
   private prepareDiffusion(scene: SceneDoc): void {
     if (this.diffusionPrepared === scene) return;
-    if (!this.linesComplete || scene.strokes.length > PREPARE_MAX_STROKES) return;
-    if (!this.rested()) return;
+    // A large scene's preparation takes seconds: one worker at a time then, the flat preview
+    // first (the cheaper), so that on a two-core machine the page's own thread keeps a core (a
+    // scene just opened draws its lines over many frames). A small one's is short, and both
+    // workers make it at once.
+    if (scene.strokes.length > PREPARE_MAX_STROKES && (this.flatJob || this.flatQueue.length > 0)) return;
+    if (!this.mayPrepare(scene)) return;
     this.diffusionPrepared = scene;
     this.diffusion.prepare(scene, previewScale(scene));
   }
@@ -313,7 +361,7 @@ export class Stage {
           this.flatFailed = job.scene;
           this.flatQueue = this.flatQueue.filter((q) => q.scene !== job.scene);
           this.onError(e.data.error);
-        } else {
+        } else if (job.opening === this.opening) {
           this.flatReady = { scene: job.scene, scale: job.scale, pixels: e.data.pixels, width: e.data.width, height: e.data.height };
         }
         this.sendFlat();
@@ -359,6 +407,7 @@ export class Stage {
 
   private tick(): void {
     this.frame = 0;
+    if (this.editor.openings !== this.opening) this.dropPictures();
     if (this.editor.view !== this.lastView) {
       this.lastView = this.editor.view;
       this.previewing = this.editor.view === "construction" ? null : this.editor.view;
@@ -381,6 +430,23 @@ export class Stage {
       }
       this.dirtySince = 0;
     }
+  }
+
+  /**
+   * A drawing was opened: the flat and diffused pictures of the one before go (the new one's
+   * first picture is a preview, as after a switch to the view).
+   */
+  private dropPictures(): void {
+    this.opening = this.editor.openings;
+    this.flatShown = null;
+    this.flatReady = null;
+    this.flatQueue = [];
+    this.flatEdit?.view.free();
+    this.flatEdit = null;
+    this.lastFlatEdit = null;
+    this.leaveDiffusion();
+    this.pictureMode = null;
+    this.lastView = null;
   }
 
   /** Ask the solver for the picture the diffused view needs now, unless it was asked for already. */
@@ -562,7 +628,7 @@ export class Stage {
       }
     }
     try {
-      if (shown && shown.scene === scene && (shown.scale === 1 || shown.scale === this.pictureScale())) {
+      if (shown && shown.scene === scene && (shown.scale === 1 || shown.scale === this.pictureScale() || shown.scale === firstFlatScale(scene))) {
         if (shown.scale === 1 && this.previewing === "flat") this.previewing = null;
         else if (shown.scale < 1) this.requestFlat(scene, [1]);
         this.pictureMode = "flat";
@@ -574,7 +640,7 @@ export class Stage {
         return true;
       }
       // A switch shows a preview first, unless some picture of this scene is on screen already.
-      const preview = this.previewing === "flat" && shown?.scene !== scene ? [previewScale(scene)] : [];
+      const preview = this.previewing === "flat" && shown?.scene !== scene ? [firstFlatScale(scene)] : [];
       if (this.requestFlat(scene, [...preview.filter((p) => p < 1), 1])) {
         if (shown) this.pictureMode = "flat";
         return shown !== null;
@@ -636,9 +702,7 @@ export class Stage {
     // the others are one merged path per colour, drawn into a bitmap layer that is redrawn
     // only when one of them changes, or once the camera rests after a zoom or a pan beyond the
     // layer's margin. Each stroke's paths are built once per record (records are immutable).
-    if (view !== "diffused") this.prepareDiffusion(scene);
     if (view === "construction") {
-      this.prepareFlat(scene);
       const active = this.activeStrokes();
       this.drawLayer(scene, scene.strokes.filter((s) => !active.has(s.id)), dpr);
       ctx.setTransform(dpr * zoom, 0, 0, dpr * zoom, dpr * x, dpr * y);
@@ -646,6 +710,9 @@ export class Stage {
     } else {
       for (const stroke of scene.strokes) if (editor.selection.has(stroke.id)) this.drawStrokeLines(scene, stroke, px, true);
     }
+    // After the lines (whether this scene's are all drawn decides), the flat preview first.
+    if (view === "construction") this.prepareFlat(scene);
+    if (view !== "diffused") this.prepareDiffusion(scene);
     for (const stroke of scene.strokes) {
       if (!handlesShown(editor, stroke.id)) continue;
       const selected = editor.selection.has(stroke.id);
