@@ -192,6 +192,53 @@ async function coldSwitch(ctx, file, n, label, mode) {
 
 const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover${t.flatAtPress ? ` (the flat preview ${t.flatAtPress} then)` : ""}; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
 
+/**
+ * Press `key` (an edit of the stroke nearest the canvas centre, selected), wait 1.5 s, then ask
+ * what is under a point: the time the core's stroke index spends following the edit (its
+ * `update` and idle `prepare` calls, summed, until that query has its answer) and the longest
+ * main-thread task meanwhile.
+ */
+async function indexFollows(page, key) {
+  await page.evaluate((key) => {
+    const { editor } = window.xbsc;
+    const { width, height } = editor.scene.canvas;
+    let best = null;
+    for (const s of editor.scene.strokes) {
+      const d = Math.hypot(s.points[2].x - width / 2, s.points[2].y - height / 2);
+      if (!best || d < best.d) best = { d, id: s.id };
+    }
+    if (key === "Delete") editor.select([best.id]);
+    // The stroke index's calls timed (the editor's own field, as the editor keeps it).
+    window.__indexMs = 0;
+    const view = editor.index.view;
+    for (const name of ["update", "prepare"]) {
+      const f = view[name];
+      if (f.__timed) continue;
+      view[name] = function (...args) {
+        const t = performance.now();
+        try {
+          return f.apply(this, args);
+        } finally {
+          window.__indexMs += performance.now() - t;
+        }
+      };
+      view[name].__timed = true;
+    }
+  }, key);
+  await waitFrames(page, 2);
+  await longest(page);
+  const t0 = await page.evaluate(() => performance.now());
+  await page.locator("#stage").focus();
+  await page.keyboard.press(key);
+  // Idle time passes (the index's reading in slices runs then), then a query (a hover's).
+  await page.waitForTimeout(1500);
+  await page.evaluate(() => window.xbsc.editor.strokeAt(300, 300));
+  await waitFrames(page, 2);
+  return { ms: await page.evaluate(() => window.__indexMs), task: await longest(page, t0), strokes: await page.evaluate(() => window.xbsc.editor.scene.strokes.length) };
+}
+
+const indexText = (t) => `${t.ms.toFixed(1)} ms of the index's calls (${t.strokes} strokes now); ${taskText(t.task)}`;
+
 test("the editor loads", async (ctx) => {
   const { page, url } = ctx;
   assert.ok(scenes, "BENCH_SCENES names the folder of the generated scenes");
@@ -279,6 +326,8 @@ test("10,000 strokes: open, save, autosave and the longest task of an edit", asy
   await page.waitForFunction(() => window.xbsc.editor.hovered !== undefined, null, { timeout: 60_000 });
   await waitFrames(page, 2);
   report("first hover after the open", `longest task ${(await longest(page, h0)).toFixed(0)} ms`);
+  report("delete a stroke: the stroke index follows", indexText(await indexFollows(page, "Delete")));
+  report("undo the delete: the stroke index follows", indexText(await indexFollows(page, "Control+z")));
   const t0 = Date.now();
   const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
   const saveMs = Date.now() - t0;

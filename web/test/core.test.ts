@@ -246,6 +246,41 @@ describe("geometry for the construction view", () => {
     }
   });
 
+  it("the stroke index follows strokes drawn, deleted, pasted and undone as a fresh index reads the scene", () => {
+    const base = straight(8);
+    const at = (k: number, id = `s${k}`) => ({
+      ...structuredClone(base.strokes[0]!),
+      id,
+      points: base.strokes[0]!.points.map((p, i) => ({ ...p, x: p.x + ((k * 37) % 120), y: 20 + ((k * 53) % 360) + 3 * i })),
+    });
+    const first = { ...base, strokes: Array.from({ length: 40 }, (_, k) => at(k)) };
+    first.strokes[12]!.parent = "s30";
+    const drawn = { ...first, strokes: [...first.strokes, at(40, "pen")] };
+    // s30 deleted: its marking s12 loses its parent (replaced); s3 deleted too.
+    const deleted = {
+      ...drawn,
+      strokes: drawn.strokes.filter((s) => s.id !== "s30" && s.id !== "s3").map((s) => (s.id === "s12" ? { ...s, parent: undefined } : s)),
+    };
+    const pasted = { ...deleted, strokes: [...deleted.strokes.slice(0, 5), at(41, "paste1"), ...deleted.strokes.slice(5), at(42, "paste2")] };
+    const index = core.strokeIndex();
+    try {
+      for (const scene of [first, drawn, deleted, pasted, deleted, drawn, first]) {
+        index.update(scene);
+        const fresh = core.strokeIndex();
+        fresh.update(scene);
+        for (let x = 90; x < 700; x += 41) for (let y = 10; y < 400; y += 19) expect(index.strokeAt(x, y)).toBe(fresh.strokeAt(x, y));
+        const on12 = scene.strokes.find((s) => s.id === "s12")!.points[1]!;
+        expect(index.strokeAt(on12.x, on12.y)).toBe(fresh.strokeAt(on12.x, on12.y));
+        const band = { minX: 0, minY: 60, maxX: 700, maxY: 330 };
+        expect(index.strokesWithin(band)).toEqual(fresh.strokesWithin(band));
+        expect(index.bounds()).toEqual(fresh.bounds());
+        fresh.free();
+      }
+    } finally {
+      index.free();
+    }
+  });
+
   it("hidden and locked survive the core's reader and writer, written only when true", () => {
     const scene = straight(30);
     const flagged = { ...scene, strokes: [{ ...scene.strokes[0]!, hidden: true, locked: true }] };

@@ -241,6 +241,15 @@ pub struct StrokeIndex {
     pending: Vec<xbsc::Stroke>,
 }
 
+/// Where a stroke of the scene after an [`StrokeIndex::edit`] comes from.
+#[derive(Clone, Copy, PartialEq)]
+enum Source {
+    /// The stroke at this index before the edit.
+    Kept(usize),
+    /// The edit's changed stroke at this index, new to the scene.
+    Inserted(usize),
+}
+
 impl StrokeIndex {
     fn follow(&mut self, scene: xbsc::Scene) -> usize {
         let built = self.index.update(&scene);
@@ -252,13 +261,12 @@ impl StrokeIndex {
     /// Ids and paint ranks of `scene`'s strokes.
     fn name(&mut self, scene: &xbsc::Scene) {
         self.ids = scene.strokes.iter().map(|s| s.id.clone()).collect();
-        self.rank = vec![0; scene.strokes.len()];
-        for (place, i) in xbsc_render::layers::drawing_order(scene)
-            .into_iter()
-            .enumerate()
-        {
-            self.rank[i] = place;
-        }
+        self.rank = paint_ranks(scene);
+    }
+
+    /// The paint ranks of the scene followed.
+    fn rank_strokes(&mut self) {
+        self.rank = paint_ranks(&self.scene);
     }
 
     /// The topmost stroke in paint order whose painted region holds `(x, y)`.
@@ -266,7 +274,7 @@ impl StrokeIndex {
         self.index
             .strokes_at(kurbo::Point::new(x, y))
             .into_iter()
-            .max_by_key(|&i| self.rank[i])
+            .max_by_key(|&i| self.rank.get(i).copied().unwrap_or(i))
             .map(|i| self.ids[i].as_str())
     }
 }
@@ -296,6 +304,159 @@ impl StrokeIndex {
     /// Follow a new version of the scene; returns how many strokes were rebuilt.
     pub fn update(&mut self, scene_json: &str) -> Result<usize, JsError> {
         Ok(self.follow(parse(scene_json)?))
+    }
+
+    /// Follow an edit that removed strokes, added strokes and replaced some, keeping the others
+    /// in their order (a stroke drawn, strokes deleted or pasted, an undo of those: the
+    /// editor's `strokeDiff`), at a cost of the strokes it changed, not of the scene:
+    /// `removed` the ids of the strokes gone; `changed_json` a scene holding the added strokes
+    /// and the new versions of the replaced ones, in the scene's order after the edit and
+    /// without their `parent`s (a parent may be elsewhere); `places` each one's index in the
+    /// scene after; `parents` each one's parent id (`""` for none). A changed stroke whose id
+    /// the index holds (and `removed` does not name) replaces it; the others are added.
+    /// Returns how many strokes were built. An id the index does not hold, an id added twice,
+    /// places out of order or beyond the scene, or a replaced stroke that moved, is an error
+    /// that changes nothing.
+    pub fn edit(
+        &mut self,
+        removed: Vec<String>,
+        changed_json: &str,
+        places: Vec<u32>,
+        parents: Vec<String>,
+    ) -> Result<usize, JsError> {
+        let changed = parse(changed_json)?;
+        let count = changed.strokes.len();
+        if places.len() != count || parents.len() != count {
+            return Err(JsError::new(&format!(
+                "{} places and {} parents for the {count} strokes changed",
+                places.len(),
+                parents.len()
+            )));
+        }
+        let held: std::collections::HashMap<&str, usize> = self
+            .ids
+            .iter()
+            .enumerate()
+            .map(|(i, id)| (id.as_str(), i))
+            .collect();
+        let mut gone = vec![false; self.ids.len()];
+        let mut removed_at = Vec::with_capacity(removed.len());
+        for (k, id) in removed.iter().enumerate() {
+            let Some(&i) = held.get(id.as_str()) else {
+                return Err(JsError::new(&format!(
+                    "removed[{k}]: the index holds no stroke \"{}\"",
+                    xbsc::scene::echo(id)
+                )));
+            };
+            if !std::mem::replace(&mut gone[i], true) {
+                removed_at.push(i);
+            }
+        }
+        // Each changed stroke: the kept one it replaces, or none (added).
+        let replacing: Vec<Option<usize>> = changed
+            .strokes
+            .iter()
+            .map(|s| held.get(s.id.as_str()).copied().filter(|&i| !gone[i]))
+            .collect();
+        let after =
+            self.ids.len() - removed_at.len() + replacing.iter().filter(|r| r.is_none()).count();
+        let mut source = Vec::with_capacity(after);
+        let mut kept = (0..self.ids.len()).filter(|&i| !gone[i]);
+        let mut next = 0;
+        for (k, (&place, replaced)) in places.iter().zip(&replacing).enumerate() {
+            let place = place as usize;
+            if place < next || place >= after {
+                return Err(JsError::new(&format!(
+                    "places[{k}]: {place} is not after the place before it, or not within the {after} strokes of the scene after the edit"
+                )));
+            }
+            while source.len() < place {
+                source.push(Source::Kept(kept.next().ok_or_else(|| {
+                    JsError::new(&format!(
+                        "places[{k}]: {place} leaves too few strokes before it"
+                    ))
+                })?));
+            }
+            match replaced {
+                Some(i) => {
+                    let at = kept.next();
+                    if at != Some(*i) {
+                        return Err(JsError::new(&format!(
+                            "strokes[{k}]: \"{}\" is not at place {place} after the edit: the kept strokes moved",
+                            xbsc::scene::echo(&changed.strokes[k].id)
+                        )));
+                    }
+                    source.push(Source::Kept(*i));
+                }
+                None => source.push(Source::Inserted(k)),
+            }
+            next = place + 1;
+        }
+        source.extend(kept.map(Source::Kept));
+        if source.len() != after {
+            return Err(JsError::new(&format!(
+                "the edit leaves {} strokes where its places give {after}",
+                source.len()
+            )));
+        }
+        let mut strokes: Vec<Option<xbsc::Stroke>> =
+            changed.strokes.into_iter().map(Some).collect();
+        for (stroke, parent) in strokes.iter_mut().flatten().zip(parents) {
+            stroke.parent = (!parent.is_empty()).then_some(parent);
+        }
+        // Checked: now the index, then the scene and the ids, follow.
+        let inserted: Vec<(usize, xbsc::Stroke)> = places
+            .iter()
+            .zip(&replacing)
+            .enumerate()
+            .filter(|(_, (_, r))| r.is_none())
+            .map(|(k, (&place, _))| {
+                (
+                    place as usize,
+                    strokes[k].clone().expect("each changed stroke once"),
+                )
+            })
+            .collect();
+        let mut built = self
+            .index
+            .splice(&removed_at, inserted)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let replacements: Vec<(usize, xbsc::Stroke)> = places
+            .iter()
+            .zip(&replacing)
+            .enumerate()
+            .filter(|(_, (_, r))| r.is_some())
+            .map(|(k, (&place, _))| {
+                (
+                    place as usize,
+                    strokes[k].take().expect("each changed stroke once"),
+                )
+            })
+            .collect();
+        built += self.index.replace(&replacements);
+        let mut before: Vec<Option<(String, xbsc::Stroke)>> = std::mem::take(&mut self.ids)
+            .into_iter()
+            .zip(std::mem::take(&mut self.scene.strokes))
+            .map(Some)
+            .collect();
+        let mut replacements = replacements.into_iter().peekable();
+        for (place, from) in source.into_iter().enumerate() {
+            let (id, mut stroke) = match from {
+                Source::Kept(i) => before[i].take().expect("each kept stroke once"),
+                Source::Inserted(k) => {
+                    let stroke = strokes[k].take().expect("each changed stroke once");
+                    (stroke.id.clone(), stroke)
+                }
+            };
+            if let Some((_, new)) = replacements.next_if(|(p, _)| *p == place) {
+                stroke = new;
+            }
+            self.ids.push(id);
+            self.scene.strokes.push(stroke);
+        }
+        self.scene.canvas = changed.canvas;
+        self.rank_strokes();
+        Ok(built)
     }
 
     /// The next strokes of a scene to follow, given a slice at a time so that no one call
@@ -362,16 +523,8 @@ impl StrokeIndex {
         for (i, stroke) in changes {
             self.scene.strokes[i] = stroke;
         }
-        let scene = std::mem::replace(
-            &mut self.scene,
-            xbsc::Scene {
-                canvas: changed.canvas,
-                strokes: Vec::new(),
-                animation: None,
-            },
-        );
-        self.name(&scene);
-        self.scene = scene;
+        self.scene.canvas = changed.canvas;
+        // The ids are the same; the parents too, so the ranks are.
         Ok(built)
     }
 
@@ -403,6 +556,23 @@ impl StrokeIndex {
             })
             .collect()
     }
+}
+
+/// Each stroke's place in the paint order (a marking after its parent); empty when no stroke
+/// has a parent, the paint order being the file's then (ten thousand strokes' order is not
+/// worked out again after an edit of one).
+fn paint_ranks(scene: &xbsc::Scene) -> Vec<usize> {
+    if scene.strokes.iter().all(|s| s.parent.is_none()) {
+        return Vec::new();
+    }
+    let mut rank = vec![0; scene.strokes.len()];
+    for (place, i) in xbsc_render::layers::drawing_order(scene)
+        .into_iter()
+        .enumerate()
+    {
+        rank[i] = place;
+    }
+    rank
 }
 
 /// The id of the topmost stroke in paint order (file order, a marking after its parent) whose

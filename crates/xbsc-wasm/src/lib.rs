@@ -306,6 +306,74 @@ mod tests {
         assert_eq!(index.bounds()[1].round(), 185.0);
     }
 
+    /// A straight stroke `id` along y = `y` as JSON.
+    fn bar(id: &str, y: f64) -> String {
+        let points: Vec<String> = [100.0, 233.0, 366.0, 500.0]
+            .iter()
+            .map(|x| format!(r##"{{"x":{x},"y":{y},"r":[15,15],"color":["#ff0000","#0000ff"]}}"##))
+            .collect();
+        format!(
+            r#"{{"id":"{id}","degree":3,"points":[{}]}}"#,
+            points.join(",")
+        )
+    }
+
+    fn scene_of(strokes: &[String]) -> String {
+        format!(
+            r##"{{"format":"xbsc","version":1,"canvas":{{"width":700,"height":400,"background":"#ffffff"}},"strokes":[{}]}}"##,
+            strokes.join(",")
+        )
+    }
+
+    /// An edit that removes, adds and replaces strokes: the index answers for the scene after,
+    /// the added strokes' parents in the paint order, and builds only what changed.
+    #[test]
+    fn the_stroke_index_follows_strokes_added_removed_and_replaced() {
+        let scene = scene_of(&[bar("a", 100.0), bar("b", 200.0), bar("c", 300.0)]);
+        let mut index = StrokeIndex::new(&scene, 0.25).ok().unwrap();
+        assert_eq!(index.stroke_at(300.0, 200.0).as_deref(), Some("b"));
+        // b goes; d comes first and e (a marking of c, at y = 350) second; c moves to y = 350.
+        let changed = scene_of(&[bar("d", 200.0), bar("e", 350.0), bar("c", 350.0)]);
+        let built = index
+            .edit(
+                vec!["b".into()],
+                &changed,
+                vec![0, 1, 3],
+                vec!["".into(), "c".into(), "".into()],
+            )
+            .ok()
+            .unwrap();
+        assert_eq!(built, 3);
+        assert_eq!(index.stroke_at(300.0, 200.0).as_deref(), Some("d"));
+        assert_eq!(index.stroke_at(300.0, 100.0).as_deref(), Some("a"));
+        assert_eq!(index.stroke_at(300.0, 300.0), None);
+        // e is before c in the file, but a marking is painted over its parent.
+        assert_eq!(index.stroke_at(300.0, 350.0).as_deref(), Some("e"));
+        assert_eq!(
+            index.strokes_within(0.0, 0.0, 700.0, 400.0),
+            ["d", "e", "a", "c"]
+        );
+        assert_eq!(index.bounds().len(), 16);
+        // Undone: d and e go, b comes back at place 1, c back to y = 300.
+        let back = scene_of(&[bar("b", 200.0), bar("c", 300.0)]);
+        let built = index
+            .edit(
+                vec!["d".into(), "e".into()],
+                &back,
+                vec![1, 2],
+                vec!["".into(), "".into()],
+            )
+            .ok()
+            .unwrap();
+        assert_eq!(built, 2);
+        assert_eq!(
+            index.strokes_within(0.0, 0.0, 700.0, 400.0),
+            ["a", "b", "c"]
+        );
+        assert_eq!(index.stroke_at(300.0, 300.0).as_deref(), Some("c"));
+        assert_eq!(index.stroke_at(300.0, 350.0), None);
+    }
+
     #[test]
     fn format_rules_are_the_cores_constants() {
         let rules: serde_json::Value = serde_json::from_str(&format_rules()).unwrap();

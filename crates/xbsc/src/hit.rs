@@ -97,10 +97,60 @@ pub fn reach(stroke: &Stroke) -> Option<Rect> {
 
 /// The painted regions of a scene's strokes behind an R-tree of their bounding boxes. Strokes
 /// are named by their index in the scene given last.
+///
+/// Each stroke's entry lives in a slot that it keeps while it is in the scene; the tree holds
+/// slots, so that an edit that adds, removes or replaces a few strokes ([`HitIndex::splice`],
+/// [`HitIndex::replace`]) takes their entries out of the tree and puts the new ones in, at a
+/// cost of the few strokes' geometry and `O(log n)` each in the tree, with the scene's order
+/// (a slot a stroke, `O(n)` word moves) written afresh.
 pub struct HitIndex {
     options: GeometryOptions,
-    entries: Vec<Entry>,
+    /// The strokes' entries by slot; a freed slot is `None` until a new stroke takes it.
+    slots: Vec<Option<Entry>>,
+    free: Vec<usize>,
+    /// The slots in scene order.
+    order: Vec<usize>,
+    /// Each occupied slot's index in the scene.
+    position: Vec<usize>,
     tree: RTree<Boxed>,
+}
+
+/// Why [`HitIndex::splice`] refused an edit (and changed nothing).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SpliceError {
+    /// `removed` names index `index`, which the scene of `len` strokes does not have.
+    RemovedOutOfRange { index: usize, len: usize },
+    /// `removed` names index `index` twice.
+    RemovedTwice { index: usize },
+    /// `inserted` puts a stroke at `index`, which is not beyond the one before it or not within
+    /// the scene after the edit, of `len` strokes.
+    InsertedOutOfOrder { index: usize, len: usize },
+}
+
+impl std::fmt::Display for SpliceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SpliceError::RemovedOutOfRange { index, len } => {
+                write!(f, "removed: stroke {index} is not among the {len} strokes indexed")
+            }
+            SpliceError::RemovedTwice { index } => write!(f, "removed: stroke {index} is named twice"),
+            SpliceError::InsertedOutOfOrder { index, len } => write!(
+                f,
+                "inserted: place {index} is not after the one before it, or not within the {len} strokes of the scene after the edit"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SpliceError {}
+
+/// The tree's record of `entry` in `slot`: none for a stroke without a reach (hidden, no points).
+fn boxed(entry: &Entry, slot: usize) -> Option<Boxed> {
+    let b = entry.reach?;
+    Some(Boxed::new(
+        Rectangle::from_corners([b.x0, b.y0], [b.x1, b.y1]),
+        slot,
+    ))
 }
 
 impl HitIndex {
@@ -108,7 +158,10 @@ impl HitIndex {
     pub fn new(scene: &Scene, options: GeometryOptions) -> HitIndex {
         let mut index = HitIndex {
             options,
-            entries: Vec::new(),
+            slots: Vec::new(),
+            free: Vec::new(),
+            order: Vec::new(),
+            position: Vec::new(),
             tree: RTree::new(),
         };
         index.update(scene);
@@ -119,23 +172,36 @@ impl HitIndex {
     /// region, the others are built afresh. Returns how many strokes were built.
     pub fn update(&mut self, scene: &Scene) -> usize {
         let mut old: HashMap<String, Entry> = self
-            .entries
+            .slots
             .drain(..)
+            .flatten()
             .map(|entry| (entry.stroke.id.clone(), entry))
             .collect();
         let mut built = 0;
-        self.entries = scene
+        self.slots = scene
             .strokes
             .iter()
-            .map(|stroke| match old.remove(&stroke.id) {
-                Some(entry) if entry.stroke == *stroke => entry,
-                _ => {
-                    built += 1;
-                    Entry::new(stroke)
-                }
+            .map(|stroke| {
+                Some(match old.remove(&stroke.id) {
+                    Some(entry) if entry.stroke == *stroke => entry,
+                    _ => {
+                        built += 1;
+                        Entry::new(stroke)
+                    }
+                })
             })
             .collect();
-        self.rebuild_tree();
+        self.free.clear();
+        self.order = (0..self.slots.len()).collect();
+        self.position = self.order.clone();
+        // Bulk loading is O(n log n) and gives a better tree than n insertions.
+        self.tree = RTree::bulk_load(
+            self.slots
+                .iter()
+                .enumerate()
+                .filter_map(|(slot, entry)| boxed(entry.as_ref()?, slot))
+                .collect(),
+        );
         built
     }
 
@@ -145,48 +211,120 @@ impl HitIndex {
     pub fn replace(&mut self, changes: &[(usize, Stroke)]) -> usize {
         let mut built = 0;
         for (i, stroke) in changes {
-            if let Some(entry) = self.entries.get_mut(*i) {
-                if entry.stroke != *stroke {
-                    *entry = Entry::new(stroke);
-                    built += 1;
-                }
+            let Some(&slot) = self.order.get(*i) else {
+                continue;
+            };
+            if self.slots[slot]
+                .as_ref()
+                .is_some_and(|entry| entry.stroke == *stroke)
+            {
+                continue;
             }
+            self.vacate(slot);
+            self.occupy(slot, Entry::new(stroke));
+            built += 1;
         }
-        self.rebuild_tree();
         built
     }
 
-    fn rebuild_tree(&mut self) {
-        // Bulk loading is O(n log n) and gives a better tree than n insertions.
-        self.tree = RTree::bulk_load(
-            self.entries
-                .iter()
-                .enumerate()
-                .filter_map(|(i, entry)| {
-                    let b = entry.reach?;
-                    Some(Boxed::new(
-                        Rectangle::from_corners([b.x0, b.y0], [b.x1, b.y1]),
-                        i,
-                    ))
-                })
-                .collect(),
-        );
+    /// Follow an edit that removed the strokes at the indices `removed` (in the scene before,
+    /// in any order) and put each stroke of `inserted` at its index in the scene after (the
+    /// indices ascending), the others kept in their order: a stroke drawn, strokes deleted or
+    /// pasted, an undo of those. Builds only the inserted strokes; returns how many. Refuses an
+    /// index out of range, repeated or out of order, before changing anything.
+    pub fn splice(
+        &mut self,
+        removed: &[usize],
+        inserted: Vec<(usize, Stroke)>,
+    ) -> Result<usize, SpliceError> {
+        let len = self.order.len();
+        let mut gone = vec![false; len];
+        for &index in removed {
+            match gone.get_mut(index) {
+                None => return Err(SpliceError::RemovedOutOfRange { index, len }),
+                Some(true) => return Err(SpliceError::RemovedTwice { index }),
+                Some(flag) => *flag = true,
+            }
+        }
+        let after = len - removed.len() + inserted.len();
+        let mut last = None;
+        for &(index, _) in &inserted {
+            if index >= after || last.is_some_and(|l| index <= l) {
+                return Err(SpliceError::InsertedOutOfOrder { index, len: after });
+            }
+            last = Some(index);
+        }
+        for &index in removed {
+            let slot = self.order[index];
+            self.vacate(slot);
+            self.slots[slot] = None;
+            self.free.push(slot);
+        }
+        let before = std::mem::take(&mut self.order);
+        let mut kept = before
+            .iter()
+            .zip(&gone)
+            .filter(|&(_, &gone)| !gone)
+            .map(|(&slot, _)| slot);
+        let mut inserted = inserted.into_iter().peekable();
+        let mut order = Vec::with_capacity(after);
+        let built = inserted.len();
+        for place in 0..after {
+            let slot = match inserted.next_if(|(index, _)| *index == place) {
+                Some((_, stroke)) => {
+                    let slot = self.free.pop().unwrap_or_else(|| {
+                        self.slots.push(None);
+                        self.position.push(0);
+                        self.slots.len() - 1
+                    });
+                    self.occupy(slot, Entry::new(&stroke));
+                    slot
+                }
+                // The checks above leave as many kept strokes as places without an insertion.
+                None => kept.next().expect("a kept stroke for each other place"),
+            };
+            self.position[slot] = place;
+            order.push(slot);
+        }
+        self.order = order;
+        Ok(built)
+    }
+
+    /// Takes the entry in `slot` out of the tree (the slot keeps it).
+    fn vacate(&mut self, slot: usize) {
+        if let Some(b) = self.slots[slot].as_ref().and_then(|e| boxed(e, slot)) {
+            self.tree.remove(&b);
+        }
+    }
+
+    /// Puts `entry` in `slot` and into the tree.
+    fn occupy(&mut self, slot: usize, entry: Entry) {
+        if let Some(b) = boxed(&entry, slot) {
+            self.tree.insert(b);
+        }
+        self.slots[slot] = Some(entry);
+    }
+
+    fn entry(&self, slot: usize) -> &Entry {
+        self.slots[slot]
+            .as_ref()
+            .expect("the tree and the order hold occupied slots only")
     }
 
     /// How many strokes the scene had.
     pub fn len(&self) -> usize {
-        self.entries.len()
+        self.order.len()
     }
 
     /// Whether the scene had no strokes.
     pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+        self.order.is_empty()
     }
 
     /// The bounding box of stroke `index`'s painted region; `None` when it paints nothing, is
     /// hidden or out of range.
     pub fn bounds(&self, index: usize) -> Option<Rect> {
-        self.entries.get(index)?.bounds(&self.options)
+        self.entry(*self.order.get(index)?).bounds(&self.options)
     }
 
     /// The strokes whose painted region holds `p`, in scene order.
@@ -195,7 +333,8 @@ impl HitIndex {
             .tree
             .locate_all_at_point(&[p.x, p.y])
             .map(|boxed| boxed.data)
-            .filter(|&i| self.entries[i].holds(p, &self.options))
+            .filter(|&slot| self.entry(slot).holds(p, &self.options))
+            .map(|slot| self.position[slot])
             .collect();
         hits.sort_unstable();
         hits
@@ -210,11 +349,8 @@ impl HitIndex {
             .tree
             .locate_in_envelope_intersecting(&envelope)
             .map(|boxed| boxed.data)
-            .filter(|&i| {
-                self.entries[i].bounds(&self.options).is_some_and(|b| {
-                    b.x0 >= band.x0 && b.x1 <= band.x1 && b.y0 >= band.y0 && b.y1 <= band.y1
-                })
-            })
+            .filter(|&slot| within(self.entry(slot), band, &self.options))
+            .map(|slot| self.position[slot])
             .collect();
         hits.sort_unstable();
         hits
@@ -223,21 +359,24 @@ impl HitIndex {
     /// [`HitIndex::strokes_at`] by looking at every stroke: the reference the tests hold the
     /// index to.
     pub fn strokes_at_by_scan(&self, p: Point) -> Vec<usize> {
-        (0..self.entries.len())
-            .filter(|&i| self.entries[i].holds(p, &self.options))
+        (0..self.order.len())
+            .filter(|&i| self.entry(self.order[i]).holds(p, &self.options))
             .collect()
     }
 
     /// [`HitIndex::strokes_within`] by looking at every stroke.
     pub fn strokes_within_by_scan(&self, band: Rect) -> Vec<usize> {
-        (0..self.entries.len())
-            .filter(|&i| {
-                self.entries[i].bounds(&self.options).is_some_and(|b| {
-                    b.x0 >= band.x0 && b.x1 <= band.x1 && b.y0 >= band.y0 && b.y1 <= band.y1
-                })
-            })
+        (0..self.order.len())
+            .filter(|&i| within(self.entry(self.order[i]), band, &self.options))
             .collect()
     }
+}
+
+/// Whether `entry`'s painted bounding box lies wholly inside `band`.
+fn within(entry: &Entry, band: Rect, options: &GeometryOptions) -> bool {
+    entry
+        .bounds(options)
+        .is_some_and(|b| b.x0 >= band.x0 && b.x1 <= band.x1 && b.y0 >= band.y0 && b.y1 <= band.y1)
 }
 
 #[cfg(test)]

@@ -62,7 +62,7 @@ pub use fit::{fit_stroke, Fit, FitError, FitOptions, FitStats, PressureMode, Sam
 pub use geometry::{
     mesh_area, painted_area, painted_area_and_rate, GeometryOptions, StrokeGeometry,
 };
-pub use hit::HitIndex;
+pub use hit::{HitIndex, SpliceError};
 pub use insert::insert_point;
 pub use mesh::{Mesh, MeshVertex};
 pub use outline::{Outline, OutlinePart, OutlineVertex};

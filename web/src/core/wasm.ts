@@ -7,8 +7,8 @@
  * session until its owner calls `free()`.
  */
 import init, * as raw from "../../pkg/xbsc_wasm.js";
-import { rememberSceneJson, setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
-import { replacedStrokes } from "../doc/edit";
+import { setFormatRules, type FormatRules, type SceneDoc, type StrokeDoc } from "../doc/scene";
+import { strokeDiff, type StrokeDiff } from "../doc/edit";
 import { polylineBox } from "../util/box";
 import type { Core, FlatEditView, PixelRect, StrokeIndexView, FitRequest, FitResult, InsertedPoint, StrokeBounds, DeformRequest, DeformResult, DiffusionView, Picture, RenderMode, StrokeGeometry } from "./types";
 
@@ -52,10 +52,7 @@ export const wasmCore: Core = {
   },
 
   normalizeScene(text: string): SceneDoc {
-    const normal = call(() => raw.normalizeScene(text));
-    const scene = JSON.parse(normal) as SceneDoc;
-    rememberSceneJson(scene, normal);
-    return scene;
+    return JSON.parse(call(() => raw.normalizeScene(text))) as SceneDoc;
   },
 
   sceneText(scene: SceneDoc): string {
@@ -110,11 +107,42 @@ export const wasmCore: Core = {
     let ids: string[] = [];
     /** A scene being read in slices (`prepare`): how many of its strokes the core has. */
     let building: { scene: SceneDoc; done: number } | null = null;
-    // An edit of a few strokes sends only those (their parents stay as they were).
-    const replacement = (scene: SceneDoc) => {
-      const replaced = index && last ? replacedStrokes(last, scene) : null;
-      const same = replaced !== null && replaced.every(([a, b]) => a.parent === b.parent);
-      return index && same && replaced.length <= scene.strokes.length / 4 ? replaced : null;
+    // An edit of a few strokes (a quarter of the scene at most), the others kept in their
+    // order, sends only those: `replace` when it replaced strokes in place and kept their
+    // parents, else `edit` (strokes added, removed, or given another parent).
+    const edited = (scene: SceneDoc): StrokeDiff | null => {
+      const diff = index && last ? strokeDiff(last, scene) : null;
+      const size = diff ? diff.added.length + diff.removed.length + diff.replaced.length : Infinity;
+      return size <= Math.max(1, scene.strokes.length / 4) ? diff : null;
+    };
+    const applyEdit = (scene: SceneDoc, diff: StrokeDiff) => {
+      if (diff.added.length === 0 && diff.removed.length === 0 && diff.replaced.every(([a, b]) => a.parent === b.parent)) {
+        const changed = diff.replaced.map(([, s]) => {
+          const { parent: _kept, ...alone } = s;
+          return alone;
+        });
+        call(() => index!.replace(json({ ...scene, strokes: changed })));
+        return;
+      }
+      const changed = new Set<StrokeDoc>([...diff.added, ...diff.replaced.map(([, b]) => b)]);
+      const strokes: StrokeDoc[] = [];
+      const places: number[] = [];
+      scene.strokes.forEach((s, i) => {
+        if (!changed.has(s)) return;
+        const { parent: _parent, ...alone } = s;
+        strokes.push(alone);
+        places.push(i);
+      });
+      const { animation: _animation, ...still } = scene;
+      const parents = scene.strokes.filter((s) => changed.has(s)).map((s) => s.parent ?? "");
+      call(() =>
+        index!.edit(
+          diff.removed.map((s) => s.id),
+          json({ ...still, strokes }),
+          Uint32Array.from(places),
+          parents,
+        ),
+      );
     };
     const follow = (scene: SceneDoc) => {
       last = scene;
@@ -146,13 +174,9 @@ export const wasmCore: Core = {
           index = null;
           last = null;
         }
-        const replaced = replacement(scene);
-        if (replaced) {
-          const changed = replaced.map(([, s]) => {
-            const { parent: _kept, ...alone } = s;
-            return alone;
-          });
-          call(() => index!.replace(json({ ...scene, strokes: changed })));
+        const diff = edited(scene);
+        if (diff) {
+          applyEdit(scene, diff);
         } else {
           const text = json(scene);
           if (index) call(() => index!.update(text));
@@ -161,7 +185,8 @@ export const wasmCore: Core = {
         follow(scene);
       },
       prepare(scene: SceneDoc, timeLeft: () => number): boolean {
-        if (scene === last || (building === null && replacement(scene))) return true;
+        // An edit the index can follow by itself costs little: the next query makes it.
+        if (scene === last || (building === null && edited(scene))) return true;
         if (building?.scene !== scene) {
           const { animation: _animation, ...still } = scene;
           // A fresh index, empty until the slices are adopted (queries until then read

@@ -190,26 +190,12 @@ export function alphaOf(hex: Hex): number {
 
 /** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
 const strokeText = new WeakMap<StrokeDoc, string>();
-/** Whole scenes' JSON texts known already (a scene parsed from the core's text: `rememberSceneJson`). */
-const knownText = new WeakMap<SceneDoc, string>();
-
-/**
- * `text` is a JSON text of `scene` (the one it was parsed from): `sceneJson` gives it back, so
- * that a scene just opened is not written again for the workers and the autosave (ten thousand
- * strokes take some 45 ms).
- */
-export function rememberSceneJson(scene: SceneDoc, text: string): void {
-  knownText.set(scene, text);
-}
-
 /**
  * `JSON.stringify(scene)`, with each stroke's text kept from the last time: after an edit of one
  * stroke of ten thousand, one stroke's JSON is written and the others' joined (the autosave, and
  * the scene sent to the flat picture's worker).
  */
 export function sceneJson(scene: SceneDoc): string {
-  const known = knownText.get(scene);
-  if (known !== undefined) return known;
   const { strokes, ...rest } = scene;
   const texts = strokes.map((s) => {
     let t = strokeText.get(s);

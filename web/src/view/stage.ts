@@ -70,10 +70,12 @@ const SETTLE_MS = 250;
 /** How long the drawing rests before the worker makes its flat preview (see `prepareFlat`), ms. */
 const PREPARE_REST_MS = 1000;
 /**
- * The most strokes the workers prepare ahead once an edited drawing rests: a preview of 2,500
- * takes a core about a second; of ten thousand, several, which on a busy two-core machine
- * slowed the Save and the autosave that followed by half (they run on the main thread while a
- * worker holds a core). A drawing just opened is prepared whatever its size (see `prepareFlat`).
+ * The most strokes the workers prepare ahead once an edited drawing rests, and the diffusion
+ * worker at all: a preview of 2,500 takes a core about a second; of ten thousand, several,
+ * which on a busy two-core machine slowed the Save and the autosave that followed by half (they
+ * run on the main thread while a worker holds a core). A drawing just opened has its first flat
+ * picture prepared whatever its size (see `mayPrepare`), coarser for a large one
+ * (`firstFlatScale`).
  */
 const PREPARE_MAX_STROKES = 2500;
 /**
@@ -335,16 +337,16 @@ export class Stage {
    * While the construction or the flat view rests, the diffusion worker solves the scene at the
    * preview scale and at full resolution (see `diffusionWorker.ts`), so that a switch to the
    * diffused view shows a picture in its first frames: a cold solve of a thousand strokes
-   * rasterises every stroke first, a few hundred ms. The same conditions as `prepareFlat`.
+   * rasterises every stroke first, a few hundred ms. The same conditions as `prepareFlat`
+   * (`mayPrepare`: at once for a drawing just opened), up to `PREPARE_MAX_STROKES` strokes; both
+   * workers at once.
    */
   private prepareDiffusion(scene: SceneDoc): void {
     if (this.diffusionPrepared === scene) return;
-    // A large scene's preparation takes seconds: one worker at a time then, the flat preview
-    // first (the cheaper), so that on a two-core machine the page's own thread keeps a core (a
-    // scene just opened draws its lines over many frames). A small one's is short, and both
-    // workers make it at once.
-    if (scene.strokes.length > PREPARE_MAX_STROKES && (this.flatJob || this.flatQueue.length > 0)) return;
-    if (!this.mayPrepare(scene)) return;
+    // Not for a large scene, even just opened: its solve at both scales takes a core some
+    // seconds, and on a busy two-core machine it slowed the Save and the autosave that followed
+    // by half (the flat worker's first picture of it is much shorter).
+    if (scene.strokes.length > PREPARE_MAX_STROKES || !this.mayPrepare(scene)) return;
     this.diffusionPrepared = scene;
     this.diffusion.prepare(scene, previewScale(scene));
   }
