@@ -347,6 +347,9 @@ export class Stage {
     // seconds, and on a busy two-core machine it slowed the Save and the autosave that followed
     // by half (the flat worker's first picture of it is much shorter).
     if (scene.strokes.length > PREPARE_MAX_STROKES || !this.mayPrepare(scene)) return;
+    // After the flat worker's job: one worker at a time gets a core of a two-core machine
+    // beside the page's thread, and the flat picture is the shorter to make.
+    if (this.flatJob || this.flatQueue.length > 0) return;
     this.diffusionPrepared = scene;
     this.diffusion.prepare(scene, previewScale(scene));
   }
