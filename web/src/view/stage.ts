@@ -338,8 +338,8 @@ export class Stage {
    * preview scale and at full resolution (see `diffusionWorker.ts`), so that a switch to the
    * diffused view shows a picture in its first frames: a cold solve of a thousand strokes
    * rasterises every stroke first, a few hundred ms. The same conditions as `prepareFlat`
-   * (`mayPrepare`: at once for a drawing just opened), up to `PREPARE_MAX_STROKES` strokes; both
-   * workers at once.
+   * (`mayPrepare`: at once for a drawing just opened), up to `PREPARE_MAX_STROKES` strokes, once
+   * the flat worker has no job.
    */
   private prepareDiffusion(scene: SceneDoc): void {
     if (this.diffusionPrepared === scene) return;
