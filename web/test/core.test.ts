@@ -262,15 +262,18 @@ describe("geometry for the construction view", () => {
       strokes: drawn.strokes.filter((s) => s.id !== "s30" && s.id !== "s3").map((s) => (s.id === "s12" ? { ...s, parent: undefined } : s)),
     };
     const pasted = { ...deleted, strokes: [...deleted.strokes.slice(0, 5), at(41, "paste1"), ...deleted.strokes.slice(5), at(42, "paste2")] };
+    // And down to one stroke and none, and back: each an edit of one stroke.
+    const one = { ...first, strokes: [first.strokes[0]!] };
+    const none = { ...first, strokes: [] };
     const index = core.strokeIndex();
     try {
-      for (const scene of [first, drawn, deleted, pasted, deleted, drawn, first]) {
+      for (const scene of [first, drawn, deleted, pasted, deleted, drawn, first, one, none, one]) {
         index.update(scene);
         const fresh = core.strokeIndex();
         fresh.update(scene);
         for (let x = 90; x < 700; x += 41) for (let y = 10; y < 400; y += 19) expect(index.strokeAt(x, y)).toBe(fresh.strokeAt(x, y));
-        const on12 = scene.strokes.find((s) => s.id === "s12")!.points[1]!;
-        expect(index.strokeAt(on12.x, on12.y)).toBe(fresh.strokeAt(on12.x, on12.y));
+        const on = (scene.strokes.find((s) => s.id === "s12") ?? scene.strokes[0])?.points[1];
+        if (on) expect(index.strokeAt(on.x, on.y)).toBe(fresh.strokeAt(on.x, on.y));
         const band = { minX: 0, minY: 60, maxX: 700, maxY: 330 };
         expect(index.strokesWithin(band)).toEqual(fresh.strokesWithin(band));
         expect(index.bounds()).toEqual(fresh.bounds());
