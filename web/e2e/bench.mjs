@@ -51,22 +51,36 @@ async function switchView(page, label, mode) {
   await resetFrames(page);
   const t0 = await page.evaluate(() => {
     window.__pressed = null;
-    document.addEventListener("pointerdown", () => (window.__pressed = performance.now()), { capture: true, once: true });
+    window.__atPress = null;
+    document.addEventListener(
+      "pointerdown",
+      () => {
+        window.__pressed = performance.now();
+        // What the flat picture's worker had of the scene at the press (the stage's own fields).
+        const { stage, editor } = window.xbsc;
+        const scene = editor.visibleScene;
+        window.__atPress = stage.flatReady?.scene === scene || stage.flatShown?.scene === scene ? "made" : stage.flatJob?.scene === scene ? "being made" : "not asked";
+      },
+      { capture: true, once: true },
+    );
     return performance.now();
   });
   await page.getByLabel(label).check();
   await page.waitForFunction(
-    (mode) => window.xbsc.stage.pictureLog.some((p) => p.mode === mode && p.scale === 1) && (mode !== "diffused" || window.xbsc.stage.diffusionSettled),
+    (mode) => window.xbsc.stage.pictureLog.some((p) => p.mode === mode && p.scale === 1 && p.scene === window.xbsc.editor.visibleScene) && (mode !== "diffused" || window.xbsc.stage.diffusionSettled),
     mode,
     { timeout: 120_000 },
   );
-  const log = await page.evaluate(() => window.xbsc.stage.pictureLog);
+  // Only the pictures of the scene on screen count (not one of the scene before an Open).
+  const log = await page.evaluate(() => window.xbsc.stage.pictureLog.filter((p) => p.scene === window.xbsc.editor.visibleScene).map(({ scene: _scene, ...p }) => p));
+  const others = await page.evaluate((mode) => window.xbsc.stage.pictureLog.filter((p) => p.mode === mode && p.scene !== window.xbsc.editor.visibleScene).length, mode);
   const first = log.find((p) => p.mode === mode);
   const full = log.find((p) => p.mode === mode && p.scale === 1);
   const settled = (await page.evaluate(() => performance.now())) - t0;
   const pressed = (await page.evaluate(() => window.__pressed)) - t0;
+  const flatAtPress = await page.evaluate(() => window.__atPress);
   await waitFrames(page, 2);
-  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0), firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed };
+  return { first: first.at - t0, full: full.at - t0, firstScale: first.scale, settled, longestTask: await longest(page, t0), firstSolveMs: first.solveMs, fullSolveMs: full.solveMs, pressed, others, flatAtPress };
 }
 
 /** The same from the click's pointerdown in the page. */
@@ -150,6 +164,80 @@ async function observeLongTasks(page) {
 /** The longest main-thread task since the last call (of those that started at `since` or later). */
 const longest = async (page, since = -Infinity) =>
   page.evaluate((since) => Math.max(0, ...window.__longTasks.splice(0).filter((t) => t.start >= since).map((t) => t.duration)), since);
+
+/**
+ * A cold switch: a fresh page (its own browser context: no autosave, no worker that has seen the
+ * scene) opens `file` and switches to `label`'s view as soon as the drawing is on screen, before
+ * it has rested once (so nothing was prepared ahead). From the click, and from its pointerdown,
+ * to the first picture and the full one, with the longest main-thread task from the click on.
+ */
+async function coldSwitch(ctx, file, n, label, mode) {
+  const context = await ctx.page.context().browser().newContext({ viewport: { width: 1280, height: 860 }, acceptDownloads: true });
+  try {
+    const page = await context.newPage();
+    await page.goto(ctx.url);
+    await page.waitForSelector("body[data-ready=true]", { timeout: 20_000 });
+    // The page at rest after its start (as a user's, before the file is picked).
+    await page.waitForTimeout(1500);
+    await observeLongTasks(page);
+    const open = await openFile(page, file, n);
+    const t = await switchView(page, label, mode);
+    const sinceOpen = (await page.evaluate(() => window.__pressed)) - open.handedOver;
+    await shot({ ...ctx, page }, `${n}-cold-${mode}`);
+    return { ...t, sinceOpen, open };
+  } finally {
+    await context.close();
+  }
+}
+
+const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover${t.flatAtPress ? ` (the flat preview ${t.flatAtPress} then)` : ""}; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
+
+/**
+ * Press `key` (an edit of the stroke nearest the canvas centre, selected), wait 1.5 s, then ask
+ * what is under a point: the time the core's stroke index spends following the edit (its
+ * `update` and idle `prepare` calls, summed, until that query has its answer) and the longest
+ * main-thread task meanwhile.
+ */
+async function indexFollows(page, key) {
+  await page.evaluate((key) => {
+    const { editor } = window.xbsc;
+    const { width, height } = editor.scene.canvas;
+    let best = null;
+    for (const s of editor.scene.strokes) {
+      const d = Math.hypot(s.points[2].x - width / 2, s.points[2].y - height / 2);
+      if (!best || d < best.d) best = { d, id: s.id };
+    }
+    if (key === "Delete") editor.select([best.id]);
+    // The stroke index's calls timed (the editor's own field, as the editor keeps it).
+    window.__indexMs = 0;
+    const view = editor.index.view;
+    for (const name of ["update", "prepare"]) {
+      const f = view[name];
+      if (f.__timed) continue;
+      view[name] = function (...args) {
+        const t = performance.now();
+        try {
+          return f.apply(this, args);
+        } finally {
+          window.__indexMs += performance.now() - t;
+        }
+      };
+      view[name].__timed = true;
+    }
+  }, key);
+  await waitFrames(page, 2);
+  await longest(page);
+  const t0 = await page.evaluate(() => performance.now());
+  await page.locator("#stage").focus();
+  await page.keyboard.press(key);
+  // Idle time passes (the index's reading in slices runs then), then a query (a hover's).
+  await page.waitForTimeout(1500);
+  await page.evaluate(() => window.xbsc.editor.strokeAt(300, 300));
+  await waitFrames(page, 2);
+  return { ms: await page.evaluate(() => window.__indexMs), task: await longest(page, t0), strokes: await page.evaluate(() => window.xbsc.editor.scene.strokes.length) };
+}
+
+const indexText = (t) => `${t.ms.toFixed(1)} ms of the index's calls (${t.strokes} strokes now); ${taskText(t.task)}`;
 
 test("the editor loads", async (ctx) => {
   const { page, url } = ctx;
@@ -238,6 +326,8 @@ test("10,000 strokes: open, save, autosave and the longest task of an edit", asy
   await page.waitForFunction(() => window.xbsc.editor.hovered !== undefined, null, { timeout: 60_000 });
   await waitFrames(page, 2);
   report("first hover after the open", `longest task ${(await longest(page, h0)).toFixed(0)} ms`);
+  report("delete a stroke: the stroke index follows", indexText(await indexFollows(page, "Delete")));
+  report("undo the delete: the stroke index follows", indexText(await indexFollows(page, "Control+z")));
   const t0 = Date.now();
   const [download] = await Promise.all([page.waitForEvent("download"), page.getByLabel("Save scene file").click()]);
   const saveMs = Date.now() - t0;
@@ -291,4 +381,14 @@ test("10,000 strokes: open, save, autosave and the longest task of an edit", asy
   report("switch to flat, 10,000 strokes", `first picture ${flat.first.toFixed(0)} ms (scale ${flat.firstScale.toFixed(2)}), full ${flat.full.toFixed(0)} ms; ${taskText(flat.longestTask)}`);
   await shot(ctx, "10000-flat");
   await page.getByLabel("Construction view").check();
+});
+
+test("cold switches: open a scene and switch at once, before it has rested", async (ctx) => {
+  for (const [file, n] of [
+    ["random-1000.json", 1000],
+    ["random-10000.json", 10000],
+  ]) {
+    report(`cold switch to flat, ${n} strokes`, coldText(await coldSwitch(ctx, file, n, "Flat colours view", "flat")));
+    report(`cold switch to diffused, ${n} strokes`, coldText(await coldSwitch(ctx, file, n, "Diffused view", "diffused")));
+  }
 });

@@ -190,7 +190,6 @@ export function alphaOf(hex: Hex): number {
 
 /** Each stroke record's JSON text: records are immutable, so an unchanged stroke is not written again. */
 const strokeText = new WeakMap<StrokeDoc, string>();
-
 /**
  * `JSON.stringify(scene)`, with each stroke's text kept from the last time: after an edit of one
  * stroke of ten thousand, one stroke's JSON is written and the others' joined (the autosave, and
