@@ -168,10 +168,11 @@ const longest = async (page, since = -Infinity) =>
 /**
  * A cold switch: a fresh page (its own browser context: no autosave, no worker that has seen the
  * scene) opens `file` and switches to `label`'s view as soon as the drawing is on screen, before
- * it has rested once (so nothing was prepared ahead). From the click, and from its pointerdown,
- * to the first picture and the full one, with the longest main-thread task from the click on.
+ * it has rested once (so nothing was prepared ahead), or `delay` ms after (a person's reaction
+ * and move to the button). From the click, and from its pointerdown, to the first picture and
+ * the full one, with the longest main-thread task from the click on.
  */
-async function coldSwitch(ctx, file, n, label, mode) {
+async function coldSwitch(ctx, file, n, label, mode, delay = 0) {
   const context = await ctx.page.context().browser().newContext({ viewport: { width: 1280, height: 860 }, acceptDownloads: true });
   try {
     const page = await context.newPage();
@@ -181,6 +182,7 @@ async function coldSwitch(ctx, file, n, label, mode) {
     await page.waitForTimeout(1500);
     await observeLongTasks(page);
     const open = await openFile(page, file, n);
+    if (delay > 0) await page.waitForTimeout(delay);
     const t = await switchView(page, label, mode);
     const sinceOpen = (await page.evaluate(() => window.__pressed)) - open.handedOver;
     await shot({ ...ctx, page }, `${n}-cold-${mode}`);
@@ -390,5 +392,14 @@ test("cold switches: open a scene and switch at once, before it has rested", asy
   ]) {
     report(`cold switch to flat, ${n} strokes`, coldText(await coldSwitch(ctx, file, n, "Flat colours view", "flat")));
     report(`cold switch to diffused, ${n} strokes`, coldText(await coldSwitch(ctx, file, n, "Diffused view", "diffused")));
+  }
+  // At a person's speed: 300 ms from the drawing on screen to the click (a reaction and a move
+  // to the button; faster than most people).
+  for (const [label, mode] of [
+    ["Flat colours view", "flat"],
+    ["Diffused view", "diffused"],
+  ]) {
+    const t = await coldSwitch(ctx, "random-1000.json", 1000, label, mode, 300);
+    report(`switch to ${mode} 300 ms after the Open, 1000 strokes`, coldText(t));
   }
 });
