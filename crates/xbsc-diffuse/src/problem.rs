@@ -34,6 +34,12 @@ pub struct SolveOptions {
     pub max_iterations: usize,
     /// Default [`Method::Multigrid`].
     pub method: Method,
+    /// The channels to solve, bit `c` for channel `c`; default all. The stopping test is
+    /// still relative to every channel's `||b||`, so a channel solved alone comes out the same
+    /// to the bit as in a solve of all of them: two solvers can share a problem's channels
+    /// and put their solutions together (the editor's two workers do). The free pixels of the
+    /// channels left out hold 0 in the [`Solution`], and its stats cover the channels solved.
+    pub channels: u8,
 }
 
 impl SolveOptions {
@@ -41,7 +47,11 @@ impl SolveOptions {
         tolerance: 3e-5,
         max_iterations: 200,
         method: Method::Multigrid,
+        channels: SolveOptions::ALL_CHANNELS,
     };
+
+    /// Every channel, in [`SolveOptions::channels`].
+    pub const ALL_CHANNELS: u8 = 0b1111;
 
     pub fn with_tolerance(self, tolerance: f32) -> Self {
         SolveOptions { tolerance, ..self }
@@ -56,6 +66,15 @@ impl SolveOptions {
 
     pub fn with_method(self, method: Method) -> Self {
         SolveOptions { method, ..self }
+    }
+
+    pub fn with_channels(self, channels: u8) -> Self {
+        SolveOptions { channels, ..self }
+    }
+
+    /// Whether channel `channel` is solved (see [`SolveOptions::channels`]).
+    pub fn solves(&self, channel: usize) -> bool {
+        channel < 8 && self.channels & (1 << channel) != 0
     }
 
     pub(crate) fn validate(&self) -> Result<(), DiffuseError> {
@@ -147,6 +166,13 @@ pub(crate) fn validate(
         });
     }
     options.validate()?;
+    if (0..grid.channels()).all(|channel| !options.solves(channel)) {
+        return Err(DiffuseError::Options(format!(
+            "channels {:#06b} selects none of the {} channels of the grid",
+            options.channels,
+            grid.channels()
+        )));
+    }
     if constraints.fixed_count() == 0 {
         return Err(DiffuseError::NoFixedPixels);
     }

@@ -102,6 +102,47 @@ impl Resolver {
         Ok(solution)
     }
 
+    /// Puts channel `channel` of another solve of the last problem (`plane`: its values, one a
+    /// pixel, row by row, the fixed pixels' included) into the last solution, which that
+    /// solve's [`SolveOptions::channels`] left out here, with whether it converged: two
+    /// resolvers that share a problem's channels and adopt each other's keep the same last
+    /// solution as one resolver solving all of them, so their next solves are the same too.
+    ///
+    /// Errors: no last solution, a channel the grid does not have, a plane of another size.
+    pub fn adopt_channel(
+        &mut self,
+        channel: usize,
+        plane: &[f32],
+        converged: bool,
+    ) -> Result<(), DiffuseError> {
+        let grid = self.grid();
+        let channels = grid.channels();
+        let Some(last) = self.last.as_mut() else {
+            return Err(DiffuseError::Options(
+                "no solve to adopt a channel into: resolve the problem first".into(),
+            ));
+        };
+        if channel >= channels {
+            return Err(DiffuseError::Options(format!(
+                "channel {channel} is not one of the grid's {channels}"
+            )));
+        }
+        if plane.len() != grid.pixel_count() {
+            return Err(DiffuseError::Length {
+                what: "adopted channel",
+                expected: grid.pixel_count(),
+                got: plane.len(),
+            });
+        }
+        for (cell, &value) in last.solution.chunks_exact_mut(channels).zip(plane) {
+            cell[channel] = value;
+        }
+        if let Some(stats) = &mut last.stats {
+            stats.converged &= converged;
+        }
+        Ok(())
+    }
+
     /// Forgets the previous solution that [`Resolver::resolve`] starts from.
     pub fn forget(&mut self) {
         self.last = None;

@@ -128,6 +128,12 @@ pub fn solve_owned_to_rgba8(
     rgba: &mut [u8],
 ) -> Result<SolveStats, DiffuseError> {
     let grid = constraints.grid();
+    if (0..grid.channels().min(3)).any(|channel| !options.solves(channel)) {
+        return Err(DiffuseError::Options(format!(
+            "channels {:#06b} leaves out a colour channel, which the picture needs",
+            options.channels
+        )));
+    }
     if rgba.len() as u64 != grid.pixel_count() as u64 * 4 {
         return Err(DiffuseError::ImageSize {
             width: grid.width(),
@@ -267,16 +273,16 @@ impl Solver {
         // The hierarchy holds what the channels need of the flags.
         drop(fixed);
         let target = f64::from(options.tolerance) * b_norm;
-        // As many channels at a time as there are threads, each with its own vectors, on a
-        // grid small enough.
-        let at_once = channels_side_by_side(grid.pixel_count() as u64, channels, threads());
+        // The channels asked for, as many at a time as there are threads, each with its own
+        // vectors, on a grid small enough.
+        let selected: Vec<usize> = (0..channels).filter(|&c| options.solves(c)).collect();
+        let at_once = channels_side_by_side(grid.pixel_count() as u64, selected.len(), threads());
         while self.spaces.len() < at_once {
             self.spaces.push(ChannelSpace::default());
         }
         self.spaces.truncate(at_once);
-        let mut outcomes = [ChannelOutcome::default(); 4];
-        for first in (0..channels).step_by(at_once) {
-            let round = first..channels.min(first + at_once);
+        let mut outcomes = Vec::with_capacity(selected.len());
+        for round in selected.chunks(at_once) {
             let spaces = &mut self.spaces[..round.len()];
             let problem = ChannelProblem {
                 hierarchy: &self.hierarchy,
@@ -288,11 +294,11 @@ impl Solver {
                 free_pixels,
                 bands: round.len() < threads(),
             };
-            let solved = for_each_space(spaces, first, |space, channel| {
+            let solved = for_each_space(spaces, round, |space, channel| {
                 space.solve(&problem, channel)
             });
-            for (outcome, result) in outcomes[round.clone()].iter_mut().zip(solved) {
-                *outcome = result?;
+            for result in solved {
+                outcomes.push(result?);
             }
             let spaces = &self.spaces[..round.len()];
             match &mut output {
@@ -300,7 +306,6 @@ impl Solver {
                 Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, values, rgba),
             }
         }
-        let outcomes = &outcomes[..channels];
         let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
         let stats = SolveStats {
             iterations: outcomes.iter().map(|o| o.iterations).max().unwrap_or(0),
@@ -317,11 +322,11 @@ impl Solver {
     }
 }
 
-/// `solve(space, first + i)` for the `i`-th of `spaces`, each on a thread of its own where
+/// `solve(space, channels[i])` for the `i`-th of `spaces`, each on a thread of its own where
 /// there are threads; the results in order.
 fn for_each_space<F>(
     spaces: &mut [ChannelSpace],
-    first: usize,
+    channels: &[usize],
     solve: F,
 ) -> Vec<Result<ChannelOutcome, DiffuseError>>
 where
@@ -334,14 +339,14 @@ where
             return spaces
                 .par_iter_mut()
                 .enumerate()
-                .map(|(i, space)| solve(space, first + i))
+                .map(|(i, space)| solve(space, channels[i]))
                 .collect();
         }
     }
     spaces
         .iter_mut()
         .enumerate()
-        .map(|(i, space)| solve(space, first + i))
+        .map(|(i, space)| solve(space, channels[i]))
         .collect()
 }
 
@@ -350,14 +355,14 @@ where
 fn gather_channels(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
-    channels: std::ops::Range<usize>,
+    channels: &[usize],
     values: &mut [f32],
 ) {
     let layout = hierarchy.fine.layout;
     let stride = values.len() / (layout.width * layout.height);
     let keep = hierarchy.fine.diagonal_plane();
     for_each_row(values, layout.width * stride, |y, row| {
-        for (space, channel) in spaces.iter().zip(channels.clone()) {
+        for (space, &channel) in spaces.iter().zip(channels) {
             let put = |value: &mut f32, _, slot, unknown| {
                 if unknown {
                     *value = slot;
@@ -375,7 +380,7 @@ fn gather_channels(
 fn gather_rgba8(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
-    channels: std::ops::Range<usize>,
+    channels: &[usize],
     values: &[f32],
     rgba: &mut [u8],
 ) {
@@ -385,7 +390,7 @@ fn gather_rgba8(
     let keep = hierarchy.fine.diagonal_plane();
     for_each_row(rgba, layout.width * 4, |y, row| {
         let source = &values[y * row_values..(y + 1) * row_values];
-        for (space, channel) in spaces.iter().zip(channels.clone()) {
+        for (space, &channel) in spaces.iter().zip(channels) {
             if channel >= 3 {
                 continue;
             }

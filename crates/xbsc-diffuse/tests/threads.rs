@@ -201,3 +201,162 @@ fn the_passes_in_bands_give_the_one_thread_result_on_narrow_and_odd_grids() {
         assert_bit_identical(&one, &two, &format!("{width}x{height}"));
     }
 }
+
+/// The solution with only `channels` (bits, [`SolveOptions::channels`]) taken from `part`:
+/// `whole` elsewhere.
+fn with_channels_of(whole: &Solution, part: &Solution, channels: u8) -> Vec<f32> {
+    let n = whole.channels;
+    let mut values = whole.values.clone();
+    for (index, value) in values.iter_mut().enumerate() {
+        if channels & (1 << (index % n)) != 0 {
+            *value = part.values[index];
+        }
+    }
+    values
+}
+
+#[test]
+fn channels_solved_apart_are_those_of_a_solve_of_all_to_the_bit() {
+    // What the editor's two workers do: one solves the first two channels, the other the rest.
+    for (name, constraints) in [("lady_bug RGB", lady_bug()), ("rings RGBA", rgba_rings())] {
+        let all = solve(&constraints, &SolveOptions::DEFAULT, None).unwrap();
+        let low = solve(
+            &constraints,
+            &SolveOptions::DEFAULT.with_channels(0b0011),
+            None,
+        )
+        .unwrap();
+        let high = solve(
+            &constraints,
+            &SolveOptions::DEFAULT.with_channels(0b1100),
+            None,
+        )
+        .unwrap();
+        assert!(low.stats.converged && high.stats.converged, "{name}");
+        let joined = with_channels_of(&low, &high, 0b1100);
+        let differing = joined
+            .iter()
+            .zip(&all.values)
+            .filter(|(a, b)| a.to_bits() != b.to_bits())
+            .count();
+        assert_eq!(differing, 0, "{name}: {differing} values differ");
+        // The channels left out are 0 at the free pixels, their fixed values elsewhere.
+        let n = constraints.channels();
+        for (index, &value) in low.values.iter().enumerate() {
+            let (pixel, channel) = (index / n, index % n);
+            if channel >= 2 {
+                let fixed = constraints.fixed_mask()[pixel];
+                let expected = if fixed {
+                    constraints.values()[index]
+                } else {
+                    0.0
+                };
+                assert_eq!(value.to_bits(), expected.to_bits(), "{name}: value {index}");
+            }
+        }
+    }
+}
+
+#[test]
+fn two_resolvers_sharing_the_channels_resolve_as_one_to_the_bit() {
+    // A drag (an edit), a second edit from there, and back to the first problem (an undo):
+    // each resolver solves its channels and adopts the other's after each solve.
+    let first = lady_bug();
+    let mut edited = first.clone();
+    edited.draw_polyline(
+        &[(420.0, 300.0), (450.0, 310.0), (480.0, 296.0)],
+        &[Some([0.9, 0.1, 0.1, 1.0]); 3],
+        &[Some([0.1, 0.1, 0.9, 1.0]); 3],
+        false,
+    );
+    let mut again = edited.clone();
+    again.draw_polyline(
+        &[(40.0, 40.0), (660.0, 650.0)],
+        &[Some([0.2, 0.9, 0.1, 1.0]); 2],
+        &[Some([0.9, 0.9, 0.1, 1.0]); 2],
+        false,
+    );
+    let options = SolveOptions::DEFAULT;
+    let mut one = Resolver::new(700, 700, 3).unwrap();
+    let mut low = Resolver::new(700, 700, 3).unwrap();
+    let mut high = Resolver::new(700, 700, 3).unwrap();
+    for (step, constraints) in [&first, &edited, &again, &first].into_iter().enumerate() {
+        let expected = one.resolve(constraints, &options).unwrap();
+        let a = low
+            .resolve(constraints, &options.with_channels(0b0011))
+            .unwrap();
+        let b = high
+            .resolve(constraints, &options.with_channels(0b1100))
+            .unwrap();
+        let plane = |s: &Solution, c: usize| -> Vec<f32> {
+            s.values.iter().skip(c).step_by(3).copied().collect()
+        };
+        for c in 0..2 {
+            high.adopt_channel(c, &plane(&a, c), a.stats.converged)
+                .unwrap();
+        }
+        low.adopt_channel(2, &plane(&b, 2), b.stats.converged)
+            .unwrap();
+        let joined = Solution {
+            values: with_channels_of(&a, &b, 0b1100),
+            ..a.clone()
+        };
+        assert!(expected.stats.converged, "step {step}");
+        assert_bit_identical(
+            &Solution {
+                stats: joined.stats,
+                ..expected.clone()
+            },
+            &joined,
+            &format!("step {step}"),
+        );
+    }
+}
+
+#[test]
+fn a_channel_selection_or_adoption_that_does_not_fit_is_refused() {
+    let constraints = lady_bug();
+    // A fourth channel alone of an RGB grid: nothing to solve.
+    let none = SolveOptions::DEFAULT.with_channels(0b1000);
+    let error = solve(&constraints, &none, None).unwrap_err();
+    assert!(
+        error.to_string().contains("selects none of the 3 channels"),
+        "{error}"
+    );
+    // The picture needs every colour channel.
+    let mut rgba = vec![0u8; 700 * 700 * 4];
+    let error = solve_owned_to_rgba8(
+        constraints.clone(),
+        &SolveOptions::DEFAULT.with_channels(0b0011),
+        &mut rgba,
+    )
+    .unwrap_err();
+    assert!(
+        error.to_string().contains("leaves out a colour channel"),
+        "{error}"
+    );
+    let mut resolver = Resolver::new(700, 700, 3).unwrap();
+    let plane = vec![0.5f32; 700 * 700];
+    let error = resolver.adopt_channel(2, &plane, true).unwrap_err();
+    assert!(
+        error.to_string().contains("resolve the problem first"),
+        "{error}"
+    );
+    resolver
+        .resolve(&constraints, &SolveOptions::DEFAULT.with_channels(0b0011))
+        .unwrap();
+    let error = resolver.adopt_channel(3, &plane, true).unwrap_err();
+    assert!(error.to_string().contains("channel 3"), "{error}");
+    let error = resolver.adopt_channel(2, &plane[1..], true).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            DiffuseError::Length {
+                expected: 490_000,
+                got: 489_999,
+                ..
+            }
+        ),
+        "{error:?}"
+    );
+}
