@@ -8,7 +8,8 @@ import { beforeAll, describe, expect, it } from "vitest";
 import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import type { SceneDoc } from "../src/doc/scene";
-import { DiffusionSolver, type DiffusionPicture } from "../src/core/diffusionSolver";
+import { DiffusionSolver, PARTNER_CHANNELS, PartnerFailed, type DiffusionPartner, type DiffusionPicture } from "../src/core/diffusionSolver";
+import type { DiffusionView } from "../src/core/types";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
 const examplesDir = fileURLToPath(new URL("../../examples/", import.meta.url));
@@ -46,7 +47,7 @@ const cold = (scene: SceneDoc): Uint8ClampedArray => core.render(scene, "diffuse
 
 describe("the diffused view's solver", () => {
   for (const name of ["eye", "apple"]) {
-    it(`${name}: two drags at the preview scale, each then at full resolution, then an undo, match cold renders`, () => {
+    it(`${name}: two drags at the preview scale, each then at full resolution, then an undo, match cold renders`, async () => {
       const solver = new DiffusionSolver(core);
       try {
         const scene = example(name);
@@ -54,7 +55,7 @@ describe("the diffused view's solver", () => {
         // Cold: the picture after the first iteration is shown while the solve goes on: full
         // size, not converged, and already close to the converged one.
         const early: DiffusionPicture[] = [];
-        const first = solver.solve(scene, 1, (p) => early.push(p));
+        const first = await solver.solve(scene, 1, (p) => early.push(p));
         expect(first.converged).toBe(true);
         expect([first.width, first.height]).toEqual([scene.canvas.width, scene.canvas.height]);
         expect(early.length).toBe(1);
@@ -64,14 +65,14 @@ describe("the diffused view's solver", () => {
         // The first drag: previews while it moves, the full resolution once it ends.
         const steps = [dragged(scene, 0, 6, -4), dragged(scene, 0, 12, -8), dragged(scene, 0, 20, -12)];
         for (const step of steps) {
-          const p = solver.solve(step, preview);
+          const p = await solver.solve(step, preview);
           expect(p.converged).toBe(true);
           expect([p.width, p.height]).toEqual([Math.round(scene.canvas.width * preview), Math.round(scene.canvas.height * preview)]);
         }
         const once = steps[2]!;
         // Warm: the converged picture alone.
         const warmEarly: DiffusionPicture[] = [];
-        const afterFirst = solver.solve(once, 1, (p) => warmEarly.push(p));
+        const afterFirst = await solver.solve(once, 1, (p) => warmEarly.push(p));
         expect(afterFirst.converged).toBe(true);
         expect(warmEarly.length).toBe(0);
         const reference = cold(once);
@@ -80,12 +81,12 @@ describe("the diffused view's solver", () => {
         expect(largestDifference(afterFirst.pixels, first.pixels)).toBeGreaterThan(16);
         // A second drag, of another stroke, from there.
         const twice = dragged(once, scene.strokes.length - 1, -15, 10);
-        solver.solve(twice, preview);
-        const afterSecond = solver.solve(twice, 1);
+        await solver.solve(twice, preview);
+        const afterSecond = await solver.solve(twice, 1);
         expect(afterSecond.converged).toBe(true);
         expect(largestDifference(afterSecond.pixels, cold(twice))).toBeLessThanOrEqual(1);
         // Undo both: back to the first picture, and to the cold render of the scene.
-        const undone = solver.solve(scene, 1);
+        const undone = await solver.solve(scene, 1);
         expect(largestDifference(undone.pixels, cold(scene))).toBeLessThanOrEqual(1);
         expect(largestDifference(undone.pixels, first.pixels)).toBeLessThanOrEqual(1);
       } finally {
@@ -94,7 +95,7 @@ describe("the diffused view's solver", () => {
     });
   }
 
-  it("a scene solved ahead (the worker's preparation) is solved when it is asked for, at both scales", () => {
+  it("a scene solved ahead (the worker's preparation) is solved when it is asked for, at both scales", async () => {
     const solver = new DiffusionSolver(core);
     try {
       const scene = example("apple");
@@ -102,19 +103,19 @@ describe("the diffused view's solver", () => {
       for (const scale of [preview, 1]) {
         const run = solver.start(scene, scale);
         expect(run.warm).toBe(false);
-        expect(run.advance() || run.settle()).toBe(true);
+        expect((await run.advance()) || (await run.settle())).toBe(true);
       }
       // The switch: each scale's first picture is the converged one, of a session already warm.
       for (const scale of [preview, 1]) {
         const run = solver.start(structuredClone(scene), scale);
         expect(run.warm).toBe(true);
-        const picture = run.first();
+        const picture = await run.first();
         expect(picture.converged).toBe(true);
         expect(largestDifference(picture.pixels, core.render(scene, "diffuse", scale).pixels)).toBeLessThanOrEqual(1);
       }
       // An edit after the preparation is solved from there.
       const edited = dragged(scene, 0, 10, -6);
-      const after = solver.solve(edited, 1);
+      const after = await solver.solve(edited, 1);
       expect(after.converged).toBe(true);
       expect(largestDifference(after.pixels, cold(edited))).toBeLessThanOrEqual(1);
       // Another drawing of the same size (other strokes) is no edit: its first picture shows.
@@ -122,7 +123,7 @@ describe("the diffused view's solver", () => {
       other.strokes = other.strokes.map((s) => ({ ...s, id: `${s.id}-other` }));
       other.strokes.reverse();
       const early: DiffusionPicture[] = [];
-      const otherPicture = solver.solve(other, 1, (p) => early.push(p));
+      const otherPicture = await solver.solve(other, 1, (p) => early.push(p));
       expect(early.length).toBe(1);
       expect(otherPicture.converged).toBe(true);
       expect(largestDifference(otherPicture.pixels, cold(other))).toBeLessThanOrEqual(1);
@@ -131,20 +132,128 @@ describe("the diffused view's solver", () => {
     }
   });
 
-  it("a new canvas size starts a session of that size; a scene that cannot be solved throws and the next one solves", () => {
+  it("a new canvas size starts a session of that size; a scene that cannot be solved throws and the next one solves", async () => {
     const solver = new DiffusionSolver(core);
     try {
       const scene = example("eye");
-      solver.solve(scene, 0.25);
+      await solver.solve(scene, 0.25);
       const wider = structuredClone(scene);
       wider.canvas.width = 800;
-      const p = solver.solve(wider, 0.25);
+      const p = await solver.solve(wider, 0.25);
       expect([p.width, p.height]).toEqual([200, Math.round(scene.canvas.height * 0.25)]);
       expect(p.pixels.length).toBe(p.width * p.height * 4);
-      expect(() => solver.solve(scene, Number.NaN)).toThrow(/scale/);
-      expect(solver.solve(scene, 1).converged).toBe(true);
+      await expect(solver.solve(scene, Number.NaN)).rejects.toThrow(/scale/);
+      expect((await solver.solve(scene, 1)).converged).toBe(true);
     } finally {
       solver.free();
+    }
+  });
+});
+
+/**
+ * The partner worker's part in this thread: a second session of the core that solves the
+ * channels `PARTNER_CHANNELS`, its planes copied as the worker's messages copy them; `steps`
+ * counts its iteration calls and the channels it sent.
+ */
+function localPartner(fail = false): DiffusionPartner & { steps: number; sent: Set<number> } {
+  let view: DiffusionView | null = null;
+  const partner = {
+    steps: 0,
+    sent: new Set<number>(),
+    open(scene: SceneDoc, scale: number) {
+      view?.free();
+      view = core.diffusion(structuredClone(scene), scale);
+      view.share(PARTNER_CHANNELS);
+    },
+    update: (scene: SceneDoc) => view!.update(structuredClone(scene)),
+    async step(iterations: number) {
+      if (fail) throw new PartnerFailed("the partner failed (a test)");
+      partner.steps++;
+      const converged = view!.iterate(iterations);
+      const planes: Array<[number, Float32Array]> = [];
+      for (let c = 0; c < view!.channelCount(); c++) {
+        if (PARTNER_CHANNELS & (1 << c)) {
+          planes.push([c, view!.channel(c).slice()]);
+          partner.sent.add(c);
+        }
+      }
+      return { converged, planes };
+    },
+    adopt(planes: Array<[number, Float32Array]>, converged: boolean) {
+      for (const [c, plane] of planes) view!.adopt(c, plane.slice(), converged);
+    },
+    free() {
+      view?.free();
+      view = null;
+    },
+  };
+  return partner;
+}
+
+/** The apple with one colour translucent: four channels, two solved by each side. */
+function translucent(scene: SceneDoc): SceneDoc {
+  const next = structuredClone(scene);
+  next.strokes[1]!.points[0]!.color = ["#ff000080", next.strokes[1]!.points[0]!.color[1]!];
+  return next;
+}
+
+describe("the full-resolution channels shared with a partner worker", () => {
+  for (const [name, load, channels] of [
+    ["apple", () => example("apple"), [2]],
+    ["translucent apple", () => translucent(example("apple")), [2, 3]],
+  ] as const) {
+    it(`${name}: a drag, a drag again and an undo give the pictures of one solver alone, to the bit`, async () => {
+      const partner = localPartner();
+      const shared = new DiffusionSolver(core, partner);
+      const alone = new DiffusionSolver(core);
+      try {
+        const scene = load();
+        const preview = Math.sqrt((240 * 240) / (scene.canvas.width * scene.canvas.height));
+        const once = dragged(scene, 0, 20, -12);
+        const twice = dragged(once, scene.strokes.length - 1, -15, 10);
+        // Cold (its first picture too), then each drag's previews and its full resolution, then
+        // the undo.
+        const firsts: Uint8ClampedArray[][] = [[], []];
+        const sequence: Array<[SceneDoc, number]> = [
+          [scene, 1],
+          [dragged(scene, 0, 6, -4), preview],
+          [once, preview],
+          [once, 1],
+          [twice, preview],
+          [twice, 1],
+          [scene, 1],
+        ];
+        for (const [step, scale] of sequence) {
+          const a = await shared.solve(step, scale, (p) => firsts[0]!.push(p.pixels));
+          const b = await alone.solve(step, scale, (p) => firsts[1]!.push(p.pixels));
+          expect(a.converged).toBe(true);
+          expect([a.width, a.height]).toEqual([b.width, b.height]);
+          expect(a.pixels).toEqual(b.pixels);
+        }
+        // The cold solves' first pictures: at full resolution, and the first preview.
+        expect(firsts[0]!.length).toBe(2);
+        expect(firsts[0]).toEqual(firsts[1]);
+        // The partner did solve its channels, at full resolution only.
+        expect(partner.steps).toBeGreaterThanOrEqual(4);
+        expect([...partner.sent].sort()).toEqual(channels);
+      } finally {
+        shared.free();
+        alone.free();
+      }
+    });
+  }
+
+  it("a failed partner fails the solve with its message; freed alone, the solver goes on by itself", async () => {
+    const shared = new DiffusionSolver(core, localPartner(true));
+    try {
+      const scene = example("eye");
+      await expect(shared.solve(scene, 1)).rejects.toThrow(/partner failed/);
+      shared.free(true);
+      const p = await shared.solve(scene, 1);
+      expect(p.converged).toBe(true);
+      expect(largestDifference(p.pixels, cold(scene))).toBeLessThanOrEqual(1);
+    } finally {
+      shared.free();
     }
   });
 });

@@ -834,6 +834,24 @@ impl DiffusionSession {
         Ok(Some(resolver.resolve(constraints, &options.solve)?))
     }
 
+    /// Puts channel `channel` of another session's solve of the same problem (`plane`: one
+    /// value a pixel of the solved domain, row by row) into the solution this session starts
+    /// its next solve from, which its own solve left out ([`xbsc_diffuse::SolveOptions::channels`]),
+    /// with whether that solve converged (see [`Resolver::adopt_channel`]).
+    pub fn adopt_channel(
+        &mut self,
+        channel: usize,
+        plane: &[f32],
+        converged: bool,
+    ) -> Result<(), RenderError> {
+        match &mut self.resolver {
+            Some(resolver) => Ok(resolver.adopt_channel(channel, plane, converged)?),
+            None => Err(RenderError::from(xbsc_diffuse::DiffuseError::Options(
+                "no solve to adopt a channel into: solve the problem first".into(),
+            ))),
+        }
+    }
+
     /// One frame of a sequence in `mode`: a diffuse frame through this session (its solve
     /// starts from the previous frame's), any other mode as [`crate::render_rgba`] renders it.
     /// `xbsc animate`, the editor's export and Python's `xbsc.animate` render their frames so.

@@ -86,6 +86,9 @@ pub struct DiffusionSession {
     /// Its picture, composed on the first [`DiffusionSession::pixels`] after the step.
     image: Option<Image>,
     converged: bool,
+    /// The channels its steps solve (bits, as `SolveOptions::channels`): all, or a share of
+    /// them when another session solves the rest ([`DiffusionSession::adopt`]).
+    channels: u8,
 }
 
 #[wasm_bindgen]
@@ -108,7 +111,59 @@ impl DiffusionSession {
             solution: None,
             image: None,
             converged: false,
+            channels: RenderOptions::DEFAULT.solve.channels,
         })
+    }
+
+    /// Solve only the channels `channels` (bit `c` for channel `c`; those beyond the
+    /// problem's 3 or 4 do not count) from the next step on: another session of the same
+    /// scene solves the rest, and each adopts the other's ([`DiffusionSession::channel`],
+    /// [`DiffusionSession::adopt`]). What the two hold after that is, to the bit, what one
+    /// session solving every channel holds, and so are their next steps.
+    #[wasm_bindgen(js_name = solveChannels)]
+    pub fn solve_channels(&mut self, channels: u8) {
+        self.channels = channels;
+    }
+
+    /// The channel count of the last step's problem (3, or 4 when a colour is translucent;
+    /// 0 before the first step or when nothing was fixed).
+    #[wasm_bindgen(js_name = channelCount)]
+    pub fn channel_count(&self) -> u32 {
+        match &self.solution {
+            Some(Some(solution)) => solution.channels as u32,
+            _ => 0,
+        }
+    }
+
+    /// Channel `channel` of the last step's solution: one value a pixel of the solved domain
+    /// (the picture, grown where strokes reach beyond it), row by row.
+    pub fn channel(&self, channel: u32) -> Result<Vec<f32>, JsError> {
+        let solution = self.solved(channel)?;
+        Ok(solution
+            .values
+            .iter()
+            .skip(channel as usize)
+            .step_by(solution.channels)
+            .copied()
+            .collect())
+    }
+
+    /// Put another session's [`DiffusionSession::channel`] of the same step (a channel this
+    /// one's [`DiffusionSession::solve_channels`] leaves out) into the solution, with whether
+    /// that step converged: the picture and the next step use it.
+    pub fn adopt(&mut self, channel: u32, plane: &[f32], converged: bool) -> Result<(), JsError> {
+        let channels = self.solved(channel)?.channels;
+        self.session
+            .adopt_channel(channel as usize, plane, converged)
+            .map_err(render_error)?;
+        if let Some(Some(solution)) = &mut self.solution {
+            for (cell, &value) in solution.values.chunks_exact_mut(channels).zip(plane) {
+                cell[channel as usize] = value;
+            }
+        }
+        self.converged &= converged;
+        self.image = None;
+        Ok(())
     }
 
     /// Replace the scene. The next step solves its problem warm-started from the current
@@ -148,7 +203,8 @@ impl DiffusionSession {
         let step_options = options.with_solve(
             options
                 .solve
-                .with_max_iterations(max_iterations.max(1) as usize),
+                .with_max_iterations(max_iterations.max(1) as usize)
+                .with_channels(self.channels),
         );
         let solution = self
             .session
@@ -190,6 +246,18 @@ impl DiffusionSession {
 }
 
 impl DiffusionSession {
+    /// The last step's solution, when it has channel `channel`.
+    fn solved(&self, channel: u32) -> Result<&xbsc_render::Solution, JsError> {
+        match &self.solution {
+            Some(Some(solution)) if (channel as usize) < solution.channels => Ok(solution),
+            Some(Some(solution)) => Err(JsError::new(&format!(
+                "channel {channel} is not one of the solution's {}",
+                solution.channels
+            ))),
+            _ => Err(JsError::new("no solution to take a channel of: step first")),
+        }
+    }
+
     fn viewport(&self) -> Option<xbsc_render::Viewport> {
         xbsc_render::Viewport::new(
             self.scene.canvas.width,

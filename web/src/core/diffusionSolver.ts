@@ -6,10 +6,16 @@
  * re-solves only what the drag changed since the last full-resolution picture (see
  * `Resolver` in crates/xbsc-diffuse), never from a cold start.
  *
- * The page runs this in a Web Worker (`diffusionWorker.ts`), so that no solve blocks it.
+ * The page runs this in a Web Worker (`diffusionWorker.ts`), so that no solve blocks it. With a
+ * `DiffusionPartner` (a second worker, `diffusionPartner.ts`), the full-resolution session
+ * shares its channels with the partner's copy of it: this one solves the first two (red and
+ * green), the partner the rest, at the same time on the other core, and each adopts the other's
+ * after every iteration call; the picture is the one a session solving all three gives, to the
+ * bit. The preview session is small and solves alone.
  */
 import type { SceneDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "./types";
+import type { PartnerReply, PartnerRequest } from "./diffusionPartner";
 
 /** The solver's iterations per call (its own default limit, `SolveOptions::DEFAULT`). */
 const ITERATIONS_PER_CALL = 200;
@@ -21,6 +27,98 @@ const ITERATIONS_PER_CALL = 200;
 const FIRST_ITERATIONS = 1;
 /** Calls before a solve that has not converged is given up (its last picture stays). */
 const MAX_CALLS = 5;
+/** The channels a shared session solves here (bits, as the core's `solveChannels`); the partner solves the others. */
+export const OWN_CHANNELS = 0b0011;
+export const PARTNER_CHANNELS = 0b1100;
+
+/**
+ * A copy of the full-resolution session elsewhere (another worker), which solves the channels
+ * `PARTNER_CHANNELS` of the same scene: it is opened, updated and freed with this one, and each
+ * `step` runs as this session's iteration call does.
+ */
+export interface DiffusionPartner {
+  open(scene: SceneDoc, scale: number): void;
+  update(scene: SceneDoc): void;
+  /** `view.iterate(iterations)` there: whether it converged, and its channels of the solution. */
+  step(iterations: number): Promise<PartnerStep>;
+  /** This session's channels of the same step, for the partner to adopt. */
+  adopt(planes: Array<[number, Float32Array]>, converged: boolean): void;
+  free(): void;
+}
+
+export interface PartnerStep {
+  converged: boolean;
+  planes: Array<[number, Float32Array]>;
+}
+
+/** The partner failed: the solve cannot be finished with it (the solver then goes on alone). */
+export class PartnerFailed extends Error {}
+
+/**
+ * The partner at the other end of `port` (the worker `diffusionPartner.ts`); `lost` fails its
+ * pending and later steps (the page saw the partner's worker fail).
+ */
+export function portPartner(port: MessagePort): DiffusionPartner & { lost: (message: string) => void } {
+  const pending: Array<{ done: (step: PartnerStep) => void; fail: (e: Error) => void }> = [];
+  let failure: string | null = null;
+  const fail = (message: string) => {
+    failure ??= message;
+    for (const p of pending.splice(0)) p.fail(new PartnerFailed(`The diffusion solver's partner failed: ${message}`));
+  };
+  port.onmessage = (event: MessageEvent<PartnerReply>) => {
+    const reply = event.data;
+    if (reply.type === "failed") return fail(reply.message);
+    pending.shift()?.done(reply);
+  };
+  const post = (request: PartnerRequest, transfer: Transferable[] = []) => port.postMessage(request, transfer);
+  return {
+    open: (scene, scale) => post({ type: "open", scene, scale }),
+    update: (scene) => post({ type: "update", scene }),
+    step(iterations) {
+      if (failure !== null) return Promise.reject(new PartnerFailed(`The diffusion solver's partner failed: ${failure}`));
+      return new Promise((done, fail) => {
+        pending.push({ done, fail });
+        post({ type: "step", iterations });
+      });
+    },
+    adopt: (planes, converged) =>
+      post(
+        { type: "adopt", planes, converged },
+        planes.map(([, plane]) => plane.buffer as ArrayBuffer),
+      ),
+    free: () => post({ type: "free" }),
+    lost: fail,
+  };
+}
+
+/**
+ * A few small solves, for a worker before its first request: the browser compiles the solver's
+ * hot WebAssembly functions with its optimising tier only once they have run a while, and the
+ * first picture the user asks for should not wait for that.
+ */
+export async function warmUp(core: Core): Promise<void> {
+  const scene: SceneDoc = {
+    format: "xbsc",
+    version: 1,
+    canvas: { width: 160, height: 120, background: "#ffffff" },
+    strokes: [
+      {
+        id: "warm-up",
+        degree: 3,
+        points: [20, 60, 100, 140].map((x, i) => ({ x, y: 40 + 12 * i, r: [10, 14], color: ["#ff0000", "#0000ff"] })),
+      },
+    ],
+  };
+  const s = new DiffusionSolver(core);
+  try {
+    for (let i = 0; i < 4; i++) {
+      scene.strokes[0]!.points[1]!.y += 3;
+      await s.solve(structuredClone(scene), 1);
+    }
+  } finally {
+    s.free();
+  }
+}
 
 export interface DiffusionPicture {
   /** RGBA8, width × height × 4. */
@@ -37,35 +135,46 @@ export class DiffusionSolver {
   private readonly views = new Map<"full" | "preview", DiffusionView>();
   /** By role: the ids of the strokes of the scene the session has, in order (see `start`). */
   private readonly strokes = new Map<"full" | "preview", string>();
+  private readonly debts = new Debts();
 
-  constructor(private readonly core: Core) {}
+  /** `partner`: see `DiffusionPartner`; without one every session solves all channels. */
+  constructor(
+    private readonly core: Core,
+    private partner: DiffusionPartner | null = null,
+  ) {}
 
   /**
    * The solve of `scene` at `scale`, from the last solution at that scale: its `first` picture
    * after the first iteration, then (unless that one converged) the `rest`.
    */
   start(scene: SceneDoc, scale: number): DiffusionRun {
+    this.pay();
     const role = scale === 1 ? "full" : "preview";
     const { width, height } = scene.canvas;
     let view = this.views.get(role);
     if (view && (view.scale !== scale || view.width !== Math.round(width * scale) || view.height !== Math.round(height * scale))) {
       // Another size starts cold.
-      view.free();
+      this.drop(role);
       view = undefined;
-      this.views.delete(role);
     }
+    const partner = role === "full" ? this.partner : null;
     // An edit of the scene the session has: the same strokes, some of them changed. (Another
     // drawing is solved warm too, but its problem is built afresh: a first picture helps.)
     const ids = JSON.stringify(scene.strokes.map((s) => s.id));
     const warm = view !== undefined && this.strokes.get(role) === ids;
     if (view) {
       view.update(scene);
+      partner?.update(scene);
     } else {
       view = this.core.diffusion(scene, scale);
       this.views.set(role, view);
+      if (partner) {
+        view.share(OWN_CHANNELS);
+        partner.open(scene, scale);
+      }
     }
     this.strokes.set(role, ids);
-    return new DiffusionRun(view, scale, warm);
+    return new DiffusionRun(view, scale, warm, partner, this.debts);
   }
 
   /**
@@ -75,20 +184,60 @@ export class DiffusionSolver {
    * re-solves only what changed, from the last solution, and a picture after its first
    * iteration would cost it a restart (the solver's hierarchy built again) and a picture more.
    */
-  solve(scene: SceneDoc, scale: number, progress: (picture: DiffusionPicture) => void = () => {}): DiffusionPicture {
+  async solve(scene: SceneDoc, scale: number, progress: (picture: DiffusionPicture) => void = () => {}): Promise<DiffusionPicture> {
     const run = this.start(scene, scale);
     if (run.warm) return run.rest();
-    const first = run.first();
+    const first = await run.first();
     if (first.converged) return first;
     progress(first);
     return run.rest();
   }
 
-  /** Drop both sessions (their memory is the canvas size times a few floats each). */
-  free(): void {
-    for (const view of this.views.values()) view.free();
-    this.views.clear();
+  /**
+   * Drop both sessions (their memory is the canvas size times a few floats each), and the
+   * partner's; `alone`: solve without the partner from now on (it failed).
+   */
+  free(alone = false): void {
+    this.debts.forgive();
+    for (const role of [...this.views.keys()]) this.drop(role);
     this.strokes.clear();
+    if (alone) this.partner = null;
+  }
+
+  /**
+   * Send the partner this side's channels of the last shared step (what it needs before its
+   * next step): the worker calls it once a picture is posted, so that the copy does not hold
+   * the picture up; the next start or step calls it otherwise.
+   */
+  pay(): void {
+    this.debts.pay();
+  }
+
+  private drop(role: "full" | "preview"): void {
+    this.views.get(role)?.free();
+    this.views.delete(role);
+    this.strokes.delete(role);
+    if (role === "full") this.partner?.free();
+  }
+}
+
+/** What a shared step still owes the partner (see `DiffusionSolver.pay`). */
+class Debts {
+  private owed: (() => void) | null = null;
+
+  owe(payment: () => void): void {
+    this.pay();
+    this.owed = payment;
+  }
+
+  pay(): void {
+    const payment = this.owed;
+    this.owed = null;
+    payment?.();
+  }
+
+  forgive(): void {
+    this.owed = null;
   }
 }
 
@@ -99,28 +248,50 @@ export class DiffusionRun {
     private readonly scale: number,
     /** Whether this is an edit of the scene the session had (see `DiffusionSolver.solve`). */
     readonly warm: boolean,
+    private readonly partner: DiffusionPartner | null = null,
+    private readonly debts: Debts = new Debts(),
   ) {}
 
-  first(): DiffusionPicture {
-    return this.picture(this.view.iterate(FIRST_ITERATIONS));
+  async first(): Promise<DiffusionPicture> {
+    return this.picture(await this.iterate(FIRST_ITERATIONS));
   }
 
-  rest(): DiffusionPicture {
-    return this.picture(this.settle());
+  async rest(): Promise<DiffusionPicture> {
+    return this.picture(await this.settle());
   }
 
   /**
    * `first` and `rest` without their pictures, for a solve made ahead of its showing (the
    * worker's `prepare`): the problem built and one iteration; whether it converged.
    */
-  advance(): boolean {
-    return this.view.iterate(FIRST_ITERATIONS);
+  advance(): Promise<boolean> {
+    return this.iterate(FIRST_ITERATIONS);
   }
 
-  settle(): boolean {
+  async settle(): Promise<boolean> {
     let converged = false;
-    for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = this.view.iterate(ITERATIONS_PER_CALL);
+    for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = await this.iterate(ITERATIONS_PER_CALL);
     return converged;
+  }
+
+  /** One iteration call, here and at the partner at the same time, and the channels exchanged. */
+  private async iterate(iterations: number): Promise<boolean> {
+    const { view, partner } = this;
+    if (!partner) return view.iterate(iterations);
+    this.debts.pay();
+    const theirs = partner.step(iterations);
+    const mine = view.iterate(iterations);
+    const { converged, planes } = await theirs;
+    const count = view.channelCount();
+    if (count === 0) return mine && converged;
+    for (const [channel, plane] of planes) view.adopt(channel, plane, converged);
+    // This side's channels go to the partner once the picture is on its way (`DiffusionSolver.pay`).
+    this.debts.owe(() => {
+      const own: Array<[number, Float32Array]> = [];
+      for (let channel = 0; channel < count; channel++) if (OWN_CHANNELS & (1 << channel)) own.push([channel, view.channel(channel)]);
+      partner.adopt(own, mine);
+    });
+    return mine && converged;
   }
 
   /** Compose the picture now (the core keeps it for the next `first` or `rest` of this scene). */

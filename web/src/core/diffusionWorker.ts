@@ -13,12 +13,20 @@
  * solves the scene at the preview scale and at full resolution, without pictures, whenever no
  * request waits (between its parts, a request comes first and the rest of the preparation is
  * left), so that a switch to the view finds both solved: its pictures need only be composed.
+ *
+ * The page may hand it a port to a partner worker (`diffusionPartner.ts`, see
+ * `DiffusionPartner`): the full-resolution solves are then shared with it, a channel or two on
+ * each core, and its part comes back over the port; the picture is the same to the bit.
  */
 import { loadCore } from "./wasm";
-import { DiffusionSolver, type DiffusionPicture } from "./diffusionSolver";
+import { DiffusionSolver, PartnerFailed, portPartner, warmUp, type DiffusionPicture } from "./diffusionSolver";
 import type { SceneDoc } from "../doc/scene";
 
 export type DiffusionRequest =
+  /** The port to the partner worker that shares the full-resolution solves (see `DiffusionPartner`). */
+  | { type: "partner"; port: MessagePort }
+  /** The partner worker failed (its error event): solve alone. */
+  | { type: "partner-lost"; message: string }
   /** `preview`: a scale below `scale` whose first picture is sent first. */
   | { type: "solve"; id: number; scene: SceneDoc; scale: number; preview?: number }
   /** Solve `scene` at `preview` and at full resolution ahead of a switch to the view. */
@@ -34,39 +42,15 @@ export type DiffusionReply =
 type Solve = Extract<DiffusionRequest, { type: "solve" }>;
 type Prepare = Extract<DiffusionRequest, { type: "prepare" }>;
 
-const solver = loadCore().then((core) => {
-  const s = new DiffusionSolver(core);
-  warmUp(s);
-  return s;
+/** The port to the partner (`diffusionPartner.ts`), when the page made one: before any request. */
+let partnerPort: MessagePort | null = null;
+const loaded = loadCore().then(async (core) => {
+  await warmUp(core);
+  return core;
 });
-
-/**
- * A few small solves before the first request: the browser compiles the solver's hot
- * WebAssembly functions with its optimising tier only once they have run a while, and the first
- * picture the user asks for should not wait for that.
- */
-function warmUp(s: DiffusionSolver): void {
-  const scene: SceneDoc = {
-    format: "xbsc",
-    version: 1,
-    canvas: { width: 160, height: 120, background: "#ffffff" },
-    strokes: [
-      {
-        id: "warm-up",
-        degree: 3,
-        points: [20, 60, 100, 140].map((x, i) => ({ x, y: 40 + 12 * i, r: [10, 14], color: ["#ff0000", "#0000ff"] })),
-      },
-    ],
-  };
-  try {
-    for (let i = 0; i < 4; i++) {
-      scene.strokes[0]!.points[1]!.y += 3;
-      s.solve(structuredClone(scene), 1);
-    }
-  } finally {
-    s.free();
-  }
-}
+let solver: Promise<DiffusionSolver> | null = null;
+/** Fails the partner's pending and later steps (see `portPartner`). */
+let lost: ((message: string) => void) | null = null;
 /** The newest request not yet started. */
 let waiting: Solve | null = null;
 /** The newest preparation not yet started (done when no request waits). */
@@ -75,7 +59,11 @@ let pumping = false;
 
 self.onmessage = (event: MessageEvent<DiffusionRequest>) => {
   const request = event.data;
-  if (request.type === "prepare") ahead = request;
+  if (request.type === "partner") partnerPort = request.port;
+  else if (request.type === "partner-lost") {
+    partnerPort = null;
+    lost?.(request.message);
+  } else if (request.type === "prepare") ahead = request;
   else waiting = request;
   void pump();
 };
@@ -98,6 +86,11 @@ async function pump(): Promise<void> {
   try {
     let s: DiffusionSolver;
     try {
+      if (!solver) {
+        const partner = partnerPort ? portPartner(partnerPort) : null;
+        lost = partner?.lost ?? null;
+        solver = loaded.then((core) => new DiffusionSolver(core, partner));
+      }
       s = await solver;
     } catch (e) {
       if (waiting) reply({ type: "error", id: waiting.id, message: `The WebAssembly core failed to load in the solver's worker: ${String(e)}` });
@@ -124,8 +117,10 @@ async function pump(): Promise<void> {
 async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
   const started = performance.now();
   // With the time the worker spent on the request so far (for the e2e measurement).
-  const send = (picture: DiffusionPicture, final: boolean) =>
+  const send = (picture: DiffusionPicture, final: boolean) => {
     reply({ type: "picture", id: request.id, final, solveMs: performance.now() - started, ...picture }, [picture.pixels.buffer as ArrayBuffer]);
+    s.pay();
+  };
   /** After a picture: whether to leave the request (a newer one waits). */
   const superseded = async (): Promise<boolean> => {
     await yieldToMessages();
@@ -135,7 +130,7 @@ async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
   };
   try {
     if (request.preview !== undefined && request.preview < request.scale) {
-      send(s.start(request.scene, request.preview).first(), false);
+      send(await s.start(request.scene, request.preview).first(), false);
       if (await superseded()) return;
     }
     const run = s.start(request.scene, request.scale);
@@ -144,18 +139,19 @@ async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
       // as a first one would (see `DiffusionSolver.solve`). A preview is asked for while the
       // user drags, and the full resolution follows once the pointer rests: its first picture
       // is all it needs, and the worker is free for the next.
-      send(request.scale < 1 ? run.first() : run.rest(), true);
+      send(await (request.scale < 1 ? run.first() : run.rest()), true);
       return;
     }
-    const first = run.first();
+    const first = await run.first();
     const done = first.converged || request.scale < 1;
     send(first, done);
     if (done) return;
     if (await superseded()) return;
-    send(run.rest(), true);
+    send(await run.rest(), true);
   } catch (e) {
-    // A failed solve may leave a session half-updated: the next request starts afresh.
-    s.free();
+    // A failed solve may leave a session half-updated: the next request starts afresh (alone
+    // when the partner failed).
+    s.free(e instanceof PartnerFailed);
     reply({ type: "error", id: request.id, message: e instanceof Error ? e.message : String(e) });
   }
 }
@@ -174,15 +170,16 @@ async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
   try {
     for (const scale of new Set([request.preview, 1])) {
       const run = s.start(request.scene, scale);
-      if (!run.advance()) {
+      if (!(await run.advance())) {
         if (await left()) return;
-        run.settle();
+        await run.settle();
       }
       run.compose();
+      s.pay();
       if (await left()) return;
     }
-  } catch {
-    s.free();
+  } catch (e) {
+    s.free(e instanceof PartnerFailed);
   }
 }
 

@@ -107,6 +107,18 @@ export interface DiffusionView {
   iterate(maxIterations: number): boolean;
   /** RGBA pixels of the last iteration's solution, width × height × 4 (composed on the first call after it). */
   pixels(): Uint8ClampedArray;
+  /**
+   * Solve only the channels `channels` (bit c for channel c) from the next iteration on:
+   * another view of the same scene solves the rest, and each adopts the other's (`channel`,
+   * `adopt`), which leaves both as one view solving every channel would be, to the bit.
+   */
+  share(channels: number): void;
+  /** The channel count of the last iteration's solution (3, or 4 with translucent colours; 0: none). */
+  channelCount(): number;
+  /** Channel `channel` of the last iteration's solution, a value a pixel of the solved domain. */
+  channel(channel: number): Float32Array;
+  /** Put another view's `channel` of the same iteration into the solution, with whether that one converged. */
+  adopt(channel: number, plane: Float32Array, converged: boolean): void;
   readonly width: number;
   readonly height: number;
   readonly scale: number;

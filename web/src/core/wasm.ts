@@ -272,6 +272,14 @@ export const wasmCore: Core = {
       pixels(): Uint8ClampedArray {
         return call(() => session.pixels());
       },
+      share(channels: number) {
+        session.solveChannels(channels);
+      },
+      channelCount: () => session.channelCount(),
+      channel: (channel: number) => call(() => session.channel(channel)),
+      adopt(channel: number, plane: Float32Array, converged: boolean) {
+        call(() => session.adopt(channel, plane, converged));
+      },
       free() {
         session.free();
       },

@@ -21,6 +21,15 @@ export class DiffusionClient<T> {
     this.worker = new Worker(new URL("../core/diffusionWorker.ts", import.meta.url), { type: "module" });
     this.worker.onmessage = (event: MessageEvent<DiffusionReply>) => this.received(event.data);
     this.worker.onerror = (event) => this.onError(`The diffusion solver's worker failed: ${event.message}`);
+    // With a second core, a partner worker solves a share of the full-resolution channels at
+    // the same time (see `DiffusionPartner`), through a port of its own with the worker.
+    if ((navigator.hardwareConcurrency ?? 1) >= 2) {
+      const partner = new Worker(new URL("../core/diffusionPartner.ts", import.meta.url), { type: "module" });
+      const channel = new MessageChannel();
+      partner.postMessage({ type: "port", port: channel.port2 }, [channel.port2]);
+      this.post({ type: "partner", port: channel.port1 }, [channel.port1]);
+      partner.onerror = (event) => this.post({ type: "partner-lost", message: event.message });
+    }
   }
 
   /**
@@ -56,7 +65,7 @@ export class DiffusionClient<T> {
     if (reply.type !== "picture" || reply.final) this.asked.delete(reply.id);
   }
 
-  private post(message: DiffusionRequest): void {
-    this.worker.postMessage(message);
+  private post(message: DiffusionRequest, transfer: Transferable[] = []): void {
+    this.worker.postMessage(message, transfer);
   }
 }
