@@ -188,6 +188,9 @@ export class Stage {
           this.invalidate();
         }, SETTLE_MS + 10);
       }
+      // The end of a drag in the diffused view asks for the full resolution now, not a frame
+      // later (the view's own switch waits for its frame, which shows a preview first).
+      if (editor.view === "diffused" && this.lastView === "diffused" && !editor.inGesture) this.requestDiffusion();
       this.invalidate();
     });
     new ResizeObserver(() => this.resize()).observe(canvas);
