@@ -27,7 +27,9 @@
 //! (geometry and constraints), [`DiffusionProblem::solve`] or [`DiffusionSession::solve`] (the
 //! solver, once or from the previous solution), [`DiffusionProblem::compose`] (the picture).
 
-use crate::compose::{coverage_mask, over, premultiply, straight_rgba8, Composition, Coverage};
+use crate::compose::{
+    coverage_mask, over, premultiply, straight_rgba8, unit_to_u8, Composition, Coverage,
+};
 use crate::image::{try_filled, try_with_capacity};
 use crate::layers::{drawn_strokes, geometry_options, region_polygons};
 use crate::{Image, RenderError, RenderOptions, Viewport};
@@ -563,22 +565,33 @@ impl DiffusionProblem {
         // One pass to the RGBA8 pixels: each is the background with the solution laid over
         // it, as a `Composition` would blend and convert it, without its buffer of floats.
         let background = premultiply(self.background);
-        let mut pixels = try_with_capacity(pixel_count * 4, "the image pixels")?;
-        for index in 0..pixel_count {
+        let background_bytes = straight_rgba8(background);
+        let mut pixels = try_filled(pixel_count * 4, 0u8, "the image pixels")?;
+        for (index, out) in pixels.chunks_exact_mut(4).enumerate() {
             let cover = match self.extent {
                 DiffusionExtent::Canvas => 1.0,
                 DiffusionExtent::Strokes => self.coverage[index],
             };
-            let pixel = if cover > 0.0 {
+            let crossed = self
+                .edges
+                .as_ref()
+                .is_some_and(|edges| edges.edge[index] != NO_STROKE);
+            let bytes = if cover == 1.0 && channels == 3 && !crossed {
+                // Opaque and wholly covered, as most pixels are: the blend below gives each
+                // channel's value itself (times 1, plus the background times 0) and alpha 1,
+                // so the bytes are the values', to the bit.
+                let v = &values[index * 3..index * 3 + 3];
+                [unit_to_u8(v[0]), unit_to_u8(v[1]), unit_to_u8(v[2]), 255]
+            } else if cover > 0.0 {
                 let rgba = match &self.edges {
                     Some(edges) => edges.blend(values, channels, index),
                     None => pixel_rgba(values, channels, index),
                 };
-                over(background, rgba.map(|v| v.clamp(0.0, 1.0)), cover)
+                straight_rgba8(over(background, rgba.map(|v| v.clamp(0.0, 1.0)), cover))
             } else {
-                background
+                background_bytes
             };
-            pixels.extend_from_slice(&straight_rgba8(pixel));
+            out.copy_from_slice(&bytes);
         }
         Image::from_rgba(self.viewport.width, self.viewport.height, pixels)
     }
@@ -922,4 +935,80 @@ pub fn render_once_within(
     let problem = DiffusionProblem::new_within(scene, options, admit)?;
     let solution = problem.solve(options)?;
     problem.finish(solution)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The composition's blend for every pixel, with no shortcut: what
+    /// [`DiffusionProblem::compose`] must give to the bit.
+    fn composed_slowly(problem: &DiffusionProblem, solution: &Solution) -> Vec<u8> {
+        let (domain, viewport) = (problem.domain, problem.viewport);
+        let (width, channels) = (viewport.width as usize, solution.channels);
+        // The picture's part of the domain.
+        let picture: Vec<f32> = (0..viewport.height as usize)
+            .flat_map(|y| {
+                let start = ((y + domain.top as usize) * domain.width as usize
+                    + domain.left as usize)
+                    * channels;
+                solution.values[start..start + width * channels].to_vec()
+            })
+            .collect();
+        let background = premultiply(problem.background);
+        let mut pixels = Vec::new();
+        for index in 0..problem.coverage.len() {
+            let cover = match problem.extent {
+                DiffusionExtent::Canvas => 1.0,
+                DiffusionExtent::Strokes => problem.coverage[index],
+            };
+            let pixel = if cover > 0.0 {
+                let rgba = match &problem.edges {
+                    Some(edges) => edges.blend(&picture, channels, index),
+                    None => pixel_rgba(&picture, channels, index),
+                };
+                over(background, rgba.map(|v| v.clamp(0.0, 1.0)), cover)
+            } else {
+                background
+            };
+            pixels.extend_from_slice(&straight_rgba8(pixel));
+        }
+        pixels
+    }
+
+    #[test]
+    fn the_composition_is_the_blend_of_every_pixel_to_the_bit() {
+        // The apple (strokes' extent: covered, partly covered and bare pixels), the eye (canvas
+        // diffusion: edges), the apple on a translucent background, and with a translucent
+        // colour (four channels), at a small scale.
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+        let read = |name: &str| {
+            let text = std::fs::read_to_string(root.join(format!("{name}.json"))).unwrap();
+            Scene::from_json_str(&text).unwrap()
+        };
+        let mut on_glass = read("apple");
+        on_glass.canvas.background.a = 90;
+        let mut translucent = read("apple");
+        translucent.strokes[1].points[0].color[0].a = 128;
+        for (name, scene) in [
+            ("apple", read("apple")),
+            ("eye", read("eye")),
+            ("apple on glass", on_glass),
+            ("translucent apple", translucent),
+        ] {
+            let options = RenderOptions::DEFAULT.with_scale(0.3);
+            let problem = DiffusionProblem::new(&scene, &options).unwrap();
+            let solution = problem.solve(&options).unwrap().unwrap();
+            let fast = problem.compose(Some(&solution)).unwrap();
+            let slow = composed_slowly(&problem, &solution);
+            let differing = fast
+                .pixels()
+                .iter()
+                .zip(&slow)
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(fast.pixels().len(), slow.len(), "{name}");
+            assert_eq!(differing, 0, "{name}: {differing} bytes differ");
+        }
+    }
 }
