@@ -8,7 +8,7 @@ import { beforeAll, describe, expect, it } from "vitest";
 import { loadCore } from "../src/core/wasm";
 import type { Core } from "../src/core/types";
 import type { SceneDoc } from "../src/doc/scene";
-import { DiffusionSolver, PARTNER_CHANNELS, PartnerFailed, type DiffusionPartner, type DiffusionPicture } from "../src/core/diffusionSolver";
+import { DiffusionSolver, PARTNER_CHANNELS, PartnerFailed, SHARED_MAX_PIXELS, type DiffusionPartner, type DiffusionPicture } from "../src/core/diffusionSolver";
 import type { DiffusionView } from "../src/core/types";
 
 const wasmFile = fileURLToPath(new URL("../pkg/xbsc_wasm_bg.wasm", import.meta.url));
@@ -228,11 +228,11 @@ describe("the full-resolution channels shared with a partner worker", () => {
           const b = await alone.solve(step, scale, (p) => firsts[1]!.push(p.pixels));
           expect(a.converged).toBe(true);
           expect([a.width, a.height]).toEqual([b.width, b.height]);
-          expect(a.pixels).toEqual(b.pixels);
+          expect(largestDifference(a.pixels, b.pixels)).toBe(0);
         }
         // The cold solves' first pictures: at full resolution, and the first preview.
         expect(firsts[0]!.length).toBe(2);
-        expect(firsts[0]).toEqual(firsts[1]);
+        for (const [i, first] of firsts[0]!.entries()) expect(largestDifference(first, firsts[1]![i]!)).toBe(0);
         // The partner did solve its channels, at full resolution only.
         expect(partner.steps).toBeGreaterThanOrEqual(4);
         expect([...partner.sent].sort()).toEqual(channels);
@@ -242,6 +242,24 @@ describe("the full-resolution channels shared with a partner worker", () => {
       }
     });
   }
+
+  it(`a canvas of more than ${SHARED_MAX_PIXELS} pixels is solved alone, without the partner's copy`, async () => {
+    const partner = localPartner();
+    const shared = new DiffusionSolver(core, partner);
+    try {
+      const scene = example("eye");
+      scene.canvas.width = 1500;
+      scene.canvas.height = Math.ceil(SHARED_MAX_PIXELS / 1500) + 1;
+      const p = await shared.solve(scene, 1);
+      expect(p.converged).toBe(true);
+      expect(partner.steps).toBe(0);
+      // Back to the eye's size: shared again.
+      await shared.solve(example("eye"), 1);
+      expect(partner.steps).toBeGreaterThan(0);
+    } finally {
+      shared.free();
+    }
+  });
 
   it("a failed partner fails the solve with its message; freed alone, the solver goes on by itself", async () => {
     const shared = new DiffusionSolver(core, localPartner(true));

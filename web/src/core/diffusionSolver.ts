@@ -30,6 +30,13 @@ const MAX_CALLS = 5;
 /** The channels a shared session solves here (bits, as the core's `solveChannels`); the partner solves the others. */
 export const OWN_CHANNELS = 0b0011;
 export const PARTNER_CHANNELS = 0b1100;
+/**
+ * The largest full-resolution session shared with the partner, in pixels (2²¹, about 1448² or a
+ * little more than 1920 × 1080): its copy there costs as much memory again as the session (the
+ * core's wasm memory grows by about 130 bytes a pixel for one), 270 MB at this size; beyond
+ * it the worker solves alone.
+ */
+export const SHARED_MAX_PIXELS = 1 << 21;
 
 /**
  * A copy of the full-resolution session elsewhere (another worker), which solves the channels
@@ -136,6 +143,8 @@ export class DiffusionSolver {
   /** By role: the ids of the strokes of the scene the session has, in order (see `start`). */
   private readonly strokes = new Map<"full" | "preview", string>();
   private readonly debts = new Debts();
+  /** Whether the full-resolution session has a copy at the partner. */
+  private shared = false;
 
   /** `partner`: see `DiffusionPartner`; without one every session solves all channels. */
   constructor(
@@ -157,17 +166,22 @@ export class DiffusionSolver {
       this.drop(role);
       view = undefined;
     }
-    const partner = role === "full" ? this.partner : null;
     // An edit of the scene the session has: the same strokes, some of them changed. (Another
     // drawing is solved warm too, but its problem is built afresh: a first picture helps.)
     const ids = JSON.stringify(scene.strokes.map((s) => s.id));
     const warm = view !== undefined && this.strokes.get(role) === ids;
+    let partner: DiffusionPartner | null = null;
     if (view) {
+      if (role === "full" && this.shared) partner = this.partner;
       view.update(scene);
       partner?.update(scene);
     } else {
       view = this.core.diffusion(scene, scale);
       this.views.set(role, view);
+      if (role === "full") {
+        if (view.width * view.height <= SHARED_MAX_PIXELS) partner = this.partner;
+        this.shared = partner !== null;
+      }
       if (partner) {
         view.share(OWN_CHANNELS);
         partner.open(scene, scale);
@@ -217,7 +231,10 @@ export class DiffusionSolver {
     this.views.get(role)?.free();
     this.views.delete(role);
     this.strokes.delete(role);
-    if (role === "full") this.partner?.free();
+    if (role === "full" && this.shared) {
+      this.partner?.free();
+      this.shared = false;
+    }
   }
 }
 
