@@ -166,6 +166,7 @@ function localPartner(fail = false): DiffusionPartner & { steps: number; sent: S
       view.share(PARTNER_CHANNELS);
     },
     update: (scene: SceneDoc) => view!.update(structuredClone(scene)),
+    build: () => view!.build(),
     async step(iterations: number) {
       if (fail) throw new PartnerFailed("the partner failed (a test)");
       partner.steps++;
@@ -202,7 +203,7 @@ describe("the full-resolution channels shared with a partner worker", () => {
     ["apple", () => example("apple"), [2]],
     ["translucent apple", () => translucent(example("apple")), [2, 3]],
   ] as const) {
-    it(`${name}: a drag, a drag again and an undo give the pictures of one solver alone, to the bit`, async () => {
+    it(`${name}: a drag, a drag again and an undo give the pictures of one solver alone, to the bit (the full resolution built ahead after the previews)`, async () => {
       const partner = localPartner();
       const shared = new DiffusionSolver(core, partner);
       const alone = new DiffusionSolver(core);
@@ -226,6 +227,9 @@ describe("the full-resolution channels shared with a partner worker", () => {
         for (const [step, scale] of sequence) {
           const a = await shared.solve(step, scale, (p) => firsts[0]!.push(p.pixels));
           const b = await alone.solve(step, scale, (p) => firsts[1]!.push(p.pixels));
+          // After a preview the worker builds the full resolution's problem ahead (here and at
+          // the partner); the one alone does not: the same pictures all the same.
+          if (scale < 1) shared.start(step, 1).build();
           expect(a.converged).toBe(true);
           expect([a.width, a.height]).toEqual([b.width, b.height]);
           expect(largestDifference(a.pixels, b.pixels)).toBe(0);

@@ -180,6 +180,22 @@ impl DiffusionSession {
         Ok(())
     }
 
+    /// Build the current scene's problem (the strokes' rasters and constraints) now, which the
+    /// next [`DiffusionSession::step`] would do first: the editor builds the full resolution's
+    /// while a drag's previews leave its worker idle, so that the solve after the release
+    /// starts at once. Nothing when it is built already.
+    pub fn build(&mut self) -> Result<(), JsError> {
+        if self.problem.is_none() {
+            // Only the strokes changed since the last problem are rasterised again.
+            self.problem = Some(
+                self.session
+                    .problem(&self.scene, &self.options)
+                    .map_err(render_error)?,
+            );
+        }
+        Ok(())
+    }
+
     /// Run at most `max_iterations` iterations of the solver (at least one; each a
     /// conjugate-gradient step preconditioned by one multigrid W-cycle); true once the solver
     /// has reached its tolerance for the current scene. The picture is composed by the next
@@ -189,14 +205,7 @@ impl DiffusionSession {
             return Ok(true);
         }
         let options = self.options;
-        if self.problem.is_none() {
-            // Only the strokes changed since the last problem are rasterised again.
-            self.problem = Some(
-                self.session
-                    .problem(&self.scene, &options)
-                    .map_err(render_error)?,
-            );
-        }
+        self.build()?;
         let Some(problem) = self.problem.as_ref() else {
             return Err(JsError::new("the diffusion problem could not be built"));
         };

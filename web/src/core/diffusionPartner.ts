@@ -14,6 +14,7 @@ import type { SceneDoc } from "../doc/scene";
 export type PartnerRequest =
   | { type: "open"; scene: SceneDoc; scale: number }
   | { type: "update"; scene: SceneDoc }
+  | { type: "build" }
   | { type: "step"; iterations: number }
   | { type: "adopt"; planes: Array<[number, Float32Array]>; converged: boolean }
   | { type: "free" };
@@ -56,6 +57,9 @@ async function handle(port: MessagePort, request: PartnerRequest): Promise<void>
         break;
       case "update":
         view?.update(request.scene);
+        break;
+      case "build":
+        view?.build();
         break;
       case "adopt":
         for (const [channel, plane] of request.planes) view?.adopt(channel, plane, request.converged);

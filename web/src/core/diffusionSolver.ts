@@ -46,6 +46,8 @@ export const SHARED_MAX_PIXELS = 1 << 21;
 export interface DiffusionPartner {
   open(scene: SceneDoc, scale: number): void;
   update(scene: SceneDoc): void;
+  /** `view.build()` there. */
+  build(): void;
   /** `view.iterate(iterations)` there: whether it converged, and its channels of the solution. */
   step(iterations: number): Promise<PartnerStep>;
   /** This session's channels of the same step, for the partner to adopt. */
@@ -81,6 +83,7 @@ export function portPartner(port: MessagePort): DiffusionPartner & { lost: (mess
   return {
     open: (scene, scale) => post({ type: "open", scene, scale }),
     update: (scene) => post({ type: "update", scene }),
+    build: () => post({ type: "build" }),
     step(iterations) {
       if (failure !== null) return Promise.reject(new PartnerFailed(`The diffusion solver's partner failed: ${failure}`));
       return new Promise((done, fail) => {
@@ -289,6 +292,16 @@ export class DiffusionRun {
     let converged = false;
     for (let calls = 0; calls < MAX_CALLS && !converged; calls++) converged = await this.iterate(ITERATIONS_PER_CALL);
     return converged;
+  }
+
+  /**
+   * Build the problem now, here and at the partner (see `DiffusionView.build`), so that the
+   * solve starts at once when it is asked for.
+   */
+  build(): void {
+    this.debts.pay();
+    this.view.build();
+    this.partner?.build();
   }
 
   /** One iteration call, here and at the partner at the same time, and the channels exchanged. */

@@ -140,11 +140,13 @@ async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
       // user drags, and the full resolution follows once the pointer rests: its first picture
       // is all it needs, and the worker is free for the next.
       send(await (request.scale < 1 ? run.first() : run.rest()), true);
+      if (request.scale < 1) await buildAhead(s, request.scene);
       return;
     }
     const first = await run.first();
     const done = first.converged || request.scale < 1;
     send(first, done);
+    if (request.scale < 1) await buildAhead(s, request.scene);
     if (done) return;
     if (await superseded()) return;
     send(await run.rest(), true);
@@ -154,6 +156,17 @@ async function solve(s: DiffusionSolver, request: Solve): Promise<void> {
     s.free(e instanceof PartnerFailed);
     reply({ type: "error", id: request.id, message: e instanceof Error ? e.message : String(e) });
   }
+}
+
+/**
+ * After a preview (a drag's), the full resolution's problem of its scene built while no request
+ * waits: the drag's last scene is the one its release asks for, whose solve then starts at once
+ * (the worker and its partner build it, a few ms each, between the previews).
+ */
+async function buildAhead(s: DiffusionSolver, scene: SceneDoc): Promise<void> {
+  await yieldToMessages();
+  if (waiting || ahead) return;
+  s.start(scene, 1).build();
 }
 
 /**

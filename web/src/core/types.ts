@@ -105,6 +105,8 @@ export interface DiffusionView {
    * only the free regions the change touches, when the last solve converged.
    */
   iterate(maxIterations: number): boolean;
+  /** Build the problem the next `iterate` solves (the strokes' rasters and constraints) now. */
+  build(): void;
   /** RGBA pixels of the last iteration's solution, width × height × 4 (composed on the first call after it). */
   pixels(): Uint8ClampedArray;
   /**

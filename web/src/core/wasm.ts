@@ -272,6 +272,9 @@ export const wasmCore: Core = {
       pixels(): Uint8ClampedArray {
         return call(() => session.pixels());
       },
+      build() {
+        call(() => session.build());
+      },
       share(channels: number) {
         session.solveChannels(channels);
       },
