@@ -176,6 +176,12 @@ impl Solver {
         rgba: &mut [u8],
     ) -> Result<SolveStats, DiffuseError> {
         let grid = constraints.grid();
+        if (0..grid.channels().min(3)).any(|channel| !options.solves(channel)) {
+            return Err(DiffuseError::Options(format!(
+                "channels {:#06b} leaves out a colour channel, which the picture needs",
+                options.channels
+            )));
+        }
         if rgba.len() as u64 != grid.pixel_count() as u64 * 4 {
             return Err(DiffuseError::ImageSize {
                 width: grid.width(),
@@ -217,7 +223,7 @@ impl Solver {
     pub fn prepare(&mut self, stop: Option<&AtomicBool>) -> Result<(), DiffuseError> {
         let (width, height) = (self.grid.width() as usize, self.grid.height() as usize);
         self.hierarchy.resize(width, height)?;
-        self.channel_spaces();
+        self.channel_spaces(self.grid.channels());
         for space in &mut self.spaces {
             space.fit(&self.hierarchy, false)?;
         }
@@ -237,11 +243,11 @@ impl Solver {
         Ok(())
     }
 
-    /// As many channel spaces as a solve works on channels at the same time; returns that
-    /// count.
-    fn channel_spaces(&mut self) -> usize {
+    /// As many channel spaces as a solve of `channels` channels works on at the same time;
+    /// returns that count.
+    fn channel_spaces(&mut self, channels: usize) -> usize {
         let grid = self.grid;
-        let at_once = channels_side_by_side(grid.pixel_count() as u64, grid.channels(), threads());
+        let at_once = channels_side_by_side(grid.pixel_count() as u64, channels, threads());
         while self.spaces.len() < at_once {
             self.spaces.push(ChannelSpace::default());
         }
@@ -343,12 +349,12 @@ impl Solver {
         // The hierarchy holds what the channels need of the flags.
         drop(fixed);
         let target = f64::from(options.tolerance) * b_norm;
-        // As many channels at a time as there are threads, each with its own vectors, on a
-        // grid small enough.
-        let at_once = self.channel_spaces();
-        let mut outcomes = [ChannelOutcome::default(); 4];
-        for first in (0..channels).step_by(at_once) {
-            let round = first..channels.min(first + at_once);
+        // The channels asked for, as many at a time as there are threads, each with its own
+        // vectors, on a grid small enough.
+        let selected: Vec<usize> = (0..channels).filter(|&c| options.solves(c)).collect();
+        let at_once = self.channel_spaces(selected.len());
+        let mut outcomes = Vec::with_capacity(selected.len());
+        for round in selected.chunks(at_once) {
             let spaces = &mut self.spaces[..round.len()];
             let problem = ChannelProblem {
                 hierarchy: &self.hierarchy,
@@ -360,11 +366,11 @@ impl Solver {
                 free_pixels,
                 bands: round.len() < threads(),
             };
-            let solved = for_each_space(spaces, first, |space, channel| {
+            let solved = for_each_space(spaces, round, |space, channel| {
                 space.solve(&problem, channel)
             });
-            for (outcome, result) in outcomes[round.clone()].iter_mut().zip(solved) {
-                *outcome = result?;
+            for result in solved {
+                outcomes.push(result?);
             }
             let spaces = &self.spaces[..round.len()];
             match &mut output {
@@ -372,7 +378,6 @@ impl Solver {
                 Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, rgba),
             }
         }
-        let outcomes = &outcomes[..channels];
         let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
         let stats = SolveStats {
             iterations: outcomes.iter().map(|o| o.iterations).max().unwrap_or(0),
@@ -389,11 +394,11 @@ impl Solver {
     }
 }
 
-/// `solve(space, first + i)` for the `i`-th of `spaces`, each on a thread of its own where
+/// `solve(space, channels[i])` for the `i`-th of `spaces`, each on a thread of its own where
 /// there are threads; the results in order.
 fn for_each_space<F>(
     spaces: &mut [ChannelSpace],
-    first: usize,
+    channels: &[usize],
     solve: F,
 ) -> Vec<Result<ChannelOutcome, DiffuseError>>
 where
@@ -406,14 +411,14 @@ where
             return spaces
                 .par_iter_mut()
                 .enumerate()
-                .map(|(i, space)| solve(space, first + i))
+                .map(|(i, space)| solve(space, channels[i]))
                 .collect();
         }
     }
     spaces
         .iter_mut()
         .enumerate()
-        .map(|(i, space)| solve(space, first + i))
+        .map(|(i, space)| solve(space, channels[i]))
         .collect()
 }
 
@@ -422,14 +427,14 @@ where
 fn gather_channels(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
-    channels: std::ops::Range<usize>,
+    channels: &[usize],
     values: &mut [f32],
 ) {
     let layout = hierarchy.fine.layout;
     let stride = values.len() / (layout.width * layout.height);
     let keep = hierarchy.fine.diagonal_plane();
     for_each_row(values, layout.width * stride, |y, row| {
-        for (space, channel) in spaces.iter().zip(channels.clone()) {
+        for (space, &channel) in spaces.iter().zip(channels) {
             let put = |value: &mut f32, _, slot, unknown| {
                 if unknown {
                     *value = slot;
@@ -449,12 +454,12 @@ fn gather_channels(
 fn gather_rgba8(
     hierarchy: &Hierarchy,
     spaces: &[ChannelSpace],
-    channels: std::ops::Range<usize>,
+    channels: &[usize],
     rgba: &mut [u8],
 ) {
     let layout = hierarchy.fine.layout;
     for_each_row(rgba, layout.width * 4, |y, row| {
-        for (space, channel) in spaces.iter().zip(channels.clone()) {
+        for (space, &channel) in spaces.iter().zip(channels) {
             if channel >= 3 {
                 continue;
             }
