@@ -56,3 +56,37 @@ pub(crate) fn on_pool<R: Send>(work: impl FnOnce() -> R + Send) -> R {
     }
     work()
 }
+
+/// `work()` with a second thread of the pool kept awake meanwhile, where there is one: it spins,
+/// running any job it can take (`rayon::yield_now`), until `work` is done. For work that joins
+/// two halves often with little between (a channel's passes in bands): a thread that has gone
+/// to sleep wakes in tens of microseconds, many times a solve. `work` must join only leaf jobs
+/// (jobs that join no further), on the calling thread: a thread waiting inside a job of its
+/// own could take the spinner, which would then run until `work` is done, above the job it
+/// waits in. The spinner returns at once when the thread running `work` takes it (while a join
+/// of `work` waits), for the same reason.
+pub(crate) fn keeping_the_pool_awake<R: Send>(work: impl FnOnce() -> R + Send) -> R {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        if let (true, Some(worker)) = (threads() > 1, rayon::current_thread_index()) {
+            let done = AtomicBool::new(false);
+            return rayon::scope(|scope| {
+                scope.spawn(|_| {
+                    if rayon::current_thread_index() == Some(worker) {
+                        return;
+                    }
+                    while !done.load(Ordering::Acquire) {
+                        if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                            std::hint::spin_loop();
+                        }
+                    }
+                });
+                let result = work();
+                done.store(true, Ordering::Release);
+                result
+            });
+        }
+    }
+    work()
+}

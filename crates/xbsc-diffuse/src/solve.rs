@@ -17,7 +17,7 @@ use crate::constraints::{unit_to_u8, Constraints};
 use crate::grid::{touch_pages, try_copy, try_filled, try_refill, Grid};
 use crate::layout::channel_dots;
 use crate::multigrid::{Hierarchy, Scratch, Workspace};
-use crate::parallel::{for_each_mut, join, on_pool, threads};
+use crate::parallel::{for_each_mut, join, keeping_the_pool_awake, on_pool, threads};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
 use crate::simd::wide;
 use crate::DiffuseError;
@@ -366,9 +366,18 @@ impl Solver {
                 free_pixels,
                 bands: round.len() < threads(),
             };
-            let solved = for_each_space(spaces, round, |space, channel| {
-                space.solve(&problem, channel)
-            });
+            let mut solve = || {
+                for_each_space(spaces, round, |space, channel| {
+                    space.solve(&problem, channel)
+                })
+            };
+            // One channel in bands joins its two bands a few hundred times, each after a short
+            // serial stretch, and nothing else (see `keeping_the_pool_awake`).
+            let solved = if problem.bands && round.len() == 1 {
+                keeping_the_pool_awake(solve)
+            } else {
+                solve()
+            };
             for result in solved {
                 outcomes.push(result?);
             }
