@@ -82,11 +82,22 @@ pub(crate) fn keeping_the_pool_awake<R: Send>(work: impl FnOnce() -> R + Send) -
                         }
                     }
                 });
-                let result = work();
-                done.store(true, Ordering::Release);
-                result
+                // Set however `work` ends, so that the spinner stops and a panic comes through.
+                let _done = SetOnDrop(&done);
+                work()
             });
         }
     }
     work()
+}
+
+/// Sets its flag when dropped.
+#[cfg(not(target_arch = "wasm32"))]
+struct SetOnDrop<'a>(&'a std::sync::atomic::AtomicBool);
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Drop for SetOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, std::sync::atomic::Ordering::Release);
+    }
 }
