@@ -319,87 +319,76 @@ impl Solver {
         values: &mut [f32],
         options: &SolveOptions,
         warm_start: Option<&[f32]>,
-        output: Output,
-    ) -> Result<SolveStats, DiffuseError> {
-        on_pool(|| self.solve_values_here(fixed, fixed_count, values, options, warm_start, output))
-    }
-
-    /// [`Solver::solve_values`] on the calling thread.
-    fn solve_values_here(
-        &mut self,
-        fixed: Cow<[bool]>,
-        fixed_count: usize,
-        values: &mut [f32],
-        options: &SolveOptions,
-        warm_start: Option<&[f32]>,
         mut output: Output,
     ) -> Result<SolveStats, DiffuseError> {
-        let grid = self.grid;
-        let channels = grid.channels();
-        // The right-hand side's norm on the way, on a second thread where there is one.
-        let (width, height) = (grid.width() as usize, grid.height() as usize);
-        let hierarchy = &mut self.hierarchy;
-        let (built, b_norms) = join(
-            || hierarchy.build(width, height, &fixed),
-            || rhs_norms(grid, &fixed, values),
-        );
-        built?;
-        let free_pixels = grid.pixel_count() - fixed_count;
-        let b_norm = b_norms.into_iter().fold(0.0f64, f64::max);
-        // The hierarchy holds what the channels need of the flags.
-        drop(fixed);
-        let target = f64::from(options.tolerance) * b_norm;
-        // The channels asked for, as many at a time as there are threads, each with its own
-        // vectors, on a grid small enough.
-        let selected: Vec<usize> = (0..channels).filter(|&c| options.solves(c)).collect();
-        let at_once = self.channel_spaces(selected.len());
-        let mut outcomes = Vec::with_capacity(selected.len());
-        for round in selected.chunks(at_once) {
-            let spaces = &mut self.spaces[..round.len()];
-            let problem = ChannelProblem {
-                hierarchy: &self.hierarchy,
-                values,
-                channels,
-                options,
-                warm_start,
-                target,
+        on_pool(move || {
+            let grid = self.grid;
+            let channels = grid.channels();
+            // The right-hand side's norm on the way, on a second thread where there is one.
+            let (width, height) = (grid.width() as usize, grid.height() as usize);
+            let hierarchy = &mut self.hierarchy;
+            let (built, b_norms) = join(
+                || hierarchy.build(width, height, &fixed),
+                || rhs_norms(grid, &fixed, values),
+            );
+            built?;
+            let free_pixels = grid.pixel_count() - fixed_count;
+            let b_norm = b_norms.into_iter().fold(0.0f64, f64::max);
+            // The hierarchy holds what the channels need of the flags.
+            drop(fixed);
+            let target = f64::from(options.tolerance) * b_norm;
+            // The channels asked for, as many at a time as there are threads, each with its own
+            // vectors, on a grid small enough.
+            let selected: Vec<usize> = (0..channels).filter(|&c| options.solves(c)).collect();
+            let at_once = self.channel_spaces(selected.len());
+            let mut outcomes = Vec::with_capacity(selected.len());
+            for round in selected.chunks(at_once) {
+                let spaces = &mut self.spaces[..round.len()];
+                let problem = ChannelProblem {
+                    hierarchy: &self.hierarchy,
+                    values,
+                    channels,
+                    options,
+                    warm_start,
+                    target,
+                    free_pixels,
+                    bands: round.len() < threads(),
+                };
+                let mut solve = || {
+                    for_each_space(spaces, round, |space, channel| {
+                        space.solve(&problem, channel)
+                    })
+                };
+                // One channel in bands joins its two bands a few hundred times, each after a short
+                // serial stretch, and nothing else (see `keeping_the_pool_awake`).
+                let solved = if problem.bands && round.len() == 1 {
+                    keeping_the_pool_awake(solve)
+                } else {
+                    solve()
+                };
+                for result in solved {
+                    outcomes.push(result?);
+                }
+                let spaces = &self.spaces[..round.len()];
+                match &mut output {
+                    Output::Values => gather_channels(&self.hierarchy, spaces, round, values),
+                    Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, rgba),
+                }
+            }
+            let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
+            let stats = SolveStats {
+                iterations: outcomes.iter().map(|o| o.iterations).max().unwrap_or(0),
+                residual: if b_norm > 0.0 { residual / b_norm } else { 0.0 },
+                converged: outcomes.iter().all(|o| o.converged),
+                levels: match options.method {
+                    Method::Multigrid => self.hierarchy.depth(),
+                    Method::BiCgStab => 1,
+                },
+                fixed_pixels: fixed_count,
                 free_pixels,
-                bands: round.len() < threads(),
             };
-            let mut solve = || {
-                for_each_space(spaces, round, |space, channel| {
-                    space.solve(&problem, channel)
-                })
-            };
-            // One channel in bands joins its two bands a few hundred times, each after a short
-            // serial stretch, and nothing else (see `keeping_the_pool_awake`).
-            let solved = if problem.bands && round.len() == 1 {
-                keeping_the_pool_awake(solve)
-            } else {
-                solve()
-            };
-            for result in solved {
-                outcomes.push(result?);
-            }
-            let spaces = &self.spaces[..round.len()];
-            match &mut output {
-                Output::Values => gather_channels(&self.hierarchy, spaces, round, values),
-                Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, rgba),
-            }
-        }
-        let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
-        let stats = SolveStats {
-            iterations: outcomes.iter().map(|o| o.iterations).max().unwrap_or(0),
-            residual: if b_norm > 0.0 { residual / b_norm } else { 0.0 },
-            converged: outcomes.iter().all(|o| o.converged),
-            levels: match options.method {
-                Method::Multigrid => self.hierarchy.depth(),
-                Method::BiCgStab => 1,
-            },
-            fixed_pixels: fixed_count,
-            free_pixels,
-        };
-        Ok(stats)
+            Ok(stats)
+        })
     }
 }
 

@@ -20,6 +20,18 @@ fn lady_bug() -> Constraints {
     Constraints::from_rgba8(info.width, info.height, &pixels[..info.buffer_size()]).unwrap()
 }
 
+/// `constraints` with a short red-and-blue stroke drawn over them (an edit, as a drag makes).
+fn with_a_short_stroke(constraints: &Constraints) -> Constraints {
+    let mut edited = constraints.clone();
+    edited.draw_polyline(
+        &[(420.0, 300.0), (450.0, 310.0), (480.0, 296.0)],
+        &[Some([0.9, 0.1, 0.1, 1.0]); 3],
+        &[Some([0.1, 0.1, 0.9, 1.0]); 3],
+        false,
+    );
+    edited
+}
+
 /// Four channels: two rings of different colours and alphas, and a few fixed pixels.
 fn rgba_rings() -> Constraints {
     let mut constraints = Constraints::new(301, 203, 4).unwrap();
@@ -172,13 +184,7 @@ fn two_and_three_threads_give_the_one_thread_result_to_the_bit() {
 #[test]
 fn a_resolve_on_two_threads_gives_the_one_thread_result() {
     let first = lady_bug();
-    let mut edited = first.clone();
-    edited.draw_polyline(
-        &[(420.0, 300.0), (450.0, 310.0), (480.0, 296.0)],
-        &[Some([0.9, 0.1, 0.1, 1.0]); 3],
-        &[Some([0.1, 0.1, 0.9, 1.0]); 3],
-        false,
-    );
+    let edited = with_a_short_stroke(&first);
     let run = |threads| {
         on_threads(threads, || {
             let mut resolver = Resolver::new(700, 700, 3).unwrap();
@@ -308,13 +314,7 @@ fn two_resolvers_sharing_the_channels_resolve_as_one_to_the_bit() {
     // A drag (an edit), a second edit from there, and back to the first problem (an undo):
     // each resolver solves its channels and adopts the other's after each solve.
     let first = lady_bug();
-    let mut edited = first.clone();
-    edited.draw_polyline(
-        &[(420.0, 300.0), (450.0, 310.0), (480.0, 296.0)],
-        &[Some([0.9, 0.1, 0.1, 1.0]); 3],
-        &[Some([0.1, 0.1, 0.9, 1.0]); 3],
-        false,
-    );
+    let edited = with_a_short_stroke(&first);
     let mut again = edited.clone();
     again.draw_polyline(
         &[(40.0, 40.0), (660.0, 650.0)],

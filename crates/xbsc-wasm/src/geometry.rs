@@ -405,33 +405,24 @@ impl StrokeIndex {
             stroke.parent = (!parent.is_empty()).then_some(parent);
         }
         // Checked: now the index, then the scene and the ids, follow.
-        let inserted: Vec<(usize, xbsc::Stroke)> = places
-            .iter()
-            .zip(&replacing)
-            .enumerate()
-            .filter(|(_, (_, r))| r.is_none())
-            .map(|(k, (&place, _))| {
-                (
-                    place as usize,
-                    strokes[k].clone().expect("each changed stroke once"),
-                )
-            })
+        // The changed strokes that replace kept ones (`true`) or are added: index and place.
+        let changes = |replacements: bool| {
+            places
+                .iter()
+                .zip(&replacing)
+                .enumerate()
+                .filter(move |(_, (_, r))| r.is_some() == replacements)
+                .map(|(k, (&place, _))| (k, place as usize))
+        };
+        let inserted: Vec<(usize, xbsc::Stroke)> = changes(false)
+            .map(|(k, place)| (place, strokes[k].clone().expect("each changed stroke once")))
             .collect();
         let mut built = self
             .index
             .splice(&removed_at, inserted)
             .map_err(|e| JsError::new(&e.to_string()))?;
-        let replacements: Vec<(usize, xbsc::Stroke)> = places
-            .iter()
-            .zip(&replacing)
-            .enumerate()
-            .filter(|(_, (_, r))| r.is_some())
-            .map(|(k, (&place, _))| {
-                (
-                    place as usize,
-                    strokes[k].take().expect("each changed stroke once"),
-                )
-            })
+        let replacements: Vec<(usize, xbsc::Stroke)> = changes(true)
+            .map(|(k, place)| (place, strokes[k].take().expect("each changed stroke once")))
             .collect();
         built += self.index.replace(&replacements);
         let mut before: Vec<Option<(String, xbsc::Stroke)>> = std::mem::take(&mut self.ids)
