@@ -247,6 +247,46 @@ describe("the full-resolution channels shared with a partner worker", () => {
     });
   }
 
+  it("a problem built in slices (the worker's preparation), left for a request and then for an edit, gives the pictures of one built at once, to the bit", async () => {
+    const partner = localPartner();
+    const sliced = new DiffusionSolver(core, partner);
+    const alone = new DiffusionSolver(core);
+    try {
+      const scene = example("apple");
+      const preview = Math.sqrt((240 * 240) / (scene.canvas.width * scene.canvas.height));
+      const edited = dragged(scene, 1, 9, 5);
+      // The preparation at full resolution, left after two slices of one stroke (the apple
+      // has a few strokes: more slices would build it), for the switch's preview request.
+      let run = sliced.start(scene, 1);
+      expect(run.buildSome(1)).toBe(false);
+      expect(run.buildSome(1)).toBe(false);
+      const previewed = await sliced.solve(scene, preview);
+      expect(largestDifference(previewed.pixels, (await alone.solve(scene, preview)).pixels)).toBe(0);
+      // The request's full resolution goes on from the slices (its session has the scene: the
+      // solve goes to its end at once, as does `rest` of one built whole); the partner built its
+      // copy whole.
+      const full = await sliced.solve(scene, 1);
+      expect(full.converged).toBe(true);
+      expect(largestDifference(full.pixels, (await alone.start(scene, 1).rest()).pixels)).toBe(0);
+      // A preparation of an edit, left mid-way for another edit, which is solved.
+      run = sliced.start(edited, 1);
+      let slices = 0;
+      while (!run.buildSome(1) && slices < 2) slices++;
+      const again = dragged(edited, 0, -6, 3);
+      const b = await sliced.solve(again, 1);
+      expect(largestDifference(b.pixels, cold(again))).toBeLessThanOrEqual(1);
+      // Sliced to the end, then solved: the edit's picture.
+      run = sliced.start(edited, 1);
+      while (!run.buildSome(1)) slices++;
+      expect(slices).toBeGreaterThan(2);
+      const c = await sliced.solve(edited, 1);
+      expect(largestDifference(c.pixels, cold(edited))).toBeLessThanOrEqual(1);
+    } finally {
+      sliced.free();
+      alone.free();
+    }
+  });
+
   it(`a canvas of more than ${SHARED_MAX_PIXELS} pixels is solved alone, without the partner's copy`, async () => {
     const partner = localPartner();
     const shared = new DiffusionSolver(core, partner);

@@ -31,7 +31,7 @@ use crate::compose::{
     coverage_mask, over, premultiply, straight_rgba8, unit_to_u8, Composition, Coverage,
 };
 use crate::image::{try_filled, try_with_capacity};
-use crate::layers::{drawn_strokes, geometry_options, region_polygons};
+use crate::layers::{drawn_indices, drawn_strokes, geometry_options, region_polygons};
 use crate::{Image, RenderError, RenderOptions, Viewport};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -349,140 +349,33 @@ impl DiffusionProblem {
         admit: impl FnOnce(DomainSize) -> Result<(), String>,
         kept: Option<&mut StrokeRasters>,
     ) -> Result<DiffusionProblem, RenderError> {
-        options.check()?;
-        let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
-        let channels = if has_translucent_color(scene) { 4 } else { 3 };
-        let pixel_count = viewport.width as usize * viewport.height as usize;
-        let width = viewport.width as usize;
-        let extent = scene.canvas.diffusion;
-        let geometry = geometry_options(&viewport, options.tolerance);
-        let mut kept = kept;
-        let rasters = match &mut kept {
-            Some(kept) => kept.rasters(scene, &geometry, &viewport, options.tolerance)?,
-            None => drawn_strokes(scene)
-                .map(|stroke| Arc::new(StrokeRaster::new(stroke, &geometry, &viewport)))
-                .collect(),
-        };
-        let domain = Domain::covering(&viewport, rasters.iter().map(|r| &r.outline[..]));
-        admit(DomainSize {
-            width: domain.width,
-            height: domain.height,
-            channels,
-        })
-        .map_err(RenderError::Memory)?;
-        let shape = (domain, channels, extent);
-        let last = kept.as_mut().and_then(|kept| kept.last.take());
-        // After an edit of a few strokes, the last problem with the pixels those strokes reach
-        // (before and after) drawn again; otherwise a fresh drawing.
-        let reuse = last.and_then(|last| {
-            let changed = last.changed(shape, &rasters)?;
-            Some((last, changed))
-        });
-        let (mut constraints, mut coverage, mut edges, redrawn) = match reuse {
-            Some((last, changed)) => {
-                let LastProblem {
-                    mut constraints,
-                    mut coverage,
-                    mut edges,
-                    ..
-                } = last;
-                if let Some(within) = changed {
-                    for y in within.y0..=within.y1 {
-                        for x in within.x0..=within.x1 {
-                            constraints.set_free(x, y);
-                            let (px, py) =
-                                (x.wrapping_sub(domain.left), y.wrapping_sub(domain.top));
-                            if px < viewport.width && py < viewport.height {
-                                let index = py as usize * width + px as usize;
-                                coverage[index] = 0.0;
-                                if let Some(edges) = &mut edges {
-                                    edges.clear(index);
-                                }
-                            }
-                        }
-                    }
-                }
-                (constraints, coverage, edges, changed)
-            }
-            None => (
-                Constraints::new(domain.width, domain.height, channels)?,
-                try_filled(pixel_count, 0.0f32, "the coverage raster")?,
-                (extent == DiffusionExtent::Canvas)
-                    .then(|| EdgeCoverage::new(width, viewport.height as usize))
-                    .transpose()?,
-                Some(domain.all()),
-            ),
-        };
-        let offset = (f64::from(domain.left), f64::from(domain.top));
-        // Every stroke that reaches the pixels drawn again, in drawing order, at those pixels.
-        let strokes = match redrawn {
-            Some(_) => &rasters[..],
-            None => &[],
-        };
-        let within = redrawn.unwrap_or(domain.all());
-        let in_box = |index: usize| within.contains(domain.pixel(index, width));
-        for (number, raster) in strokes.iter().enumerate() {
-            let reaches = raster
-                .reach
-                .is_none_or(|reach| domain.clip(reach).is_some_and(|reach| reach.meets(&within)));
-            if !reaches {
-                continue;
-            }
-            // A kept coverage, or one made for this problem alone (see `MAX_KEPT_COVERAGE`).
-            let made;
-            let stroke_coverage = match &raster.coverage {
-                Some(kept) => kept.as_ref(),
-                None => {
-                    made = coverage_mask(&raster.region, &viewport)?;
-                    made.as_ref()
-                }
-            };
-            if let Some(stroke_coverage) = stroke_coverage {
-                if let Some(edges) = &mut edges {
-                    edges.add_stroke(number as u32, stroke_coverage, in_box);
-                }
-                for (index, c) in stroke_coverage.covered(width).filter(|&(i, _)| in_box(i)) {
-                    let total = &mut coverage[index];
-                    // Painting order: this stroke covers the curves drawn before it, so their
-                    // pixels whose centre it covers (coverage at least one half) are freed.
-                    if c >= 128 {
-                        let (x, y) = domain.pixel(index, width);
-                        constraints.set_free(x, y);
-                    }
-                    // The union of independent coverages: 1 − Π(1 − c).
-                    let c = f32::from(c) / 255.0;
-                    *total = 1.0 - (1.0 - *total) * (1.0 - c);
-                }
-            }
-            let points: Vec<(f64, f64)> = raster
-                .outline
-                .iter()
-                .map(|&(x, y)| (x + offset.0, y + offset.1))
+        let setting = Setting::new(scene, options)?;
+        let Some(kept) = kept else {
+            // A one-shot problem: nothing kept, each coverage made while its stroke is drawn.
+            let rasters = drawn_strokes(scene)
+                .map(|stroke| {
+                    Arc::new(StrokeRaster::new(
+                        stroke,
+                        &setting.geometry,
+                        &setting.viewport,
+                    ))
+                })
                 .collect();
-            constraints.draw_polyline_within(&points, &raster.left, &raster.right, true, within);
+            let mut drawing = Drawing::begin(&setting, rasters, admit, &mut None)?;
+            drawing.draw(usize::MAX)?;
+            return Ok(drawing.finish(false)?.0);
+        };
+        let mut pass = kept.begin(scene, &setting);
+        if let Err(e) = kept.rasterise(&mut pass, scene, &setting, usize::MAX) {
+            kept.abandon(pass);
+            return Err(e);
         }
-        if let Some(kept) = kept {
-            kept.last = Some(LastProblem {
-                shape,
-                rasters: rasters.clone(),
-                constraints: constraints.try_clone()?,
-                coverage: {
-                    let mut copy = try_with_capacity(coverage.len(), "the kept coverage raster")?;
-                    copy.extend_from_slice(&coverage);
-                    copy
-                },
-                edges: edges.clone(),
-            });
-        }
-        Ok(DiffusionProblem {
-            viewport,
-            domain,
-            constraints,
-            coverage,
-            background: scene.canvas.background,
-            extent,
-            edges,
-        })
+        let rasters = kept.end(pass);
+        let mut drawing = Drawing::begin(&setting, rasters, admit, &mut kept.last)?;
+        drawing.draw(usize::MAX)?;
+        let (problem, last) = drawing.finish(true)?;
+        kept.last = last;
+        Ok(problem)
     }
 
     /// Solves this problem once, from a cold start (see [`render_once`]); `None` when no pixel
@@ -684,6 +577,230 @@ impl LastProblem {
     }
 }
 
+/// What building a problem needs of its scene and options.
+#[derive(Clone, Copy, PartialEq)]
+struct Setting {
+    viewport: Viewport,
+    /// 4 (RGBA) when some colour is not opaque, else 3.
+    channels: usize,
+    extent: DiffusionExtent,
+    background: xbsc::Color,
+    geometry: GeometryOptions,
+    tolerance: f64,
+}
+
+impl Setting {
+    fn new(scene: &Scene, options: &RenderOptions) -> Result<Setting, RenderError> {
+        options.check()?;
+        let viewport = Viewport::new(scene.canvas.width, scene.canvas.height, options.size)?;
+        Ok(Setting {
+            viewport,
+            channels: if has_translucent_color(scene) { 4 } else { 3 },
+            extent: scene.canvas.diffusion,
+            background: scene.canvas.background,
+            geometry: geometry_options(&viewport, options.tolerance),
+            tolerance: options.tolerance,
+        })
+    }
+}
+
+/// The second stage of a problem's build: the strokes' rasters drawn in drawing order into the
+/// constraints and the coverage, a few at a time ([`Drawing::draw`]). After an edit of a few
+/// strokes it starts from the last problem, with the pixels those strokes reach (before and
+/// after) made free, and draws again only there; otherwise from an empty drawing.
+struct Drawing {
+    viewport: Viewport,
+    domain: Domain,
+    shape: (Domain, usize, DiffusionExtent),
+    background: xbsc::Color,
+    constraints: Constraints,
+    coverage: Vec<f32>,
+    edges: Option<EdgeCoverage>,
+    rasters: Vec<Arc<StrokeRaster>>,
+    /// The pixels drawn again (`None`: none, nothing changed).
+    redrawn: Option<PixelBox>,
+    /// The next raster to draw.
+    next: usize,
+}
+
+impl Drawing {
+    /// The drawing of `rasters` (in drawing order), once `admit` has accepted the domain they
+    /// need; it starts from `last` (taken) when that is the problem before an edit of a few of
+    /// them.
+    fn begin(
+        setting: &Setting,
+        rasters: Vec<Arc<StrokeRaster>>,
+        admit: impl FnOnce(DomainSize) -> Result<(), String>,
+        last: &mut Option<LastProblem>,
+    ) -> Result<Drawing, RenderError> {
+        let Setting {
+            viewport,
+            channels,
+            extent,
+            ..
+        } = *setting;
+        let domain = Domain::covering(&viewport, rasters.iter().map(|r| &r.outline[..]));
+        admit(DomainSize {
+            width: domain.width,
+            height: domain.height,
+            channels,
+        })
+        .map_err(RenderError::Memory)?;
+        let (width, pixel_count) = (
+            viewport.width as usize,
+            viewport.width as usize * viewport.height as usize,
+        );
+        let shape = (domain, channels, extent);
+        let reuse = last.take().and_then(|last| {
+            let changed = last.changed(shape, &rasters)?;
+            Some((last, changed))
+        });
+        let (constraints, coverage, edges, redrawn) = match reuse {
+            Some((last, changed)) => {
+                let LastProblem {
+                    mut constraints,
+                    mut coverage,
+                    mut edges,
+                    ..
+                } = last;
+                if let Some(within) = changed {
+                    for y in within.y0..=within.y1 {
+                        for x in within.x0..=within.x1 {
+                            constraints.set_free(x, y);
+                            let (px, py) =
+                                (x.wrapping_sub(domain.left), y.wrapping_sub(domain.top));
+                            if px < viewport.width && py < viewport.height {
+                                let index = py as usize * width + px as usize;
+                                coverage[index] = 0.0;
+                                if let Some(edges) = &mut edges {
+                                    edges.clear(index);
+                                }
+                            }
+                        }
+                    }
+                }
+                (constraints, coverage, edges, changed)
+            }
+            None => (
+                Constraints::new(domain.width, domain.height, channels)?,
+                try_filled(pixel_count, 0.0f32, "the coverage raster")?,
+                (extent == DiffusionExtent::Canvas)
+                    .then(|| EdgeCoverage::new(width, viewport.height as usize))
+                    .transpose()?,
+                Some(domain.all()),
+            ),
+        };
+        Ok(Drawing {
+            viewport,
+            domain,
+            shape,
+            background: setting.background,
+            constraints,
+            coverage,
+            edges,
+            rasters,
+            redrawn,
+            next: 0,
+        })
+    }
+
+    /// Draws the next `strokes` strokes that reach the pixels drawn again; true once every one
+    /// is drawn.
+    fn draw(&mut self, strokes: usize) -> Result<bool, RenderError> {
+        let Some(within) = self.redrawn else {
+            return Ok(true);
+        };
+        let (domain, width) = (self.domain, self.viewport.width as usize);
+        let offset = (f64::from(domain.left), f64::from(domain.top));
+        let in_box = |index: usize| within.contains(domain.pixel(index, width));
+        let mut drawn = 0;
+        while self.next < self.rasters.len() {
+            if drawn == strokes {
+                return Ok(false);
+            }
+            let number = self.next;
+            self.next += 1;
+            let raster = &self.rasters[number];
+            let reaches = raster
+                .reach
+                .is_none_or(|reach| domain.clip(reach).is_some_and(|reach| reach.meets(&within)));
+            if !reaches {
+                continue;
+            }
+            drawn += 1;
+            // A kept coverage, or one made for this problem alone (see `MAX_KEPT_COVERAGE`).
+            let made;
+            let stroke_coverage = match &raster.coverage {
+                Some(kept) => kept.as_ref(),
+                None => {
+                    made = coverage_mask(&raster.region, &self.viewport)?;
+                    made.as_ref()
+                }
+            };
+            if let Some(stroke_coverage) = stroke_coverage {
+                if let Some(edges) = &mut self.edges {
+                    edges.add_stroke(number as u32, stroke_coverage, in_box);
+                }
+                for (index, c) in stroke_coverage.covered(width).filter(|&(i, _)| in_box(i)) {
+                    let total = &mut self.coverage[index];
+                    // Painting order: this stroke covers the curves drawn before it, so their
+                    // pixels whose centre it covers (coverage at least one half) are freed.
+                    if c >= 128 {
+                        let (x, y) = domain.pixel(index, width);
+                        self.constraints.set_free(x, y);
+                    }
+                    // The union of independent coverages: 1 − Π(1 − c).
+                    let c = f32::from(c) / 255.0;
+                    *total = 1.0 - (1.0 - *total) * (1.0 - c);
+                }
+            }
+            let points: Vec<(f64, f64)> = raster
+                .outline
+                .iter()
+                .map(|&(x, y)| (x + offset.0, y + offset.1))
+                .collect();
+            self.constraints.draw_polyline_within(
+                &points,
+                &raster.left,
+                &raster.right,
+                true,
+                within,
+            );
+        }
+        Ok(true)
+    }
+
+    /// The problem drawn, and with `keep` a copy of it for the next build to start from.
+    fn finish(self, keep: bool) -> Result<(DiffusionProblem, Option<LastProblem>), RenderError> {
+        let last = if keep {
+            Some(LastProblem {
+                shape: self.shape,
+                constraints: self.constraints.try_clone()?,
+                coverage: {
+                    let mut copy =
+                        try_with_capacity(self.coverage.len(), "the kept coverage raster")?;
+                    copy.extend_from_slice(&self.coverage);
+                    copy
+                },
+                edges: self.edges.clone(),
+                rasters: self.rasters,
+            })
+        } else {
+            None
+        };
+        let problem = DiffusionProblem {
+            viewport: self.viewport,
+            domain: self.domain,
+            constraints: self.constraints,
+            coverage: self.coverage,
+            background: self.background,
+            extent: self.shape.2,
+            edges: self.edges,
+        };
+        Ok((problem, last))
+    }
+}
+
 impl StrokeRaster {
     fn new(stroke: &Stroke, geometry: &GeometryOptions, viewport: &Viewport) -> StrokeRaster {
         let geometry = StrokeGeometry::new(stroke, geometry);
@@ -727,34 +844,66 @@ struct StrokeRasters {
     last: Option<LastProblem>,
 }
 
+/// A pass of [`StrokeRasters`] over a scene's drawn strokes, in drawing order, a few strokes at
+/// a time ([`StrokeRasters::rasterise`]).
+struct RasterPass {
+    /// The drawn strokes' indices in the scene, in drawing order.
+    order: Vec<usize>,
+    /// The next of `order` to rasterise.
+    next: usize,
+    /// The rasters of the strokes passed, by id (the kept ones once the pass ends).
+    made: HashMap<String, (Stroke, Arc<StrokeRaster>)>,
+    /// The same, in drawing order.
+    rasters: Vec<Arc<StrokeRaster>>,
+    /// The bytes of the coverage masks kept so far.
+    kept_bytes: usize,
+}
+
 impl StrokeRasters {
-    /// The rasters of `scene`'s drawn strokes, in drawing order: the kept ones where the stroke
-    /// is unchanged, new ones (kept for the next call) elsewhere. Strokes no longer in the
-    /// scene are forgotten.
-    fn rasters(
-        &mut self,
-        scene: &Scene,
-        geometry: &GeometryOptions,
-        viewport: &Viewport,
-        tolerance: f64,
-    ) -> Result<Vec<Arc<StrokeRaster>>, RenderError> {
-        if self.made_for != Some((*viewport, tolerance)) {
+    /// A pass over `scene`'s drawn strokes; the rasters kept are forgotten when made for
+    /// another picture size or tolerance.
+    fn begin(&mut self, scene: &Scene, setting: &Setting) -> RasterPass {
+        let made_for = Some((setting.viewport, setting.tolerance));
+        if self.made_for != made_for {
             self.by_id.clear();
             self.last = None;
-            self.made_for = Some((*viewport, tolerance));
+            self.made_for = made_for;
         }
+        RasterPass {
+            order: drawn_indices(scene),
+            next: 0,
+            made: HashMap::new(),
+            rasters: Vec::new(),
+            kept_bytes: 0,
+        }
+    }
+
+    /// Takes the pass `strokes` rasters further (of the strokes that changed: an unchanged one
+    /// takes its kept raster, which does not count); true once every drawn stroke has its
+    /// raster. `scene` is the pass's.
+    fn rasterise(
+        &mut self,
+        pass: &mut RasterPass,
+        scene: &Scene,
+        setting: &Setting,
+        strokes: usize,
+    ) -> Result<bool, RenderError> {
+        let viewport = &setting.viewport;
         let budget = MAX_KEPT_COVERAGE * viewport.width as usize * viewport.height as usize;
-        let mut kept_bytes = 0;
-        let mut previous = std::mem::take(&mut self.by_id);
-        let mut rasters = Vec::new();
-        for stroke in drawn_strokes(scene) {
-            let raster = match previous.remove(&stroke.id) {
+        let mut made = 0;
+        while let Some(&index) = pass.order.get(pass.next) {
+            let stroke = &scene.strokes[index];
+            let raster = match self.by_id.remove(&stroke.id) {
                 Some((was, raster)) if was == *stroke => raster,
                 _ => {
-                    let mut raster = StrokeRaster::new(stroke, geometry, viewport);
+                    if made == strokes {
+                        return Ok(false);
+                    }
+                    made += 1;
+                    let mut raster = StrokeRaster::new(stroke, &setting.geometry, viewport);
                     let coverage = coverage_mask(&raster.region, viewport)?;
                     let bytes = coverage.as_ref().map_or(0, Coverage::byte_len);
-                    if kept_bytes + bytes <= budget {
+                    if pass.kept_bytes + bytes <= budget {
                         raster.reach = Some(reach_of(&raster.outline, coverage.as_ref()));
                         raster.coverage = Some(coverage);
                     }
@@ -762,13 +911,26 @@ impl StrokeRasters {
                 }
             };
             if let Some(Some(coverage)) = &raster.coverage {
-                kept_bytes += coverage.byte_len();
+                pass.kept_bytes += coverage.byte_len();
             }
-            self.by_id
+            pass.made
                 .insert(stroke.id.clone(), (stroke.clone(), Arc::clone(&raster)));
-            rasters.push(raster);
+            pass.rasters.push(raster);
+            pass.next += 1;
         }
-        Ok(rasters)
+        Ok(true)
+    }
+
+    /// The rasters of a whole pass, in drawing order; they are the ones kept from now on (the
+    /// strokes no longer in the scene are forgotten).
+    fn end(&mut self, pass: RasterPass) -> Vec<Arc<StrokeRaster>> {
+        self.by_id = pass.made;
+        pass.rasters
+    }
+
+    /// Gives up a pass, keeping what it made (and what it had not reached yet).
+    fn abandon(&mut self, pass: RasterPass) {
+        self.by_id.extend(pass.made);
     }
 }
 
@@ -790,6 +952,27 @@ pub struct DiffusionSession {
     resolver: Option<Resolver>,
     /// The strokes of the last problem built, rasterised ([`DiffusionSession::problem`]).
     rasters: StrokeRasters,
+    /// A problem being built in steps ([`DiffusionSession::problem_in_steps`]).
+    building: Option<Building>,
+}
+
+/// A problem a [`DiffusionSession`] is building in steps, with the scene and options it is for.
+struct Building {
+    scene: Scene,
+    options: RenderOptions,
+    setting: Setting,
+    stage: BuildStage,
+}
+
+enum BuildStage {
+    Rasterising(RasterPass),
+    Drawing(Box<Drawing>),
+}
+
+/// Where a step of a [`Building`] left it.
+enum Progress {
+    Built(DiffusionProblem),
+    Going(Building),
 }
 
 impl DiffusionSession {
@@ -811,13 +994,144 @@ impl DiffusionSession {
 
     /// [`DiffusionSession::problem`], the domain first admitted by `admit` (see
     /// [`DiffusionProblem::new_within`]).
+    ///
+    /// A build of the same scene and options begun in steps
+    /// ([`DiffusionSession::problem_in_steps`]) is taken to its end (its domain admitted then,
+    /// if it was already past that point); any other is given up.
     pub fn problem_within(
         &mut self,
         scene: &Scene,
         options: &RenderOptions,
         admit: impl FnOnce(DomainSize) -> Result<(), String>,
     ) -> Result<DiffusionProblem, RenderError> {
-        DiffusionProblem::build(scene, options, admit, Some(&mut self.rasters))
+        match self.building.take() {
+            Some(building) if building.scene == *scene && building.options == *options => {
+                let mut admit = Some(admit);
+                let mut building = building;
+                loop {
+                    match self.advance(building, usize::MAX, &mut admit)? {
+                        Progress::Built(problem) => return Ok(problem),
+                        Progress::Going(going) => building = going,
+                    }
+                }
+            }
+            other => {
+                if let Some(building) = other {
+                    self.abandon(building);
+                }
+                DiffusionProblem::build(scene, options, admit, Some(&mut self.rasters))
+            }
+        }
+    }
+
+    /// [`DiffusionSession::problem`] in steps, so that a caller with other work (the editor's
+    /// worker, answering requests between them) can build a large problem a little at a time:
+    /// each call rasterises or draws at most `strokes` strokes (at least one; the strokes
+    /// unchanged since the last problem cost almost nothing and do not count) and gives the
+    /// problem once it is built. A call for another scene or options than the build under way
+    /// gives that one up and begins again; the problem is, to the bit, the one
+    /// [`DiffusionSession::problem`] builds.
+    pub fn problem_in_steps(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+        strokes: usize,
+    ) -> Result<Option<DiffusionProblem>, RenderError> {
+        let building = match self.building.take() {
+            Some(building) if building.scene == *scene && building.options == *options => building,
+            other => {
+                if let Some(building) = other {
+                    self.abandon(building);
+                }
+                let setting = Setting::new(scene, options)?;
+                Building {
+                    stage: BuildStage::Rasterising(self.rasters.begin(scene, &setting)),
+                    scene: scene.clone(),
+                    options: *options,
+                    setting,
+                }
+            }
+        };
+        let mut admit_all = None::<fn(DomainSize) -> Result<(), String>>;
+        match self.advance(building, strokes.max(1), &mut admit_all)? {
+            Progress::Built(problem) => Ok(Some(problem)),
+            Progress::Going(building) => {
+                self.building = Some(building);
+                Ok(None)
+            }
+        }
+    }
+
+    /// `building` taken `strokes` strokes further, through at most one stage's end; `admit`
+    /// (when given) is asked for its domain before it draws again. A failure gives it up.
+    fn advance(
+        &mut self,
+        building: Building,
+        strokes: usize,
+        admit: &mut Option<impl FnOnce(DomainSize) -> Result<(), String>>,
+    ) -> Result<Progress, RenderError> {
+        let Building {
+            scene,
+            options,
+            setting,
+            stage,
+        } = building;
+        let mut drawing = match stage {
+            BuildStage::Rasterising(mut pass) => {
+                match self.rasters.rasterise(&mut pass, &scene, &setting, strokes) {
+                    Ok(true) => {}
+                    Ok(false) => {
+                        return Ok(Progress::Going(Building {
+                            scene,
+                            options,
+                            setting,
+                            stage: BuildStage::Rasterising(pass),
+                        }))
+                    }
+                    Err(e) => {
+                        self.rasters.abandon(pass);
+                        return Err(e);
+                    }
+                }
+                let rasters = self.rasters.end(pass);
+                let admit = admit.take();
+                Box::new(Drawing::begin(
+                    &setting,
+                    rasters,
+                    |size| admit.map_or(Ok(()), |admit| admit(size)),
+                    &mut self.rasters.last,
+                )?)
+            }
+            BuildStage::Drawing(drawing) => {
+                if let Some(admit) = admit.take() {
+                    admit(DomainSize {
+                        width: drawing.domain.width,
+                        height: drawing.domain.height,
+                        channels: setting.channels,
+                    })
+                    .map_err(RenderError::Memory)?;
+                }
+                drawing
+            }
+        };
+        if !drawing.draw(strokes)? {
+            return Ok(Progress::Going(Building {
+                scene,
+                options,
+                setting,
+                stage: BuildStage::Drawing(drawing),
+            }));
+        }
+        let (problem, last) = drawing.finish(true)?;
+        self.rasters.last = last;
+        Ok(Progress::Built(problem))
+    }
+
+    /// Gives up a build in steps, keeping the rasters it made.
+    fn abandon(&mut self, building: Building) {
+        if let BuildStage::Rasterising(pass) = building.stage {
+            self.rasters.abandon(pass);
+        }
     }
 
     /// Forgets the previous solution (the next solve starts cold).

@@ -44,10 +44,16 @@ pub fn geometry_options(viewport: &Viewport, tolerance_px: f64) -> GeometryOptio
 /// The strokes that are drawn, in drawing order: hidden strokes are not (their markings are,
 /// unless hidden too: `docs/FORMAT.md`).
 pub fn drawn_strokes(scene: &Scene) -> impl Iterator<Item = &Stroke> {
-    drawing_order(scene)
+    drawn_indices(scene)
         .into_iter()
         .map(|index| &scene.strokes[index])
-        .filter(|stroke| !stroke.hidden)
+}
+
+/// The indices in `scene.strokes` of [`drawn_strokes`], in drawing order.
+pub fn drawn_indices(scene: &Scene) -> Vec<usize> {
+    let mut order = drawing_order(scene);
+    order.retain(|&index| !scene.strokes[index].hidden);
+    order
 }
 
 /// Each stroke drawn ([`drawn_strokes`]) with its geometry.

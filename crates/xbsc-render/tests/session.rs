@@ -28,6 +28,41 @@ fn outputs(problem: &DiffusionProblem, solved_by: &DiffusionProblem) -> (Image, 
 /// `scene` through `session` and built afresh give the same problem.
 fn assert_same(session: &mut DiffusionSession, scene: &Scene, options: &RenderOptions, what: &str) {
     let kept = session.problem(scene, options).unwrap();
+    assert_same_problem(&kept, scene, options, what);
+}
+
+/// `scene` built through `session` in steps of `strokes` strokes and built afresh give the same
+/// problem; the number of steps it took.
+fn assert_same_in_steps(
+    session: &mut DiffusionSession,
+    scene: &Scene,
+    options: &RenderOptions,
+    strokes: usize,
+    what: &str,
+) -> usize {
+    let mut steps = 1;
+    let kept = loop {
+        if let Some(problem) = session.problem_in_steps(scene, options, strokes).unwrap() {
+            break problem;
+        }
+        steps += 1;
+    };
+    assert_same_problem(
+        &kept,
+        scene,
+        options,
+        &format!("{what}, in steps of {strokes}"),
+    );
+    steps
+}
+
+/// `kept` is the problem of `scene` a fresh build gives.
+fn assert_same_problem(
+    kept: &DiffusionProblem,
+    scene: &Scene,
+    options: &RenderOptions,
+    what: &str,
+) {
     let fresh = DiffusionProblem::new(scene, options).unwrap();
     assert_eq!(kept.viewport(), fresh.viewport(), "{what}: the viewport");
     // The constraints to the bit (an edit draws again only the pixels it reaches).
@@ -41,7 +76,7 @@ fn assert_same(session: &mut DiffusionSession, scene: &Scene, options: &RenderOp
         .zip(f.values())
         .all(|(a, b)| a.to_bits() == b.to_bits());
     assert!(same_values, "{what}: the fixed values");
-    let (kept_constraints, kept_picture) = outputs(&kept, &fresh);
+    let (kept_constraints, kept_picture) = outputs(kept, &fresh);
     let (fresh_constraints, fresh_picture) = outputs(&fresh, &fresh);
     assert!(
         kept_constraints == fresh_constraints,
@@ -171,4 +206,83 @@ fn dragging_one_stroke_of_a_thousand_gives_the_problem_a_fresh_build_gives() {
     let far = moved(&dragged, 10, 5000.0, -3000.0);
     assert_same(&mut session, &far, &options, "1,000 strokes, far off");
     assert_same(&mut session, &dragged, &options, "1,000 strokes, back");
+}
+
+#[test]
+fn a_problem_built_in_steps_is_the_one_built_at_once() {
+    let scene = random_scene::random_scene(60, 3);
+    let options = RenderOptions::DEFAULT.with_scale(0.5);
+    for strokes in [1, 7, 1000] {
+        let mut session = DiffusionSession::new();
+        let steps = assert_same_in_steps(&mut session, &scene, &options, strokes, "60 strokes");
+        // Rasterised, then drawn, `strokes` at a time (the stage's end shares a step).
+        assert!(
+            steps >= (2 * 60usize).div_ceil(strokes).saturating_sub(1).max(1),
+            "60 strokes in steps of {strokes}: {steps} steps"
+        );
+        // An edit of one stroke: rasterised and drawn again alone.
+        let dragged = moved(&scene, 20, 6.0, 3.0);
+        let cold = steps;
+        let steps = assert_same_in_steps(&mut session, &dragged, &options, strokes, "a drag");
+        // (The strokes around it are drawn again where they reach its pixels.)
+        assert!(
+            steps <= 2 || steps * 4 < cold,
+            "a drag in steps of {strokes}: {steps} steps, against {cold} cold"
+        );
+        assert_same_in_steps(&mut session, &dragged, &options, strokes, "unchanged");
+        assert_same(&mut session, &scene, &options, "back, at once");
+    }
+}
+
+#[test]
+fn a_build_in_steps_given_up_or_finished_at_once_gives_the_right_problem() {
+    let scene = random_scene::random_scene(40, 5);
+    let options = RenderOptions::DEFAULT.with_scale(0.5);
+    let dragged = moved(&scene, 7, -5.0, 4.0);
+    let mut session = DiffusionSession::new();
+    // Begun, then another scene asked for in steps: the first is given up.
+    assert!(session
+        .problem_in_steps(&scene, &options, 3)
+        .unwrap()
+        .is_none());
+    assert_same_in_steps(
+        &mut session,
+        &dragged,
+        &options,
+        5,
+        "another scene meanwhile",
+    );
+    // Begun afresh, left in its drawing stage (40 strokes rasterised in 14 steps, then 18
+    // drawn), and finished at once.
+    let mut session = DiffusionSession::new();
+    for _ in 0..20 {
+        assert!(session
+            .problem_in_steps(&scene, &options, 3)
+            .unwrap()
+            .is_none());
+    }
+    assert_same(&mut session, &scene, &options, "finished at once");
+    // Begun, then another scene at once: the build under way is given up.
+    let far = moved(&scene, 30, 300.0, 100.0);
+    assert!(session
+        .problem_in_steps(&far, &options, 2)
+        .unwrap()
+        .is_none());
+    assert_same(&mut session, &dragged, &options, "another scene at once");
+    // Other options give it up too.
+    let smaller = RenderOptions::DEFAULT.with_scale(0.25);
+    assert!(session
+        .problem_in_steps(&scene, &options, 2)
+        .unwrap()
+        .is_none());
+    assert_same_in_steps(&mut session, &scene, &smaller, 4, "other options");
+    // A build in steps whose domain is refused when finished at once fails, and the next
+    // build is whole again.
+    assert!(session
+        .problem_in_steps(&scene, &options, 1)
+        .unwrap()
+        .is_none());
+    let refused = session.problem_within(&scene, &options, |_| Err("too large".into()));
+    assert!(refused.is_err());
+    assert_same(&mut session, &scene, &options, "after a refusal");
 }

@@ -196,6 +196,23 @@ impl DiffusionSession {
         Ok(())
     }
 
+    /// Build a part of the current scene's problem: at most `strokes` strokes (at least one)
+    /// rasterised or drawn, those unchanged since the last problem not counting (see
+    /// `xbsc_render::DiffusionSession::problem_in_steps`); true once it is built. The editor's
+    /// worker builds a problem ahead of a switch so, answering requests between the parts; a
+    /// later [`DiffusionSession::build`] or [`DiffusionSession::step`] goes on from where the
+    /// parts left it.
+    #[wasm_bindgen(js_name = buildSome)]
+    pub fn build_some(&mut self, strokes: u32) -> Result<bool, JsError> {
+        if self.problem.is_none() {
+            self.problem = self
+                .session
+                .problem_in_steps(&self.scene, &self.options, strokes as usize)
+                .map_err(render_error)?;
+        }
+        Ok(self.problem.is_some())
+    }
+
     /// Run at most `max_iterations` iterations of the solver (at least one; each a
     /// conjugate-gradient step preconditioned by one multigrid W-cycle); true once the solver
     /// has reached its tolerance for the current scene. The picture is composed by the next

@@ -254,6 +254,9 @@ class Debts {
 
 /** One solve, in two parts (see `DiffusionSolver.start`); valid until its solver's next `start` or `free`. */
 export class DiffusionRun {
+  /** Whether the partner was asked to build its copy (see `buildSome`). */
+  private partnerBuilding = false;
+
   constructor(
     private readonly view: DiffusionView,
     private readonly scale: number,
@@ -293,6 +296,20 @@ export class DiffusionRun {
     this.debts.pay();
     this.view.build();
     this.partner?.build();
+  }
+
+  /**
+   * `build` a part at a time (see `DiffusionView.buildSome`), so that the caller can answer
+   * other requests between the parts; true once built. The partner builds its copy whole, in
+   * its own worker, when asked on the first part.
+   */
+  buildSome(strokes: number): boolean {
+    if (!this.partnerBuilding) {
+      this.partnerBuilding = true;
+      this.debts.pay();
+      this.partner?.build();
+    }
+    return this.view.buildSome(strokes);
   }
 
   /** One iteration call, here and at the partner at the same time, and the channels exchanged. */

@@ -12,7 +12,8 @@
  * While the page shows another view it sends `prepare` once the drawing rests: the worker then
  * solves the scene at the preview scale and at full resolution, without pictures, whenever no
  * request waits (between its parts, a request comes first and the rest of the preparation is
- * left), so that a switch to the view finds both solved: its pictures need only be composed.
+ * left; the problems are built in slices of strokes, each a part), so that a switch to the
+ * view finds both solved: its pictures need only be composed.
  *
  * The page may hand it a port to a partner worker (`diffusionPartner.ts`, see
  * `DiffusionPartner`): the full-resolution solves are then shared with it, a channel or two on
@@ -38,6 +39,12 @@ export type DiffusionReply =
   /** Request `id` was left after its first picture for a newer one. */
   | { type: "dropped"; id: number }
   | { type: "error"; id: number; message: string };
+
+/**
+ * The strokes of a slice of a preparation's problem build (see `prepare`): some 8 ms of the
+ * core's at full resolution on a 700² canvas of small strokes, in Chromium here.
+ */
+const PREPARE_SLICE_STROKES = 100;
 
 type Solve = Extract<DiffusionRequest, { type: "solve" }>;
 type Prepare = Extract<DiffusionRequest, { type: "prepare" }>;
@@ -183,6 +190,10 @@ async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
   try {
     for (const scale of new Set([request.preview, 1])) {
       const run = s.start(request.scene, scale);
+      // The problem a slice at a time (a thousand strokes take some 170 ms at full resolution):
+      // a request that comes in meanwhile waits for one slice, not for the whole.
+      while (!run.buildSome(PREPARE_SLICE_STROKES)) if (await left()) return;
+      if (await left()) return;
       if (!(await run.advance())) {
         if (await left()) return;
         await run.settle();

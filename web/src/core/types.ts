@@ -107,6 +107,12 @@ export interface DiffusionView {
   iterate(maxIterations: number): boolean;
   /** Build the problem the next `iterate` solves (the strokes' rasters and constraints) now. */
   build(): void;
+  /**
+   * `build` a part at a time: at most `strokes` strokes rasterised or drawn (those unchanged
+   * since the last problem do not count); true once the problem is built. The next
+   * `buildSome`, `build` or `iterate` goes on from there.
+   */
+  buildSome(strokes: number): boolean;
   /** RGBA pixels of the last iteration's solution, width × height × 4 (composed on the first call after it). */
   pixels(): Uint8ClampedArray;
   /**

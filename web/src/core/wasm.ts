@@ -307,6 +307,7 @@ export const wasmCore: Core = {
       build() {
         call(() => session.build());
       },
+      buildSome: (strokes: number) => call(() => session.buildSome(strokes)),
       share(channels: number) {
         session.solveChannels(channels);
       },
