@@ -192,7 +192,7 @@ async function coldSwitch(ctx, file, n, label, mode, delay = 0) {
   }
 }
 
-const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover${t.flatAtPress ? ` (the flat preview ${t.flatAtPress} then)` : ""}; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
+const coldText = (t) => `open: ${opened(t.open)}; then first picture ${t.first.toFixed(0)} ms${worker(t.firstSolveMs)} (scale ${t.firstScale.toFixed(2)}), full ${t.full.toFixed(0)} ms${fromPress(t)}; clicked ${t.sinceOpen.toFixed(0)} ms after the file's handover${t.flatAtPress ? ` (the flat preview ${t.flatAtPress} then)` : ""}; ${taskText(t.longestTask)}${t.others ? `; ${t.others} picture(s) of another scene shown meanwhile` : ""}`;
 
 /**
  * Press `key` (an edit of the stroke nearest the canvas centre, selected), wait 1.5 s, then ask

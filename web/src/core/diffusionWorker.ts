@@ -30,8 +30,8 @@ export type DiffusionRequest =
   | { type: "partner-lost"; message: string }
   /** `preview`: a scale below `scale` whose first picture is sent first. */
   | { type: "solve"; id: number; scene: SceneDoc; scale: number; preview?: number }
-  /** Solve `scene` at `preview` and at full resolution ahead of a switch to the view. */
-  | { type: "prepare"; scene: SceneDoc; preview: number };
+  /** Solve `scene` at `preview`, and with `full` at full resolution, ahead of a switch to the view. */
+  | { type: "prepare"; scene: SceneDoc; preview: number; full: boolean };
 
 export type DiffusionReply =
   /** `final`: the last picture of request `id` (converged, or given up). */
@@ -177,7 +177,7 @@ async function buildAhead(s: DiffusionSolver, scene: SceneDoc): Promise<void> {
 }
 
 /**
- * Solve `request.scene` at the preview scale, then at full resolution, each to its end, with a
+ * Solve `request.scene` at the preview scale, then (`full`) at full resolution, each to its end, with a
  * yield to the messages between parts: a request that came in meanwhile, or a newer
  * preparation, leaves the rest (the sessions keep what was done, and the next solve goes on
  * from it). Errors are dropped: the request that shows the scene reports them.
@@ -188,7 +188,7 @@ async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
     return waiting !== null || ahead !== null;
   };
   try {
-    for (const scale of new Set([request.preview, 1])) {
+    for (const scale of new Set(request.full ? [request.preview, 1] : [request.preview])) {
       const run = s.start(request.scene, scale);
       // The problem a slice at a time (a thousand strokes take some 170 ms at full resolution):
       // a request that comes in meanwhile waits for one slice, not for the whole.

@@ -43,11 +43,12 @@ export class DiffusionClient<T> {
   }
 
   /**
-   * Have the worker solve `scene` at `preview` and at full resolution while no request waits, so
-   * that a later request for it is answered at once (no picture comes back for this).
+   * Have the worker solve `scene` at `preview`, and with `full` at full resolution, while no
+   * request waits, so that a later request for it is answered at once (no picture comes back
+   * for this).
    */
-  prepare(scene: SceneDoc, preview: number): void {
-    this.post({ type: "prepare", scene, preview });
+  prepare(scene: SceneDoc, preview: number, full: boolean): void {
+    this.post({ type: "prepare", scene, preview, full });
   }
 
   /** Forget every request: their answers are dropped (the worker keeps its sessions, warm). */

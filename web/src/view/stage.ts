@@ -185,6 +185,8 @@ export class Stage {
   private diffusionShown: { scene: SceneDoc; scale: number; converged: boolean } | null = null;
   /** The scene last sent to the worker to solve ahead of a switch (see `prepareDiffusion`). */
   private diffusionPrepared: SceneDoc | null = null;
+  /** The scene last sent to the worker to solve at the preview scale alone (see `prepareDiffusion`). */
+  private diffusionPreviewPrepared: SceneDoc | null = null;
   /** The view last drawn, and the view whose first picture is still a preview (see `pictureScale`). */
   private lastView: string | null = null;
   private previewing: string | null = null;
@@ -341,8 +343,9 @@ export class Stage {
    * preview scale and at full resolution (see `diffusionWorker.ts`), so that a switch to the
    * diffused view shows a picture in its first frames: a cold solve of a thousand strokes
    * rasterises every stroke first, a few hundred ms. The same conditions as `prepareFlat`
-   * (`mayPrepare`: at once for a drawing just opened), up to `PREPARE_MAX_STROKES` strokes, once
-   * the flat worker has no job.
+   * (`mayPrepare`: at once for a drawing just opened), up to `PREPARE_MAX_STROKES` strokes: the
+   * preview at once, beside the flat worker's first picture, and the full resolution once the
+   * flat worker has no job.
    */
   private prepareDiffusion(scene: SceneDoc): void {
     if (this.diffusionPrepared === scene) return;
@@ -350,11 +353,18 @@ export class Stage {
     // seconds, and on a busy two-core machine it slowed the Save and the autosave that followed
     // by half (the flat worker's first picture of it is much shorter).
     if (scene.strokes.length > PREPARE_MAX_STROKES || !this.mayPrepare(scene)) return;
-    // After the flat worker's job: one worker at a time gets a core of a two-core machine
-    // beside the page's thread, and the flat picture is the shorter to make.
-    if (this.flatJob || this.flatQueue.length > 0) return;
+    if (this.flatJob || this.flatQueue.length > 0) {
+      // The preview's solve is about as long as the flat worker's first picture: the two run
+      // side by side, a core each, so that a switch to either soon after an Open finds its
+      // picture made. The full resolution (and the partner's copy of it, a third thread)
+      // waits for the flat worker, whose full-resolution render a switch to Flat would slow.
+      if (this.diffusionPreviewPrepared === scene) return;
+      this.diffusionPreviewPrepared = scene;
+      this.diffusion.prepare(scene, previewScale(scene), false);
+      return;
+    }
     this.diffusionPrepared = scene;
-    this.diffusion.prepare(scene, previewScale(scene));
+    this.diffusion.prepare(scene, previewScale(scene), true);
   }
 
   private flatWorkerOf(): Worker | null {
