@@ -30,8 +30,15 @@ export type DiffusionRequest =
   | { type: "partner-lost"; message: string }
   /** `preview`: a scale below `scale` whose first picture is sent first. */
   | { type: "solve"; id: number; scene: SceneDoc; scale: number; preview?: number }
-  /** Solve `scene` at `preview`, and with `full` at full resolution, ahead of a switch to the view. */
-  | { type: "prepare"; scene: SceneDoc; preview: number; full: boolean };
+  /** Solve `scene` at `preview`, and at full resolution as far as `full` says, ahead of a switch to the view. */
+  | { type: "prepare"; scene: SceneDoc; preview: number; full: FullPreparation };
+
+/**
+ * How far a preparation takes the full resolution: not at all, its problem built (in slices,
+ * so that the worker stays ready for a request), or solved too (its iterations, tens of ms
+ * each, are parts a request waits for).
+ */
+export type FullPreparation = "none" | "built" | "solved";
 
 export type DiffusionReply =
   /** `final`: the last picture of request `id` (converged, or given up). */
@@ -177,10 +184,11 @@ async function buildAhead(s: DiffusionSolver, scene: SceneDoc): Promise<void> {
 }
 
 /**
- * Solve `request.scene` at the preview scale, then (`full`) at full resolution, each to its end, with a
- * yield to the messages between parts: a request that came in meanwhile, or a newer
- * preparation, leaves the rest (the sessions keep what was done, and the next solve goes on
- * from it). Errors are dropped: the request that shows the scene reports them.
+ * Solve `request.scene` at the preview scale, then at full resolution as far as `full` says,
+ * each to its end, with a yield to the messages between parts: a request that came in
+ * meanwhile, or a newer preparation, leaves the rest (the sessions keep what was done, and the
+ * next solve goes on from it). Errors are dropped: the request that shows the scene reports
+ * them.
  */
 async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
   const left = async (): Promise<boolean> => {
@@ -188,11 +196,12 @@ async function prepare(s: DiffusionSolver, request: Prepare): Promise<void> {
     return waiting !== null || ahead !== null;
   };
   try {
-    for (const scale of new Set(request.full ? [request.preview, 1] : [request.preview])) {
+    for (const scale of new Set(request.full === "none" ? [request.preview] : [request.preview, 1])) {
       const run = s.start(request.scene, scale);
       // The problem a slice at a time (a thousand strokes take some 170 ms at full resolution):
       // a request that comes in meanwhile waits for one slice, not for the whole.
       while (!run.buildSome(PREPARE_SLICE_STROKES)) if (await left()) return;
+      if (scale === 1 && request.full === "built") return;
       if (await left()) return;
       if (!(await run.advance())) {
         if (await left()) return;

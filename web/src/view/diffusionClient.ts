@@ -5,7 +5,7 @@
  * request.
  */
 import type { SceneDoc } from "../doc/scene";
-import type { DiffusionReply, DiffusionRequest } from "../core/diffusionWorker";
+import type { DiffusionReply, DiffusionRequest, FullPreparation } from "../core/diffusionWorker";
 
 export type DiffusionPictureReply = Extract<DiffusionReply, { type: "picture" }>;
 
@@ -43,11 +43,11 @@ export class DiffusionClient<T> {
   }
 
   /**
-   * Have the worker solve `scene` at `preview`, and with `full` at full resolution, while no
-   * request waits, so that a later request for it is answered at once (no picture comes back
-   * for this).
+   * Have the worker solve `scene` at `preview`, and at full resolution as far as `full` says,
+   * while no request waits, so that a later request for it is answered at once (no picture
+   * comes back for this).
    */
-  prepare(scene: SceneDoc, preview: number, full: boolean): void {
+  prepare(scene: SceneDoc, preview: number, full: FullPreparation): void {
     this.post({ type: "prepare", scene, preview, full });
   }
 

@@ -8,6 +8,7 @@ import type { Editor, PointAttributes } from "../editor/editor";
 import { sceneJson, type PointDoc, type SceneDoc, type StrokeDoc } from "../doc/scene";
 import type { Core, FlatEditView } from "../core/types";
 import { DiffusionClient, type DiffusionPictureReply } from "./diffusionClient";
+import type { FullPreparation } from "../core/diffusionWorker";
 import { GeometryCache } from "./geometryCache";
 import { flatRegion, pixelRect, rectContains, regionStrokes, replacedStrokes, type Box, type PixelRect } from "./regions";
 import { messageOf } from "../util/errors";
@@ -183,10 +184,11 @@ export class Stage {
   /** The last diffused picture asked for, and the one on screen (with whether it converged). */
   private diffusionAsked: { scene: SceneDoc; scale: number } | null = null;
   private diffusionShown: { scene: SceneDoc; scale: number; converged: boolean } | null = null;
-  /** The scene last sent to the worker to solve ahead of a switch (see `prepareDiffusion`). */
-  private diffusionPrepared: SceneDoc | null = null;
-  /** The scene last sent to the worker to solve at the preview scale alone (see `prepareDiffusion`). */
-  private diffusionPreviewPrepared: SceneDoc | null = null;
+  /**
+   * The scene last sent to the worker to solve ahead of a switch, and how far its full
+   * resolution was to go (see `prepareDiffusion`).
+   */
+  private diffusionPrepared: { scene: SceneDoc; full: FullPreparation } | null = null;
   /** The view last drawn, and the view whose first picture is still a preview (see `pictureScale`). */
   private lastView: string | null = null;
   private previewing: string | null = null;
@@ -344,27 +346,27 @@ export class Stage {
    * diffused view shows a picture in its first frames: a cold solve of a thousand strokes
    * rasterises every stroke first, a few hundred ms. The same conditions as `prepareFlat`
    * (`mayPrepare`: at once for a drawing just opened), up to `PREPARE_MAX_STROKES` strokes: the
-   * preview at once, beside the flat worker's first picture, and the full resolution once the
-   * flat worker has no job.
+   * preview at once, beside the flat worker's first picture; the full resolution's problem once
+   * the flat worker has no job; its solve once the drawing has rested too.
    */
   private prepareDiffusion(scene: SceneDoc): void {
-    if (this.diffusionPrepared === scene) return;
     // Not for a large scene, even just opened: its solve at both scales takes a core some
     // seconds, and on a busy two-core machine it slowed the Save and the autosave that followed
     // by half (the flat worker's first picture of it is much shorter).
     if (scene.strokes.length > PREPARE_MAX_STROKES || !this.mayPrepare(scene)) return;
-    if (this.flatJob || this.flatQueue.length > 0) {
-      // The preview's solve is about as long as the flat worker's first picture: the two run
-      // side by side, a core each, so that a switch to either soon after an Open finds its
-      // picture made. The full resolution (and the partner's copy of it, a third thread)
-      // waits for the flat worker, whose full-resolution render a switch to Flat would slow.
-      if (this.diffusionPreviewPrepared === scene) return;
-      this.diffusionPreviewPrepared = scene;
-      this.diffusion.prepare(scene, previewScale(scene), false);
-      return;
-    }
-    this.diffusionPrepared = scene;
-    this.diffusion.prepare(scene, previewScale(scene), true);
+    // The preview's solve is about as long as the flat worker's first picture: the two run
+    // side by side, a core each, so that a switch to either soon after an Open finds its
+    // picture made. The full resolution (and the partner's copy of it, a third thread) waits
+    // for the flat worker, whose full-resolution render a switch to Flat would slow. Its
+    // problem is built in slices, between which the worker answers a request; its iterations
+    // are not (tens of ms each), so right after an Open, when a switch is likely, they wait
+    // until the drawing rests.
+    const full: FullPreparation = this.flatJob || this.flatQueue.length > 0 ? "none" : this.rested() ? "solved" : "built";
+    const sent = this.diffusionPrepared;
+    const order: FullPreparation[] = ["none", "built", "solved"];
+    if (sent?.scene === scene && order.indexOf(sent.full) >= order.indexOf(full)) return;
+    this.diffusionPrepared = { scene, full };
+    this.diffusion.prepare(scene, previewScale(scene), full);
   }
 
   private flatWorkerOf(): Worker | null {
