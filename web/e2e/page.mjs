@@ -100,6 +100,22 @@ export async function flatPictureCurrent(page) {
 }
 
 /** Channels of the flat picture on screen that differ from the core's whole render of the scene. */
+/**
+ * The largest channel difference between the diffused picture on screen (converged) and the
+ * core's own render of the scene: warm and cold solves round to values at most 1 apart.
+ */
+export const diffusedDiffer = (page) =>
+  page.evaluate(() => {
+    const { stage, core, editor } = window.xbsc;
+    const canvas = stage.picture;
+    const shown = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+    const full = core.render(editor.visibleScene, "diffuse", 1);
+    if (full.width !== canvas.width || full.height !== canvas.height) return Infinity;
+    let most = 0;
+    for (let i = 0; i < shown.length; i++) most = Math.max(most, Math.abs(shown[i] - full.pixels[i]));
+    return most;
+  });
+
 export const flatDiffer = (page) =>
   page.evaluate(() => {
     const { stage, core, editor } = window.xbsc;

@@ -3,7 +3,7 @@ import { readFile } from "node:fs/promises";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { test, assert } from "./harness.mjs";
-import { flatDiffer, flatPictureCurrent, openScene, penStroke, screenOf, shot, waitFrames } from "./page.mjs";
+import { diffusedDiffer, flatDiffer, flatPictureCurrent, openScene, penStroke, screenOf, shot, waitFrames } from "./page.mjs";
 
 const scene = (page) => page.evaluate(() => window.xbsc.editor.scene);
 const status = (page) => page.locator("#status").textContent();
@@ -1337,6 +1337,47 @@ test("the Pen in the flat view of the 1,000-stroke scene: the stroke, its undo a
   await shot(ctx, "35-pen-stroke-flat-1000-unselected");
   assert.deepEqual(ctx.errors, []);
   await page.getByLabel("Construction view").check();
+});
+
+test("drags in the diffused view of the 1,000-stroke scene: the worker is sent the dragged stroke alone, and after two drags and an undo the picture is the core's render", async (ctx) => {
+  const { page } = ctx;
+  await openScene(page, join(process.env.BENCH_SCENES, "random-1000.json"), 1000);
+  // The Points tool: a drag on a selected stroke's point moves it.
+  await page.getByRole("button", { name: "Points", exact: true }).click();
+  await page.getByLabel("Diffused view").check();
+  const settled = () => page.waitForFunction(() => window.xbsc.stage.diffusionSettled, null, { timeout: 60_000, polling: "raf" });
+  await settled();
+  const wholes = () => page.evaluate(() => window.xbsc.stage.diffusion.wholeScenes);
+  const before = await wholes();
+  // The stroke nearest the canvas centre, selected, its middle point dragged twice.
+  const point = await page.evaluate(() => {
+    const { editor } = window.xbsc;
+    const { width, height } = editor.scene.canvas;
+    const near = (s) => Math.hypot(s.points[2].x - width / 2, s.points[2].y - height / 2);
+    const stroke = editor.scene.strokes.reduce((a, b) => (near(b) < near(a) ? b : a));
+    editor.select([stroke.id]);
+    return { id: stroke.id, x: stroke.points[2].x, y: stroke.points[2].y };
+  });
+  await waitFrames(page, 2);
+  let at = await screenOf(page, point.x, point.y);
+  for (const [dx, dy] of [[30, -20], [-15, 25]]) {
+    await page.mouse.move(at.x, at.y);
+    await page.mouse.down();
+    await page.mouse.move(at.x + dx, at.y + dy, { steps: 6 });
+    await page.mouse.up();
+    at = { x: at.x + dx, y: at.y + dy };
+    await settled();
+    assert.ok((await diffusedDiffer(page)) <= 1, `the diffused picture after a drag by (${dx}, ${dy}) is the core's render`);
+  }
+  const moved = await page.evaluate((id) => window.xbsc.editor.scene.strokes.find((s) => s.id === id).points[2], point.id);
+  assert.ok(Math.hypot(moved.x - point.x, moved.y - point.y) > 5, "the drags moved the point");
+  await page.keyboard.press("Control+z");
+  await settled();
+  assert.ok((await diffusedDiffer(page)) <= 1, "the diffused picture after the undo is the core's render");
+  assert.equal(await wholes(), before, "scenes sent whole to the worker during the drags and the undo");
+  await page.evaluate(() => window.xbsc.editor.select([]));
+  await page.getByLabel("Construction view").check();
+  assert.deepEqual(ctx.errors, []);
 });
 
 test("an Open and at once a switch to Flat: the first picture is the opened scene's, the core's render at its scale pixel for pixel, then the full one", async (ctx) => {

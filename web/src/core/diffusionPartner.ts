@@ -9,11 +9,12 @@ import { loadCore } from "./wasm";
 import { PARTNER_CHANNELS, warmUp, type PartnerStep } from "./diffusionSolver";
 import type { DiffusionView } from "./types";
 import type { SceneDoc } from "../doc/scene";
+import { SceneReceiver, type SceneMessage } from "./sceneMessage";
 
-/** From the worker. */
+/** From the worker (its scenes as edits of the last where they are: see `SceneMessage`). */
 export type PartnerRequest =
-  | { type: "open"; scene: SceneDoc; scale: number }
-  | { type: "update"; scene: SceneDoc }
+  | { type: "open"; scene: SceneMessage; scale: number }
+  | { type: "update"; scene: SceneMessage }
   | { type: "build" }
   | { type: "step"; iterations: number }
   | { type: "adopt"; planes: Array<[number, Float32Array]>; converged: boolean }
@@ -32,14 +33,30 @@ let broken: string | null = null;
 /** The requests in order: each waits for the core, then runs. */
 let queue: Promise<void> = Promise.resolve();
 
+/** A request with its scene made whole. */
+type Request =
+  | Exclude<PartnerRequest, { scene: SceneMessage }>
+  | (Omit<Extract<PartnerRequest, { type: "open" }>, "scene"> & { scene: SceneDoc })
+  | (Omit<Extract<PartnerRequest, { type: "update" }>, "scene"> & { scene: SceneDoc });
+
+/** The scenes of the worker's messages, taken as they arrive. */
+const scenes = new SceneReceiver();
+
 self.onmessage = (event: MessageEvent<{ type: "port"; port: MessagePort }>) => {
   const port = event.data.port;
   port.onmessage = (message: MessageEvent<PartnerRequest>) => {
-    queue = queue.then(() => handle(port, message.data));
+    const sent = message.data;
+    let request: Request | Error;
+    try {
+      request = "scene" in sent ? { ...sent, scene: scenes.received(sent.scene) } : sent;
+    } catch (e) {
+      request = e instanceof Error ? e : new Error(String(e));
+    }
+    queue = queue.then(() => (request instanceof Error ? void (broken = request.message) : handle(port, request)));
   };
 };
 
-async function handle(port: MessagePort, request: PartnerRequest): Promise<void> {
+async function handle(port: MessagePort, request: Request): Promise<void> {
   let c;
   try {
     c = await core;

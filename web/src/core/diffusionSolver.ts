@@ -17,6 +17,7 @@ import type { SceneDoc } from "../doc/scene";
 import type { Core, DiffusionView } from "./types";
 import type { PartnerReply, PartnerRequest } from "./diffusionPartner";
 import { warmUpScene } from "./warmUp";
+import { SceneSender } from "./sceneMessage";
 
 /** The solver's iterations per call (its own default limit, `SolveOptions::DEFAULT`). */
 const ITERATIONS_PER_CALL = 200;
@@ -81,9 +82,11 @@ export function portPartner(port: MessagePort): DiffusionPartner & { lost: (mess
     pending.shift()?.done(reply);
   };
   const post = (request: PartnerRequest, transfer: Transferable[] = []) => port.postMessage(request, transfer);
+  // A drag's scenes go as the strokes it changed (see `SceneMessage`).
+  const scenes = new SceneSender();
   return {
-    open: (scene, scale) => post({ type: "open", scene, scale }),
-    update: (scene) => post({ type: "update", scene }),
+    open: (scene, scale) => post({ type: "open", scene: scenes.message(scene), scale }),
+    update: (scene) => post({ type: "update", scene: scenes.message(scene) }),
     build: () => post({ type: "build" }),
     step(iterations) {
       if (failure !== null) return Promise.reject(new PartnerFailed(`The diffusion solver's partner failed: ${failure}`));

@@ -22,6 +22,7 @@
 import { loadCore } from "./wasm";
 import { DiffusionSolver, PartnerFailed, portPartner, warmUp, type DiffusionPicture } from "./diffusionSolver";
 import type { SceneDoc } from "../doc/scene";
+import { SceneReceiver, type SceneMessage } from "./sceneMessage";
 
 export type DiffusionRequest =
   /** The port to the partner worker that shares the full-resolution solves (see `DiffusionPartner`). */
@@ -29,9 +30,9 @@ export type DiffusionRequest =
   /** The partner worker failed (its error event): solve alone. */
   | { type: "partner-lost"; message: string }
   /** `preview`: a scale below `scale` whose first picture is sent first. */
-  | { type: "solve"; id: number; scene: SceneDoc; scale: number; preview?: number }
+  | { type: "solve"; id: number; scene: SceneMessage; scale: number; preview?: number }
   /** Solve `scene` at `preview`, and at full resolution as far as `full` says, ahead of a switch to the view. */
-  | { type: "prepare"; scene: SceneDoc; preview: number; full: FullPreparation };
+  | { type: "prepare"; scene: SceneMessage; preview: number; full: FullPreparation };
 
 /**
  * How far a preparation takes the full resolution: not at all, its problem built (in slices,
@@ -53,8 +54,12 @@ export type DiffusionReply =
  */
 const PREPARE_SLICE_STROKES = 100;
 
-type Solve = Extract<DiffusionRequest, { type: "solve" }>;
-type Prepare = Extract<DiffusionRequest, { type: "prepare" }>;
+/** A request with its scene made whole (see `SceneReceiver`). */
+type Solve = Omit<Extract<DiffusionRequest, { type: "solve" }>, "scene"> & { scene: SceneDoc };
+type Prepare = Omit<Extract<DiffusionRequest, { type: "prepare" }>, "scene"> & { scene: SceneDoc };
+
+/** The scenes of the page's messages, sent as edits of the last where they are (see `SceneMessage`). */
+const scenes = new SceneReceiver();
 
 /** The port to the partner (`diffusionPartner.ts`), when the page made one: before any request. */
 let partnerPort: MessagePort | null = null;
@@ -77,8 +82,8 @@ self.onmessage = (event: MessageEvent<DiffusionRequest>) => {
   else if (request.type === "partner-lost") {
     partnerPort = null;
     lost?.(request.message);
-  } else if (request.type === "prepare") ahead = request;
-  else waiting = request;
+  } else if (request.type === "prepare") ahead = { ...request, scene: scenes.received(request.scene) };
+  else waiting = { ...request, scene: scenes.received(request.scene) };
   void pump();
 };
 

@@ -259,3 +259,17 @@ export function replacedStrokes(before: SceneDoc, after: SceneDoc): Array<[Strok
   const diff = strokeDiff(before, after);
   return diff && diff.added.length === 0 && diff.removed.length === 0 ? diff.replaced : null;
 }
+
+/**
+ * `replacedStrokes` as the strokes of `after` that replace `before`'s, each with its index
+ * (the two scenes hold the same ids in the same order, so the strokes that differ are those at
+ * the same index); null where `replacedStrokes` is.
+ */
+export function replacedAt(before: SceneDoc, after: SceneDoc): Array<[number, StrokeDoc]> | null {
+  if (!replacedStrokes(before, after)) return null;
+  const replaced: Array<[number, StrokeDoc]> = [];
+  after.strokes.forEach((stroke, i) => {
+    if (stroke !== before.strokes[i]) replaced.push([i, stroke]);
+  });
+  return replaced;
+}

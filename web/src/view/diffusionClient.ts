@@ -6,6 +6,7 @@
  */
 import type { SceneDoc } from "../doc/scene";
 import type { DiffusionReply, DiffusionRequest, FullPreparation } from "../core/diffusionWorker";
+import { SceneSender } from "../core/sceneMessage";
 
 export type DiffusionPictureReply = Extract<DiffusionReply, { type: "picture" }>;
 
@@ -14,6 +15,8 @@ export class DiffusionClient<T> {
   private nextId = 1;
   /** The requests that may still be answered, by id. */
   private readonly asked = new Map<number, { scene: SceneDoc; note: T }>();
+  /** The scenes sent to the worker, as edits of the last where they are (see `SceneMessage`). */
+  private readonly scenes = new SceneSender();
   onPicture: (picture: DiffusionPictureReply, scene: SceneDoc, note: T) => void = () => {};
   onError: (message: string) => void = () => {};
 
@@ -39,7 +42,7 @@ export class DiffusionClient<T> {
   request(scene: SceneDoc, scale: number, note: T, preview?: number): void {
     const id = this.nextId++;
     this.asked.set(id, { scene, note });
-    this.post({ type: "solve", id, scene, scale, ...(preview === undefined ? {} : { preview }) });
+    this.post({ type: "solve", id, scene: this.scenes.message(scene), scale, ...(preview === undefined ? {} : { preview }) });
   }
 
   /**
@@ -48,7 +51,12 @@ export class DiffusionClient<T> {
    * comes back for this).
    */
   prepare(scene: SceneDoc, preview: number, full: FullPreparation): void {
-    this.post({ type: "prepare", scene, preview, full });
+    this.post({ type: "prepare", scene: this.scenes.message(scene), preview, full });
+  }
+
+  /** How many requests sent their scene whole (the e2e test of a drag counts them). */
+  get wholeScenes(): number {
+    return this.scenes.wholeScenes;
   }
 
   /** Forget every request: their answers are dropped (the worker keeps its sessions, warm). */
