@@ -350,6 +350,8 @@ export class Stage {
    * the flat worker has no job; its solve once the drawing has rested too.
    */
   private prepareDiffusion(scene: SceneDoc): void {
+    const sent = this.diffusionPrepared;
+    if (sent?.scene === scene && sent.full === "solved") return;
     // Not for a large scene, even just opened: its solve at both scales takes a core some
     // seconds, and on a busy two-core machine it slowed the Save and the autosave that followed
     // by half (the flat worker's first picture of it is much shorter).
@@ -362,7 +364,6 @@ export class Stage {
     // are not (tens of ms each), so right after an Open, when a switch is likely, they wait
     // until the drawing rests.
     const full: FullPreparation = this.flatJob || this.flatQueue.length > 0 ? "none" : this.rested() ? "solved" : "built";
-    const sent = this.diffusionPrepared;
     const order: FullPreparation[] = ["none", "built", "solved"];
     if (sent?.scene === scene && order.indexOf(sent.full) >= order.indexOf(full)) return;
     this.diffusionPrepared = { scene, full };
