@@ -26,11 +26,13 @@ examples: cli
 	bash scripts/render-gallery.sh
 
 # The fuzz workspace is left out of the main one (see fuzz/Cargo.toml), so `cargo fmt --all`
-# does not reach it; rustfmt checks its sources directly.
+# and clippy do not reach it: rustfmt checks its sources directly, and a check of its targets
+# (stable Rust, some 20 s) catches a change of the crates' API that would break one.
 rust-checks:
 	$(CARGO) fmt --all --check
 	rustfmt --check --edition 2021 fuzz/fuzz_targets/*.rs fuzz/src/*.rs
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
+	$(CARGO) check --manifest-path fuzz/Cargo.toml --bins --locked
 
 rust-test:
 	$(CARGO) test --workspace --locked
