@@ -99,31 +99,36 @@ export async function flatPictureCurrent(page) {
   return page.evaluate(() => window.xbsc.stage.pictureLog.filter((p) => p.mode === "flat").at(-1).at);
 }
 
-/** Channels of the flat picture on screen that differ from the core's whole render of the scene. */
+/**
+ * The picture on screen in `canvas` (a field of the stage) against the core's whole render of
+ * the scene in `mode`: how many channels differ, and by how much at most (Infinity: another
+ * size).
+ */
+const againstRender = (page, canvas, mode) =>
+  page.evaluate(
+    ([canvas, mode]) => {
+      const { stage, core, editor } = window.xbsc;
+      const picture = stage[canvas];
+      const shown = picture.getContext("2d").getImageData(0, 0, picture.width, picture.height).data;
+      const full = core.render(editor.visibleScene, mode, 1);
+      if (full.width !== picture.width || full.height !== picture.height) return { differ: Infinity, most: Infinity };
+      let differ = 0;
+      let most = 0;
+      for (let i = 0; i < shown.length; i++) {
+        const d = Math.abs(shown[i] - full.pixels[i]);
+        if (d > 0) differ++;
+        most = Math.max(most, d);
+      }
+      return { differ, most };
+    },
+    [canvas, mode],
+  );
+
 /**
  * The largest channel difference between the diffused picture on screen (converged) and the
  * core's own render of the scene: warm and cold solves round to values at most 1 apart.
  */
-export const diffusedDiffer = (page) =>
-  page.evaluate(() => {
-    const { stage, core, editor } = window.xbsc;
-    const canvas = stage.picture;
-    const shown = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
-    const full = core.render(editor.visibleScene, "diffuse", 1);
-    if (full.width !== canvas.width || full.height !== canvas.height) return Infinity;
-    let most = 0;
-    for (let i = 0; i < shown.length; i++) most = Math.max(most, Math.abs(shown[i] - full.pixels[i]));
-    return most;
-  });
+export const diffusedDiffer = async (page) => (await againstRender(page, "picture", "diffuse")).most;
 
-export const flatDiffer = (page) =>
-  page.evaluate(() => {
-    const { stage, core, editor } = window.xbsc;
-    const canvas = stage.flatPicture;
-    const shown = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
-    const full = core.render(editor.visibleScene, "flat", 1);
-    if (full.width !== canvas.width || full.height !== canvas.height) return Infinity;
-    let differ = 0;
-    for (let i = 0; i < shown.length; i++) if (shown[i] !== full.pixels[i]) differ++;
-    return differ;
-  });
+/** Channels of the flat picture on screen that differ from the core's whole render of the scene. */
+export const flatDiffer = async (page) => (await againstRender(page, "flatPicture", "flat")).differ;
