@@ -4,11 +4,12 @@ use crate::DiffuseError;
 ///
 /// A one-shot solve of RGB on one thread with [`crate::solve_owned`] keeps about 41 bytes a
 /// pixel at its peak (the values, which become the solution, 12; the multigrid hierarchy, 10;
-/// one channel's vectors, 19; see [`crate::Solver`]), so the largest grid needs about 2.8 GB;
-/// [`crate::solve`] keeps the constraints besides the solution, 13 bytes a pixel more (17 for
-/// constraints drawn from curves), and each further thread solving a channel of its own adds
-/// 19 bytes a pixel, on grids of at most [`crate::SIDE_BY_SIDE_MAX_PIXELS`] pixels (larger
-/// ones solve one channel at a time on all the threads).
+/// one channel's vectors and its solution, 19; see [`crate::Solver`]), so the largest grid
+/// needs about 2.8 GB; [`crate::solve`] keeps the constraints besides the solution, 13 bytes
+/// a pixel more (17 for constraints drawn from curves). On grids of at most
+/// [`crate::SIDE_BY_SIDE_MAX_PIXELS`] pixels each further channel's solution adds 4 bytes a
+/// pixel, and each further thread solving a channel of its own 15 (larger grids solve one
+/// channel at a time on all the threads).
 pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// The size of a diffusion problem: `width` x `height` pixels, `channels` interleaved `f32`

@@ -90,18 +90,35 @@ impl Layout {
         channel: usize,
         x: &mut [f32],
     ) {
+        self.scatter_channels(values, channels, &[channel], &mut [x]);
+    }
+
+    /// [`Layout::scatter_channel`] for several channels at once, channel `selected[i]` into
+    /// `xs[i]`, in one pass over `values`: a row of values is read once for all of them (the
+    /// values are the larger buffer, and each pass over them costs the memory traffic of all
+    /// their channels).
+    pub(crate) fn scatter_channels<X: AsMut<[f32]>>(
+        &self,
+        values: &[f32],
+        channels: usize,
+        selected: &[usize],
+        xs: &mut [X],
+    ) {
         let row_len = self.width * channels;
         for yp in 1..=self.height {
             let source = &values[(yp - 1) * row_len..yp * row_len];
-            for colour in 0..2 {
-                let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
-                let start = self.row(1, yp, colour, 0) + 1;
-                // The cells of this colour, two apart; `get`, not a slice: a row one cell wide
-                // has no cell at shift 1.
-                let first = source.get(shift * channels + channel..).unwrap_or_default();
-                let cells = first.chunks(2 * channels);
-                for (slot, cell) in x[start..start + n].iter_mut().zip(cells) {
-                    *slot = cell[0];
+            for (x, &channel) in xs.iter_mut().zip(selected) {
+                let x = x.as_mut();
+                for colour in 0..2 {
+                    let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
+                    let start = self.row(1, yp, colour, 0) + 1;
+                    // The cells of this colour, two apart; `get`, not a slice: a row one cell
+                    // wide has no cell at shift 1.
+                    let first = source.get(shift * channels + channel..).unwrap_or_default();
+                    let cells = first.chunks(2 * channels);
+                    for (slot, cell) in x[start..start + n].iter_mut().zip(cells) {
+                        *slot = cell[0];
+                    }
                 }
             }
         }

@@ -37,6 +37,6 @@ pub use grid::{Grid, MAX_PIXELS};
 pub use problem::{Method, Solution, SolveOptions, SolveStats};
 pub use resolve::Resolver;
 pub use solve::{
-    channels_side_by_side, solve, solve_owned, solve_owned_to_rgba8, Solver,
+    channels_side_by_side, solutions_kept, solve, solve_owned, solve_owned_to_rgba8, Solver,
     SIDE_BY_SIDE_MAX_PIXELS,
 };

@@ -15,7 +15,7 @@
 
 use crate::constraints::{unit_to_u8, Constraints};
 use crate::grid::{touch_pages, try_copy, try_filled, try_refill, Grid};
-use crate::layout::channel_dots;
+use crate::layout::{channel_dots, Layout};
 use crate::multigrid::{Hierarchy, Scratch, Workspace};
 use crate::parallel::{for_each_mut, join, keeping_the_pool_awake, on_pool, threads};
 use crate::problem::{validate, Method, Solution, SolveOptions, SolveStats};
@@ -27,19 +27,26 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// A solver with its buffers (the multigrid hierarchy and the iteration vectors) for repeated
 /// solves of one grid size, as an editor does while the user drags. Memory is linear in the
 /// pixel count: about 29 bytes a pixel on one thread (the hierarchy, 10: the pixels'
-/// diagonal, 4, and the coarse levels' planes; one channel's vectors, 19), 19 more for each
-/// further thread on a grid of at most [`SIDE_BY_SIDE_MAX_PIXELS`] pixels (see
-/// [`channels_side_by_side`] and [`crate::MAX_PIXELS`]).
+/// diagonal, 4, and the coarse levels' planes; one channel's vectors, 15, and its solution,
+/// 4). On a grid of at most [`SIDE_BY_SIDE_MAX_PIXELS`] pixels each further channel's
+/// solution is kept, 4 bytes a pixel (see [`solutions_kept`]), and each further thread adds
+/// 15 (see [`channels_side_by_side`] and [`crate::MAX_PIXELS`]).
 pub struct Solver {
     grid: Grid,
     hierarchy: Hierarchy,
     /// The vectors of the channels being solved, one set for each channel solved at the same
     /// time.
     spaces: Vec<ChannelSpace>,
+    /// The solutions of a batch of channels (see [`solutions_kept`]), one per channel, in the
+    /// finest level's layout: each holds the solution at the unknowns and the fixed values at
+    /// the fixed pixels, so that the right-hand side needs no vector of its own (see
+    /// [`ChannelSpace`]).
+    solutions: Vec<Vec<f32>>,
 }
 
-/// One channel's iteration vectors on the pixels, in the finest level's layout (see
-/// [`crate::layout::Layout`]), and the coarse levels' vectors.
+/// One channel's iteration vectors on the pixels but its solution `u` (one of
+/// [`Solver::solutions`]), in the finest level's layout (see [`crate::layout::Layout`]), and
+/// the coarse levels' vectors.
 ///
 /// `u` holds the solution at the unknowns and the fixed values at the fixed pixels, so that
 /// the right-hand side needs no vector of its own: at an unknown `p`,
@@ -48,7 +55,6 @@ pub struct Solver {
 /// and give 0 where `d_p = 0`). Every other vector is 0 off the unknowns.
 #[derive(Default)]
 struct ChannelSpace {
-    u: Vec<f32>,
     r: Vec<f32>,
     z: Vec<f32>,
     p: Vec<f32>,
@@ -75,6 +81,21 @@ pub fn channels_side_by_side(pixels: u64, channels: usize, threads: usize) -> us
         1
     } else {
         threads.clamp(1, channels.max(1))
+    }
+}
+
+/// How many of `channels` channels a solve of a grid of `pixels` pixels keeps the solutions of
+/// together (4 bytes a pixel each): all of them up to [`SIDE_BY_SIDE_MAX_PIXELS`] pixels, one
+/// beyond. A batch's fixed values are scattered to its solutions in one pass over the values,
+/// and the solutions gathered back in one: each pass costs the memory traffic of all the
+/// values' channels, however many it moves (measured at 700 x 700 RGB on two threads, the
+/// passes of a channel at a time took about 4 ms of a 24 ms solve). What memory estimates
+/// need; the result is the same to the bit whatever it is.
+pub fn solutions_kept(pixels: u64, channels: usize) -> usize {
+    if pixels > SIDE_BY_SIDE_MAX_PIXELS {
+        1
+    } else {
+        channels.max(1)
     }
 }
 
@@ -160,6 +181,7 @@ impl Solver {
             grid: Grid::new(width, height, channels)?,
             hierarchy: Hierarchy::default(),
             spaces: Vec::new(),
+            solutions: Vec::new(),
         })
     }
 
@@ -227,11 +249,13 @@ impl Solver {
         for space in &mut self.spaces {
             space.fit(&self.hierarchy, false)?;
         }
+        self.solutions(Layout::new(width, height), self.grid.channels())?;
         // In pieces that rayon's threads share: one that finishes its own work (the CLI's
         // decoding) takes the rest.
         const PIECE_VALUES: usize = 1 << 16;
         let buffers = self.hierarchy.planes_mut();
         let buffers = buffers.chain(self.spaces.iter_mut().flat_map(ChannelSpace::vectors_mut));
+        let buffers = buffers.chain(self.solutions.iter_mut().map(|u| &mut u[..]));
         let mut pieces: Vec<&mut [f32]> =
             buffers.flat_map(|b| b.chunks_mut(PIECE_VALUES)).collect();
         let stopped = || stop.is_some_and(|stop| stop.load(Ordering::Relaxed));
@@ -241,6 +265,21 @@ impl Solver {
             }
         });
         Ok(())
+    }
+
+    /// As many solutions, sized for `layout`, as a solve of `channels` channels keeps together
+    /// ([`solutions_kept`]); returns that count. Every kernel writes all interior cells and
+    /// none of the padding, which stays 0: a buffer of the right size is reused as it is.
+    fn solutions(&mut self, layout: Layout, channels: usize) -> Result<usize, DiffuseError> {
+        let kept = solutions_kept(self.grid.pixel_count() as u64, channels);
+        self.solutions.truncate(kept);
+        self.solutions.resize_with(kept, Vec::new);
+        for u in &mut self.solutions {
+            if u.len() != layout.len(1) {
+                try_refill(u, layout.len(1), 0.0)?;
+            }
+        }
+        Ok(kept)
     }
 
     /// As many channel spaces as a solve of `channels` channels works on at the same time;
@@ -326,10 +365,24 @@ impl Solver {
             let channels = grid.channels();
             // The right-hand side's norm on the way, on a second thread where there is one.
             let (width, height) = (grid.width() as usize, grid.height() as usize);
-            let hierarchy = &mut self.hierarchy;
+            // The channels asked for, in batches whose solutions are kept together (all of them
+            // on a grid small enough, see `solutions_kept`): each batch's fixed values are
+            // scattered to its solutions in one pass over the values, and gathered back in one.
+            let selected: Vec<usize> = (0..channels).filter(|&c| options.solves(c)).collect();
+            let layout = Layout::new(width, height);
+            let kept = self.solutions(layout, selected.len())?;
+            let mut batches = selected.chunks(kept.max(1));
+            let first = batches.next().unwrap_or_default();
+            // The right-hand side's norm and the first batch's scatter on the way, on a second
+            // thread where there is one.
+            let (hierarchy, solutions) = (&mut self.hierarchy, &mut self.solutions);
+            let values_read: &[f32] = values;
             let (built, b_norms) = join(
                 || hierarchy.build(width, height, &fixed),
-                || rhs_norms(grid, &fixed, values),
+                || {
+                    layout.scatter_channels(values_read, channels, first, solutions);
+                    rhs_norms(grid, &fixed, values_read)
+                },
             );
             built?;
             let free_pixels = grid.pixel_count() - fixed_count;
@@ -337,42 +390,47 @@ impl Solver {
             // The hierarchy holds what the channels need of the flags.
             drop(fixed);
             let target = f64::from(options.tolerance) * b_norm;
-            // The channels asked for, as many at a time as there are threads, each with its own
-            // vectors, on a grid small enough.
-            let selected: Vec<usize> = (0..channels).filter(|&c| options.solves(c)).collect();
+            // As many channels at a time as there are threads, each with its own vectors, on a
+            // grid small enough.
             let at_once = self.channel_spaces(selected.len());
             let mut outcomes = Vec::with_capacity(selected.len());
-            for round in selected.chunks(at_once) {
-                let spaces = &mut self.spaces[..round.len()];
-                let problem = ChannelProblem {
-                    hierarchy: &self.hierarchy,
-                    values,
-                    channels,
-                    options,
-                    warm_start,
-                    target,
-                    free_pixels,
-                    bands: round.len() < threads(),
-                };
-                let mut solve = || {
-                    for_each_space(spaces, round, |space, channel| {
-                        space.solve(&problem, channel)
-                    })
-                };
-                // One channel in bands joins its two bands a few hundred times, each after a short
-                // serial stretch, and nothing else (see `keeping_the_pool_awake`).
-                let solved = if problem.bands && round.len() == 1 {
-                    keeping_the_pool_awake(solve)
-                } else {
-                    solve()
-                };
-                for result in solved {
-                    outcomes.push(result?);
+            for (index, batch) in std::iter::once(first).chain(batches).enumerate() {
+                let solutions = &mut self.solutions[..batch.len()];
+                if index > 0 {
+                    layout.scatter_channels(values, channels, batch, solutions);
                 }
-                let spaces = &self.spaces[..round.len()];
+                let rounds = batch.chunks(at_once).zip(solutions.chunks_mut(at_once));
+                for (round, solutions) in rounds {
+                    let spaces = &mut self.spaces[..round.len()];
+                    let problem = ChannelProblem {
+                        hierarchy: &self.hierarchy,
+                        channels,
+                        options,
+                        warm_start,
+                        target,
+                        free_pixels,
+                        bands: round.len() < threads(),
+                    };
+                    let mut solve = || {
+                        for_each_space(spaces, solutions, round, |space, u, channel| {
+                            space.solve(&problem, channel, u)
+                        })
+                    };
+                    // One channel in bands joins its two bands a few hundred times, each after
+                    // a short serial stretch, and nothing else (see `keeping_the_pool_awake`).
+                    let solved = if problem.bands && round.len() == 1 {
+                        keeping_the_pool_awake(solve)
+                    } else {
+                        solve()
+                    };
+                    for result in solved {
+                        outcomes.push(result?);
+                    }
+                }
+                let solutions = &self.solutions[..batch.len()];
                 match &mut output {
-                    Output::Values => gather_channels(&self.hierarchy, spaces, round, values),
-                    Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, spaces, round, rgba),
+                    Output::Values => gather_channels(&self.hierarchy, solutions, batch, values),
+                    Output::Rgba8(rgba) => gather_rgba8(&self.hierarchy, solutions, batch, rgba),
                 }
             }
             let residual = outcomes.iter().map(|o| o.residual).fold(0.0f64, f64::max);
@@ -392,15 +450,16 @@ impl Solver {
     }
 }
 
-/// `solve(space, channels[i])` for the `i`-th of `spaces`, each on a thread of its own where
-/// there are threads; the results in order.
+/// `solve(space, solution, channels[i])` for the `i`-th of `spaces` and of `solutions`, each on
+/// a thread of its own where there are threads; the results in order.
 fn for_each_space<F>(
     spaces: &mut [ChannelSpace],
+    solutions: &mut [Vec<f32>],
     channels: &[usize],
     solve: F,
 ) -> Vec<Result<ChannelOutcome, DiffuseError>>
 where
-    F: Fn(&mut ChannelSpace, usize) -> Result<ChannelOutcome, DiffuseError> + Sync,
+    F: Fn(&mut ChannelSpace, &mut [f32], usize) -> Result<ChannelOutcome, DiffuseError> + Sync,
 {
     #[cfg(not(target_arch = "wasm32"))]
     {
@@ -408,23 +467,25 @@ where
         if spaces.len() > 1 {
             return spaces
                 .par_iter_mut()
+                .zip(solutions.par_iter_mut())
                 .enumerate()
-                .map(|(i, space)| solve(space, channels[i]))
+                .map(|(i, (space, u))| solve(space, u, channels[i]))
                 .collect();
         }
     }
     spaces
         .iter_mut()
+        .zip(solutions.iter_mut())
         .enumerate()
-        .map(|(i, space)| solve(space, channels[i]))
+        .map(|(i, (space, u))| solve(space, u, channels[i]))
         .collect()
 }
 
 /// The channels `channels` of `values` (`grid.channels()` interleaved per pixel) at the free
-/// pixels from the `u` of `spaces`, one space per channel. The fixed pixels keep their values.
+/// pixels from `solutions`, one per channel. The fixed pixels keep their values.
 fn gather_channels(
     hierarchy: &Hierarchy,
-    spaces: &[ChannelSpace],
+    solutions: &[Vec<f32>],
     channels: &[usize],
     values: &mut [f32],
 ) {
@@ -432,37 +493,37 @@ fn gather_channels(
     let stride = values.len() / (layout.width * layout.height);
     let keep = hierarchy.fine.diagonal_plane();
     for_each_row(values, layout.width * stride, |y, row| {
-        for (space, &channel) in spaces.iter().zip(channels) {
+        for (u, &channel) in solutions.iter().zip(channels) {
             let put = |value: &mut f32, _, slot, unknown| {
                 if unknown {
                     *value = slot;
                 }
             };
             let keep = Some(keep);
-            layout.gather_channel_row(&space.u, keep, y, stride, &mut row[channel..], put);
+            layout.gather_channel_row(u, keep, y, stride, &mut row[channel..], put);
         }
     });
 }
 
 /// The channels `channels` (those of the first three) of the opaque RGBA picture `rgba` from
-/// the `u` of `spaces`, one space per channel, rounded by [`unit_to_u8`] as
+/// `solutions`, one per channel, rounded by [`unit_to_u8`] as
 /// [`Solution::to_rgba8`] rounds; alpha 255 with the first channel. At the fixed pixels `u`
 /// holds their values (it starts as them, and every update is 0 off the unknowns), so every
 /// pixel's byte comes from `u`, and neither the values nor which pixels are fixed are read.
 fn gather_rgba8(
     hierarchy: &Hierarchy,
-    spaces: &[ChannelSpace],
+    solutions: &[Vec<f32>],
     channels: &[usize],
     rgba: &mut [u8],
 ) {
     let layout = hierarchy.fine.layout;
     for_each_row(rgba, layout.width * 4, |y, row| {
-        for (space, &channel) in spaces.iter().zip(channels) {
+        for (u, &channel) in solutions.iter().zip(channels) {
             if channel >= 3 {
                 continue;
             }
             let put = |byte: &mut u8, _, slot, _| *byte = unit_to_u8(slot);
-            layout.gather_channel_row(&space.u, None, y, 4, &mut row[channel..], put);
+            layout.gather_channel_row(u, None, y, 4, &mut row[channel..], put);
             if channel == 0 {
                 row.iter_mut()
                     .skip(3)
@@ -494,8 +555,7 @@ fn for_each_row<T: Send>(out: &mut [T], row_len: usize, write: impl Fn(usize, &m
 /// What every channel's solve shares.
 struct ChannelProblem<'a> {
     hierarchy: &'a Hierarchy,
-    /// The fixed values, `channels` per pixel (0 at the free pixels).
-    values: &'a [f32],
+    /// The channels per pixel of the warm start.
     channels: usize,
     options: &'a SolveOptions,
     warm_start: Option<&'a [f32]>,
@@ -513,7 +573,7 @@ impl ChannelSpace {
     fn fit(&mut self, hierarchy: &Hierarchy, bands: bool) -> Result<(), DiffuseError> {
         let layout = hierarchy.fine.layout;
         let cells = layout.len(1);
-        for buffer in [&mut self.u, &mut self.r, &mut self.z, &mut self.p] {
+        for buffer in [&mut self.r, &mut self.z, &mut self.p] {
             // Every kernel writes all interior cells and none of the padding, which stays 0:
             // a buffer of the right size is reused as it is.
             if buffer.len() != cells {
@@ -526,15 +586,17 @@ impl ChannelSpace {
 
     /// The vectors, the coarse levels' included (for [`Solver::prepare`]).
     fn vectors_mut(&mut self) -> impl Iterator<Item = &mut [f32]> {
-        let fine = [&mut self.u[..], &mut self.r, &mut self.z, &mut self.p];
+        let fine = [&mut self.r[..], &mut self.z, &mut self.p];
         fine.into_iter().chain(self.cycle.vectors_mut())
     }
 
-    /// Solves channel `channel` of `problem` into `u`.
+    /// Solves channel `channel` of `problem` into `u`, which holds its fixed values at the
+    /// fixed pixels and 0 elsewhere (as [`Layout::scatter_channels`] leaves it).
     fn solve(
         &mut self,
         problem: &ChannelProblem,
         channel: usize,
+        u: &mut [f32],
     ) -> Result<ChannelOutcome, DiffuseError> {
         let hierarchy = problem.hierarchy;
         let layout = hierarchy.fine.layout;
@@ -543,8 +605,7 @@ impl ChannelSpace {
         // u = f, the fixed values (`Constraints` keeps 0 at the free pixels): then
         // r = b - A u = b.
         let channels = problem.channels;
-        layout.scatter_channel(problem.values, channels, channel, &mut self.u);
-        let (b_norms, _) = fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
+        let (b_norms, _) = fine.negated_product::<1>(u, &mut self.r, &mut self.scratch);
 
         let mut outcome = ChannelOutcome {
             converged: true,
@@ -568,11 +629,11 @@ impl ChannelSpace {
             // The warm start at the unknowns (z as scratch), the fixed values kept.
             layout.scatter_channel(warm, channels, channel, &mut self.z);
             fine.keep_unknowns::<1>(&mut self.z);
-            for (u, &w) in self.u.iter_mut().zip(&self.z) {
+            for (u, &w) in u.iter_mut().zip(&self.z) {
                 *u += w;
             }
             (residual_norms, u_norms) =
-                fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
+                fine.negated_product::<1>(u, &mut self.r, &mut self.scratch);
         }
         // Nested iteration (see `Hierarchy::add_coarse_solution`), for a cold start, and for
         // a warm start still far from the answer. A warm start after a small edit begins
@@ -581,9 +642,9 @@ impl ChannelSpace {
         // would cost more than a conjugate-gradient step and gain less.
         let far = residual_norms[0] > NESTED_START_REACH * b_norms[0];
         if options.method == Method::Multigrid && residual_norms[0] > target && far {
-            hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, &mut self.u);
+            hierarchy.add_coarse_solution::<1>(&mut self.cycle, &self.r, u);
             (residual_norms, u_norms) =
-                fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
+                fine.negated_product::<1>(u, &mut self.r, &mut self.scratch);
         }
         loop {
             let floor = rounding_floor(&u_norms, &b_norms);
@@ -598,12 +659,12 @@ impl ChannelSpace {
             let left = options.max_iterations - iterations;
             iterations += match options.method {
                 Method::Multigrid => {
-                    self.conjugate_gradients(hierarchy, residual_norms, &thresholds, left)
+                    self.conjugate_gradients(hierarchy, u, residual_norms, &thresholds, left)
                 }
-                Method::BiCgStab => self.bicgstab(hierarchy, &thresholds, left)?,
+                Method::BiCgStab => self.bicgstab(hierarchy, u, &thresholds, left)?,
             };
             (residual_norms, u_norms) =
-                fine.negated_product::<1>(&self.u, &mut self.r, &mut self.scratch);
+                fine.negated_product::<1>(u, &mut self.r, &mut self.scratch);
         }
     }
 
@@ -620,18 +681,17 @@ impl ChannelSpace {
     fn conjugate_gradients(
         &mut self,
         hierarchy: &Hierarchy,
+        u: &mut [f32],
         r_norms: [f64; 1],
         thresholds: &[f64; 1],
         max_iterations: usize,
     ) -> usize {
         let ChannelSpace {
-            u,
             r,
             z,
             p,
             scratch,
             cycle,
-            ..
         } = self;
         let mut rr = r_norms.map(|n| n * n);
         let mut rz = hierarchy.precondition::<1>(cycle, r, z);
@@ -663,12 +723,11 @@ impl ChannelSpace {
     fn bicgstab(
         &mut self,
         hierarchy: &Hierarchy,
+        u: &mut [f32],
         thresholds: &[f64; 1],
         max_iterations: usize,
     ) -> Result<usize, DiffuseError> {
-        let ChannelSpace {
-            u, r, z: r_hat, p, ..
-        } = self;
+        let ChannelSpace { r, z: r_hat, p, .. } = self;
         let op = &hierarchy.fine;
         let span = op.layout.span;
         let mut v = try_filled(r.len(), 0.0f32)?;

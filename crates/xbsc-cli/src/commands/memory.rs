@@ -29,18 +29,24 @@ pub const SOLVE_BYTES_PER_PIXEL: u64 = 46;
 /// and in the solution.
 pub const SOLVE_BYTES_PER_CHANNEL: u64 = 8;
 /// Bytes a pixel of the solved domain costs for each thread beyond the first that solves a
-/// channel of its own, with vectors of its own.
+/// channel of its own, with vectors and a solution of its own.
 pub const SOLVE_BYTES_PER_THREAD: u64 = 20;
+/// Bytes a pixel of the solved domain costs for each channel's solution kept beyond those of
+/// the threads ([`xbsc_diffuse::solutions_kept`]).
+pub const SOLVE_BYTES_PER_KEPT_SOLUTION: u64 = 4;
 
 /// Bytes a pixel of a solved domain of `pixels` pixels costs a solve of `channels` channels on
 /// `threads` threads: no more threads solve a channel of their own than there are channels,
 /// and none beyond the first on a domain larger than
-/// [`xbsc_diffuse::SIDE_BY_SIDE_MAX_PIXELS`] ([`xbsc_diffuse::channels_side_by_side`]).
+/// [`xbsc_diffuse::SIDE_BY_SIDE_MAX_PIXELS`] ([`xbsc_diffuse::channels_side_by_side`]), where
+/// the solutions of the channels are not kept together either.
 pub fn solve_bytes_per_pixel(pixels: u64, channels: usize, threads: usize) -> u64 {
     let working = xbsc_diffuse::channels_side_by_side(pixels, channels, threads) as u64;
+    let kept = xbsc_diffuse::solutions_kept(pixels, channels) as u64;
     SOLVE_BYTES_PER_PIXEL
         + SOLVE_BYTES_PER_CHANNEL * channels as u64
         + SOLVE_BYTES_PER_THREAD * (working - 1)
+        + SOLVE_BYTES_PER_KEPT_SOLUTION * kept.saturating_sub(working)
 }
 /// What a run needs besides its pixels: the program, the scene, the geometry.
 pub const BASE_BYTES: u64 = 64 << 20;
@@ -353,9 +359,10 @@ mod tests {
     #[test]
     fn the_estimate_counts_the_grown_domain_and_the_threads() {
         let small = xbsc_diffuse::SIDE_BY_SIDE_MAX_PIXELS;
-        assert_eq!(solve_bytes_per_pixel(small, 3, 1), 70);
+        // Every channel's solution kept: two more than the thread's own.
+        assert_eq!(solve_bytes_per_pixel(small, 3, 1), 78);
         // A thread per channel at most.
-        assert_eq!(solve_bytes_per_pixel(small, 3, 2), 90);
+        assert_eq!(solve_bytes_per_pixel(small, 3, 2), 94);
         assert_eq!(solve_bytes_per_pixel(small, 3, 16), 110);
         assert_eq!(solve_bytes_per_pixel(small, 4, 16), 138);
         // Beyond (about 1448 x 1448), one channel at a time on all threads.
