@@ -1,5 +1,5 @@
 //! Dense Cholesky factorisation in `f64`, for small symmetric positive definite systems (the
-//! coarsest multigrid level, the fronts of the direct solver).
+//! fronts of the direct solver).
 
 /// Factors the `n x n` row-major matrix `a` in place into its lower Cholesky factor `L`
 /// (`A = L L^T`), reading and writing the lower triangle only. Returns `false` when a pivot is
@@ -42,31 +42,6 @@ pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
-/// [`cholesky_solve`] for four right-hand sides at once, `b[i][lane]`.
-pub(crate) fn cholesky_solve_lanes(l: &[f64], n: usize, b: &mut [[f64; 4]]) {
-    for i in 0..n {
-        let row = &l[i * n..i * n + n];
-        let mut sum = b[i];
-        for (&lik, bk) in row[..i].iter().zip(&b[..i]) {
-            for lane in 0..4 {
-                sum[lane] -= lik * bk[lane];
-            }
-        }
-        b[i] = sum.map(|v| v / row[i]);
-    }
-    for i in (0..n).rev() {
-        let pivot = l[i * n + i];
-        let value = b[i].map(|v| v / pivot);
-        b[i] = value;
-        for (k, bk) in b[..i].iter_mut().enumerate() {
-            let lik = l[i * n + k];
-            for lane in 0..4 {
-                bk[lane] -= lik * value[lane];
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -80,29 +55,6 @@ mod tests {
         cholesky_solve(&a, 3, &mut b);
         for (got, want) in b.iter().zip([1.0, -2.0, 3.0]) {
             assert!((got - want).abs() < 1e-12, "{got} vs {want}");
-        }
-    }
-
-    #[test]
-    fn four_lanes_match_four_single_solves() {
-        let mut a = vec![4.0, 2.0, 0.0, 2.0, 5.0, 1.0, 0.0, 1.0, 3.0];
-        assert!(cholesky_in_place(&mut a, 3));
-        let columns = [
-            [0.0, -5.0, 7.0],
-            [1.0, 0.0, 0.0],
-            [0.0, 2.0, -1.0],
-            [3.0, 3.0, 3.0],
-        ];
-        let mut lanes: Vec<[f64; 4]> = (0..3)
-            .map(|i| std::array::from_fn(|lane| columns[lane][i]))
-            .collect();
-        cholesky_solve_lanes(&a, 3, &mut lanes);
-        for (lane, column) in columns.iter().enumerate() {
-            let mut single = column.to_vec();
-            cholesky_solve(&a, 3, &mut single);
-            for i in 0..3 {
-                assert!((lanes[i][lane] - single[i]).abs() < 1e-12);
-            }
         }
     }
 

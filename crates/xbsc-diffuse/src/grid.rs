@@ -108,11 +108,6 @@ unsafe impl Element for bool {
         !*self
     }
 }
-unsafe impl Element for [f64; 4] {
-    fn is_zero(&self) -> bool {
-        self.iter().all(Element::is_zero)
-    }
-}
 
 /// Writes 0 to one value of every 4 KB page of `buffer`: the first write to a page of a zeroed
 /// allocation is what makes the system give it memory (a page fault), so that this puts the
@@ -223,7 +218,6 @@ mod tests {
         let negative = try_filled(5000, -0.0f32).unwrap();
         assert!(negative.iter().all(|v| v.to_bits() == (-0.0f32).to_bits()));
         assert_eq!(try_filled(0, 0.0f64).unwrap(), Vec::<f64>::new());
-        assert_eq!(try_filled(3, [0.0f64; 4]).unwrap(), [[0.0; 4]; 3]);
         assert_eq!(try_filled(4, false).unwrap(), [false; 4]);
     }
 }

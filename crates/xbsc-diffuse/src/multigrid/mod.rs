@@ -120,8 +120,15 @@ const FINE_SWEEPS: usize = 2;
 /// Red-black sweeps before and after the coarse correction on the coarse levels.
 const COARSE_SWEEPS: usize = 1;
 
-/// Coarsening stops at a level with at most this many cells, which is solved directly.
-const COARSEST_CELLS: usize = 64;
+/// Coarsening stops at a level with at most this many cells, which is solved directly, by its
+/// banded Cholesky factor ([`crate::banded`]): about `4 n sqrt(n)` multiply-adds a solve for a
+/// square level of `n` cells. The W-cycle solves the coarsest level `2^depth` times a cycle
+/// (32 times at 700 x 700), and the levels of a few hundred cells cost each visit mostly the
+/// start of their passes, so a direct solve there is cheaper than coarsening further: measured on
+/// one thread at 700 x 700 (the coarsest level 22 x 22 instead of 6 x 6), the ladybug solved in
+/// about 3 % less time, with the same iterations and residuals within 0.01 %; at 44 x 44
+/// (2048 cells) the solves cost more than the levels below saved.
+const COARSEST_CELLS: usize = 512;
 
 /// A coarse level's vectors, in a [`Workspace`].
 #[derive(Default)]
@@ -149,8 +156,8 @@ pub(crate) struct Workspace {
     levels: Vec<LevelVectors>,
     /// The finest level's scratch, for the transfers and the passes.
     fine_scratch: Scratch,
-    /// The coarsest level's right-hand side and solution.
-    rhs: Vec<[f64; 4]>,
+    /// The coarsest level's right-hand sides and solutions, a channel's after another.
+    rhs: Vec<f64>,
 }
 
 impl Workspace {
@@ -177,7 +184,11 @@ impl Workspace {
         }
         self.fine_scratch
             .fit(&hierarchy.fine.layout, channels, bands)?;
-        try_refill(&mut self.rhs, hierarchy.coarsest.cells.len(), [0.0; 4])
+        try_refill(
+            &mut self.rhs,
+            hierarchy.coarsest.cells.len().max(1) * channels,
+            0.0,
+        )
     }
 
     /// The coarse levels' vectors (for [`crate::Solver::prepare`]).

@@ -90,7 +90,9 @@ fn the_row_kernels_apply_the_exact_stencils() {
 #[test]
 fn the_coarse_operator_is_the_galerkin_product() {
     // A_c x_c = P^T A P x_c, P the piecewise-constant interpolation onto the unknowns.
-    let hierarchy = hierarchy::<4>(11, 14, 3);
+    // 27 x 24 pixels coarsen once, to 14 x 12 cells.
+    let hierarchy = hierarchy::<4>(27, 24, 3);
+    assert_eq!(hierarchy.depth(), 2);
     let mut rng = Lcg(4);
     let (fine, coarse) = (&hierarchy.fine, &hierarchy.levels[0]);
     let (fl, cl) = (fine.layout, coarse.layout);
@@ -129,9 +131,9 @@ fn the_coarse_operator_is_the_galerkin_product() {
 
 #[test]
 fn the_nested_iteration_leaves_a_residual_orthogonal_to_the_coarse_space() {
-    // 12 x 10 pixels coarsen once, to 6 x 5 cells, solved exactly: then P^T (b - A u) = 0
+    // 30 x 20 pixels coarsen once, to 15 x 10 cells, solved exactly: then P^T (b - A u) = 0
     // after u = P A_1^-1 P^T b (Galerkin orthogonality).
-    let hierarchy = hierarchy::<3>(12, 10, 7);
+    let hierarchy = hierarchy::<3>(30, 20, 7);
     assert_eq!(hierarchy.depth(), 2);
     let mut rng = Lcg(8);
     let b = random_vector::<3>(&hierarchy.fine, &mut rng);
@@ -202,7 +204,8 @@ fn a_red_black_sweep_leaves_no_residual_at_the_black_cells() {
 #[test]
 fn a_preconditioner_cycle_is_symmetric() {
     // (B b1) . b2 == b1 . (B b2): what the conjugate gradients need of it.
-    let hierarchy = hierarchy::<3>(37, 29, 9);
+    // 61 x 53 pixels, then 31 x 27 and 16 x 14 cells.
+    let hierarchy = hierarchy::<3>(61, 53, 9);
     assert!(hierarchy.depth() >= 3);
     let mut rng = Lcg(10);
     let mut b1 = random_vector::<3>(&hierarchy.fine, &mut rng);

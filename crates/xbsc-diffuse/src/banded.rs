@@ -1,0 +1,199 @@
+//! Banded Cholesky factorisation in `f64`, for the coarsest multigrid level. A grid's 5-point
+//! operator with its unknowns numbered along the shorter side couples each unknown only to
+//! those at most one line of the grid away, and the Cholesky factor of a banded matrix keeps
+//! its band (Golub and Van Loan, "Matrix Computations", 4th ed., §4.3.5): for `n` unknowns
+//! and a band of `b`, about `n b^2 / 2` multiply-adds to factor and `2 n b` to solve, against
+//! `n^3 / 6` and `n^2` for the dense factor.
+
+use crate::grid::try_refill;
+use crate::DiffuseError;
+
+/// The lower Cholesky factor `L` of a symmetric positive definite matrix with
+/// `A[i][j] = 0` wherever `|i - j| > band`.
+#[derive(Default)]
+pub(crate) struct BandedCholesky {
+    n: usize,
+    band: usize,
+    /// Row `i` holds `L[i][i - band..=i]`, `band + 1` values (those of columns below 0 are 0).
+    lower: Vec<f64>,
+}
+
+impl BandedCholesky {
+    /// Starts a matrix of `n` unknowns and half-bandwidth `band`, all 0; the caller sets its
+    /// lower triangle with [`BandedCholesky::set`], then factors it.
+    pub(crate) fn reset(&mut self, n: usize, band: usize) -> Result<(), DiffuseError> {
+        self.n = n;
+        self.band = band;
+        let len = n
+            .checked_mul(band + 1)
+            .ok_or(DiffuseError::OutOfMemory { bytes: usize::MAX })?;
+        try_refill(&mut self.lower, len, 0.0)
+    }
+
+    /// The slot of `L[i][j]`, `i - band <= j <= i`.
+    #[inline(always)]
+    fn slot(&self, i: usize, j: usize) -> usize {
+        i * (self.band + 1) + j + self.band - i
+    }
+
+    /// Sets `A[i][j]` (and so `A[j][i]`), `j <= i <= j + band`.
+    pub(crate) fn set(&mut self, i: usize, j: usize, value: f64) {
+        debug_assert!(j <= i && i - j <= self.band);
+        let slot = self.slot(i, j);
+        self.lower[slot] = value;
+    }
+
+    /// Factors the matrix in place, row by row: `L[i][k] = (A[i][k] - sum_m L[i][m] L[k][m]) /
+    /// L[k][k]` over the columns `m < k` both rows' bands hold, and `L[i][i]` the square root of
+    /// what is left of the diagonal. Returns `false` when a pivot is not positive (the matrix is
+    /// not positive definite).
+    pub(crate) fn factor(&mut self) -> bool {
+        let width = self.band + 1;
+        for i in 0..self.n {
+            let first = i.saturating_sub(self.band);
+            let (done, rest) = self.lower.split_at_mut(i * width);
+            let row_i = &mut rest[..width];
+            // Column m of row i sits at `m + band - i`.
+            let offset_i = self.band - i;
+            for k in first..i {
+                let row_k = &done[k * width..(k + 1) * width];
+                let offset_k = self.band - k;
+                let dot = dot(
+                    &row_i[first + offset_i..k + offset_i],
+                    &row_k[first + offset_k..k + offset_k],
+                );
+                row_i[k + offset_i] = (row_i[k + offset_i] - dot) / row_k[k + offset_k];
+            }
+            let left = &row_i[first + offset_i..i + offset_i];
+            let pivot = row_i[self.band] - dot(left, left);
+            // Also false for NaN.
+            if pivot.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+                return false;
+            }
+            row_i[self.band] = pivot.sqrt();
+        }
+        true
+    }
+
+    /// Solves `L L^T x = b` in place: forward by rows (a dot product of each row's band), then
+    /// backward by columns (each solved unknown taken out of the rows above it).
+    pub(crate) fn solve(&self, b: &mut [f64]) {
+        let (band, width) = (self.band, self.band + 1);
+        for i in 0..self.n {
+            let first = i.saturating_sub(band);
+            let row = &self.lower[i * width..(i + 1) * width];
+            let dot = dot(&row[first + band - i..band], &b[first..i]);
+            b[i] = (b[i] - dot) / row[band];
+        }
+        for i in (0..self.n).rev() {
+            let first = i.saturating_sub(band);
+            let row = &self.lower[i * width..(i + 1) * width];
+            let value = b[i] / row[band];
+            b[i] = value;
+            for (bk, &lik) in b[first..i].iter_mut().zip(&row[first + band - i..band]) {
+                *bk -= lik * value;
+            }
+        }
+    }
+}
+
+/// `sum_j a_j b_j` with four partial sums, so that it vectorises.
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut partial = [0.0f64; 4];
+    let (a_groups, b_groups) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = a_groups
+        .remainder()
+        .iter()
+        .zip(b_groups.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in a_groups.zip(b_groups) {
+        for lane in 0..4 {
+            partial[lane] += x[lane] * y[lane];
+        }
+    }
+    tail + (partial[0] + partial[1]) + (partial[2] + partial[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dense::{cholesky_in_place, cholesky_solve};
+
+    /// A deterministic generator in `[0, 1)`.
+    fn unit(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A random symmetric, strictly diagonally dominant (so positive definite) matrix of
+    /// half-bandwidth `band`, dense and row-major.
+    fn banded_matrix(n: usize, band: usize, seed: u64) -> Vec<f64> {
+        let mut state = seed;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in i.saturating_sub(band)..i {
+                let value = unit(&mut state) - 0.5;
+                a[i * n + j] = value;
+                a[j * n + i] = value;
+            }
+        }
+        for i in 0..n {
+            let off: f64 = (0..n).filter(|&j| j != i).map(|j| a[i * n + j].abs()).sum();
+            a[i * n + i] = off + 0.5 + unit(&mut state);
+        }
+        a
+    }
+
+    #[test]
+    fn the_banded_solve_is_the_dense_one() {
+        for (n, band) in [(1, 0), (5, 0), (7, 1), (30, 4), (61, 9), (40, 39), (12, 12)] {
+            let a = banded_matrix(n, band, 3 + n as u64);
+            let mut banded = BandedCholesky::default();
+            banded.reset(n, band).unwrap();
+            for i in 0..n {
+                for j in i.saturating_sub(band)..=i {
+                    banded.set(i, j, a[i * n + j]);
+                }
+            }
+            assert!(banded.factor());
+            let mut dense = a.clone();
+            assert!(cholesky_in_place(&mut dense, n));
+            let mut state = 99;
+            let b: Vec<f64> = (0..n).map(|_| unit(&mut state) - 0.5).collect();
+            let (mut x_banded, mut x_dense) = (b.clone(), b.clone());
+            banded.solve(&mut x_banded);
+            cholesky_solve(&dense, n, &mut x_dense);
+            for (got, want) in x_banded.iter().zip(&x_dense) {
+                assert!(
+                    (got - want).abs() < 1e-12,
+                    "{n}, {band}: {got} against {want}"
+                );
+            }
+            // And it solves the system: A x = b.
+            for i in 0..n {
+                let ax: f64 = (0..n).map(|j| a[i * n + j] * x_banded[j]).sum();
+                assert!((ax - b[i]).abs() < 1e-10, "{n}, {band}: row {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_indefinite_banded_matrix_is_refused() {
+        let mut banded = BandedCholesky::default();
+        banded.reset(3, 1).unwrap();
+        for (i, j, value) in [
+            (0, 0, 1.0),
+            (1, 0, 2.0),
+            (1, 1, 1.0),
+            (2, 1, 0.5),
+            (2, 2, 1.0),
+        ] {
+            banded.set(i, j, value);
+        }
+        assert!(!banded.factor());
+    }
+}
