@@ -81,8 +81,8 @@ impl Layout {
         self.row(channels, y + 1, (x + y) & 1, k) + 1 + x / 2
     }
 
-    /// Copies channel `channel` of `values` (`channels` interleaved per cell, row by row) into
-    /// the cells of the one-channel vector `x`; the padding is left as it is.
+    /// Copies channel `channel` of `values` (`channels` interleaved per cell, row by row, 3 or
+    /// 4 of them) into the cells of the one-channel vector `x`; the padding is left as it is.
     pub(crate) fn scatter_channel(
         &self,
         values: &[f32],
@@ -96,7 +96,7 @@ impl Layout {
     /// [`Layout::scatter_channel`] for several channels at once, channel `selected[i]` into
     /// `xs[i]`, in one pass over `values`: a row of values is read once for all of them (the
     /// values are the larger buffer, and each pass over them costs the memory traffic of all
-    /// their channels).
+    /// their channels), a pair of cells (one of each colour) at a time.
     pub(crate) fn scatter_channels<X: AsMut<[f32]>>(
         &self,
         values: &[f32],
@@ -104,61 +104,106 @@ impl Layout {
         selected: &[usize],
         xs: &mut [X],
     ) {
-        let row_len = self.width * channels;
-        for yp in 1..=self.height {
-            let source = &values[(yp - 1) * row_len..yp * row_len];
+        // A grid has 3 or 4 channels (see `Grid::new`).
+        debug_assert!(channels == 3 || channels == 4);
+        match channels {
+            3 => self.scatter_channels_with::<3, X>(values, selected, xs),
+            _ => self.scatter_channels_with::<4, X>(values, selected, xs),
+        }
+    }
+
+    fn scatter_channels_with<const STRIDE: usize, X: AsMut<[f32]>>(
+        &self,
+        values: &[f32],
+        selected: &[usize],
+        xs: &mut [X],
+    ) {
+        let count = self.width / 2;
+        for (y, source) in values.chunks_exact(self.width * STRIDE).enumerate() {
+            let yp = y + 1;
+            // Cell x has colour (x + y) & 1: the even cells are of colour y & 1.
+            let (even, odd) = (y & 1, 1 - (y & 1));
+            let (even_start, odd_start) =
+                (self.row(1, yp, even, 0) + 1, self.row(1, yp, odd, 0) + 1);
             for (x, &channel) in xs.iter_mut().zip(selected) {
                 let x = x.as_mut();
-                for colour in 0..2 {
-                    let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
-                    let start = self.row(1, yp, colour, 0) + 1;
-                    // The cells of this colour, two apart; `get`, not a slice: a row one cell
-                    // wide has no cell at shift 1.
-                    let first = source.get(shift * channels + channel..).unwrap_or_default();
-                    let cells = first.chunks(2 * channels);
-                    for (slot, cell) in x[start..start + n].iter_mut().zip(cells) {
-                        *slot = cell[0];
-                    }
+                // The two colour rows of the grid row, one after the other.
+                let (first, second) = x.split_at_mut(even_start.max(odd_start));
+                let (even_slots, odd_slots) = if even_start < odd_start {
+                    (
+                        &mut first[even_start..even_start + count + 1],
+                        &mut second[..count + 1],
+                    )
+                } else {
+                    (
+                        &mut second[..count + 1],
+                        &mut first[odd_start..odd_start + count + 1],
+                    )
+                };
+                let mut pairs = source.chunks_exact(2 * STRIDE);
+                for ((pair, e), o) in (&mut pairs)
+                    .zip(even_slots.iter_mut())
+                    .zip(odd_slots.iter_mut())
+                {
+                    *e = pair[channel];
+                    *o = pair[STRIDE + channel];
+                }
+                // The last cell of an odd row.
+                if let Some(&value) = pairs.remainder().get(channel) {
+                    even_slots[count] = value;
                 }
             }
         }
     }
 
-    /// Row `y` (unpadded) of the one-channel vector `x` into a row of interleaved cells,
-    /// `stride` values each, `cells` starting at the first cell's value of the channel:
-    /// `put(value, i, slot, unknown)` for the cell `i` of the row, its slot of `x`, and whether
-    /// it is an unknown (where the plane `keep` is positive: the diagonal; always, without
-    /// `keep`, which then is not read). The inverse of [`Layout::scatter_channel`], a row at a
-    /// time.
-    pub(crate) fn gather_channel_row<T>(
+    /// Row `y` (unpadded) of one-channel vectors into a row of interleaved cells, `STRIDE`
+    /// values each: for each `(x, channel)` of `vectors`, `put(value, slot, unknown)` for the
+    /// value of `channel` of each cell of the row, its slot of `x`, and whether the cell is an
+    /// unknown (where the plane `keep` is positive: the diagonal; always, without `keep`,
+    /// which then is not read). The inverse of [`Layout::scatter_channels`], a row at a time.
+    /// The row is written in order, a pair of cells (one of each colour) at a time with all
+    /// their channels: a channel at a time, the stores would land `STRIDE` values apart.
+    pub(crate) fn gather_row<T, const STRIDE: usize>(
         &self,
-        x: &[f32],
+        vectors: &[(&[f32], usize)],
         keep: Option<&[f32]>,
         y: usize,
-        stride: usize,
-        cells: &mut [T],
-        put: impl Fn(&mut T, usize, f32, bool),
+        row: &mut [T],
+        put: impl Fn(&mut T, f32, bool),
     ) {
         let yp = y + 1;
-        for colour in 0..2 {
-            let (n, shift) = (self.count(yp, colour), Self::shift(yp, colour));
-            let start = self.row(1, yp, colour, 0) + 1;
-            // The cells of this colour, two apart (`get`, as in `scatter_channel`).
-            let first = cells.get_mut(shift * stride..).unwrap_or_default();
-            let cells = first.chunks_mut(2 * stride).zip(&x[start..start + n]);
-            match keep {
-                Some(keep) => {
-                    for (j, ((cell, &slot), &keep)) in
-                        cells.zip(&keep[start..start + n]).enumerate()
-                    {
-                        put(&mut cell[0], 2 * j + shift, slot, keep > 0.0);
-                    }
-                }
-                None => {
-                    for (j, (cell, &slot)) in cells.enumerate() {
-                        put(&mut cell[0], 2 * j + shift, slot, true);
-                    }
-                }
+        // Cell x has colour (x + y) & 1: the even cells are of colour y & 1.
+        let (even, odd) = (y & 1, 1 - (y & 1));
+        let count = self.width / 2;
+        // The slots of the even and the odd cells, one past the pairs (the padding after the
+        // cells, or the last cell of an odd row).
+        let starts = [even, odd].map(|colour| self.row(1, yp, colour, 0) + 1);
+        fn rows(x: &[f32], starts: [usize; 2], len: usize) -> [&[f32]; 2] {
+            starts.map(|start| &x[start..start + len])
+        }
+        let rows = |x| rows(x, starts, count + 1);
+        let mut sources: [([&[f32]; 2], usize); 4] = [([&[], &[]], 0); 4];
+        for (source, &(x, channel)) in sources.iter_mut().zip(vectors) {
+            *source = (rows(x), channel);
+        }
+        let sources = &sources[..vectors.len().min(4)];
+        let unknowns = keep.map(rows);
+        let unknown = |colour: usize, j: usize| unknowns.is_none_or(|k| k[colour][j] > 0.0);
+        let mut pairs = row.chunks_exact_mut(2 * STRIDE);
+        for (j, pair) in (&mut pairs).enumerate() {
+            let (first, second) = (unknown(0, j), unknown(1, j));
+            let (left, right) = pair.split_at_mut(STRIDE);
+            for &([even_slots, odd_slots], channel) in sources {
+                put(&mut left[channel], even_slots[j], first);
+                put(&mut right[channel], odd_slots[j], second);
+            }
+        }
+        // The last cell of an odd row.
+        let last = pairs.into_remainder();
+        if !last.is_empty() {
+            let unknown = unknown(0, count);
+            for &([even_slots, _], channel) in sources {
+                put(&mut last[channel], even_slots[count], unknown);
             }
         }
     }
@@ -211,6 +256,58 @@ fn channel_dots_rows<const N: usize>(span: usize, a: &[f32], b: &[f32]) -> [f64;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_scatter_and_a_gather_of_some_channels_give_back_their_values() {
+        for (width, height) in [(1, 1), (1, 4), (2, 3), (7, 4), (8, 5), (19, 2)] {
+            let layout = Layout::new(width, height);
+            for channels in [3, 4] {
+                let values: Vec<f32> = (0..width * height * channels)
+                    .map(|i| i as f32 + 1.0)
+                    .collect();
+                for selected in [&[0, 1, 2][..], &[2], &[1, 3]] {
+                    let selected: Vec<usize> =
+                        selected.iter().copied().filter(|&c| c < channels).collect();
+                    let mut xs = vec![vec![0.0f32; layout.len(1)]; selected.len()];
+                    layout.scatter_channels(&values, channels, &selected, &mut xs);
+                    for (x, &channel) in xs.iter().zip(&selected) {
+                        for y in 0..height {
+                            for column in 0..width {
+                                let value = values[(y * width + column) * channels + channel];
+                                assert_eq!(x[layout.index(1, column, y, 0)], value);
+                            }
+                        }
+                        // Every cell's value once, and nothing in the padding.
+                        assert_eq!(x.iter().filter(|&&v| v != 0.0).count(), width * height);
+                    }
+                    let vectors: Vec<(&[f32], usize)> = xs
+                        .iter()
+                        .map(|x| &x[..])
+                        .zip(selected.iter().copied())
+                        .collect();
+                    let mut back = vec![0.0f32; values.len()];
+                    for (y, row) in back.chunks_exact_mut(width * channels).enumerate() {
+                        let put = |value: &mut f32, slot, unknown: bool| {
+                            assert!(unknown);
+                            *value = slot;
+                        };
+                        match channels {
+                            3 => layout.gather_row::<_, 3>(&vectors, None, y, row, put),
+                            _ => layout.gather_row::<_, 4>(&vectors, None, y, row, put),
+                        }
+                    }
+                    for (i, (&got, &value)) in back.iter().zip(&values).enumerate() {
+                        let wanted = if selected.contains(&(i % channels)) {
+                            value
+                        } else {
+                            0.0
+                        };
+                        assert_eq!(got, wanted, "{width} x {height}, {channels} channels, {i}");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_layout_gives_every_cell_its_own_slot_and_leaves_padding_between() {

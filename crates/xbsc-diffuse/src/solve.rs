@@ -491,25 +491,25 @@ fn gather_channels(
 ) {
     let layout = hierarchy.fine.layout;
     let stride = values.len() / (layout.width * layout.height);
-    let keep = hierarchy.fine.diagonal_plane();
-    for_each_row(values, layout.width * stride, |y, row| {
-        for (u, &channel) in solutions.iter().zip(channels) {
-            let put = |value: &mut f32, _, slot, unknown| {
-                if unknown {
-                    *value = slot;
-                }
-            };
-            let keep = Some(keep);
-            layout.gather_channel_row(u, keep, y, stride, &mut row[channel..], put);
+    let keep = Some(hierarchy.fine.diagonal_plane());
+    let vectors = sources(solutions, channels);
+    let put = |value: &mut f32, slot, unknown| {
+        if unknown {
+            *value = slot;
         }
+    };
+    // A grid has 3 or 4 channels (see `Grid::new`).
+    for_each_row(values, layout.width * stride, |y, row| match stride {
+        3 => layout.gather_row::<_, 3>(&vectors, keep, y, row, put),
+        _ => layout.gather_row::<_, 4>(&vectors, keep, y, row, put),
     });
 }
 
 /// The channels `channels` (those of the first three) of the opaque RGBA picture `rgba` from
-/// `solutions`, one per channel, rounded by [`unit_to_u8`] as
-/// [`Solution::to_rgba8`] rounds; alpha 255 with the first channel. At the fixed pixels `u`
-/// holds their values (it starts as them, and every update is 0 off the unknowns), so every
-/// pixel's byte comes from `u`, and neither the values nor which pixels are fixed are read.
+/// `solutions`, one per channel, rounded by [`unit_to_u8`] as [`Solution::to_rgba8`] rounds;
+/// alpha 255 with the first channel. At the fixed pixels `u` holds their values (it starts as
+/// them, and every update is 0 off the unknowns), so every pixel's byte comes from `u`, and
+/// neither the values nor which pixels are fixed are read.
 fn gather_rgba8(
     hierarchy: &Hierarchy,
     solutions: &[Vec<f32>],
@@ -517,21 +517,30 @@ fn gather_rgba8(
     rgba: &mut [u8],
 ) {
     let layout = hierarchy.fine.layout;
+    let vectors: Vec<(&[f32], usize)> = sources(solutions, channels)
+        .into_iter()
+        .filter(|&(_, channel)| channel < 3)
+        .collect();
+    let opaque = channels.contains(&0);
     for_each_row(rgba, layout.width * 4, |y, row| {
-        for (u, &channel) in solutions.iter().zip(channels) {
-            if channel >= 3 {
-                continue;
-            }
-            let put = |byte: &mut u8, _, slot, _| *byte = unit_to_u8(slot);
-            layout.gather_channel_row(u, None, y, 4, &mut row[channel..], put);
-            if channel == 0 {
-                row.iter_mut()
-                    .skip(3)
-                    .step_by(4)
-                    .for_each(|alpha| *alpha = 255);
-            }
+        let put = |byte: &mut u8, slot, _| *byte = unit_to_u8(slot);
+        layout.gather_row::<_, 4>(&vectors, None, y, row, put);
+        if opaque {
+            row.iter_mut()
+                .skip(3)
+                .step_by(4)
+                .for_each(|alpha| *alpha = 255);
         }
     });
+}
+
+/// The solutions with their channels, as [`Layout::gather_row`] takes them.
+fn sources<'a>(solutions: &'a [Vec<f32>], channels: &[usize]) -> Vec<(&'a [f32], usize)> {
+    solutions
+        .iter()
+        .zip(channels)
+        .map(|(u, &channel)| (&u[..], channel))
+        .collect()
 }
 
 /// `write(y, row)` for every row `y` of `out`, rows of `row_len`, by rows on several
