@@ -343,7 +343,7 @@ impl Hierarchy {
             layout: &self.levels[0].layout,
             x: &levels[0].x,
         };
-        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, fine_scratch, next)
+        fine.correct_and_smooth::<N>(r, z, FINE_SWEEPS, fine_scratch, next, true)
     }
 
     /// Nested iteration, the start of a solve: `u += P x_1` at the unknowns, `x_1` an
@@ -469,5 +469,5 @@ fn cycle<const N: usize>(
         layout: &next.layout,
         x: &coarser[0].x,
     };
-    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, next);
+    op.correct_and_smooth::<N>(b, x, COARSE_SWEEPS, scratch, next, false);
 }

@@ -389,7 +389,8 @@ impl Operator {
 
     /// Interpolation and post-smoothing in one pass over the rows: `x += s P coarse_x` on the
     /// unknowns, then a black and a red half-sweep, `sweeps` times. Returns the per-channel
-    /// `b . x` of the result.
+    /// `b . x` of the result with `dots` (the conjugate gradients' `r . z` at the pixels), 0
+    /// without (a coarse level's cycle needs none).
     pub(super) fn correct_and_smooth<const N: usize>(
         &self,
         b: &[f32],
@@ -397,6 +398,7 @@ impl Operator {
         sweeps: usize,
         scratch: &mut Scratch,
         coarse: Interpolation,
+        dots: bool,
     ) -> [f64; N] {
         let stages = 2 * sweeps;
         in_parts::<N>(
@@ -408,11 +410,15 @@ impl Operator {
             |part| {
                 wide(
                     #[inline(always)]
-                    || self.correct_and_smooth_part::<N>(part, b, sweeps, coarse),
+                    || self.correct_and_smooth_part::<N>(part, b, sweeps, coarse, dots),
                 )
             },
         );
-        channel_sums::<N>(&self.layout, scratch.sums(0))
+        if dots {
+            channel_sums::<N>(&self.layout, scratch.sums(0))
+        } else {
+            [0.0; N]
+        }
     }
 
     #[inline(always)]
@@ -422,6 +428,7 @@ impl Operator {
         b: &[f32],
         sweeps: usize,
         coarse: Interpolation,
+        dots: bool,
     ) {
         let Part {
             rows,
@@ -449,7 +456,7 @@ impl Operator {
                     0 => self.relax_row::<N>(x, b, base, yp, 0),
                     _ => self.relax_row::<N>(x, b, base, yp, 1),
                 }
-                if stage == stages {
+                if dots && stage == stages {
                     let start = self.layout.grid_row(N, yp) - base;
                     let end = start + 2 * N * span;
                     let rows = b[start..end]

@@ -322,7 +322,7 @@ fn pass_outputs<const N: usize>(height: usize, band_rows: usize) -> Vec<Vec<u32>
             layout: &next.layout,
             x: &coarse_x,
         };
-        let dots = fine.correct_and_smooth::<N>(&b, &mut x, sweeps, &mut scratch, coarse);
+        let dots = fine.correct_and_smooth::<N>(&b, &mut x, sweeps, &mut scratch, coarse, true);
         outputs.extend([bits(&x), sum_bits(&dots)]);
     }
     let mut direction = vec![0.0; fine.layout.len(N)];
