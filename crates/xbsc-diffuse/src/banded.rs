@@ -1,17 +1,26 @@
-//! Banded Cholesky factorisation in `f64`, for the coarsest multigrid level. A grid's 5-point
-//! operator with its unknowns numbered along the shorter side couples each unknown only to
-//! those at most one line of the grid away, and the Cholesky factor of a banded matrix keeps
-//! its band (Golub and Van Loan, "Matrix Computations", 4th ed., §4.3.5): for `n` unknowns
-//! and a band of `b`, about `n b^2 / 2` multiply-adds to factor and `2 n b` to solve, against
-//! `n^3 / 6` and `n^2` for the dense factor.
+//! Banded Cholesky factorisation in `f64`: the coarsest multigrid level's direct solve, and the
+//! least squares of the core's freehand fit (`xbsc::fit`), which share this one
+//! implementation. A grid's 5-point operator with its unknowns numbered along the shorter side
+//! couples each unknown only to those at most one line of the grid away, and the Cholesky
+//! factor of a banded matrix keeps its band (Golub and Van Loan, "Matrix Computations", 4th
+//! ed., algorithm 4.3.5):
+//!
+//! ```text
+//! L_ij = (A_ij - sum_{k = max(0, i - b)}^{j - 1} L_ik L_jk) / L_jj     for max(0, i - b) <= j < i
+//! L_ii = sqrt(A_ii - sum_{k = max(0, i - b)}^{i - 1} L_ik^2)
+//! ```
+//!
+//! then `L y = b` forward and `L^T x = y` backward: for `n` unknowns and a half-bandwidth of
+//! `b`, about `n b^2 / 2` multiply-adds to factor and `2 n b` to solve, against `n^3 / 6` and
+//! `n^2` for the dense factor.
 
 use crate::grid::try_refill;
 use crate::DiffuseError;
 
-/// The lower Cholesky factor `L` of a symmetric positive definite matrix with
-/// `A[i][j] = 0` wherever `|i - j| > band`.
-#[derive(Default)]
-pub(crate) struct BandedCholesky {
+/// A symmetric positive definite matrix with `A[i][j] = 0` wherever `|i - j| > band`, then its
+/// lower Cholesky factor `L`.
+#[derive(Clone, Debug, Default)]
+pub struct BandedCholesky {
     n: usize,
     band: usize,
     /// Row `i` holds `L[i][i - band..=i]`, `band + 1` values (those of columns below 0 are 0).
@@ -19,9 +28,17 @@ pub(crate) struct BandedCholesky {
 }
 
 impl BandedCholesky {
-    /// Starts a matrix of `n` unknowns and half-bandwidth `band`, all 0; the caller sets its
-    /// lower triangle with [`BandedCholesky::set`], then factors it.
-    pub(crate) fn reset(&mut self, n: usize, band: usize) -> Result<(), DiffuseError> {
+    /// A zero matrix of `n` unknowns and half-bandwidth `band`; see [`BandedCholesky::reset`].
+    pub fn new(n: usize, band: usize) -> Result<Self, DiffuseError> {
+        let mut matrix = BandedCholesky::default();
+        matrix.reset(n, band)?;
+        Ok(matrix)
+    }
+
+    /// Starts a matrix of `n` unknowns and half-bandwidth `band`, all 0 (reusing the storage);
+    /// the caller sets its lower triangle with [`BandedCholesky::add`], then factors it.
+    /// [`DiffuseError::OutOfMemory`] when `n (band + 1)` values cannot be allocated.
+    pub fn reset(&mut self, n: usize, band: usize) -> Result<(), DiffuseError> {
         self.n = n;
         self.band = band;
         let len = n
@@ -36,19 +53,31 @@ impl BandedCholesky {
         i * (self.band + 1) + j + self.band - i
     }
 
-    /// Sets `A[i][j]` (and so `A[j][i]`), `j <= i <= j + band`.
-    pub(crate) fn set(&mut self, i: usize, j: usize, value: f64) {
-        debug_assert!(j <= i && i - j <= self.band);
-        let slot = self.slot(i, j);
-        self.lower[slot] = value;
+    /// The number of unknowns.
+    pub fn size(&self) -> usize {
+        self.n
     }
 
-    /// Factors the matrix in place, row by row: `L[i][k] = (A[i][k] - sum_m L[i][m] L[k][m]) /
-    /// L[k][k]` over the columns `m < k` both rows' bands hold, and `L[i][i]` the square root of
-    /// what is left of the diagonal. Returns `false` when a pivot is not positive (the matrix is
-    /// not positive definite).
-    pub(crate) fn factor(&mut self) -> bool {
+    /// Adds `value` to `A[i][j]` (and so to `A[j][i]`), `j <= i <= j + band`, `i` below the
+    /// size. Returns `false`, changing nothing, for an entry outside the band or the matrix.
+    pub fn add(&mut self, i: usize, j: usize, value: f64) -> bool {
+        if j > i || i - j > self.band || i >= self.n {
+            return false;
+        }
+        let slot = self.slot(i, j);
+        self.lower[slot] += value;
+        true
+    }
+
+    /// Factors the matrix in place, row by row (see the module documentation). Returns `false`
+    /// when a pivot is not above `1e-14` times the largest diagonal entry: the matrix is not
+    /// (numerically) positive definite.
+    pub fn factor(&mut self) -> bool {
         let width = self.band + 1;
+        let scale = (0..self.n)
+            .map(|i| self.lower[i * width + self.band].abs())
+            .fold(0.0, f64::max);
+        let smallest = 1e-14 * scale;
         for i in 0..self.n {
             let first = i.saturating_sub(self.band);
             let (done, rest) = self.lower.split_at_mut(i * width);
@@ -67,7 +96,7 @@ impl BandedCholesky {
             let left = &row_i[first + offset_i..i + offset_i];
             let pivot = row_i[self.band] - dot(left, left);
             // Also false for NaN.
-            if pivot.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            if pivot.partial_cmp(&smallest) != Some(std::cmp::Ordering::Greater) {
                 return false;
             }
             row_i[self.band] = pivot.sqrt();
@@ -75,9 +104,11 @@ impl BandedCholesky {
         true
     }
 
-    /// Solves `L L^T x = b` in place: forward by rows (a dot product of each row's band), then
+    /// Solves `L L^T x = b` in place, `b` of the matrix's size, after
+    /// [`BandedCholesky::factor`]: forward by rows (a dot product of each row's band), then
     /// backward by columns (each solved unknown taken out of the rows above it).
-    pub(crate) fn solve(&self, b: &mut [f64]) {
+    pub fn solve(&self, b: &mut [f64]) {
+        debug_assert_eq!(b.len(), self.n);
         let (band, width) = (self.band, self.band + 1);
         for i in 0..self.n {
             let first = i.saturating_sub(band);
@@ -156,7 +187,7 @@ mod tests {
             banded.reset(n, band).unwrap();
             for i in 0..n {
                 for j in i.saturating_sub(band)..=i {
-                    banded.set(i, j, a[i * n + j]);
+                    assert!(banded.add(i, j, a[i * n + j]));
                 }
             }
             assert!(banded.factor());
@@ -192,8 +223,17 @@ mod tests {
             (2, 1, 0.5),
             (2, 2, 1.0),
         ] {
-            banded.set(i, j, value);
+            assert!(banded.add(i, j, value));
         }
         assert!(!banded.factor());
+        // Singular: refused rather than solved with a pivot of rounding error.
+        let mut singular = BandedCholesky::new(2, 1).unwrap();
+        for (i, j) in [(0, 0), (1, 0), (1, 1)] {
+            assert!(singular.add(i, j, 1.0));
+        }
+        assert!(!singular.factor());
+        // Entries outside the band or the matrix are refused.
+        assert!(!singular.add(2, 0, 1.0) && !singular.add(0, 1, 1.0) && !singular.add(5, 5, 1.0));
+        assert!(BandedCholesky::new(0, 3).unwrap().factor());
     }
 }

@@ -17,7 +17,7 @@
 //! builds the colour channels are solved side by side on rayon's pool (the result is the same
 //! to the bit for any thread count); the WebAssembly build has one thread.
 
-mod banded;
+pub mod banded;
 mod constraints;
 mod dense;
 mod direct;

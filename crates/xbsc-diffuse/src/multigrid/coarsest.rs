@@ -58,12 +58,14 @@ impl CoarsestFactor {
             }
         }
         self.factor.reset(self.cells.len(), band)?;
-        for (i, &(x, y)) in self.cells.iter().enumerate() {
-            self.factor
-                .set(i, i, f64::from(op.half_stencil(x, y).diagonal));
-        }
-        for (row, column, value) in couplings {
-            self.factor.set(row, column, value);
+        let diagonal = self.cells.iter().enumerate().map(|(i, &(x, y))| {
+            let d = f64::from(op.half_stencil(x, y).diagonal);
+            (i, i, d)
+        });
+        for (row, column, value) in diagonal.chain(couplings) {
+            // Within the band and the matrix by construction.
+            let stored = self.factor.add(row, column, value);
+            debug_assert!(stored);
         }
         if !wide(
             #[inline(always)]

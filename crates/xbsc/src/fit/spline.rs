@@ -200,7 +200,7 @@ impl<'a> Problem<'a> {
             }
         };
         // Unknown k is control point k + 1.
-        let mut system = BandedSystem::<4>::new(count - 2, p.max(2));
+        let mut system = BandedSystem::<4>::new(count - 2, p.max(2))?;
         let add_row = |system: &mut BandedSystem<4>,
                        start: usize,
                        coefficients: &[f64],
