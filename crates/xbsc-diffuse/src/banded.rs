@@ -82,18 +82,17 @@ impl BandedCholesky {
             let first = i.saturating_sub(self.band);
             let (done, rest) = self.lower.split_at_mut(i * width);
             let row_i = &mut rest[..width];
-            // Column m of row i sits at `m + band - i`.
-            let offset_i = self.band - i;
+            // Column m of row r sits at slot `m + band - r`: column `first` of row i at
+            // `lead_i` (the diagonal at `band`).
+            let lead_i = first + self.band - i;
             for k in first..i {
                 let row_k = &done[k * width..(k + 1) * width];
-                let offset_k = self.band - k;
-                let dot = dot(
-                    &row_i[first + offset_i..k + offset_i],
-                    &row_k[first + offset_k..k + offset_k],
-                );
-                row_i[k + offset_i] = (row_i[k + offset_i] - dot) / row_k[k + offset_k];
+                let (lead_k, len) = (first + self.band - k, k - first);
+                let dot = dot(&row_i[lead_i..lead_i + len], &row_k[lead_k..lead_k + len]);
+                let ik = lead_i + len;
+                row_i[ik] = (row_i[ik] - dot) / row_k[self.band];
             }
-            let left = &row_i[first + offset_i..i + offset_i];
+            let left = &row_i[lead_i..self.band];
             let pivot = row_i[self.band] - dot(left, left);
             // Also false for NaN.
             if pivot.partial_cmp(&smallest) != Some(std::cmp::Ordering::Greater) {

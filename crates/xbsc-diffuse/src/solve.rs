@@ -44,7 +44,7 @@ pub struct Solver {
     solutions: Vec<Vec<f32>>,
 }
 
-/// One channel's iteration vectors on the pixels but its solution `u` (one of
+/// One channel's iteration vectors on the pixels, all but its solution `u` (one of
 /// [`Solver::solutions`]), in the finest level's layout (see [`crate::layout::Layout`]), and
 /// the coarse levels' vectors.
 ///
@@ -89,8 +89,8 @@ pub fn channels_side_by_side(pixels: u64, channels: usize, threads: usize) -> us
 /// beyond. A batch's fixed values are scattered to its solutions in one pass over the values,
 /// and the solutions gathered back in one: each pass costs the memory traffic of all the
 /// values' channels, however many it moves (measured at 700 x 700 RGB on two threads, the
-/// passes of a channel at a time took about 4 ms of a 24 ms solve). What memory estimates
-/// need; the result is the same to the bit whatever it is.
+/// passes of a channel at a time were about 4 ms of a 31 ms solve, on its critical path). What
+/// memory estimates need; the result is the same to the bit whatever it is.
 pub fn solutions_kept(pixels: u64, channels: usize) -> usize {
     if pixels > SIDE_BY_SIDE_MAX_PIXELS {
         1
@@ -363,7 +363,6 @@ impl Solver {
         on_pool(move || {
             let grid = self.grid;
             let channels = grid.channels();
-            // The right-hand side's norm on the way, on a second thread where there is one.
             let (width, height) = (grid.width() as usize, grid.height() as usize);
             // The channels asked for, in batches whose solutions are kept together (all of them
             // on a grid small enough, see `solutions_kept`): each batch's fixed values are
