@@ -15,6 +15,7 @@
 //! `n^2` for the dense factor.
 
 use crate::grid::try_refill;
+use crate::simd::lanes_dot;
 use crate::DiffuseError;
 
 /// A symmetric positive definite matrix with `A[i][j] = 0` wherever `|i - j| > band`, then its
@@ -88,12 +89,13 @@ impl BandedCholesky {
             for k in first..i {
                 let row_k = &done[k * width..(k + 1) * width];
                 let (lead_k, len) = (first + self.band - k, k - first);
-                let dot = dot(&row_i[lead_i..lead_i + len], &row_k[lead_k..lead_k + len]);
+                let dot =
+                    lanes_dot::<f64, 4>(&row_i[lead_i..lead_i + len], &row_k[lead_k..lead_k + len]);
                 let ik = lead_i + len;
                 row_i[ik] = (row_i[ik] - dot) / row_k[self.band];
             }
             let left = &row_i[lead_i..self.band];
-            let pivot = row_i[self.band] - dot(left, left);
+            let pivot = row_i[self.band] - lanes_dot::<f64, 4>(left, left);
             // Also false for NaN.
             if pivot.partial_cmp(&smallest) != Some(std::cmp::Ordering::Greater) {
                 return false;
@@ -112,7 +114,7 @@ impl BandedCholesky {
         for i in 0..self.n {
             let first = i.saturating_sub(band);
             let row = &self.lower[i * width..(i + 1) * width];
-            let dot = dot(&row[first + band - i..band], &b[first..i]);
+            let dot = lanes_dot::<f64, 4>(&row[first + band - i..band], &b[first..i]);
             b[i] = (b[i] - dot) / row[band];
         }
         for i in (0..self.n).rev() {
@@ -125,25 +127,6 @@ impl BandedCholesky {
             }
         }
     }
-}
-
-/// `sum_j a_j b_j` with four partial sums, so that it vectorises.
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut partial = [0.0f64; 4];
-    let (a_groups, b_groups) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = a_groups
-        .remainder()
-        .iter()
-        .zip(b_groups.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in a_groups.zip(b_groups) {
-        for lane in 0..4 {
-            partial[lane] += x[lane] * y[lane];
-        }
-    }
-    tail + (partial[0] + partial[1]) + (partial[2] + partial[3])
 }
 
 #[cfg(test)]

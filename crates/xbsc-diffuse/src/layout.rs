@@ -2,7 +2,7 @@
 //! vectors in that layout: what the conjugate gradients in [`crate::solve`] and the multigrid
 //! levels share.
 
-use crate::simd::wide;
+use crate::simd::{lanes_dot, wide};
 
 /// The widest SIMD register in `f32` lanes (AVX2).
 pub(crate) const LANE_GROUP: usize = 8;
@@ -219,20 +219,7 @@ impl Layout {
 /// `sum_j a_j b_j` in `f32` with eight partial sums, so that it vectorises; for one row.
 #[inline(always)]
 pub(crate) fn row_dot(a: &[f32], b: &[f32]) -> f32 {
-    let mut partial = [0.0f32; 8];
-    let (a_groups, b_groups) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail: f32 = a_groups
-        .remainder()
-        .iter()
-        .zip(b_groups.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in a_groups.zip(b_groups) {
-        for lane in 0..8 {
-            partial[lane] += x[lane] * y[lane];
-        }
-    }
-    tail + partial.iter().sum::<f32>()
+    lanes_dot::<f32, 8>(a, b)
 }
 
 /// Per-channel `a . b` of two vectors of `N` channels with rows of `span` slots, accumulated in

@@ -27,3 +27,28 @@ pub(crate) fn wide<R>(kernel: impl FnOnce() -> R) -> R {
 unsafe fn with_avx2<R>(kernel: impl FnOnce() -> R) -> R {
     kernel()
 }
+
+/// `sum_j a_j b_j` with `LANES` partial sums, so that the loop vectorises (a single sum would
+/// chain every addition on the one before): the `f32` rows of the multigrid passes (8 lanes,
+/// [`crate::layout::row_dot`]) and the `f64` bands of [`crate::banded`] (4). The partial sums
+/// are added in lane order after the tail, the same order on every target.
+#[inline(always)]
+pub(crate) fn lanes_dot<T, const LANES: usize>(a: &[T], b: &[T]) -> T
+where
+    T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<Output = T> + std::iter::Sum,
+{
+    let mut partial = [T::default(); LANES];
+    let (a_groups, b_groups) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let tail: T = a_groups
+        .remainder()
+        .iter()
+        .zip(b_groups.remainder())
+        .map(|(&x, &y)| x * y)
+        .sum();
+    for (x, y) in a_groups.zip(b_groups) {
+        for lane in 0..LANES {
+            partial[lane] = partial[lane] + x[lane] * y[lane];
+        }
+    }
+    tail + partial.into_iter().sum::<T>()
+}

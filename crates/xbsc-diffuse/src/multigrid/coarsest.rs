@@ -93,7 +93,11 @@ impl CoarsestSolve<'_> {
     pub(super) fn solve<const N: usize>(&mut self, op: &Operator, b: &[f32], x: &mut [f32]) {
         let layout = &op.layout;
         let n = self.cells.len();
-        for (k, rhs) in self.rhs.chunks_exact_mut(n.max(1)).take(N).enumerate() {
+        x.fill(0.0);
+        if n == 0 {
+            return;
+        }
+        for (k, rhs) in self.rhs.chunks_exact_mut(n).take(N).enumerate() {
             for (value, &(cx, cy)) in rhs.iter_mut().zip(self.cells) {
                 *value = f64::from(b[layout.index(N, cx, cy, k)]);
             }
@@ -102,8 +106,7 @@ impl CoarsestSolve<'_> {
                 || self.factor.solve(rhs),
             );
         }
-        x.fill(0.0);
-        for (k, rhs) in self.rhs.chunks_exact(n.max(1)).take(N).enumerate() {
+        for (k, rhs) in self.rhs.chunks_exact(n).take(N).enumerate() {
             for (value, &(cx, cy)) in rhs.iter().zip(self.cells) {
                 x[layout.index(N, cx, cy, k)] = *value as f32;
             }
